@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(MFVerify VERSION 0.1.0 DESCRIPTION "Verification harness for meshfree operator consistency" LANGUAGES CXX)
+
+option(MFV_BUILD_TESTS "Build the Boost.Test suites" ${PROJECT_IS_TOP_LEVEL})
+option(MFV_FULL_TESTS "Also register the full (slow) test tier" OFF)
+option(MFV_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warning flags as an interface target, linked PRIVATE so they never leak to users.
+add_library(mfv_warnings INTERFACE)
+target_compile_options(mfv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       -Wold-style-cast -Woverloaded-virtual $<$<BOOL:${MFV_WERROR}>:-Werror>)
+
+add_subdirectory(lib)
+add_subdirectory(verify)
+
+if(MFV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

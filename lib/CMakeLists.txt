@@ -1,0 +1,9 @@
+# The reference library: one target per module, linked one way (DESIGN.md section 6).
+#   core <- kernels, particles, neighbors;  particles <- fields;
+#   kernels, neighbors, particles <- schemes
+add_subdirectory(core)
+add_subdirectory(kernels)
+add_subdirectory(particles)
+add_subdirectory(neighbors)
+add_subdirectory(fields)
+add_subdirectory(schemes)

@@ -1,0 +1,87 @@
+#include "mfv/core/format.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <system_error>
+
+namespace mfv {
+
+namespace {
+
+template <typename Scalar>
+std::string printf_g(Scalar value, int digits) {
+  char buf[64];
+  int n = 0;
+  if constexpr (std::is_same_v<Scalar, long double>)
+    n = std::snprintf(buf, sizeof buf, "%.*Lg", digits, value);
+  else
+    n = std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(value));
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+template <typename Scalar>
+std::string format_significant(Scalar value, int digits) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  return printf_g(value, digits);
+}
+
+template <typename Scalar>
+std::string format_roundtrip(Scalar value) {
+  if (!std::isfinite(value)) return format_significant(value, 1);
+  // Round-trip is monotone in the number of digits (more correctly rounded digits are never
+  // farther from the value), so the shortest round-tripping precision can be bisected.
+  int lo = 1, hi = std::numeric_limits<Scalar>::max_digits10;
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    const auto back = parse_number<Scalar>(printf_g(value, mid));
+    if (back && *back == value)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  return printf_g(value, lo);
+}
+
+template <typename Scalar>
+std::optional<Scalar> parse_number(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return std::nullopt;
+  // from_chars accepts "inf"/"nan" spellings: reject anything that is not a plain decimal.
+  const char c0 = text.front();
+  if (!(c0 == '-' || c0 == '.' || (c0 >= '0' && c0 <= '9'))) return std::nullopt;
+  Scalar value{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  if (!std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::optional<long> parse_integer(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty()) return std::nullopt;
+  long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+std::string_view trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t");
+  return text.substr(first, last - first + 1);
+}
+
+template std::string format_roundtrip<double>(double);
+template std::string format_roundtrip<long double>(long double);
+template std::string format_significant<double>(double, int);
+template std::string format_significant<long double>(long double, int);
+template std::optional<double> parse_number<double>(std::string_view);
+template std::optional<long double> parse_number<long double>(std::string_view);
+
+}  // namespace mfv

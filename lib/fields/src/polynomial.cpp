@@ -1,0 +1,243 @@
+#include "mfv/fields/polynomial.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+
+#include <cctype>
+
+namespace mfv {
+
+template <int Dim, typename Scalar>
+Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::monomial(const MultiIndex<Dim>& e, Scalar c) {
+  return Polynomial({Term{e, c}});
+}
+
+template <int Dim, typename Scalar>
+Scalar Polynomial<Dim, Scalar>::derivative(const MultiIndex<Dim>& a, const Vec<Dim, Scalar>& x) const {
+  Scalar sum = 0;
+  for (const auto& t : terms_) {
+    Scalar v = t.coefficient;
+    for (int c = 0; c < Dim && v != Scalar(0); ++c) {
+      const int e = t.exponent[static_cast<std::size_t>(c)], d = a[static_cast<std::size_t>(c)];
+      if (d > e) {
+        v = 0;
+        break;
+      }
+      for (int k = 0; k < d; ++k) v *= static_cast<Scalar>(e - k);  // falling factorial
+      for (int k = 0; k < e - d; ++k) v *= x[c];
+    }
+    sum += v;
+  }
+  return sum;
+}
+
+template <int Dim, typename Scalar>
+int Polynomial<Dim, Scalar>::degree() const {
+  int d = -1;
+  for (const auto& t : terms_)
+    if (t.coefficient != Scalar(0)) d = std::max(d, mfv::degree<Dim>(t.exponent));
+  return d;
+}
+
+template <int Dim, typename Scalar>
+Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::operator+(const Polynomial& other) const {
+  auto terms = terms_;
+  terms.insert(terms.end(), other.terms_.begin(), other.terms_.end());
+  return Polynomial(std::move(terms));
+}
+
+template <int Dim, typename Scalar>
+std::string Polynomial<Dim, Scalar>::to_string() const {
+  if (terms_.empty()) return "0";
+  std::string out;
+  constexpr char axes[3] = {'x', 'y', 'z'};
+  for (const auto& t : terms_) {
+    if (!out.empty()) out += " + ";
+    out += format_roundtrip(t.coefficient);
+    for (int c = 0; c < Dim; ++c) {
+      const int e = t.exponent[static_cast<std::size_t>(c)];
+      if (e == 0) continue;
+      out += std::string("*") + axes[c];
+      if (e > 1) out += "^" + std::to_string(e);
+    }
+  }
+  return out;
+}
+
+template <int Dim, typename Scalar>
+Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::parse(std::string_view text) {
+  std::size_t pos = 0;
+  const auto fail = [&](const std::string& what) -> InputError {
+    return InputError("polynomial '" + std::string(text) + "': " + what + " at character " +
+                      std::to_string(pos + 1));
+  };
+  const auto skip = [&] {
+    while (pos < text.size() && (text[pos] == ' ' || text[pos] == '\t')) ++pos;
+  };
+  const auto is_number_char = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E';
+  };
+  std::vector<Term> terms;
+  skip();
+  if (pos == text.size()) throw fail("empty expression");
+  bool first = true;
+  while (true) {
+    skip();
+    Scalar sign = 1;
+    if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
+      if (text[pos] == '-') sign = -1;
+      ++pos;
+      skip();
+    } else if (!first) {
+      throw fail("expected '+' or '-'");
+    }
+    first = false;
+    Term term{MultiIndex<Dim>{}, sign};
+    bool need_factor = true;
+    while (need_factor) {
+      skip();
+      if (pos >= text.size()) throw fail("expected a number or a variable");
+      const char c = text[pos];
+      if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+        std::size_t end = pos;
+        while (end < text.size() &&
+               (is_number_char(text[end]) ||
+                ((text[end] == '+' || text[end] == '-') && (text[end - 1] == 'e' || text[end - 1] == 'E'))))
+          ++end;
+        const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
+        if (!v) throw fail("invalid number '" + std::string(text.substr(pos, end - pos)) + "'");
+        term.coefficient *= *v;
+        pos = end;
+      } else if (c == 'x' || c == 'y' || c == 'z') {
+        const int axis = c - 'x';
+        if (axis >= Dim)
+          throw fail(std::string("variable '") + c + "' in a " + std::to_string(Dim) + "D field");
+        ++pos;
+        int e = 1;
+        skip();
+        if (pos < text.size() && text[pos] == '^') {
+          ++pos;
+          skip();
+          std::size_t end = pos;
+          while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+          const auto v = parse_integer(text.substr(pos, end - pos));
+          if (!v || *v > 64) throw fail("expected an exponent between 0 and 64");
+          e = static_cast<int>(*v);
+          pos = end;
+        }
+        term.exponent[static_cast<std::size_t>(axis)] += e;
+      } else {
+        throw fail(std::string("unexpected '") + c + "'");
+      }
+      skip();
+      need_factor = pos < text.size() && text[pos] == '*';
+      if (need_factor) ++pos;
+    }
+    terms.push_back(term);
+    skip();
+    if (pos == text.size()) break;
+  }
+  return Polynomial(std::move(terms));
+}
+
+template <int Dim, typename Scalar>
+PiecewisePolynomial<Dim, Scalar>& PiecewisePolynomial<Dim, Scalar>::on_side(int s, Polynomial<Dim, Scalar> p) {
+  pieces_[s] = std::move(p);
+  return *this;
+}
+
+template <int Dim, typename Scalar>
+const Polynomial<Dim, Scalar>& PiecewisePolynomial<Dim, Scalar>::on(int s) const {
+  if (const auto it = pieces_.find(s); it != pieces_.end()) return it->second;
+  if (has_default_) return default_;
+  throw InputError("field has no polynomial for side " + std::to_string(s));
+}
+
+template <int Dim, typename Scalar>
+Scalar PiecewisePolynomial<Dim, Scalar>::derivative(const MultiIndex<Dim>& a, const Vec<Dim, Scalar>& x,
+                                                    int s) const {
+  return on(s).derivative(a, x);
+}
+
+template <int Dim, typename Scalar>
+int PiecewisePolynomial<Dim, Scalar>::degree() const {
+  int d = has_default_ ? default_.degree() : -1;
+  for (const auto& [s, p] : pieces_) d = std::max(d, p.degree());
+  return d;
+}
+
+template <int Dim, typename Scalar>
+void sample_field(ParticleSet<Dim, Scalar>& particles, const std::string& name,
+                  const PiecewisePolynomial<Dim, Scalar>& f, bool with_gradient) {
+  auto& column = particles.set_field(name);
+  for (std::size_t j = 0; j < particles.size(); ++j)
+    column[j] = f.derivative(MultiIndex<Dim>{}, particles.positions[j], particles.sides[j]);
+  if (!with_gradient) return;
+  const auto names = prior_gradient_columns<Dim>(name);
+  for (int a = 0; a < Dim; ++a) {
+    MultiIndex<Dim> e{};
+    e[static_cast<std::size_t>(a)] = 1;
+    auto& g = particles.set_field(names[static_cast<std::size_t>(a)]);
+    for (std::size_t j = 0; j < particles.size(); ++j)
+      g[j] = f.derivative(e, particles.positions[j], particles.sides[j]);
+  }
+}
+
+template <int Dim>
+std::vector<std::string> seed_function_names() {
+  if constexpr (Dim == 1) return {"eq13", "eq15", "eq29", "eq30", "eq31", "eq32"};
+  else if constexpr (Dim == 2) return {"eq33"};
+  else return {};
+}
+
+template <int Dim, typename Scalar>
+PiecewisePolynomial<Dim, Scalar> seed_function(std::string_view equation) {
+  using P = Polynomial<Dim, Scalar>;
+  [[maybe_unused]] const auto two = [](const char* left, const char* right) {
+    return PiecewisePolynomial<Dim, Scalar>().on_side(0, P::parse(left)).on_side(1, P::parse(right));
+  };
+  if constexpr (Dim == 1) {
+    if (equation == "eq13") return two("100", "-x^2");
+    if (equation == "eq15") return two("10*x", "-x^2");
+    if (equation == "eq29") return two("x", "x + 5");
+    if (equation == "eq30") return two("x", "x^2 + 10*x");
+    if (equation == "eq31") return two("x^3", "x^3 + 10*x^2");
+    if (equation == "eq32") return PiecewisePolynomial<Dim, Scalar>(P::parse("x^2"));
+  } else if constexpr (Dim == 2) {
+    if (equation == "eq33") return two("x^2 + y^2", "x^2 + y^2 + 10");
+  }
+  std::string known;
+  for (const auto& n : seed_function_names<Dim>()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown seed function '" + std::string(equation) + "' for " + std::to_string(Dim) +
+                   "D (known: " + (known.empty() ? std::string("none") : known) + ")");
+}
+
+template class Polynomial<1, double>;
+template class Polynomial<2, double>;
+template class Polynomial<3, double>;
+template class Polynomial<1, long double>;
+template class Polynomial<2, long double>;
+template class Polynomial<3, long double>;
+template class PiecewisePolynomial<1, double>;
+template class PiecewisePolynomial<2, double>;
+template class PiecewisePolynomial<3, double>;
+template class PiecewisePolynomial<1, long double>;
+template class PiecewisePolynomial<2, long double>;
+template class PiecewisePolynomial<3, long double>;
+template void sample_field<1, double>(ParticleSet<1, double>&, const std::string&, const PiecewisePolynomial<1, double>&, bool);
+template void sample_field<2, double>(ParticleSet<2, double>&, const std::string&, const PiecewisePolynomial<2, double>&, bool);
+template void sample_field<3, double>(ParticleSet<3, double>&, const std::string&, const PiecewisePolynomial<3, double>&, bool);
+template void sample_field<1, long double>(ParticleSet<1, long double>&, const std::string&, const PiecewisePolynomial<1, long double>&, bool);
+template void sample_field<2, long double>(ParticleSet<2, long double>&, const std::string&, const PiecewisePolynomial<2, long double>&, bool);
+template void sample_field<3, long double>(ParticleSet<3, long double>&, const std::string&, const PiecewisePolynomial<3, long double>&, bool);
+template std::vector<std::string> seed_function_names<1>();
+template std::vector<std::string> seed_function_names<2>();
+template std::vector<std::string> seed_function_names<3>();
+template PiecewisePolynomial<1, double> seed_function<1, double>(std::string_view);
+template PiecewisePolynomial<2, double> seed_function<2, double>(std::string_view);
+template PiecewisePolynomial<3, double> seed_function<3, double>(std::string_view);
+template PiecewisePolynomial<1, long double> seed_function<1, long double>(std::string_view);
+template PiecewisePolynomial<2, long double> seed_function<2, long double>(std::string_view);
+template PiecewisePolynomial<3, long double> seed_function<3, long double>(std::string_view);
+
+}  // namespace mfv

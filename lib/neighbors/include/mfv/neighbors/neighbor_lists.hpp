@@ -1,0 +1,44 @@
+// Fixed-radius neighbour search.
+//
+// Policy at the support radius: j is a neighbour of i when |x_j - x_i| < radius (strict), the
+// squared distance compared with radius^2 in the scalar type. A particle at exactly the support
+// radius has W = 0 and, for every kernel and derivative order the library allows, zero kernel
+// derivatives there as well (cubic and Wendland C2: C2, used up to second derivatives; quintic
+// and Wendland C4: C4, up to third), so leaving it out changes no value; it only keeps it out
+// of the neighbour counts. Every particle is its own neighbour.
+//
+// Order: each list is sorted by ascending particle index, so the order (and with it every sum)
+// does not depend on the cell layout, the search algorithm or the thread count.
+#pragma once
+
+#include "mfv/core/types.hpp"
+
+#include <span>
+#include <vector>
+
+namespace mfv {
+
+/// Neighbour lists in compressed-row form: the neighbours of i are
+/// indices[offsets[i] .. offsets[i+1]), ascending.
+struct NeighborLists {
+  std::vector<std::size_t> offsets;  ///< size n + 1
+  std::vector<Index> indices;
+
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::span<const Index> of(std::size_t i) const {
+    return {indices.data() + offsets[i], offsets[i + 1] - offsets[i]};
+  }
+};
+
+/// Cell-list search: cells of edge `radius`, each particle looks in its 3^Dim adjacent cells.
+/// O(N) in time and memory for particle sets whose bounding box holds at most a few cells per
+/// particle; sparser sets fall back to a sorted cell index (O(N log N)). Throws InputError for
+/// a non-positive or non-finite radius and for more than 2^32 - 1 particles.
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
+
+/// The O(N^2) twin: every pair tested. For tests and tiny sets.
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
+
+}  // namespace mfv

@@ -1,0 +1,69 @@
+// Particle set generators. Deterministic: the same arguments give the same bits everywhere.
+#pragma once
+
+#include "mfv/particles/particle_set.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace mfv {
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a fully specified 64-bit generator, so that seeded
+/// sets are identical on every platform (std:: distributions are not).
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  /// Uniform in [0, 1), using the top mantissa-many bits of next().
+  template <typename Scalar>
+  Scalar uniform();
+
+ private:
+  std::uint64_t state_;
+};
+
+/// counts[0] x counts[1] x ... particles at origin + (i, j, k) dx, volume dx^Dim, side 0.
+/// x varies fastest. Throws InputError for non-positive counts or spacing.
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
+                                 const Vec<Dim, Scalar>& origin);
+
+/// Moves every coordinate of every particle by amplitude * (2u - 1), u uniform in [0, 1) from
+/// SplitMix64(seed), particle by particle, x before y before z. Volumes are kept. Records the
+/// seed in the provenance. Throws InputError unless 0 <= amplitude.
+template <int Dim, typename Scalar>
+void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);
+
+/// The layouts of Yan & Xu (2015). Particle numbers in the paper are 1-based positions in the
+/// row: particle p sits at x = p (before any move) and is row p - 1 here (Figs. 2, 4, 6), and
+/// row p - 7 of Fig. 5. Spacing 1, V = 1.
+namespace seed {
+
+/// Fig. 2: x = 1..20, interface at x = 10.5 (eq. 13): particles 11..20 have side 1. Particle 11
+/// moves by m in [-0.5, 0.5), particle 12 by n in [-0.5, 1).
+template <typename Scalar>
+ParticleSet<1, Scalar> fig2(Scalar m, Scalar n);
+
+/// Fig. 4: x = 1..20, side 1 for x > 10 (eqs. 29-31).
+template <typename Scalar>
+ParticleSet<1, Scalar> fig4();
+
+/// Fig. 5: x = 7..14, one side, free boundaries at particles 7 and 14.
+template <typename Scalar>
+ParticleSet<1, Scalar> fig5();
+
+/// Fig. 6 as read in DESIGN.md section 5: Fig. 4 with particle 8 moved by m in (-0.5, 0.5) and
+/// particle 10 by n in (0, 0.5); the sides are the material labels of Fig. 4 (particle 10
+/// stays on side 0 wherever it moves).
+template <typename Scalar>
+ParticleSet<1, Scalar> fig6(Scalar m, Scalar n);
+
+/// Fig. 8: y = -5, -4.75, ..., 5 (spacing 0.25); x = 0, +-0.25, +-0.75, +-1, +-1.5, ... (spacings
+/// alternating 0.25, 0.5 outwards from 0) up to |x| <= 5; V = 0.375 * 0.25 (mean x spacing times
+/// y spacing); side 1 for x >= 0 (eq. 33 puts x = 0 on the x >= 0 side), side 0 for x < 0.
+template <typename Scalar>
+ParticleSet<2, Scalar> fig8();
+
+}  // namespace seed
+
+}  // namespace mfv

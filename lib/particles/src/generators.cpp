@@ -1,0 +1,182 @@
+#include "mfv/particles/generators.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace mfv {
+
+std::uint64_t SplitMix64::next() {
+  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+template <typename Scalar>
+Scalar SplitMix64::uniform() {
+  constexpr int bits = std::numeric_limits<Scalar>::digits < 64 ? std::numeric_limits<Scalar>::digits : 64;
+  const std::uint64_t r = next() >> (64 - bits);
+  return std::ldexp(static_cast<Scalar>(r), -bits);
+}
+
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
+                                 const Vec<Dim, Scalar>& origin) {
+  if (!(dx > Scalar(0)) || !std::isfinite(dx))
+    throw InputError("lattice: spacing must be positive and finite, got " + format_roundtrip(dx));
+  long total = 1;
+  for (int c : counts) {
+    if (c <= 0) throw InputError("lattice: particle counts must be positive, got " + std::to_string(c));
+    total *= c;
+    if (total > 100'000'000) throw InputError("lattice: more than 1e8 particles requested");
+  }
+  ParticleSet<Dim, Scalar> set;
+  set.positions.reserve(static_cast<std::size_t>(total));
+  const Scalar volume = std::pow(dx, Dim);
+  int n[3] = {1, 1, 1}, idx[3] = {0, 0, 0};
+  for (int a = 0; a < Dim; ++a) n[a] = counts[static_cast<std::size_t>(a)];
+  for (idx[2] = 0; idx[2] < n[2]; ++idx[2])
+    for (idx[1] = 0; idx[1] < n[1]; ++idx[1])
+      for (idx[0] = 0; idx[0] < n[0]; ++idx[0]) {
+        Vec<Dim, Scalar> x;
+        for (int a = 0; a < Dim; ++a) x[a] = origin[a] + static_cast<Scalar>(idx[a]) * dx;
+        set.add(x, volume, 0);
+      }
+  std::string shape;
+  for (int a = 0; a < Dim; ++a) shape += (a ? "x" : "") + std::to_string(counts[static_cast<std::size_t>(a)]);
+  set.provenance.push_back("generator: lattice " + shape + ", dx = " + format_roundtrip(dx));
+  return set;
+}
+
+template <int Dim, typename Scalar>
+void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed) {
+  if (!(amplitude >= Scalar(0)) || !std::isfinite(amplitude))
+    throw InputError("perturb: amplitude must be non-negative and finite");
+  SplitMix64 rng(seed);
+  for (auto& x : particles.positions)
+    for (int a = 0; a < Dim; ++a) x[a] += amplitude * (Scalar(2) * rng.uniform<Scalar>() - Scalar(1));
+  particles.provenance.push_back("perturbed: uniform in [-a, a] per coordinate, a = " +
+                                 format_roundtrip(amplitude) + ", SplitMix64 seed = " +
+                                 std::to_string(seed));
+}
+
+namespace seed {
+
+namespace {
+template <typename Scalar>
+ParticleSet<1, Scalar> row(int first, int last, Scalar interface_x) {
+  ParticleSet<1, Scalar> set;
+  for (int p = first; p <= last; ++p) {
+    Vec<1, Scalar> x;
+    x[0] = Scalar(p);
+    set.add(x, Scalar(1), Scalar(p) > interface_x ? 1 : 0);
+  }
+  return set;
+}
+
+template <typename Scalar>
+void check_range(const char* what, Scalar v, Scalar lo, bool lo_closed, Scalar hi, bool hi_closed) {
+  const bool ok = (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi);
+  if (!ok || !std::isfinite(v))
+    throw InputError(std::string(what) + " = " + format_roundtrip(v) + " is outside the paper's range " +
+                     (lo_closed ? "[" : "(") + format_roundtrip(lo) + ", " + format_roundtrip(hi) +
+                     (hi_closed ? "]" : ")"));
+}
+}  // namespace
+
+template <typename Scalar>
+ParticleSet<1, Scalar> fig2(Scalar m, Scalar n) {
+  check_range("fig2: m (move of particle 11)", m, Scalar(-0.5), true, Scalar(0.5), false);
+  check_range("fig2: n (move of particle 12)", n, Scalar(-0.5), true, Scalar(1), false);
+  auto set = row<Scalar>(1, 20, Scalar(10.5));
+  set.positions[10][0] += m;
+  set.positions[11][0] += n;
+  set.provenance.push_back("generator: Yan & Xu 2015 Fig. 2, x = 1..20, interface x = 10.5, m = " +
+                           format_roundtrip(m) + ", n = " + format_roundtrip(n));
+  return set;
+}
+
+template <typename Scalar>
+ParticleSet<1, Scalar> fig4() {
+  auto set = row<Scalar>(1, 20, Scalar(10));
+  set.provenance.push_back("generator: Yan & Xu 2015 Fig. 4, x = 1..20, side 1 for x > 10");
+  return set;
+}
+
+template <typename Scalar>
+ParticleSet<1, Scalar> fig5() {
+  auto set = row<Scalar>(7, 14, Scalar(100));
+  set.provenance.push_back("generator: Yan & Xu 2015 Fig. 5, x = 7..14, no interface");
+  return set;
+}
+
+template <typename Scalar>
+ParticleSet<1, Scalar> fig6(Scalar m, Scalar n) {
+  check_range("fig6: m (move of particle 8)", m, Scalar(-0.5), false, Scalar(0.5), false);
+  check_range("fig6: n (move of particle 10)", n, Scalar(0), false, Scalar(0.5), false);
+  auto set = row<Scalar>(1, 20, Scalar(10));
+  set.positions[7][0] += m;
+  set.positions[9][0] += n;
+  set.provenance.push_back(
+      "generator: Yan & Xu 2015 Fig. 6 (particles 8 and 10 move; sides of Fig. 4), m = " +
+      format_roundtrip(m) + ", n = " + format_roundtrip(n));
+  return set;
+}
+
+template <typename Scalar>
+ParticleSet<2, Scalar> fig8() {
+  std::vector<Scalar> xs{Scalar(0)};
+  Scalar x = 0;
+  for (int k = 0;; ++k) {
+    x += (k % 2 == 0) ? Scalar(0.25) : Scalar(0.5);
+    if (x > Scalar(5)) break;
+    xs.push_back(x);
+  }
+  std::vector<Scalar> all;
+  for (auto it = xs.rbegin(); it != xs.rend(); ++it)
+    if (*it > Scalar(0)) all.push_back(-*it);
+  all.insert(all.end(), xs.begin(), xs.end());
+  ParticleSet<2, Scalar> set;
+  const Scalar volume = Scalar(0.375) * Scalar(0.25);
+  for (int iy = 0; iy <= 40; ++iy) {
+    const Scalar y = Scalar(-5) + Scalar(0.25) * Scalar(iy);
+    for (const Scalar xv : all) set.add(Vec<2, Scalar>(xv, y), volume, xv >= Scalar(0) ? 1 : 0);
+  }
+  set.provenance.push_back(
+      "generator: Yan & Xu 2015 Fig. 8, y spacing 0.25 in [-5, 5], x spacings 0.25, 0.5, ... "
+      "outwards from 0 up to |x| <= 5, V = 0.375 * 0.25, side 1 for x >= 0");
+  return set;
+}
+
+template ParticleSet<1, double> fig2<double>(double, double);
+template ParticleSet<1, long double> fig2<long double>(long double, long double);
+template ParticleSet<1, double> fig4<double>();
+template ParticleSet<1, long double> fig4<long double>();
+template ParticleSet<1, double> fig5<double>();
+template ParticleSet<1, long double> fig5<long double>();
+template ParticleSet<1, double> fig6<double>(double, double);
+template ParticleSet<1, long double> fig6<long double>(long double, long double);
+template ParticleSet<2, double> fig8<double>();
+template ParticleSet<2, long double> fig8<long double>();
+
+}  // namespace seed
+
+template double SplitMix64::uniform<double>();
+template long double SplitMix64::uniform<long double>();
+template ParticleSet<1, double> lattice<1, double>(const std::array<int, 1>&, double, const Vec<1, double>&);
+template ParticleSet<2, double> lattice<2, double>(const std::array<int, 2>&, double, const Vec<2, double>&);
+template ParticleSet<3, double> lattice<3, double>(const std::array<int, 3>&, double, const Vec<3, double>&);
+template ParticleSet<1, long double> lattice<1, long double>(const std::array<int, 1>&, long double, const Vec<1, long double>&);
+template ParticleSet<2, long double> lattice<2, long double>(const std::array<int, 2>&, long double, const Vec<2, long double>&);
+template ParticleSet<3, long double> lattice<3, long double>(const std::array<int, 3>&, long double, const Vec<3, long double>&);
+template void perturb<1, double>(ParticleSet<1, double>&, double, std::uint64_t);
+template void perturb<2, double>(ParticleSet<2, double>&, double, std::uint64_t);
+template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t);
+template void perturb<1, long double>(ParticleSet<1, long double>&, long double, std::uint64_t);
+template void perturb<2, long double>(ParticleSet<2, long double>&, long double, std::uint64_t);
+template void perturb<3, long double>(ParticleSet<3, long double>&, long double, std::uint64_t);
+
+}  // namespace mfv

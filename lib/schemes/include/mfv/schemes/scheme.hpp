@@ -1,0 +1,134 @@
+// The scheme interface and the built-in schemes (DESIGN.md section 3).
+//
+// Every scheme is linear in the field values: D^a f(x_i) ~ sum_j phi_j^a(i) f_j. What each one
+// reproduces exactly (polynomial degree p: exact for every polynomial of total degree <= p), on
+// which neighbour set, is stated with it and returned by claimed_degree():
+//
+//   sph         value sum_N V_j f_j W_ij                       value: none (-1)
+//               gradient sum_N V_j (f_j - f_i) grad_i W_ij     gradient: 0 (constants)
+//   shepard     sum_N V_j f_j W_ij / sum_N V_j W_ij            value: 0
+//   cspm        value = shepard; gradient solves B g = sum_N V_j (f_j - f_i) grad W_ij with
+//               B[b][a] = sum_N V_j dW/dx_b r_a                value: 0, gradient: 1
+//   dsph        Yan & Xu eq. 11, 12: other-side values replaced by the particle's own Taylor
+//               data, f_j -> f_i (value) and f_j - f_i -> r_ij . g_i (gradient), g_i the prior
+//               gradient read from the field's _x, _y, _z columns. With the exact prior:
+//               value 0 and gradient 1 on each side (a jump across the interface is allowed).
+//   dsph-fixed  the fixed point g_i = result (and f_i = result): shepard and cspm on S(i).
+//               value: 0, gradient: 1 on each side, no prior needed.
+//   rsphK       moment matching over N(i), tests D^t W and basis m_a for |t|, |a| <= K:
+//               every D^a, |a| <= K: degree K (the field must be one polynomial on N(i)).
+//   rdsphK      the same over S(i) only (Yan & Xu sec. 4): degree K on each side, any jump.
+//
+// "On each side" means the field may be a different polynomial on every side label; "on N(i)"
+// means it must be one polynomial across the support.
+#pragma once
+
+#include "mfv/core/multi_index.hpp"
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/particle_set.hpp"
+#include "mfv/schemes/moment_engine.hpp"
+#include "mfv/schemes/stencil.hpp"
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mfv {
+
+/// Per-particle diagnostics of one evaluation.
+template <typename Scalar>
+struct Diagnostics {
+  int n_neighbors = 0;  ///< |N(i)|, i included
+  int n_same_side = 0;  ///< |S(i)|, i included
+  /// Largest 1-norm condition number of the (scaled) systems solved for this particle; 1 for
+  /// schemes that solve nothing (sph) and for a Shepard division.
+  Scalar cond = 1;
+  SolveStatus status = SolveStatus::ok;
+  int n_unknowns = 0;  ///< size of the system that decided the status (0: none solved)
+  int n_used = 0;      ///< particles in that system's subset
+};
+
+/// What a scheme receives for one particle.
+template <int Dim, typename Scalar>
+struct SchemeInput {
+  const Stencil<Dim, Scalar>& stencil;
+  std::span<const Scalar> field;  ///< f_j for every particle j of the set
+  /// The prior gradient g_i at the evaluation particle (schemes that need_prior_gradient()).
+  std::optional<Vec<Dim, Scalar>> prior_gradient;
+};
+
+template <int Dim, typename Scalar>
+class Scheme {
+ public:
+  virtual ~Scheme() = default;
+  virtual std::string name() const = 0;
+  /// The derivatives estimated, canonical order, value first.
+  virtual std::vector<MultiIndex<Dim>> outputs() const = 0;
+  /// Polynomial degree reproduced exactly for output a (-1: not even constants).
+  virtual int claimed_degree(const MultiIndex<Dim>& a) const = 0;
+  /// Whether claimed_degree holds for fields that are a different polynomial on each side
+  /// (true) or only for one polynomial across the whole support (false).
+  virtual bool piecewise_by_side() const = 0;
+  /// Highest kernel derivative order used (the kernel must be at least this smooth).
+  virtual int kernel_order() const = 0;
+  virtual bool needs_prior_gradient() const { return false; }
+  /// Writes outputs().size() values into out and returns the diagnostics (n_neighbors and
+  /// n_same_side are filled in by the caller). Values are unspecified unless status is ok.
+  virtual Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const = 0;
+};
+
+/// Built-in scheme names: sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3.
+std::vector<std::string> scheme_names();
+
+/// Creates a built-in scheme; throws InputError naming the known schemes.
+template <int Dim, typename Scalar>
+std::unique_ptr<Scheme<Dim, Scalar>> make_scheme(std::string_view name);
+
+/// Throws UnsupportedError when the kernel is not smooth enough for the scheme.
+void check_kernel_supports(const Kernel& kernel, int kernel_order, const std::string& scheme);
+
+/// Status of a solved system against a condition-number threshold.
+template <typename Scalar>
+SolveStatus classify(bool singular, Scalar cond, Scalar cond_max);
+
+/// Default threshold: 1 / sqrt(eps) of the scalar (3.0e9 in long double, 6.7e7 in double),
+/// so that an accepted value keeps at least half of the scalar's significant digits.
+template <typename Scalar>
+Scalar default_cond_max();
+
+/// Results of a scheme at a list of target particles.
+template <int Dim, typename Scalar>
+struct Evaluation {
+  std::vector<MultiIndex<Dim>> outputs;
+  std::vector<Index> targets;
+  std::vector<Scalar> values;  ///< values[t * outputs.size() + c]
+  std::vector<Diagnostics<Scalar>> diagnostics;
+  Scalar value(std::size_t t, std::size_t c) const { return values[t * outputs.size() + c]; }
+  std::size_t n_not_ok() const;
+};
+
+struct EvaluationRequest {
+  std::string field = "f";
+  std::vector<Index> targets;  ///< empty: every particle
+};
+
+/// Evaluates a scheme at the targets: checks the kernel, reads the field (and the prior
+/// gradient columns when the scheme needs them; InputError if absent), builds each stencil and
+/// classifies each particle's status against cond_max. The neighbour lists must come from a
+/// search with radius kernel.support() * h.
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
+                                 const NeighborLists& neighbors, const Kernel& kernel, Scalar h,
+                                 const EvaluationRequest& request, Scalar cond_max);
+
+/// Same, with the neighbour search done here.
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
+                                 const Kernel& kernel, Scalar h, const EvaluationRequest& request,
+                                 Scalar cond_max);
+
+}  // namespace mfv

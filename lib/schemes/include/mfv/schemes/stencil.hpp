@@ -1,0 +1,46 @@
+// The stencil of one particle: its neighbours with the kernel derivatives every scheme needs.
+#pragma once
+
+#include "mfv/core/multi_index.hpp"
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/particle_set.hpp"
+
+#include <vector>
+
+namespace mfv {
+
+/// Everything a scheme needs about the neighbourhood N(i) of particle i, in the shifted and
+/// scaled frame rho = (x_j - x_i) / h. Entry k describes neighbour j[k] (ascending; i itself is
+/// one of them). psi(k, t) is the dimensionless, unnormalised kernel derivative D^t w(rho_k)
+/// with respect to rho (that is, with respect to x_j), t the canonical position of the
+/// multi-index; the physical derivative is D^t W = normalisation / h^(Dim + |t|) * psi(k, t).
+template <int Dim, typename Scalar>
+struct Stencil {
+  Index i = 0;
+  Scalar h = 0;
+  Scalar normalisation = 0;  ///< alpha_d h^d of the kernel
+  int max_order = 0;         ///< kernel derivatives are stored for |t| <= max_order
+  int n_terms = 1;           ///< n_taylor_terms(Dim, max_order)
+  int side_i = 0;
+  std::vector<Index> j;
+  std::vector<Vec<Dim, Scalar>> rho;
+  std::vector<Scalar> volume;
+  std::vector<char> same_side;  ///< s_j == s_i (the set S(i)); the others form O(i)
+  std::vector<Scalar> psi_values;
+
+  std::size_t size() const { return j.size(); }
+  Scalar psi(std::size_t k, int t) const {
+    return psi_values[k * static_cast<std::size_t>(n_terms) + static_cast<std::size_t>(t)];
+  }
+  int n_same_side() const;
+};
+
+/// Fills `out` for particle i (reusing its storage). neighbors must come from a search with
+/// radius kernel.support() * h over the same particles.
+template <int Dim, typename Scalar>
+void build_stencil(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                   const Kernel& kernel, Scalar h, Index i, int max_order,
+                   Stencil<Dim, Scalar>& out);
+
+}  // namespace mfv

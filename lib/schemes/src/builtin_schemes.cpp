@@ -1,0 +1,265 @@
+#include "mfv/core/error.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mfv {
+
+namespace {
+
+template <int Dim>
+std::vector<MultiIndex<Dim>> value_and_gradient() {
+  return taylor_basis<Dim>(1);
+}
+
+template <int Dim>
+std::vector<MultiIndex<Dim>> gradient_basis() {
+  auto b = taylor_basis<Dim>(1);
+  b.erase(b.begin());
+  return b;
+}
+
+/// Canonical positions 1..Dim of the first derivatives D_x, D_y, D_z in a derivative table.
+template <int Dim>
+std::vector<int> gradient_tests() {
+  std::vector<int> t;
+  for (int a = 0; a < Dim; ++a) t.push_back(1 + a);
+  return t;
+}
+
+/// Combines the outcome of one system into the particle's diagnostics: the worst status wins,
+/// cond is the largest over the systems (+inf for a singular one), n_unknowns / n_used describe
+/// the system that decided the status (the larger one on a tie).
+template <int Dim, typename Scalar>
+void record(const MomentSystem<Dim, Scalar>& system, Diagnostics<Scalar>& d) {
+  const SolveStatus s = system.singular() ? SolveStatus::singular : SolveStatus::ok;
+  if (d.n_unknowns == 0 || s > d.status || (s == d.status && system.n_unknowns() > d.n_unknowns)) {
+    d.n_unknowns = system.n_unknowns();
+    d.n_used = system.n_used();
+  }
+  d.status = std::max(d.status, s);
+  d.cond = std::max(d.cond, system.cond());
+}
+
+/// Shepard value of values g over a subset: sum V W g / sum V W.
+template <int Dim, typename Scalar>
+Scalar shepard_value(const Stencil<Dim, Scalar>& st, Subset subset, std::span<const Scalar> g,
+                     Diagnostics<Scalar>& d) {
+  static const std::vector<int> tests{0};
+  static const std::vector<MultiIndex<Dim>> basis{MultiIndex<Dim>{}};
+  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  record(system, d);
+  if (system.singular()) return std::numeric_limits<Scalar>::quiet_NaN();
+  return system.solve(g)[0];
+}
+
+/// CSPM gradient of values g (already differenced: g_k = f_j - f_i or a substitute) over a
+/// subset: solves B grad = sum V (g) dW, B[b][a] = sum V dW/dx_b r_a.
+template <int Dim, typename Scalar>
+void cspm_gradient(const Stencil<Dim, Scalar>& st, Subset subset, std::span<const Scalar> g,
+                   std::span<Scalar> out, Diagnostics<Scalar>& d) {
+  static const std::vector<int> tests = gradient_tests<Dim>();
+  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
+  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  record(system, d);
+  if (system.singular()) return;
+  const auto y = system.solve(g);
+  for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(a)] = y[a] / st.h;
+}
+
+template <int Dim, typename Scalar>
+std::vector<Scalar> field_on_stencil(const SchemeInput<Dim, Scalar>& in) {
+  std::vector<Scalar> g(in.stencil.size());
+  for (std::size_t k = 0; k < g.size(); ++k) g[k] = in.field[in.stencil.j[k]];
+  return g;
+}
+
+template <int Dim, typename Scalar>
+class Sph final : public Scheme<Dim, Scalar> {
+ public:
+  std::string name() const override { return "sph"; }
+  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? -1 : 0; }
+  bool piecewise_by_side() const override { return false; }
+  int kernel_order() const override { return 1; }
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    const auto& st = in.stencil;
+    const Scalar w_scale = st.normalisation / std::pow(st.h, Dim);
+    const Scalar fi = in.field[st.i];
+    Scalar value = 0;
+    Scalar grad[3] = {0, 0, 0};
+    for (std::size_t k = 0; k < st.size(); ++k) {
+      const Scalar fj = in.field[st.j[k]];
+      value += st.volume[k] * fj * st.psi(k, 0);
+      // grad_i W_ij = -dW/dr_ij: the kernel table holds derivatives with respect to x_j.
+      for (int a = 0; a < Dim; ++a) grad[a] -= st.volume[k] * (fj - fi) * st.psi(k, 1 + a);
+    }
+    out[0] = value * w_scale;
+    for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(1 + a)] = grad[a] * w_scale / st.h;
+    return {};
+  }
+};
+
+template <int Dim, typename Scalar>
+class Shepard final : public Scheme<Dim, Scalar> {
+ public:
+  std::string name() const override { return "shepard"; }
+  std::vector<MultiIndex<Dim>> outputs() const override { return {MultiIndex<Dim>{}}; }
+  int claimed_degree(const MultiIndex<Dim>&) const override { return 0; }
+  bool piecewise_by_side() const override { return false; }
+  int kernel_order() const override { return 0; }
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    out[0] = shepard_value(in.stencil, Subset::all, std::span<const Scalar>(field_on_stencil(in)), d);
+    return d;
+  }
+};
+
+template <int Dim, typename Scalar>
+class Cspm final : public Scheme<Dim, Scalar> {
+ public:
+  std::string name() const override { return "cspm"; }
+  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? 0 : 1; }
+  bool piecewise_by_side() const override { return false; }
+  int kernel_order() const override { return 1; }
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    auto g = field_on_stencil(in);
+    out[0] = shepard_value(in.stencil, Subset::all, std::span<const Scalar>(g), d);
+    const Scalar fi = in.field[in.stencil.i];
+    for (auto& v : g) v -= fi;
+    cspm_gradient(in.stencil, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
+    return d;
+  }
+};
+
+/// dsph with a prior gradient (Yan & Xu eq. 11, 12), or its fixed point (shepard and cspm on S).
+template <int Dim, typename Scalar>
+class Dsph final : public Scheme<Dim, Scalar> {
+ public:
+  explicit Dsph(bool fixed_point) : fixed_(fixed_point) {}
+  std::string name() const override { return fixed_ ? "dsph-fixed" : "dsph"; }
+  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? 0 : 1; }
+  bool piecewise_by_side() const override { return true; }
+  int kernel_order() const override { return 1; }
+  bool needs_prior_gradient() const override { return !fixed_; }
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    const auto& st = in.stencil;
+    auto g = field_on_stencil(in);
+    const Scalar fi = in.field[st.i];
+    if (fixed_) {
+      out[0] = shepard_value(st, Subset::same_side, std::span<const Scalar>(g), d);
+      for (auto& v : g) v -= fi;
+      cspm_gradient(st, Subset::same_side, std::span<const Scalar>(g), out.subspan(1), d);
+      return d;
+    }
+    // Value, eq. 11: other-side f_j replaced by f_i.
+    for (std::size_t k = 0; k < g.size(); ++k)
+      if (!st.same_side[k]) g[k] = fi;
+    out[0] = shepard_value(st, Subset::all, std::span<const Scalar>(g), d);
+    // Gradient, eq. 12: other-side f_j - f_i replaced by r_ij . g_i.
+    const Vec<Dim, Scalar>& prior = *in.prior_gradient;
+    for (std::size_t k = 0; k < g.size(); ++k)
+      g[k] = st.same_side[k] ? in.field[st.j[k]] - fi : st.h * st.rho[k].dot(prior);
+    cspm_gradient(st, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
+    return d;
+  }
+
+ private:
+  bool fixed_;
+};
+
+/// rsph-k (subset N) and rdsph-k (subset S): square moment system of order k.
+template <int Dim, typename Scalar>
+class MomentMatching final : public Scheme<Dim, Scalar> {
+ public:
+  MomentMatching(int order, Subset subset) : order_(order), subset_(subset), basis_(taylor_basis<Dim>(order)) {
+    for (std::size_t t = 0; t < basis_.size(); ++t) tests_.push_back(static_cast<int>(t));
+  }
+  std::string name() const override {
+    return (subset_ == Subset::all ? "rsph" : "rdsph") + std::to_string(order_);
+  }
+  std::vector<MultiIndex<Dim>> outputs() const override { return basis_; }
+  int claimed_degree(const MultiIndex<Dim>&) const override { return order_; }
+  bool piecewise_by_side() const override { return subset_ == Subset::same_side; }
+  int kernel_order() const override { return order_; }
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    const MomentSystem<Dim, Scalar> system(in.stencil, subset_, tests_, basis_);
+    record(system, d);
+    if (system.singular()) return d;
+    const auto g = field_on_stencil(in);
+    const auto y = system.solve(std::span<const Scalar>(g));
+    for (std::size_t a = 0; a < basis_.size(); ++a)
+      out[a] = y[static_cast<Eigen::Index>(a)] / std::pow(in.stencil.h, degree<Dim>(basis_[a]));
+    return d;
+  }
+
+ private:
+  int order_;
+  Subset subset_;
+  std::vector<MultiIndex<Dim>> basis_;
+  std::vector<int> tests_;
+};
+
+}  // namespace
+
+std::vector<std::string> scheme_names() {
+  return {"sph", "shepard", "cspm", "dsph", "dsph-fixed", "rsph1", "rsph2", "rsph3",
+          "rdsph1", "rdsph2", "rdsph3"};
+}
+
+template <int Dim, typename Scalar>
+std::unique_ptr<Scheme<Dim, Scalar>> make_scheme(std::string_view name) {
+  if (name == "sph") return std::make_unique<Sph<Dim, Scalar>>();
+  if (name == "shepard") return std::make_unique<Shepard<Dim, Scalar>>();
+  if (name == "cspm") return std::make_unique<Cspm<Dim, Scalar>>();
+  if (name == "dsph") return std::make_unique<Dsph<Dim, Scalar>>(false);
+  if (name == "dsph-fixed") return std::make_unique<Dsph<Dim, Scalar>>(true);
+  for (int k = 1; k <= max_kernel_derivative_order; ++k) {
+    if (name == "rsph" + std::to_string(k)) return std::make_unique<MomentMatching<Dim, Scalar>>(k, Subset::all);
+    if (name == "rdsph" + std::to_string(k))
+      return std::make_unique<MomentMatching<Dim, Scalar>>(k, Subset::same_side);
+  }
+  std::string known;
+  for (const auto& n : scheme_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown scheme '" + std::string(name) + "' (known: " + known + ")");
+}
+
+void check_kernel_supports(const Kernel& kernel, int kernel_order, const std::string& scheme) {
+  if (kernel.smoothness() >= kernel_order) return;
+  throw UnsupportedError("scheme " + scheme + " uses kernel derivatives of order " +
+                         std::to_string(kernel_order) + " as test functions, but kernel " + kernel.name() +
+                         " is only C" + std::to_string(kernel.smoothness()) +
+                         " (its derivatives of order " + std::to_string(kernel.smoothness() + 1) +
+                         " jump); use quintic or wendland-c4");
+}
+
+template <typename Scalar>
+SolveStatus classify(bool singular, Scalar cond, Scalar cond_max) {
+  if (singular || !std::isfinite(cond)) return SolveStatus::singular;
+  return cond > cond_max ? SolveStatus::ill_conditioned : SolveStatus::ok;
+}
+
+template <typename Scalar>
+Scalar default_cond_max() {
+  return Scalar(1) / std::sqrt(std::numeric_limits<Scalar>::epsilon());
+}
+
+template std::unique_ptr<Scheme<1, double>> make_scheme<1, double>(std::string_view);
+template std::unique_ptr<Scheme<2, double>> make_scheme<2, double>(std::string_view);
+template std::unique_ptr<Scheme<3, double>> make_scheme<3, double>(std::string_view);
+template std::unique_ptr<Scheme<1, long double>> make_scheme<1, long double>(std::string_view);
+template std::unique_ptr<Scheme<2, long double>> make_scheme<2, long double>(std::string_view);
+template std::unique_ptr<Scheme<3, long double>> make_scheme<3, long double>(std::string_view);
+template SolveStatus classify<double>(bool, double, double);
+template SolveStatus classify<long double>(bool, long double, long double);
+template double default_cond_max<double>();
+template long double default_cond_max<long double>();
+
+}  // namespace mfv

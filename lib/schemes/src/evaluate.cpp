@@ -1,0 +1,103 @@
+#include "mfv/core/error.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace mfv {
+
+template <int Dim, typename Scalar>
+std::size_t Evaluation<Dim, Scalar>::n_not_ok() const {
+  std::size_t n = 0;
+  for (const auto& d : diagnostics) n += d.status != SolveStatus::ok;
+  return n;
+}
+
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
+                                 const NeighborLists& neighbors, const Kernel& kernel, Scalar h,
+                                 const EvaluationRequest& request, Scalar cond_max) {
+  check_kernel_supports(kernel, scheme.kernel_order(), scheme.name());
+  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
+  if (neighbors.size() != particles.size())
+    throw InputError("neighbour lists do not belong to this particle set");
+  const std::vector<Scalar>& field = particles.field(request.field);
+  std::vector<const std::vector<Scalar>*> prior;
+  if (scheme.needs_prior_gradient()) {
+    for (const auto& column : prior_gradient_columns<Dim>(request.field)) {
+      if (!particles.find_field(column))
+        throw InputError("scheme " + scheme.name() + " needs the prior gradient of field '" + request.field +
+                         "' in column '" + column +
+                         "' (the seed's DSPH uses the exact gradient; dsph-fixed needs no prior)");
+      prior.push_back(&particles.field(column));
+    }
+  }
+  Evaluation<Dim, Scalar> ev;
+  ev.outputs = scheme.outputs();
+  ev.targets = request.targets;
+  if (ev.targets.empty()) {
+    ev.targets.resize(particles.size());
+    std::iota(ev.targets.begin(), ev.targets.end(), Index{0});
+  }
+  for (const Index t : ev.targets)
+    if (t >= particles.size())
+      throw InputError("target particle " + std::to_string(t) + " does not exist (the set has " +
+                       std::to_string(particles.size()) + " particles, indices from 0)");
+  const std::size_t n_out = ev.outputs.size();
+  ev.values.assign(ev.targets.size() * n_out, std::numeric_limits<Scalar>::quiet_NaN());
+  ev.diagnostics.resize(ev.targets.size());
+  Stencil<Dim, Scalar> stencil;
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const Index i = ev.targets[t];
+    build_stencil(particles, neighbors, kernel, h, i, scheme.kernel_order(), stencil);
+    SchemeInput<Dim, Scalar> in{stencil, std::span<const Scalar>(field), std::nullopt};
+    if (!prior.empty()) {
+      Vec<Dim, Scalar> g;
+      for (int a = 0; a < Dim; ++a) g[a] = (*prior[static_cast<std::size_t>(a)])[i];
+      in.prior_gradient = g;
+    }
+    std::span<Scalar> out(ev.values.data() + t * n_out, n_out);
+    Diagnostics<Scalar> d = scheme.evaluate(in, out);
+    d.n_neighbors = static_cast<int>(stencil.size());
+    d.n_same_side = stencil.n_same_side();
+    d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+    bool finite = true;
+    for (const Scalar v : out) finite = finite && std::isfinite(v);
+    if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+    if (d.status != SolveStatus::ok)
+      for (auto& v : out) v = std::numeric_limits<Scalar>::quiet_NaN();
+    ev.diagnostics[t] = d;
+  }
+  return ev;
+}
+
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
+                                 const Kernel& kernel, Scalar h, const EvaluationRequest& request,
+                                 Scalar cond_max) {
+  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
+  const auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
+  return evaluate(scheme, particles, neighbors, kernel, h, request, cond_max);
+}
+
+template struct Evaluation<1, double>;
+template struct Evaluation<2, double>;
+template struct Evaluation<3, double>;
+template struct Evaluation<1, long double>;
+template struct Evaluation<2, long double>;
+template struct Evaluation<3, long double>;
+template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const Kernel&, double, const EvaluationRequest&, double);
+template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
+
+}  // namespace mfv

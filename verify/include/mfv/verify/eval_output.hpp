@@ -1,0 +1,21 @@
+// The output of `mfverify eval` (DESIGN.md section 7).
+#pragma once
+
+#include "mfv/schemes/scheme.hpp"
+
+#include <string>
+
+namespace mfv::verify {
+
+/// CSV: index,value,d_x,...,n_neighbors,n_same_side,cond,status. Values in their shortest
+/// round-trip form (digits = 0) or with `digits` significant digits; cond with 6 significant
+/// digits. A particle whose status is not ok gets empty value cells: never a number.
+template <int Dim, typename Scalar>
+std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits);
+
+/// One line per particle that is not ok (at most max_lines, then a count of the rest):
+/// "particle 11: singular (2 particles in the neighbour subset for 3 unknowns)".
+template <int Dim, typename Scalar>
+std::string describe_failures(const Evaluation<Dim, Scalar>& ev, std::size_t max_lines);
+
+}  // namespace mfv::verify

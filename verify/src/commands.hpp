@@ -1,0 +1,52 @@
+// Subcommands of mfverify: options, registration with CLI11, and their run functions.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace mfv::cli {
+
+namespace exit_code {
+inline constexpr int ok = 0;
+inline constexpr int check_failed = 1;
+inline constexpr int bad_input = 2;
+inline constexpr int numerical_failure = 3;
+}  // namespace exit_code
+
+struct EvalOptions {
+  std::string particles, scheme, kernel, h, field = "f", targets = "all", out, precision = "long-double";
+  std::string cond_max;
+  int order = 0;
+  int digits = 0;
+};
+void register_eval(CLI::App& app, EvalOptions& o);
+int run_eval(const EvalOptions& o);
+
+struct GenerateOptions {
+  std::string layout, out = "-", function, m, n;
+  // lattice
+  int dim = 0;
+  std::string count, dx, origin, perturb = "0", split_x, field_name = "f";
+  unsigned long long seed = 1;
+  std::string field;
+  std::vector<std::string> side_field;
+};
+void register_generate(CLI::App& app, GenerateOptions& o);
+int run_generate(const GenerateOptions& o);
+
+struct SeedTablesOptions {
+  std::string published, report;
+};
+void register_seed_tables(CLI::App& app, SeedTablesOptions& o);
+int run_seed_tables(const SeedTablesOptions& o);
+
+/// Parses a number given on the command line at long double precision; InputError naming the
+/// option otherwise.
+long double parse_option_number(const std::string& option, const std::string& text);
+
+/// Writes text to a file atomically, or to stdout for "-" or "".
+void write_output(const std::string& path, const std::string& text);
+
+}  // namespace mfv::cli

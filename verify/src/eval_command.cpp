@@ -1,0 +1,141 @@
+#include "commands.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/particles/csv.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/eval_output.hpp"
+
+#include <cstdio>
+
+namespace mfv::cli {
+
+long double parse_option_number(const std::string& option, const std::string& text) {
+  const auto v = parse_number<long double>(trim(text));
+  if (!v) throw InputError("option " + option + ": expected a finite number, got '" + text + "'");
+  return *v;
+}
+
+void write_output(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  write_file_atomically(path, text);
+}
+
+void register_eval(CLI::App& app, EvalOptions& o) {
+  auto* cmd = app.add_subcommand(
+      "eval",
+      "Evaluate one scheme on a particle file and print value, derivatives and diagnostics per "
+      "particle.\n\n"
+      "Output CSV: index (0-based input row), value and the derivative columns the scheme\n"
+      "provides in canonical order (d_x, d_y, d_xx, d_xy, d_yy, ...), each printed with enough\n"
+      "digits to round-trip the scalar, then n_neighbors (|N(i)|, i included), n_same_side\n"
+      "(|S(i)|), cond (1-norm condition number of the scaled system; 1 when nothing is solved)\n"
+      "and status (ok, ill-conditioned, singular). A particle that is not ok gets empty value\n"
+      "cells and the command exits with 3.\n\n"
+      "Schemes: sph, shepard, cspm, dsph (needs the prior gradient columns f_x[,f_y[,f_z]]),\n"
+      "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work).\n"
+      "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
+      "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5");
+  cmd->add_option("--particles", o.particles, "particle CSV file (DESIGN.md section 7; docs/formats.md)")->required();
+  cmd->add_option("--scheme", o.scheme, "scheme name")->required();
+  cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
+  cmd->add_option("--kernel", o.kernel, "kernel name")->required();
+  cmd->add_option("--h", o.h, "smoothing length h (> 0); the support radius is kappa h")->required();
+  cmd->add_option("--field", o.field, "field column to differentiate")->capture_default_str();
+  cmd->add_option("--targets", o.targets, "'all' or comma-separated 0-based particle indices")->capture_default_str();
+  cmd->add_option("--out", o.out, "write the CSV to FILE (atomically) instead of standard output");
+  cmd->add_option("--precision", o.precision, "scalar type: long-double (reference) or double")
+      ->capture_default_str();
+  cmd->add_option("--digits", o.digits, "significant digits of the values (default: shortest round-trip)");
+  cmd->add_option("--cond-max", o.cond_max,
+                  "condition-number threshold above which a particle is ill-conditioned "
+                  "(default 1/sqrt(eps): 3.0e9 in long double, 6.7e7 in double)");
+}
+
+namespace {
+
+std::vector<Index> parse_targets(const std::string& text) {
+  if (trim(text) == "all") return {};
+  std::vector<Index> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t comma = text.find(',', start);
+    if (comma == std::string::npos) comma = text.size();
+    const auto token = trim(std::string_view(text).substr(start, comma - start));
+    const auto v = parse_integer(token);
+    if (!v || *v < 0 || *v >= static_cast<long>(std::numeric_limits<Index>::max()))
+      throw InputError("option --targets: expected 'all' or 0-based particle indices, got '" + std::string(token) + "'");
+    for (const Index seen : out)
+      if (seen == static_cast<Index>(*v)) throw InputError("option --targets: particle " + std::string(token) + " given twice");
+    out.push_back(static_cast<Index>(*v));
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string scheme_name(const EvalOptions& o) {
+  if (o.order == 0) return o.scheme;
+  const std::string k = std::to_string(o.order);
+  for (const std::string family : {"rsph", "rdsph"}) {
+    if (o.scheme == family) return family + k;
+    if (o.scheme == family + k) return o.scheme;
+  }
+  throw InputError("option --order " + k + " does not apply to scheme '" + o.scheme +
+                   "' (use it with rsph or rdsph)");
+}
+
+template <int Dim, typename Scalar>
+int run(const EvalOptions& o, const std::string& text) {
+  const auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
+  const auto kernel = Kernel::from_name(o.kernel);
+  const auto scheme = make_scheme<Dim, Scalar>(scheme_name(o));
+  const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
+  if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
+  Scalar cond_max = default_cond_max<Scalar>();
+  if (!o.cond_max.empty()) {
+    cond_max = static_cast<Scalar>(parse_option_number("--cond-max", o.cond_max));
+    if (!(cond_max >= Scalar(1))) throw InputError("option --cond-max: must be at least 1");
+  }
+  if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
+  EvaluationRequest req;
+  req.field = o.field;
+  try {
+    particles.field(o.field);
+  } catch (const InputError& e) {
+    throw InputError(o.particles + ": " + e.what() + "; choose one with --field NAME");
+  }
+  req.targets = parse_targets(o.targets);
+  const auto ev = evaluate(*scheme, particles, kernel, h, req, cond_max);
+  write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
+  if (ev.n_not_ok() == 0) return exit_code::ok;
+  std::fprintf(stderr, "mfverify: %zu of %zu particles not evaluated (no value printed):\n%s", ev.n_not_ok(),
+               ev.targets.size(), verify::describe_failures(ev, 10).c_str());
+  return exit_code::numerical_failure;
+}
+
+template <typename Scalar>
+int run_scalar(const EvalOptions& o, const std::string& text) {
+  switch (particle_csv_dimension(text, o.particles)) {
+    case 1: return run<1, Scalar>(o, text);
+    case 2: return run<2, Scalar>(o, text);
+    default: return run<3, Scalar>(o, text);
+  }
+}
+
+}  // namespace
+
+int run_eval(const EvalOptions& o) {
+  if (o.precision != "long-double" && o.precision != "double")
+    throw InputError("option --precision: expected long-double or double, got '" + o.precision + "'");
+  // Check names before reading a possibly large file.
+  Kernel::from_name(o.kernel);
+  const std::string text = read_file(o.particles);
+  return o.precision == "double" ? run_scalar<double>(o, text) : run_scalar<long double>(o, text);
+}
+
+}  // namespace mfv::cli

@@ -1,0 +1,62 @@
+// mfverify: the command line of MFVerify.
+//
+// Exit codes (every command): 0 all checks passed, 1 a check failed, 2 bad usage or bad input,
+// 3 a numerical failure reported per particle.
+#include "commands.hpp"
+
+#include "mfv/core/error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  using namespace mfv::cli;
+  CLI::App app{
+      "MFVerify: verification and regression harness for the consistency of meshfree (SPH-family)\n"
+      "operators. The reference library computes the operators in long double.\n\n"
+      "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage or bad input,\n"
+      "3 a numerical failure (e.g. a singular system) reported per particle.",
+      "mfverify"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mfverify ") + MFV_VERSION);
+
+  EvalOptions eval;
+  register_eval(app, eval);
+  GenerateOptions generate;
+  register_generate(app, generate);
+  SeedTablesOptions seed_tables;
+  register_seed_tables(app, seed_tables);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\nRun 'mfverify --help' or 'mfverify <command> --help'.\n", e.what());
+    return exit_code::bad_input;
+  }
+  try {
+    for (const auto* sub : app.get_subcommands()) {
+      if (sub->get_name() == "eval") return run_eval(eval);
+      if (sub->get_name() == "generate") return run_generate(generate);
+      if (sub->get_name() == "seed-tables") return run_seed_tables(seed_tables);
+    }
+  } catch (const mfv::InputError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
+    return exit_code::bad_input;
+  } catch (const mfv::UnsupportedError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
+    return exit_code::bad_input;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mfverify: internal error: %s\n", e.what());
+    return 4;
+  }
+  return exit_code::bad_input;
+}
