@@ -1,1 +1,35 @@
+# Boost.Test suites, one executable per module, registered with CTest.
+# Tiers: test cases decorated with boost::unit_test::label("full") are the slow tier. Every
+# executable runs its quick tier by default (label "quick"); with -DMFV_FULL_TESTS=ON the full
+# tier is registered too (label "full"), e.g. ctest -L full.
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
+add_library(mfv_test_support INTERFACE)
+target_include_directories(mfv_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(mfv_test_support INTERFACE Boost::unit_test_framework mfv_warnings)
+target_compile_definitions(mfv_test_support INTERFACE BOOST_TEST_DYN_LINK
+                           MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# mfv_add_test(<name> SOURCES ... LIBS ... [FULL])
+function(mfv_add_test name)
+  cmake_parse_arguments(T "FULL" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(test_${name} ${T_SOURCES})
+  target_link_libraries(test_${name} PRIVATE mfv_test_support ${T_LIBS})
+  if(T_FULL)
+    add_test(NAME ${name} COMMAND test_${name} --run_test=!@full)
+  else()
+    add_test(NAME ${name} COMMAND test_${name})
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS quick)
+  if(T_FULL AND MFV_FULL_TESTS)
+    add_test(NAME ${name}_full COMMAND test_${name} --run_test=@full)
+    set_tests_properties(${name}_full PROPERTIES LABELS full)
+  endif()
+endfunction()
+
+mfv_add_test(kernels SOURCES kernels/test_kernels.cpp LIBS mfv_kernels mfv_particles)
+mfv_add_test(particles SOURCES particles/test_particles.cpp LIBS mfv_particles)
+mfv_add_test(neighbors SOURCES neighbors/test_neighbors.cpp LIBS mfv_neighbors mfv_particles FULL)
+mfv_add_test(fields SOURCES fields/test_fields.cpp LIBS mfv_fields)
+mfv_add_test(schemes_reproduction SOURCES schemes/test_reproduction.cpp LIBS mfv_schemes mfv_fields FULL)
+mfv_add_test(schemes SOURCES schemes/test_schemes.cpp LIBS mfv_schemes mfv_fields)

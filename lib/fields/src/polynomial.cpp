@@ -52,8 +52,10 @@ std::string Polynomial<Dim, Scalar>::to_string() const {
   std::string out;
   constexpr char axes[3] = {'x', 'y', 'z'};
   for (const auto& t : terms_) {
-    if (!out.empty()) out += " + ";
-    out += format_roundtrip(t.coefficient);
+    const bool negative = t.coefficient < Scalar(0);
+    if (!out.empty()) out += negative ? " - " : " + ";
+    else if (negative) out += "-";
+    out += format_roundtrip(negative ? -t.coefficient : t.coefficient);
     for (int c = 0; c < Dim; ++c) {
       const int e = t.exponent[static_cast<std::size_t>(c)];
       if (e == 0) continue;

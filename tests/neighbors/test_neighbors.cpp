@@ -1,0 +1,72 @@
+// The cell-list search against its O(N^2) twin: identical lists (same indices, same order) on
+// lattices, perturbed, clustered and sparse sets in 1, 2, 3 D; the support-radius policy.
+#define BOOST_TEST_MODULE neighbors
+#include "test_support.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/generators.hpp"
+
+namespace {
+using LD = long double;
+
+template <int Dim, typename S>
+void expect_same_as_brute_force(const std::vector<mfv::Vec<Dim, S>>& pts, S radius, const std::string& what) {
+  const auto fast = mfv::find_neighbors<Dim, S>(pts, radius);
+  const auto slow = mfv::find_neighbors_brute_force<Dim, S>(pts, radius);
+  BOOST_TEST_CONTEXT(what << " (" << Dim << "D, " << pts.size() << " points)") {
+    BOOST_TEST(fast.offsets == slow.offsets, boost::test_tools::per_element());
+    BOOST_TEST(fast.indices == slow.indices, boost::test_tools::per_element());
+  }
+}
+
+template <int Dim, typename S>
+void run_all() {
+  std::array<int, Dim> counts;
+  counts.fill(Dim == 1 ? 200 : Dim == 2 ? 30 : 10);
+  auto set = mfv::lattice<Dim, S>(counts, S(0.1), mfv::Vec<Dim, S>::Zero());
+  // Radius an exact multiple of the spacing: many pairs at exactly the radius.
+  expect_same_as_brute_force<Dim, S>(set.positions, S(0.2), "lattice, radius = 2 dx");
+  expect_same_as_brute_force<Dim, S>(set.positions, S(0.13), "lattice, radius = 1.3 dx");
+  mfv::perturb(set, S(0.04), 3);
+  expect_same_as_brute_force<Dim, S>(set.positions, S(0.26), "perturbed lattice");
+  // Clustered plus far outliers: the sparse (sorted-cell) path.
+  std::vector<mfv::Vec<Dim, S>> sparse(set.positions.begin(), set.positions.begin() + 50);
+  mfv::Vec<Dim, S> far = mfv::Vec<Dim, S>::Constant(S(1e6));
+  sparse.push_back(far);
+  far[0] += S(0.1);
+  sparse.push_back(far);
+  expect_same_as_brute_force<Dim, S>(sparse, S(0.25), "clustered with far outliers");
+  expect_same_as_brute_force<Dim, S>({mfv::Vec<Dim, S>::Zero()}, S(1), "single particle");
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(cell_list_equals_brute_force) {
+  run_all<1, LD>();
+  run_all<2, LD>();
+  run_all<3, LD>();
+  run_all<2, double>();
+  run_all<3, double>();
+}
+
+// A particle at exactly the support radius is not a neighbour; just inside, it is; every
+// particle is its own neighbour; lists are ascending.
+BOOST_AUTO_TEST_CASE(support_radius_policy) {
+  std::vector<mfv::Vec<1, LD>> pts{mfv::Vec<1, LD>(0), mfv::Vec<1, LD>(3), mfv::Vec<1, LD>(-2.9999L)};
+  const auto nb = mfv::find_neighbors<1, LD>(pts, 3);
+  BOOST_TEST((std::vector<mfv::Index>(nb.of(0).begin(), nb.of(0).end()) == std::vector<mfv::Index>{0, 2}));
+  BOOST_TEST((std::vector<mfv::Index>(nb.of(1).begin(), nb.of(1).end()) == std::vector<mfv::Index>{1}));
+  BOOST_CHECK_THROW((mfv::find_neighbors<1, LD>(pts, 0)), mfv::InputError);
+  BOOST_CHECK_THROW((mfv::find_neighbors<1, LD>(pts, std::numeric_limits<LD>::infinity())), mfv::InputError);
+}
+
+// Full tier: a larger random set.
+BOOST_AUTO_TEST_CASE(large_random_sets, *boost::unit_test::label("full")) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    std::vector<mfv::Vec<3, LD>> pts;
+    mfv::SplitMix64 rng(seed);
+    for (int k = 0; k < 4000; ++k)
+      pts.emplace_back(rng.uniform<LD>() * 5, rng.uniform<LD>() * 2, rng.uniform<LD>());
+    expect_same_as_brute_force<3, LD>(pts, 0.3L, "uniform random");
+  }
+}

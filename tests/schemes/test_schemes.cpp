@@ -1,0 +1,209 @@
+// Behaviour of the schemes beyond plain reproduction: what separates the interface schemes from
+// the others, the seed's DSPH sweep property, singular configurations and refusals, the
+// support-radius policy, determinism.
+#define BOOST_TEST_MODULE schemes
+#include "scheme_cases.hpp"
+#include "test_support.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <ostream>
+
+namespace mfv {
+inline std::ostream& operator<<(std::ostream& os, SolveStatus s) { return os << to_string(s); }
+}  // namespace mfv
+
+namespace {
+using LD = long double;
+using mfv::test::Where;
+const LD kEps = std::numeric_limits<LD>::epsilon();
+
+template <int Dim>
+mfv::Evaluation<Dim, LD> run(const std::string& scheme, const mfv::ParticleSet<Dim, LD>& set, const std::string& kernel,
+                             LD h, std::vector<mfv::Index> targets = {}) {
+  mfv::EvaluationRequest req;
+  req.targets = std::move(targets);
+  return mfv::evaluate(*mfv::make_scheme<Dim, LD>(scheme), set, mfv::Kernel::from_name(kernel), h, req,
+                       mfv::default_cond_max<LD>());
+}
+
+/// Largest |estimate - exact| of output c over the particles of class `w`.
+template <int Dim>
+LD max_error(const mfv::Evaluation<Dim, LD>& ev, const mfv::ParticleSet<Dim, LD>& set,
+             const mfv::PiecewisePolynomial<Dim, LD>& f, const std::vector<Where>& where, Where w) {
+  LD worst = 0;
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const auto i = ev.targets[t];
+    if (where[i] != w || ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
+    for (std::size_t c = 0; c < ev.outputs.size(); ++c)
+      worst = std::max(worst, std::fabs(ev.value(t, c) - f.derivative(ev.outputs[c], set.positions[i], set.sides[i])));
+  }
+  return worst;
+}
+}  // namespace
+
+// At interface particles a field that jumps (a different polynomial on each side) is reproduced
+// by rdsph-k and dsph but not by rsph-k, cspm or shepard: this is what the side labels buy.
+BOOST_AUTO_TEST_CASE(interface_schemes_separate_from_the_others) {
+  auto set = mfv::test::perturbed_case<2, LD>(14, 0.1L, 0.2L, 5, 0.03L);
+  const LD h = 0.16L;
+  const auto nb = mfv::find_neighbors<2, LD>(set.positions, 2 * h);
+  std::vector<Where> where(set.size());
+  for (std::size_t i = 0; i < set.size(); ++i) where[i] = mfv::test::classify_particle(set, nb, i, 2 * h);
+  mfv::SplitMix64 rng(3);
+  const mfv::Vec<2, LD> centre = mfv::Vec<2, LD>::Zero();
+  for (int k = 1; k <= 2; ++k) {
+    const auto jump = mfv::PiecewisePolynomial<2, LD>()
+                          .on_side(0, mfv::test::random_polynomial<2, LD>(k, rng, centre))
+                          .on_side(1, mfv::test::random_polynomial<2, LD>(k, rng, centre));
+    mfv::sample_field(set, "f", jump, true);
+    const std::string rd = "rdsph" + std::to_string(k), rs = "rsph" + std::to_string(k);
+    const LD scale = 1e-14L;  // far above round-off (cond <= 1e3 here), far below the jump errors
+    BOOST_TEST(max_error(run<2>(rd, set, "cubic", h), set, jump, where, Where::interface) < scale);
+    BOOST_TEST(max_error(run<2>(rs, set, "cubic", h), set, jump, where, Where::interface) > 1e-3L);
+    BOOST_TEST(max_error(run<2>(rs, set, "cubic", h), set, jump, where, Where::interior) < scale);
+  }
+  const auto linear_jump = mfv::PiecewisePolynomial<2, LD>()
+                               .on_side(0, mfv::Polynomial<2, LD>::parse("1 + 2*x - y"))
+                               .on_side(1, mfv::Polynomial<2, LD>::parse("-3 + 0.5*x + 4*y"));
+  mfv::sample_field(set, "f", linear_jump, true);
+  // Gradient (output 1, 2) of dsph is exact with the exact prior; cspm's is not.
+  const auto gradient_error = [&](const std::string& scheme) {
+    const auto ev = run<2>(scheme, set, "cubic", h);
+    LD worst = 0;
+    for (std::size_t t = 0; t < ev.targets.size(); ++t)
+      if (where[ev.targets[t]] == Where::interface)
+        for (std::size_t c = 1; c < 3; ++c)
+          worst = std::max(worst, std::fabs(ev.value(t, c) - linear_jump.derivative(ev.outputs[c], set.positions[ev.targets[t]],
+                                                                                     set.sides[ev.targets[t]])));
+    return worst;
+  };
+  BOOST_TEST(gradient_error("dsph") < 1e-14L);
+  BOOST_TEST(gradient_error("dsph-fixed") < 1e-14L);
+  BOOST_TEST(gradient_error("cspm") > 1e-2L);
+  BOOST_TEST(gradient_error("sph") > 1e-2L);
+}
+
+// Yan & Xu sec. 3.1, 3.2 (Figs. 2, 3): with particles 11 and 12 moved by m in [-0.5, 0.5) and n
+// in [-0.5, 1), DSPH gives f(10) and f'(10) exactly for eq. 13 (100 | -x^2) and eq. 15
+// (10x | -x^2): the other side never enters (eq. 14, 16).
+BOOST_AUTO_TEST_CASE(seed_dsph_sweep_is_exact) {
+  int points = 0;
+  for (int a = -5; a < 5; ++a)
+    for (int b = -5; b < 10; ++b) {
+      auto set = mfv::seed::fig2<LD>(a / 10.0L, b / 10.0L);
+      mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq13"), true);
+      const auto v = run<1>("dsph", set, "cubic", 1.5L, {9});
+      BOOST_TEST(std::fabs(v.value(0, 0) - 100) <= 16 * kEps * 100);
+      BOOST_TEST(std::fabs(v.value(0, 1) - 0) <= 16 * kEps * 100);
+      mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq15"), true);
+      const auto d = run<1>("dsph", set, "cubic", 1.5L, {9});
+      BOOST_TEST(std::fabs(d.value(0, 1) - 10) <= 16 * kEps * 100);
+      ++points;
+    }
+  BOOST_TEST(points == 150);
+}
+
+// Second order with too few same-side neighbours is singular: reported per particle, no value.
+BOOST_AUTO_TEST_CASE(singular_configuration_is_reported) {
+  auto set = mfv::seed::fig4<LD>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), true);
+  // h = 0.6: support 1.2, particle 11 sees 10, 11, 12 and only 11, 12 on its side.
+  const auto ev = run<1>("rdsph2", set, "cubic", 0.6L, {10, 4});
+  BOOST_TEST(ev.diagnostics[0].status == mfv::SolveStatus::singular);
+  BOOST_TEST(ev.diagnostics[0].n_used == 2);
+  BOOST_TEST(ev.diagnostics[0].n_unknowns == 3);
+  BOOST_TEST(ev.diagnostics[0].n_neighbors == 3);
+  BOOST_TEST(ev.diagnostics[0].n_same_side == 2);
+  BOOST_TEST(std::isnan(ev.value(0, 0)));
+  BOOST_TEST(ev.diagnostics[1].status == mfv::SolveStatus::ok);  // particle 5: 4, 5, 6 on its side
+  BOOST_TEST(ev.n_not_ok() == 1u);
+  // rsph2 uses all three neighbours and is fine there.
+  const auto all = run<1>("rsph2", set, "cubic", 0.6L, {10});
+  BOOST_TEST(all.diagnostics[0].status == mfv::SolveStatus::ok);
+  // A low threshold turns a well-posed particle into an ill-conditioned one, with no value.
+  mfv::EvaluationRequest req;
+  req.targets = {10};
+  const auto strict = mfv::evaluate(*mfv::make_scheme<1, LD>("rdsph2"), set, mfv::Kernel::from_name("cubic"), 1.5L, req, 10.0L);
+  BOOST_TEST(strict.diagnostics[0].status == mfv::SolveStatus::ill_conditioned);
+  BOOST_TEST(std::isnan(strict.value(0, 1)));
+}
+
+BOOST_AUTO_TEST_CASE(refusals) {
+  auto set = mfv::seed::fig4<LD>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), false);
+  const auto refused = [&](const std::string& scheme, const std::string& kernel, const std::string& what) {
+    try {
+      run<1>(scheme, set, kernel, 1.5L);
+    } catch (const std::exception& e) {
+      BOOST_TEST_CONTEXT(e.what()) BOOST_TEST(std::string(e.what()).find(what) != std::string::npos);
+      return;
+    }
+    BOOST_ERROR("no error for " << scheme << " / " << kernel);
+  };
+  refused("rsph3", "cubic", "scheme rsph3 uses kernel derivatives of order 3 as test functions, but kernel cubic is only C2");
+  refused("rdsph3", "wendland-c2", "kernel wendland-c2 is only C2");
+  refused("dsph", "cubic", "scheme dsph needs the prior gradient of field 'f' in column 'f_x'");
+  refused("rsph4", "quintic", "unknown scheme 'rsph4'");
+  BOOST_CHECK_THROW(run<1>("rsph3", set, "quintic", 1.5L, {20}), mfv::InputError);
+  BOOST_CHECK_THROW(run<1>("rsph1", set, "quintic", 0.0L), mfv::InputError);
+}
+
+// A particle at exactly the support radius (W and every used derivative zero) changes no value:
+// lists that include it give bit-identical results.
+BOOST_AUTO_TEST_CASE(particle_at_support_radius_changes_nothing) {
+  auto set = mfv::lattice<2, LD>({9, 9}, 0.25L, mfv::Vec<2, LD>::Zero());
+  for (std::size_t j = 0; j < set.size(); ++j) set.sides[j] = set.positions[j][0] >= 1 ? 1 : 0;
+  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, LD>(mfv::Polynomial<2, LD>::parse("x^3 - 2*x*y + y^2 + 1")), true);
+  const LD h = 0.25L;  // support 2h = 0.5 = exactly two lattice spacings
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const auto strict = mfv::find_neighbors<2, LD>(set.positions, 2 * h);
+  const auto inclusive = mfv::find_neighbors_brute_force<2, LD>(set.positions, std::nextafter(2 * h, 1.0L));
+  BOOST_TEST(inclusive.indices.size() > strict.indices.size());
+  for (const auto& name : mfv::scheme_names()) {
+    const auto scheme = mfv::make_scheme<2, LD>(name);
+    if (scheme->kernel_order() > kernel.smoothness()) continue;
+    const auto a = mfv::evaluate(*scheme, set, strict, kernel, h, {}, mfv::default_cond_max<LD>());
+    const auto b = mfv::evaluate(*scheme, set, inclusive, kernel, h, {}, mfv::default_cond_max<LD>());
+    BOOST_TEST_CONTEXT(name) BOOST_TEST(mfv::test::same_bits(a.values, b.values));
+  }
+}
+
+// Same input, same bits: repeated runs, and the cell list against the brute-force lists.
+BOOST_AUTO_TEST_CASE(deterministic) {
+  auto set = mfv::test::perturbed_case<3, LD>(7, 0.1L, 0.25L, 9, 0.0L);
+  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<3, LD>(mfv::Polynomial<3, LD>::parse("x*y*z + x^2 - z + 3")), true);
+  const auto kernel = mfv::Kernel::from_name("wendland-c4");
+  const LD h = 0.13L;
+  const auto fast = mfv::find_neighbors<3, LD>(set.positions, 2 * h);
+  const auto slow = mfv::find_neighbors_brute_force<3, LD>(set.positions, 2 * h);
+  for (const auto& name : {"cspm", "rdsph2", "rsph3"}) {
+    const auto scheme = mfv::make_scheme<3, LD>(name);
+    const auto a = mfv::evaluate(*scheme, set, fast, kernel, h, {}, mfv::default_cond_max<LD>());
+    const auto b = mfv::evaluate(*scheme, set, slow, kernel, h, {}, mfv::default_cond_max<LD>());
+    const auto c = mfv::evaluate(*scheme, set, kernel, h, {}, mfv::default_cond_max<LD>());
+    BOOST_TEST(mfv::test::same_bits(a.values, b.values));
+    BOOST_TEST(mfv::test::same_bits(a.values, c.values));
+  }
+}
+
+// The scaled basis keeps the systems well conditioned: cond ~ 10 in the interior and at most
+// ~1e3 at boundaries for second order in 2D, independent of dx (DESIGN.md section 3).
+BOOST_AUTO_TEST_CASE(scaled_basis_conditioning) {
+  for (const LD dx : {0.1L, 0.001L}) {
+    auto set = mfv::test::perturbed_case<2, LD>(16, dx, 0.0L, 1, 100.0L);
+    mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, LD>(mfv::Polynomial<2, LD>::parse("x")), false);
+    const auto ev = run<2>("rsph2", set, "cubic", 1.5L * dx);
+    LD interior = 0, worst = 0;
+    const auto nb = mfv::find_neighbors<2, LD>(set.positions, 3 * dx);
+    for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+      worst = std::max(worst, ev.diagnostics[t].cond);
+      if (mfv::test::classify_particle(set, nb, ev.targets[t], 3 * dx) == Where::interior)
+        interior = std::max(interior, ev.diagnostics[t].cond);
+    }
+    BOOST_TEST_MESSAGE("dx = " << dx << ": rsph2 cond interior <= " << interior << ", overall <= " << worst);
+    BOOST_TEST(interior < 100);
+    BOOST_TEST(worst < 1e4L);
+  }
+}
