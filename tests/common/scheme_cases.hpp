@@ -4,9 +4,16 @@
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/schemes/moment_engine.hpp"
+
+#include <ostream>
 
 #include <string>
 #include <vector>
+
+namespace mfv {
+inline std::ostream& operator<<(std::ostream& os, SolveStatus s) { return os << to_string(s); }
+}  // namespace mfv
 
 namespace mfv::test {
 

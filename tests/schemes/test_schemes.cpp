@@ -8,11 +8,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/schemes/scheme.hpp"
 
-#include <ostream>
 
-namespace mfv {
-inline std::ostream& operator<<(std::ostream& os, SolveStatus s) { return os << to_string(s); }
-}  // namespace mfv
 
 namespace {
 using LD = long double;

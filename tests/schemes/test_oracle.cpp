@@ -1,0 +1,125 @@
+// The reference library against its independent 50-digit twin (tests/common/oracle.hpp) on
+// perturbed 1D/2D/3D particle sets with an interface and free boundaries, every scheme and
+// kernel, a field that no scheme reproduces (a different random quartic on each side).
+//
+// Criterion (issue 2): where the system is well conditioned (reported cond < 1e6 in the scaled
+// basis) every output agrees with the twin to at least 15 significant digits, measured against
+// the magnitude of the sum that produced it, S_a = sum_j |phi_j^a g_j| (a value that cancels to
+// nearly zero cannot carry more digits than its terms); and to 15 digits relative to the value
+// itself wherever |value| >= 0.1 S_a (at most one digit lost to cancellation). The worst
+// digits found are printed.
+#define BOOST_TEST_MODULE schemes_oracle
+#include "oracle.hpp"
+#include "scheme_cases.hpp"
+#include "test_support.hpp"
+
+#include "mfv/schemes/scheme.hpp"
+
+namespace {
+
+using LD = long double;
+using mfv::oracle::Real;
+
+struct Digits {
+  double against_sum = 100, against_value = 100;
+  std::size_t compared = 0, skipped_conditioning = 0;
+};
+
+template <int Dim>
+Digits compare(const std::string& kernel_name, int n, LD h_over_dx, std::size_t max_targets, std::uint64_t seed) {
+  const auto kernel = mfv::Kernel::from_name(kernel_name);
+  const LD dx = 0.1L, h = h_over_dx * dx;
+  auto set = mfv::test::perturbed_case<Dim, LD>(n, dx, 0.25L, seed, LD(n / 4) * dx + 0.01L);
+  mfv::SplitMix64 rng(seed + 100);
+  const mfv::Vec<Dim, LD> centre = mfv::Vec<Dim, LD>::Constant(0.02L);
+  const auto field = mfv::PiecewisePolynomial<Dim, LD>()
+                         .on_side(0, mfv::test::random_polynomial<Dim, LD>(4, rng, centre))
+                         .on_side(1, mfv::test::random_polynomial<Dim, LD>(4, rng, centre));
+  mfv::sample_field(set, "f", field, true);
+  // Twin inputs: exact copies of the long double data.
+  mfv::oracle::TwinParticles<Dim> twin;
+  const auto& f = set.field("f");
+  const auto prior_names = mfv::prior_gradient_columns<Dim>("f");
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    std::array<Real, Dim> x, g;
+    for (int a = 0; a < Dim; ++a) {
+      x[a] = set.positions[j][a];
+      g[a] = set.field(prior_names[a])[j];
+    }
+    twin.x.push_back(x);
+    twin.prior.push_back(g);
+    twin.volume.push_back(set.volumes[j]);
+    twin.side.push_back(set.sides[j]);
+    twin.f.push_back(f[j]);
+  }
+  // Targets spread over the set (every particle when the set is small).
+  std::vector<mfv::Index> targets;
+  const std::size_t stride = std::max<std::size_t>(1, set.size() / max_targets);
+  for (std::size_t i = stride / 2; i < set.size(); i += stride) targets.push_back(static_cast<mfv::Index>(i));
+  std::vector<mfv::oracle::TwinStencil<Dim>> stencils;
+  for (const auto i : targets) stencils.push_back(mfv::oracle::twin_stencil<Dim>(kernel_name, twin, Real(h), i));
+  Digits dig;
+  for (const auto& name : mfv::scheme_names()) {
+    const auto scheme = mfv::make_scheme<Dim, LD>(name);
+    if (scheme->kernel_order() > kernel.smoothness()) continue;
+    mfv::EvaluationRequest req;
+    req.targets = targets;
+    const auto ev = mfv::evaluate(*scheme, set, kernel, h, req, mfv::default_cond_max<LD>());
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const auto& d = ev.diagnostics[t];
+      const auto tw = mfv::oracle::twin_evaluate<Dim>(name, stencils[t], twin);
+      BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D particle " << targets[t]) {
+        // The library never reports a number where the twin finds the system singular.
+        if (tw.singular) BOOST_TEST(d.status != mfv::SolveStatus::ok);
+        if (d.status != mfv::SolveStatus::ok || tw.singular) continue;
+        if (!(d.cond < 1e6L)) {
+          ++dig.skipped_conditioning;
+          continue;
+        }
+        BOOST_TEST(d.n_neighbors == static_cast<int>(stencils[t].nb.size()));
+        BOOST_TEST(tw.value.size() == ev.outputs.size());
+        for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
+          const Real diff = boost::multiprecision::abs(Real(ev.value(t, c)) - tw.value[c]);
+          const Real value = boost::multiprecision::abs(tw.value[c]);
+          const Real sum = std::max(tw.scale[c], value);
+          const double by_sum = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / sum));
+          dig.against_sum = std::min(dig.against_sum, by_sum);
+          BOOST_TEST_CONTEXT(mfv::derivative_name<Dim>(ev.outputs[c]) << ": library " << ev.value(t, c) << ", twin "
+                                                                       << tw.value[c].str(25) << ", cond " << d.cond)
+          BOOST_TEST(by_sum >= 15.0);
+          if (value >= Real(0.1) * sum) {
+            const double by_value = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / value));
+            dig.against_value = std::min(dig.against_value, by_value);
+            BOOST_TEST(by_value >= 15.0);
+          }
+          ++dig.compared;
+        }
+      }
+    }
+  }
+  BOOST_TEST(dig.compared > 0u);
+  BOOST_TEST_MESSAGE(kernel_name << " " << Dim << "D: " << dig.compared << " outputs compared, fewest digits "
+                                 << dig.against_sum << " (against the sum) and " << dig.against_value
+                                 << " (against the value); " << dig.skipped_conditioning << " skipped with cond >= 1e6");
+  return dig;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(one_d) {
+  for (const auto& k : {"cubic", "quintic", "wendland-c2", "wendland-c4"})
+    compare<1>(k, 24, std::string(k) == "quintic" ? 1.1L : 1.6L, 24, 1);
+}
+BOOST_AUTO_TEST_CASE(two_d) {
+  compare<2>("cubic", 12, 1.5L, 24, 2);
+  compare<2>("wendland-c4", 12, 1.5L, 16, 3);
+}
+BOOST_AUTO_TEST_CASE(three_d) { compare<3>("wendland-c4", 8, 1.3L, 8, 4); }
+BOOST_AUTO_TEST_CASE(all_kernels_full, *boost::unit_test::label("full")) {
+  compare<2>("quintic", 14, 1.1L, 40, 5);
+  compare<2>("wendland-c2", 14, 1.5L, 40, 6);
+  compare<3>("cubic", 9, 1.3L, 24, 7);
+  compare<3>("quintic", 9, 0.95L, 16, 8);
+  compare<3>("wendland-c2", 9, 1.3L, 24, 9);
+  compare<3>("wendland-c4", 10, 1.4L, 30, 10);
+}
