@@ -27,8 +27,8 @@ void write_output(const std::string& path, const std::string& text) {
 }
 
 void register_eval(CLI::App& app, EvalOptions& o) {
-  auto* cmd = app.add_subcommand(
-      "eval",
+  auto* cmd = app.add_subcommand("eval", "Evaluate one scheme on a particle file: value, derivatives and diagnostics per particle");
+  cmd->footer(
       "Evaluate one scheme on a particle file and print value, derivatives and diagnostics per "
       "particle.\n\n"
       "Output CSV: index (0-based input row), value and the derivative columns the scheme\n"

@@ -9,8 +9,8 @@
 namespace mfv::cli {
 
 void register_generate(CLI::App& app, GenerateOptions& o) {
-  auto* cmd = app.add_subcommand(
-      "generate",
+  auto* cmd = app.add_subcommand("generate", "Write a particle CSV: a lattice or a layout of Yan & Xu (2015), with a field and its gradient");
+  cmd->footer(
       "Write a particle CSV: a lattice (optionally perturbed, with a planar side split) or one of\n"
       "the layouts of Yan & Xu (2015), with a field column and its exact gradient (the DSPH prior).\n\n"
       "Layouts:\n"

@@ -10,8 +10,8 @@
 namespace mfv::cli {
 
 void register_seed_tables(CLI::App& app, SeedTablesOptions& o) {
-  auto* cmd = app.add_subcommand(
-      "seed-tables",
+  auto* cmd = app.add_subcommand("seed-tables", "Recompute Tables 1-4 of Yan & Xu (2015) and compare with the printed values");
+  cmd->footer(
       "Recompute every printed cell of Tables 1-4 of Yan & Xu (2015) and compare it with the\n"
       "published value at the printed precision. Exits 1 if any cell does not match.");
   o.published = std::string(MFV_SOURCE_DIR) + "/reference/published/yan-xu-2015-tables.csv";

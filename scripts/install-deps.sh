@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages MFVerify builds with. Idempotent; uses sudo when not root.
+set -euo pipefail
+packages=(
+  build-essential cmake
+  libeigen3-dev libboost-dev libboost-test-dev libgsl-dev libcgal-dev libfmt-dev
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmpfr-dev libgmp-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+echo "install-deps: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Builds MFVerify and runs the quick test tier (the README's test command; .ci/run calls it).
+# Options: BUILD_DIR (default build), FULL=1 to also run the full tier.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+build=${BUILD_DIR:-build}
+full=OFF
+[ "${FULL:-0}" = "1" ] && full=ON
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMFV_WERROR=ON -DMFV_FULL_TESTS=$full
+cmake --build "$build" -j"$(nproc)"
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -1,0 +1,111 @@
+# Command-line tests: exit codes, messages and files of mfverify (DESIGN.md section 7).
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${work})
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# mfv_cli_case(<name> EXIT <code> ARGS <arg>... [STDOUT re] [STDERR re] [CREATES f] [NO_FILE f]
+#              [DEPENDS test])
+function(mfv_cli_case name)
+  cmake_parse_arguments(C "" "EXIT;STDOUT;STDERR;CREATES;NO_FILE;DEPENDS" "ARGS" ${ARGN})
+  list(JOIN C_ARGS "|" joined)
+  set(defs -DARGS=$<TARGET_FILE:mfverify>|${joined} -DEXIT=${C_EXIT} -DWORKDIR=${work})
+  foreach(opt STDOUT STDERR CREATES NO_FILE)
+    if(DEFINED C_${opt})
+      list(APPEND defs "-D${opt}=${C_${opt}}")
+    endif()
+  endforeach()
+  add_test(NAME cli_${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_case.cmake)
+  set_tests_properties(cli_${name} PROPERTIES LABELS "quick;cli")
+  if(DEFINED C_DEPENDS)
+    set_tests_properties(cli_${name} PROPERTIES FIXTURES_REQUIRED ${C_DEPENDS})
+  endif()
+endfunction()
+
+# --- help and version
+mfv_cli_case(help EXIT 0 ARGS --help STDOUT "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage")
+mfv_cli_case(eval_help EXIT 0 ARGS eval --help STDOUT "Output CSV: index \\(0-based input row\\)")
+mfv_cli_case(no_command EXIT 2 ARGS STDERR "A subcommand is required")
+mfv_cli_case(unknown_command EXIT 2 ARGS frobnicate STDERR "mfverify: error:")
+
+# --- the seed's Table 1 layout and the must-show evaluation
+mfv_cli_case(generate_table1 EXIT 0 ARGS generate seed-fig4 --out table1.csv CREATES ${work}/table1.csv)
+set_tests_properties(cli_generate_table1 PROPERTIES FIXTURES_SETUP table1)
+mfv_cli_case(eval_rdsph2_table1 EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 1.5 --targets 10
+             STDOUT "^index,value,d_x,d_xx,n_neighbors,n_same_side,cond,status\n10,231,32(\\.00000000000000000[0-9]*)?,[0-9.]+,5,3,163\\.778,ok\n$")
+mfv_cli_case(eval_rdsph2_digits EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph --order 2 --kernel cubic --h 1.5 --targets 10 --digits 15
+             STDOUT "\n10,231,32,2,5,3,163\\.778,ok\n")
+mfv_cli_case(eval_dsph_table1 EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme dsph --kernel cubic --h 1.5 --targets 10 --digits 7
+             STDOUT "\n10,241\\.3443,32\\.7,5,3,1,ok\n")
+mfv_cli_case(eval_rdsph1_table1 EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph1 --kernel cubic --h 1.5 --targets 10 --digits 7
+             STDOUT "\n10,230\\.875,33\\.5,5,3,6\\.11111,ok\n")
+mfv_cli_case(eval_double EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 1.5 --targets 10 --precision double --digits 12
+             STDOUT "\n10,231,32,2,5,3,163\\.778,ok\n")
+mfv_cli_case(eval_out_file EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 1.5 --out cspm.csv CREATES ${work}/cspm.csv)
+mfv_cli_case(seed_tables EXIT 0 ARGS seed-tables STDOUT "78 of 78 printed cells reproduced at the printed precision")
+
+# --- numerical failure: second order with too few same-side neighbours (h = 0.6)
+mfv_cli_case(eval_singular EXIT 3 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 0.6 --targets 9,10 --out singular.csv
+             CREATES ${work}/singular.csv
+             STDERR "2 of 2 particles not evaluated \\(no value printed\\):\nparticle 9: singular \\(2 particles in the neighbour subset for 3 unknowns\\)")
+mfv_cli_case(eval_singular_stdout EXIT 3 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 0.6 --targets 10
+             STDOUT "\n10,,,,3,2,inf,singular\n")
+mfv_cli_case(eval_ill_conditioned EXIT 3 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 1.5 --targets 10 --cond-max 10
+             STDOUT "\n10,,,,5,3,163\\.778,ill-conditioned\n" STDERR "condition number 164 above the threshold")
+
+# --- bad input: exit 2, message naming file, line and column; no output file left behind
+foreach(case
+    "missing_volume|column 'volume': header: missing column 'volume'|bad_missing_volume.csv:1: "
+    "non_numeric|column 'f': expected a finite number, got 'abc'|bad_non_numeric.csv:5: "
+    "nan|column 'f': expected a finite number, got 'nan' \\(NaN and infinity are not allowed\\)|bad_nan.csv:4: "
+    "zero_volume|column 'volume': expected a positive number, got '0'|bad_zero_volume.csv:3: "
+    "negative_volume|column 'volume': expected a positive number, got '-1'|bad_negative_volume.csv:4: "
+    "row_length|expected 4 cells \\(as in the header\\), found 3|bad_row_length.csv:4: "
+    "duplicate|particle at the same position as the particle on line 2|bad_duplicate.csv:4: ")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 n)
+  list(GET parts 1 what)
+  list(GET parts 2 where)
+  mfv_cli_case(bad_csv_${n} EXIT 2
+               ARGS eval --particles ${data}/bad_${n}.csv --scheme cspm --kernel cubic --h 1.5 --out bad_${n}.out
+               STDERR "${where}${what}" NO_FILE ${work}/bad_${n}.out)
+endforeach()
+mfv_cli_case(missing_file EXIT 2 ARGS eval --particles nonexistent.csv --scheme cspm --kernel cubic --h 1
+             STDERR "nonexistent.csv: cannot read: No such file or directory")
+mfv_cli_case(unknown_scheme EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme rsph9 --kernel cubic --h 1
+             STDERR "unknown scheme 'rsph9' \\(known: sph, shepard, cspm, dsph, dsph-fixed, rsph1")
+mfv_cli_case(unknown_kernel EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel gauss --h 1
+             STDERR "unknown kernel 'gauss'")
+mfv_cli_case(kernel_too_rough EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme rsph3 --kernel cubic --h 1.5
+             STDERR "kernel cubic is only C2 .*use quintic or wendland-c4")
+mfv_cli_case(bad_h EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h -1
+             STDERR "option --h: h must be positive")
+mfv_cli_case(nan_h EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h nan
+             STDERR "option --h: expected a finite number, got 'nan'")
+mfv_cli_case(bad_target EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 1 --targets 3,x
+             STDERR "option --targets: expected 'all' or 0-based particle indices, got 'x'")
+mfv_cli_case(target_out_of_range EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 1 --targets 20
+             STDERR "target particle 20 does not exist \\(the set has 20 particles, indices from 0\\)")
+mfv_cli_case(missing_field EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 1 --field g
+             STDERR "table1.csv: no field column 'g' \\(fields present: f, f_x\\)")
+mfv_cli_case(dsph_without_prior EXIT 2 ARGS eval --particles ${data}/no_prior.csv --scheme dsph --kernel cubic --h 1.5
+             STDERR "scheme dsph needs the prior gradient of field 'f' in column 'f_x'")
+mfv_cli_case(order_misuse EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --order 2 --kernel cubic --h 1
+             STDERR "option --order 2 does not apply to scheme 'cspm'")
+mfv_cli_case(missing_option EXIT 2 ARGS eval --scheme cspm --kernel cubic --h 1 STDERR "--particles is required")
+mfv_cli_case(bad_precision EXIT 2 DEPENDS table1 ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 1 --precision quad
+             STDERR "expected long-double or double")
+mfv_cli_case(generate_unknown EXIT 2 ARGS generate seed-fig9 STDERR "unknown layout 'seed-fig9'")
+mfv_cli_case(generate_fig6_needs_moves EXIT 2 ARGS generate seed-fig6 STDERR "give the moves with --m and --n")
+mfv_cli_case(generate_out_of_range EXIT 2 ARGS generate seed-fig2 --m 0.7 STDERR "outside the paper's range")
+mfv_cli_case(generate_bad_polynomial EXIT 2 ARGS generate lattice --dim 2 --count 4 --dx 0.1 --field "x^2+" STDERR "polynomial 'x\\^2\\+'")
+mfv_cli_case(generate_lattice EXIT 0 ARGS generate lattice --dim 2 --count 3,2 --dx 0.5 --perturb 0.1 --seed 7 --split-x 0.5
+             --field "x*y" STDOUT "# perturbed: uniform in \\[-a, a\\] per coordinate, a = 0.1, SplitMix64 seed = 7\n# field f: f = x\\*y \\(with exact gradient columns\\)\nx,y,volume,side,f,f_x,f_y\n")

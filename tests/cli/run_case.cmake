@@ -1,0 +1,32 @@
+# Runs one mfverify command and checks its exit code, standard output, standard error and the
+# files it leaves behind. Arguments (-D): ARGS (the command line, '|'-separated), EXIT (expected
+# exit code), and optionally STDOUT, STDERR (regular expressions that must match), CREATES (a
+# file that must exist afterwards), NO_FILE (a file that must not exist afterwards), WORKDIR.
+string(REPLACE "|" ";" argv "${ARGS}")
+if(DEFINED NO_FILE)
+  file(REMOVE "${NO_FILE}")
+endif()
+if(DEFINED CREATES)
+  file(REMOVE "${CREATES}")
+endif()
+execute_process(COMMAND ${argv} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                WORKING_DIRECTORY "${WORKDIR}")
+set(fail "")
+if(NOT "${rc}" STREQUAL "${EXIT}")
+  string(APPEND fail "exit code ${rc}, expected ${EXIT}\n")
+endif()
+if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
+  string(APPEND fail "standard output does not match: ${STDOUT}\n")
+endif()
+if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
+  string(APPEND fail "standard error does not match: ${STDERR}\n")
+endif()
+if(DEFINED CREATES AND NOT EXISTS "${CREATES}")
+  string(APPEND fail "file not created: ${CREATES}\n")
+endif()
+if(DEFINED NO_FILE AND EXISTS "${NO_FILE}")
+  string(APPEND fail "file left behind: ${NO_FILE}\n")
+endif()
+if(fail)
+  message(FATAL_ERROR "${fail}--- command: ${argv}\n--- stdout:\n${out}\n--- stderr:\n${err}")
+endif()
