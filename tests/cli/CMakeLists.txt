@@ -68,7 +68,7 @@ foreach(case
     "nan|column 'f': expected a finite number, got 'nan' \\(NaN and infinity are not allowed\\)|bad_nan.csv:4: "
     "zero_volume|column 'volume': expected a positive number, got '0'|bad_zero_volume.csv:3: "
     "negative_volume|column 'volume': expected a positive number, got '-1'|bad_negative_volume.csv:4: "
-    "row_length|expected 4 cells \\(as in the header\\), found 3|bad_row_length.csv:4: "
+    "row_length|column 'f': expected 4 cells \\(as in the header\\), found 3: the row ends before this column|bad_row_length.csv:4: "
     "duplicate|particle at the same position as the particle on line 2|bad_duplicate.csv:4: ")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 n)

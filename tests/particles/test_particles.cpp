@@ -90,8 +90,8 @@ BOOST_AUTO_TEST_CASE(malformed_inputs) {
   expect_error("x,volume,2f\n1,1,1\n", "P.csv:1: header: invalid column name '2f'");
   expect_error("x,volume,\n1,1,1\n", "P.csv:1: header: invalid column name ''");
   expect_error("x,volume\n1,1\n2,abc\n", "P.csv:3: column 'volume': expected a finite number, got 'abc'");
-  expect_error("x,volume\n1,1\n2\n", "P.csv:3: expected 2 cells (as in the header), found 1");
-  expect_error("x,volume\n1,1,5\n", "P.csv:2: expected 2 cells (as in the header), found 3");
+  expect_error("x,volume\n1,1\n2\n", "P.csv:3: column 'volume': expected 2 cells (as in the header), found 1: the row ends before this column");
+  expect_error("x,volume\n1,1,5\n", "P.csv:2: expected 2 cells (as in the header), found 3: cells after the last column 'volume'");
   expect_error("x,volume\nnan,1\n", "P.csv:2: column 'x': expected a finite number, got 'nan' (NaN and infinity are not allowed)");
   expect_error("x,volume\n1,inf\n", "P.csv:2: column 'volume': expected a finite number, got 'inf' (NaN and infinity are not allowed)");
   expect_error("x,volume,f\n1,1,NaN\n", "P.csv:2: column 'f': expected a finite number, got 'NaN' (NaN and infinity are not allowed)");

@@ -46,6 +46,9 @@ int run_seed_tables(const SeedTablesOptions& o);
 /// option otherwise.
 long double parse_option_number(const std::string& option, const std::string& text);
 
+/// The comma-separated items of an option value, each trimmed ("1, 2,3" -> "1", "2", "3").
+std::vector<std::string> split_commas(const std::string& text);
+
 /// Writes text to a file atomically, or to stdout for "-" or "".
 void write_output(const std::string& path, const std::string& text);
 

@@ -17,6 +17,17 @@ long double parse_option_number(const std::string& option, const std::string& te
   return *v;
 }
 
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.emplace_back(trim(std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
 void write_output(const std::string& path, const std::string& text) {
   if (path.empty() || path == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
@@ -62,18 +73,13 @@ namespace {
 std::vector<Index> parse_targets(const std::string& text) {
   if (trim(text) == "all") return {};
   std::vector<Index> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t comma = text.find(',', start);
-    if (comma == std::string::npos) comma = text.size();
-    const auto token = trim(std::string_view(text).substr(start, comma - start));
+  for (const auto& token : split_commas(text)) {
     const auto v = parse_integer(token);
     if (!v || *v < 0 || *v >= static_cast<long>(std::numeric_limits<Index>::max()))
-      throw InputError("option --targets: expected 'all' or 0-based particle indices, got '" + std::string(token) + "'");
+      throw InputError("option --targets: expected 'all' or 0-based particle indices, got '" + token + "'");
     for (const Index seen : out)
-      if (seen == static_cast<Index>(*v)) throw InputError("option --targets: particle " + std::string(token) + " given twice");
+      if (seen == static_cast<Index>(*v)) throw InputError("option --targets: particle " + token + " given twice");
     out.push_back(static_cast<Index>(*v));
-    start = comma + 1;
   }
   return out;
 }

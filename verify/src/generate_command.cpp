@@ -43,13 +43,7 @@ namespace {
 
 std::vector<long double> parse_list(const std::string& option, const std::string& text) {
   std::vector<long double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t comma = text.find(',', start);
-    if (comma == std::string::npos) comma = text.size();
-    out.push_back(parse_option_number(option, text.substr(start, comma - start)));
-    start = comma + 1;
-  }
+  for (const auto& item : split_commas(text)) out.push_back(parse_option_number(option, item));
   return out;
 }
 

@@ -22,6 +22,15 @@ void check_radius(Scalar radius, std::size_t n) {
 
 using Cell = std::array<long long, 3>;
 
+/// Calls f(d) for the 3^Dim cells d adjacent to c (c included), in a fixed order.
+template <int Dim, typename F>
+void for_each_adjacent_cell(const Cell& c, F&& f) {
+  const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
+  for (long long dz = z0; dz <= -z0; ++dz)
+    for (long long dy = y0; dy <= -y0; ++dy)
+      for (long long dx = -1; dx <= 1; ++dx) f(Cell{c[0] + dx, c[1] + dy, c[2] + dz});
+}
+
 /// Collects, for every particle, the candidates of its adjacent cells, filters by distance and
 /// sorts. `for_each_candidate(i, emit)` calls emit(j) for every candidate j of particle i.
 template <int Dim, typename Scalar, typename Candidates>
@@ -101,18 +110,12 @@ NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar ra
     std::vector<Index> members(n);
     for (std::size_t i = 0; i < n; ++i) members[fill[linear(cells[i])]++] = static_cast<Index>(i);
     return assemble<Dim, Scalar>(points, radius, [&](std::size_t i, auto&& emit) {
-      const Cell& c = cells[i];
-      const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
-      for (long long dz = z0; dz <= -z0; ++dz)
-        for (long long dy = y0; dy <= -y0; ++dy)
-          for (long long dx = -1; dx <= 1; ++dx) {
-            const Cell d{c[0] + dx, c[1] + dy, c[2] + dz};
-            bool inside = true;
-            for (std::size_t a = 0; a < 3; ++a) inside = inside && d[a] >= 0 && d[a] < extent[a];
-            if (!inside) continue;
-            const std::size_t l = linear(d);
-            for (std::size_t k = start[l]; k < start[l + 1]; ++k) emit(members[k]);
-          }
+      for_each_adjacent_cell<Dim>(cells[i], [&](const Cell& d) {
+        for (std::size_t a = 0; a < 3; ++a)
+          if (d[a] < 0 || d[a] >= extent[a]) return;
+        const std::size_t l = linear(d);
+        for (std::size_t k = start[l]; k < start[l + 1]; ++k) emit(members[k]);
+      });
     });
   }
 
@@ -123,16 +126,11 @@ NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar ra
     return cells[a] != cells[b] ? cells[a] < cells[b] : a < b;
   });
   return assemble<Dim, Scalar>(points, radius, [&](std::size_t i, auto&& emit) {
-    const Cell& c = cells[i];
-    const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
-    for (long long dz = z0; dz <= -z0; ++dz)
-      for (long long dy = y0; dy <= -y0; ++dy)
-        for (long long dx = -1; dx <= 1; ++dx) {
-          const Cell d{c[0] + dx, c[1] + dy, c[2] + dz};
-          auto it = std::lower_bound(order.begin(), order.end(), d,
-                                     [&](Index a, const Cell& key) { return cells[a] < key; });
-          for (; it != order.end() && cells[*it] == d; ++it) emit(*it);
-        }
+    for_each_adjacent_cell<Dim>(cells[i], [&](const Cell& d) {
+      auto it = std::lower_bound(order.begin(), order.end(), d,
+                                 [&](Index a, const Cell& key) { return cells[a] < key; });
+      for (; it != order.end() && cells[*it] == d; ++it) emit(*it);
+    });
   });
 }
 

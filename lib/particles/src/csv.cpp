@@ -5,6 +5,7 @@
 #include "mfv/core/format.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <climits>
 #include <numeric>
 
@@ -126,13 +127,16 @@ Scalar number_cell(std::string_view cell, const std::string& source, long line,
   const auto v = parse_number<Scalar>(cell);
   const std::string shown = cell.size() > 40 ? std::string(cell.substr(0, 40)) + "..." : std::string(cell);
   if (cell.empty()) throw InputError::at(source, line, column, "empty cell, expected a number");
-  if (!v)
+  if (!v) {
+    // Say why when the cell spells a non-finite value (nan, -inf, Infinity, ...).
+    std::string lower;
+    for (const char c : cell)
+      if (c != '+' && c != '-') lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool non_finite = lower == "nan" || lower == "inf" || lower == "infinity";
     throw InputError::at(source, line, column,
                          "expected a finite number, got '" + shown + "'" +
-                             (shown == "nan" || shown == "NaN" || shown == "inf" || shown == "-inf" ||
-                                      shown == "Inf"
-                                  ? " (NaN and infinity are not allowed)"
-                                  : ""));
+                             (non_finite ? " (NaN and infinity are not allowed)" : ""));
+  }
   if (positive && !(*v > Scalar(0)))
     throw InputError::at(source, line, column, "expected a positive number, got '" + shown + "'");
   return *v;
@@ -166,10 +170,15 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const long ln = lines[l].number;
     const auto cells = split_cells(lines[l].text);
-    if (cells.size() != n_columns)
+    if (cells.size() < n_columns)
+      throw InputError::at(source, ln, layout.names[cells.size()],
+                           "expected " + std::to_string(n_columns) + " cells (as in the header), found " +
+                               std::to_string(cells.size()) + ": the row ends before this column");
+    if (cells.size() > n_columns)
       throw InputError::at(source, ln, "",
                            "expected " + std::to_string(n_columns) + " cells (as in the header), found " +
-                               std::to_string(cells.size()));
+                               std::to_string(cells.size()) + ": cells after the last column '" +
+                               layout.names.back() + "'");
     const auto name = [&](int c) { return layout.names[static_cast<std::size_t>(c)]; };
     const auto cell = [&](int c) { return cells[static_cast<std::size_t>(c)]; };
     Vec<Dim, Scalar> x;
