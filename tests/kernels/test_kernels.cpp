@@ -1,7 +1,7 @@
 // Kernels: derivatives against an automatic-differentiation twin and finite differences,
 // normalisation and moments by quadrature and by fine lattice sums, declared smoothness.
 #define BOOST_TEST_MODULE kernels
-#include "oracle.hpp"
+#include "mfv/verify/twin.hpp"
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"

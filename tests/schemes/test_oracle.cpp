@@ -9,7 +9,7 @@
 // itself wherever |value| >= 0.1 S_a (at most one digit lost to cancellation). The worst
 // digits found are printed.
 #define BOOST_TEST_MODULE schemes_oracle
-#include "oracle.hpp"
+#include "mfv/verify/twin.hpp"
 #include "scheme_cases.hpp"
 #include "test_support.hpp"
 

@@ -203,3 +203,59 @@ BOOST_AUTO_TEST_CASE(scaled_basis_conditioning) {
     BOOST_TEST(worst < 1e4L);
   }
 }
+
+// The effective weights reproduce evaluate() to round-off, for every scheme (dsph through its
+// prior weights too), in 1, 2, 3 D.
+template <int Dim>
+void check_weights_match_evaluate(const std::string& kernel_name) {
+  auto set = mfv::test::perturbed_case<Dim, LD>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
+  mfv::SplitMix64 rng(5);
+  const auto field = mfv::PiecewisePolynomial<Dim, LD>()
+                         .on_side(0, mfv::test::random_polynomial<Dim, LD>(4, rng, mfv::Vec<Dim, LD>::Zero()))
+                         .on_side(1, mfv::test::random_polynomial<Dim, LD>(3, rng, mfv::Vec<Dim, LD>::Zero()));
+  mfv::sample_field(set, "f", field, true);
+  const auto kernel = mfv::Kernel::from_name(kernel_name);
+  const LD h = 0.15L;
+  const auto nb = mfv::find_neighbors<Dim, LD>(set.positions, kernel.support() * h);
+  const auto& f = set.field("f");
+  const auto prior_names = mfv::prior_gradient_columns<Dim>("f");
+  for (const auto& name : mfv::scheme_names()) {
+    const auto scheme = mfv::make_scheme<Dim, LD>(name);
+    if (scheme->kernel_order() > kernel.smoothness()) continue;
+    const auto ev = mfv::evaluate(*scheme, set, nb, kernel, h, {}, mfv::default_cond_max<LD>());
+    mfv::Stencil<Dim, LD> st;
+    mfv::Weights<Dim, LD> w;
+    LD worst = 0;
+    for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+      const auto i = ev.targets[t];
+      mfv::build_stencil(set, nb, kernel, h, i, scheme->kernel_order(), st);
+      const auto d = scheme->weights(st, w);
+      BOOST_TEST((d.status == mfv::SolveStatus::singular) == (ev.diagnostics[t].status == mfv::SolveStatus::singular));
+      if (ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
+      BOOST_TEST(d.cond == ev.diagnostics[t].cond);
+      for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
+        LD sum = 0, mag = 0;
+        for (std::size_t k = 0; k < st.size(); ++k) {
+          sum += w.at(c, k) * f[st.j[k]];
+          mag += std::fabs(w.at(c, k) * f[st.j[k]]);
+        }
+        for (int b = 0; b < Dim; ++b) {
+          const LD term = w.prior[c * Dim + static_cast<std::size_t>(b)] * set.field(prior_names[static_cast<std::size_t>(b)])[i];
+          sum += term;
+          mag += std::fabs(term);
+        }
+        const LD ratio = std::fabs(sum - ev.value(t, c)) / (d.cond * kEps * std::max(mag, std::fabs(sum)));
+        worst = std::max(worst, ratio);
+        BOOST_TEST_CONTEXT(name << " " << Dim << "D particle " << i << " " << mfv::derivative_name<Dim>(ev.outputs[c]))
+        BOOST_TEST(ratio <= 64);
+      }
+    }
+    BOOST_TEST_MESSAGE(name << " " << kernel_name << " " << Dim << "D: weights vs evaluate, worst ratio to cond eps scale " << worst);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(weights_match_evaluate) {
+  check_weights_match_evaluate<1>("quintic");
+  check_weights_match_evaluate<2>("wendland-c4");
+  check_weights_match_evaluate<3>("cubic");
+}

@@ -69,6 +69,47 @@ void cspm_gradient(const Stencil<Dim, Scalar>& st, Subset subset, std::span<cons
   for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(a)] = y[a] / st.h;
 }
 
+/// Weights of the Shepard value over a subset into output row c.
+template <int Dim, typename Scalar>
+void shepard_weights(const Stencil<Dim, Scalar>& st, Subset subset, Weights<Dim, Scalar>& w, std::size_t c,
+                     Diagnostics<Scalar>& d) {
+  static const std::vector<int> tests{0};
+  static const std::vector<MultiIndex<Dim>> basis{MultiIndex<Dim>{}};
+  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  record(system, d);
+  if (system.singular()) return;
+  const auto phi = system.weights();
+  for (std::size_t k = 0; k < st.size(); ++k) w.at(c, k) = phi(0, static_cast<Eigen::Index>(k));
+}
+
+/// Weights of the CSPM gradient system over a subset, in physical units (divided by h), into
+/// output rows 1..Dim, before the f_i subtraction (callers add it).
+template <int Dim, typename Scalar>
+bool cspm_gradient_weights(const Stencil<Dim, Scalar>& st, Subset subset, Weights<Dim, Scalar>& w,
+                           Diagnostics<Scalar>& d) {
+  static const std::vector<int> tests = gradient_tests<Dim>();
+  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
+  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  record(system, d);
+  if (system.singular()) return false;
+  const auto g = system.weights();
+  for (int a = 0; a < Dim; ++a)
+    for (std::size_t k = 0; k < st.size(); ++k) w.at(1 + static_cast<std::size_t>(a), k) = g(a, static_cast<Eigen::Index>(k)) / st.h;
+  return true;
+}
+
+/// Turns weights on (f_j) into weights on (f_j - f_i) for the gradient rows, restricted to the
+/// entries with use[k]: the self entry takes minus their sum.
+template <int Dim, typename Scalar>
+void difference_form(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w, bool same_side_only) {
+  for (std::size_t c = 1; c <= static_cast<std::size_t>(Dim); ++c) {
+    Scalar sum = 0;
+    for (std::size_t k = 0; k < st.size(); ++k)
+      if (!same_side_only || st.same_side[k]) sum += w.at(c, k);
+    w.at(c, st.self) -= sum;
+  }
+}
+
 template <int Dim, typename Scalar>
 std::vector<Scalar> field_on_stencil(const SchemeInput<Dim, Scalar>& in) {
   std::vector<Scalar> g(in.stencil.size());
@@ -100,6 +141,16 @@ class Sph final : public Scheme<Dim, Scalar> {
     for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(1 + a)] = grad[a] * w_scale / st.h;
     return {};
   }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    w.reset(1 + Dim, st.size());
+    const Scalar w_scale = st.normalisation / std::pow(st.h, Dim);
+    for (std::size_t k = 0; k < st.size(); ++k) {
+      w.at(0, k) = st.volume[k] * st.psi(k, 0) * w_scale;
+      for (int a = 0; a < Dim; ++a) w.at(1 + static_cast<std::size_t>(a), k) = -st.volume[k] * st.psi(k, 1 + a) * w_scale / st.h;
+    }
+    difference_form(st, w, false);
+    return {};
+  }
 };
 
 template <int Dim, typename Scalar>
@@ -113,6 +164,12 @@ class Shepard final : public Scheme<Dim, Scalar> {
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
     Diagnostics<Scalar> d;
     out[0] = shepard_value(in.stencil, Subset::all, std::span<const Scalar>(field_on_stencil(in)), d);
+    return d;
+  }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    Diagnostics<Scalar> d;
+    w.reset(1, st.size());
+    shepard_weights(st, Subset::all, w, 0, d);
     return d;
   }
 };
@@ -132,6 +189,13 @@ class Cspm final : public Scheme<Dim, Scalar> {
     const Scalar fi = in.field[in.stencil.i];
     for (auto& v : g) v -= fi;
     cspm_gradient(in.stencil, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
+    return d;
+  }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    Diagnostics<Scalar> d;
+    w.reset(1 + Dim, st.size());
+    shepard_weights(st, Subset::all, w, 0, d);
+    if (cspm_gradient_weights(st, Subset::all, w, d)) difference_form(st, w, false);
     return d;
   }
 };
@@ -169,6 +233,32 @@ class Dsph final : public Scheme<Dim, Scalar> {
     cspm_gradient(st, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
     return d;
   }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    Diagnostics<Scalar> d;
+    w.reset(1 + Dim, st.size());
+    const Subset subset = fixed_ ? Subset::same_side : Subset::all;
+    shepard_weights(st, subset, w, 0, d);
+    if (!cspm_gradient_weights(st, subset, w, d)) return d;
+    if (fixed_) {
+      difference_form(st, w, true);
+      return d;
+    }
+    // Value: the other side's f_j is replaced by f_i, so its weight moves to the self entry.
+    for (std::size_t k = 0; k < st.size(); ++k)
+      if (!st.same_side[k]) {
+        w.at(0, st.self) += w.at(0, k);
+        w.at(0, k) = 0;
+      }
+    // Gradient: other-side f_j - f_i is replaced by r_ij . g_i = h rho_k . g_i.
+    for (std::size_t c = 1; c <= static_cast<std::size_t>(Dim); ++c)
+      for (std::size_t k = 0; k < st.size(); ++k)
+        if (!st.same_side[k]) {
+          for (int b = 0; b < Dim; ++b) w.prior[c * Dim + static_cast<std::size_t>(b)] += w.at(c, k) * st.h * st.rho[k][b];
+          w.at(c, k) = 0;
+        }
+    difference_form(st, w, true);
+    return d;
+  }
 
  private:
   bool fixed_;
@@ -197,6 +287,20 @@ class MomentMatching final : public Scheme<Dim, Scalar> {
     const auto y = system.solve(std::span<const Scalar>(g));
     for (std::size_t a = 0; a < basis_.size(); ++a)
       out[a] = y[static_cast<Eigen::Index>(a)] / std::pow(in.stencil.h, degree<Dim>(basis_[a]));
+    return d;
+  }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    Diagnostics<Scalar> d;
+    w.reset(basis_.size(), st.size());
+    const MomentSystem<Dim, Scalar> system(st, subset_, tests_, basis_);
+    record(system, d);
+    if (system.singular()) return d;
+    const auto phi = system.weights();
+    for (std::size_t a = 0; a < basis_.size(); ++a) {
+      const Scalar unscale = std::pow(st.h, degree<Dim>(basis_[a]));
+      for (std::size_t k = 0; k < st.size(); ++k)
+        w.at(a, k) = phi(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(k)) / unscale;
+    }
     return d;
   }
 

@@ -66,6 +66,20 @@ typename MomentSystem<Dim, Scalar>::Vector MomentSystem<Dim, Scalar>::solve(std:
   return lu_.solve(b);
 }
 
+template <int Dim, typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> MomentSystem<Dim, Scalar>::weights() const {
+  const auto n = static_cast<Eigen::Index>(basis_.size());
+  const auto m = static_cast<Eigen::Index>(stencil_.size());
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> p = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (subset_ == Subset::same_side && !stencil_.same_side[kk]) continue;
+    for (Eigen::Index t = 0; t < n; ++t)
+      p(t, k) = stencil_.volume[kk] * stencil_.psi(kk, tests_[static_cast<std::size_t>(t)]);
+  }
+  return lu_.solve(p);
+}
+
 template class MomentSystem<1, double>;
 template class MomentSystem<2, double>;
 template class MomentSystem<3, double>;

@@ -31,6 +31,7 @@ void build_stencil(const ParticleSet<Dim, Scalar>& particles, const NeighborList
     out.rho[k] = (particles.positions[j] - xi) / h;
     out.volume[k] = particles.volumes[j];
     out.same_side[k] = particles.sides[j] == out.side_i ? 1 : 0;
+    if (j == i) out.self = k;
   }
   kernel.visit([&](auto k) {
     using Profile = decltype(k);

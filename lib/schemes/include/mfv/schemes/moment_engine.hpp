@@ -64,6 +64,11 @@ class MomentSystem {
   /// ignored). Precondition: !singular().
   Vector solve(std::span<const Scalar> g) const;
 
+  /// The effective weights of the scaled unknowns: y = Phi g with Phi = M^-1 P,
+  /// P[t][k] = V_k psi_t(rho_k) on the subset and 0 elsewhere; n_unknowns x stencil size.
+  /// Precondition: !singular().
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> weights() const;
+
  private:
   const Stencil<Dim, Scalar>& stencil_;
   Subset subset_;

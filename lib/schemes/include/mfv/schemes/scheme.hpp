@@ -61,6 +61,25 @@ struct SchemeInput {
   std::optional<Vec<Dim, Scalar>> prior_gradient;
 };
 
+/// Effective weights of a linear scheme at one particle, in physical units:
+///   D^a f(x_i) ~ sum_k phi(c, k) f(x_{j_k}) + sum_b prior(c, b) g_i[b]
+/// for output c = D^a, stencil entry k, and (dsph only) the prior gradient g_i.
+template <int Dim, typename Scalar>
+struct Weights {
+  std::size_t n_outputs = 0, n_stencil = 0;
+  std::vector<Scalar> phi;    ///< phi[c * n_stencil + k]
+  std::vector<Scalar> prior;  ///< prior[c * Dim + b]; zero for schemes without a prior
+
+  void reset(std::size_t outputs, std::size_t stencil) {
+    n_outputs = outputs;
+    n_stencil = stencil;
+    phi.assign(outputs * stencil, Scalar(0));
+    prior.assign(outputs * static_cast<std::size_t>(Dim), Scalar(0));
+  }
+  Scalar& at(std::size_t c, std::size_t k) { return phi[c * n_stencil + k]; }
+  Scalar at(std::size_t c, std::size_t k) const { return phi[c * n_stencil + k]; }
+};
+
 template <int Dim, typename Scalar>
 class Scheme {
  public:
@@ -79,6 +98,9 @@ class Scheme {
   /// Writes outputs().size() values into out and returns the diagnostics (n_neighbors and
   /// n_same_side are filled in by the caller). Values are unspecified unless status is ok.
   virtual Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const = 0;
+  /// The effective weights at the stencil's particle (same diagnostics as evaluate). Applied
+  /// to a field they give evaluate()'s values up to round-off (the solve order differs).
+  virtual Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& stencil, Weights<Dim, Scalar>& out) const = 0;
 };
 
 /// Built-in scheme names: sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3.

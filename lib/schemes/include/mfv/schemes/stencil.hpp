@@ -23,6 +23,7 @@ struct Stencil {
   int max_order = 0;         ///< kernel derivatives are stored for |t| <= max_order
   int n_terms = 1;           ///< n_taylor_terms(Dim, max_order)
   int side_i = 0;
+  std::size_t self = 0;  ///< entry k with j[k] == i
   std::vector<Index> j;
   std::vector<Vec<Dim, Scalar>> rho;
   std::vector<Scalar> volume;

@@ -1,4 +1,6 @@
-// An independent high-precision twin of the reference library, for tests only.
+// An independent high-precision twin of the reference library: the oracle of the tests and of
+// `mfverify oracle`. Header-only; include it only where it is needed (Boost.Multiprecision is
+// heavy to compile).
 //
 // Independent of the library in every step it can be:
 //  - 50 significant decimal digits (Boost.Multiprecision cpp_bin_float_50);
