@@ -1,9 +1,17 @@
-# The verification runner: library (checks, published values, outputs) and the mfverify CLI.
-add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp)
+# The verification runner: library (suites, checks, references, outputs) and the mfverify CLI.
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp src/classes.cpp src/suite.cpp
+            src/canaries.cpp src/runner.cpp src/references.cpp src/results.cpp src/oracle.cpp)
 add_library(MFVerify::verify ALIAS mfv_verify)
 target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields PRIVATE fmt::fmt mfv_warnings)
+target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields
+                      PRIVATE fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX mfv_warnings)
+target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 
-add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp)
+add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp
+               src/run_command.cpp)
 target_link_libraries(mfverify PRIVATE mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

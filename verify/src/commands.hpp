@@ -42,6 +42,16 @@ struct SeedTablesOptions {
 void register_seed_tables(CLI::App& app, SeedTablesOptions& o);
 int run_seed_tables(const SeedTablesOptions& o);
 
+struct RunOptions {
+  std::string suite, json, junit, rerun;
+  std::vector<std::string> filters;
+  bool quiet = false, dry_run = false;
+};
+void register_run(CLI::App& app, RunOptions& o);  ///< registers run, bless and oracle
+int run_run(const RunOptions& o);
+int run_bless(const RunOptions& o);
+int run_oracle(const RunOptions& o);
+
 /// Parses a number given on the command line at long double precision; InputError naming the
 /// option otherwise.
 long double parse_option_number(const std::string& option, const std::string& text);

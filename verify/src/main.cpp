@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   register_generate(app, generate);
   SeedTablesOptions seed_tables;
   register_seed_tables(app, seed_tables);
+  RunOptions run;
+  register_run(app, run);
 
   try {
     app.parse(argc, argv);
@@ -47,6 +49,9 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "eval") return run_eval(eval);
       if (sub->get_name() == "generate") return run_generate(generate);
       if (sub->get_name() == "seed-tables") return run_seed_tables(seed_tables);
+      if (sub->get_name() == "run") return run_run(run);
+      if (sub->get_name() == "bless") return run_bless(run);
+      if (sub->get_name() == "oracle") return run_oracle(run);
     }
   } catch (const mfv::InputError& e) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());

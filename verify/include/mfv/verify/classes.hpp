@@ -1,0 +1,33 @@
+// Particle classes, computed from the particles, never hand-listed.
+#pragma once
+
+#include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/particle_set.hpp"
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mfv::verify {
+
+/// Disjoint classes, decided in this order of precedence:
+///   interface           the support contains a particle of another side
+///   corner              the support is cut by the domain box in two or more axes
+///   boundary            ... in exactly one axis (a free boundary)
+///   interior-uniform    neither, and the stencil is point-symmetric with equal volumes
+///   interior-perturbed  neither, otherwise
+/// "Cut" means the support ball reaches beyond the domain box: x_a - radius < lo_a or
+/// x_a + radius > hi_a. The domain box is the particles' bounding box.
+enum class ParticleClass { interior_uniform, interior_perturbed, boundary, corner, interface };
+inline constexpr int n_particle_classes = 5;
+
+const char* to_string(ParticleClass c);
+std::optional<ParticleClass> particle_class_from_string(std::string_view s);
+std::vector<ParticleClass> all_particle_classes();
+
+template <int Dim, typename Scalar>
+std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                              Scalar radius);
+
+}  // namespace mfv::verify

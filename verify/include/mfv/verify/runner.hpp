@@ -1,0 +1,58 @@
+// The verification runner: runs a suite's checks and collects one result per check.
+#pragma once
+
+#include "mfv/verify/suite.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+enum class CheckStatus { pass, fail, error };
+const char* to_string(CheckStatus s);
+
+/// One check. Ids are paths: "reproduction/<case>/<kernel>/<scheme>/<class>/<derivative>",
+/// "moments/...", "reference/<case>/<kernel>/<scheme>", "published/<file>/<table>/<row>/<quantity>/<column>",
+/// "canary/<scheme>".
+struct CheckResult {
+  std::string id, type, case_name, kernel, scheme, particle_class, derivative;
+  int dimension = 0;
+  /// Polynomial degree claimed and achieved (-1: none); meaningful for reproduction and moments.
+  int claimed = -1, achieved = -1;
+  bool achieved_is_lower_bound = false;  ///< every tested degree passed ("achieved or more")
+  bool better = false;                   ///< achieved > claimed: reported, not failed
+  CheckStatus status = CheckStatus::pass;
+  double worst_ratio = 0;  ///< largest error / tolerance among the claimed degrees
+  std::size_t n_particles = 0, n_not_evaluated = 0;
+  std::string message;
+};
+
+struct RunOptions {
+  std::vector<std::string> filters;  ///< glob patterns on check ids (any may match); empty: all
+  std::vector<std::string> only;     ///< exact ids to run (rerun of failed checks); empty: all
+};
+
+struct RunResult {
+  std::string suite_name, suite_path, tolerance_source;
+  std::vector<CheckResult> checks;
+  double seconds = 0;
+  std::size_t count(CheckStatus s) const;
+};
+
+/// Runs every selected check of the suite. Bad input met while running (an unreadable particle
+/// file, a missing reference) becomes a check with status error, not an exception.
+RunResult run_suite(const Suite& suite, const RunOptions& options);
+
+/// Recomputes the values of the suite's reference checks and writes them (atomically) to their
+/// files; returns a human-readable diff against the previous files.
+std::string bless_references(const Suite& suite, const RunOptions& options, bool dry_run);
+
+/// Recomputes every stored reference value of the suite with the 50-digit twin and reports how
+/// many significant digits each stored long double holds. Returns the report; min_digits gets the
+/// fewest digits found.
+std::string oracle_report(const Suite& suite, double& min_digits);
+
+/// Exit code for a run: 0 all pass, 1 a check failed, 2 a check could not run (error).
+int exit_code(const RunResult& r);
+
+}  // namespace mfv::verify

@@ -1,0 +1,99 @@
+// Verification suites (TOML): cases, schemes with their claims, checks, tolerance policy.
+// The format is documented in docs/suites.md.
+#pragma once
+
+#include "mfv/verify/classes.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+/// Tolerance of one quantity: tol = cond * eps * (relative * |exact| + absolute * scale), where
+/// scale is the magnitude the quantity is computed from (documented per check in
+/// docs/tolerances.md), cond the particle's condition number and eps that of the scalar.
+struct Tolerance {
+  double relative = 64;
+  double absolute = 64;
+  std::string rationale;
+  std::string measured;
+};
+
+struct TolerancePolicy {
+  std::string source;  ///< file it was read from
+  Tolerance reproduction, moments, reference;
+};
+
+/// Reads a tolerance policy file (reference/tolerances.toml); InputError on any defect.
+TolerancePolicy load_tolerances(const std::string& path);
+
+/// Side 1 where normal . x >= offset, side 0 elsewhere (closed region, as in the seed's eq. 33).
+struct HalfSpace {
+  std::vector<long double> normal;
+  long double offset = 0;
+};
+
+/// A field for reference values: one polynomial everywhere, one per side, or a seed function.
+struct FieldSpec {
+  std::string everywhere;              ///< polynomial text (fields::Polynomial::parse)
+  std::map<int, std::string> by_side;  ///< side -> polynomial text
+  std::string seed_function;           ///< e.g. "eq30"
+  std::string describe() const;
+};
+
+struct CaseSpec {
+  std::string name;
+  long line = 0;
+  int dimension = 0;
+  std::string generator;  ///< lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
+  std::string file;       ///< particle CSV (resolved against the suite's directory)
+  std::vector<int> count;
+  long double dx = 0;
+  long double perturbation = 0;  ///< amplitude in units of dx
+  std::uint64_t seed = 1;
+  long double m = 0, n = 0;      ///< seed-fig2 / seed-fig6 moves
+  std::optional<HalfSpace> interface;
+  std::vector<std::string> kernels;
+  enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
+  long double h_value = 0;
+  std::vector<ParticleClass> classes;  ///< classes to check (default: all)
+
+  /// h for a kernel of the given support (kappa): h, h_over_dx * dx or support_over_dx * dx / kappa.
+  long double h_for(int support) const;
+};
+
+/// A scheme under test. Claims default to the scheme's own (Scheme::claimed_degree).
+struct SchemeSpec {
+  std::string name;
+  long line = 0;
+  std::map<std::string, int> claims;  ///< derivative name ("value", "d_x", ...) -> degree
+  std::optional<bool> piecewise;      ///< claims hold for a different polynomial on each side
+};
+
+struct CheckSpec {
+  std::string type;  ///< reproduction, moments, reference, published, canary
+  long line = 0;
+  std::vector<std::string> cases{"*"}, schemes{"*"};  ///< glob patterns
+  int sample = 4;            ///< moments / reference: particles per class and case
+  std::string file;          ///< reference / published: data file (resolved)
+  std::optional<FieldSpec> field;  ///< reference: the field
+  std::string canary;        ///< canary: the broken scheme
+};
+
+struct Suite {
+  std::string name, description;
+  std::string path;  ///< suite file
+  std::vector<CaseSpec> cases;
+  std::vector<SchemeSpec> schemes;
+  std::vector<CheckSpec> checks;
+  TolerancePolicy tolerances;
+};
+
+/// Reads and validates a suite. Every defect is an InputError "FILE:LINE: WHERE: key 'K': WHAT"
+/// (unknown keys included, with the keys that are allowed).
+Suite load_suite(const std::string& path);
+
+}  // namespace mfv::verify

@@ -1,0 +1,828 @@
+#include "mfv/verify/runner.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/fields/polynomial.hpp"
+#include "mfv/particles/csv.hpp"
+#include "mfv/particles/generators.hpp"
+#include "mfv/verify/canaries.hpp"
+#include "mfv/verify/references.hpp"
+#include "mfv/verify/seed_tables.hpp"
+
+#include "runner_internal.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fnmatch.h>
+#include <limits>
+#include <map>
+#include <set>
+
+namespace mfv::verify {
+
+using S = long double;
+
+const char* to_string(CheckStatus s) {
+  switch (s) {
+    case CheckStatus::pass: return "pass";
+    case CheckStatus::fail: return "fail";
+    case CheckStatus::error: return "error";
+  }
+  return "?";
+}
+
+std::size_t RunResult::count(CheckStatus s) const {
+  return static_cast<std::size_t>(std::count_if(checks.begin(), checks.end(), [&](const CheckResult& c) { return c.status == s; }));
+}
+
+int exit_code(const RunResult& r) {
+  if (r.count(CheckStatus::error) > 0) return 2;
+  return r.count(CheckStatus::fail) > 0 ? 1 : 0;
+}
+
+namespace {
+
+using namespace detail;
+
+std::vector<std::string> split_path(const std::string& id) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto slash = id.find('/', start);
+    parts.push_back(id.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) return parts;
+    start = slash + 1;
+  }
+}
+
+/// Filters are globs per path component ('*' stays inside a component); a filter with fewer
+/// components than the id selects the whole subtree: "reproduction/*/cubic" selects every
+/// reproduction check with the cubic kernel. With prefix_only, only the id's first components
+/// are known (a unit of work): the filter must agree with those it has.
+bool filter_matches(const std::string& filter, const std::vector<std::string>& id, bool prefix_only) {
+  const auto f = split_path(filter);
+  if (!prefix_only && f.size() > id.size()) return false;
+  for (std::size_t k = 0; k < std::min(f.size(), id.size()); ++k)
+    if (!glob(f[k], id[k])) return false;
+  return true;
+}
+
+struct Selection {
+  const RunOptions& options;
+  bool unit(const std::vector<std::string>& prefix) const {
+    std::string joined;
+    for (const auto& p : prefix) joined += (joined.empty() ? "" : "/") + p;
+    if (!options.only.empty() &&
+        std::none_of(options.only.begin(), options.only.end(), [&](const std::string& id) { return id.rfind(joined, 0) == 0; }))
+      return false;
+    if (options.filters.empty()) return true;
+    return std::any_of(options.filters.begin(), options.filters.end(),
+                       [&](const std::string& f) { return filter_matches(f, prefix, true); });
+  }
+  bool result(const std::string& id) const {
+    if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), id) == options.only.end()) return false;
+    const auto parts = split_path(id);
+    return options.filters.empty() || std::any_of(options.filters.begin(), options.filters.end(),
+                                                   [&](const std::string& f) { return filter_matches(f, parts, false); });
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Cases
+
+/// What a scheme claims, per output, after the suite's overrides.
+template <int Dim>
+struct Claims {
+  std::vector<int> degree;  ///< per output, for one polynomial (or per side when piecewise)
+  bool piecewise = false;
+  /// The claim that applies to a class for piecewise test fields: at interface particles only a
+  /// scheme that claims piecewise reproduction promises anything.
+  int for_class(std::size_t output, ParticleClass c) const {
+    return c == ParticleClass::interface && !piecewise ? -1 : degree[output];
+  }
+};
+
+template <int Dim>
+Claims<Dim> claims_of(const Scheme<Dim, S>& scheme, const SchemeSpec* spec) {
+  Claims<Dim> c;
+  const auto outputs = scheme.outputs();
+  for (const auto& a : outputs) c.degree.push_back(scheme.claimed_degree(a));
+  c.piecewise = scheme.piecewise_by_side();
+  if (!spec) return c;
+  for (const auto& [name, degree] : spec->claims) {
+    bool found = false;
+    for (std::size_t o = 0; o < outputs.size(); ++o)
+      if (derivative_name<Dim>(outputs[o]) == name) {
+        c.degree[o] = degree;
+        found = true;
+      }
+    if (!found)
+      throw InputError("scheme '" + spec->name + "': claims: '" + name + "' is not an output of the scheme in " +
+                       std::to_string(Dim) + "D");
+  }
+  if (spec->piecewise) c.piecewise = *spec->piecewise;
+  return c;
+}
+
+/// Weights and diagnostics of a scheme at every particle.
+template <int Dim>
+struct AllWeights {
+  std::vector<Weights<Dim, S>> w;
+  std::vector<Diagnostics<S>> d;
+};
+
+template <int Dim>
+AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, S>& scheme) {
+  AllWeights<Dim> out;
+  out.w.resize(s.particles.size());
+  out.d.resize(s.particles.size());
+  const S cond_max = default_cond_max<S>();
+  const auto n = static_cast<long>(s.particles.size());
+#pragma omp parallel
+  {
+    Stencil<Dim, S> st;
+#pragma omp for schedule(dynamic, 16)
+    for (long ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+      auto d = scheme.weights(st, out.w[i]);
+      d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+      d.n_neighbors = static_cast<int>(st.size());
+      d.n_same_side = st.n_same_side();
+      out.d[i] = d;
+    }
+  }
+  return out;
+}
+
+/// The Taylor monomials m_b(x - centre) = (x - centre)^b / b! at every particle, |b| <= degree.
+template <int Dim>
+std::vector<std::vector<S>> monomial_table(const Setup<Dim>& s, int degree) {
+  const auto basis = taylor_basis<Dim>(degree);
+  std::vector<std::vector<S>> t(basis.size(), std::vector<S>(s.particles.size()));
+  for (std::size_t b = 0; b < basis.size(); ++b)
+    for (std::size_t j = 0; j < s.particles.size(); ++j)
+      t[b][j] = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(s.particles.positions[j] - s.centre));
+  return t;
+}
+
+/// D^a m_b(r) for the scaled monomial m_b = r^b / b!: r^(b-a) / (b-a)! when b >= a, else 0.
+template <int Dim>
+S monomial_derivative(const MultiIndex<Dim>& a, const MultiIndex<Dim>& b, const Vec<Dim, S>& r) {
+  MultiIndex<Dim> d{};
+  for (int c = 0; c < Dim; ++c) {
+    if (b[static_cast<std::size_t>(c)] < a[static_cast<std::size_t>(c)]) return 0;
+    d[static_cast<std::size_t>(c)] = b[static_cast<std::size_t>(c)] - a[static_cast<std::size_t>(c)];
+  }
+  return taylor_monomial<Dim, S>(d, r);
+}
+
+S tolerance(const Tolerance& t, S cond, S exact, S scale) {
+  return cond * std::numeric_limits<S>::epsilon() * (S(t.relative) * std::fabs(exact) + S(t.absolute) * scale);
+}
+
+/// Per (class, output): the lowest failing degree and the worst ratio among claimed degrees.
+struct Tally {
+  int first_failure = std::numeric_limits<int>::max();
+  double worst_ratio = 0;
+  std::size_t particles = 0, not_evaluated = 0;
+  std::string example;  ///< the first failure at the lowest failing degree
+};
+
+template <int Dim>
+void emit_degree_results(const std::string& type, const Setup<Dim>& s, const std::string& scheme_name,
+                         const std::vector<MultiIndex<Dim>>& outputs, const Claims<Dim>& claims,
+                         const std::vector<std::vector<Tally>>& tally, int max_tested, bool class_claims,
+                         const Selection& sel, std::vector<CheckResult>& out) {
+  for (const auto cls : s.spec.classes) {
+    const auto ci = static_cast<std::size_t>(cls);
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      const Tally& t = tally[ci][o];
+      if (t.particles == 0) continue;  // the class does not occur in this case
+      CheckResult r;
+      r.type = type;
+      r.case_name = s.spec.name;
+      r.kernel = s.kernel.name();
+      r.scheme = scheme_name;
+      r.particle_class = to_string(cls);
+      r.derivative = derivative_name<Dim>(outputs[o]);
+      r.dimension = Dim;
+      r.id = unit_id(type, s.spec, r.kernel, scheme_name) + "/" + r.particle_class + "/" + r.derivative;
+      if (!sel.result(r.id)) continue;
+      r.claimed = class_claims ? claims.for_class(o, cls) : claims.degree[o];
+      r.n_particles = t.particles;
+      r.n_not_evaluated = t.not_evaluated;
+      r.worst_ratio = t.worst_ratio;
+      if (t.not_evaluated == t.particles) {
+        r.status = CheckStatus::fail;
+        r.achieved = -1;
+        r.message = fmt::format("no particle of class {} could be evaluated ({} singular or ill-conditioned)",
+                                r.particle_class, t.not_evaluated);
+        out.push_back(r);
+        continue;
+      }
+      r.achieved = t.first_failure == std::numeric_limits<int>::max() ? max_tested : t.first_failure - 1;
+      r.achieved_is_lower_bound = t.first_failure == std::numeric_limits<int>::max();
+      if (r.achieved < r.claimed) {
+        r.status = CheckStatus::fail;
+        r.message = fmt::format("{} {}D {} {}: reproduces degree {}, claims {}: {}", scheme_name, Dim, r.particle_class,
+                                r.derivative, r.achieved < 0 ? std::string("none") : std::to_string(r.achieved),
+                                r.claimed, t.example);
+      } else {
+        r.better = r.achieved > r.claimed;
+      }
+      out.push_back(r);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reproduction: fields m_b(x - centre) restricted to one side, |b| <= claim + 1.
+
+/// What one particle contributes to the tallies of its class.
+struct Outcome {
+  bool evaluated = false;
+  std::vector<int> first_failure;  ///< per output
+  std::vector<double> worst_ratio;
+  std::vector<std::string> example;
+  explicit Outcome(std::size_t n) : first_failure(n, std::numeric_limits<int>::max()), worst_ratio(n, 0), example(n) {}
+};
+
+/// Folds per-particle outcomes into per-class tallies, in particle order (so that the example
+/// kept for a class, the lowest-index particle at the lowest failing degree, does not depend on
+/// the thread count).
+void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>& classes, const std::vector<Index>& which,
+          std::vector<std::vector<Tally>>& tally) {
+  for (std::size_t n = 0; n < which.size(); ++n) {
+    const auto& oc = outcomes[n];
+    auto& tc = tally[static_cast<std::size_t>(classes[which[n]])];
+    for (std::size_t o = 0; o < tc.size(); ++o) {
+      ++tc[o].particles;
+      if (!oc.evaluated) {
+        ++tc[o].not_evaluated;
+        continue;
+      }
+      tc[o].worst_ratio = std::max(tc[o].worst_ratio, oc.worst_ratio[o]);
+      if (oc.first_failure[o] < tc[o].first_failure) {
+        tc[o].first_failure = oc.first_failure[o];
+        tc[o].example = oc.example[o];
+      }
+    }
+  }
+}
+
+template <int Dim>
+void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const AllWeights<Dim>& aw,
+                  const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
+  const auto outputs = scheme.outputs();
+  int max_claim = -1;
+  for (const int d : claims.degree) max_claim = std::max(max_claim, d);
+  const int max_degree = std::min(max_claim + 1, 4);
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto mono = monomial_table(s, max_degree);
+  const auto n_particles = s.particles.size();
+  std::vector<Outcome> outcomes(n_particles, Outcome(outputs.size()));
+#pragma omp parallel for schedule(dynamic, 16)
+  for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Outcome& oc = outcomes[i];
+    const auto& d = aw.d[i];
+    const auto& w = aw.w[i];
+    if (d.status != SolveStatus::ok) continue;
+    oc.evaluated = true;
+    const auto nb = s.neighbors.of(i);
+    const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
+    for (const int side : s.sides_present) {
+      bool touches = false;
+      for (const Index j : nb) touches = touches || s.particles.sides[j] == side;
+      if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
+      const bool own = s.particles.sides[i] == side;
+      for (std::size_t b = 0; b < basis.size(); ++b) {
+        const int p = degree<Dim>(basis[b]);
+        S big = 0;
+        for (const Index j : nb)
+          if (s.particles.sides[j] == side) big = std::max(big, std::fabs(mono[b][j]));
+        for (std::size_t o = 0; o < outputs.size(); ++o) {
+          if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
+          S est = 0;
+          for (std::size_t k = 0; k < nb.size(); ++k)
+            if (s.particles.sides[nb[k]] == side) est += w.at(o, k) * mono[b][nb[k]];
+          if (own && scheme.needs_prior_gradient())
+            for (int a = 0; a < Dim; ++a) {
+              MultiIndex<Dim> e{};
+              e[static_cast<std::size_t>(a)] = 1;
+              est += w.prior[o * Dim + static_cast<std::size_t>(a)] * monomial_derivative<Dim>(e, basis[b], ri);
+            }
+          const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
+          const S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
+          const S allowed = tolerance(tol, d.cond, exact, scale);
+          const S err = std::fabs(est - exact);
+          if (err <= allowed) {
+            if (p <= claims.for_class(o, s.classes[i]))
+              oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
+            continue;
+          }
+          oc.first_failure[o] = p;
+          const std::string field = p == 0 ? "1" : "m_" + derivative_name<Dim>(basis[b]).substr(2);
+          oc.example[o] = fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}",
+                                      i, s.particles.sides[i], field, side, format_significant(est, 10),
+                                      format_significant(exact, 10), format_significant(err, 3), format_significant(allowed, 3));
+        }
+      }
+    }
+  }
+  std::vector<Index> all(n_particles);
+  for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
+  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(outputs.size()));
+  fold(outcomes, s.classes, all, tally);
+  emit_degree_results<Dim>("reproduction", s, scheme.name(), outputs, claims, tally, max_degree, true, sel, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Moment conditions from weights probed through evaluate() (the black-box view).
+
+/// Probes the scheme at particle i through evaluate() (unit field at each stencil entry, unit
+/// prior gradients) and checks the moment conditions of the probed weights.
+template <int Dim>
+Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const Tolerance& tol,
+                       const std::vector<MultiIndex<Dim>>& basis, Index i) {
+  const auto outputs = scheme.outputs();
+  Outcome oc(outputs.size());
+  Stencil<Dim, S> st;
+  build_stencil(s.particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
+  const S cond_max = default_cond_max<S>();
+  const std::size_t m = st.size();
+  std::vector<std::vector<S>> phi(outputs.size(), std::vector<S>(m));
+  std::vector<std::vector<S>> prior(outputs.size(), std::vector<S>(Dim, S(0)));
+  std::vector<S> conds(m);
+  bool ok = true;
+#pragma omp parallel
+  {
+    std::vector<S> field(s.particles.size(), S(0)), values(outputs.size());
+#pragma omp for schedule(static)
+    for (long kk = 0; kk < static_cast<long>(m); ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      field[st.j[k]] = 1;
+      SchemeInput<Dim, S> in{st, field, std::nullopt};
+      if (scheme.needs_prior_gradient()) in.prior_gradient = Vec<Dim, S>::Zero();
+      const auto d = scheme.evaluate(in, values);
+      field[st.j[k]] = 0;
+      if (classify(d.status == SolveStatus::singular, d.cond, cond_max) != SolveStatus::ok || d.status != SolveStatus::ok) {
+#pragma omp atomic write
+        ok = false;
+      }
+      conds[k] = d.cond;
+      for (std::size_t o = 0; o < outputs.size(); ++o) phi[o][k] = values[o];
+    }
+  }
+  if (!ok) return oc;
+  oc.evaluated = true;
+  const S cond = *std::max_element(conds.begin(), conds.end());
+  if (scheme.needs_prior_gradient()) {
+    std::vector<S> field(s.particles.size(), S(0)), values(outputs.size());
+    for (int a = 0; a < Dim; ++a) {
+      Vec<Dim, S> g = Vec<Dim, S>::Zero();
+      g[a] = 1;
+      SchemeInput<Dim, S> in{st, field, g};
+      scheme.evaluate(in, values);
+      for (std::size_t o = 0; o < outputs.size(); ++o) prior[o][static_cast<std::size_t>(a)] = values[o];
+    }
+  }
+  // sum_k phi_k^a m_b(r_k) (+ prior . grad m_b(0)) = delta_ab: per side for piecewise schemes,
+  // over the whole stencil otherwise.
+  constexpr int everywhere = std::numeric_limits<int>::min();
+  std::vector<int> sides;
+  if (claims.piecewise) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const int sd = s.particles.sides[st.j[k]];
+      if (std::find(sides.begin(), sides.end(), sd) == sides.end()) sides.push_back(sd);
+    }
+  } else {
+    sides.push_back(everywhere);
+  }
+  for (const int side : sides) {
+    const bool own = side == everywhere || side == st.side_i;
+    for (std::size_t b = 0; b < basis.size(); ++b) {
+      const int p = degree<Dim>(basis[b]);
+      for (std::size_t o = 0; o < outputs.size(); ++o) {
+        if (p >= oc.first_failure[o]) continue;
+        // Round-off scale: every weight carries an error of order cond eps max_k |phi_k|, so the
+        // sum's error is bounded by cond eps (sum_k |phi_k|) max_k |m_b(r_k)|.
+        S sum = 0, weight_sum = 0, biggest = 0;
+        for (std::size_t k = 0; k < m; ++k) {
+          if (side != everywhere && s.particles.sides[st.j[k]] != side) continue;
+          const S mono = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(st.rho[k] * st.h));
+          sum += phi[o][k] * mono;
+          weight_sum += std::fabs(phi[o][k]);
+          biggest = std::max(biggest, std::fabs(mono));
+        }
+        S mag = weight_sum * biggest;
+        if (own && p == 1) {
+          int axis = 0;
+          while (basis[b][static_cast<std::size_t>(axis)] == 0) ++axis;
+          sum += prior[o][static_cast<std::size_t>(axis)];
+          mag += std::fabs(prior[o][static_cast<std::size_t>(axis)]);
+        }
+        const S expected = own && basis[b] == outputs[o] ? S(1) : S(0);
+        const S allowed = tolerance(tol, cond, expected, mag);
+        const S err = std::fabs(sum - expected);
+        if (err <= allowed) {
+          if (p <= claims.degree[o]) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
+          continue;
+        }
+        oc.first_failure[o] = p;
+        oc.example[o] = fmt::format("particle {}: sum_j phi_j^{} m_{}(r_ij){} = {}, expected {} (tolerance {})", i,
+                                    derivative_name<Dim>(outputs[o]), derivative_name<Dim>(basis[b]),
+                                    side == everywhere ? "" : " over side " + std::to_string(side), format_significant(sum, 10),
+                                    format_significant(expected, 3), format_significant(allowed, 3));
+      }
+    }
+  }
+  return oc;
+}
+
+template <int Dim>
+void moments(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, int sample, const Tolerance& tol,
+             const Selection& sel, std::vector<CheckResult>& out) {
+  const auto outputs = scheme.outputs();
+  int max_claim = -1;
+  for (const int d : claims.degree) max_claim = std::max(max_claim, d);
+  const auto basis = taylor_basis<Dim>(std::min(max_claim + 1, 4));
+  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(outputs.size()));
+  // Per class: the evenly spaced sample first, then the other members, until `sample` particles
+  // could be evaluated (a corner particle may be singular for a high order where its neighbour
+  // is not); a class none of whose particles can be evaluated is reported as such.
+  for (const auto cls : s.spec.classes) {
+    std::vector<Index> members;
+    for (std::size_t i = 0; i < s.classes.size(); ++i)
+      if (s.classes[i] == cls) members.push_back(static_cast<Index>(i));
+    if (members.empty()) continue;
+    std::vector<Index> order = sample_particles_of(members, static_cast<std::size_t>(sample));
+    for (const Index i : members)
+      if (std::find(order.begin(), order.end(), i) == order.end()) order.push_back(i);
+    std::vector<Outcome> got;
+    std::vector<Index> which;
+    int evaluated = 0;
+    for (const Index i : order) {
+      got.push_back(moment_outcome<Dim>(s, scheme, claims, tol, basis, i));
+      which.push_back(i);
+      if (got.back().evaluated && ++evaluated == sample) break;
+    }
+    if (evaluated > 0) {  // only evaluated particles count: the others were skipped, not tested
+      std::vector<Outcome> kept;
+      std::vector<Index> kept_which;
+      for (std::size_t n = 0; n < got.size(); ++n)
+        if (got[n].evaluated) {
+          kept.push_back(got[n]);
+          kept_which.push_back(which[n]);
+        }
+      fold(kept, s.classes, kept_which, tally);
+    } else {
+      fold(got, s.classes, which, tally);
+    }
+  }
+  emit_degree_results<Dim>("moments", s, scheme.name(), outputs, claims, tally, static_cast<int>(std::min(max_claim + 1, 4)), false, sel, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reference values.
+
+/// Computes the reference entries of one (case, kernel, scheme).
+template <int Dim>
+std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const CheckSpec& check,
+                                              const Tolerance& tol) {
+  auto particles = s.particles;
+  sample_field(particles, "f", reference_field<Dim>(*check.field), true);
+  const auto outputs = scheme.outputs();
+  EvaluationRequest req;
+  req.targets = sample_particles(s, check.sample);
+  const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.h, req, default_cond_max<S>());
+  std::vector<ReferenceEntry> out;
+  Stencil<Dim, S> st;
+  Weights<Dim, S> w;
+  const auto& f = particles.field("f");
+  const auto prior_names = prior_gradient_columns<Dim>("f");
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const Index i = ev.targets[t];
+    build_stencil(particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
+    scheme.weights(st, w);
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      ReferenceEntry e;
+      e.id = unit_id("reference", s.spec, s.kernel.name(), scheme.name()) + "/particle-" + std::to_string(i) + "/" +
+             derivative_name<Dim>(outputs[o]);
+      e.case_name = s.spec.name;
+      e.kernel = s.kernel.name();
+      e.scheme = scheme.name();
+      e.output = derivative_name<Dim>(outputs[o]);
+      e.particle = static_cast<long>(i);
+      e.h = s.h;
+      e.status = to_string(ev.diagnostics[t].status);
+      e.cond = ev.diagnostics[t].cond;
+      e.value = ev.value(t, o);
+      if (ev.diagnostics[t].status == SolveStatus::ok) {
+        // Round-off scale (sum_k |phi_k|) max_k |f_k| (+ the prior terms): see docs/tolerances.md.
+        S weight_sum = 0, biggest = 0, mag = 0;
+        for (std::size_t k = 0; k < st.size(); ++k) {
+          weight_sum += std::fabs(w.at(o, k));
+          biggest = std::max(biggest, std::fabs(f[st.j[k]]));
+        }
+        mag = weight_sum * biggest;
+        for (int a = 0; a < Dim; ++a)
+          mag += std::fabs(w.prior[o * Dim + static_cast<std::size_t>(a)] * particles.field(prior_names[static_cast<std::size_t>(a)])[i]);
+        e.tolerance = tolerance(tol, e.cond, e.value, mag);
+      }
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Driver.
+
+struct Context {
+  const Suite& suite;
+  const Selection& sel;
+  RunResult& result;
+  /// Reference entries computed, per reference file.
+  std::map<std::string, std::vector<ReferenceEntry>> computed_refs;
+  /// Per canary: the cases it ran on, and the failures the reproduction check found.
+  std::map<std::string, int> canary_runs;
+  std::map<std::string, std::vector<std::string>> canary_failures;
+};
+
+const SchemeSpec* find_scheme_spec(const Suite& suite, const std::string& name) {
+  for (const auto& s : suite.schemes)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+CheckResult error_result(const std::string& id, const std::string& type, const std::string& message) {
+  CheckResult r;
+  r.id = id;
+  r.type = type;
+  r.status = CheckStatus::error;
+  r.message = message;
+  return r;
+}
+
+template <int Dim>
+void run_case(const CaseSpec& spec, Context& ctx) {
+  const auto particles = case_particles<Dim>(spec);
+  for (const auto& kernel_name : spec.kernels) {
+    std::optional<Setup<Dim>> setup;
+    for (const auto& check : ctx.suite.checks) {
+      if (check.type == "published") continue;
+      if (!any_glob(check.cases, spec.name)) continue;
+      std::vector<std::string> names;
+      if (check.type == "canary") names.push_back(check.canary);
+      else
+        for (const auto& sc : ctx.suite.schemes)
+          if (any_glob(check.schemes, sc.name)) names.push_back(sc.name);
+      for (const auto& name : names) {
+        const std::string type = check.type == "canary" ? "canary" : check.type;
+        if (!ctx.sel.unit({type == "canary" ? "reproduction" : type, spec.name, kernel_name, name}) &&
+            !(type == "canary" && ctx.sel.unit({"canary", name})))
+          continue;
+        const auto scheme = scheme_by_name<Dim>(name);
+        const auto kernel = Kernel::from_name(kernel_name);
+        if (scheme->kernel_order() > kernel.smoothness()) continue;  // not applicable (refused)
+        if (!setup) setup.emplace(make_setup<Dim>(spec, particles, kernel_name));
+        const Claims<Dim> claims = claims_of<Dim>(*scheme, find_scheme_spec(ctx.suite, name));
+        if (check.type == "reproduction" || check.type == "canary") {
+          const auto aw = all_weights(*setup, *scheme);
+          if (check.type == "reproduction") {
+            reproduction(*setup, *scheme, claims, aw, ctx.suite.tolerances.reproduction, ctx.sel, ctx.result.checks);
+          } else {
+            std::vector<CheckResult> caught;
+            const RunOptions all;
+            const Selection everything{all};
+            reproduction(*setup, *scheme, claims, aw, ctx.suite.tolerances.reproduction, everything, caught);
+            ++ctx.canary_runs[name];
+            for (const auto& r : caught)
+              if (r.status == CheckStatus::fail) ctx.canary_failures[name].push_back(r.message);
+          }
+        } else if (check.type == "moments") {
+          moments(*setup, *scheme, claims, check.sample, ctx.suite.tolerances.moments, ctx.sel, ctx.result.checks);
+        } else if (check.type == "reference") {
+          const std::string uid = unit_id("reference", spec, kernel_name, name);
+          if (!ctx.sel.result(uid)) continue;
+          auto entries = reference_entries(*setup, *scheme, check, ctx.suite.tolerances.reference);
+          auto& bucket = ctx.computed_refs[check.file];
+          bucket.insert(bucket.end(), entries.begin(), entries.end());
+        }
+      }
+    }
+  }
+}
+
+void run_cases(Context& ctx) {
+  for (const auto& spec : ctx.suite.cases) {
+    try {
+      switch (case_dimension(spec)) {
+        case 1: run_case<1>(spec, ctx); break;
+        case 2: run_case<2>(spec, ctx); break;
+        default: run_case<3>(spec, ctx); break;
+      }
+    } catch (const std::exception& e) {
+      ctx.result.checks.push_back(error_result("case/" + spec.name, "case", e.what()));
+    }
+  }
+}
+
+struct ReferenceCheckFile {
+  std::string file;
+};
+
+/// The distinct reference files of a suite, in the order of their first check.
+std::vector<std::string> reference_files(const Suite& suite) {
+  std::vector<std::string> files;
+  for (const auto& check : suite.checks)
+    if (check.type == "reference" && std::find(files.begin(), files.end(), check.file) == files.end())
+      files.push_back(check.file);
+  return files;
+}
+
+void compare_references(Context& ctx) {
+  for (const auto& file : reference_files(ctx.suite)) {
+    const ReferenceCheckFile check{file};
+    const auto it = ctx.computed_refs.find(check.file);
+    if (it == ctx.computed_refs.end()) continue;
+    ReferenceFile stored;
+    try {
+      stored = read_reference_file(check.file);
+    } catch (const InputError& e) {
+      ctx.result.checks.push_back(error_result("reference/" + std::filesystem::path(check.file).stem().string(), "reference",
+                                               std::string(e.what()) + " (write it with: mfverify bless)"));
+      continue;
+    }
+    std::map<std::string, const ReferenceEntry*> by_id;
+    for (const auto& e : stored.entries) by_id[e.id] = &e;
+    const S eps_ratio = std::max(S(1), std::numeric_limits<S>::epsilon() / stored.epsilon);
+    // One check per (case, kernel, scheme) unit.
+    std::map<std::string, CheckResult> units;
+    for (const auto& e : it->second) {
+      const std::string uid = e.id.substr(0, e.id.find("/particle-"));
+      auto& r = units[uid];
+      if (r.id.empty()) {
+        r.id = uid;
+        r.type = "reference";
+      }
+      ++r.n_particles;
+      const auto found = by_id.find(e.id);
+      if (found == by_id.end()) {
+        r.status = CheckStatus::error;
+        if (r.message.empty()) r.message = "no stored reference for " + e.id + " in " + check.file + " (run mfverify bless)";
+        continue;
+      }
+      const ReferenceEntry& ref = *found->second;
+      if (ref.status != e.status) {
+        r.status = CheckStatus::fail;
+        if (r.message.empty()) r.message = e.id + ": stored status " + ref.status + ", computed " + e.status;
+        continue;
+      }
+      if (e.status != "ok") continue;
+      const S allowed = ref.tolerance * eps_ratio;
+      const S diff = std::fabs(e.value - ref.value);
+      r.worst_ratio = std::max(r.worst_ratio, static_cast<double>(allowed > 0 ? diff / allowed : (diff > 0 ? 1e300 : 0)));
+      if (diff > allowed) {
+        if (r.status == CheckStatus::pass) r.status = CheckStatus::fail;
+        if (r.message.empty())
+          r.message = fmt::format("{}: stored {}, computed {}, difference {}, tolerance {}", e.id, format_roundtrip(ref.value),
+                                  format_roundtrip(e.value), format_significant(diff, 3), format_significant(allowed, 3));
+      }
+    }
+    // Stored entries the suite no longer computes.
+    std::set<std::string> computed_ids;
+    for (const auto& e : it->second) computed_ids.insert(e.id);
+    for (const auto& e : stored.entries) {
+      const std::string uid = e.id.substr(0, e.id.find("/particle-"));
+      if (computed_ids.count(e.id) || !ctx.sel.result(uid)) continue;
+      auto& r = units[uid];
+      if (r.id.empty()) {
+        r.id = uid;
+        r.type = "reference";
+      }
+      // The unit ran but no longer produces this value (a lost output): a failure, not bad input.
+      if (r.status == CheckStatus::pass) r.status = CheckStatus::fail;
+      if (r.message.empty()) r.message = "stored reference " + e.id + " is no longer computed (a changed scheme or suite; if intended, run mfverify bless)";
+    }
+    for (auto& [uid, r] : units) {
+      const auto parts = split_path(uid);  // reference/<case>/<kernel>/<scheme>
+      if (parts.size() == 4) {
+        r.case_name = parts[1];
+        r.kernel = parts[2];
+        r.scheme = parts[3];
+      }
+      ctx.result.checks.push_back(r);
+    }
+  }
+}
+
+void run_published(Context& ctx) {
+  for (const auto& check : ctx.suite.checks) {
+    if (check.type != "published") continue;
+    const std::string stem = std::filesystem::path(check.file).stem().string();
+    if (!ctx.sel.unit({"published", stem})) continue;
+    try {
+      for (const auto& c : reproduce_seed_tables(load_published(check.file))) {
+        const auto& p = c.published;
+        CheckResult r;
+        r.type = "published";
+        r.id = fmt::format("published/{}/table{}/{}/{}/{}", stem, p.table, p.row, p.quantity, p.column);
+        if (!ctx.sel.result(r.id)) continue;
+        r.scheme = p.column;
+        r.status = c.match ? CheckStatus::pass : CheckStatus::fail;
+        r.worst_ratio = static_cast<double>(std::fabs(c.computed - p.value) / half_unit(p));
+        r.message = fmt::format("printed {}, computed {}{}", p.text, format_roundtrip(c.computed),
+                                c.tie ? " (an exact rounding tie)" : "");
+        ctx.result.checks.push_back(r);
+      }
+    } catch (const InputError& e) {
+      ctx.result.checks.push_back(error_result("published/" + stem, "published", e.what()));
+    }
+  }
+}
+
+void finish_canaries(Context& ctx) {
+  for (const auto& check : ctx.suite.checks) {
+    if (check.type != "canary") continue;
+    CheckResult r;
+    r.type = "canary";
+    r.scheme = check.canary;
+    r.id = "canary/" + check.canary;
+    if (!ctx.sel.result(r.id)) continue;
+    const int runs = ctx.canary_runs[check.canary];
+    const auto& caught = ctx.canary_failures[check.canary];
+    if (runs == 0) {
+      r.status = CheckStatus::error;
+      r.message = "the canary ran on no case (check its cases and kernels)";
+    } else if (caught.empty()) {
+      r.status = CheckStatus::fail;
+      r.message = "the broken scheme " + check.canary + " was NOT caught by the reproduction check";
+    } else {
+      r.message = fmt::format("caught ({} failing checks), e.g. {}", caught.size(), caught.front());
+    }
+    ctx.result.checks.push_back(r);
+  }
+}
+
+}  // namespace
+
+RunResult run_suite(const Suite& suite, const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult result;
+  result.suite_name = suite.name;
+  result.suite_path = suite.path;
+  result.tolerance_source = suite.tolerances.source;
+  const Selection sel{options};
+  Context ctx{suite, sel, result, {}, {}, {}};
+  run_cases(ctx);
+  compare_references(ctx);
+  run_published(ctx);
+  finish_canaries(ctx);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+std::string bless_references(const Suite& suite, const RunOptions& options, bool dry_run) {
+  RunResult result;
+  const Selection sel{options};
+  Context ctx{suite, sel, result, {}, {}, {}};
+  run_cases(ctx);
+  std::string report;
+  for (const auto& r : result.checks)
+    if (r.status == CheckStatus::error) throw InputError(r.id + ": " + r.message);
+  for (const auto& file : reference_files(suite)) {
+    const ReferenceCheckFile check{file};
+    const auto it = ctx.computed_refs.find(check.file);
+    if (it == ctx.computed_refs.end()) continue;
+    ReferenceFile fresh = make_reference_file(it->second, suite);
+    std::optional<ReferenceFile> old;
+    std::error_code ec;
+    if (std::filesystem::exists(check.file, ec)) {
+      try {
+        old = read_reference_file(check.file);
+      } catch (const InputError& e) {
+        report += std::string("previous file unreadable (") + e.what() + "), replacing it\n";
+      }
+    }
+    // Keep entries of units not selected this time.
+    if (old && (!options.filters.empty() || !options.only.empty())) {
+      std::set<std::string> ids;
+      for (const auto& e : fresh.entries) ids.insert(e.id);
+      for (const auto& e : old->entries)
+        if (!ids.count(e.id) && !sel.result(e.id.substr(0, e.id.find("/particle-")))) fresh.entries.push_back(e);
+      std::sort(fresh.entries.begin(), fresh.entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+    }
+    report += diff_reference_files(old, fresh, check.file);
+    if (!dry_run) write_reference_file(check.file, fresh);
+  }
+  return report;
+}
+
+}  // namespace mfv::verify

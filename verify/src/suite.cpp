@@ -1,0 +1,416 @@
+#include "mfv/verify/suite.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace mfv::verify {
+
+namespace {
+
+/// Reads the keys of one TOML table with type checks and positions, and refuses unknown keys.
+class Reader {
+ public:
+  Reader(const toml::table& t, const std::string& file, const std::vector<std::string>& lines, std::string where)
+      : t_(t), file_(file), lines_(lines), where_(std::move(where)) {}
+
+  long line() const { return static_cast<long>(t_.source().begin.line); }
+  bool has(const std::string& key) const { return t_.contains(key); }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    const toml::node* n = t_.get(key);
+    const long ln = n ? static_cast<long>(n->source().begin.line) : line();
+    throw InputError::at(file_, ln, "", where_ + (key.empty() ? "" : ": key '" + key + "'") + ": " + what);
+  }
+
+  const toml::node* node(const std::string& key) {
+    used_.insert(key);
+    return t_.get(key);
+  }
+
+  std::optional<std::string> string(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(key, "expected a string");
+    return std::string(*n->value<std::string_view>());
+  }
+  std::string required_string(const std::string& key) {
+    auto s = string(key);
+    if (!s) fail(key, "missing (required)");
+    return *s;
+  }
+  std::optional<long> integer(const std::string& key, long lo, long hi) {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_integer()) fail(key, "expected an integer");
+    const long v = static_cast<long>(*n->value<std::int64_t>());
+    if (v < lo || v > hi) fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    return v;
+  }
+  std::optional<bool> boolean(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(key, "expected true or false");
+    return *n->value<bool>();
+  }
+  /// A number at full long double precision: re-read from the file's text (toml++ stores floats
+  /// as double, which would turn 0.1 into 0.1000000000000000055511).
+  long double number_of(const toml::node& n, const std::string& key) const {
+    if (!n.is_number()) fail(key, "expected a number");
+    const auto& src = n.source();
+    if (src.begin.line == src.end.line && src.begin.line >= 1 && src.begin.line <= lines_.size()) {
+      const std::string& text = lines_[src.begin.line - 1];
+      const std::size_t b = src.begin.column - 1, e = std::min<std::size_t>(src.end.column - 1, text.size());
+      if (b < e) {
+        std::string token;
+        for (const char c : text.substr(b, e - b))
+          if (c != '_') token += c;
+        if (const auto v = parse_number<long double>(trim(token))) return *v;
+      }
+    }
+    const double v = n.is_integer() ? static_cast<double>(*n.value<std::int64_t>()) : *n.value<double>();
+    if (!std::isfinite(v)) fail(key, "expected a finite number");
+    return v;
+  }
+  std::optional<long double> number(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return std::nullopt;
+    return number_of(*n, key);
+  }
+  std::vector<std::string> strings(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return {};
+    if (n->is_string()) return {std::string(*n->value<std::string_view>())};
+    if (!n->is_array()) fail(key, "expected a string or an array of strings");
+    std::vector<std::string> out;
+    for (const auto& e : *n->as_array()) {
+      if (!e.is_string()) fail(key, "expected an array of strings");
+      out.emplace_back(*e.value<std::string_view>());
+    }
+    return out;
+  }
+  std::vector<long double> numbers(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return {};
+    if (n->is_number()) return {number_of(*n, key)};
+    if (!n->is_array()) fail(key, "expected a number or an array of numbers");
+    std::vector<long double> out;
+    for (const auto& e : *n->as_array()) out.push_back(number_of(e, key));
+    return out;
+  }
+  const toml::table* table(const std::string& key) {
+    const auto* n = node(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(key, "expected a table");
+    return n->as_table();
+  }
+  /// Refuses every key that was not read.
+  void finish(const std::vector<std::string>& allowed) const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (used_.count(key)) continue;
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError::at(file_, static_cast<long>(v.source().begin.line), "",
+                           where_ + ": unknown key '" + key + "' (allowed: " + list + ")");
+    }
+  }
+  const std::string& where() const { return where_; }
+  const std::string& file() const { return file_; }
+  const std::vector<std::string>& lines() const { return lines_; }
+
+ private:
+  const toml::table& t_;
+  const std::string& file_;
+  const std::vector<std::string>& lines_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string l;
+  while (std::getline(in, l)) lines.push_back(l);
+  return lines;
+}
+
+toml::table parse_toml(const std::string& path, const std::string& text) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError::at(path, static_cast<long>(e.source().begin.line), "",
+                         "TOML syntax error: " + std::string(e.description()));
+  }
+}
+
+std::string resolve(const std::string& base_dir, const std::string& p) {
+  const std::filesystem::path path(p);
+  return path.is_absolute() ? p : (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+bool valid_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) return false;
+  return true;
+}
+
+Tolerance read_tolerance(Reader& r) {
+  Tolerance t;
+  t.relative = static_cast<double>(r.number("relative").value_or(t.relative));
+  t.absolute = static_cast<double>(r.number("absolute").value_or(t.absolute));
+  if (!(t.relative >= 0) || !(t.absolute >= 0)) r.fail("", "relative and absolute must be non-negative");
+  t.rationale = r.required_string("rationale");
+  t.measured = r.string("measured").value_or("");
+  r.finish({"relative", "absolute", "rationale", "measured"});
+  return t;
+}
+
+CaseSpec read_case(Reader& r, const std::string& dir) {
+  CaseSpec c;
+  c.line = r.line();
+  c.name = r.required_string("name");
+  if (!valid_name(c.name)) r.fail("name", "expected letters, digits, '-', '_' or '.'");
+  const auto generator = r.string("generator");
+  const auto file = r.string("file");
+  if (generator.has_value() == file.has_value()) r.fail(generator ? "file" : "generator", "give exactly one of 'generator' and 'file'");
+  if (file) {
+    c.file = resolve(dir, *file);
+    std::error_code ec;
+    if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
+  } else {
+    c.generator = *generator;
+    static const std::set<std::string> known{"lattice", "seed-fig2", "seed-fig4", "seed-fig5", "seed-fig6", "seed-fig8"};
+    if (!known.count(c.generator))
+      r.fail("generator", "unknown generator '" + c.generator + "' (known: lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8)");
+  }
+  if (c.generator == "lattice") {
+    c.dimension = static_cast<int>(r.integer("dimension", 1, 3).value_or(0));
+    if (c.dimension == 0) r.fail("dimension", "missing (required for a lattice)");
+    const auto counts = r.numbers("count");
+    if (counts.size() != 1 && counts.size() != static_cast<std::size_t>(c.dimension))
+      r.fail("count", "expected 1 or " + std::to_string(c.dimension) + " particle counts");
+    for (int a = 0; a < c.dimension; ++a) {
+      const long double v = counts[counts.size() == 1 ? 0 : static_cast<std::size_t>(a)];
+      if (v != std::floor(v) || v < 2 || v > 1000) r.fail("count", "expected integers between 2 and 1000");
+      c.count.push_back(static_cast<int>(v));
+    }
+    c.dx = r.number("dx").value_or(0);
+    if (!(c.dx > 0)) r.fail("dx", "expected a positive spacing (required for a lattice)");
+    c.perturbation = r.number("perturbation").value_or(0);
+    if (!(c.perturbation >= 0) || c.perturbation >= 0.5L) r.fail("perturbation", "expected a fraction of dx in [0, 0.5)");
+    c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long>::max()).value_or(1));
+    if (const auto* t = r.table("interface")) {
+      Reader ir(*t, r.file(), r.lines(), r.where() + ": interface");
+      const auto type = ir.string("type").value_or("halfspace");
+      if (type != "halfspace") ir.fail("type", "only 'halfspace' is supported here (other shapes: issue 4)");
+      HalfSpace hs;
+      hs.normal = ir.numbers("normal");
+      if (hs.normal.size() != static_cast<std::size_t>(c.dimension)) ir.fail("normal", "expected " + std::to_string(c.dimension) + " components");
+      hs.offset = ir.number("offset").value_or(0);
+      ir.finish({"type", "normal", "offset"});
+      c.interface = hs;
+    }
+  } else if (!c.generator.empty()) {
+    c.dimension = c.generator == "seed-fig8" ? 2 : 1;
+    c.m = r.number("m").value_or(0);
+    c.n = r.number("n").value_or(0);
+  } else {
+    c.dimension = 0;  // from the file's header, when it is read
+  }
+  c.kernels = r.strings("kernels");
+  if (c.kernels.empty()) r.fail("kernels", "missing (required): an array of kernel names");
+  for (const auto& k : c.kernels) {
+    try {
+      Kernel::from_name(k);
+    } catch (const InputError& e) {
+      r.fail("kernels", e.what());
+    }
+  }
+  int rules = 0;
+  if (const auto h = r.number("h")) {
+    c.h_rule = CaseSpec::HRule::absolute;
+    c.h_value = *h;
+    ++rules;
+  }
+  if (const auto h = r.number("h_over_dx")) {
+    c.h_rule = CaseSpec::HRule::over_dx;
+    c.h_value = *h;
+    ++rules;
+  }
+  if (const auto h = r.number("support_over_dx")) {
+    c.h_rule = CaseSpec::HRule::support_over_dx;
+    c.h_value = *h;
+    ++rules;
+  }
+  if (rules != 1) r.fail("h", "give exactly one of 'h', 'h_over_dx', 'support_over_dx'");
+  if (!(c.h_value > 0)) r.fail("h", "must be positive");
+  if (c.h_rule != CaseSpec::HRule::absolute && c.generator != "lattice")
+    r.fail("h_over_dx", "'h_over_dx' and 'support_over_dx' need a lattice (dx); give 'h'");
+  for (const auto& name : r.strings("classes")) {
+    const auto cls = particle_class_from_string(name);
+    if (!cls) r.fail("classes", "unknown class '" + name + "' (known: interior-uniform, interior-perturbed, boundary, corner, interface)");
+    c.classes.push_back(*cls);
+  }
+  if (c.classes.empty()) c.classes = all_particle_classes();
+  r.finish({"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed", "interface", "m", "n",
+            "kernels", "h", "h_over_dx", "support_over_dx", "classes"});
+  return c;
+}
+
+SchemeSpec read_scheme(Reader& r) {
+  SchemeSpec s;
+  s.line = r.line();
+  s.name = r.required_string("name");
+  const auto names = scheme_names();
+  if (std::find(names.begin(), names.end(), s.name) == names.end()) {
+    try {
+      make_scheme<1, long double>(s.name);
+    } catch (const InputError& e) {
+      r.fail("name", e.what());
+    }
+  }
+  if (const auto* t = r.table("claims")) {
+    for (const auto& [k, v] : *t) {
+      if (!v.is_integer() || *v.value<std::int64_t>() < -1 || *v.value<std::int64_t>() > 3)
+        r.fail("claims", "claim for '" + std::string(k.str()) + "' must be an integer degree from -1 (none) to 3");
+      s.claims[std::string(k.str())] = static_cast<int>(*v.value<std::int64_t>());
+    }
+  }
+  s.piecewise = r.boolean("piecewise");
+  r.finish({"name", "claims", "piecewise"});
+  return s;
+}
+
+FieldSpec read_field(Reader& r) {
+  FieldSpec f;
+  const auto* n = r.node("field");
+  if (n->is_string()) {
+    const std::string s(*n->value<std::string_view>());
+    if (s.rfind("eq", 0) == 0) f.seed_function = s;
+    else f.everywhere = s;
+    return f;
+  }
+  if (!n->is_table()) r.fail("field", "expected a polynomial, a seed function name or a table side -> polynomial");
+  for (const auto& [k, v] : *n->as_table()) {
+    const auto side = parse_integer(k.str());
+    if (!side || !v.is_string()) r.fail("field", "expected entries \"SIDE\" = \"POLYNOMIAL\"");
+    f.by_side[static_cast<int>(*side)] = std::string(*v.value<std::string_view>());
+  }
+  return f;
+}
+
+CheckSpec read_check(Reader& r, const std::string& dir) {
+  CheckSpec c;
+  c.line = r.line();
+  c.type = r.required_string("type");
+  static const std::set<std::string> types{"reproduction", "moments", "reference", "published", "canary"};
+  if (!types.count(c.type)) r.fail("type", "unknown check type '" + c.type + "' (known: reproduction, moments, reference, published, canary)");
+  if (r.has("cases")) c.cases = r.strings("cases");
+  if (r.has("schemes")) c.schemes = r.strings("schemes");
+  c.sample = static_cast<int>(r.integer("sample", 1, 1000).value_or(c.sample));
+  if (const auto f = r.string("file")) c.file = resolve(dir, *f);
+  if ((c.type == "reference" || c.type == "published") && c.file.empty()) r.fail("file", "missing (required for a " + c.type + " check)");
+  if (c.type == "published") {
+    std::error_code ec;
+    if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
+  }
+  if (r.has("field")) c.field = read_field(r);
+  if (c.type == "reference" && !c.field) r.fail("field", "missing (required for a reference check)");
+  c.canary = r.string("canary").value_or("");
+  if (c.type == "canary" && c.canary.empty()) r.fail("canary", "missing: the name of the broken scheme");
+  r.finish({"type", "cases", "schemes", "sample", "file", "field", "canary"});
+  return c;
+}
+
+template <typename F>
+void for_each_table(Reader& top, const std::string& key, const std::string& what, F&& f) {
+  const auto* n = top.node(key);
+  if (!n) return;
+  if (!n->is_array_of_tables()) top.fail(key, "expected [[" + key + "]] tables");
+  int idx = 0;
+  for (const auto& e : *n->as_array()) f(*e.as_table(), what + " " + std::to_string(++idx));
+}
+
+}  // namespace
+
+std::string FieldSpec::describe() const {
+  if (!seed_function.empty()) return seed_function;
+  if (!everywhere.empty()) return everywhere;
+  std::string s;
+  for (const auto& [side, p] : by_side) s += (s.empty() ? "" : "; ") + ("side " + std::to_string(side) + ": " + p);
+  return s;
+}
+
+long double CaseSpec::h_for(int support) const {
+  switch (h_rule) {
+    case HRule::absolute: return h_value;
+    case HRule::over_dx: return h_value * dx;
+    case HRule::support_over_dx: return h_value * dx / static_cast<long double>(support);
+  }
+  return h_value;
+}
+
+TolerancePolicy load_tolerances(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto lines = split_lines(text);
+  const auto t = parse_toml(path, text);
+  Reader r(t, path, lines, "tolerance policy");
+  TolerancePolicy p;
+  p.source = path;
+  const auto quantity = [&](const std::string& key, Tolerance& out) {
+    const auto* tab = r.table(key);
+    if (!tab) r.fail(key, "missing [" + key + "] table");
+    Reader q(*tab, path, lines, "tolerance policy: [" + key + "]");
+    out = read_tolerance(q);
+  };
+  quantity("reproduction", p.reproduction);
+  quantity("moments", p.moments);
+  quantity("reference", p.reference);
+  r.finish({"reproduction", "moments", "reference"});
+  return p;
+}
+
+Suite load_suite(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto lines = split_lines(text);
+  const auto t = parse_toml(path, text);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  Reader top(t, path, lines, "suite");
+  Suite s;
+  s.path = path;
+  s.name = top.required_string("name");
+  s.description = top.string("description").value_or("");
+  s.tolerances = load_tolerances(resolve(dir, top.required_string("tolerances")));
+  std::set<std::string> case_names;
+  for_each_table(top, "case", "case", [&](const toml::table& tab, const std::string& what) {
+    const std::string name = tab.contains("name") && tab.get("name")->is_string()
+                                 ? std::string(*tab.get("name")->value<std::string_view>()) : "";
+    Reader named(tab, path, lines, name.empty() ? what : "case '" + name + "'");
+    s.cases.push_back(read_case(named, dir));
+    if (!case_names.insert(s.cases.back().name).second) named.fail("name", "duplicate case name");
+  });
+  for_each_table(top, "scheme", "scheme", [&](const toml::table& tab, const std::string& what) {
+    Reader r(tab, path, lines, what);
+    s.schemes.push_back(read_scheme(r));
+  });
+  for_each_table(top, "check", "check", [&](const toml::table& tab, const std::string& what) {
+    Reader r(tab, path, lines, what);
+    s.checks.push_back(read_check(r, dir));
+  });
+  top.finish({"name", "description", "tolerances", "case", "scheme", "check"});
+  if (s.cases.empty()) top.fail("case", "the suite has no [[case]]");
+  if (s.checks.empty()) top.fail("check", "the suite has no [[check]]");
+  return s;
+}
+
+}  // namespace mfv::verify
