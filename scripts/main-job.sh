@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job: builds MFVerify, reproduces the seed paper's
-# Tables 1-4 against the published values and writes the report reports/seed/tables.md.
-# Exit code: that of the run (0 all cells reproduced, 1 a mismatch, 2 bad input).
+# Sets everything up and runs the main job: builds MFVerify and runs the default consistency
+# suite (mfverify run: every built-in scheme x claimed order x dimension x particle class x
+# kernel, the seed paper's Tables 1-4, the stored references, the canaries). Writes
+#   reports/default-suite.md        the summary (committed)
+#   reports/seed/tables.md          the seed's tables, cell by cell (committed)
+#   build/reports/default-suite.json, .xml   every check (JSON, JUnit)
+# Exit code: that of the suite (0 all pass, 1 a check failed, 2 a check could not run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 build=${BUILD_DIR:-build}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j"$(nproc)" --target mfverify
-mkdir -p reports/seed
-"$build/verify/mfverify" seed-tables --report reports/seed/tables.md
-echo "report: reports/seed/tables.md"
+mkdir -p reports/seed "$build/reports"
+"$build/verify/mfverify" seed-tables --report reports/seed/tables.md > /dev/null
+"$build/verify/mfverify" run --report reports/default-suite.md \
+  --json "$build/reports/default-suite.json" --junit "$build/reports/default-suite.xml"

@@ -109,3 +109,23 @@ mfv_cli_case(generate_out_of_range EXIT 2 ARGS generate seed-fig2 --m 0.7 STDERR
 mfv_cli_case(generate_bad_polynomial EXIT 2 ARGS generate lattice --dim 2 --count 4 --dx 0.1 --field "x^2+" STDERR "polynomial 'x\\^2\\+'")
 mfv_cli_case(generate_lattice EXIT 0 ARGS generate lattice --dim 2 --count 3,2 --dx 0.5 --perturb 0.1 --seed 7 --split-x 0.5
              --field "x*y" STDOUT "# perturbed: uniform in \\[-a, a\\] per coordinate, a = 0.1, SplitMix64 seed = 7\n# field f: f = x\\*y \\(with exact gradient columns\\)\nx,y,volume,side,f,f_x,f_y\n")
+
+# --- the verification runner
+set(suite ${PROJECT_SOURCE_DIR}/verify/suites/default.toml)
+mfv_cli_case(run_help EXIT 0 ARGS run --help STDOUT "Filters are glob patterns on check ids")
+mfv_cli_case(run_filtered EXIT 0 ARGS run --filter "reproduction/1d-perturbed/cubic" --json run.json --junit run.xml
+             STDOUT "RESULT: PASS \\(" CREATES ${work}/run.xml)
+mfv_cli_case(run_no_match EXIT 2 ARGS run --filter "nothing/here" STDERR "no check of suite 'default' matches the filters")
+mfv_cli_case(run_bad_suite EXIT 2 ARGS run ${data}/bad_suite.toml STDERR "bad_suite.toml:9: case 'x': key 'kernels': unknown kernel 'gauss'")
+mfv_cli_case(run_missing_suite EXIT 2 ARGS run nowhere.toml STDERR "nowhere.toml: cannot read")
+mfv_cli_case(bless_dry_run EXIT 0 ARGS bless --dry-run STDOUT "default.json: [0-9]+ added, [0-9]+ removed, [0-9]+ changed, [0-9]+ unchanged.*dry run: nothing written")
+mfv_cli_case(oracle EXIT 0 ARGS oracle STDOUT "stored values recomputed in 50 digits; fewest correct digits 1[5-9]\\.[0-9]; 0 outside their tolerance")
+
+# The default suite (the pre-merge check) is itself a test: every scheme, dimension, class and
+# kernel, the seed's tables, the stored references and the canaries.
+add_test(NAME default_suite COMMAND mfverify run --junit ${work}/default-suite.xml)
+set_tests_properties(default_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+if(MFV_FULL_TESTS)
+  add_test(NAME full_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/full.toml --junit ${work}/full-suite.xml)
+  set_tests_properties(full_suite PROPERTIES LABELS "full;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+endif()

@@ -43,7 +43,7 @@ void register_seed_tables(CLI::App& app, SeedTablesOptions& o);
 int run_seed_tables(const SeedTablesOptions& o);
 
 struct RunOptions {
-  std::string suite, json, junit, rerun;
+  std::string suite, json, junit, rerun, report;
   std::vector<std::string> filters;
   bool quiet = false, dry_run = false;
 };

@@ -40,7 +40,10 @@ void oracle_case(const Suite& suite, const CaseSpec& spec, const std::map<std::s
         twin.side.push_back(particles.sides[j]);
         twin.f.push_back(particles.field("f")[j]);
       }
-      const auto targets = sample_particles(setup, check.sample);
+      auto targets = sample_particles(setup, check.sample);
+      for (const long p : check.particles)
+        if (p < static_cast<long>(particles.size()) && std::find(targets.begin(), targets.end(), static_cast<Index>(p)) == targets.end())
+          targets.push_back(static_cast<Index>(p));
       for (const auto& sc : suite.schemes) {
         if (!any_glob(check.schemes, sc.name)) continue;
         const auto scheme = make_scheme<Dim, S>(sc.name);
@@ -84,13 +87,17 @@ std::string oracle_report(const Suite& suite, double& min_digits) {
   std::string report;
   min_digits = 100;
   std::size_t n_compared = 0, n_outside = 0, n_stored = 0;
+  std::map<std::string, ReferenceFile> files;
   for (const auto& check : suite.checks) {
     if (check.type != "reference") continue;
-    const auto file = read_reference_file(check.file);
-    n_stored += file.entries.size();
+    if (!files.count(check.file)) {
+      const auto& file = files[check.file] = read_reference_file(check.file);
+      n_stored += file.entries.size();
+      report += fmt::format("{} (blessed {}, {}, long double {} bits):\n", check.file, file.date, file.compiler,
+                            file.long_double_digits);
+    }
     std::map<std::string, const ReferenceEntry*> stored;
-    for (const auto& e : file.entries) stored[e.id] = &e;
-    report += fmt::format("{} (blessed {}, {}, long double {} bits):\n", check.file, file.date, file.compiler, file.long_double_digits);
+    for (const auto& e : files[check.file].entries) stored[e.id] = &e;
     for (const auto& spec : suite.cases) {
       if (!any_glob(check.cases, spec.name)) continue;
       switch (case_dimension(spec)) {

@@ -57,8 +57,9 @@ ReferenceFile make_reference_file(std::vector<ReferenceEntry> entries, const Sui
   f.mfverify_version = MFV_VERSION;
   f.compiler = std::string("GCC ") + __VERSION__;
   f.date = utc_now();
-  f.tolerance_policy = suite.tolerances.source + ": [reference] relative " + format_roundtrip(suite.tolerances.reference.relative) +
-                       ", absolute " + format_roundtrip(suite.tolerances.reference.absolute) + " (tol = cond eps (relative |value| + absolute sum_j |phi_j f_j|))";
+  f.tolerance_policy = suite.tolerances.name + ": [reference] relative " + format_roundtrip(suite.tolerances.reference.relative) +
+                       ", absolute " + format_roundtrip(suite.tolerances.reference.absolute) +
+                       " (tol = cond eps (relative |value| + absolute (sum_j |phi_j|) max_j |f_j|))";
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   f.entries = std::move(entries);
   return f;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cfloat>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -25,6 +26,14 @@ struct Cell {
   std::map<int, bool> failed, better_all;
   bool present = false;
 };
+
+/// A path relative to the working directory when it lies below it (reports stay machine-neutral).
+std::string display_path(const std::string& p) {
+  std::error_code ec;
+  const auto rel = std::filesystem::path(p).lexically_relative(std::filesystem::current_path(ec));
+  const std::string r = rel.string();
+  return ec || r.empty() || r.rfind("..", 0) == 0 ? p : r;
+}
 
 std::string xml_escape(const std::string& s) {
   std::string out;
@@ -45,7 +54,8 @@ std::string xml_escape(const std::string& s) {
 }  // namespace
 
 std::string console_summary(const RunResult& r) {
-  std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, r.suite_path, r.tolerance_source);
+  std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, display_path(r.suite_path),
+                                display_path(r.tolerance_source));
   // Reproduction matrix.
   std::map<std::pair<std::string, int>, std::map<std::string, Cell>> matrix;
   std::vector<std::pair<std::string, int>> order;
@@ -142,8 +152,8 @@ std::string results_json(const RunResult& r) {
   nlohmann::ordered_json j;
   j["format"] = "mfverify-results-1";
   j["suite"] = r.suite_name;
-  j["suite_path"] = r.suite_path;
-  j["tolerances"] = r.tolerance_source;
+  j["suite_path"] = display_path(r.suite_path);
+  j["tolerances"] = display_path(r.tolerance_source);
   j["mfverify_version"] = MFV_VERSION;
   j["long_double_digits"] = LDBL_MANT_DIG;
   j["seconds"] = r.seconds;

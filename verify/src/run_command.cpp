@@ -27,6 +27,7 @@ void register_run(CLI::App& app, RunOptions& o) {
   run->add_option("--junit", o.junit, "write JUnit XML to FILE");
   run->add_option("--filter", o.filters, "run only checks whose id matches GLOB (repeatable)");
   run->add_option("--rerun-failed", o.rerun, "run only the checks that failed in a previous --json FILE");
+  run->add_option("--report", o.report, "also write the summary as a Markdown report to FILE");
   run->add_flag("--quiet", o.quiet, "print only failures and the verdict");
 
   auto* bless = app.add_subcommand("bless", "Recompute and write the stored references of a suite, printing the diff");
@@ -61,6 +62,9 @@ int run_run(const RunOptions& o) {
   const auto result = verify::run_suite(suite, options);
   if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filters");
   std::string summary = verify::console_summary(result);
+  if (!o.report.empty())
+    write_output(o.report, "# Default consistency suite\n\nWritten by `mfverify run --report`; regenerate with `./scripts/main-job.sh`.\n\n```\n" +
+                               summary + "```\n");
   if (o.quiet) {
     const auto pos = summary.find("\nFAILURES");
     summary = pos == std::string::npos ? summary.substr(summary.rfind("\nRESULT")) : summary.substr(pos);

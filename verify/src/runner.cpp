@@ -500,6 +500,14 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   const auto outputs = scheme.outputs();
   EvaluationRequest req;
   req.targets = sample_particles(s, check.sample);
+  for (const long p : check.particles) {
+    if (p >= static_cast<long>(particles.size()))
+      throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
+                       std::to_string(particles.size()) + " particles)");
+    if (std::find(req.targets.begin(), req.targets.end(), static_cast<Index>(p)) == req.targets.end())
+      req.targets.push_back(static_cast<Index>(p));
+  }
+  std::sort(req.targets.begin(), req.targets.end());
   const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.h, req, default_cond_max<S>());
   std::vector<ReferenceEntry> out;
   Stencil<Dim, S> st;
@@ -819,8 +827,11 @@ std::string bless_references(const Suite& suite, const RunOptions& options, bool
         if (!ids.count(e.id) && !sel.result(e.id.substr(0, e.id.find("/particle-")))) fresh.entries.push_back(e);
       std::sort(fresh.entries.begin(), fresh.entries.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
     }
-    report += diff_reference_files(old, fresh, check.file);
-    if (!dry_run) write_reference_file(check.file, fresh);
+    const std::string diff = diff_reference_files(old, fresh, check.file);
+    report += diff;
+    const bool unchanged = old && diff.find(" 0 added, 0 removed, 0 changed") != std::string::npos;
+    if (unchanged) report += "  (no value changed: file left as it is)\n";
+    else if (!dry_run) write_reference_file(check.file, fresh);
   }
   return report;
 }

@@ -317,7 +317,11 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
   if (!types.count(c.type)) r.fail("type", "unknown check type '" + c.type + "' (known: reproduction, moments, reference, published, canary)");
   if (r.has("cases")) c.cases = r.strings("cases");
   if (r.has("schemes")) c.schemes = r.strings("schemes");
-  c.sample = static_cast<int>(r.integer("sample", 1, 1000).value_or(c.sample));
+  c.sample = static_cast<int>(r.integer("sample", 0, 1000).value_or(c.sample));
+  for (const long double v : r.numbers("particles")) {
+    if (v != std::floor(v) || v < 0) r.fail("particles", "expected 0-based particle indices");
+    c.particles.push_back(static_cast<long>(v));
+  }
   if (const auto f = r.string("file")) c.file = resolve(dir, *f);
   if ((c.type == "reference" || c.type == "published") && c.file.empty()) r.fail("file", "missing (required for a " + c.type + " check)");
   if (c.type == "published") {
@@ -328,7 +332,7 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
   if (c.type == "reference" && !c.field) r.fail("field", "missing (required for a reference check)");
   c.canary = r.string("canary").value_or("");
   if (c.type == "canary" && c.canary.empty()) r.fail("canary", "missing: the name of the broken scheme");
-  r.finish({"type", "cases", "schemes", "sample", "file", "field", "canary"});
+  r.finish({"type", "cases", "schemes", "sample", "particles", "file", "field", "canary"});
   return c;
 }
 
@@ -390,7 +394,9 @@ Suite load_suite(const std::string& path) {
   s.path = path;
   s.name = top.required_string("name");
   s.description = top.string("description").value_or("");
-  s.tolerances = load_tolerances(resolve(dir, top.required_string("tolerances")));
+  const std::string tolerances = top.required_string("tolerances");
+  s.tolerances = load_tolerances(resolve(dir, tolerances));
+  s.tolerances.name = tolerances;
   std::set<std::string> case_names;
   for_each_table(top, "case", "case", [&](const toml::table& tab, const std::string& what) {
     const std::string name = tab.contains("name") && tab.get("name")->is_string()

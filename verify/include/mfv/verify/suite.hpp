@@ -23,7 +23,8 @@ struct Tolerance {
 };
 
 struct TolerancePolicy {
-  std::string source;  ///< file it was read from
+  std::string source;  ///< file it was read from (resolved path)
+  std::string name;    ///< as the suite names it (relative), for provenance
   Tolerance reproduction, moments, reference;
 };
 
@@ -78,6 +79,7 @@ struct CheckSpec {
   long line = 0;
   std::vector<std::string> cases{"*"}, schemes{"*"};  ///< glob patterns
   int sample = 4;            ///< moments / reference: particles per class and case
+  std::vector<long> particles;  ///< reference: particles always included (0-based rows)
   std::string file;          ///< reference / published: data file (resolved)
   std::optional<FieldSpec> field;  ///< reference: the field
   std::string canary;        ///< canary: the broken scheme

@@ -1,0 +1,259 @@
+// The verification runner: suite validation, the checks' verdicts (including claims that are
+// too strong or too weak, canaries that are or are not caught, tampered references), outputs,
+// rerun of failed checks, determinism across thread counts.
+#define BOOST_TEST_MODULE runner
+#include "test_support.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/verify/references.hpp"
+#include "mfv/verify/results.hpp"
+#include "mfv/verify/runner.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <filesystem>
+
+namespace {
+
+namespace fs = std::filesystem;
+using mfv::verify::CheckStatus;
+
+/// A scratch directory with a suite file; the tolerance policy is the project's.
+struct Scratch {
+  fs::path dir;
+  Scratch() : dir(fs::temp_directory_path() / ("mfv_runner_" + std::to_string(::getpid()))) { fs::create_directories(dir); }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string suite(const std::string& body, const std::string& name = "suite.toml") const {
+    const std::string text = "name = \"t\"\ntolerances = \"" + mfv::test::source_path("reference/tolerances.toml") + "\"\n" + body;
+    const auto path = (dir / name).string();
+    mfv::write_file_atomically(path, text);
+    return path;
+  }
+};
+
+const std::string kCase1d = R"(
+[[case]]
+name = "p1"
+generator = "lattice"
+dimension = 1
+count = 30
+dx = 0.1
+perturbation = 0.2
+seed = 3
+interface = { normal = [1], offset = 2.05 }
+kernels = ["cubic"]
+support_over_dx = 3.2
+)";
+
+const std::string kCase2d = R"(
+[[case]]
+name = "p2"
+generator = "lattice"
+dimension = 2
+count = 12
+dx = 0.1
+perturbation = 0.2
+seed = 4
+interface = { normal = [1, 0], offset = 0.75 }
+kernels = ["cubic"]
+support_over_dx = 3.2
+)";
+
+std::string scheme(const std::string& name, const std::string& extra = "") {
+  return "\n[[scheme]]\nname = \"" + name + "\"\n" + extra;
+}
+
+mfv::verify::RunResult run(const std::string& path) { return mfv::verify::run_suite(mfv::verify::load_suite(path), {}); }
+
+void expect_suite_error(const Scratch& s, const std::string& body, const std::string& what) {
+  const auto path = s.suite(body, "bad.toml");
+  try {
+    mfv::verify::load_suite(path);
+  } catch (const mfv::InputError& e) {
+    BOOST_TEST_CONTEXT(e.what()) BOOST_TEST(std::string(e.what()).find(what) != std::string::npos);
+    return;
+  }
+  BOOST_ERROR("accepted a bad suite, expected: " << what);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(suite_validation) {
+  Scratch s;
+  const std::string check = "\n[[check]]\ntype = \"reproduction\"\n";
+  expect_suite_error(s, "bogus = 1\n" + kCase1d + scheme("rsph1") + check, "bad.toml:3: suite: unknown key 'bogus' (allowed: name, description, tolerances, case, scheme, check)");
+  expect_suite_error(s, kCase1d + scheme("rsph1") + check + "bogus = 1\n", "check 1: unknown key 'bogus' (allowed: type, cases,");
+  expect_suite_error(s, "[[case]]\nname = \"a\"\ngenerator = \"lattice\"\ndimension = 1\ncount = 4\ndx = 0.1\nkernels = [\"cubic\"]\nh = 0.1\ncont = 3\n" + check,
+                     "case 'a': unknown key 'cont'");
+  expect_suite_error(s, "[[case]]\nname = \"a\"\ngenerator = \"lattice\"\ndimension = 1\ncount = 4\ndx = 0.1\nkernels = [\"gauss\"]\nh = 0.1\n" + check,
+                     "bad.toml:9: case 'a': key 'kernels': unknown kernel 'gauss'");
+  expect_suite_error(s, "[[case]]\nname = \"a\"\ngenerator = \"lattice\"\ndimension = 1\ncount = 4\ndx = \"x\"\nkernels = [\"cubic\"]\nh = 0.1\n" + check,
+                     "case 'a': key 'dx': expected a number");
+  expect_suite_error(s, "[[case]]\nname = \"a\"\ngenerator = \"lattice\"\ndimension = 1\ncount = 4\ndx = 0.1\nkernels = [\"cubic\"]\n" + check,
+                     "give exactly one of 'h', 'h_over_dx', 'support_over_dx'");
+  expect_suite_error(s, kCase1d + kCase1d + check, "key 'name': duplicate case name");
+  expect_suite_error(s, kCase1d + scheme("rsph9") + check, "scheme 1: key 'name': unknown scheme 'rsph9'");
+  expect_suite_error(s, kCase1d + "\n[[check]]\ntype = \"magic\"\n", "unknown check type 'magic'");
+  expect_suite_error(s, kCase1d + "\n[[check]]\ntype = \"reference\"\nfield = \"x\"\n", "key 'file': missing (required for a reference check)");
+  expect_suite_error(s, kCase1d + "\n[[check\ntype = 1\n", "TOML syntax error");
+  expect_suite_error(s, "[[case]]\nname = \"a\"\nfile = \"nowhere.csv\"\nkernels = [\"cubic\"]\nh = 1\n" + check, "key 'file': no such file:");
+  expect_suite_error(s, kCase1d, "the suite has no [[check]]");
+}
+
+BOOST_AUTO_TEST_CASE(missing_tolerance_policy) {
+  Scratch s;
+  const auto path = (s.dir / "t.toml").string();
+  mfv::write_file_atomically(path, "name = \"t\"\ntolerances = \"nope.toml\"\n");
+  BOOST_CHECK_EXCEPTION(mfv::verify::load_suite(path), mfv::InputError,
+                        [](const mfv::InputError& e) { return std::string(e.what()).find("nope.toml: cannot read") != std::string::npos; });
+}
+
+// Built-in claims pass; a claim that is too strong fails and names scheme, class, derivative and
+// degree; a claim that is too weak passes and is reported as better than claimed.
+BOOST_AUTO_TEST_CASE(claims_are_checked_both_ways) {
+  Scratch s;
+  const auto ok = run(s.suite(kCase2d + scheme("rdsph1") + "\n[[check]]\ntype = \"reproduction\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  BOOST_TEST(ok.checks.size() > 10u);
+  const auto strong = run(s.suite(kCase2d + scheme("rsph1", "claims = { d_x = 2 }\n") + "\n[[check]]\ntype = \"reproduction\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(strong) == 1);
+  bool named = false;
+  for (const auto& c : strong.checks)
+    if (c.status == CheckStatus::fail) {
+      BOOST_TEST(c.derivative == "d_x");
+      BOOST_TEST(c.claimed == 2);
+      BOOST_TEST(c.achieved == 1);
+      named = named || c.message.find("rsph1 2D interior-perturbed d_x: reproduces degree 1, claims 2") != std::string::npos;
+    }
+  BOOST_TEST(named);
+  const auto weak = run(s.suite(kCase2d + scheme("rsph2", "claims = { value = 1 }\n") + "\n[[check]]\ntype = \"reproduction\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(weak) == 0);
+  std::size_t better = 0;
+  for (const auto& c : weak.checks) better += c.better && c.derivative == "value";
+  BOOST_TEST(better > 0u);
+  // At interface particles rsph2 claims nothing (a jump field); claiming piecewise makes it fail.
+  const auto piecewise = run(s.suite(kCase2d + scheme("rsph2", "piecewise = true\n") + "\n[[check]]\ntype = \"reproduction\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(piecewise) == 1);
+  for (const auto& c : piecewise.checks)
+    if (c.status == CheckStatus::fail) BOOST_TEST(c.particle_class == "interface");
+}
+
+// A canary passes only when the broken scheme is caught; one that cannot be caught where it is
+// run (no cross term in 1D) makes the suite fail.
+BOOST_AUTO_TEST_CASE(canaries) {
+  Scratch s;
+  const auto caught = run(s.suite(kCase2d + "\n[[check]]\ntype = \"canary\"\ncanary = \"rsph2-no-cross-term\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(caught) == 0);
+  BOOST_TEST(caught.checks.size() == 1u);
+  BOOST_TEST(caught.checks[0].message.find("caught") == 0);
+  const auto missed = run(s.suite(kCase1d + "\n[[check]]\ntype = \"canary\"\ncanary = \"rsph2-no-cross-term\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(missed) == 1);
+  BOOST_TEST(missed.checks[0].message.find("was NOT caught") != std::string::npos);
+}
+
+// The moment conditions of probed weights hold for the built-ins and fail for a broken scheme.
+BOOST_AUTO_TEST_CASE(moment_conditions) {
+  Scratch s;
+  const auto ok = run(s.suite(kCase2d + scheme("dsph") + scheme("rdsph2") + "\n[[check]]\ntype = \"moments\"\nsample = 2\n"));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::size_t interface = 0;
+  for (const auto& c : ok.checks) interface += c.particle_class == "interface";
+  BOOST_TEST(interface > 0u);
+}
+
+// Stored references: bless writes them; a value changed by more than its tolerance fails with
+// stored, computed, difference and tolerance; bless restores it and shows the diff; a missing
+// file is an error, not a pass.
+BOOST_AUTO_TEST_CASE(references) {
+  Scratch s;
+  const std::string ref = (s.dir / "ref.json").string();
+  const auto path = s.suite(kCase1d + scheme("rdsph2") +
+                            "\n[[check]]\ntype = \"reference\"\nfield = { \"0\" = \"x^3\", \"1\" = \"2 - x\" }\nsample = 1\nfile = \"ref.json\"\n");
+  const auto suite = mfv::verify::load_suite(path);
+  const auto missing = mfv::verify::run_suite(suite, {});
+  BOOST_TEST(mfv::verify::exit_code(missing) == 2);
+  BOOST_TEST(missing.checks.back().message.find("ref.json: cannot read") != std::string::npos);
+  const auto dry = mfv::verify::bless_references(suite, {}, true);
+  BOOST_TEST(!fs::exists(ref));
+  BOOST_TEST(dry.find("new file") != std::string::npos);
+  mfv::verify::bless_references(suite, {}, false);
+  BOOST_TEST(fs::exists(ref));
+  BOOST_TEST(mfv::verify::exit_code(mfv::verify::run_suite(suite, {})) == 0);
+  // Tamper with one value.
+  auto file = mfv::verify::read_reference_file(ref);
+  BOOST_TEST(file.long_double_digits == std::numeric_limits<long double>::digits);
+  auto& e = file.entries.front();
+  const long double original = e.value;
+  e.value += 1000 * e.tolerance + 1e-12L;
+  mfv::verify::write_reference_file(ref, file);
+  const auto tampered = mfv::verify::run_suite(suite, {});
+  BOOST_TEST(mfv::verify::exit_code(tampered) == 1);
+  bool described = false;
+  for (const auto& c : tampered.checks)
+    if (c.status == CheckStatus::fail)
+      described = c.message.find(e.id + ": stored ") == 0 && c.message.find(", computed ") != std::string::npos &&
+                  c.message.find(", difference ") != std::string::npos && c.message.find(", tolerance ") != std::string::npos;
+  BOOST_TEST(described);
+  const auto diff = mfv::verify::bless_references(suite, {}, false);
+  BOOST_TEST(diff.find("1 changed") != std::string::npos);
+  BOOST_TEST(diff.find("ABOVE tolerance") != std::string::npos);
+  BOOST_TEST(mfv::verify::read_reference_file(ref).entries.front().value == original);
+  BOOST_TEST(mfv::verify::exit_code(mfv::verify::run_suite(suite, {})) == 0);
+  // A corrupt file is an error with its name.
+  mfv::write_file_atomically(ref, "{ not json");
+  const auto corrupt = mfv::verify::run_suite(suite, {});
+  BOOST_TEST(mfv::verify::exit_code(corrupt) == 2);
+  BOOST_TEST(corrupt.checks.back().message.find("ref.json: not valid JSON") != std::string::npos);
+}
+
+// JSON and JUnit carry every check; --rerun-failed selects exactly the failed ones; filters
+// select subtrees.
+BOOST_AUTO_TEST_CASE(outputs_filters_and_rerun) {
+  Scratch s;
+  const auto path = s.suite(kCase2d + scheme("rsph1", "claims = { d_x = 2 }\n") + scheme("cspm") + "\n[[check]]\ntype = \"reproduction\"\n");
+  const auto suite = mfv::verify::load_suite(path);
+  const auto all = mfv::verify::run_suite(suite, {});
+  const auto json = nlohmann::json::parse(mfv::verify::results_json(all));
+  BOOST_TEST(json["checks"].size() == all.checks.size());
+  BOOST_TEST(json["exit_code"].get<int>() == 1);
+  const auto junit = mfv::verify::results_junit(all);
+  BOOST_TEST(junit.find("tests=\"" + std::to_string(all.checks.size()) + "\" failures=\"" +
+                        std::to_string(all.count(CheckStatus::fail)) + "\"") != std::string::npos);
+  BOOST_TEST(junit.find("<failure message=") != std::string::npos);
+  const auto results_path = (s.dir / "results.json").string();
+  mfv::write_file_atomically(results_path, mfv::verify::results_json(all));
+  mfv::verify::RunOptions rerun;
+  rerun.only = mfv::verify::failed_ids_from_json(results_path);
+  BOOST_TEST(rerun.only.size() == all.count(CheckStatus::fail));
+  const auto again = mfv::verify::run_suite(suite, rerun);
+  BOOST_TEST(again.checks.size() == rerun.only.size());
+  BOOST_TEST(again.count(CheckStatus::fail) == again.checks.size());
+  mfv::verify::RunOptions filter;
+  filter.filters = {"reproduction/p2/cubic/cspm"};
+  const auto some = mfv::verify::run_suite(suite, filter);
+  BOOST_TEST(!some.checks.empty());
+  for (const auto& c : some.checks) BOOST_TEST(c.scheme == "cspm");
+  filter.filters = {"reproduction/*/*/rsph1/corner/d_*"};
+  for (const auto& c : mfv::verify::run_suite(suite, filter).checks) {
+    BOOST_TEST(c.particle_class == "corner");
+    BOOST_TEST(c.derivative.rfind("d_", 0) == 0u);
+  }
+}
+
+// Same suite, same verdicts and numbers, whatever the thread count.
+BOOST_AUTO_TEST_CASE(deterministic_across_threads) {
+  Scratch s;
+  const auto suite = mfv::verify::load_suite(s.suite(kCase2d + scheme("rdsph2") + scheme("dsph") +
+                                                      "\n[[check]]\ntype = \"reproduction\"\n[[check]]\ntype = \"moments\"\nsample = 2\n"));
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = nlohmann::json::parse(mfv::verify::results_json(mfv::verify::run_suite(suite, {})));
+  omp_set_num_threads(std::max(2, threads));
+  auto two = nlohmann::json::parse(mfv::verify::results_json(mfv::verify::run_suite(suite, {})));
+  omp_set_num_threads(threads);
+  one.erase("seconds");
+  two.erase("seconds");
+  BOOST_TEST(one.dump() == two.dump());
+}
