@@ -561,6 +561,7 @@ struct Context {
   /// Per canary: the cases it ran on, and the failures the reproduction check found.
   std::map<std::string, int> canary_runs;
   std::map<std::string, std::vector<std::string>> canary_failures;
+  std::map<std::string, int> dimension_of_case;
 };
 
 const SchemeSpec* find_scheme_spec(const Suite& suite, const std::string& name) {
@@ -631,7 +632,9 @@ void run_case(const CaseSpec& spec, Context& ctx) {
 void run_cases(Context& ctx) {
   for (const auto& spec : ctx.suite.cases) {
     try {
-      switch (case_dimension(spec)) {
+      const int dim = case_dimension(spec);
+      ctx.dimension_of_case[spec.name] = dim;
+      switch (dim) {
         case 1: run_case<1>(spec, ctx); break;
         case 2: run_case<2>(spec, ctx); break;
         default: run_case<3>(spec, ctx); break;
@@ -722,6 +725,7 @@ void compare_references(Context& ctx) {
     for (auto& [uid, r] : units) {
       const auto parts = split_path(uid);  // reference/<case>/<kernel>/<scheme>
       if (parts.size() == 4) {
+        r.dimension = ctx.dimension_of_case[parts[1]];
         r.case_name = parts[1];
         r.kernel = parts[2];
         r.scheme = parts[3];
@@ -788,7 +792,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   result.suite_path = suite.path;
   result.tolerance_source = suite.tolerances.source;
   const Selection sel{options};
-  Context ctx{suite, sel, result, {}, {}, {}};
+  Context ctx{suite, sel, result, {}, {}, {}, {}};
   run_cases(ctx);
   compare_references(ctx);
   run_published(ctx);
@@ -800,7 +804,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
 std::string bless_references(const Suite& suite, const RunOptions& options, bool dry_run) {
   RunResult result;
   const Selection sel{options};
-  Context ctx{suite, sel, result, {}, {}, {}};
+  Context ctx{suite, sel, result, {}, {}, {}, {}};
   run_cases(ctx);
   std::string report;
   for (const auto& r : result.checks)
