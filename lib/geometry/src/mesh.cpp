@@ -1,0 +1,147 @@
+// Closed triangle meshes (3D) read from OFF or STL, with CGAL's exact rational kernel.
+#include "exact.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <filesystem>
+#include <map>
+
+namespace mfv::geometry {
+
+namespace {
+
+using detail::EK;
+using detail::point;
+using detail::Q;
+using P3 = EK::Point_3;
+using Mesh = CGAL::Surface_mesh<P3>;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<EK, Primitive>>;
+
+class TriangleMesh final : public Interface<3> {
+ public:
+  TriangleMesh(const std::string& path, std::vector<P3> points, std::vector<std::vector<std::size_t>> faces)
+      : path_(path), n_faces_(faces.size()) {
+    for (const auto& p : points) vertices_.push_back(detail::vec(p));
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, mesh_);
+    tree_ = std::make_unique<Tree>(mesh_.faces_begin(), mesh_.faces_end(), mesh_);
+    inside_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, EK>>(*tree_);
+  }
+  std::string type() const override { return "mesh"; }
+  std::string describe() const override {
+    return "closed triangle mesh " + std::filesystem::path(path_).filename().string() + " (" + std::to_string(vertices_.size()) +
+           " vertices, " + std::to_string(n_faces_) + " triangles)";
+  }
+  int side(const Vec<3, Real>& x) const override { return (*inside_)(point(x)) != CGAL::ON_UNBOUNDED_SIDE ? 1 : 0; }
+  bool blocks(const Vec<3, Real>& a, const Vec<3, Real>& b) const override {
+    if (side(a) != side(b)) return true;
+    const P3 pa = point(a), pb = point(b);
+    if (pa == pb) return false;
+    // With visibility: any meeting of the open segment with the surface (a thin feature).
+    std::vector<Tree::Intersection_and_primitive_id<EK::Segment_3>::Type> hits;
+    tree_->all_intersections(EK::Segment_3(pa, pb), std::back_inserter(hits));
+    for (const auto& h : hits) {
+      if (const P3* p = boost::get<P3>(&h.first); p && (*p == pa || *p == pb)) continue;
+      return true;
+    }
+    return false;
+  }
+  std::vector<std::pair<Real, Real>> inside_intervals(const Vec<3, Real>& a, const Vec<3, Real>& b) const override {
+    const P3 pa = point(a), pb = point(b);
+    if (pa == pb) return side(a) ? std::vector<std::pair<Real, Real>>{{0, 1}} : std::vector<std::pair<Real, Real>>{};
+    const auto d = pb - pa;
+    const Q len2 = d.squared_length();
+    std::vector<Tree::Intersection_and_primitive_id<EK::Segment_3>::Type> hits;
+    tree_->all_intersections(EK::Segment_3(pa, pb), std::back_inserter(hits));
+    std::vector<Q> breaks;
+    for (const auto& h : hits) {
+      if (const P3* p = boost::get<P3>(&h.first)) breaks.push_back(((*p - pa) * d) / len2);
+      else if (const EK::Segment_3* s = boost::get<EK::Segment_3>(&h.first)) {
+        breaks.push_back(((s->source() - pa) * d) / len2);
+        breaks.push_back(((s->target() - pa) * d) / len2);
+      }
+    }
+    return detail::intervals_from_breaks(breaks, [&](const Q& t) { return (*inside_)(pa + t * d) != CGAL::ON_UNBOUNDED_SIDE; });
+  }
+  std::vector<Vec<3, Real>> points_on(Real, const Vec<3, Real>&, const Vec<3, Real>&) const override { return vertices_; }
+
+ private:
+  std::string path_;
+  std::size_t n_faces_;
+  std::vector<Vec<3, Real>> vertices_;
+  Mesh mesh_;
+  std::unique_ptr<Tree> tree_;
+  std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, EK>> inside_;
+};
+
+std::string vertex_text(const P3& p) {
+  const auto v = detail::vec(p);
+  return "(" + format_roundtrip(v[0]) + ", " + format_roundtrip(v[1]) + ", " + format_roundtrip(v[2]) + ")";
+}
+
+}  // namespace
+
+std::unique_ptr<Interface<3>> load_mesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": mesh: cannot read: no such file");
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".off" && ext != ".OFF" && ext != ".stl" && ext != ".STL")
+    throw InputError(path + ": mesh: expected an OFF (.off) or STL (.stl) file");
+  std::vector<P3> points;
+  std::vector<std::vector<std::size_t>> faces;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, faces, CGAL::parameters::verbose(false));
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok || points.empty() || faces.empty()) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
+  for (const auto& p : points)
+    if (!std::isfinite(CGAL::to_double(p.x())) || !std::isfinite(CGAL::to_double(p.y())) || !std::isfinite(CGAL::to_double(p.z())))
+      throw InputError(path + ": mesh: a vertex is not finite");
+  // Merge duplicate points (STL stores every triangle's corners separately).
+  std::map<P3, std::size_t> index;
+  std::vector<P3> unique;
+  std::vector<std::size_t> remap(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto [it, fresh] = index.emplace(points[k], unique.size());
+    if (fresh) unique.push_back(points[k]);
+    remap[k] = it->second;
+  }
+  // Every face a non-degenerate triangle; every directed edge once, and its reverse once.
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> directed;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    auto& face = faces[f];
+    if (face.size() != 3)
+      throw InputError(path + ": mesh: face " + std::to_string(f + 1) + " has " + std::to_string(face.size()) + " vertices (only triangles)");
+    for (auto& v : face) {
+      if (v >= points.size()) throw InputError(path + ": mesh: face " + std::to_string(f + 1) + " refers to a missing vertex");
+      v = remap[v];
+    }
+    if (CGAL::collinear(unique[face[0]], unique[face[1]], unique[face[2]]))
+      throw InputError(path + ": mesh: face " + std::to_string(f + 1) + " is a degenerate triangle (collinear corners, first at " +
+                       vertex_text(unique[face[0]]) + ")");
+    for (int e = 0; e < 3; ++e) {
+      const auto key = std::make_pair(face[static_cast<std::size_t>(e)], face[static_cast<std::size_t>((e + 1) % 3)]);
+      if (++directed[key] > 1)
+        throw InputError(path + ": mesh: not consistently oriented: the edge from " + vertex_text(unique[key.first]) + " to " +
+                         vertex_text(unique[key.second]) + " is used twice in the same direction (face " + std::to_string(f + 1) + ")");
+    }
+  }
+  for (const auto& [e, n] : directed)
+    if (!directed.count({e.second, e.first}))
+      throw InputError(path + ": mesh: not closed: the edge from " + vertex_text(unique[e.first]) + " to " +
+                       vertex_text(unique[e.second]) + " belongs to one triangle only (a boundary edge)");
+  return std::make_unique<TriangleMesh>(path, std::move(unique), std::move(faces));
+}
+
+}  // namespace mfv::geometry
