@@ -129,3 +129,31 @@ if(MFV_FULL_TESTS)
   add_test(NAME full_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/full.toml --junit ${work}/full-suite.xml)
   set_tests_properties(full_suite PROPERTIES LABELS "full;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
 endif()
+
+# --- interfaces (CGAL geometry) in eval and generate
+mfv_cli_case(generate_disk EXIT 0 ARGS generate lattice --dim 2 --count 11 --dx 0.1 --interface ${data}/disk.toml --on-interface
+             --field "x*y" --out disk.csv CREATES ${work}/disk.csv)
+set_tests_properties(cli_generate_disk PROPERTIES FIXTURES_SETUP disk)
+mfv_cli_case(eval_interface EXIT 0 DEPENDS disk ARGS eval --particles disk.csv --scheme rdsph2 --kernel cubic --h 0.15
+             --interface ${data}/disk.toml --targets 0 STDOUT "\n0,")
+mfv_cli_case(eval_sides_disagree EXIT 2 ARGS eval --particles ${data}/disk_sides.csv --scheme cspm --kernel cubic --h 0.2
+             --interface ${data}/disk.toml
+             STDERR "disk_sides.csv: the side column disagrees with .*disk.toml at 1 particles \\(first: row 0, side 0, the interface says 1\\)")
+mfv_cli_case(eval_override_sides EXIT 0 ARGS eval --particles ${data}/disk_sides.csv --scheme shepard --kernel cubic --h 0.2
+             --interface ${data}/disk.toml --override-sides STDOUT "\n0,")
+mfv_cli_case(eval_crack_visibility EXIT 0 ARGS eval --particles ${data}/crack_pair.csv --scheme shepard --kernel cubic --h 0.2
+             --interface ${data}/crack.toml STDOUT "index,value,n_neighbors,n_same_side,cond,status\n0,1,1,1,1,ok\n1,2,1,1,1,ok\n2,3\\.[0-9]+,2,1,1,ok\n3,3\\.[0-9]+,2,1,1,ok\n")
+mfv_cli_case(bad_polygon EXIT 2 ARGS eval --particles ${data}/disk_sides.csv --scheme cspm --kernel cubic --h 0.2
+             --interface ${data}/bowtie.toml STDERR "bowtie.toml: polygon: self-intersecting boundary \\(edge 1 from \\(0, 0\\) meets edge 3 from \\(1, 0\\)\\)")
+mfv_cli_case(bad_mesh EXIT 2 ARGS generate lattice --dim 3 --count 3 --dx 0.5 --interface ${data}/open_mesh.toml --field x
+             STDERR "open.off: mesh: not closed: the edge from")
+mfv_cli_case(bad_interface_key EXIT 2 ARGS eval --particles ${data}/disk_sides.csv --scheme cspm --kernel cubic --h 0.2
+             --interface ${data}/badkey.toml STDERR "badkey.toml:2: interface: unknown key 'centre' \\(allowed: type, visibility, center, radius\\)")
+mfv_cli_case(bad_interface_type EXIT 2 ARGS eval --particles ${data}/disk_sides.csv --scheme cspm --kernel cubic --h 0.2
+             --interface ${data}/badtype.toml STDERR "badtype.toml:1: interface: key 'type': unknown interface type 'blob'")
+mfv_cli_case(wrong_dimension_interface EXIT 2 ARGS generate lattice --dim 3 --count 3 --dx 0.5 --interface ${data}/crack.toml --field x
+             STDERR "crack.toml: a 2D crack interface used with 3D particles")
+
+# The interface suite: every interface type, particles on the interface.
+add_test(NAME geometry_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/geometry.toml --junit ${work}/geometry-suite.xml)
+set_tests_properties(geometry_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")

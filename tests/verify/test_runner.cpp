@@ -42,7 +42,7 @@ count = 30
 dx = 0.1
 perturbation = 0.2
 seed = 3
-interface = { normal = [1], offset = 2.05 }
+interface = { type = "halfspace", normal = [1], offset = 2.05 }
 kernels = ["cubic"]
 support_over_dx = 3.2
 )";
@@ -56,7 +56,7 @@ count = 12
 dx = 0.1
 perturbation = 0.2
 seed = 4
-interface = { normal = [1, 0], offset = 0.75 }
+interface = { type = "halfspace", normal = [1, 0], offset = 0.75 }
 kernels = ["cubic"]
 support_over_dx = 3.2
 )";

@@ -58,7 +58,7 @@ bool symmetric_stencil(const ParticleSet<Dim, Scalar>& p, std::span<const Index>
 
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                              Scalar radius) {
+                                              Scalar radius, const std::vector<int>* blocked) {
   std::vector<ParticleClass> out(particles.size(), ParticleClass::interior_perturbed);
   if (particles.size() == 0) return out;
   Vec<Dim, Scalar> lo = particles.positions[0], hi = lo;
@@ -70,6 +70,7 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
     const auto nb = neighbors.of(i);
     bool interface = false;
     for (const Index j : nb) interface = interface || particles.sides[j] != particles.sides[i];
+    if (blocked && (*blocked)[i] > 0) interface = true;
     int cut_axes = 0;
     for (int a = 0; a < Dim; ++a) {
       const Scalar x = particles.positions[i][a];
@@ -83,11 +84,11 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
   return out;
 }
 
-template std::vector<ParticleClass> classify_particles<1, long double>(const ParticleSet<1, long double>&, const NeighborLists&, long double);
-template std::vector<ParticleClass> classify_particles<2, long double>(const ParticleSet<2, long double>&, const NeighborLists&, long double);
-template std::vector<ParticleClass> classify_particles<3, long double>(const ParticleSet<3, long double>&, const NeighborLists&, long double);
-template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double);
-template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double);
-template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double);
+template std::vector<ParticleClass> classify_particles<1, long double>(const ParticleSet<1, long double>&, const NeighborLists&, long double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<2, long double>(const ParticleSet<2, long double>&, const NeighborLists&, long double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<3, long double>(const ParticleSet<3, long double>&, const NeighborLists&, long double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*);
 
 }  // namespace mfv::verify

@@ -16,7 +16,8 @@ inline constexpr int numerical_failure = 3;
 }  // namespace exit_code
 
 struct EvalOptions {
-  std::string particles, scheme, kernel, h, field = "f", targets = "all", out, precision = "long-double";
+  std::string particles, scheme, kernel, h, field = "f", targets = "all", out, precision = "long-double", interface;
+  bool override_sides = false;
   std::string cond_max;
   int order = 0;
   int digits = 0;
@@ -28,7 +29,8 @@ struct GenerateOptions {
   std::string layout, out = "-", function, m, n;
   // lattice
   int dim = 0;
-  std::string count, dx, origin, perturb = "0", split_x, field_name = "f";
+  std::string count, dx, origin, perturb = "0", split_x, field_name = "f", grading = "1", interface;
+  bool on_interface = false;
   unsigned long long seed = 1;
   std::string field;
   std::vector<std::string> side_field;

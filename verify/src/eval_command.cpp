@@ -5,7 +5,9 @@
 #include "mfv/core/format.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/schemes/scheme.hpp"
+#include "mfv/geometry/classify.hpp"
 #include "mfv/verify/eval_output.hpp"
+#include "mfv/verify/interfaces.hpp"
 
 #include <cstdio>
 
@@ -63,6 +65,11 @@ void register_eval(CLI::App& app, EvalOptions& o) {
   cmd->add_option("--precision", o.precision, "scalar type: long-double (reference) or double")
       ->capture_default_str();
   cmd->add_option("--digits", o.digits, "significant digits of the values (default: shortest round-trip)");
+  cmd->add_option("--interface", o.interface,
+                  "interface file (TOML: type = halfspace | sphere | polygon | crack | mesh; docs/suites.md): the\n"
+                  "sides come from it (checked against a 'side' column if the file has one) and, for a\n"
+                  "crack (or visibility = true), neighbours it blocks are removed");
+  cmd->add_flag("--override-sides", o.override_sides, "with --interface: replace the file's side column instead of checking it");
   cmd->add_option("--cond-max", o.cond_max,
                   "condition-number threshold above which a particle is ill-conditioned "
                   "(default 1/sqrt(eps): 3.0e9 in long double, 6.7e7 in double)");
@@ -97,7 +104,7 @@ std::string scheme_name(const EvalOptions& o) {
 
 template <int Dim, typename Scalar>
 int run(const EvalOptions& o, const std::string& text) {
-  const auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
+  auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
   const auto kernel = Kernel::from_name(o.kernel);
   const auto scheme = make_scheme<Dim, Scalar>(scheme_name(o));
   const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
@@ -116,7 +123,24 @@ int run(const EvalOptions& o, const std::string& text) {
     throw InputError(o.particles + ": " + e.what() + "; choose one with --field NAME");
   }
   req.targets = parse_targets(o.targets);
-  const auto ev = evaluate(*scheme, particles, kernel, h, req, cond_max);
+  auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
+  if (!o.interface.empty()) {
+    const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
+    const auto sides = geometry::classify_sides<Dim, Scalar>(particles.positions, *iface);
+    if (particles.sides_given && !o.override_sides) {
+      std::size_t bad = 0, first = 0;
+      for (std::size_t j = 0; j < sides.size(); ++j)
+        if (sides[j] != particles.sides[j] && bad++ == 0) first = j;
+      if (bad > 0)
+        throw InputError(o.particles + ": the side column disagrees with " + o.interface + " at " + std::to_string(bad) +
+                         " particles (first: row " + std::to_string(first) + ", side " + std::to_string(particles.sides[first]) +
+                         ", the interface says " + std::to_string(sides[first]) +
+                         "); drop the column or pass --override-sides");
+    }
+    particles.sides = sides;
+    if (iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Scalar>(neighbors, particles.positions, *iface);
+  }
+  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
   write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
   if (ev.n_not_ok() == 0) return exit_code::ok;
   std::fprintf(stderr, "mfverify: %zu of %zu particles not evaluated (no value printed):\n%s", ev.n_not_ok(),

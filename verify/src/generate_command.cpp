@@ -4,7 +4,9 @@
 #include "mfv/core/format.hpp"
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/csv.hpp"
+#include "mfv/geometry/classify.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/verify/interfaces.hpp"
 
 namespace mfv::cli {
 
@@ -20,7 +22,8 @@ void register_generate(CLI::App& app, GenerateOptions& o) {
       "  seed-fig6   Fig. 4 with particles 8 and 10 moved by --m, --n (Table 4; eq30)\n"
       "  seed-fig8   the 2D layout of Figs. 8-10 (eq33)\n"
       "  lattice     --dim D --count N[,N[,N]] --dx DX [--origin X,Y,Z] [--perturb A --seed S]\n"
-      "              [--split-x C: side 1 where x >= C] --field EXPR [--side-field S=EXPR ...]\n\n"
+      "              [--split-x C: side 1 where x >= C] [--grading R] [--interface FILE [--on-interface]]\n"
+      "              --field EXPR [--side-field S=EXPR ...]\n\n"
       "Example: mfverify generate seed-fig4 --out P.csv");
   cmd->add_option("layout", o.layout, "seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8 or lattice")->required();
   cmd->add_option("--out", o.out, "output file (written atomically; '-' for standard output)")->capture_default_str();
@@ -34,6 +37,9 @@ void register_generate(CLI::App& app, GenerateOptions& o) {
   cmd->add_option("--perturb", o.perturb, "lattice: move each coordinate uniformly in [-A, A]")->capture_default_str();
   cmd->add_option("--seed", o.seed, "lattice: seed of the perturbation (SplitMix64)")->capture_default_str();
   cmd->add_option("--split-x", o.split_x, "lattice: side 1 for particles with x >= C (before perturbation)");
+  cmd->add_option("--grading", o.grading, "lattice: each spacing is R times the previous one (R >= 1)")->capture_default_str();
+  cmd->add_option("--interface", o.interface, "lattice: sides from an interface file (TOML; docs/suites.md)");
+  cmd->add_flag("--on-interface", o.on_interface, "lattice: add particles exactly on the interface (vertices, tips, edges)");
   cmd->add_option("--field", o.field, "lattice: polynomial on every side, e.g. '3*x^2*y - x + 1'");
   cmd->add_option("--side-field", o.side_field, "lattice: polynomial on one side, S=EXPR (repeatable)");
   cmd->add_option("--field-name", o.field_name, "name of the field column")->capture_default_str();
@@ -66,7 +72,10 @@ ParticleSet<Dim, long double> make_lattice(const GenerateOptions& o) {
     if (v.size() != static_cast<std::size_t>(Dim)) throw InputError("option --origin: expected " + std::to_string(Dim) + " coordinates");
     for (int a = 0; a < Dim; ++a) origin[a] = v[static_cast<std::size_t>(a)];
   }
-  auto set = lattice<Dim, S>(counts, parse_option_number("--dx", o.dx), origin);
+  const S dx = parse_option_number("--dx", o.dx);
+  auto set = graded_lattice<Dim, S>(counts, dx, parse_option_number("--grading", o.grading), origin);
+  if (!o.split_x.empty() && !o.interface.empty()) throw InputError("give --split-x or --interface, not both");
+  if (o.on_interface && o.interface.empty()) throw InputError("--on-interface needs --interface FILE");
   if (!o.split_x.empty()) {
     const S c = parse_option_number("--split-x", o.split_x);
     for (std::size_t j = 0; j < set.size(); ++j) set.sides[j] = set.positions[j][0] >= c ? 1 : 0;
@@ -74,6 +83,12 @@ ParticleSet<Dim, long double> make_lattice(const GenerateOptions& o) {
   }
   const S amplitude = parse_option_number("--perturb", o.perturb);
   if (amplitude != S(0)) perturb(set, amplitude, o.seed);
+  if (!o.interface.empty()) {
+    const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
+    if (o.on_interface) verify::add_interface_particles<Dim>(set, *iface, dx);
+    set.sides = geometry::classify_sides<Dim, S>(set.positions, *iface);
+    set.provenance.push_back("sides from the interface " + o.interface + " (" + iface->describe() + "; closed: on it is side 1)");
+  }
   if (o.field.empty() && o.side_field.empty())
     throw InputError("generate lattice: give the field with --field EXPR (and/or --side-field S=EXPR)");
   PiecewisePolynomial<Dim, S> f = o.field.empty() ? PiecewisePolynomial<Dim, S>()

@@ -19,11 +19,12 @@ using namespace detail;
 template <int Dim>
 void oracle_case(const Suite& suite, const CaseSpec& spec, const std::map<std::string, const ReferenceEntry*>& stored,
                  std::string& report, double& min_digits, std::size_t& n_compared, std::size_t& n_outside) {
-  const auto base = case_particles<Dim>(spec);
+  const auto interface = spec.interface ? make_interface<Dim>(*spec.interface) : nullptr;
+  const auto base = case_particles<Dim>(spec, interface.get());
   for (const auto& check : suite.checks) {
     if (check.type != "reference" || !any_glob(check.cases, spec.name)) continue;
     for (const auto& kernel_name : spec.kernels) {
-      const auto setup = make_setup<Dim>(spec, base, kernel_name);
+      const auto setup = make_setup<Dim>(spec, base, kernel_name, interface.get());
       auto particles = setup.particles;
       sample_field(particles, "f", reference_field<Dim>(*check.field), true);
       oracle::TwinParticles<Dim> twin;

@@ -581,7 +581,8 @@ CheckResult error_result(const std::string& id, const std::string& type, const s
 
 template <int Dim>
 void run_case(const CaseSpec& spec, Context& ctx) {
-  const auto particles = case_particles<Dim>(spec);
+  const auto interface = spec.interface ? make_interface<Dim>(*spec.interface) : nullptr;
+  const auto particles = case_particles<Dim>(spec, interface.get());
   for (const auto& kernel_name : spec.kernels) {
     std::optional<Setup<Dim>> setup;
     for (const auto& check : ctx.suite.checks) {
@@ -600,7 +601,7 @@ void run_case(const CaseSpec& spec, Context& ctx) {
         const auto scheme = scheme_by_name<Dim>(name);
         const auto kernel = Kernel::from_name(kernel_name);
         if (scheme->kernel_order() > kernel.smoothness()) continue;  // not applicable (refused)
-        if (!setup) setup.emplace(make_setup<Dim>(spec, particles, kernel_name));
+        if (!setup) setup.emplace(make_setup<Dim>(spec, particles, kernel_name, interface.get()));
         const Claims<Dim> claims = claims_of<Dim>(*scheme, find_scheme_spec(ctx.suite, name));
         if (check.type == "reproduction" || check.type == "canary") {
           const auto aw = all_weights(*setup, *scheme);

@@ -3,11 +3,13 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/geometry/classify.hpp"
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/canaries.hpp"
+#include "mfv/verify/interfaces.hpp"
 #include "mfv/verify/suite.hpp"
 
 #include <fnmatch.h>
@@ -29,31 +31,31 @@ inline bool any_glob(const std::vector<std::string>& patterns, const std::string
 
 
 template <int Dim>
-ParticleSet<Dim, S> case_particles(const CaseSpec& c) {
+ParticleSet<Dim, S> case_particles(const CaseSpec& c, const geometry::Interface<Dim>* interface) {
+  ParticleSet<Dim, S> set;
   if (c.generator == "lattice") {
     std::array<int, Dim> counts{};
     for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
-    auto set = lattice<Dim, S>(counts, c.dx, Vec<Dim, S>::Zero());
-    if (c.interface) {
-      for (std::size_t j = 0; j < set.size(); ++j) {
-        S dot = 0;
-        for (int a = 0; a < Dim; ++a) dot += c.interface->normal[static_cast<std::size_t>(a)] * set.positions[j][a];
-        set.sides[j] = dot >= c.interface->offset ? 1 : 0;
-      }
-    }
+    set = graded_lattice<Dim, S>(counts, c.dx, c.grading, Vec<Dim, S>::Zero());
     if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
-    return set;
+    if (interface && c.on_interface) add_interface_particles(set, *interface, c.dx);
+  } else if (c.generator.empty()) {
+    set = read_particle_csv<Dim, S>(c.file);
+  } else {
+    if constexpr (Dim == 1) {
+      if (c.generator == "seed-fig2") return seed::fig2<S>(c.m, c.n);
+      if (c.generator == "seed-fig4") return seed::fig4<S>();
+      if (c.generator == "seed-fig5") return seed::fig5<S>();
+      if (c.generator == "seed-fig6") return seed::fig6<S>(c.m, c.n);
+    }
+    if constexpr (Dim == 2) {
+      if (c.generator == "seed-fig8") return seed::fig8<S>();
+    }
+    throw InputError("case '" + c.name + "': generator " + c.generator + " is not " + std::to_string(Dim) + "D");
   }
-  if constexpr (Dim == 1) {
-    if (c.generator == "seed-fig2") return seed::fig2<S>(c.m, c.n);
-    if (c.generator == "seed-fig4") return seed::fig4<S>();
-    if (c.generator == "seed-fig5") return seed::fig5<S>();
-    if (c.generator == "seed-fig6") return seed::fig6<S>(c.m, c.n);
-  }
-  if constexpr (Dim == 2) {
-    if (c.generator == "seed-fig8") return seed::fig8<S>();
-  }
-  return read_particle_csv<Dim, S>(c.file);
+  // Sides from the interface, at the final positions (regions closed: on the boundary is 1).
+  if (interface) set.sides = geometry::classify_sides<Dim, S>(set.positions, *interface);
+  return set;
 }
 
 inline int case_dimension(const CaseSpec& c) {
@@ -79,15 +81,19 @@ struct Setup {
   std::vector<ParticleClass> classes;
   Vec<Dim, S> centre;
   std::vector<int> sides_present;
+  std::vector<int> blocked;  ///< neighbours removed by visibility, per particle
 };
 
 template <int Dim>
-Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, S>& particles, const std::string& kernel_name) {
-  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, S>::Zero(), {}};
+Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, S>& particles, const std::string& kernel_name,
+                      const geometry::Interface<Dim>* interface) {
+  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, S>::Zero(), {}, {}};
   s.h = spec.h_for(s.kernel.support());
   const S radius = S(s.kernel.support()) * s.h;
   s.neighbors = find_neighbors<Dim, S>(s.particles.positions, radius);
-  s.classes = classify_particles(s.particles, s.neighbors, radius);
+  if (interface && interface->visibility)
+    s.neighbors = geometry::filter_by_visibility<Dim, S>(s.neighbors, s.particles.positions, *interface, &s.blocked);
+  s.classes = classify_particles(s.particles, s.neighbors, radius, s.blocked.empty() ? nullptr : &s.blocked);
   Vec<Dim, S> lo = s.particles.positions[0], hi = lo;
   for (const auto& x : s.particles.positions) {
     lo = lo.cwiseMin(x);

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -112,6 +113,18 @@ class Reader {
     if (!n->is_table()) fail(key, "expected a table");
     return n->as_table();
   }
+  /// Refuses every key that is not allowed (called first, so that a misspelt key is named as
+  /// such rather than reported as a missing one).
+  void reject_unknown(const std::vector<std::string>& allowed) const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError::at(file_, static_cast<long>(v.source().begin.line), "",
+                           where_ + ": unknown key '" + key + "' (allowed: " + list + ")");
+    }
+  }
   /// Refuses every key that was not read.
   void finish(const std::vector<std::string>& allowed) const {
     for (const auto& [k, v] : t_) {
@@ -165,6 +178,7 @@ bool valid_name(const std::string& s) {
 }
 
 Tolerance read_tolerance(Reader& r) {
+  r.reject_unknown({"relative", "absolute", "rationale", "measured"});
   Tolerance t;
   t.relative = static_cast<double>(r.number("relative").value_or(t.relative));
   t.absolute = static_cast<double>(r.number("absolute").value_or(t.absolute));
@@ -175,7 +189,66 @@ Tolerance read_tolerance(Reader& r) {
   return t;
 }
 
+InterfaceSpec read_interface(Reader& r, const std::string& dir) {
+  InterfaceSpec f;
+  f.source = r.file();
+  f.type = r.required_string("type");
+  std::vector<std::string> allowed{"type", "visibility"};
+  static const std::map<std::string, std::vector<std::string>> keys{
+      {"halfspace", {"normal", "offset"}}, {"sphere", {"center", "radius"}}, {"polygon", {"vertices", "file"}},
+      {"crack", {"points"}}, {"mesh", {"file"}}};
+  if (const auto it = keys.find(f.type); it != keys.end()) {
+    auto all = allowed;
+    all.insert(all.end(), it->second.begin(), it->second.end());
+    r.reject_unknown(all);
+  }
+  const auto point_list = [&](const std::string& key, std::size_t dim) {
+    const auto* n = r.node(key);
+    if (!n || !n->is_array()) r.fail(key, "expected an array of points, e.g. [[0, 0], [1, 0]]");
+    std::vector<std::vector<long double>> out;
+    for (const auto& e : *n->as_array()) {
+      if (!e.is_array() || e.as_array()->size() != dim) r.fail(key, "every point needs " + std::to_string(dim) + " coordinates");
+      std::vector<long double> p;
+      for (const auto& c : *e.as_array()) p.push_back(r.number_of(c, key));
+      out.push_back(p);
+    }
+    return out;
+  };
+  if (f.type == "halfspace") {
+    f.normal = r.numbers("normal");
+    if (f.normal.empty() || f.normal.size() > 3) r.fail("normal", "expected 1 to 3 components");
+    f.offset = r.number("offset").value_or(0);
+    allowed.insert(allowed.end(), {"normal", "offset"});
+  } else if (f.type == "sphere") {
+    f.center = r.numbers("center");
+    if (f.center.empty() || f.center.size() > 3) r.fail("center", "expected 1 to 3 coordinates");
+    f.radius = r.number("radius").value_or(0);
+    if (!(f.radius > 0)) r.fail("radius", "expected a positive radius");
+    allowed.insert(allowed.end(), {"center", "radius"});
+  } else if (f.type == "polygon") {
+    if (r.has("file")) f.file = resolve(dir, *r.string("file"));
+    else f.points = point_list("vertices", 2);
+    allowed.insert(allowed.end(), {"vertices", "file"});
+  } else if (f.type == "crack") {
+    f.points = point_list("points", 2);
+    allowed.push_back("points");
+  } else if (f.type == "mesh") {
+    f.file = resolve(dir, r.required_string("file"));
+    allowed.push_back("file");
+  } else {
+    r.fail("type", "unknown interface type '" + f.type + "' (known: halfspace, sphere, polygon, crack, mesh)");
+  }
+  f.visibility = r.boolean("visibility");
+  r.finish(allowed);
+  return f;
+}
+
+const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
+                                         "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
+                                         "support_over_dx", "classes"};
+
 CaseSpec read_case(Reader& r, const std::string& dir) {
+  r.reject_unknown(kCaseKeys);
   CaseSpec c;
   c.line = r.line();
   c.name = r.required_string("name");
@@ -209,17 +282,8 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     c.perturbation = r.number("perturbation").value_or(0);
     if (!(c.perturbation >= 0) || c.perturbation >= 0.5L) r.fail("perturbation", "expected a fraction of dx in [0, 0.5)");
     c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long>::max()).value_or(1));
-    if (const auto* t = r.table("interface")) {
-      Reader ir(*t, r.file(), r.lines(), r.where() + ": interface");
-      const auto type = ir.string("type").value_or("halfspace");
-      if (type != "halfspace") ir.fail("type", "only 'halfspace' is supported here (other shapes: issue 4)");
-      HalfSpace hs;
-      hs.normal = ir.numbers("normal");
-      if (hs.normal.size() != static_cast<std::size_t>(c.dimension)) ir.fail("normal", "expected " + std::to_string(c.dimension) + " components");
-      hs.offset = ir.number("offset").value_or(0);
-      ir.finish({"type", "normal", "offset"});
-      c.interface = hs;
-    }
+    c.grading = r.number("grading").value_or(1);
+    if (!(c.grading >= 1) || c.grading > 2) r.fail("grading", "expected a spacing ratio in [1, 2]");
   } else if (!c.generator.empty()) {
     c.dimension = c.generator == "seed-fig8" ? 2 : 1;
     c.m = r.number("m").value_or(0);
@@ -227,6 +291,23 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
   } else {
     c.dimension = 0;  // from the file's header, when it is read
   }
+  if (const auto* n = r.node("interface")) {
+    if (!c.generator.empty() && c.generator != "lattice") r.fail("interface", "the seed layouts carry their own sides");
+    if (n->is_string()) {
+      c.interface = load_interface_file(resolve(dir, std::string(*n->value<std::string_view>())));
+    } else if (n->is_table()) {
+      Reader ir(*n->as_table(), r.file(), r.lines(), r.where() + ": interface");
+      c.interface = read_interface(ir, dir);
+    } else {
+      r.fail("interface", "expected a table or the path of an interface file");
+    }
+    const int d = c.interface->dimension();
+    if (d != 0 && c.dimension != 0 && d != c.dimension)
+      r.fail("interface", "a " + std::to_string(d) + "D interface (" + c.interface->type + ") in a " + std::to_string(c.dimension) + "D case");
+  }
+  c.on_interface = r.boolean("on_interface").value_or(false);
+  if (c.on_interface && !c.interface) r.fail("on_interface", "needs an interface");
+  if (c.on_interface && c.generator != "lattice") r.fail("on_interface", "needs a lattice (dx sets the spacing of the added particles)");
   c.kernels = r.strings("kernels");
   if (c.kernels.empty()) r.fail("kernels", "missing (required): an array of kernel names");
   for (const auto& k : c.kernels) {
@@ -262,12 +343,12 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     c.classes.push_back(*cls);
   }
   if (c.classes.empty()) c.classes = all_particle_classes();
-  r.finish({"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed", "interface", "m", "n",
-            "kernels", "h", "h_over_dx", "support_over_dx", "classes"});
+  r.finish(kCaseKeys);
   return c;
 }
 
 SchemeSpec read_scheme(Reader& r) {
+  r.reject_unknown({"name", "claims", "piecewise"});
   SchemeSpec s;
   s.line = r.line();
   s.name = r.required_string("name");
@@ -310,6 +391,7 @@ FieldSpec read_field(Reader& r) {
 }
 
 CheckSpec read_check(Reader& r, const std::string& dir) {
+  r.reject_unknown({"type", "cases", "schemes", "sample", "particles", "file", "field", "canary"});
   CheckSpec c;
   c.line = r.line();
   c.type = r.required_string("type");
@@ -353,6 +435,22 @@ std::string FieldSpec::describe() const {
   std::string s;
   for (const auto& [side, p] : by_side) s += (s.empty() ? "" : "; ") + ("side " + std::to_string(side) + ": " + p);
   return s;
+}
+
+int InterfaceSpec::dimension() const {
+  if (type == "halfspace") return static_cast<int>(normal.size());
+  if (type == "sphere") return static_cast<int>(center.size());
+  if (type == "polygon" || type == "crack") return 2;
+  if (type == "mesh") return 3;
+  return 0;
+}
+
+InterfaceSpec load_interface_file(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto lines = split_lines(text);
+  const auto t = parse_toml(path, text);
+  Reader r(t, path, lines, "interface");
+  return read_interface(r, std::filesystem::path(path).parent_path().string());
 }
 
 long double CaseSpec::h_for(int support) const {

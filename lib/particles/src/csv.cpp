@@ -228,6 +228,7 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
                            "particle at the same position as the particle on line " +
                                std::to_string(line_of[first]));
     }
+  set.sides_given = layout.side >= 0;
   set.provenance.push_back("read from " + source);
   return set;
 }

@@ -52,6 +52,48 @@ ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
 }
 
 template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
+                                        const Vec<Dim, Scalar>& origin) {
+  if (!(ratio >= Scalar(1)) || !std::isfinite(ratio)) throw InputError("graded lattice: the ratio must be at least 1");
+  auto set = lattice<Dim, Scalar>(counts, dx, origin);
+  if (ratio == Scalar(1)) return set;
+  // Coordinates and spacings per axis.
+  std::array<std::vector<Scalar>, Dim> coord, width;
+  for (int a = 0; a < Dim; ++a) {
+    const int n = counts[static_cast<std::size_t>(a)];
+    auto& c = coord[static_cast<std::size_t>(a)];
+    auto& w = width[static_cast<std::size_t>(a)];
+    c.resize(static_cast<std::size_t>(n));
+    w.resize(static_cast<std::size_t>(n));
+    Scalar x = origin[a], step = dx;
+    for (int k = 0; k < n; ++k) {
+      c[static_cast<std::size_t>(k)] = x;
+      w[static_cast<std::size_t>(k)] = step;
+      if (k + 1 < n) {
+        x += step;
+        step *= ratio;
+      }
+    }
+    if (n > 1) w[static_cast<std::size_t>(n - 1)] = w[static_cast<std::size_t>(n - 2)];
+  }
+  std::size_t j = 0;
+  int n[3] = {1, 1, 1}, idx[3] = {0, 0, 0};
+  for (int a = 0; a < Dim; ++a) n[a] = counts[static_cast<std::size_t>(a)];
+  for (idx[2] = 0; idx[2] < n[2]; ++idx[2])
+    for (idx[1] = 0; idx[1] < n[1]; ++idx[1])
+      for (idx[0] = 0; idx[0] < n[0]; ++idx[0], ++j) {
+        Scalar v = 1;
+        for (int a = 0; a < Dim; ++a) {
+          set.positions[j][a] = coord[static_cast<std::size_t>(a)][static_cast<std::size_t>(idx[a])];
+          v *= width[static_cast<std::size_t>(a)][static_cast<std::size_t>(idx[a])];
+        }
+        set.volumes[j] = v;
+      }
+  set.provenance.back() += ", graded by the ratio " + format_roundtrip(ratio);
+  return set;
+}
+
+template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed) {
   if (!(amplitude >= Scalar(0)) || !std::isfinite(amplitude))
     throw InputError("perturb: amplitude must be non-negative and finite");
@@ -172,6 +214,12 @@ template ParticleSet<3, double> lattice<3, double>(const std::array<int, 3>&, do
 template ParticleSet<1, long double> lattice<1, long double>(const std::array<int, 1>&, long double, const Vec<1, long double>&);
 template ParticleSet<2, long double> lattice<2, long double>(const std::array<int, 2>&, long double, const Vec<2, long double>&);
 template ParticleSet<3, long double> lattice<3, long double>(const std::array<int, 3>&, long double, const Vec<3, long double>&);
+template ParticleSet<1, double> graded_lattice<1, double>(const std::array<int, 1>&, double, double, const Vec<1, double>&);
+template ParticleSet<2, double> graded_lattice<2, double>(const std::array<int, 2>&, double, double, const Vec<2, double>&);
+template ParticleSet<3, double> graded_lattice<3, double>(const std::array<int, 3>&, double, double, const Vec<3, double>&);
+template ParticleSet<1, long double> graded_lattice<1, long double>(const std::array<int, 1>&, long double, long double, const Vec<1, long double>&);
+template ParticleSet<2, long double> graded_lattice<2, long double>(const std::array<int, 2>&, long double, long double, const Vec<2, long double>&);
+template ParticleSet<3, long double> graded_lattice<3, long double>(const std::array<int, 3>&, long double, long double, const Vec<3, long double>&);
 template void perturb<1, double>(ParticleSet<1, double>&, double, std::uint64_t);
 template void perturb<2, double>(ParticleSet<2, double>&, double, std::uint64_t);
 template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t);

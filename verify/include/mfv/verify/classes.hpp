@@ -12,7 +12,8 @@
 namespace mfv::verify {
 
 /// Disjoint classes, decided in this order of precedence:
-///   interface           the support contains a particle of another side
+///   interface           the support contains a particle of another side, or the interface
+///                       blocked some of its neighbours (visibility: a crack)
 ///   corner              the support is cut by the domain box in two or more axes
 ///   boundary            ... in exactly one axis (a free boundary)
 ///   interior-uniform    neither, and the stencil is point-symmetric with equal volumes
@@ -26,8 +27,9 @@ const char* to_string(ParticleClass c);
 std::optional<ParticleClass> particle_class_from_string(std::string_view s);
 std::vector<ParticleClass> all_particle_classes();
 
+/// blocked (optional): per particle, the neighbours visibility removed.
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                              Scalar radius);
+                                              Scalar radius, const std::vector<int>* blocked = nullptr);
 
 }  // namespace mfv::verify

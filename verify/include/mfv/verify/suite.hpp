@@ -31,11 +31,25 @@ struct TolerancePolicy {
 /// Reads a tolerance policy file (reference/tolerances.toml); InputError on any defect.
 TolerancePolicy load_tolerances(const std::string& path);
 
-/// Side 1 where normal . x >= offset, side 0 elsewhere (closed region, as in the seed's eq. 33).
-struct HalfSpace {
+/// An interface (docs/suites.md, "Interfaces"): a half-space n.x >= offset, a sphere, a simple
+/// polygon, an open crack polyline or a closed triangle mesh. Regions are closed: inside or on
+/// the boundary is side 1, outside side 0.
+struct InterfaceSpec {
+  std::string type;  ///< halfspace, sphere, polygon, crack, mesh
   std::vector<long double> normal;
   long double offset = 0;
+  std::vector<long double> center;
+  long double radius = 0;
+  std::vector<std::vector<long double>> points;  ///< polygon vertices or crack points
+  std::string file;                              ///< mesh (OFF/STL) or polygon vertices (CSV), resolved
+  std::optional<bool> visibility;                ///< remove neighbours the interface blocks
+  std::string source;                            ///< where it was defined, for messages
+  /// The dimension the interface lives in (0: any, for half-spaces and spheres: their vectors').
+  int dimension() const;
 };
+
+/// Reads an interface file (TOML, the keys of InterfaceSpec); InputError naming file, line, key.
+InterfaceSpec load_interface_file(const std::string& path);
 
 /// A field for reference values: one polynomial everywhere, one per side, or a seed function.
 struct FieldSpec {
@@ -56,7 +70,9 @@ struct CaseSpec {
   long double perturbation = 0;  ///< amplitude in units of dx
   std::uint64_t seed = 1;
   long double m = 0, n = 0;      ///< seed-fig2 / seed-fig6 moves
-  std::optional<HalfSpace> interface;
+  std::optional<InterfaceSpec> interface;
+  bool on_interface = false;     ///< add particles exactly on the interface (vertices, tips, edges)
+  long double grading = 1;       ///< lattice: each spacing is `grading` times the previous one
   std::vector<std::string> kernels;
   enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
   long double h_value = 0;

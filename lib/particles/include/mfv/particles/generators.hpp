@@ -28,6 +28,13 @@ template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
                                  const Vec<Dim, Scalar>& origin);
 
+/// A graded lattice: along every axis the spacings are dx, dx r, dx r^2, ... (r = ratio >= 1),
+/// starting at origin; the volume of a particle is the product of the spacings to its next
+/// neighbour along each axis (the last particle of a row repeats the previous spacing).
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
+                                        const Vec<Dim, Scalar>& origin);
+
 /// Moves every coordinate of every particle by amplitude * (2u - 1), u uniform in [0, 1) from
 /// SplitMix64(seed), particle by particle, x before y before z. Volumes are kept. Records the
 /// seed in the provenance. Throws InputError unless 0 <= amplitude.

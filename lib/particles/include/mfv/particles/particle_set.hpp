@@ -17,6 +17,7 @@ struct ParticleSet {
   std::vector<Vec<Dim, Scalar>> positions;
   std::vector<Scalar> volumes;  ///< V_j = m_j / rho_j > 0
   std::vector<int> sides;       ///< material / region label s_j
+  bool sides_given = false;     ///< the labels came from the input (a CSV 'side' column)
   std::vector<std::string> field_names;
   std::vector<std::vector<Scalar>> fields;  ///< fields[c][j]: column c at particle j
   /// Free-text lines describing where the set came from (generator, parameters, seed); written
