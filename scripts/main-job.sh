@@ -3,6 +3,7 @@
 # suite (mfverify run: every built-in scheme x claimed order x dimension x particle class x
 # kernel, the seed paper's Tables 1-4, the stored references, the canaries). Writes
 #   reports/default-suite.md        the summary (committed)
+#   reports/geometry-suite.md       the interface suite (every interface type), summary
 #   reports/seed/tables.md          the seed's tables, cell by cell (committed)
 #   build/reports/default-suite.json, .xml   every check (JSON, JUnit)
 # Exit code: that of the suite (0 all pass, 1 a check failed, 2 a check could not run).
@@ -14,5 +15,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j"$(nproc)" --target mfverify
 mkdir -p reports/seed "$build/reports"
 "$build/verify/mfverify" seed-tables --report reports/seed/tables.md > /dev/null
+"$build/verify/mfverify" run verify/suites/geometry.toml --report reports/geometry-suite.md \
+  --json "$build/reports/geometry-suite.json" --junit "$build/reports/geometry-suite.xml" > /dev/null
 "$build/verify/mfverify" run --report reports/default-suite.md \
   --json "$build/reports/default-suite.json" --junit "$build/reports/default-suite.xml"

@@ -63,7 +63,7 @@ int run_run(const RunOptions& o) {
   if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filters");
   std::string summary = verify::console_summary(result);
   if (!o.report.empty())
-    write_output(o.report, "# Default consistency suite\n\nWritten by `mfverify run --report`; regenerate with `./scripts/main-job.sh`.\n\n```\n" +
+    write_output(o.report, "# Suite '" + suite.name + "'\n\nWritten by `mfverify run --report`; regenerate with `./scripts/main-job.sh`.\n\n```\n" +
                                summary + "```\n");
   if (o.quiet) {
     const auto pos = summary.find("\nFAILURES");
