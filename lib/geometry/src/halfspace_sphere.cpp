@@ -46,6 +46,18 @@ class HalfSpace final : public Interface<Dim> {
     if (slope != 0) breaks.push_back(-ga / slope);
     return detail::intervals_from_breaks(breaks, [&](const Q& t) { return ga + t * slope >= 0; });
   }
+  std::vector<Vec<Dim, Real>> circle_crossings(const Vec<Dim, Real>& c, Real r) const override {
+    if constexpr (Dim != 2) return {};
+    else {
+      // The line n.y = offset meets |y - c| = r where the foot of c plus or minus the chord's half.
+      const Real nn = n_.squaredNorm(), dist = (offset_ - n_.dot(c)) / std::sqrt(nn);
+      if (std::fabs(dist) >= r) return {};
+      const Vec<2, Real> u = n_ / std::sqrt(nn), t(-u[1], u[0]);
+      const Vec<2, Real> foot = c + dist * u;
+      const Real half = std::sqrt(r * r - dist * dist);
+      return {foot + half * t, foot - half * t};
+    }
+  }
   std::vector<Vec<Dim, Real>> points_on(Real spacing, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi) const override {
     // Grid points of the box projected along the normal's largest component onto the plane.
     int axis = 0;
@@ -122,6 +134,29 @@ class Sphere final : public Interface<Dim> {
       }
       return d2 <= qr2_;
     });
+  }
+  std::vector<Vec<Dim, Real>> circle_crossings(const Vec<Dim, Real>& p, Real r) const override {
+    if constexpr (Dim != 2) return {};
+    else {
+      std::vector<Vec<2, Real>> out;
+      const Vec<2, Real> d = c_ - p;
+      const Real dist = d.norm();
+      if (dist == 0) return out;
+      const Vec<2, Real> u = d / dist, t(-u[1], u[0]);
+      // Circle-circle intersection.
+      if (dist < r + r_ && dist > std::fabs(r - r_)) {
+        const Real a = (r * r - r_ * r_ + dist * dist) / (2 * dist), b = std::sqrt(std::max(Real(0), r * r - a * a));
+        out.push_back(p + a * u + b * t);
+        out.push_back(p + a * u - b * t);
+      }
+      // Tangent points seen from p (rays grazing the circle).
+      if (dist > r_) {
+        const Real a = dist - r_ * r_ / dist, b = r_ * std::sqrt(dist * dist - r_ * r_) / dist;
+        out.push_back(p + a * u + b * t);
+        out.push_back(p + a * u - b * t);
+      }
+      return out;
+    }
   }
   std::vector<Vec<Dim, Real>> points_on(Real spacing, const Vec<Dim, Real>&, const Vec<Dim, Real>&) const override {
     std::vector<Vec<Dim, Real>> out;

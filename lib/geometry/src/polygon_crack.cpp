@@ -108,6 +108,20 @@ class Polygon final : public Interface<2> {
   std::vector<Vec<2, Real>> points_on(Real spacing, const Vec<2, Real>&, const Vec<2, Real>&) const override {
     return along(v_, true, spacing);
   }
+  std::vector<Vec<2, Real>> circle_crossings(const Vec<2, Real>& c, Real r) const override {
+    std::vector<Vec<2, Real>> out(v_);  // the vertices: kinks of the angular integrand
+    for (std::size_t e = 0; e < v_.size(); ++e) {
+      const Vec<2, Real>& p = v_[e];
+      const Vec<2, Real> d = v_[(e + 1) % v_.size()] - p, f = p - c;
+      const Real a = d.squaredNorm(), b = 2 * f.dot(d), cc = f.squaredNorm() - r * r, disc = b * b - 4 * a * cc;
+      if (disc < 0) continue;
+      for (const Real sgn : {Real(1), Real(-1)}) {
+        const Real t = (-b + sgn * std::sqrt(disc)) / (2 * a);
+        if (t >= 0 && t <= 1) out.push_back(p + t * d);
+      }
+    }
+    return out;
+  }
 
  private:
   std::vector<Vec<2, Real>> v_;

@@ -31,6 +31,14 @@ int Kernel::smoothness() const {
   return visit([](auto k) { return decltype(k)::smoothness; });
 }
 
+std::vector<int> Kernel::knots() const {
+  return visit([](auto k) {
+    std::vector<int> q;
+    for (int i = 1; i <= decltype(k)::n_knots; ++i) q.push_back(i);
+    return q;
+  });
+}
+
 template <int Dim, typename S>
 S Kernel::value(const Vec<Dim, S>& r, S h) const {
   return visit([&](auto k) {

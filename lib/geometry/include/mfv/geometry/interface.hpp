@@ -47,6 +47,10 @@ class Interface {
   /// included) and points along the edges at about `spacing`; points on a sphere or a plane
   /// patch within [lo, hi]; mesh vertices.
   virtual std::vector<Vec<Dim, Real>> points_on(Real spacing, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi) const = 0;
+  /// 2D, for quadrature breakpoints: the points where the interface's boundary meets the circle
+  /// |y - c| = r, and (curved boundaries) the points where a ray from c is tangent to it.
+  /// Default: none (the adaptive rule then finds the kinks itself).
+  virtual std::vector<Vec<Dim, Real>> circle_crossings(const Vec<Dim, Real>&, Real) const { return {}; }
 };
 
 /// n . x >= offset (side 1). Throws InputError for a zero or non-finite normal.

@@ -86,6 +86,8 @@ class Kernel {
   int support() const;
   /// The kernel is C^smoothness on R^d.
   int smoothness() const;
+  /// Interior knots of the profile in units of h (q = 1, 2 for the quintic; none for Wendland).
+  std::vector<int> knots() const;
 
   /// alpha_d h^d: W(r, h) = normalisation / h^d * w(|r|/h).
   template <int Dim, typename S>

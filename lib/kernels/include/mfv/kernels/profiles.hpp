@@ -32,6 +32,7 @@ struct CubicSpline {
   static constexpr const char* name = "cubic";
   static constexpr int support = 2;
   static constexpr int smoothness = 2;
+  static constexpr int n_knots = 1;  ///< interior knots at q = 1, ..., n_knots
 
   template <int Dim, typename S>
   static constexpr S normalisation() {
@@ -70,6 +71,7 @@ struct QuinticSpline {
   static constexpr const char* name = "quintic";
   static constexpr int support = 3;
   static constexpr int smoothness = 4;
+  static constexpr int n_knots = 2;
 
   template <int Dim, typename S>
   static constexpr S normalisation() {
@@ -133,6 +135,7 @@ struct WendlandC2 {
   static constexpr const char* name = "wendland-c2";
   static constexpr int support = 2;
   static constexpr int smoothness = 2;
+  static constexpr int n_knots = 0;
 
   template <int Dim, typename S>
   static constexpr S normalisation() {
@@ -164,6 +167,7 @@ struct WendlandC4 {
   static constexpr const char* name = "wendland-c4";
   static constexpr int support = 2;
   static constexpr int smoothness = 4;
+  static constexpr int n_knots = 0;
 
   template <int Dim, typename S>
   static constexpr S normalisation() {
