@@ -49,6 +49,22 @@ BOOST_AUTO_TEST_CASE(cell_list_equals_brute_force) {
   run_all<3, double>();
 }
 
+// Lists for chosen targets only: identical to the full lists there, empty elsewhere.
+BOOST_AUTO_TEST_CASE(targets_only) {
+  auto set = mfv::lattice<2, LD>({25, 25}, 0.1L, mfv::Vec<2, LD>::Zero());
+  mfv::perturb(set, 0.03L, 8);
+  const std::vector<mfv::Index> targets{0, 312, 624, 100};
+  const auto all = mfv::find_neighbors<2, LD>(set.positions, 0.27L);
+  const auto some = mfv::find_neighbors_of<2, LD>(set.positions, 0.27L, targets);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const bool wanted = std::find(targets.begin(), targets.end(), static_cast<mfv::Index>(i)) != targets.end();
+    const auto a = all.of(i), b = some.of(i);
+    if (wanted) BOOST_TEST(std::vector<mfv::Index>(a.begin(), a.end()) == std::vector<mfv::Index>(b.begin(), b.end()), boost::test_tools::per_element());
+    else BOOST_TEST(b.size() == 0u);
+  }
+  BOOST_CHECK_THROW((mfv::find_neighbors_of<2, LD>(set.positions, 0.27L, std::vector<mfv::Index>{9999})), mfv::InputError);
+}
+
 // A particle at exactly the support radius is not a neighbour; just inside, it is; every
 // particle is its own neighbour; lists are ascending.
 BOOST_AUTO_TEST_CASE(support_radius_policy) {

@@ -35,13 +35,17 @@ void for_each_adjacent_cell(const Cell& c, F&& f) {
 /// sorts. `for_each_candidate(i, emit)` calls emit(j) for every candidate j of particle i.
 template <int Dim, typename Scalar, typename Candidates>
 NeighborLists assemble(std::span<const Vec<Dim, Scalar>> points, Scalar radius,
-                       Candidates&& for_each_candidate) {
+                       Candidates&& for_each_candidate, const std::vector<char>* wanted = nullptr) {
   const Scalar r2 = radius * radius;
   NeighborLists out;
   out.offsets.assign(points.size() + 1, 0);
   std::vector<Index> mine;
   for (std::size_t i = 0; i < points.size(); ++i) {
     mine.clear();
+    if (wanted && !(*wanted)[i]) {
+      out.offsets[i + 1] = out.indices.size();
+      continue;
+    }
     for_each_candidate(i, [&](std::size_t j) {
       if ((points[j] - points[i]).squaredNorm() < r2) mine.push_back(static_cast<Index>(j));
     });
@@ -63,7 +67,7 @@ NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> point
 }
 
 template <int Dim, typename Scalar>
-NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar radius) {
+NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radius, const std::vector<char>* wanted) {
   check_radius(radius, points.size());
   const std::size_t n = points.size();
   if (n == 0) return NeighborLists{{0}, {}};
@@ -116,7 +120,7 @@ NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar ra
         const std::size_t l = linear(d);
         for (std::size_t k = start[l]; k < start[l + 1]; ++k) emit(members[k]);
       });
-    });
+    }, wanted);
   }
 
   // Sparse sets: particles sorted by cell, adjacent cells found by binary search.
@@ -131,7 +135,22 @@ NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar ra
                                  [&](Index a, const Cell& key) { return cells[a] < key; });
       for (; it != order.end() && cells[*it] == d; ++it) emit(*it);
     });
-  });
+  }, wanted);
+}
+
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar radius) {
+  return cell_search<Dim, Scalar>(points, radius, nullptr);
+}
+
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors_of(std::span<const Vec<Dim, Scalar>> points, Scalar radius, std::span<const Index> targets) {
+  std::vector<char> wanted(points.size(), 0);
+  for (const Index t : targets) {
+    if (t >= points.size()) throw InputError("neighbour search: target " + std::to_string(t) + " does not exist");
+    wanted[t] = 1;
+  }
+  return cell_search<Dim, Scalar>(points, radius, &wanted);
 }
 
 template NeighborLists find_neighbors<1, double>(std::span<const Vec<1, double>>, double);
@@ -140,6 +159,12 @@ template NeighborLists find_neighbors<3, double>(std::span<const Vec<3, double>>
 template NeighborLists find_neighbors<1, long double>(std::span<const Vec<1, long double>>, long double);
 template NeighborLists find_neighbors<2, long double>(std::span<const Vec<2, long double>>, long double);
 template NeighborLists find_neighbors<3, long double>(std::span<const Vec<3, long double>>, long double);
+template NeighborLists find_neighbors_of<1, double>(std::span<const Vec<1, double>>, double, std::span<const Index>);
+template NeighborLists find_neighbors_of<2, double>(std::span<const Vec<2, double>>, double, std::span<const Index>);
+template NeighborLists find_neighbors_of<3, double>(std::span<const Vec<3, double>>, double, std::span<const Index>);
+template NeighborLists find_neighbors_of<1, long double>(std::span<const Vec<1, long double>>, long double, std::span<const Index>);
+template NeighborLists find_neighbors_of<2, long double>(std::span<const Vec<2, long double>>, long double, std::span<const Index>);
+template NeighborLists find_neighbors_of<3, long double>(std::span<const Vec<3, long double>>, long double, std::span<const Index>);
 template NeighborLists find_neighbors_brute_force<1, double>(std::span<const Vec<1, double>>, double);
 template NeighborLists find_neighbors_brute_force<2, double>(std::span<const Vec<2, double>>, double);
 template NeighborLists find_neighbors_brute_force<3, double>(std::span<const Vec<3, double>>, double);

@@ -37,6 +37,11 @@ struct NeighborLists {
 template <int Dim, typename Scalar>
 NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
 
+/// The same lists, but only for the target particles (the others get empty lists): a few
+/// evaluation points in a large set cost O(N) instead of O(N k).
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors_of(std::span<const Vec<Dim, Scalar>> points, Scalar radius, std::span<const Index> targets);
+
 /// The O(N^2) twin: every pair tested. For tests and tiny sets.
 template <int Dim, typename Scalar>
 NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
