@@ -23,6 +23,10 @@ target_compile_options(mfv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_subdirectory(lib)
 add_subdirectory(verify)
+option(MFV_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+if(MFV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 if(MFV_BUILD_TESTS)
   enable_testing()

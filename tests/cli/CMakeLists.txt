@@ -157,3 +157,14 @@ mfv_cli_case(wrong_dimension_interface EXIT 2 ARGS generate lattice --dim 3 --co
 # The interface suite: every interface type, particles on the interface.
 add_test(NAME geometry_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/geometry.toml --junit ${work}/geometry-suite.xml)
 set_tests_properties(geometry_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+
+# --- continuous forms: error decomposition and convergence to the continuous limit
+mfv_cli_case(continuous_decomposition EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rdsph2 --kernel cubic --h 0.15
+             --side-function "0=1 + x*y" --side-function "1=2 - x^2" --interface ${data}/disk.toml --out decomposition.csv
+             STDOUT "max\\|smoothing\\|.*\ninterface " CREATES ${work}/decomposition.csv)
+mfv_cli_case(continuous_convergence EXIT 0 ARGS continuous --convergence --dim 1 --scheme shepard --kernel cubic --h 0.3 --length 3
+             --ratio 2.6 --levels 4 --function "1 + x^2" STDOUT "fitted order \\(least squares, levels above 1e-11\\): interior [0-9.]+, boundary [0-9.]+")
+mfv_cli_case(continuous_needs_field EXIT 2 DEPENDS disk ARGS continuous --particles disk.csv --scheme cspm --kernel cubic --h 0.15
+             STDERR "give the field with --function EXPR or --side-function S=EXPR")
+mfv_cli_case(continuous_crack EXIT 3 ARGS continuous --particles ${data}/crack_pair.csv --scheme cspm --kernel cubic --h 0.2
+             --interface ${data}/crack.toml --function x STDERR "could not be decomposed")

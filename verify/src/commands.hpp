@@ -54,6 +54,16 @@ int run_run(const RunOptions& o);
 int run_bless(const RunOptions& o);
 int run_oracle(const RunOptions& o);
 
+struct ContinuousOptions {
+  std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;
+  std::vector<std::string> side_function;
+  bool convergence = false;
+  int dim = 0, levels = 5;
+  double length = 1, ratio = 2;
+};
+void register_continuous(CLI::App& app, ContinuousOptions& o);
+int run_continuous(const ContinuousOptions& o);
+
 /// Parses a number given on the command line at long double precision; InputError naming the
 /// option otherwise.
 long double parse_option_number(const std::string& option, const std::string& text);

@@ -82,7 +82,7 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& inp
     quadrature::ContinuousResult<Dim> cont;
     std::string failure;
     try {
-      cont = quadrature::continuous_evaluate<Dim>(scheme_name, kernel, static_cast<double>(h), domain, x, cf, tol);
+      cont = quadrature::continuous_evaluate<Dim>(scheme_name, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
       if (!cont.report.ok()) failure = "quadrature: " + cont.report.message;
       if (cont.singular) failure = "continuous system singular";
     } catch (const InputError& e) {
@@ -96,6 +96,8 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& inp
       r.exact = f_ld.derivative(ev.outputs[c], particles.positions[i], particles.sides[i]);
       r.discrete = ev.value(t, c);
       r.status = ev.diagnostics[t].status == SolveStatus::ok ? (failure.empty() ? "ok" : failure) : to_string(ev.diagnostics[t].status);
+      r.quadrature_fallbacks = cont.report.fallbacks;
+      r.quadrature_rounding = cont.report.rounding_limited;
       if (failure.empty() && c < cont.values.size()) {
         r.continuous = cont.values[c];
         r.quadrature_error = cont.errors[c];

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   register_seed_tables(app, seed_tables);
   RunOptions run;
   register_run(app, run);
+  ContinuousOptions continuous;
+  register_continuous(app, continuous);
 
   try {
     app.parse(argc, argv);
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "run") return run_run(run);
       if (sub->get_name() == "bless") return run_bless(run);
       if (sub->get_name() == "oracle") return run_oracle(run);
+      if (sub->get_name() == "continuous") return run_continuous(continuous);
     }
   } catch (const mfv::InputError& e) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());

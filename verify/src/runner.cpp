@@ -7,6 +7,7 @@
 #include "mfv/particles/generators.hpp"
 #include "mfv/verify/canaries.hpp"
 #include "mfv/verify/references.hpp"
+#include "mfv/verify/decomposition.hpp"
 #include "mfv/verify/seed_tables.hpp"
 
 #include "runner_internal.hpp"
@@ -549,6 +550,94 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   return out;
 }
 
+CheckResult error_result(const std::string& id, const std::string& type, const std::string& message) {
+  CheckResult r;
+  r.id = id;
+  r.type = type;
+  r.status = CheckStatus::error;
+  r.message = message;
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Error decomposition: smoothing and discretisation errors at sampled particles.
+
+template <int Dim>
+void decomposition_check(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const CheckSpec& check,
+                         const Selection& sel, std::vector<CheckResult>& out) {
+  const std::string uid = unit_id("decomposition", s.spec, s.kernel.name(), scheme.name());
+  if (s.spec.generator != "lattice") {
+    out.push_back(error_result(uid, "decomposition", "a decomposition needs a lattice case (its cells are the domain)"));
+    return;
+  }
+  // The lattice's cells: [-dx/2, (n - 1) dx + dx/2] per axis (graded: the first and last cells).
+  const auto [lo, hi] = cell_box<Dim>(s.particles);
+  const auto targets = sample_particles(s, check.sample);
+  int degree_of_field = -1;
+  {
+    const auto p = reference_field<Dim>(*check.field);
+    degree_of_field = p.degree();
+  }
+  std::unique_ptr<geometry::Interface<Dim>> iface = s.spec.interface ? make_interface<Dim>(*s.spec.interface) : nullptr;
+  const auto rows = decompose<Dim>(s.particles, scheme.name(), s.kernel.name(), s.h, lo, hi, iface.get(), *check.field, targets,
+                                   {1e-11, 1e-12});
+  const auto outputs = scheme.outputs();
+  std::map<std::string, CheckResult> by_class;
+  std::map<std::string, std::set<Index>> particles_of;
+  for (const auto& r : rows) particles_of[to_string(r.particle_class)].insert(r.particle);
+  for (const auto& r : rows) {
+    const std::string cls = to_string(r.particle_class);
+    auto& c = by_class[cls];
+    if (c.id.empty()) {
+      c.type = "decomposition";
+      c.case_name = s.spec.name;
+      c.kernel = s.kernel.name();
+      c.scheme = scheme.name();
+      c.particle_class = cls;
+      c.dimension = Dim;
+      c.id = uid + "/" + cls;
+      c.n_particles = particles_of[cls].size();
+    }
+    if (r.status != "ok") {
+      if (r.status.rfind("quadrature", 0) == 0 || r.status.rfind("continuous", 0) == 0) {
+        c.status = CheckStatus::error;
+        if (c.message.empty()) c.message = fmt::format("particle {}: {}", r.particle, r.status);
+      } else {
+        ++c.n_not_evaluated;
+      }
+      continue;
+    }
+    std::size_t o = 0;
+    while (o < outputs.size() && derivative_name<Dim>(outputs[o]) != r.output) ++o;
+    const double scale = std::pow(static_cast<double>(s.h), degree<Dim>(outputs[o]));
+    c.worst_ratio = std::max(c.worst_ratio, std::fabs(r.total) * scale);
+    // Where the claim covers the field, both errors must vanish: the continuous form to the
+    // quadrature's tolerance, the discrete one to round-off (1e-8 on h^|a| D^a f covers both).
+    if (degree_of_field <= claims.for_class(o, r.particle_class)) {
+      const double allowed = 1e-8 * (1 + std::fabs(static_cast<double>(r.exact)) * scale);
+      if ((std::fabs(r.smoothing) * scale > allowed || std::fabs(r.discretisation) * scale > allowed) && c.status == CheckStatus::pass) {
+        c.status = CheckStatus::fail;
+        c.message = fmt::format("particle {} {}: the scheme claims degree {} but the smoothing error is {} and the "
+                                "discretisation error {}", r.particle, r.output, claims.for_class(o, r.particle_class),
+                                format_significant(r.smoothing, 3), format_significant(r.discretisation, 3));
+      }
+    }
+  }
+  // Report the largest errors per class in the message of passing checks.
+  for (auto& [cls, c] : by_class) {
+    double sm = 0, di = 0;
+    for (const auto& r : rows)
+      if (to_string(r.particle_class) == cls && r.status == "ok") {
+        sm = std::max(sm, std::fabs(r.smoothing));
+        di = std::max(di, std::fabs(r.discretisation));
+      }
+    if (c.status == CheckStatus::pass)
+      c.message = fmt::format("max |smoothing| {}, max |discretisation| {} over {} particles", format_significant(sm, 3),
+                              format_significant(di, 3), c.n_particles);
+    if (sel.result(c.id)) out.push_back(c);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Driver.
 
@@ -570,14 +659,6 @@ const SchemeSpec* find_scheme_spec(const Suite& suite, const std::string& name) 
   return nullptr;
 }
 
-CheckResult error_result(const std::string& id, const std::string& type, const std::string& message) {
-  CheckResult r;
-  r.id = id;
-  r.type = type;
-  r.status = CheckStatus::error;
-  r.message = message;
-  return r;
-}
 
 template <int Dim>
 void run_case(const CaseSpec& spec, Context& ctx) {
@@ -586,8 +667,8 @@ void run_case(const CaseSpec& spec, Context& ctx) {
   for (const auto& kernel_name : spec.kernels) {
     std::optional<Setup<Dim>> setup;
     for (const auto& check : ctx.suite.checks) {
-      if (check.type == "published") continue;
-      if (!any_glob(check.cases, spec.name)) continue;
+      if (check.type == "published" || check.type == "kernels") continue;
+      if (!any_glob(check.cases, spec.name) || !any_glob(check.kernels, kernel_name)) continue;
       std::vector<std::string> names;
       if (check.type == "canary") names.push_back(check.canary);
       else
@@ -618,6 +699,8 @@ void run_case(const CaseSpec& spec, Context& ctx) {
           }
         } else if (check.type == "moments") {
           moments(*setup, *scheme, claims, check.sample, ctx.suite.tolerances.moments, ctx.sel, ctx.result.checks);
+        } else if (check.type == "decomposition") {
+          decomposition_check(*setup, *scheme, claims, check, ctx.sel, ctx.result.checks);
         } else if (check.type == "reference") {
           const std::string uid = unit_id("reference", spec, kernel_name, name);
           if (!ctx.sel.result(uid)) continue;
@@ -761,6 +844,14 @@ void run_published(Context& ctx) {
   }
 }
 
+void run_kernel_checks(Context& ctx) {
+  for (const auto& check : ctx.suite.checks) {
+    if (check.type != "kernels" || !ctx.sel.unit({"kernels"})) continue;
+    for (auto& r : kernel_checks(check.kernels))
+      if (ctx.sel.result(r.id)) ctx.result.checks.push_back(std::move(r));
+  }
+}
+
 void finish_canaries(Context& ctx) {
   for (const auto& check : ctx.suite.checks) {
     if (check.type != "canary") continue;
@@ -797,6 +888,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   run_cases(ctx);
   compare_references(ctx);
   run_published(ctx);
+  run_kernel_checks(ctx);
   finish_canaries(ctx);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

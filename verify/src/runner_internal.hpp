@@ -143,3 +143,11 @@ inline std::string unit_id(const std::string& type, const CaseSpec& c, const std
 
 
 }  // namespace mfv::verify::detail
+
+namespace mfv::verify {
+struct CheckResult;
+/// The kernel checks (kernel_checks.cpp): for every kernel matching the globs and d = 1, 2, 3,
+/// the normalisation and the per-axis second moment by GSL quadrature of the library's profile
+/// against 1 and the 50-digit twin's exact value; the cubic's closed forms of DESIGN.md.
+std::vector<CheckResult> kernel_checks(const std::vector<std::string>& kernel_globs);
+}  // namespace mfv::verify

@@ -391,14 +391,16 @@ FieldSpec read_field(Reader& r) {
 }
 
 CheckSpec read_check(Reader& r, const std::string& dir) {
-  r.reject_unknown({"type", "cases", "schemes", "sample", "particles", "file", "field", "canary"});
+  r.reject_unknown({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary"});
   CheckSpec c;
   c.line = r.line();
   c.type = r.required_string("type");
-  static const std::set<std::string> types{"reproduction", "moments", "reference", "published", "canary"};
-  if (!types.count(c.type)) r.fail("type", "unknown check type '" + c.type + "' (known: reproduction, moments, reference, published, canary)");
+  static const std::set<std::string> types{"reproduction", "moments", "reference", "published", "canary", "kernels", "decomposition"};
+  if (!types.count(c.type))
+    r.fail("type", "unknown check type '" + c.type + "' (known: reproduction, moments, reference, published, canary, kernels, decomposition)");
   if (r.has("cases")) c.cases = r.strings("cases");
   if (r.has("schemes")) c.schemes = r.strings("schemes");
+  if (r.has("kernels")) c.kernels = r.strings("kernels");
   c.sample = static_cast<int>(r.integer("sample", 0, 1000).value_or(c.sample));
   for (const long double v : r.numbers("particles")) {
     if (v != std::floor(v) || v < 0) r.fail("particles", "expected 0-based particle indices");
@@ -411,10 +413,11 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
     if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
   }
   if (r.has("field")) c.field = read_field(r);
-  if (c.type == "reference" && !c.field) r.fail("field", "missing (required for a reference check)");
+  if ((c.type == "reference" || c.type == "decomposition") && !c.field)
+    r.fail("field", "missing (required for a " + c.type + " check)");
   c.canary = r.string("canary").value_or("");
   if (c.type == "canary" && c.canary.empty()) r.fail("canary", "missing: the name of the broken scheme");
-  r.finish({"type", "cases", "schemes", "sample", "particles", "file", "field", "canary"});
+  r.finish({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary"});
   return c;
 }
 

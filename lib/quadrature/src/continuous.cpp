@@ -62,7 +62,8 @@ Solve solve(const Mat& a, const Mat& da, const VecX& b, const VecX& db) {
 
 template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,
-                                          const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol) {
+                                          const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol,
+                                          std::optional<int> side_of_x) {
   const SchemeName name = parse(scheme);
   const bool moment_family = name.family == "rsph" || name.family == "rdsph";
   const int kernel_order = moment_family ? name.order : (name.family == "shepard" ? 0 : 1);
@@ -73,7 +74,7 @@ ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kerne
   const int order = std::max(1, moment_family ? name.order : 1);
   const auto basis = taylor_basis<Dim>(order);
   const std::size_t nb = basis.size(), block = nb * nb + nb, n = 2 * block;
-  const int side_x = domain.side(x);
+  const int side_x = side_of_x ? *side_of_x : domain.side(x);
   const TableFn<Dim> table = table_of<Dim>(kernel);
   std::vector<double> knots;
   for (const int q : kernel.knots()) knots.push_back(q * h);
@@ -234,9 +235,9 @@ VectorIntegral kernel_moments(const Kernel& kernel, double h, const Domain<Dim>&
   return integrate_ball<Dim>(x, kernel.support() * h, knots, domain, basis.size(), integrand, scaled);
 }
 
-template ContinuousResult<1> continuous_evaluate<1>(const std::string&, const Kernel&, double, const Domain<1>&, const Vec<1, double>&, const Field<1>&, const Tolerance&);
-template ContinuousResult<2> continuous_evaluate<2>(const std::string&, const Kernel&, double, const Domain<2>&, const Vec<2, double>&, const Field<2>&, const Tolerance&);
-template ContinuousResult<3> continuous_evaluate<3>(const std::string&, const Kernel&, double, const Domain<3>&, const Vec<3, double>&, const Field<3>&, const Tolerance&);
+template ContinuousResult<1> continuous_evaluate<1>(const std::string&, const Kernel&, double, const Domain<1>&, const Vec<1, double>&, const Field<1>&, const Tolerance&, std::optional<int>);
+template ContinuousResult<2> continuous_evaluate<2>(const std::string&, const Kernel&, double, const Domain<2>&, const Vec<2, double>&, const Field<2>&, const Tolerance&, std::optional<int>);
+template ContinuousResult<3> continuous_evaluate<3>(const std::string&, const Kernel&, double, const Domain<3>&, const Vec<3, double>&, const Field<3>&, const Tolerance&, std::optional<int>);
 template VectorIntegral kernel_moments<1>(const Kernel&, double, const Domain<1>&, const Vec<1, double>&, int, const Tolerance&);
 template VectorIntegral kernel_moments<2>(const Kernel&, double, const Domain<2>&, const Vec<2, double>&, int, const Tolerance&);
 template VectorIntegral kernel_moments<3>(const Kernel&, double, const Domain<3>&, const Vec<3, double>&, int, const Tolerance&);

@@ -85,8 +85,31 @@ void integrate_components(const std::function<std::vector<double>(double)>& g, s
                                             &result, &abserr);
     // GSL_EROUND with an error estimate within ten times the request means the integral is at
     // the rounding floor (typically a moment that vanishes by symmetry): counted, not a failure.
-    if (status == GSL_EROUND && abserr <= 10 * std::max(tol.absolute, tol.relative * std::fabs(result))) ++report.rounding_limited;
-    else worse(report, status, where + " (component " + std::to_string(c) + ")");
+    if (status == GSL_EROUND && abserr <= 10 * std::max(tol.absolute, tol.relative * std::fabs(result))) {
+      ++report.rounding_limited;
+    } else if (status != GSL_SUCCESS) {
+      // Second opinion: GSL's doubly adaptive CQUAD, piece by piece between the breakpoints (it
+      // copes with kinks and jumps the Gauss-Kronrod bisection stalls on). Counted when used.
+      double sum = 0, sum_err = 0;
+      int cq = GSL_SUCCESS;
+      gsl_integration_cquad_workspace* cw = gsl_integration_cquad_workspace_alloc(200);
+      for (std::size_t k = 0; k + 1 < points.size() && cq == GSL_SUCCESS; ++k) {
+        double r = 0, e = 0;
+        std::size_t nevals = 0;
+        cq = gsl_integration_cquad(&fn, points[k], points[k + 1], tol.absolute / static_cast<double>(points.size()), tol.relative,
+                                   cw, &r, &e, &nevals);
+        sum += r;
+        sum_err += e;
+      }
+      gsl_integration_cquad_workspace_free(cw);
+      if (cq == GSL_SUCCESS) {
+        ++report.fallbacks;
+        result = sum;
+        abserr = sum_err;
+      } else {
+        worse(report, status, where + " (component " + std::to_string(c) + ")");
+      }
+    }
     value[c] = result;
     error[c] = abserr;
   }

@@ -26,6 +26,8 @@ struct DecompositionRow {
   double smoothing = 0, discretisation = 0, total = 0;  ///< continuous - exact, discrete - continuous, discrete - exact
   double quadrature_error = 0;                          ///< estimated error of the continuous value
   std::string status;                                   ///< discrete status, or the quadrature's failure
+  std::size_t quadrature_fallbacks = 0;                 ///< angular integrals that needed GSL's CQUAD
+  std::size_t quadrature_rounding = 0;                  ///< integrals accepted at the rounding floor
 };
 
 /// Decomposes the error of a built-in scheme at the target particles (all if empty). The field is

@@ -91,7 +91,7 @@ struct SchemeSpec {
 };
 
 struct CheckSpec {
-  std::string type;  ///< reproduction, moments, reference, published, canary
+  std::string type;  ///< reproduction, moments, reference, published, canary, kernels, decomposition
   long line = 0;
   std::vector<std::string> cases{"*"}, schemes{"*"};  ///< glob patterns
   int sample = 4;            ///< moments / reference: particles per class and case
@@ -99,6 +99,7 @@ struct CheckSpec {
   std::string file;          ///< reference / published: data file (resolved)
   std::optional<FieldSpec> field;  ///< reference: the field
   std::string canary;        ///< canary: the broken scheme
+  std::vector<std::string> kernels{"*"};  ///< globs on the case's kernels the check runs with
 };
 
 struct Suite {

@@ -16,6 +16,7 @@
 #include "mfv/quadrature/integrate.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,9 +42,13 @@ struct ContinuousResult {
 /// Evaluates a scheme's continuous form at x (inside the domain box). The scheme is a built-in
 /// name (sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3); InputError otherwise, and
 /// UnsupportedError when the kernel is not smooth enough.
+/// side_of_x: the evaluation point's side when it is known (a particle's label); by default the
+/// interface classifies x itself (in double, which can flip a point that lies within rounding of
+/// the interface, such as a particle placed on it).
 template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,
-                                          const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol);
+                                          const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol,
+                                          std::optional<int> side_of_x = std::nullopt);
 
 /// The truncated kernel moments at x: int W (y - x)^a dy over the support within the domain,
 /// for every |a| <= order (canonical order), physical units.

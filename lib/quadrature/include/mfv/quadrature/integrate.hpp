@@ -8,8 +8,9 @@
 // pieces are polynomials in r, so both are exact for most integrands). The angular integrals are
 // GSL's adaptive Gauss-Kronrod rules (qagp with breakpoints at the directions of box corners and
 // of the circles' crossings with box edges in 2D; nested qag in 3D), one per component, on a
-// memoised vector integrand. GSL's aborting error handler is off; every status is checked and
-// the worst is reported with the values.
+// memoised vector integrand; where qagp fails (rounding, too many subdivisions) GSL's CQUAD is
+// tried on the same pieces, and counted. GSL's aborting error handler is off; every status is
+// checked and the worst is reported with the values.
 #pragma once
 
 #include "mfv/core/types.hpp"
@@ -40,6 +41,8 @@ struct Report {
   /// Integrals for which GSL reported rounding (GSL_EROUND) with an error estimate within ten
   /// times the request: at the rounding floor, accepted and counted here.
   std::size_t rounding_limited = 0;
+  /// Integrals where the Gauss-Kronrod rule (qagp) failed and GSL's CQUAD met the tolerance.
+  std::size_t fallbacks = 0;
   bool ok() const { return status == 0; }
 };
 
