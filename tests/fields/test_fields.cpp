@@ -40,7 +40,7 @@ BOOST_AUTO_TEST_CASE(parse_errors) {
   fails("2x", "expected '+' or '-' at character 2");
   fails("z^2", "variable 'z' in a 2D field");
   fails("x^-1", "expected an exponent between 0 and 64");
-  fails("sin(x)", "unexpected 's'");
+  fails("tan(x)", "unexpected 't'");
 }
 
 BOOST_AUTO_TEST_CASE(piecewise_and_seed_functions) {
@@ -60,4 +60,29 @@ BOOST_AUTO_TEST_CASE(piecewise_and_seed_functions) {
   mfv::sample_field(set, "q", f, true);
   BOOST_TEST(set.field("q")[0] == 231);
   BOOST_TEST(set.field("q_x")[0] == 32);
+}
+
+// sin, cos and exp factors: exact derivatives against finite differences of the value, mixed
+// with monomials of the same variable (Leibniz).
+BOOST_AUTO_TEST_CASE(transcendental_factors) {
+  const auto p = P2::parse("sin(2*x + 0.5)*y^2 + x^2*exp(-0.7*x)*cos(3*y - 1) - 4");
+  BOOST_TEST(p.degree() == P2::not_a_polynomial);
+  const mfv::Vec<2, LD> x(0.3L, -0.8L);
+  const LD step = 1e-4L;
+  for (const auto& a : mfv::taylor_basis<2>(3)) {
+    if (mfv::degree<2>(a) == 0) continue;
+    auto lower = a;
+    const int axis = lower[0] > 0 ? 0 : 1;
+    --lower[static_cast<std::size_t>(axis)];
+    const auto at = [&](LD s) {
+      mfv::Vec<2, LD> y = x;
+      y[axis] += s;
+      return p.derivative(lower, y);
+    };
+    const LD fd = (at(-2 * step) - 8 * at(-step) + 8 * at(step) - at(2 * step)) / (12 * step);
+    BOOST_TEST_CONTEXT(mfv::derivative_name<2>(a)) BOOST_TEST(std::fabs(fd - p.derivative(a, x)) < 1e-11L * (1 + std::fabs(fd)));
+  }
+  BOOST_TEST(std::fabs(P2::parse(p.to_string()).value(x) - p.value(x)) < 1e-17L);
+  BOOST_CHECK_THROW(P2::parse("sin(x*y)"), mfv::InputError);
+  BOOST_CHECK_THROW(P2::parse("exp(2*z)"), mfv::InputError);
 }

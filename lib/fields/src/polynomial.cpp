@@ -4,6 +4,7 @@
 #include "mfv/core/format.hpp"
 
 #include <cctype>
+#include <cmath>
 
 namespace mfv {
 
@@ -12,6 +13,41 @@ Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::monomial(const MultiIndex<Dim>&
   return Polynomial({Term{e, c}});
 }
 
+namespace {
+
+/// Derivatives 0..m of one univariate factor at x.
+template <typename Scalar, typename Factor>
+std::vector<Scalar> factor_derivatives(const Factor& f, Scalar x, int m) {
+  std::vector<Scalar> d(static_cast<std::size_t>(m + 1));
+  const Scalar arg = f.k * x + f.phase;
+  const Scalar half_pi = std::acos(Scalar(-1)) / 2;
+  Scalar kj = 1;
+  for (int j = 0; j <= m; ++j, kj *= f.k) {
+    using K = typename Factor::Kind;
+    if (f.kind == K::sin) d[static_cast<std::size_t>(j)] = kj * std::sin(arg + j * half_pi);
+    else if (f.kind == K::cos) d[static_cast<std::size_t>(j)] = kj * std::cos(arg + j * half_pi);
+    else d[static_cast<std::size_t>(j)] = kj * std::exp(arg);
+  }
+  return d;
+}
+
+/// Leibniz: derivatives 0..m of u v from those of u and v.
+template <typename Scalar>
+std::vector<Scalar> product_derivatives(const std::vector<Scalar>& u, const std::vector<Scalar>& v) {
+  const std::size_t m = u.size() - 1;
+  std::vector<Scalar> out(m + 1, Scalar(0));
+  for (std::size_t n = 0; n <= m; ++n) {
+    Scalar binom = 1;
+    for (std::size_t j = 0; j <= n; ++j) {
+      out[n] += binom * u[j] * v[n - j];
+      binom = binom * static_cast<Scalar>(n - j) / static_cast<Scalar>(j + 1);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 template <int Dim, typename Scalar>
 Scalar Polynomial<Dim, Scalar>::derivative(const MultiIndex<Dim>& a, const Vec<Dim, Scalar>& x) const {
   Scalar sum = 0;
@@ -19,12 +55,17 @@ Scalar Polynomial<Dim, Scalar>::derivative(const MultiIndex<Dim>& a, const Vec<D
     Scalar v = t.coefficient;
     for (int c = 0; c < Dim && v != Scalar(0); ++c) {
       const int e = t.exponent[static_cast<std::size_t>(c)], d = a[static_cast<std::size_t>(c)];
-      if (d > e) {
-        v = 0;
-        break;
+      // The monomial x_c^e: derivatives 0..d.
+      std::vector<Scalar> u(static_cast<std::size_t>(d + 1), Scalar(0));
+      for (int j = 0; j <= std::min(d, e); ++j) {
+        Scalar w = 1;
+        for (int k = 0; k < j; ++k) w *= static_cast<Scalar>(e - k);  // falling factorial
+        for (int k = 0; k < e - j; ++k) w *= x[c];
+        u[static_cast<std::size_t>(j)] = w;
       }
-      for (int k = 0; k < d; ++k) v *= static_cast<Scalar>(e - k);  // falling factorial
-      for (int k = 0; k < e - d; ++k) v *= x[c];
+      for (const auto& f : t.factors)
+        if (f.axis == c) u = product_derivatives(u, factor_derivatives<Scalar>(f, x[c], d));
+      v *= u[static_cast<std::size_t>(d)];
     }
     sum += v;
   }
@@ -34,8 +75,11 @@ Scalar Polynomial<Dim, Scalar>::derivative(const MultiIndex<Dim>& a, const Vec<D
 template <int Dim, typename Scalar>
 int Polynomial<Dim, Scalar>::degree() const {
   int d = -1;
-  for (const auto& t : terms_)
-    if (t.coefficient != Scalar(0)) d = std::max(d, mfv::degree<Dim>(t.exponent));
+  for (const auto& t : terms_) {
+    if (t.coefficient == Scalar(0)) continue;
+    if (!t.factors.empty()) return not_a_polynomial;
+    d = std::max(d, mfv::degree<Dim>(t.exponent));
+  }
   return d;
 }
 
@@ -61,6 +105,11 @@ std::string Polynomial<Dim, Scalar>::to_string() const {
       if (e == 0) continue;
       out += std::string("*") + axes[c];
       if (e > 1) out += "^" + std::to_string(e);
+    }
+    for (const auto& f : t.factors) {
+      const char* fn = f.kind == Factor::Kind::sin ? "sin" : f.kind == Factor::Kind::cos ? "cos" : "exp";
+      out += std::string("*") + fn + "(" + format_roundtrip(f.k) + "*" + axes[f.axis] +
+             (f.phase < 0 ? " - " + format_roundtrip(-f.phase) : " + " + format_roundtrip(f.phase)) + ")";
     }
   }
   return out;
@@ -110,6 +159,51 @@ Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::parse(std::string_view text) {
         if (!v) throw fail("invalid number '" + std::string(text.substr(pos, end - pos)) + "'");
         term.coefficient *= *v;
         pos = end;
+      } else if (text.substr(pos, 4) == "sin(" || text.substr(pos, 4) == "cos(" || text.substr(pos, 4) == "exp(") {
+        Factor f;
+        f.kind = text.substr(pos, 3) == "sin" ? Factor::Kind::sin : text.substr(pos, 3) == "cos" ? Factor::Kind::cos : Factor::Kind::exp;
+        pos += 4;
+        // Inside: [sign][number [*]] variable [(+|-) number]
+        skip();
+        Scalar ksign = 1;
+        if (pos < text.size() && (text[pos] == '-' || text[pos] == '+')) {
+          if (text[pos] == '-') ksign = -1;
+          ++pos;
+          skip();
+        }
+        Scalar k = 1;
+        if (pos < text.size() && (std::isdigit(static_cast<unsigned char>(text[pos])) || text[pos] == '.')) {
+          std::size_t end = pos;
+          while (end < text.size() && is_number_char(text[end])) ++end;
+          const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
+          if (!v) throw fail("invalid number '" + std::string(text.substr(pos, end - pos)) + "'");
+          k = *v;
+          pos = end;
+          skip();
+          if (pos < text.size() && text[pos] == '*') ++pos;
+          skip();
+        }
+        if (pos >= text.size() || text[pos] < 'x' || text[pos] > 'z') throw fail("expected k*x + c inside the function");
+        f.axis = text[pos] - 'x';
+        if (f.axis >= Dim) throw fail(std::string("variable '") + text[pos] + "' in a " + std::to_string(Dim) + "D field");
+        f.k = ksign * k;
+        ++pos;
+        skip();
+        if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
+          const Scalar psign = text[pos] == '-' ? -1 : 1;
+          ++pos;
+          skip();
+          std::size_t end = pos;
+          while (end < text.size() && is_number_char(text[end])) ++end;
+          const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
+          if (!v) throw fail("expected a number after '+' or '-' inside the function");
+          f.phase = psign * *v;
+          pos = end;
+          skip();
+        }
+        if (pos >= text.size() || text[pos] != ')') throw fail("expected ')'");
+        ++pos;
+        term.factors.push_back(f);
       } else if (c == 'x' || c == 'y' || c == 'z') {
         const int axis = c - 'x';
         if (axis >= Dim)

@@ -1,5 +1,6 @@
-// Analytic test fields with exact derivatives: polynomials, and piecewise polynomials that take
-// a different polynomial on each side label (a field with a jump across an interface).
+// Analytic test fields with exact derivatives: polynomials (with, optionally, sin, cos and exp
+// factors of one variable each: smooth non-polynomial fields for convergence studies), and
+// piecewise fields that take a different one on each side label (a jump across an interface).
 #pragma once
 
 #include "mfv/core/multi_index.hpp"
@@ -12,29 +13,39 @@
 
 namespace mfv {
 
-/// p(x) = sum_t c_t x^(e_t). Exact derivatives of any order.
+/// p(x) = sum_t c_t x^(e_t) prod_f g_f(x), with g_f one of sin(k x_a + phi), cos(k x_a + phi),
+/// exp(k x_a + phi). Exact derivatives of any order (Leibniz per variable).
 template <int Dim, typename Scalar>
 class Polynomial {
  public:
+  struct Factor {
+    enum class Kind { sin, cos, exp } kind = Kind::sin;
+    int axis = 0;
+    Scalar k = 1, phase = 0;
+  };
   struct Term {
     MultiIndex<Dim> exponent{};
     Scalar coefficient{};
+    std::vector<Factor> factors{};
   };
+  /// degree() of a field with sin/cos/exp factors: no polynomial degree covers it.
+  static constexpr int not_a_polynomial = 1000;
 
   Polynomial() = default;
   explicit Polynomial(std::vector<Term> terms) : terms_(std::move(terms)) {}
   /// The monomial x^e.
   static Polynomial monomial(const MultiIndex<Dim>& e, Scalar c = Scalar(1));
 
-  /// Parses "3*x^2*y - 2.5*x + 1" (variables x, y, z as the dimension allows; '^' with a
-  /// non-negative integer exponent; '*' between factors; numbers at full precision). Throws
-  /// InputError with the offending position.
+  /// Parses "3*x^2*y - 2.5*x + 1 + sin(2*x + 0.5)*exp(-y)" (variables x, y, z as the dimension
+  /// allows; '^' with a non-negative integer exponent; '*' between factors; sin, cos, exp of
+  /// k*v + c for one variable v; numbers at full precision). Throws InputError with the
+  /// offending position.
   static Polynomial parse(std::string_view text);
 
   /// D^a p(x), the exact partial derivative (a = 0: the value).
   Scalar derivative(const MultiIndex<Dim>& a, const Vec<Dim, Scalar>& x) const;
   Scalar value(const Vec<Dim, Scalar>& x) const { return derivative(MultiIndex<Dim>{}, x); }
-  /// Total degree (-1 for the zero polynomial).
+  /// Total degree (-1 for the zero polynomial; not_a_polynomial with sin/cos/exp factors).
   int degree() const;
   const std::vector<Term>& terms() const { return terms_; }
   Polynomial operator+(const Polynomial& other) const;
