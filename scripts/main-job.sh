@@ -5,6 +5,8 @@
 #   reports/default-suite.md        the summary (committed)
 #   reports/geometry-suite.md       the interface suite (every interface type), summary
 #   reports/seed/tables.md          the seed's tables, cell by cell (committed)
+#   reports/seed/index.html, .md    the seed reproduced: Tables 1-4, Figs. 3, 7, 9, 10 (committed)
+#   reports/convergence/index.html  the convergence studies of verify/suites/convergence.toml (committed)
 #   build/reports/default-suite.json, .xml   every check (JSON, JUnit)
 # Exit code: that of the suite (0 all pass, 1 a check failed, 2 a check could not run).
 set -euo pipefail
@@ -15,6 +17,8 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j"$(nproc)" --target mfverify
 mkdir -p reports/seed "$build/reports"
 "$build/verify/mfverify" seed-tables --report reports/seed/tables.md > /dev/null
+"$build/verify/mfverify" report --seed --out reports/seed
+"$build/verify/mfverify" report verify/suites/convergence.toml --out reports/convergence --quiet
 "$build/verify/mfverify" run verify/suites/geometry.toml --report reports/geometry-suite.md \
   --json "$build/reports/geometry-suite.json" --junit "$build/reports/geometry-suite.xml" > /dev/null
 "$build/verify/mfverify" run --report reports/default-suite.md \

@@ -43,3 +43,4 @@ mfv_add_test(geometry SOURCES geometry/test_geometry.cpp LIBS mfv_geometry mfv_p
 mfv_add_test(quadrature SOURCES quadrature/test_quadrature.cpp LIBS mfv_quadrature mfv_fields mfv_verify FULL)
 mfv_add_test(decomposition SOURCES verify/test_decomposition.cpp LIBS mfv_verify)
 mfv_add_test(convergence SOURCES verify/test_convergence.cpp LIBS mfv_verify)
+mfv_add_test(reports SOURCES verify/test_reports.cpp LIBS mfv_verify)

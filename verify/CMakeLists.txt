@@ -4,7 +4,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp src/classes.cpp src/suite.cpp
-            src/canaries.cpp src/interfaces.cpp src/decomposition.cpp src/kernel_checks.cpp src/convergence.cpp src/runner.cpp src/references.cpp src/results.cpp src/oracle.cpp)
+            src/canaries.cpp src/interfaces.cpp src/decomposition.cpp src/kernel_checks.cpp src/convergence.cpp src/plots.cpp src/seed_report.cpp src/convergence_report.cpp src/runner.cpp src/references.cpp src/results.cpp src/oracle.cpp)
 add_library(MFVerify::verify ALIAS mfv_verify)
 target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_quadrature
@@ -12,6 +12,6 @@ target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_
 target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 
 add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp
-               src/run_command.cpp src/continuous_command.cpp)
+               src/run_command.cpp src/continuous_command.cpp src/report_command.cpp)
 target_link_libraries(mfverify PRIVATE mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -168,3 +168,21 @@ mfv_cli_case(continuous_needs_field EXIT 2 DEPENDS disk ARGS continuous --partic
              STDERR "give the field with --function EXPR or --side-function S=EXPR")
 mfv_cli_case(continuous_crack EXIT 3 ARGS continuous --particles ${data}/crack_pair.csv --scheme cspm --kernel cubic --h 0.2
              --interface ${data}/crack.toml --function x STDERR "could not be decomposed")
+
+# --- convergence studies and reports
+# The convergence suite: observed orders of rsph-k / rdsph-k within their bands, SPH's gradient
+# not converging on perturbed particles.
+add_test(NAME convergence_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --junit ${work}/convergence-suite.xml)
+set_tests_properties(convergence_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+mfv_cli_case(run_convergence_filtered EXIT 0 ARGS run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --progress
+             --filter "convergence/2d-sph-interior/*"
+             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/10: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
+mfv_cli_case(report_seed EXIT 0 ARGS report --seed --out seed-report STDOUT "seed report: seed-report/index.html \\([0-9]+ plots and pages, [0-9]+ numbers\\)"
+             CREATES ${work}/seed-report/fig9-dsph.svg)
+mfv_cli_case(report_convergence EXIT 0 ARGS report ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --out conv-report --quiet
+             STDOUT "sph cubic 2D on 2d-sph-interior: 5 levels up to 66049 particles, 3 of 3 orders within the band"
+             CREATES ${work}/conv-report/2d-study-cubic-rsph2-interior-perturbed.svg)
+mfv_cli_case(report_needs_what EXIT 2 ARGS report STDERR "give either --seed or a SUITE")
+mfv_cli_case(report_needs_out EXIT 2 ARGS report ${suite} STDERR "give --out DIR for the report")
+mfv_cli_case(report_no_convergence EXIT 2 ARGS report ${suite} --out none STDERR "the suite has no convergence check")
+mfv_cli_case(bad_convergence_band EXIT 2 ARGS run ${data}/bad_convergence.toml STDERR "bad_convergence.toml:16: check 1: key 'band': expected a positive width")

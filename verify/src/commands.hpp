@@ -47,7 +47,7 @@ int run_seed_tables(const SeedTablesOptions& o);
 struct RunOptions {
   std::string suite, json, junit, rerun, report;
   std::vector<std::string> filters;
-  bool quiet = false, dry_run = false;
+  bool quiet = false, dry_run = false, progress = false;
 };
 void register_run(CLI::App& app, RunOptions& o);  ///< registers run, bless and oracle
 int run_run(const RunOptions& o);
@@ -63,6 +63,13 @@ struct ContinuousOptions {
 };
 void register_continuous(CLI::App& app, ContinuousOptions& o);
 int run_continuous(const ContinuousOptions& o);
+
+struct ReportOptions {
+  bool seed = false, quiet = false;
+  std::string suite, out, published;
+};
+void register_report(CLI::App& app, ReportOptions& o);
+int run_report(const ReportOptions& o);
 
 /// Parses a number given on the command line at long double precision; InputError naming the
 /// option otherwise.

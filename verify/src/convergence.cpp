@@ -150,7 +150,9 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
         const int claim = cls == ParticleClass::interface && !claims_piecewise ? -1 : scheme->claimed_degree(outputs[o]);
         fit.expected = claim + 1 - res.output_degree[o];
       }
-      fit.within_band = fit.n_used >= 2 && std::fabs(fit.least_squares - fit.expected) <= spec.band;
+      fit.two_sided = std::find(spec.two_sided.begin(), spec.two_sided.end(), to_string(cls)) != spec.two_sided.end();
+      fit.within_band = fit.n_used >= 2 && (fit.two_sided ? std::fabs(fit.least_squares - fit.expected) <= spec.band
+                                                          : fit.least_squares >= fit.expected - spec.band);
       // Exact to round-off at every level (reproduced field): no order to measure; passes if
       // the scheme claims the field.
       if (fit.n_used < 2 && fit.why.find("round-off") != std::string::npos) fit.within_band = true;
@@ -257,17 +259,22 @@ std::string study_markdown(const StudyResult& r) {
     md += fmt::format("**{}** — L2 per level, pairwise orders, least-squares order over the asymptotic range (of L2; "
                       "of Linf for information), expected order (claim + 1 - |a|), verdict:\n\n",
                       to_string(cls));
-    md += "| output | L2 per level | Linf (finest) | L1 (finest) | pairwise (L2) | least squares (L2) | (Linf) | expected | band |\n";
-    md += "|---|---|---|---|---|---|---|---|---|\n";
+    md += "| output | L2 per level | Linf (finest) | L1 (finest) | pairwise (L2) | least squares (L2) | (Linf) | expected | band | levels fitted (left out: why) |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t o = 0; o < fits.size(); ++o) {
       std::string linf, pair;
       for (const auto& lv : r.levels) linf += (linf.empty() ? "" : ", ") + format_significant(lv.norms.at(cls)[o].l2, 3);
       for (const double p : fits[o].pairwise) pair += (pair.empty() ? "" : ", ") + (std::isnan(p) ? std::string("-") : format_significant(p, 3));
       const auto& fin = r.levels.back().norms.at(cls)[o];
       const auto num = [](double v) { return std::isnan(v) ? std::string("-") : format_significant(v, 3); };
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:g} | {} |\n", r.outputs[o], linf, format_significant(fin.linf, 3),
+      const std::string used = fits[o].n_used >= 2 ? fmt::format("{}..{}", fits[o].first_level, r.levels.size() - 1) : "none";
+      std::string why = fits[o].why;
+      for (auto& ch : why)
+        if (ch == '|') ch = '/';
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:g} | {} | {}{} |\n", r.outputs[o], linf, format_significant(fin.linf, 3),
                         format_significant(fin.l1, 3), pair, num(fits[o].least_squares), num(fits[o].least_squares_linf),
-                        fits[o].expected, fits[o].within_band ? "within" : "**OUTSIDE**");
+                        fits[o].expected, fits[o].within_band ? (fits[o].two_sided ? "within" : "at least") : "**OUTSIDE**", used,
+                        why.empty() ? "" : " (" + why + ")");
     }
     md += "\n";
   }

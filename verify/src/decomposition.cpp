@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mfv::verify {
@@ -164,8 +165,19 @@ ConvergenceStudy discretisation_convergence(const std::string& scheme, const std
     lv.dx = static_cast<double>(dx);
     for (const auto& r : rows) {
       const double scaled = std::fabs(r.discretisation);
-      if (r.particle == index_of(centre)) lv.interior = std::max(lv.interior, scaled);
+      const bool inner = r.particle == index_of(centre);
+      if (inner) lv.interior = std::max(lv.interior, scaled);
       else lv.boundary = std::max(lv.boundary, scaled);
+      auto at = std::find(study.outputs.begin(), study.outputs.end(), r.output);
+      if (at == study.outputs.end()) {
+        study.outputs.push_back(r.output);
+        at = study.outputs.end() - 1;
+      }
+      const auto o = static_cast<std::size_t>(at - study.outputs.begin());
+      for (auto* v : {&lv.smoothing_interior, &lv.discretisation_interior, &lv.smoothing_boundary, &lv.discretisation_boundary})
+        if (v->size() <= o) v->resize(o + 1, 0.0);
+      (inner ? lv.smoothing_interior : lv.smoothing_boundary)[o] = std::fabs(r.smoothing);
+      (inner ? lv.discretisation_interior : lv.discretisation_boundary)[o] = scaled;
     }
     study.levels.push_back(lv);
     study.report += fmt::format("{:>12.6g} {:>10.4g} {:>14.6g} {:>14.6g}\n", lv.dx, h / lv.dx, lv.interior, lv.boundary);

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   register_run(app, run);
   ContinuousOptions continuous;
   register_continuous(app, continuous);
+  ReportOptions report;
+  register_report(app, report);
 
   try {
     app.parse(argc, argv);
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "bless") return run_bless(run);
       if (sub->get_name() == "oracle") return run_oracle(run);
       if (sub->get_name() == "continuous") return run_continuous(continuous);
+      if (sub->get_name() == "report") return run_report(report);
     }
   } catch (const mfv::InputError& e) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());

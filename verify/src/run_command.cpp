@@ -29,6 +29,7 @@ void register_run(CLI::App& app, RunOptions& o) {
   run->add_option("--rerun-failed", o.rerun, "run only the checks that failed in a previous --json FILE");
   run->add_option("--report", o.report, "also write the summary as a Markdown report to FILE");
   run->add_flag("--quiet", o.quiet, "print only failures and the verdict");
+  run->add_flag("--progress", o.progress, "a progress bar on standard error for convergence studies");
 
   auto* bless = app.add_subcommand("bless", "Recompute and write the stored references of a suite, printing the diff");
   bless->footer(
@@ -52,6 +53,7 @@ int run_run(const RunOptions& o) {
   const auto suite = verify::load_suite(o.suite);
   verify::RunOptions options;
   options.filters = o.filters;
+  options.progress = o.progress;
   if (!o.rerun.empty()) {
     options.only = verify::failed_ids_from_json(o.rerun);
     if (options.only.empty()) {

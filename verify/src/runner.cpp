@@ -6,6 +6,7 @@
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/verify/canaries.hpp"
+#include "mfv/verify/convergence_report.hpp"
 #include "mfv/verify/references.hpp"
 #include "mfv/verify/decomposition.hpp"
 #include "mfv/verify/seed_tables.hpp"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fnmatch.h>
 #include <limits>
@@ -667,7 +669,7 @@ void run_case(const CaseSpec& spec, Context& ctx) {
   for (const auto& kernel_name : spec.kernels) {
     std::optional<Setup<Dim>> setup;
     for (const auto& check : ctx.suite.checks) {
-      if (check.type == "published" || check.type == "kernels") continue;
+      if (check.type == "published" || check.type == "kernels" || check.type == "convergence") continue;
       if (!any_glob(check.cases, spec.name) || !any_glob(check.kernels, kernel_name)) continue;
       std::vector<std::string> names;
       if (check.type == "canary") names.push_back(check.canary);
@@ -852,6 +854,34 @@ void run_kernel_checks(Context& ctx) {
   }
 }
 
+/// Convergence checks: one refinement study per (case, kernel, scheme) they select, one result
+/// per (class, output) of each study.
+void run_convergence(Context& ctx) {
+  std::vector<StudySpec> studies;
+  try {
+    studies = convergence_studies(ctx.suite);
+  } catch (const InputError& e) {
+    ctx.result.checks.push_back(error_result("convergence", "convergence", e.what()));
+    return;
+  }
+  std::size_t index = 0;
+  for (const auto& spec : studies) {
+    ++index;
+    if (!ctx.sel.unit({"convergence", spec.base.name, spec.kernel, spec.scheme})) continue;
+    const std::string uid = "convergence/" + spec.base.name + "/" + spec.kernel + "/" + spec.scheme;
+    try {
+      if (ctx.sel.options.progress)
+        std::fprintf(stderr, "study %zu/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), spec.scheme.c_str(),
+                     spec.kernel.c_str(), spec.base.name.c_str(), spec.base.dimension, spec.levels);
+      const auto r = run_study(spec, ctx.sel.options.progress ? progress_bar() : Progress{});
+      for (auto& c : convergence_checks(r))
+        if (ctx.sel.result(c.id)) ctx.result.checks.push_back(std::move(c));
+    } catch (const InputError& e) {
+      ctx.result.checks.push_back(error_result(uid, "convergence", e.what()));
+    }
+  }
+}
+
 void finish_canaries(Context& ctx) {
   for (const auto& check : ctx.suite.checks) {
     if (check.type != "canary") continue;
@@ -889,6 +919,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   compare_references(ctx);
   run_published(ctx);
   run_kernel_checks(ctx);
+  run_convergence(ctx);
   finish_canaries(ctx);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

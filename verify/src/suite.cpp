@@ -391,13 +391,16 @@ FieldSpec read_field(Reader& r) {
 }
 
 CheckSpec read_check(Reader& r, const std::string& dir) {
-  r.reject_unknown({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary"});
+  r.reject_unknown({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary", "levels", "fixed_h",
+                    "band", "expected", "two_sided", "decompose"});
   CheckSpec c;
   c.line = r.line();
   c.type = r.required_string("type");
-  static const std::set<std::string> types{"reproduction", "moments", "reference", "published", "canary", "kernels", "decomposition"};
+  static const std::set<std::string> types{"reproduction", "moments",       "reference",  "published",
+                                           "canary",       "kernels",       "decomposition", "convergence"};
   if (!types.count(c.type))
-    r.fail("type", "unknown check type '" + c.type + "' (known: reproduction, moments, reference, published, canary, kernels, decomposition)");
+    r.fail("type", "unknown check type '" + c.type +
+                       "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence)");
   if (r.has("cases")) c.cases = r.strings("cases");
   if (r.has("schemes")) c.schemes = r.strings("schemes");
   if (r.has("kernels")) c.kernels = r.strings("kernels");
@@ -413,11 +416,27 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
     if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
   }
   if (r.has("field")) c.field = read_field(r);
-  if ((c.type == "reference" || c.type == "decomposition") && !c.field)
+  c.levels = static_cast<int>(r.integer("levels", 2, 12).value_or(c.levels));
+  c.fixed_h = r.boolean("fixed_h").value_or(false);
+  c.decompose = r.boolean("decompose").value_or(false);
+  c.band = static_cast<double>(r.number("band").value_or(c.band));
+  if (r.has("two_sided")) {
+    c.two_sided = r.strings("two_sided");
+    for (const auto& name : c.two_sided)
+      if (!particle_class_from_string(name)) r.fail("two_sided", "unknown particle class '" + name + "'");
+  }
+  if (!(c.band > 0)) r.fail("band", "expected a positive width");
+  if (const auto* t = r.table("expected"))
+    for (const auto& [k, v] : *t) {
+      if (!v.is_number()) r.fail("expected", "expected orders must be numbers");
+      c.expected[std::string(k.str())] = static_cast<double>(r.number_of(v, "expected"));
+    }
+  if ((c.type == "reference" || c.type == "decomposition" || c.type == "convergence") && !c.field)
     r.fail("field", "missing (required for a " + c.type + " check)");
   c.canary = r.string("canary").value_or("");
   if (c.type == "canary" && c.canary.empty()) r.fail("canary", "missing: the name of the broken scheme");
-  r.finish({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary"});
+  r.finish({"type", "cases", "schemes", "kernels", "sample", "particles", "file", "field", "canary", "levels", "fixed_h", "band",
+            "expected", "two_sided", "decompose"});
   return c;
 }
 

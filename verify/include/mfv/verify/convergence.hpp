@@ -27,7 +27,13 @@ struct StudySpec {
   FieldSpec field;
   int levels = 4;
   bool fixed_h = false;
-  double band = 0.3;                       ///< |observed - expected| allowed (two-sided)
+  bool decompose = false;  ///< reports: also the smoothing / discretisation split at fixed h
+  double band = 0.3;                       ///< |observed - expected| allowed
+  /// Classes judged two-sided (|observed - expected| <= band); the others one-sided (observed >=
+  /// expected - band). Outside the interior the L2 norm of a class mixes sub-populations whose
+  /// share of the class changes with h (particles near where the interface meets the boundary,
+  /// the handful of boundary particles of a 1D case), so faster than claimed is not a fault there.
+  std::vector<std::string> two_sided{"interior-uniform", "interior-perturbed"};
   std::map<std::string, double> expected;  ///< per output name: overrides claim + 1 - |a|
 };
 
@@ -53,6 +59,7 @@ struct OrderFit {
   double least_squares_linf = 0; ///< the same fit to Linf, for information
   int first_level = 0, n_used = 0;
   double expected = 0;
+  bool two_sided = true;  ///< judged |observed - expected| <= band, else observed >= expected - band
   bool within_band = false;
   std::string why;  ///< levels left out and why
 };

@@ -52,9 +52,12 @@ std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, lo
 /// orders by least squares on log error vs log dx.
 struct ConvergenceLevel {
   double dx = 0;
-  double interior = 0, boundary = 0;
+  double interior = 0, boundary = 0;  ///< max over outputs of |discrete - continuous|
+  /// Per output (ConvergenceStudy::outputs): |continuous - exact| and |discrete - continuous|.
+  std::vector<double> smoothing_interior, discretisation_interior, smoothing_boundary, discretisation_boundary;
 };
 struct ConvergenceStudy {
+  std::vector<std::string> outputs;
   std::vector<ConvergenceLevel> levels;
   double interior_order = 0, boundary_order = 0;
   std::string report;  ///< a printable table

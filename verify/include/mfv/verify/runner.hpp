@@ -30,6 +30,7 @@ struct CheckResult {
 struct RunOptions {
   std::vector<std::string> filters;  ///< glob patterns on check ids (any may match); empty: all
   std::vector<std::string> only;     ///< exact ids to run (rerun of failed checks); empty: all
+  bool progress = false;             ///< a progress bar on standard error for convergence studies
 };
 
 struct RunResult {

@@ -91,7 +91,7 @@ struct SchemeSpec {
 };
 
 struct CheckSpec {
-  std::string type;  ///< reproduction, moments, reference, published, canary, kernels, decomposition
+  std::string type;  ///< reproduction, moments, reference, published, canary, kernels, decomposition, convergence
   long line = 0;
   std::vector<std::string> cases{"*"}, schemes{"*"};  ///< glob patterns
   int sample = 4;            ///< moments / reference: particles per class and case
@@ -100,6 +100,13 @@ struct CheckSpec {
   std::optional<FieldSpec> field;  ///< reference: the field
   std::string canary;        ///< canary: the broken scheme
   std::vector<std::string> kernels{"*"};  ///< globs on the case's kernels the check runs with
+  // convergence
+  int levels = 4;                          ///< refinement levels (dx halves each time)
+  bool fixed_h = false;                    ///< dx -> 0 at fixed h instead of dx/h fixed
+  bool decompose = false;                  ///< report: smoothing and discretisation errors at fixed h, plotted
+  double band = 0.3;                       ///< |observed - expected order| allowed
+  std::vector<std::string> two_sided{"interior-uniform", "interior-perturbed"};  ///< classes judged two-sided
+  std::map<std::string, double> expected;  ///< per output: expected order (default claim + 1 - |a|)
 };
 
 struct Suite {

@@ -1,0 +1,190 @@
+// Reports: the seed report regenerated in a temporary directory has every plot (non-empty SVG
+// drawn by gnuplot), a self-contained HTML page and numbers that come from the run: they are
+// recomputed here and found on the page, and a changed published value turns its mark into a
+// mismatch. The convergence report draws a plot per study and class.
+#define BOOST_TEST_MODULE reports
+#include "test_support.hpp"
+
+#include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/fields/polynomial.hpp"
+#include "mfv/particles/generators.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/convergence_report.hpp"
+#include "mfv/verify/seed_report.hpp"
+#include "mfv/verify/seed_tables.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size())) ++n;
+  return n;
+}
+
+/// A fresh directory under the system's temporary directory, removed at the end of the test.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("mfv-test-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+const std::string kPublished = mfv::test::source_path("reference/published/yan-xu-2015-tables.csv");
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(seed_report_has_every_figure_and_the_runs_numbers) {
+  TempDir dir("seed-report");
+  const auto figures = mfv::verify::write_seed_report(dir.path.string(), kPublished);
+
+  // Every file written exists and is non-empty; every SVG is an SVG drawn by gnuplot.
+  std::size_t svgs = 0;
+  for (const auto& f : figures.files) {
+    BOOST_TEST_CONTEXT(f) {
+      BOOST_TEST(fs::exists(f));
+      BOOST_TEST(fs::file_size(f) > 0u);
+      if (fs::path(f).extension() == ".svg") {
+        ++svgs;
+        const std::string svg = slurp(f);
+        BOOST_TEST(svg.find("<svg") != std::string::npos);
+        BOOST_TEST(svg.find("GNUPLOT") != std::string::npos);
+      }
+    }
+  }
+  // The figures the issue lists: Figs. 3 and 7 (value and derivative), Figs. 9 and 10 per scheme,
+  // the conditioning and neighbour histograms, and the VTK file.
+  for (const std::string name : {"fig3-value.svg", "fig3-derivative.svg", "fig7-value.svg", "fig7-derivative.svg", "fig9-dsph.svg",
+                                 "fig9-rdsph1.svg", "fig9-rdsph2.svg", "fig10-dsph-x.svg", "fig10-dsph-y.svg", "fig10-rdsph1-x.svg",
+                                 "fig10-rdsph2-y.svg", "fig8-cond.svg", "fig8-neighbours.svg", "fig8.vtk", "index.md", "index.html"})
+    BOOST_TEST_CONTEXT(name) { BOOST_TEST((fs::exists(dir.path / name) && fs::file_size(dir.path / name) > 0)); }
+  BOOST_TEST(svgs >= 15u);
+
+  // The HTML page is self-contained: every SVG inlined, no image fetched from elsewhere.
+  const std::string html = slurp(dir.path / "index.html");
+  BOOST_TEST(count(html, "<svg") == svgs);
+  BOOST_TEST(html.find("<img") == std::string::npos);
+
+  // Tables 1-4: the computed column is the run's value, recomputed here.
+  const std::string md = slurp(dir.path / "index.md");
+  std::map<std::string, double> numbers(figures.numbers.begin(), figures.numbers.end());
+  const auto cells = mfv::verify::reproduce_seed_tables(mfv::verify::load_published(kPublished));
+  BOOST_TEST(numbers.at("tables_matched") == static_cast<double>(cells.size()));
+  for (const auto& c : cells) {
+    const auto& p = c.published;
+    BOOST_TEST_CONTEXT("table " << p.table << " " << p.row << " " << p.quantity << " " << p.column) {
+      if (c.sweep_points <= 1) {
+        const std::string row = "| " + p.text + " | " + mfv::format_roundtrip(c.computed) + " | &#10003;";
+        BOOST_TEST(md.find(row) != std::string::npos);
+      }
+      BOOST_TEST(numbers.at("table" + std::to_string(p.table) + "/" + p.row + "/" + p.quantity + "/" + p.column) ==
+                 static_cast<double>(c.computed));
+    }
+  }
+
+  // Fig. 9: the maximum errors of f, recomputed here on the Fig. 8 layout, are the report's.
+  using S = long double;
+  auto set = mfv::seed::fig8<S>();
+  const auto field = mfv::seed_function<2, S>("eq33");
+  mfv::sample_field(set, "f", field, true);
+  const S h = S(0.5625);
+  for (const std::string scheme : {"dsph", "rdsph1", "rdsph2"}) {
+    const auto ev = mfv::evaluate(*mfv::make_scheme<2, S>(scheme), set, mfv::Kernel::from_name("cubic"), h, {},
+                                  mfv::default_cond_max<S>());
+    double worst = 0;
+    for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+      const auto i = ev.targets[t];
+      worst = std::max(worst, static_cast<double>(std::fabs(ev.value(t, 0) - field.derivative(mfv::MultiIndex<2>{}, set.positions[i], set.sides[i]))));
+    }
+    BOOST_TEST_CONTEXT(scheme) {
+      BOOST_TEST(numbers.at("fig9/" + scheme + "/max_error_f") == worst);
+      BOOST_TEST(md.find("| " + mfv::format_significant(worst, 3) + " |") != std::string::npos);
+    }
+  }
+}
+
+// The match marks are computed: a published value changed by one printed unit is reported as a
+// mismatch, and only that one.
+BOOST_AUTO_TEST_CASE(seed_report_marks_a_changed_published_value) {
+  TempDir dir("seed-report-mismatch");
+  std::string csv = slurp(kPublished);
+  const std::string cell = "1,quadratic,function,dsph,4,241.3443,";
+  const auto pos = csv.find(cell);
+  BOOST_REQUIRE(pos != std::string::npos);
+  csv.replace(pos, cell.size(), "1,quadratic,function,dsph,4,241.3444,");
+  const auto changed = (dir.path / "changed.csv").string();
+  mfv::write_file_atomically(changed, csv);
+  const auto figures = mfv::verify::write_seed_report((dir.path / "out").string(), changed);
+  const std::string md = slurp(dir.path / "out" / "index.md");
+  BOOST_TEST(count(md, "MISMATCH") == 1u);
+  BOOST_TEST(md.find("| 241.3444 | 241.34426229508196722 | &#10007; MISMATCH") != std::string::npos);
+  std::map<std::string, double> numbers(figures.numbers.begin(), figures.numbers.end());
+  BOOST_TEST(numbers.at("tables_matched") == 77.0);
+}
+
+// A convergence report: one log-log plot per study and class, the tables, and the verdicts of
+// the same studies as the run's convergence checks.
+BOOST_AUTO_TEST_CASE(convergence_report_plots_every_class) {
+  TempDir dir("convergence-report");
+  const std::string toml = R"toml(
+name = "tiny-convergence"
+tolerances = "TOLERANCES"
+[[case]]
+name = "1d"
+generator = "lattice"
+dimension = 1
+count = 33
+dx = 0.03125
+perturbation = 0.2
+seed = 5
+kernels = ["cubic"]
+support_over_dx = 3.2
+[[scheme]]
+name = "rsph1"
+[[check]]
+type = "convergence"
+cases = ["1d"]
+schemes = ["rsph1"]
+levels = 5
+field = "sin(3*x + 0.2) + exp(x)"
+)toml";
+  std::string text = toml;
+  text.replace(text.find("TOLERANCES"), 10, mfv::test::source_path("reference/tolerances.toml"));
+  const auto path = (dir.path / "suite.toml").string();
+  mfv::write_file_atomically(path, text);
+  const auto suite = mfv::verify::load_suite(path);
+  const auto summary = mfv::verify::write_convergence_report(suite, (dir.path / "out").string(), false);
+  BOOST_TEST(summary.all_within_band);
+  std::size_t svgs = 0;
+  for (const auto& f : summary.files) {
+    BOOST_TEST((fs::exists(f) && fs::file_size(f) > 0));
+    svgs += fs::path(f).extension() == ".svg";
+  }
+  BOOST_TEST(svgs == 2u);  // interior-perturbed and boundary
+  BOOST_TEST(fs::exists(dir.path / "out" / "1d-cubic-rsph1-interior-perturbed.svg"));
+  const std::string md = slurp(dir.path / "out" / "index.md");
+  BOOST_TEST(md.find("### rsph1 with cubic on case '1d'") != std::string::npos);
+  BOOST_TEST(count(slurp(dir.path / "out" / "index.html"), "<svg") == svgs);
+}
