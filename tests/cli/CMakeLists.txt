@@ -186,3 +186,15 @@ mfv_cli_case(report_needs_what EXIT 2 ARGS report STDERR "give either --seed or 
 mfv_cli_case(report_needs_out EXIT 2 ARGS report ${suite} STDERR "give --out DIR for the report")
 mfv_cli_case(report_no_convergence EXIT 2 ARGS report ${suite} --out none STDERR "the suite has no convergence check")
 mfv_cli_case(bad_convergence_band EXIT 2 ARGS run ${data}/bad_convergence.toml STDERR "bad_convergence.toml:16: check 1: key 'band': expected a positive width")
+mfv_cli_case(converge_1d EXIT 0 ARGS converge --dim 1 --scheme rsph2 --kernel cubic --count 33 --field "sin(3*x + 0.2) + exp(x)"
+             STDOUT "PASS rsph2 1D interior-perturbed d_x: order [0-9.]+ \\(L2, levels [0-4]\\.\\.4; Linf [0-9.]+\\), expected 2 \\+- 0\\.3"
+             STDERR "level 5/5")
+# SPH on perturbed particles: the interior gradient does not converge (order ~0, as claimed); the
+# boundary value's order (-0.5 over levels 2..4) is below the one-sided band: exit 1.
+mfv_cli_case(converge_sph_does_not_converge EXIT 1 ARGS converge --dim 1 --scheme sph --kernel cubic --count 33 --field "sin(3*x + 0.2)" --quiet
+             STDOUT "PASS sph 1D interior-perturbed d_x: order -?0\\.[0-9]+ .*expected 0 \\+- 0\\.3")
+mfv_cli_case(converge_not_applicable EXIT 2 ARGS converge --dim 2 --scheme rsph3 --kernel cubic --field x
+             STDERR "scheme 'rsph3' needs a smoother kernel than 'cubic'")
+mfv_cli_case(converge_bad_field EXIT 2 ARGS converge --dim 1 --scheme rsph1 --kernel cubic --field "x^2+" STDERR "polynomial 'x\\^2\\+'")
+mfv_cli_case(converge_side_fields EXIT 2 ARGS converge --dim 2 --scheme rdsph1 --kernel cubic --split-x 0.53
+             STDERR "give the field per side with --side-field")

@@ -69,6 +69,17 @@ struct ReportOptions {
   std::string suite, out, published;
 };
 void register_report(CLI::App& app, ReportOptions& o);
+
+struct ConvergeOptions {
+  int dim = 0, count = 17, levels = 5;
+  std::string scheme, kernel, field, split_x, dx, out;
+  std::vector<std::string> side_field;
+  double perturb = 0.2, support_over_dx = 3.2, band = 0.3;
+  unsigned long long seed = 17;
+  bool fixed_h = false, quiet = false;
+};
+void register_converge(CLI::App& app, ConvergeOptions& o);
+int run_converge(const ConvergeOptions& o);
 int run_report(const ReportOptions& o);
 
 /// Parses a number given on the command line at long double precision; InputError naming the

@@ -67,12 +67,14 @@ std::vector<CheckResult> convergence_checks(const StudyResult& r) {
       const auto& f = fits[o];
       c.status = f.within_band ? CheckStatus::pass : CheckStatus::fail;
       c.worst_ratio = std::isnan(f.least_squares) ? 0 : std::fabs(f.least_squares - f.expected) / r.spec.band;
-      c.message = fmt::format("{} {}D {} {}: order {} (L2, levels {}..{}; Linf {}), expected {} {} {}{}", c.scheme, c.dimension,
+      c.message = fmt::format("{} {}D {} {}: order {} (L2, levels {}; Linf {}), expected {}{}", c.scheme, c.dimension,
                               c.particle_class, c.derivative,
                               std::isnan(f.least_squares) ? std::string("-") : format_significant(f.least_squares, 3),
-                              f.first_level, r.levels.size() - 1,
+                              f.n_used >= 2 ? fmt::format("{}..{}", f.first_level, r.levels.size() - 1) : std::string("none fitted"),
                               std::isnan(f.least_squares_linf) ? std::string("-") : format_significant(f.least_squares_linf, 3),
-                              f.expected, f.two_sided ? "+-" : "or faster, -", r.spec.band, f.why.empty() ? "" : " (" + f.why + ")");
+                              f.two_sided ? fmt::format("{:g} +- {:g}", f.expected, r.spec.band)
+                                          : fmt::format("at least {:g} - {:g}", f.expected, r.spec.band),
+                              f.why.empty() ? "" : " (" + f.why + ")");
       out.push_back(c);
     }
   return out;

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   register_continuous(app, continuous);
   ReportOptions report;
   register_report(app, report);
+  ConvergeOptions converge;
+  register_converge(app, converge);
 
   try {
     app.parse(argc, argv);
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "oracle") return run_oracle(run);
       if (sub->get_name() == "continuous") return run_continuous(continuous);
       if (sub->get_name() == "report") return run_report(report);
+      if (sub->get_name() == "converge") return run_converge(converge);
     }
   } catch (const mfv::InputError& e) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());
