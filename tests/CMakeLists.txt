@@ -44,3 +44,9 @@ mfv_add_test(quadrature SOURCES quadrature/test_quadrature.cpp LIBS mfv_quadratu
 mfv_add_test(decomposition SOURCES verify/test_decomposition.cpp LIBS mfv_verify)
 mfv_add_test(convergence SOURCES verify/test_convergence.cpp LIBS mfv_verify)
 mfv_add_test(reports SOURCES verify/test_reports.cpp LIBS mfv_verify)
+add_subdirectory(plugins)
+mfv_add_test(plugins SOURCES verify/test_plugins.cpp LIBS mfv_verify FULL)
+target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:example_cspm_plugin>"
+                           MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>"
+                           MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
+add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)

@@ -198,3 +198,26 @@ mfv_cli_case(converge_not_applicable EXIT 2 ARGS converge --dim 2 --scheme rsph3
 mfv_cli_case(converge_bad_field EXIT 2 ARGS converge --dim 1 --scheme rsph1 --kernel cubic --field "x^2+" STDERR "polynomial 'x\\^2\\+'")
 mfv_cli_case(converge_side_fields EXIT 2 ARGS converge --dim 2 --scheme rdsph1 --kernel cubic --split-x 0.53
              STDERR "give the field per side with --side-field")
+
+# --- a user's scheme: plugin, subprocess, mutants (docs/plugins.md, docs/external.md)
+mfv_cli_case(run_plugin EXIT 0 ARGS run --plugin $<TARGET_FILE:example_cspm_plugin> --filter */2d-perturbed/*
+             STDOUT "user-cspm +2D .*same-as +[0-9]+ checks: [0-9]+ pass, 0 fail, 0 error.*RESULT: PASS")
+mfv_cli_case(run_plugin_missing EXIT 2 ARGS run --plugin /nonexistent/libx.so STDERR "/nonexistent/libx.so: no such plugin file")
+mfv_cli_case(run_plugin_not_a_library EXIT 2 ARGS run --plugin ${PROJECT_SOURCE_DIR}/README.md STDERR "README.md: cannot load the plugin")
+mfv_cli_case(run_external_python EXIT 0
+             ARGS run --external "python3 ${PROJECT_SOURCE_DIR}/examples/external/cspm.py" --name py-cspm --claims 0,1
+                  --same-as cspm --filter */1d-perturbed/cubic/*
+             STDOUT "py-cspm +1D .*reproduction +[0-9]+ checks: [0-9]+ pass, 0 fail.*same-as +[0-9]+ checks: [0-9]+ pass, 0 fail.*RESULT: PASS")
+mfv_cli_case(run_external_cpp EXIT 0
+             ARGS run --external $<TARGET_FILE:example_cspm_external> --name cpp-cspm --claims 0,1 --same-as cspm --filter */3d-*/wendland-c2/*
+             STDOUT "cpp-cspm +3D .*RESULT: PASS")
+mfv_cli_case(run_external_wrong_claim EXIT 1
+             ARGS run --external $<TARGET_FILE:example_cspm_external> --name cpp-cspm-overclaims --claims 1,1 --filter */2d-perturbed/cubic/*
+             STDOUT "cpp-cspm-overclaims 2D interior-perturbed value: reproduces degree 0, claims 1")
+mfv_cli_case(run_external_needs_claims EXIT 2 ARGS run --external true STDERR "--external needs --claims")
+mfv_cli_case(run_external_bad_claims EXIT 2 ARGS run --external true --claims 0,x STDERR "--claims: 'x' is not an integer from -1 to 3")
+mfv_cli_case(run_external_exits_nonzero EXIT 2 ARGS run --external "echo no licence >&2 && false" --name x --claims 0 --filter */1d-uniform/cubic/*
+             STDOUT "external scheme 'x' \\(case 1d-uniform, kernel cubic, field 1 on side 0\\): exited with status 1.*no licence")
+mfv_cli_case(run_external_name_taken EXIT 2 ARGS run --external true --name cspm --claims 0 STDERR "external scheme 'cspm': the name is taken by a built-in")
+mfv_cli_case(mutants_quick EXIT 0 ARGS mutants --filter */1d-perturbed/cubic/* --filter */2d-graded/cubic/*
+             STDOUT "mutant-cspm-gradient-sign +killed.*kill rate: [0-9]+ of 21 mutants flagged.*unmutated twins: 6 of 6 pass \\(0 false alarms\\)")

@@ -48,11 +48,20 @@ struct RunOptions {
   std::string suite, json, junit, rerun, report;
   std::vector<std::string> filters;
   bool quiet = false, dry_run = false, progress = false;
+  std::vector<std::string> plugins;
+  bool with_builtins = false;
+  // --external
+  std::string external, external_name = "external", external_claims, external_dimensions = "1,2,3", external_same_as;
+  double external_epsilon = 2.220446049250313e-16, external_timeout = 60;
+  bool external_piecewise = false, external_prior = false;
+  // mutants
+  std::string twins = "ok-*";
 };
 void register_run(CLI::App& app, RunOptions& o);  ///< registers run, bless and oracle
 int run_run(const RunOptions& o);
 int run_bless(const RunOptions& o);
 int run_oracle(const RunOptions& o);
+int run_mutants(const RunOptions& o);
 
 struct ContinuousOptions {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;

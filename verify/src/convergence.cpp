@@ -2,6 +2,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/core/parallel.hpp"
 #include "mfv/verify/interfaces.hpp"
 
 #include "runner_internal.hpp"
@@ -60,22 +61,26 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
     const std::size_t chunk = std::max<std::size_t>(256, n / 64);
     const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
     std::atomic<long> done{0};
+    ExceptionCollector errors;
 #pragma omp parallel for schedule(dynamic, 1)
     for (long ch = 0; ch < n_chunks; ++ch) {
-      EvaluationRequest req;
-      for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
-        req.targets.push_back(static_cast<Index>(i));
-      const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<S>());
-      for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-        diags[ev.targets[t]] = ev.diagnostics[t];
-        for (std::size_t o = 0; o < n_out; ++o) values[ev.targets[t] * n_out + o] = ev.value(t, o);
-      }
-      const long k = ++done;
-      if (progress) {
+      errors.run(ch, [&] {
+        EvaluationRequest req;
+        for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
+          req.targets.push_back(static_cast<Index>(i));
+        const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<S>());
+        for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+          diags[ev.targets[t]] = ev.diagnostics[t];
+          for (std::size_t o = 0; o < n_out; ++o) values[ev.targets[t] * n_out + o] = ev.value(t, o);
+        }
+        const long k = ++done;
+        if (progress) {
 #pragma omp critical(mfv_progress)
-        progress(level, spec.levels, static_cast<double>(k) / static_cast<double>(n_chunks));
-      }
+          progress(level, spec.levels, static_cast<double>(k) / static_cast<double>(n_chunks));
+        }
+      });
     }
+    errors.rethrow();
     // Norms per class and output.
     StudyLevel lv;
     lv.dx = static_cast<double>(c.dx);

@@ -5,6 +5,7 @@
 #include "mfv/core/format.hpp"
 #include "mfv/verify/decomposition.hpp"
 #include "mfv/verify/plots.hpp"
+#include "mfv/verify/registry.hpp"
 
 #include "runner_internal.hpp"
 
@@ -31,7 +32,8 @@ std::vector<StudySpec> convergence_studies(const Suite& suite) {
         for (const auto& sc : suite.schemes) {
           if (!detail::any_glob(check.schemes, sc.name)) continue;
           const auto k = Kernel::from_name(kernel);
-          if (make_scheme<1, long double>(sc.name)->kernel_order() > k.smoothness()) continue;
+          const auto order = kernel_order_of(sc.name, c.dimension);
+          if (!order || *order > k.smoothness()) continue;  // dimension not supported, or not applicable
           StudySpec s;
           s.base = c;
           s.scheme = sc.name;

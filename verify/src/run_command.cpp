@@ -1,6 +1,9 @@
 #include "commands.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/verify/mutants.hpp"
+#include "mfv/verify/registry.hpp"
 #include "mfv/verify/results.hpp"
 #include "mfv/verify/runner.hpp"
 
@@ -9,6 +12,22 @@
 namespace mfv::cli {
 
 namespace {
+/// "0,1,-1" -> {0, 1, -1}; InputError naming the option otherwise.
+std::vector<int> split_list(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  std::size_t start = 0;
+  for (;;) {
+    const auto comma = text.find(',', start);
+    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto v = parse_integer(cell);
+    if (!v || *v < -1 || *v > 3) throw InputError(option + ": '" + cell + "' is not an integer from -1 to 3 (a comma-separated list)");
+    out.push_back(static_cast<int>(*v));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 std::string default_suite() { return std::string(MFV_SOURCE_DIR) + "/verify/suites/default.toml"; }
 }  // namespace
 
@@ -30,6 +49,21 @@ void register_run(CLI::App& app, RunOptions& o) {
   run->add_option("--report", o.report, "also write the summary as a Markdown report to FILE");
   run->add_flag("--quiet", o.quiet, "print only failures and the verdict");
   run->add_flag("--progress", o.progress, "a progress bar on standard error for convergence studies");
+  run->add_option("--plugin", o.plugins, "load the schemes of a plugin (shared library, docs/plugins.md) and run the suite's "
+                                         "reproduction and moment checks on them (repeatable)");
+  run->add_option("--external", o.external,
+                  "check a scheme run as a subprocess: CMD gets --particles IN.csv --out OUT.csv --kernel K --h H "
+                  "--dimension D --outputs LIST appended (docs/external.md)");
+  run->add_option("--name", o.external_name, "with --external: the scheme's name")->capture_default_str();
+  run->add_option("--claims", o.external_claims,
+                  "with --external (required): reproduced degree per derivative order, value first, e.g. 0,1 for CSPM");
+  run->add_option("--dimensions", o.external_dimensions, "with --external: dimensions it supports")->capture_default_str();
+  run->add_option("--epsilon", o.external_epsilon, "with --external: unit round-off of its arithmetic (default: double's)");
+  run->add_option("--timeout", o.external_timeout, "with --external: seconds per call before it is killed")->capture_default_str();
+  run->add_option("--same-as", o.external_same_as, "with --external: a built-in scheme it claims to equal (values compared)");
+  run->add_flag("--piecewise", o.external_piecewise, "with --external: its claims hold for a different polynomial per side");
+  run->add_flag("--prior-gradient", o.external_prior, "with --external: it reads a prior gradient (columns f_x, f_y, f_z)");
+  run->add_flag("--with-builtins", o.with_builtins, "with --plugin or --external: keep the suite's own schemes and canaries too");
 
   auto* bless = app.add_subcommand("bless", "Recompute and write the stored references of a suite, printing the diff");
   bless->footer(
@@ -41,6 +75,21 @@ void register_run(CLI::App& app, RunOptions& o) {
   bless->add_option("--filter", o.filters, "re-bless only the references whose id matches GLOB");
   bless->add_flag("--dry-run", o.dry_run, "print the diff, write nothing");
 
+  auto* mutants = app.add_subcommand("mutants", "Detection power: run the suite on deliberately broken schemes and print the kill rate");
+  mutants->footer(
+      "Loads a plugin of mutants (default: the one built with mfverify, verify/mutants/mutants.cpp:\n"
+      "sign errors, a dropped Taylor term, a wrong factorial, wrong h powers, a missing self term,\n"
+      "transposed matrices, a dropped neighbour shell, the wrong neighbour subset, kernel derivatives\n"
+      "w.r.t. the wrong argument, V = rho/m, float arithmetic, ...) and runs the suite's reproduction,\n"
+      "moment and same-as checks on each, alone. Prints which checks flagged each mutant, the kill\n"
+      "rate and the survivors with what shows them equivalent. Schemes matching --twins are the\n"
+      "unmutated twins: they must pass. Exit 0 when no twin fails and every survivor is equivalent\n"
+      "to the scheme it claims to equal; 1 otherwise.");
+  mutants->add_option("suite", o.suite, "suite file (TOML)")->capture_default_str();
+  mutants->add_option("--plugin", o.plugins, "plugin of mutants (default: the built-in mutants)");
+  mutants->add_option("--filter", o.filters, "run only checks whose id matches GLOB (repeatable)");
+  mutants->add_option("--twins", o.twins, "glob of the unmutated twins' names")->capture_default_str();
+
   auto* oracle = app.add_subcommand("oracle", "Recompute a suite's stored references in 50 digits and report their digits");
   oracle->footer(
       "Every stored long double reference value is recomputed by the independent 50-digit twin\n"
@@ -50,7 +99,34 @@ void register_run(CLI::App& app, RunOptions& o) {
 }
 
 int run_run(const RunOptions& o) {
-  const auto suite = verify::load_suite(o.suite);
+  std::vector<std::string> added;
+  for (const auto& path : o.plugins) {
+    const auto p = verify::load_plugin(path);
+    added.insert(added.end(), p.schemes.begin(), p.schemes.end());
+    if (!p.schemes.empty()) std::fprintf(stderr, "plugin %s (%s): %zu scheme(s)\n", p.name.c_str(), path.c_str(), p.schemes.size());
+  }
+  if (!o.external.empty()) {
+    verify::ExternalSpec e;
+    e.name = o.external_name;
+    e.command = o.external;
+    e.dimensions = 0;
+    for (const auto& d : split_list(o.external_dimensions, "--dimensions")) {
+      if (d < 1 || d > 3) throw InputError("--dimensions: " + std::to_string(d) + " is not 1, 2 or 3");
+      e.dimensions |= 1u << (d - 1);
+    }
+    if (o.external_claims.empty()) throw InputError("--external needs --claims (e.g. --claims 0,1 for value and gradient)");
+    e.claimed_degree = split_list(o.external_claims, "--claims");
+    e.piecewise = o.external_piecewise;
+    e.needs_prior_gradient = o.external_prior;
+    e.epsilon = o.external_epsilon;
+    e.timeout = o.external_timeout;
+    e.same_as = o.external_same_as;
+    verify::register_external(e);
+    added.push_back(e.name);
+  }
+  if (o.with_builtins && added.empty()) throw InputError("--with-builtins needs --plugin or --external");
+  auto suite = verify::load_suite(o.suite);
+  if (!added.empty()) verify::adopt_schemes(suite, added, o.with_builtins);
   verify::RunOptions options;
   options.filters = o.filters;
   options.progress = o.progress;
@@ -84,6 +160,24 @@ int run_bless(const RunOptions& o) {
   std::fputs(verify::bless_references(suite, options, o.dry_run).c_str(), stdout);
   if (o.dry_run) std::puts("(dry run: nothing written)");
   return exit_code::ok;
+}
+
+int run_mutants(const RunOptions& o) {
+  std::vector<std::string> plugins = o.plugins;
+  if (plugins.empty()) plugins.push_back(MFV_MUTANTS_PLUGIN);
+  std::vector<std::string> schemes;
+  for (const auto& path : plugins) {
+    const auto p = verify::load_plugin(path);
+    schemes.insert(schemes.end(), p.schemes.begin(), p.schemes.end());
+    std::printf("plugin %s (%s): %zu schemes\n", p.name.c_str(), path.c_str(), p.schemes.size());
+  }
+  const auto suite = verify::load_suite(o.suite);
+  std::printf("suite '%s' (%s)\n\n", suite.name.c_str(), o.suite.c_str());
+  verify::RunOptions options;
+  options.filters = o.filters;
+  const auto summary = verify::run_mutants(suite, schemes, o.twins, options);
+  std::fputs(verify::mutants_report(summary).c_str(), stdout);
+  return verify::mutants_exit_code(summary);
 }
 
 int run_oracle(const RunOptions& o) {

@@ -2,12 +2,14 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/core/parallel.hpp"
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/verify/canaries.hpp"
 #include "mfv/verify/convergence_report.hpp"
 #include "mfv/verify/references.hpp"
+#include "mfv/verify/registry.hpp"
 #include "mfv/verify/decomposition.hpp"
 #include "mfv/verify/seed_tables.hpp"
 
@@ -145,20 +147,24 @@ AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, S>& scheme) {
   out.d.resize(s.particles.size());
   const S cond_max = default_cond_max<S>();
   const auto n = static_cast<long>(s.particles.size());
+  ExceptionCollector errors;
 #pragma omp parallel
   {
     Stencil<Dim, S> st;
 #pragma omp for schedule(dynamic, 16)
     for (long ii = 0; ii < n; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
-      auto d = scheme.weights(st, out.w[i]);
-      d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
-      d.n_neighbors = static_cast<int>(st.size());
-      d.n_same_side = st.n_same_side();
-      out.d[i] = d;
+      errors.run(ii, [&] {
+        const auto i = static_cast<std::size_t>(ii);
+        build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+        auto d = scheme.weights(st, out.w[i]);
+        d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+        d.n_neighbors = static_cast<int>(st.size());
+        d.n_same_side = st.n_same_side();
+        out.d[i] = d;
+      });
     }
   }
+  errors.rethrow();
   return out;
 }
 
@@ -184,8 +190,10 @@ S monomial_derivative(const MultiIndex<Dim>& a, const MultiIndex<Dim>& b, const 
   return taylor_monomial<Dim, S>(d, r);
 }
 
-S tolerance(const Tolerance& t, S cond, S exact, S scale) {
-  return cond * std::numeric_limits<S>::epsilon() * (S(t.relative) * std::fabs(exact) + S(t.absolute) * scale);
+/// eps: the unit round-off of the scheme's arithmetic (scheme_epsilon: long double's for the
+/// built-ins, the declared one for plugin schemes).
+S tolerance(const Tolerance& t, S eps, S cond, S exact, S scale) {
+  return cond * eps * (S(t.relative) * std::fabs(exact) + S(t.absolute) * scale);
 }
 
 /// Per (class, output): the lowest failing degree and the worst ratio among claimed degrees.
@@ -278,13 +286,15 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
   }
 }
 
-template <int Dim>
-void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const AllWeights<Dim>& aw,
-                  const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
-  const auto outputs = scheme.outputs();
-  int max_claim = -1;
-  for (const int d : claims.degree) max_claim = std::max(max_claim, d);
-  const int max_degree = std::min(max_claim + 1, 4);
+/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index, b, o)
+/// is the scheme's output o at particle i for the field m_b(x - centre) restricted to side
+/// s.sides_present[side_index] (and its exact gradient as the prior gradient there); diag[i] the
+/// particle's diagnostics (cond, status).
+template <int Dim, typename Estimate>
+void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
+                       const Claims<Dim>& claims, int max_degree, const std::vector<Diagnostics<S>>& diag, const Estimate& est,
+                       const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
+  const S eps = static_cast<S>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto mono = monomial_table(s, max_degree);
   const auto n_particles = s.particles.size();
@@ -293,13 +303,13 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     Outcome& oc = outcomes[i];
-    const auto& d = aw.d[i];
-    const auto& w = aw.w[i];
+    const auto& d = diag[i];
     if (d.status != SolveStatus::ok) continue;
     oc.evaluated = true;
     const auto nb = s.neighbors.of(i);
     const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
-    for (const int side : s.sides_present) {
+    for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
+      const int side = s.sides_present[si];
       bool touches = false;
       for (const Index j : nb) touches = touches || s.particles.sides[j] == side;
       if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
@@ -311,19 +321,11 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
           if (s.particles.sides[j] == side) big = std::max(big, std::fabs(mono[b][j]));
         for (std::size_t o = 0; o < outputs.size(); ++o) {
           if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
-          S est = 0;
-          for (std::size_t k = 0; k < nb.size(); ++k)
-            if (s.particles.sides[nb[k]] == side) est += w.at(o, k) * mono[b][nb[k]];
-          if (own && scheme.needs_prior_gradient())
-            for (int a = 0; a < Dim; ++a) {
-              MultiIndex<Dim> e{};
-              e[static_cast<std::size_t>(a)] = 1;
-              est += w.prior[o * Dim + static_cast<std::size_t>(a)] * monomial_derivative<Dim>(e, basis[b], ri);
-            }
+          const S e = est(i, si, b, o);
           const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
           const S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
-          const S allowed = tolerance(tol, d.cond, exact, scale);
-          const S err = std::fabs(est - exact);
+          const S allowed = tolerance(tol, eps, d.cond, exact, scale);
+          const S err = std::fabs(e - exact);
           if (err <= allowed) {
             if (p <= claims.for_class(o, s.classes[i]))
               oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
@@ -332,7 +334,7 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
           oc.first_failure[o] = p;
           const std::string field = p == 0 ? "1" : "m_" + derivative_name<Dim>(basis[b]).substr(2);
           oc.example[o] = fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}",
-                                      i, s.particles.sides[i], field, side, format_significant(est, 10),
+                                      i, s.particles.sides[i], field, side, format_significant(e, 10),
                                       format_significant(exact, 10), format_significant(err, 3), format_significant(allowed, 3));
         }
       }
@@ -342,7 +344,273 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
   std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(outputs.size()));
   fold(outcomes, s.classes, all, tally);
-  emit_degree_results<Dim>("reproduction", s, scheme.name(), outputs, claims, tally, max_degree, true, sel, out);
+  emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, sel, out);
+}
+
+/// The highest test degree: one above the highest claim (at most 4).
+template <int Dim>
+int reproduction_degree(const Claims<Dim>& claims) {
+  int max_claim = -1;
+  for (const int d : claims.degree) max_claim = std::max(max_claim, d);
+  return std::min(max_claim + 1, 4);
+}
+
+/// Reproduction from effective weights (built-in and plugin schemes).
+template <int Dim>
+void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const AllWeights<Dim>& aw,
+                  const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
+  const int max_degree = reproduction_degree(claims);
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto mono = monomial_table(s, max_degree);
+  const bool prior = scheme.needs_prior_gradient();
+  const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
+    const int side = s.sides_present[si];
+    const auto nb = s.neighbors.of(i);
+    const auto& w = aw.w[i];
+    S e = 0;
+    for (std::size_t k = 0; k < nb.size(); ++k)
+      if (s.particles.sides[nb[k]] == side) e += w.at(o, k) * mono[b][nb[k]];
+    if (prior && s.particles.sides[i] == side) {
+      const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
+      for (int a = 0; a < Dim; ++a) {
+        MultiIndex<Dim> unit{};
+        unit[static_cast<std::size_t>(a)] = 1;
+        e += w.prior[o * Dim + static_cast<std::size_t>(a)] * monomial_derivative<Dim>(unit, basis[b], ri);
+      }
+    }
+    return e;
+  };
+  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), claims, max_degree, aw.d, est, tol, sel, out);
+}
+
+/// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an
+/// external scheme receives it.
+template <int Dim>
+ParticleSet<Dim, S> with_field(const Setup<Dim>& s, const std::vector<S>& f, const std::vector<Vec<Dim, S>>* prior) {
+  ParticleSet<Dim, S> p = s.particles;
+  p.field_names.clear();
+  p.fields.clear();
+  p.set_field("f") = f;
+  if (prior) {
+    const auto names = prior_gradient_columns<Dim>("f");
+    for (int a = 0; a < Dim; ++a) {
+      auto& col = p.set_field(names[static_cast<std::size_t>(a)]);
+      for (std::size_t j = 0; j < f.size(); ++j) col[j] = (*prior)[j][a];
+    }
+  }
+  p.sides_given = true;
+  return p;
+}
+
+template <int Dim>
+std::vector<std::string> output_names(const std::vector<MultiIndex<Dim>>& outputs) {
+  std::vector<std::string> names;
+  for (const auto& a : outputs) names.push_back(derivative_name<Dim>(a));
+  return names;
+}
+
+/// Reproduction of an external scheme: one subprocess call per test field (monomial and side).
+template <int Dim>
+void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const ExternalSpec& ext, const Claims<Dim>& claims,
+                           const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
+  const int max_degree = reproduction_degree(claims);
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto mono = monomial_table(s, max_degree);
+  const auto outputs = scheme.outputs();
+  const auto names = output_names<Dim>(outputs);
+  const std::size_t n = s.particles.size();
+  // One call per (side, monomial), run concurrently (the calls are independent processes); the
+  // error reported is that of the first failing call in this order, whatever the thread count.
+  const std::size_t n_calls = s.sides_present.size() * basis.size();
+  std::vector<ExternalValues> calls(n_calls);
+  ExceptionCollector errors;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long cc = 0; cc < static_cast<long>(n_calls); ++cc)
+    errors.run(cc, [&] {
+      const auto c = static_cast<std::size_t>(cc);
+      const std::size_t si = c / basis.size(), b = c % basis.size();
+      const int side = s.sides_present[si];
+      std::vector<S> f(n, S(0));
+      std::vector<Vec<Dim, S>> g(n, Vec<Dim, S>::Zero());
+      for (std::size_t j = 0; j < n; ++j) {
+        if (s.particles.sides[j] != side) continue;
+        f[j] = mono[b][j];
+        const Vec<Dim, S> rj = s.particles.positions[j] - s.centre;
+        for (int a = 0; a < Dim; ++a) {
+          MultiIndex<Dim> unit{};
+          unit[static_cast<std::size_t>(a)] = 1;
+          g[j][a] = monomial_derivative<Dim>(unit, basis[b], rj);
+        }
+      }
+      const std::string field = degree<Dim>(basis[b]) == 0 ? "1" : "m_" + derivative_name<Dim>(basis[b]).substr(2);
+      const std::string what = fmt::format("case {}, kernel {}, field {} on side {}", s.spec.name, s.kernel.name(), field, side);
+      calls[c] = run_external<Dim>(ext, with_field(s, f, ext.needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h, names, what);
+    });
+  errors.rethrow();
+  std::vector<Diagnostics<S>> diag(n);
+  for (const auto& v : calls)
+    for (std::size_t i = 0; i < n; ++i) {
+      diag[i].cond = std::max(diag[i].cond, v.cond[i]);
+      diag[i].status = std::max(diag[i].status, v.status[i]);
+    }
+  const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
+    return calls[si * basis.size() + b].values[i][o];
+  };
+  reproduction_core<Dim>(s, scheme.name(), outputs, claims, max_degree, diag, est, tol, sel, out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Same-as: a loaded scheme that claims to equal a built-in gets the built-in's values, to
+// round-off, on a smooth non-polynomial field (a consistent but different operator passes the
+// reproduction check and fails this one).
+
+/// f(x) = sin(1.3 u_0 + 0.4) + cos(0.9 u_1 - 0.2) + exp(0.5 u_2), u = (x - centre) / L, L the
+/// half-extent of the case; and its gradient.
+template <int Dim>
+void smooth_field(const Setup<Dim>& s, std::vector<S>& f, std::vector<Vec<Dim, S>>& g) {
+  S extent = s.h;
+  for (const auto& x : s.particles.positions) extent = std::max(extent, (x - s.centre).cwiseAbs().maxCoeff());
+  const S L = extent;
+  const std::size_t n = s.particles.size();
+  f.assign(n, S(0));
+  g.assign(n, Vec<Dim, S>::Zero());
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec<Dim, S> u = (s.particles.positions[j] - s.centre) / L;
+    f[j] += std::sin(S(1.3) * u[0] + S(0.4));
+    g[j][0] += S(1.3) / L * std::cos(S(1.3) * u[0] + S(0.4));
+    if constexpr (Dim >= 2) {
+      f[j] += std::cos(S(0.9) * u[1] - S(0.2));
+      g[j][1] -= S(0.9) / L * std::sin(S(0.9) * u[1] - S(0.2));
+    }
+    if constexpr (Dim >= 3) {
+      f[j] += std::exp(S(0.5) * u[2]);
+      g[j][2] += S(0.5) / L * std::exp(S(0.5) * u[2]);
+    }
+  }
+}
+
+template <int Dim>
+void same_as_check(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const ExternalSpec* ext, const std::string& builtin_name,
+                   const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
+  const auto builtin = make_scheme<Dim, S>(builtin_name);
+  const auto user_outputs = scheme.outputs(), ref_outputs = builtin->outputs();
+  const auto names = output_names<Dim>(user_outputs);
+  std::vector<std::size_t> ref_index;
+  for (const auto& a : user_outputs) {
+    const auto it = std::find(ref_outputs.begin(), ref_outputs.end(), a);
+    if (it == ref_outputs.end())
+      throw InputError(fmt::format("scheme '{}' claims to equal '{}', which has no output {} in {}D", scheme.name(), builtin_name,
+                                   derivative_name<Dim>(a), Dim));
+    ref_index.push_back(static_cast<std::size_t>(it - ref_outputs.begin()));
+  }
+  std::vector<S> f;
+  std::vector<Vec<Dim, S>> g;
+  smooth_field(s, f, g);
+  const auto aw = all_weights(s, *builtin);
+  const std::size_t n = s.particles.size(), n_out = user_outputs.size();
+  std::vector<std::vector<S>> user(n, std::vector<S>(n_out));
+  std::vector<Diagnostics<S>> user_diag(n);
+  if (ext) {
+    const auto v = run_external<Dim>(*ext, with_field(s, f, ext->needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h, names,
+                                     fmt::format("case {}, kernel {}, smooth field", s.spec.name, s.kernel.name()));
+    for (std::size_t i = 0; i < n; ++i) {
+      user[i] = v.values[i];
+      user_diag[i].cond = v.cond[i];
+      user_diag[i].status = v.status[i];
+    }
+  } else {
+    ExceptionCollector errors;
+#pragma omp parallel
+    {
+      Stencil<Dim, S> st;
+#pragma omp for schedule(dynamic, 16)
+      for (long ii = 0; ii < static_cast<long>(n); ++ii)
+        errors.run(ii, [&] {
+          const auto i = static_cast<std::size_t>(ii);
+          build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+          SchemeInput<Dim, S> in{st, f, std::nullopt};
+          if (scheme.needs_prior_gradient()) in.prior_gradient = g[i];
+          user_diag[i] = scheme.evaluate(in, user[i]);
+        });
+    }
+    errors.rethrow();
+  }
+  const S eps = static_cast<S>(scheme_epsilon(scheme.name()));
+  struct Unit {
+    std::size_t particles = 0, not_evaluated = 0;
+    double worst = 0;
+    std::string example;
+  };
+  std::vector<std::vector<Unit>> units(n_particle_classes, std::vector<Unit>(n_out));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto nb = s.neighbors.of(i);
+    const auto& w = aw.w[i];
+    for (std::size_t o = 0; o < n_out; ++o) {
+      Unit& u = units[static_cast<std::size_t>(s.classes[i])][o];
+      ++u.particles;
+      const bool ref_ok = aw.d[i].status == SolveStatus::ok, user_ok = user_diag[i].status == SolveStatus::ok;
+      if (ref_ok != user_ok) {
+        if (u.example.empty())
+          u.example = fmt::format("particle {}: status {} from {}, {} from {}", i, to_string(user_diag[i].status), scheme.name(),
+                                  to_string(aw.d[i].status), builtin_name);
+        u.worst = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      if (!ref_ok) {
+        ++u.not_evaluated;
+        continue;
+      }
+      const std::size_t c = ref_index[o];
+      // scale as for stored references: (sum_j |phi_j|) max_j |f_j| (+ |prior weight . prior|)
+      S ref = 0, sum_w = 0, max_f = 0;
+      for (std::size_t k = 0; k < nb.size(); ++k) {
+        ref += w.at(c, k) * f[nb[k]];
+        sum_w += std::fabs(w.at(c, k));
+        max_f = std::max(max_f, std::fabs(f[nb[k]]));
+      }
+      S scale = sum_w * max_f;
+      if (builtin->needs_prior_gradient())
+        for (int a = 0; a < Dim; ++a) {
+          ref += w.prior[c * Dim + static_cast<std::size_t>(a)] * g[i][a];
+          scale += std::fabs(w.prior[c * Dim + static_cast<std::size_t>(a)] * g[i][a]);
+        }
+      const S cond = std::max(aw.d[i].cond, user_diag[i].cond);
+      const S allowed = tolerance(tol, eps, cond, ref, scale);
+      const S err = std::fabs(user[i][o] - ref);
+      const double ratio = allowed > 0 ? static_cast<double>(err / allowed) : (err > 0 ? std::numeric_limits<double>::infinity() : 0);
+      if (ratio > 1 && u.example.empty())
+        u.example = fmt::format("particle {}: {} {} = {}, {} {}, difference {} > tolerance {}", i, scheme.name(), names[o],
+                                format_significant(user[i][o], 12), builtin_name, format_significant(ref, 12),
+                                format_significant(err, 3), format_significant(allowed, 3));
+      u.worst = std::max(u.worst, ratio);
+    }
+  }
+  for (const auto cls : s.spec.classes)
+    for (std::size_t o = 0; o < n_out; ++o) {
+      const Unit& u = units[static_cast<std::size_t>(cls)][o];
+      if (u.particles == 0) continue;
+      CheckResult r;
+      r.type = "same-as";
+      r.case_name = s.spec.name;
+      r.kernel = s.kernel.name();
+      r.scheme = scheme.name();
+      r.particle_class = to_string(cls);
+      r.derivative = names[o];
+      r.dimension = Dim;
+      r.id = unit_id("same-as", s.spec, r.kernel, r.scheme) + "/" + r.particle_class + "/" + r.derivative;
+      if (!sel.result(r.id)) continue;
+      r.n_particles = u.particles;
+      r.n_not_evaluated = u.not_evaluated;
+      r.worst_ratio = u.worst;
+      if (u.worst > 1) {
+        r.status = CheckStatus::fail;
+        r.message = fmt::format("{} {}D {} {}: differs from {} (which it claims to equal): {}", scheme.name(), Dim, r.particle_class,
+                                names[o], builtin_name, u.example);
+      } else {
+        r.message = fmt::format("equals {} to {:.3g} of the round-off tolerance", builtin_name, u.worst);
+      }
+      out.push_back(r);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -354,6 +622,7 @@ template <int Dim>
 Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claims<Dim>& claims, const Tolerance& tol,
                        const std::vector<MultiIndex<Dim>>& basis, Index i) {
   const auto outputs = scheme.outputs();
+  const S eps = static_cast<S>(scheme_epsilon(scheme.name()));
   Outcome oc(outputs.size());
   Stencil<Dim, S> st;
   build_stencil(s.particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
@@ -363,25 +632,29 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
   std::vector<std::vector<S>> prior(outputs.size(), std::vector<S>(Dim, S(0)));
   std::vector<S> conds(m);
   bool ok = true;
+  ExceptionCollector errors;
 #pragma omp parallel
   {
     std::vector<S> field(s.particles.size(), S(0)), values(outputs.size());
 #pragma omp for schedule(static)
     for (long kk = 0; kk < static_cast<long>(m); ++kk) {
-      const auto k = static_cast<std::size_t>(kk);
-      field[st.j[k]] = 1;
-      SchemeInput<Dim, S> in{st, field, std::nullopt};
-      if (scheme.needs_prior_gradient()) in.prior_gradient = Vec<Dim, S>::Zero();
-      const auto d = scheme.evaluate(in, values);
-      field[st.j[k]] = 0;
-      if (classify(d.status == SolveStatus::singular, d.cond, cond_max) != SolveStatus::ok || d.status != SolveStatus::ok) {
+      errors.run(kk, [&] {
+        const auto k = static_cast<std::size_t>(kk);
+        field[st.j[k]] = 1;
+        SchemeInput<Dim, S> in{st, field, std::nullopt};
+        if (scheme.needs_prior_gradient()) in.prior_gradient = Vec<Dim, S>::Zero();
+        const auto d = scheme.evaluate(in, values);
+        field[st.j[k]] = 0;
+        if (classify(d.status == SolveStatus::singular, d.cond, cond_max) != SolveStatus::ok || d.status != SolveStatus::ok) {
 #pragma omp atomic write
-        ok = false;
-      }
-      conds[k] = d.cond;
-      for (std::size_t o = 0; o < outputs.size(); ++o) phi[o][k] = values[o];
+          ok = false;
+        }
+        conds[k] = d.cond;
+        for (std::size_t o = 0; o < outputs.size(); ++o) phi[o][k] = values[o];
+      });
     }
   }
+  errors.rethrow();
   if (!ok) return oc;
   oc.evaluated = true;
   const S cond = *std::max_element(conds.begin(), conds.end());
@@ -431,7 +704,7 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
           mag += std::fabs(prior[o][static_cast<std::size_t>(axis)]);
         }
         const S expected = own && basis[b] == outputs[o] ? S(1) : S(0);
-        const S allowed = tolerance(tol, cond, expected, mag);
+        const S allowed = tolerance(tol, eps, cond, expected, mag);
         const S err = std::fabs(sum - expected);
         if (err <= allowed) {
           if (p <= claims.degree[o]) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
@@ -501,6 +774,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   auto particles = s.particles;
   sample_field(particles, "f", reference_field<Dim>(*check.field), true);
   const auto outputs = scheme.outputs();
+  const S eps = static_cast<S>(scheme_epsilon(scheme.name()));
   EvaluationRequest req;
   req.targets = sample_particles(s, check.sample);
   for (const long p : check.particles) {
@@ -544,7 +818,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
         mag = weight_sum * biggest;
         for (int a = 0; a < Dim; ++a)
           mag += std::fabs(w.prior[o * Dim + static_cast<std::size_t>(a)] * particles.field(prior_names[static_cast<std::size_t>(a)])[i]);
-        e.tolerance = tolerance(tol, e.cond, e.value, mag);
+        e.tolerance = tolerance(tol, eps, e.cond, e.value, mag);
       }
       out.push_back(e);
     }
@@ -678,15 +952,30 @@ void run_case(const CaseSpec& spec, Context& ctx) {
           if (any_glob(check.schemes, sc.name)) names.push_back(sc.name);
       for (const auto& name : names) {
         const std::string type = check.type == "canary" ? "canary" : check.type;
-        if (!ctx.sel.unit({type == "canary" ? "reproduction" : type, spec.name, kernel_name, name}) &&
-            !(type == "canary" && ctx.sel.unit({"canary", name})))
-          continue;
+        const SchemeSpec* sspec = find_scheme_spec(ctx.suite, name);
+        // A loaded scheme that claims to equal a built-in gets a same-as check with its reproduction check.
+        const std::string same = sspec && sspec->added && type == "reproduction" ? same_as_of(name) : std::string();
+        const bool same_selected = !same.empty() && ctx.sel.unit({"same-as", spec.name, kernel_name, name});
+        const bool selected = ctx.sel.unit({type == "canary" ? "reproduction" : type, spec.name, kernel_name, name}) ||
+                              (type == "canary" && ctx.sel.unit({"canary", name}));
+        if (!selected && !same_selected) continue;
+        if (sspec && sspec->added && check.type != "reproduction" && check.type != "moments") continue;
         const auto scheme = scheme_by_name<Dim>(name);
+        if (!scheme) continue;  // a plugin scheme without this dimension
         const auto kernel = Kernel::from_name(kernel_name);
         if (scheme->kernel_order() > kernel.smoothness()) continue;  // not applicable (refused)
         if (!setup) setup.emplace(make_setup<Dim>(spec, particles, kernel_name, interface.get()));
         const Claims<Dim> claims = claims_of<Dim>(*scheme, find_scheme_spec(ctx.suite, name));
-        if (check.type == "reproduction" || check.type == "canary") {
+        const ExternalSpec* ext = find_external(name);
+        if (ext && !setup->blocked.empty()) continue;  // visibility-filtered neighbours: not expressible in the protocol
+        if (same_selected)
+          same_as_check(*setup, *scheme, ext, same, ctx.suite.tolerances.same_as, ctx.sel, ctx.result.checks);
+        if (!selected) continue;
+        if (ext && check.type == "reproduction") {
+          external_reproduction(*setup, *scheme, *ext, claims, ctx.suite.tolerances.reproduction, ctx.sel, ctx.result.checks);
+        } else if (ext && check.type != "reproduction") {
+          // the per-particle checks (moments) need the scheme per particle
+        } else if (check.type == "reproduction" || check.type == "canary") {
           const auto aw = all_weights(*setup, *scheme);
           if (check.type == "reproduction") {
             reproduction(*setup, *scheme, claims, aw, ctx.suite.tolerances.reproduction, ctx.sel, ctx.result.checks);

@@ -10,6 +10,7 @@
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/canaries.hpp"
 #include "mfv/verify/interfaces.hpp"
+#include "mfv/verify/registry.hpp"
 #include "mfv/verify/suite.hpp"
 
 #include <fnmatch.h>
@@ -66,8 +67,7 @@ inline int case_dimension(const CaseSpec& c) {
 /// The scheme named in the suite: a built-in or a canary.
 template <int Dim>
 std::unique_ptr<Scheme<Dim, S>> scheme_by_name(const std::string& name) {
-  if (auto c = make_canary<Dim, S>(name)) return c;
-  return make_scheme<Dim, S>(name);
+  return find_scheme<Dim>(name);
 }
 
 /// Everything computed once per (case, kernel): particles, neighbours, classes.

@@ -1,5 +1,7 @@
 #include "mfv/verify/suite.hpp"
 
+#include "mfv/verify/registry.hpp"
+
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
@@ -352,12 +354,15 @@ SchemeSpec read_scheme(Reader& r) {
   SchemeSpec s;
   s.line = r.line();
   s.name = r.required_string("name");
-  const auto names = scheme_names();
-  if (std::find(names.begin(), names.end(), s.name) == names.end()) {
+  if (!known_scheme(s.name)) {
     try {
-      make_scheme<1, long double>(s.name);
+      make_scheme<1, long double>(s.name);  // its message names the known schemes
     } catch (const InputError& e) {
-      r.fail("name", e.what());
+      r.fail("name", std::string(e.what()) + (plugin_scheme_names().empty() ? "" : "; plugin schemes: " + [] {
+                       std::string l;
+                       for (const auto& n : plugin_scheme_names()) l += (l.empty() ? "" : ", ") + n;
+                       return l;
+                     }()));
     }
   }
   if (const auto* t = r.table("claims")) {
@@ -500,8 +505,23 @@ TolerancePolicy load_tolerances(const std::string& path) {
   quantity("reproduction", p.reproduction);
   quantity("moments", p.moments);
   quantity("reference", p.reference);
-  r.finish({"reproduction", "moments", "reference"});
+  quantity("same_as", p.same_as);
+  r.finish({"reproduction", "moments", "reference", "same_as"});
   return p;
+}
+
+void adopt_schemes(Suite& suite, const std::vector<std::string>& names, bool keep_builtins) {
+  if (!keep_builtins) {
+    std::erase_if(suite.schemes, [&](const SchemeSpec& s) { return std::find(names.begin(), names.end(), s.name) == names.end(); });
+    std::erase_if(suite.checks, [](const CheckSpec& c) { return c.type == "canary"; });
+  }
+  for (const auto& n : names) {
+    if (std::any_of(suite.schemes.begin(), suite.schemes.end(), [&](const SchemeSpec& s) { return s.name == n; })) continue;
+    SchemeSpec s;
+    s.name = n;
+    s.added = true;
+    suite.schemes.push_back(s);
+  }
 }
 
 Suite load_suite(const std::string& path) {

@@ -24,6 +24,7 @@ void build_stencil(const ParticleSet<Dim, Scalar>& particles, const NeighborList
   out.rho.resize(nb.size());
   out.volume.resize(nb.size());
   out.same_side.resize(nb.size());
+  out.side.resize(nb.size());
   out.psi_values.resize(nb.size() * static_cast<std::size_t>(out.n_terms));
   const auto& xi = particles.positions[i];
   for (std::size_t k = 0; k < nb.size(); ++k) {
@@ -31,6 +32,7 @@ void build_stencil(const ParticleSet<Dim, Scalar>& particles, const NeighborList
     out.rho[k] = (particles.positions[j] - xi) / h;
     out.volume[k] = particles.volumes[j];
     out.same_side[k] = particles.sides[j] == out.side_i ? 1 : 0;
+    out.side[k] = particles.sides[j];
     if (j == i) out.self = k;
   }
   kernel.visit([&](auto k) {

@@ -25,7 +25,7 @@ struct Tolerance {
 struct TolerancePolicy {
   std::string source;  ///< file it was read from (resolved path)
   std::string name;    ///< as the suite names it (relative), for provenance
-  Tolerance reproduction, moments, reference;
+  Tolerance reproduction, moments, reference, same_as;
 };
 
 /// Reads a tolerance policy file (reference/tolerances.toml); InputError on any defect.
@@ -88,6 +88,9 @@ struct SchemeSpec {
   long line = 0;
   std::map<std::string, int> claims;  ///< derivative name ("value", "d_x", ...) -> degree
   std::optional<bool> piecewise;      ///< claims hold for a different polynomial on each side
+  /// Added to the suite from a plugin (--plugin) rather than named by it: only the checks that
+  /// derive their expectations from the claims (reproduction, moments) run it.
+  bool added = false;
 };
 
 struct CheckSpec {
@@ -117,6 +120,11 @@ struct Suite {
   std::vector<CheckSpec> checks;
   TolerancePolicy tolerances;
 };
+
+/// The suite's checks applied to the given (plugin) schemes: they are added to the suite's
+/// schemes (marked `added`); unless keep_builtins, the suite's own schemes and its canaries are
+/// dropped so that the run is about the given schemes.
+void adopt_schemes(Suite& suite, const std::vector<std::string>& names, bool keep_builtins);
 
 /// Reads and validates a suite. Every defect is an InputError "FILE:LINE: WHERE: key 'K': WHAT"
 /// (unknown keys included, with the keys that are allowed).

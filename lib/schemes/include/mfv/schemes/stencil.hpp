@@ -28,6 +28,7 @@ struct Stencil {
   std::vector<Vec<Dim, Scalar>> rho;
   std::vector<Scalar> volume;
   std::vector<char> same_side;  ///< s_j == s_i (the set S(i)); the others form O(i)
+  std::vector<int> side;        ///< s_j
   std::vector<Scalar> psi_values;
 
   std::size_t size() const { return j.size(); }

@@ -1,0 +1,17 @@
+# Examples built in the tree: the CSPM plugin of examples/ (the same source the installed package
+# builds) and the C++ external program.
+add_library(example_cspm_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/plugin/cspm_plugin.cpp)
+target_link_libraries(example_cspm_plugin PRIVATE mfv_plugin_abi)
+set_target_properties(example_cspm_plugin PROPERTIES OUTPUT_NAME cspm_plugin PREFIX lib)
+
+# The C++ example of the subprocess protocol (a stand-alone program, links nothing of MFVerify).
+add_executable(example_cspm_external ${PROJECT_SOURCE_DIR}/examples/external/cspm_external.cpp)
+set_target_properties(example_cspm_external PROPERTIES OUTPUT_NAME cspm_external)
+
+
+# The C++ route: a scheme written against the Scheme interface, registered with the runner.
+add_executable(example_mls_scheme ${PROJECT_SOURCE_DIR}/examples/cpp/mls_scheme.cpp)
+target_link_libraries(example_mls_scheme PRIVATE mfv_verify)
+target_compile_definitions(example_mls_scheme PRIVATE MFV_DEFAULT_SUITE="${PROJECT_SOURCE_DIR}/verify/suites/default.toml")
+add_test(NAME example_mls_scheme COMMAND example_mls_scheme)
+set_tests_properties(example_mls_scheme PROPERTIES LABELS quick)

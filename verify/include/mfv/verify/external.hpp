@@ -1,0 +1,57 @@
+// External schemes: a scheme in any language, run as a subprocess per field (docs/external.md).
+//
+// mfverify writes the case as a particle CSV (DESIGN.md section 7: x[,y,z],volume,side,f and, for
+// schemes that read a prior gradient, f_x[,f_y,f_z]), runs
+//
+//     /bin/sh -c 'COMMAND "$@"' mfverify-external --particles IN.csv --out OUT.csv
+//         --kernel NAME --h H --dimension D --outputs value,d_x,...
+//
+// with the same values in the environment (MFV_PROTOCOL=1, MFV_PARTICLES, MFV_OUT, MFV_KERNEL,
+// MFV_H, MFV_DIMENSION, MFV_OUTPUTS), and reads OUT.csv in the format of `mfverify eval`.
+#pragma once
+
+#include "mfv/core/types.hpp"
+#include "mfv/particles/particle_set.hpp"
+#include "mfv/schemes/moment_engine.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+struct ExternalSpec {
+  std::string name;     ///< the scheme's name in the suite and the results
+  std::string command;  ///< run by /bin/sh with the protocol's arguments appended
+  unsigned dimensions = 7;  ///< bit mask: 1 = 1D, 2 = 2D, 4 = 3D
+  std::vector<int> claimed_degree;  ///< per derivative order |a| = 0..size()-1
+  bool piecewise = false;           ///< the claims hold for a different polynomial per side
+  bool needs_prior_gradient = false;
+  double epsilon = 2.220446049250313e-16;  ///< unit round-off of its arithmetic (double's by default)
+  double timeout = 60;                     ///< seconds per call
+  std::string same_as;                     ///< a built-in scheme it claims to equal (may be empty)
+  int derivative_order() const { return static_cast<int>(claimed_degree.size()) - 1; }
+};
+
+/// What one call returned, per particle of the case.
+struct ExternalValues {
+  std::vector<std::vector<long double>> values;  ///< [particle][output]
+  std::vector<long double> cond;
+  std::vector<SolveStatus> status;
+};
+
+/// Runs the command once on a particle set whose field column is "f" (and "f_x", ... when the
+/// scheme reads a prior gradient). `what` describes the call in messages (case, kernel, field).
+/// InputError when the command cannot start, times out (it is killed with its process group),
+/// exits non-zero (with the tail of its stderr), writes no output, or writes output that is
+/// malformed (file, line and column named), lacks a particle or a column, or repeats one.
+template <int Dim>
+ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, long double>& particles,
+                            const std::string& kernel, long double h, const std::vector<std::string>& outputs,
+                            const std::string& what);
+
+/// Parses an output CSV of the protocol (the `eval` format): one row per particle 0..n-1,
+/// columns index, the outputs, ..., cond, status. `source` names it in messages.
+ExternalValues parse_external_output(const std::string& text, const std::string& source, std::size_t n_particles,
+                                     const std::vector<std::string>& outputs);
+
+}  // namespace mfv::verify
