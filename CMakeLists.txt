@@ -21,8 +21,10 @@ add_library(mfv_warnings INTERFACE)
 target_compile_options(mfv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                        -Wold-style-cast -Woverloaded-virtual $<$<BOOL:${MFV_WERROR}>:-Werror>)
 
+include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(verify)
+include(cmake/Install.cmake)
 option(MFV_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 if(MFV_BUILD_BENCHMARKS)
   add_subdirectory(bench)

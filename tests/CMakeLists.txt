@@ -50,3 +50,8 @@ target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:e
                            MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>"
                            MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
 add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)
+
+# The CMake package: install to a temporary prefix, build examples/ against it, run its tests.
+add_test(NAME package_examples COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
+set_tests_properties(package_examples PROPERTIES LABELS quick)

@@ -6,7 +6,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp src/classes.cpp src/suite.cpp
             src/canaries.cpp src/interfaces.cpp src/decomposition.cpp src/kernel_checks.cpp src/convergence.cpp src/plots.cpp src/seed_report.cpp src/convergence_report.cpp src/registry.cpp src/external.cpp src/runner.cpp src/mutants.cpp src/references.cpp src/results.cpp src/oracle.cpp)
 add_library(MFVerify::verify ALIAS mfv_verify)
-target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_quadrature
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX mfv_warnings
                       ${CMAKE_DL_LIBS})
@@ -14,7 +14,7 @@ target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 
 add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp
                src/run_command.cpp src/continuous_command.cpp src/report_command.cpp
-               src/converge_command.cpp)
+               src/converge_command.cpp src/paths.cpp)
 target_link_libraries(mfverify PRIVATE mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -24,4 +24,6 @@ add_library(mfv_mutants MODULE mutants/mutants.cpp)
 target_link_libraries(mfv_mutants PRIVATE mfv_plugin_abi mfv_warnings)
 set_target_properties(mfv_mutants PROPERTIES PREFIX lib)
 add_dependencies(mfverify mfv_mutants)
-target_compile_definitions(mfverify PRIVATE MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
+target_compile_definitions(mfverify PRIVATE MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>"
+                           MFV_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/mfverify"
+                           MFV_INSTALL_PLUGINDIR="${CMAKE_INSTALL_LIBDIR}/mfverify")

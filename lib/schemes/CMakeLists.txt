@@ -1,6 +1,6 @@
 add_library(mfv_schemes src/stencil.cpp src/moment_engine.cpp src/builtin_schemes.cpp src/evaluate.cpp)
 add_library(MFVerify::schemes ALIAS mfv_schemes)
-target_include_directories(mfv_schemes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(mfv_schemes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mfv_schemes PUBLIC mfv_kernels mfv_neighbors mfv_particles mfv_core PRIVATE mfv_warnings)
 
 # The plugin ABI (mfv/schemes/plugin.h): plain C, header only; what a plugin compiles against.

@@ -44,6 +44,12 @@ struct SeedTablesOptions {
 void register_seed_tables(CLI::App& app, SeedTablesOptions& o);
 int run_seed_tables(const SeedTablesOptions& o);
 
+/// A data file of MFVerify (suites, references) by its path relative to the source tree: in the
+/// installed tree (PREFIX/share/mfverify/...) when this mfverify is installed, else in the sources.
+std::string data_path(const std::string& relative);
+/// The plugin of built-in mutants, installed or in the build tree.
+std::string mutants_plugin_path();
+
 struct RunOptions {
   std::string suite, json, junit, rerun, report;
   std::vector<std::string> filters;

@@ -18,7 +18,7 @@ void register_report(CLI::App& app, ReportOptions& o) {
       "plots of the L2 error against h with the fitted and the expected slopes per derivative and class,\n"
       "the tables of norms and orders, and an index.\n"
       "Needs gnuplot (apt-get install gnuplot-nox).");
-  o.published = std::string(MFV_SOURCE_DIR) + "/reference/published/yan-xu-2015-tables.csv";
+  o.published = data_path("reference/published/yan-xu-2015-tables.csv");
   cmd->add_flag("--seed", o.seed, "the seed paper's tables and figures");
   cmd->add_option("suite", o.suite, "a suite whose convergence checks to report");
   cmd->add_option("--out", o.out, "output directory");

@@ -28,7 +28,7 @@ std::vector<int> split_list(const std::string& text, const std::string& option) 
   return out;
 }
 
-std::string default_suite() { return std::string(MFV_SOURCE_DIR) + "/verify/suites/default.toml"; }
+std::string default_suite() { return data_path("verify/suites/default.toml"); }
 }  // namespace
 
 void register_run(CLI::App& app, RunOptions& o) {
@@ -164,7 +164,7 @@ int run_bless(const RunOptions& o) {
 
 int run_mutants(const RunOptions& o) {
   std::vector<std::string> plugins = o.plugins;
-  if (plugins.empty()) plugins.push_back(MFV_MUTANTS_PLUGIN);
+  if (plugins.empty()) plugins.push_back(mutants_plugin_path());
   std::vector<std::string> schemes;
   for (const auto& path : plugins) {
     const auto p = verify::load_plugin(path);

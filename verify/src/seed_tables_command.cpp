@@ -14,7 +14,7 @@ void register_seed_tables(CLI::App& app, SeedTablesOptions& o) {
   cmd->footer(
       "Recompute every printed cell of Tables 1-4 of Yan & Xu (2015) and compare it with the\n"
       "published value at the printed precision. Exits 1 if any cell does not match.");
-  o.published = std::string(MFV_SOURCE_DIR) + "/reference/published/yan-xu-2015-tables.csv";
+  o.published = data_path("reference/published/yan-xu-2015-tables.csv");
   cmd->add_option("--published", o.published, "published values (CSV)")->capture_default_str();
   cmd->add_option("--report", o.report, "also write a Markdown report to FILE (atomically)");
 }

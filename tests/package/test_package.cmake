@@ -1,0 +1,34 @@
+# Installs MFVerify into a temporary prefix, builds examples/ as a separate project against it
+# with find_package(MFVerify), and runs that project's tests (mfverify run --plugin on the
+# example plugin, --external on the example programs, the C++ MLS scheme).
+# -DBUILD=<MFVerify build dir> -DWORK=<scratch dir>
+file(REMOVE_RECURSE ${WORK})
+set(prefix ${WORK}/prefix)
+function(step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${what}: ok")
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+step("install" ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
+foreach(f bin/mfverify include/mfv/schemes/plugin.h include/mfv/verify/registry.hpp lib/cmake/MFVerify/MFVerifyConfig.cmake
+          share/mfverify/verify/suites/default.toml share/mfverify/reference/tolerances.toml share/mfverify/examples/CMakeLists.txt)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "the installation lacks ${f}")
+  endif()
+endforeach()
+step("configure examples" ${CMAKE_COMMAND} -S ${prefix}/share/mfverify/examples -B ${WORK}/examples -DCMAKE_PREFIX_PATH=${prefix}
+     -DCMAKE_BUILD_TYPE=Release)
+step("build examples" ${CMAKE_COMMAND} --build ${WORK}/examples -j2)
+step("test examples" ${CMAKE_CTEST_COMMAND} --test-dir ${WORK}/examples --output-on-failure)
+message(STATUS "${last_output}")
+if(NOT last_output MATCHES "100% tests passed, 0 tests failed out of 4")
+  message(FATAL_ERROR "expected the 4 example tests to pass:\n${last_output}")
+endif()
+# The installed mfverify finds its installed data (default suite) on its own.
+step("installed mfverify run" ${prefix}/bin/mfverify run --filter "published/*")
+if(NOT last_output MATCHES "prefix/share/mfverify/verify/suites/default.toml" OR NOT last_output MATCHES "RESULT: PASS")
+  message(FATAL_ERROR "the installed mfverify did not run its installed default suite:\n${last_output}")
+endif()
