@@ -44,6 +44,7 @@ mfv_add_test(quadrature SOURCES quadrature/test_quadrature.cpp LIBS mfv_quadratu
 mfv_add_test(decomposition SOURCES verify/test_decomposition.cpp LIBS mfv_verify)
 mfv_add_test(convergence SOURCES verify/test_convergence.cpp LIBS mfv_verify)
 mfv_add_test(reports SOURCES verify/test_reports.cpp LIBS mfv_verify)
+mfv_add_test(random SOURCES verify/test_random.cpp LIBS mfv_verify FULL)
 add_subdirectory(plugins)
 mfv_add_test(plugins SOURCES verify/test_plugins.cpp LIBS mfv_verify FULL)
 target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:example_cspm_plugin>"

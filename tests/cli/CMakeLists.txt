@@ -221,3 +221,8 @@ mfv_cli_case(run_external_exits_nonzero EXIT 2 ARGS run --external "echo no lice
 mfv_cli_case(run_external_name_taken EXIT 2 ARGS run --external true --name cspm --claims 0 STDERR "external scheme 'cspm': the name is taken by a built-in")
 mfv_cli_case(mutants_quick EXIT 0 ARGS mutants --filter */1d-perturbed/cubic/* --filter */2d-graded/cubic/*
              STDOUT "mutant-cspm-gradient-sign +killed.*kill rate: [0-9]+ of 21 mutants flagged.*unmutated twins: 6 of 6 pass \\(0 false alarms\\)")
+mfv_cli_case(random_100 EXIT 0 ARGS random --count 100
+             STDOUT "configurations: 100 \\(1D [0-9]+, 2D [0-9]+, 3D [0-9]+\\); checks: [0-9]+; failed: 0; errors: 0.*RESULT: PASS \\(no false alarm\\)")
+mfv_cli_case(random_catches_a_broken_scheme EXIT 1 ARGS random --count 20 --scheme cspm-sign-flip
+             STDOUT "fail reproduction/random-[0-9]+/.*/cspm-sign-flip/.*RESULT: FAIL")
+mfv_cli_case(random_zero EXIT 2 ARGS random --count 0 STDERR "--count must be at least 1")

@@ -62,12 +62,18 @@ struct RunOptions {
   bool external_piecewise = false, external_prior = false;
   // mutants
   std::string twins = "ok-*";
+  // random
+  std::size_t random_count = 1000;
+  std::uint64_t random_seed = 20261215;
+  std::vector<std::string> random_schemes;
+  long random_case = -1;
 };
 void register_run(CLI::App& app, RunOptions& o);  ///< registers run, bless and oracle
 int run_run(const RunOptions& o);
 int run_bless(const RunOptions& o);
 int run_oracle(const RunOptions& o);
 int run_mutants(const RunOptions& o);
+int run_random(const RunOptions& o);
 
 struct ContinuousOptions {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;

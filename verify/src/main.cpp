@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "bless") return run_bless(run);
       if (sub->get_name() == "oracle") return run_oracle(run);
       if (sub->get_name() == "mutants") return run_mutants(run);
+      if (sub->get_name() == "random") return run_random(run);
       if (sub->get_name() == "continuous") return run_continuous(continuous);
       if (sub->get_name() == "report") return run_report(report);
       if (sub->get_name() == "converge") return run_converge(converge);

@@ -292,7 +292,7 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
 /// particle's diagnostics (cond, status).
 template <int Dim, typename Estimate>
 void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
-                       const Claims<Dim>& claims, int max_degree, const std::vector<Diagnostics<S>>& diag, const Estimate& est,
+                       bool prior_gradient, const Claims<Dim>& claims, int max_degree, const std::vector<Diagnostics<S>>& diag, const Estimate& est,
                        const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
   const S eps = static_cast<S>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
@@ -323,7 +323,18 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
           const S e = est(i, si, b, o);
           const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
-          const S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
+          S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
+          if (own && prior_gradient) {
+            // The prior gradient g_i enters with weights that scale like h^(1 - |a|): its
+            // round-off counts too (a particle alone on its side has only the prior term).
+            S g = 0;
+            for (int a = 0; a < Dim; ++a) {
+              MultiIndex<Dim> unit{};
+              unit[static_cast<std::size_t>(a)] = 1;
+              g = std::max(g, std::fabs(monomial_derivative<Dim>(unit, basis[b], ri)));
+            }
+            scale += g * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+          }
           const S allowed = tolerance(tol, eps, d.cond, exact, scale);
           const S err = std::fabs(e - exact);
           if (err <= allowed) {
@@ -380,7 +391,7 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
     }
     return e;
   };
-  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), claims, max_degree, aw.d, est, tol, sel, out);
+  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, aw.d, est, tol, sel, out);
 }
 
 /// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an
@@ -456,7 +467,7 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
   const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
     return calls[si * basis.size() + b].values[i][o];
   };
-  reproduction_core<Dim>(s, scheme.name(), outputs, claims, max_degree, diag, est, tol, sel, out);
+  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, diag, est, tol, sel, out);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -701,7 +712,13 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
           int axis = 0;
           while (basis[b][static_cast<std::size_t>(axis)] == 0) ++axis;
           sum += prior[o][static_cast<std::size_t>(axis)];
-          mag += std::fabs(prior[o][static_cast<std::size_t>(axis)]);
+          // The prior weights of an output come out of one solve together (B^-1 times a sum), so
+          // each carries an error of order cond eps times the largest of them, also the ones
+          // that are exactly zero in exact arithmetic (found by mfverify random: a particle
+          // alone on its side, where the prior weights are B^-1 B = I up to round-off).
+          S row = 0;
+          for (int a = 0; a < Dim; ++a) row = std::max(row, std::fabs(prior[o][static_cast<std::size_t>(a)]));
+          mag += row;
         }
         const S expected = own && basis[b] == outputs[o] ? S(1) : S(0);
         const S allowed = tolerance(tol, eps, cond, expected, mag);
