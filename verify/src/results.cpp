@@ -173,6 +173,8 @@ std::string results_json(const RunResult& r) {
       e["achieved"] = c.achieved;
       e["achieved_is_lower_bound"] = c.achieved_is_lower_bound;
       e["better_than_claimed"] = c.better;
+    }
+    if (c.type == "reproduction" || c.type == "moments" || c.type == "same-as") {
       e["particles"] = c.n_particles;
       e["not_evaluated"] = c.n_not_evaluated;
     }
