@@ -5,6 +5,7 @@ packages=(
   build-essential cmake
   libeigen3-dev libboost-dev libboost-test-dev libgsl-dev libcgal-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libbenchmark-dev gnuplot-nox
+  python3
 )
 missing=()
 for p in "${packages[@]}"; do
