@@ -226,3 +226,4 @@ mfv_cli_case(random_100 EXIT 0 ARGS random --count 100
 mfv_cli_case(random_catches_a_broken_scheme EXIT 1 ARGS random --count 20 --scheme cspm-sign-flip
              STDOUT "fail reproduction/random-[0-9]+/.*/cspm-sign-flip/.*RESULT: FAIL")
 mfv_cli_case(random_zero EXIT 2 ARGS random --count 0 STDERR "--count must be at least 1")
+mfv_cli_case(run_claims_without_external EXIT 2 ARGS run --claims 0,1 STDERR "describe an --external scheme; give --external CMD")

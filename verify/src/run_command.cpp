@@ -97,8 +97,9 @@ void register_run(CLI::App& app, RunOptions& o) {
   auto* random = app.add_subcommand("random", "No false alarms: reproduction and moment checks on seeded random configurations");
   random->footer(
       "Draws --count configurations from SplitMix64(--seed): dimension 1-3, lattice size, spacing\n"
-      "10^U(-2,0), perturbation 0-0.3 dx, grading 1-1.05, one of the four kernels, support 3-4 dx, and a\n"
-      "half-space or sphere interface in about two cases of three. Runs the reproduction and moment\n"
+      "10^U(-2,0), perturbation 0-0.3 dx, grading 1-1.05, one of the four kernels, support 3-4 times the\n"
+      "largest spacing (4.2-5 in 1D), and a half-space or sphere interface in about two cases of three\n"
+      "(docs/suites.md). Runs the reproduction and moment\n"
       "checks of every built-in scheme (or --scheme, or the schemes of --plugin) with the default\n"
       "tolerances; a correct scheme must pass them all. Prints the failures with their configuration.\n"
       "Exit 0 when every check passes, 1 otherwise.");
@@ -124,6 +125,8 @@ int run_run(const RunOptions& o) {
     added.insert(added.end(), p.schemes.begin(), p.schemes.end());
     if (!p.schemes.empty()) std::fprintf(stderr, "plugin %s (%s): %zu scheme(s)\n", p.name.c_str(), path.c_str(), p.schemes.size());
   }
+  if (o.external.empty() && (!o.external_claims.empty() || !o.external_same_as.empty() || o.external_piecewise || o.external_prior))
+    throw InputError("--claims, --same-as, --piecewise and --prior-gradient describe an --external scheme; give --external CMD");
   if (!o.external.empty()) {
     verify::ExternalSpec e;
     e.name = o.external_name;
