@@ -75,6 +75,15 @@ int run_oracle(const RunOptions& o);
 int run_mutants(const RunOptions& o);
 int run_random(const RunOptions& o);
 
+struct BenchOptions {
+  std::string schemes = "cspm,rdsph2", dims = "2,3", precision = "double,long-double", kernel = "cubic";
+  std::size_t n = 100000;
+  int repeats = 5;
+  double h_over_dx = 1.3;
+};
+void register_bench(CLI::App& app, BenchOptions& o);
+int run_bench(const BenchOptions& o);
+
 struct ContinuousOptions {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;
   std::vector<std::string> side_function;

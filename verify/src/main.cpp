@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   register_report(app, report);
   ConvergeOptions converge;
   register_converge(app, converge);
+  BenchOptions bench;
+  register_bench(app, bench);
 
   try {
     app.parse(argc, argv);
@@ -63,6 +65,7 @@ int main(int argc, char** argv) {
       if (sub->get_name() == "continuous") return run_continuous(continuous);
       if (sub->get_name() == "report") return run_report(report);
       if (sub->get_name() == "converge") return run_converge(converge);
+      if (sub->get_name() == "bench") return run_bench(bench);
     }
   } catch (const mfv::InputError& e) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());
