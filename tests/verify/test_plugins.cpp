@@ -49,6 +49,19 @@ int failing(void*, const mfv_stencil_v1* s, long double* out, long double* cond,
   return MFV_STATUS_OK;
 }
 
+/// A valid one-output 1D scheme table entry that evaluates with `failing`.
+mfv_scheme_v1 minimal_scheme(const char* name) {
+  mfv_scheme_v1 s{};
+  s.name = name;
+  s.dimensions = 1;
+  s.derivative_order = 0;
+  s.claimed_degree[0] = 0;
+  s.kernel_order = 0;
+  s.epsilon = DBL_EPSILON;
+  s.evaluate = failing;
+  return s;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(example_plugin_gets_the_builtin_verdicts) {
@@ -89,17 +102,11 @@ BOOST_AUTO_TEST_CASE(loading_errors_are_named) {
   const std::string not_a_library = mfv::test::source_path("verify/suites/default.toml");
   BOOST_TEST(message_of([&] { mfv::verify::load_plugin(not_a_library); }).find("cannot load the plugin") != std::string::npos);
 
-  mfv_scheme_v1 s{};
-  s.name = "t-ok";
-  s.dimensions = 1;
-  s.derivative_order = 0;
-  s.claimed_degree[0] = 0;
-  s.kernel_order = 0;
-  s.epsilon = DBL_EPSILON;
-  s.evaluate = failing;
+  mfv_scheme_v1 s = minimal_scheme("t-ok");
   mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION + 1, "t", 1, &s};
-  BOOST_TEST(message_of([&] { mfv::verify::register_plugin(&table, "t.so"); }).find("built for plugin ABI version 2, this mfverify speaks version 1") !=
-             std::string::npos);
+  const std::string mismatch = "built for plugin ABI version " + std::to_string(MFV_PLUGIN_ABI_VERSION + 1) +
+                               ", this mfverify speaks version " + std::to_string(MFV_PLUGIN_ABI_VERSION);
+  BOOST_TEST(message_of([&] { mfv::verify::register_plugin(&table, "t.so"); }).find(mismatch) != std::string::npos);
   table.abi_version = MFV_PLUGIN_ABI_VERSION;
   s.name = "cspm";
   BOOST_TEST(message_of([&] { mfv::verify::register_plugin(&table, "t.so"); }).find("taken by a built-in") != std::string::npos);
@@ -118,14 +125,7 @@ BOOST_AUTO_TEST_CASE(loading_errors_are_named) {
 // A plugin scheme that fails (MFV_STATUS_ERROR) makes its case an error naming the particle and
 // the plugin's message; it does not crash the run or pass silently.
 BOOST_AUTO_TEST_CASE(a_failing_plugin_scheme_is_an_error) {
-  static mfv_scheme_v1 s{};
-  s.name = "t-failing";
-  s.dimensions = 1;
-  s.derivative_order = 0;
-  s.claimed_degree[0] = 0;
-  s.kernel_order = 0;
-  s.epsilon = DBL_EPSILON;
-  s.evaluate = failing;
+  static const mfv_scheme_v1 s = minimal_scheme("t-failing");
   static const mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION, "t", 1, &s};
   mfv::verify::register_plugin(&table, "in-test");
   auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));

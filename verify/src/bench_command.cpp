@@ -34,18 +34,6 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = text.find(',', start);
-    out.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
@@ -150,9 +138,9 @@ int run_bench(const BenchOptions& o) {
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.repeats, o.kernel.c_str(), o.h_over_dx);
   std::printf("%-8s %-3s %-12s %9s %6s %12s %14s %14s %10s\n", "scheme", "dim", "scalar", "particles", "nbrs", "search [s]",
               "eval [1/s]", "eval+search", "bytes/p");
-  for (const auto& name : split(o.schemes))
-    for (const auto& d : split(o.dims))
-      for (const auto& p : split(o.precision)) {
+  for (const auto& name : split_commas(o.schemes))
+    for (const auto& d : split_commas(o.dims))
+      for (const auto& p : split_commas(o.precision)) {
         const auto dim = parse_integer(d);
         if (!dim) throw InputError("--dims: '" + d + "' is not an integer");
         Row r;

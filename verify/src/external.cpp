@@ -98,21 +98,24 @@ Finished spawn_and_wait(const std::vector<std::string>& args, const std::vector<
   Finished f;
   const auto start = std::chrono::steady_clock::now();
   auto pause = std::chrono::microseconds(200);
+  // Wait without reaping (WNOWAIT): while the leader is an unreaped zombie its process-group id
+  // cannot be reused, so the group kill below reaches only what the command left running.
   for (;;) {
-    const pid_t done = waitpid(pid, &f.status, WNOHANG);
-    if (done == pid) break;
-    if (done < 0 && errno != EINTR) throw InputError(fmt::format("{}: waitpid failed: {}", what, std::strerror(errno)));
+    siginfo_t info{};
+    const int rc_wait = waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT);
+    if (rc_wait == 0 && info.si_pid == pid) break;
+    if (rc_wait < 0 && errno != EINTR) throw InputError(fmt::format("{}: waitid failed: {}", what, std::strerror(errno)));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed > timeout) {
-      kill(-pid, SIGKILL);
-      waitpid(pid, &f.status, 0);
       f.timed_out = true;
       break;
     }
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::microseconds(20000));
   }
-  kill(-pid, SIGKILL);  // anything the command left running in its group
+  kill(-pid, SIGKILL);  // the whole group: on a timeout, and anything the command left running
+  while (waitpid(pid, &f.status, 0) < 0 && errno == EINTR) {
+  }
   return f;
 }
 

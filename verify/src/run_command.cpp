@@ -19,15 +19,10 @@ namespace {
 /// "0,1,-1" -> {0, 1, -1}; InputError naming the option otherwise.
 std::vector<int> split_list(const std::string& text, const std::string& option) {
   std::vector<int> out;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = text.find(',', start);
-    const std::string cell = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const auto& cell : split_commas(text)) {
     const auto v = parse_integer(cell);
     if (!v || *v < -1 || *v > 3) throw InputError(option + ": '" + cell + "' is not an integer from -1 to 3 (a comma-separated list)");
     out.push_back(static_cast<int>(*v));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return out;
 }

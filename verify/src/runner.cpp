@@ -190,6 +190,24 @@ S monomial_derivative(const MultiIndex<Dim>& a, const MultiIndex<Dim>& b, const 
   return taylor_monomial<Dim, S>(d, r);
 }
 
+/// grad m_b(r): the first derivatives of the scaled monomial.
+template <int Dim>
+Vec<Dim, S> monomial_gradient(const MultiIndex<Dim>& b, const Vec<Dim, S>& r) {
+  Vec<Dim, S> g;
+  for (int a = 0; a < Dim; ++a) {
+    MultiIndex<Dim> unit{};
+    unit[static_cast<std::size_t>(a)] = 1;
+    g[a] = monomial_derivative<Dim>(unit, b, r);
+  }
+  return g;
+}
+
+/// The name of the test field m_b in messages: "1", "m_x", "m_xy", ...
+template <int Dim>
+std::string monomial_label(const MultiIndex<Dim>& b) {
+  return degree<Dim>(b) == 0 ? "1" : "m_" + derivative_name<Dim>(b).substr(2);
+}
+
 /// eps: the unit round-off of the scheme's arithmetic (scheme_epsilon: long double's for the
 /// built-ins, the declared one for plugin schemes).
 S tolerance(const Tolerance& t, S eps, S cond, S exact, S scale) {
@@ -289,14 +307,14 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
 /// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index, b, o)
 /// is the scheme's output o at particle i for the field m_b(x - centre) restricted to side
 /// s.sides_present[side_index] (and its exact gradient as the prior gradient there); diag[i] the
-/// particle's diagnostics (cond, status).
+/// particle's diagnostics (cond, status); mono = monomial_table(s, max_degree).
 template <int Dim, typename Estimate>
 void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
-                       bool prior_gradient, const Claims<Dim>& claims, int max_degree, const std::vector<Diagnostics<S>>& diag, const Estimate& est,
+                       bool prior_gradient, const Claims<Dim>& claims, int max_degree,
+                       const std::vector<std::vector<S>>& mono, const std::vector<Diagnostics<S>>& diag, const Estimate& est,
                        const Tolerance& tol, const Selection& sel, std::vector<CheckResult>& out) {
   const S eps = static_cast<S>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
-  const auto mono = monomial_table(s, max_degree);
   const auto n_particles = s.particles.size();
   std::vector<Outcome> outcomes(n_particles, Outcome(outputs.size()));
 #pragma omp parallel for schedule(dynamic, 16)
@@ -324,17 +342,9 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           const S e = est(i, si, b, o);
           const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
           S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
-          if (own && prior_gradient) {
-            // The prior gradient g_i enters with weights that scale like h^(1 - |a|): its
-            // round-off counts too (a particle alone on its side has only the prior term).
-            S g = 0;
-            for (int a = 0; a < Dim; ++a) {
-              MultiIndex<Dim> unit{};
-              unit[static_cast<std::size_t>(a)] = 1;
-              g = std::max(g, std::fabs(monomial_derivative<Dim>(unit, basis[b], ri)));
-            }
-            scale += g * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
-          }
+          if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
+            // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
+            scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
           const S allowed = tolerance(tol, eps, d.cond, exact, scale);
           const S err = std::fabs(e - exact);
           if (err <= allowed) {
@@ -343,9 +353,8 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
             continue;
           }
           oc.first_failure[o] = p;
-          const std::string field = p == 0 ? "1" : "m_" + derivative_name<Dim>(basis[b]).substr(2);
           oc.example[o] = fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}",
-                                      i, s.particles.sides[i], field, side, format_significant(e, 10),
+                                      i, s.particles.sides[i], monomial_label<Dim>(basis[b]), side, format_significant(e, 10),
                                       format_significant(exact, 10), format_significant(err, 3), format_significant(allowed, 3));
         }
       }
@@ -382,16 +391,12 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
     for (std::size_t k = 0; k < nb.size(); ++k)
       if (s.particles.sides[nb[k]] == side) e += w.at(o, k) * mono[b][nb[k]];
     if (prior && s.particles.sides[i] == side) {
-      const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
-      for (int a = 0; a < Dim; ++a) {
-        MultiIndex<Dim> unit{};
-        unit[static_cast<std::size_t>(a)] = 1;
-        e += w.prior[o * Dim + static_cast<std::size_t>(a)] * monomial_derivative<Dim>(unit, basis[b], ri);
-      }
+      const Vec<Dim, S> g = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[i] - s.centre));
+      for (int a = 0; a < Dim; ++a) e += w.prior[o * Dim + static_cast<std::size_t>(a)] * g[a];
     }
     return e;
   };
-  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, aw.d, est, tol, sel, out);
+  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, mono, aw.d, est, tol, sel, out);
 }
 
 /// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an
@@ -446,15 +451,10 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
       for (std::size_t j = 0; j < n; ++j) {
         if (s.particles.sides[j] != side) continue;
         f[j] = mono[b][j];
-        const Vec<Dim, S> rj = s.particles.positions[j] - s.centre;
-        for (int a = 0; a < Dim; ++a) {
-          MultiIndex<Dim> unit{};
-          unit[static_cast<std::size_t>(a)] = 1;
-          g[j][a] = monomial_derivative<Dim>(unit, basis[b], rj);
-        }
+        g[j] = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[j] - s.centre));
       }
-      const std::string field = degree<Dim>(basis[b]) == 0 ? "1" : "m_" + derivative_name<Dim>(basis[b]).substr(2);
-      const std::string what = fmt::format("case {}, kernel {}, field {} on side {}", s.spec.name, s.kernel.name(), field, side);
+      const std::string what =
+          fmt::format("case {}, kernel {}, field {} on side {}", s.spec.name, s.kernel.name(), monomial_label<Dim>(basis[b]), side);
       calls[c] = run_external<Dim>(ext, with_field(s, f, ext.needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h, names, what);
     });
   errors.rethrow();
@@ -467,7 +467,7 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
   const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
     return calls[si * basis.size() + b].values[i][o];
   };
-  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, diag, est, tol, sel, out);
+  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, mono, diag, est, tol, sel, out);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -988,10 +988,9 @@ void run_case(const CaseSpec& spec, Context& ctx) {
         if (same_selected)
           same_as_check(*setup, *scheme, ext, same, ctx.suite.tolerances.same_as, ctx.sel, ctx.result.checks);
         if (!selected) continue;
-        if (ext && check.type == "reproduction") {
-          external_reproduction(*setup, *scheme, *ext, claims, ctx.suite.tolerances.reproduction, ctx.sel, ctx.result.checks);
-        } else if (ext && check.type != "reproduction") {
-          // the per-particle checks (moments) need the scheme per particle
+        if (ext) {  // external schemes run per case and field: reproduction only (docs/external.md)
+          if (check.type == "reproduction")
+            external_reproduction(*setup, *scheme, *ext, claims, ctx.suite.tolerances.reproduction, ctx.sel, ctx.result.checks);
         } else if (check.type == "reproduction" || check.type == "canary") {
           const auto aw = all_weights(*setup, *scheme);
           if (check.type == "reproduction") {
