@@ -65,7 +65,8 @@ std::vector<std::pair<Real, Real>> support_region_intervals(const Interface<Dim>
 }
 
 std::vector<Vec<2, Real>> read_vertices_csv(const std::string& path) {
-  std::istringstream in(read_file(path));
+  const std::string bytes = read_file(path);
+  std::istringstream in(std::string(check_utf8_text(bytes, path)));  // UTF-8 (a BOM is dropped), not UTF-16
   std::string line;
   long number = 0;
   bool header = false;
@@ -73,18 +74,31 @@ std::vector<Vec<2, Real>> read_vertices_csv(const std::string& path) {
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      const auto u = static_cast<unsigned char>(line[k]);
+      if ((u < 0x20 && u != '\t') || u == 0x7F)
+        throw InputError::at(path, number, "",
+                             "unexpected control character (byte " + std::to_string(u) + ") at column " + std::to_string(k + 1) +
+                                 ": not a text CSV file");
+    }
     const auto body = trim(line);
     if (body.empty() || body.front() == '#') continue;
     if (!header) {
-      if (body != "x,y" && body != "x, y") throw InputError::at(path, number, "", "expected the header 'x,y'");
+      if (body != "x,y" && body != "x, y") throw InputError::at(path, number, "", "expected the header 'x,y', got '" + std::string(body.substr(0, 40)) + "'");
       header = true;
       continue;
     }
     const auto comma = body.find(',');
+    if (comma != std::string::npos && body.find(',', comma + 1) != std::string::npos)
+      throw InputError::at(path, number, "", "expected two cells 'x,y', found " +
+                                                 std::to_string(1 + std::count(body.begin(), body.end(), ',')));
     const auto x = comma == std::string::npos ? std::nullopt : parse_number<Real>(trim(body.substr(0, comma)));
     const auto y = comma == std::string::npos ? std::nullopt : parse_number<Real>(trim(body.substr(comma + 1)));
-    if (!x) throw InputError::at(path, number, "x", "expected two finite numbers 'x,y'");
-    if (!y) throw InputError::at(path, number, "y", "expected two finite numbers 'x,y'");
+    if (comma == std::string::npos) throw InputError::at(path, number, "", "expected two cells 'x,y', found 1");
+    if (!x)
+      throw InputError::at(path, number, "x", "expected a finite number, got '" + std::string(trim(body.substr(0, comma)).substr(0, 40)) + "'");
+    if (!y)
+      throw InputError::at(path, number, "y", "expected a finite number, got '" + std::string(trim(body.substr(comma + 1)).substr(0, 40)) + "'");
     out.emplace_back(*x, *y);
   }
   if (!header) throw InputError::at(path, 0, "", "empty vertex file (expected the header 'x,y')");

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <type_traits>
 #include <numeric>
 
 namespace mfv {
@@ -20,7 +23,7 @@ struct Line {
 
 /// Splits the text into non-comment, non-blank lines, checking the bytes as it goes.
 std::vector<Line> data_lines(std::string_view text, const std::string& source) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = check_utf8_text(text, source);  // a UTF-8 byte-order mark is dropped, UTF-16 refused
   std::vector<Line> out;
   long number = 0;
   std::size_t start = 0;
@@ -31,12 +34,16 @@ std::vector<Line> data_lines(std::string_view text, const std::string& source) {
     ++number;
     std::string_view line = text.substr(start, end - start);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    for (const char c : line) {
-      const auto u = static_cast<unsigned char>(c);
-      if ((u < 0x20 && c != '\t') || u == 0x7F)
+    for (std::size_t k = 0; k < line.size(); ++k) {
+      const auto u = static_cast<unsigned char>(line[k]);
+      if (u == '\r')
         throw InputError::at(source, number, "",
-                             "unexpected control character (byte " + std::to_string(u) +
-                                 "): not a text CSV file");
+                             "carriage return inside a line (column " + std::to_string(k + 1) +
+                                 "): lines must end with LF or CRLF, not CR alone");
+      if ((u < 0x20 && u != '\t') || u == 0x7F)
+        throw InputError::at(source, number, "",
+                             "unexpected control character (byte " + std::to_string(u) + ") at column " +
+                                 std::to_string(k + 1) + ": not a text CSV file");
     }
     const std::string_view body = trim(line);
     if (!body.empty() && body.front() != '#') out.push_back({number, line});
@@ -121,6 +128,44 @@ Layout parse_header(const std::vector<Line>& lines, const std::string& source) {
   return layout;
 }
 
+/// Whether text is a plain decimal number: [+-] digits [. digits] [e [+-] digits].
+bool decimal_syntax(std::string_view t) {
+  std::size_t k = 0, digits = 0;
+  if (k < t.size() && (t[k] == '+' || t[k] == '-')) ++k;
+  for (; k < t.size() && std::isdigit(static_cast<unsigned char>(t[k])); ++k) ++digits;
+  if (k < t.size() && t[k] == '.')
+    for (++k; k < t.size() && std::isdigit(static_cast<unsigned char>(t[k])); ++k) ++digits;
+  if (digits == 0) return false;
+  if (k < t.size() && (t[k] == 'e' || t[k] == 'E')) {
+    ++k;
+    if (k < t.size() && (t[k] == '+' || t[k] == '-')) ++k;
+    std::size_t e = 0;
+    for (; k < t.size() && std::isdigit(static_cast<unsigned char>(t[k])); ++k) ++e;
+    if (e == 0) return false;
+  }
+  return k == t.size();
+}
+
+/// Why a cell that parse_number refused is not a number, for the message ("" when the text says it).
+template <typename Scalar>
+std::string why_not_a_number(std::string_view cell) {
+  const std::string type = std::is_same_v<Scalar, double> ? "double" : "long double";
+  if (decimal_syntax(cell)) {
+    const long double v = std::strtold(std::string(cell).c_str(), nullptr);  // saturates: tells over- from underflow
+    return std::fabs(v) > 1 ? " (too large: beyond the range of " + type + ")"
+                            : " (too small: below the range of " + type + ", it would round to zero)";
+  }
+  std::string_view t = cell;
+  if (!t.empty() && (t.front() == '+' || t.front() == '-')) t.remove_prefix(1);
+  if (t.size() > 1 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) return " (hexadecimal is not allowed, only decimal)";
+  if (!cell.empty() && (cell.front() == '"' || cell.front() == '\'')) return " (quoted cells are not supported)";
+  if (cell.size() > 40) return "";  // the message shows only the first 40 characters
+  for (std::size_t n = cell.size(); n-- > 1;)
+    if (decimal_syntax(cell.substr(0, n)))
+      return " (unexpected characters after the number '" + std::string(cell.substr(0, n)) + "')";
+  return "";
+}
+
 template <typename Scalar>
 Scalar number_cell(std::string_view cell, const std::string& source, long line,
                    const std::string& column, bool positive) {
@@ -133,9 +178,9 @@ Scalar number_cell(std::string_view cell, const std::string& source, long line,
     for (const char c : cell)
       if (c != '+' && c != '-') lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const bool non_finite = lower == "nan" || lower == "inf" || lower == "infinity";
-    throw InputError::at(source, line, column,
-                         "expected a finite number, got '" + shown + "'" +
-                             (non_finite ? " (NaN and infinity are not allowed)" : ""));
+    throw InputError::at(source, line, column, "expected a finite number, got '" + shown + "'" +
+                                                   (non_finite ? " (NaN and infinity are not allowed)"
+                                                               : why_not_a_number<Scalar>(cell)));
   }
   if (positive && !(*v > Scalar(0)))
     throw InputError::at(source, line, column, "expected a positive number, got '" + shown + "'");
@@ -156,7 +201,9 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
     throw InputError::at(source, layout.header_line, "",
                          "header declares " + std::to_string(layout.dim) +
                              " coordinate columns, expected " + std::to_string(Dim));
-  if (lines.size() < 2) throw InputError::at(source, 0, "", "no particle rows after the header");
+  if (lines.size() < 2)
+    throw InputError::at(source, 0, "",
+                         "no particle rows after the header (line " + std::to_string(layout.header_line) + ")");
   ParticleSet<Dim, Scalar> set;
   for (const int c : layout.field_columns) {
     set.field_names.push_back(layout.names[static_cast<std::size_t>(c)]);
@@ -193,14 +240,16 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
       volume = m / rho;
       if (!(volume > Scalar(0)) || !std::isfinite(volume))
         throw InputError::at(source, ln, "mass",
-                             "mass / density is not a positive finite volume");
+                             "mass / density = " + std::string(cell(layout.mass)) + " / " + std::string(cell(layout.density)) +
+                                 " is not a positive finite volume");
     }
     int side = 0;
     if (layout.side >= 0) {
       const auto v = parse_integer(cell(layout.side));
       if (!v || *v < INT_MIN || *v > INT_MAX)
         throw InputError::at(source, ln, "side",
-                             "expected an integer side label, got '" + std::string(cell(layout.side)) + "'");
+                             "expected an integer side label, got '" + std::string(cell(layout.side)) + "'" +
+                                 (v ? " (side labels are 32-bit integers)" : ""));
       side = static_cast<int>(*v);
     }
     set.positions.push_back(x);
