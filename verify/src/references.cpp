@@ -14,6 +14,9 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <set>
+#include <vector>
+#include <type_traits>
 
 namespace mfv::verify {
 
@@ -37,13 +40,40 @@ long double number_field(const nlohmann::json& j, const char* key, const std::st
   if (s == "nan") return std::numeric_limits<long double>::quiet_NaN();
   if (s == "inf") return std::numeric_limits<long double>::infinity();
   const auto v = parse_number<long double>(s);
-  if (!v) throw InputError(path + ": " + where + ": '" + key + "' is not a number: '" + s + "'");
+  if (!v) throw InputError(path + ": " + where + ": '" + key + "' is not a finite long double: '" + s + "'");
   return *v;
 }
 
 std::string text_field(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
   if (!j.contains(key) || !j[key].is_string()) throw InputError(path + ": " + where + ": missing string '" + key + "'");
   return j[key].get<std::string>();
+}
+
+/// An optional member of a given JSON type: its default when absent, an InputError when of another type.
+template <typename T>
+T optional_field(const nlohmann::json& j, const char* key, T fallback, const std::string& path, const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  const auto& v = j[key];
+  bool ok = false;
+  const char* expected = "";
+  if constexpr (std::is_same_v<T, std::string>) ok = v.is_string(), expected = "a string";
+  else if constexpr (std::is_same_v<T, bool>) ok = v.is_boolean(), expected = "true or false";
+  else ok = v.is_number_integer(), expected = "an integer";
+  if (!ok) throw InputError(path + ": " + where + ": '" + key + "' must be " + expected + ", got " + v.dump());
+  return v.get<T>();
+}
+
+/// "line L, column C" of a byte offset (nlohmann reports the offset just past the failure).
+std::string position_of(const std::string& text, std::size_t byte) {
+  byte = std::min(byte, text.size());
+  long line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t k = 0; k < byte; ++k)
+    if (text[k] == '\n') {
+      ++line;
+      line_start = k + 1;
+    }
+  return "line " + std::to_string(line) + ", column " + std::to_string(byte - line_start + (byte > line_start ? 0 : 1));
 }
 
 }  // namespace
@@ -67,42 +97,82 @@ ReferenceFile make_reference_file(std::vector<ReferenceEntry> entries, const Sui
 
 ReferenceFile read_reference_file(const std::string& path) {
   const std::string text = read_file(path);
+  check_utf8_text(text, path);
   nlohmann::json j;
+  // JSON objects must not repeat a key (nlohmann keeps the last one silently): the keys seen in
+  // each open object, innermost last.
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t no_duplicates = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) open_objects.emplace_back();
+    else if (event == E::object_end && !open_objects.empty()) open_objects.pop_back();
+    else if (event == E::key && !open_objects.empty() && !open_objects.back().insert(parsed.get<std::string>()).second &&
+             duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::json::parse(text, no_duplicates);
+    if (!duplicate.empty()) throw InputError(path + ": the key '" + duplicate + "' appears twice in one object");
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
+    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: WHAT".
+    std::string what = e.what();
+    if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
+    if (what.rfind("syntax error while parsing value - ", 0) == 0) what = what.substr(35);
+    throw InputError(path + ": not valid JSON (at " + position_of(text, e.byte) + "): " + what);
   }
-  if (!j.is_object() || j.value("format", "") != kFormat)
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != kFormat)
     throw InputError(path + ": not a reference file (expected \"format\": \"" + kFormat + "\")");
   ReferenceFile f;
-  const auto& p = j.at("provenance");
-  f.suite = j.value("suite", "");
-  f.precision = j.value("precision", "");
-  f.long_double_digits = p.value("long_double_digits", 0);
-  f.long_double_wider_than_double = p.value("long_double_wider_than_double", false);
+  if (!j.contains("provenance") || !j["provenance"].is_object())
+    throw InputError(path + ": missing object 'provenance' (written by mfverify bless)");
+  const auto& p = j["provenance"];
+  f.suite = optional_field<std::string>(j, "suite", "", path, "top level");
+  f.precision = optional_field<std::string>(j, "precision", "", path, "top level");
+  f.long_double_digits = static_cast<int>(optional_field<long>(p, "long_double_digits", 0, path, "provenance"));
+  f.long_double_wider_than_double = optional_field<bool>(p, "long_double_wider_than_double", false, path, "provenance");
   f.epsilon = number_field(p, "epsilon", path, "provenance");
-  f.mfverify_version = p.value("mfverify_version", "");
-  f.compiler = p.value("compiler", "");
-  f.date = p.value("date", "");
-  f.tolerance_policy = p.value("tolerance_policy", "");
+  if (!(f.epsilon > 0 && f.epsilon < 1e-3L))
+    throw InputError(path + ": provenance: 'epsilon' must be the unit round-off of the blessing platform (0 < eps < 1e-3), got '" +
+                     p["epsilon"].get<std::string>() + "'");
+  f.mfverify_version = optional_field<std::string>(p, "mfverify_version", "", path, "provenance");
+  f.compiler = optional_field<std::string>(p, "compiler", "", path, "provenance");
+  f.date = optional_field<std::string>(p, "date", "", path, "provenance");
+  f.tolerance_policy = optional_field<std::string>(p, "tolerance_policy", "", path, "provenance");
   if (!j.contains("entries") || !j["entries"].is_array()) throw InputError(path + ": missing array 'entries'");
+  std::map<std::string, std::size_t> seen;
   std::size_t k = 0;
   for (const auto& e : j["entries"]) {
     const std::string where = "entry " + std::to_string(++k);
+    if (!e.is_object()) throw InputError(path + ": " + where + ": expected an object, got " + e.dump().substr(0, 60));
     ReferenceEntry r;
     r.id = text_field(e, "id", path, where);
+    if (const auto [it, fresh] = seen.emplace(r.id, k); !fresh)
+      throw InputError(path + ": " + where + ": id '" + r.id + "' already used by entry " + std::to_string(it->second));
     r.case_name = text_field(e, "case", path, where);
     r.kernel = text_field(e, "kernel", path, where);
     r.scheme = text_field(e, "scheme", path, where);
     r.output = text_field(e, "output", path, where);
     r.status = text_field(e, "status", path, where);
-    if (!e.contains("particle") || !e["particle"].is_number_integer()) throw InputError(path + ": " + where + ": 'particle' must be an integer");
+    if (r.status != "ok" && r.status != "singular" && r.status != "ill-conditioned")
+      throw InputError(path + ": " + where + ": 'status' must be ok, singular or ill-conditioned, got '" + r.status + "'");
+    if (!e.contains("particle") || !e["particle"].is_number_integer() || e["particle"].get<long long>() < 0)
+      throw InputError(path + ": " + where + ": 'particle' must be a non-negative integer (0-based row), got " +
+                       (e.contains("particle") ? e["particle"].dump() : std::string("nothing")));
     r.particle = e["particle"].get<long>();
     r.h = number_field(e, "h", path, where);
+    if (!(r.h > 0) || !std::isfinite(r.h)) throw InputError(path + ": " + where + ": 'h' must be a positive finite number");
     r.value = number_field(e, "value", path, where);
+    if (r.status == "ok" && !std::isfinite(r.value))
+      throw InputError(path + ": " + where + ": 'value' is '" + e["value"].get<std::string>() +
+                       "' with status ok (only a particle that is not ok has no finite value)");
     r.tolerance = number_field(e, "tolerance", path, where);
+    if (r.status == "ok" && (!(r.tolerance >= 0) || !std::isfinite(r.tolerance)))
+      throw InputError(path + ": " + where + ": 'tolerance' must be a non-negative finite number, got '" +
+                       e["tolerance"].get<std::string>() + "'");
     r.cond = number_field(e, "cond", path, where);
+    if (r.status == "ok" && !(r.cond >= 1)) throw InputError(path + ": " + where + ": 'cond' must be at least 1 (or inf), got '" + e["cond"].get<std::string>() + "'");
     f.entries.push_back(r);
   }
   return f;
