@@ -9,7 +9,9 @@
 #include "mfv/verify/eval_output.hpp"
 #include "mfv/verify/interfaces.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 namespace mfv::cli {
 
@@ -109,6 +111,15 @@ int run(const EvalOptions& o, const std::string& text) {
   const auto scheme = make_scheme<Dim, Scalar>(scheme_name(o));
   const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
   if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
+  {
+    // The kernel's derivatives scale like h^-(Dim+3) and the search compares (kappa h)^2: outside
+    // the range where these are normal numbers of the scalar every particle would be alone or
+    // every value zero (found by the bad-input corpus: h = 1e-4900 left particles without themselves).
+    const Scalar r = Scalar(kernel.support()) * h, p = std::pow(h, Dim + 3);
+    if (!std::isnormal(r * r) || !std::isnormal(p) || !std::isnormal(Scalar(1) / p))
+      throw InputError("option --h: h = " + o.h + " is outside the range " + std::string(std::is_same_v<Scalar, double> ? "double" : "long double") +
+                       " can evaluate the kernel in (h^" + std::to_string(Dim + 3) + " and (support radius)^2 must be normal numbers)");
+  }
   Scalar cond_max = default_cond_max<Scalar>();
   if (!o.cond_max.empty()) {
     cond_max = static_cast<Scalar>(parse_option_number("--cond-max", o.cond_max));

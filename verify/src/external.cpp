@@ -153,8 +153,9 @@ ExternalValues parse_external_output(const std::string& text, const std::string&
   long line_no = 0;
   std::size_t start = 0;
   const auto fail = [&](const std::string& what) { throw InputError(fmt::format("{}:{}: {}", source, line_no, what)); };
+  check_utf8_text(text, source);  // a UTF-16 file or invalid UTF-8, with line and column
   if (text.find('\0') != std::string::npos) {
-    line_no = 1;
+    line_no = 1 + std::count(text.begin(), text.begin() + static_cast<long>(text.find('\0')), '\n');
     fail("not a text file (contains NUL bytes)");
   }
   while (start < text.size()) {

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -159,6 +160,16 @@ std::vector<std::string> split_lines(const std::string& text) {
 }
 
 toml::table parse_toml(const std::string& path, const std::string& text) {
+  // Named here, before toml++ sees the bytes: a UTF-16 file, invalid UTF-8, a NUL byte.
+  const std::string_view body = check_utf8_text(text, path);
+  if (const auto nul = body.find('\0'); nul != std::string_view::npos) {
+    const auto before = body.substr(0, nul);
+    const auto line = 1 + std::count(before.begin(), before.end(), '\n');
+    const auto line_start = before.rfind('\n');
+    throw InputError::at(path, static_cast<long>(line), "",
+                         "NUL byte at column " + std::to_string(nul - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1) +
+                             ": not a text file");
+  }
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
@@ -219,6 +230,8 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
   if (f.type == "halfspace") {
     f.normal = r.numbers("normal");
     if (f.normal.empty() || f.normal.size() > 3) r.fail("normal", "expected 1 to 3 components");
+    if (std::all_of(f.normal.begin(), f.normal.end(), [](long double v) { return v == 0; }))
+      r.fail("normal", "the normal is zero (it must be non-zero)");
     f.offset = r.number("offset").value_or(0);
     allowed.insert(allowed.end(), {"normal", "offset"});
   } else if (f.type == "sphere") {
@@ -229,10 +242,14 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
     allowed.insert(allowed.end(), {"center", "radius"});
   } else if (f.type == "polygon") {
     if (r.has("file")) f.file = resolve(dir, *r.string("file"));
-    else f.points = point_list("vertices", 2);
+    else {
+      f.points = point_list("vertices", 2);
+      if (f.points.size() < 3) r.fail("vertices", "a polygon needs at least 3 vertices, got " + std::to_string(f.points.size()));
+    }
     allowed.insert(allowed.end(), {"vertices", "file"});
   } else if (f.type == "crack") {
     f.points = point_list("points", 2);
+    if (f.points.size() < 2) r.fail("points", "a crack needs at least 2 points, got " + std::to_string(f.points.size()));
     allowed.push_back("points");
   } else if (f.type == "mesh") {
     f.file = resolve(dir, r.required_string("file"));
@@ -276,7 +293,8 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
       r.fail("count", "expected 1 or " + std::to_string(c.dimension) + " particle counts");
     for (int a = 0; a < c.dimension; ++a) {
       const long double v = counts[counts.size() == 1 ? 0 : static_cast<std::size_t>(a)];
-      if (v != std::floor(v) || v < 2 || v > 1000) r.fail("count", "expected integers between 2 and 1000");
+      if (v != std::floor(v) || v < 2 || v > 1000)
+        r.fail("count", "expected integers between 2 and 1000, got " + format_roundtrip(v));
       c.count.push_back(static_cast<int>(v));
     }
     c.dx = r.number("dx").value_or(0);

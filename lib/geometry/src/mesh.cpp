@@ -2,6 +2,7 @@
 #include "exact.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -12,7 +13,9 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <sstream>
 #include <map>
 
 namespace mfv::geometry {
@@ -88,6 +91,84 @@ std::string vertex_text(const P3& p) {
   return "(" + format_roundtrip(v[0]) + ", " + format_roundtrip(v[1]) + ", " + format_roundtrip(v[2]) + ")";
 }
 
+/// Checks the sizes a mesh file declares against the bytes it has, before CGAL reads it (and
+/// reserves memory for them): an OFF header's counts, a face's vertex count, a binary STL's
+/// triangle count. Only absurd or truncated files are refused here; CGAL parses the rest.
+void precheck_sizes(const std::string& path, const std::string& ext) {
+  const std::string text = read_file(path);
+  if (ext == ".stl" || ext == ".STL") {
+    const bool ascii = text.compare(0, 5, "solid") == 0 && text.find('\0') == std::string::npos;
+    if (ascii) return;
+    if (text.size() < 84)
+      throw InputError(path + ": mesh: binary STL of " + std::to_string(text.size()) + " bytes, shorter than its 84-byte header");
+    std::uint32_t n = 0;
+    for (int b = 3; b >= 0; --b) n = (n << 8) | static_cast<unsigned char>(text[80 + static_cast<std::size_t>(b)]);
+    const std::uint64_t need = 84 + 50 * static_cast<std::uint64_t>(n);
+    if (need != text.size())
+      throw InputError(path + ": mesh: binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(need) +
+                       " bytes), the file has " + std::to_string(text.size()) + " bytes");
+    return;
+  }
+  // OFF: "OFF", then "V F E", V vertex lines, F face lines "k i1 .. ik"; '#' comments.
+  std::istringstream in(text);
+  std::vector<std::vector<std::string>> lines;  // tokens of the non-comment lines
+  std::vector<long> line_no;
+  std::string l;
+  long number = 0;
+  while (std::getline(in, l)) {
+    ++number;
+    if (const auto hash = l.find('#'); hash != std::string::npos) l.erase(hash);
+    std::istringstream ls(l);
+    std::vector<std::string> tokens;
+    for (std::string t; ls >> t;) tokens.push_back(t);
+    if (tokens.empty()) continue;
+    lines.push_back(std::move(tokens));
+    line_no.push_back(number);
+  }
+  if (lines.empty()) throw InputError(path + ": mesh: empty file (expected an OFF header)");
+  std::size_t first = 0, pos = 0;
+  if (lines[0][0] != "OFF") return;  // COFF, NOFF, ...: left to CGAL
+  if (lines[0].size() == 1) first = 1;
+  else pos = 1;
+  const auto where = [&](std::size_t line) { return path + ":" + std::to_string(line_no[std::min(line, lines.size() - 1)]) + ": mesh: "; };
+  if (first >= lines.size() || lines[first].size() < pos + 3)
+    throw InputError(where(first) + "expected the counts 'vertices faces edges' after OFF");
+  long counts[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto v = parse_integer(lines[first][pos + static_cast<std::size_t>(k)]);
+    if (!v || *v < 0)
+      throw InputError(where(first) + "expected non-negative counts 'vertices faces edges' after OFF, got '" +
+                       lines[first][pos + static_cast<std::size_t>(k)] + "'");
+    counts[k] = *v;
+  }
+  const std::size_t rest = lines.size() - first - 1;
+  if (static_cast<std::uint64_t>(counts[0]) + static_cast<std::uint64_t>(counts[1]) > rest)
+    throw InputError(where(first) + "the header declares " + std::to_string(counts[0]) + " vertices and " + std::to_string(counts[1]) +
+                     " faces, the file has " + std::to_string(rest) + " lines after it (truncated?)");
+  for (long v = 0; v < counts[0]; ++v) {
+    const std::size_t li = first + 1 + static_cast<std::size_t>(v);
+    if (lines[li].size() < 3)
+      throw InputError(where(li) + "vertex " + std::to_string(v) + " has " + std::to_string(lines[li].size()) + " coordinates, expected 3");
+    for (std::size_t a = 0; a < 3; ++a)
+      if (!parse_number<long double>(lines[li][a]))
+        throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
+                         "' is not a finite decimal number");
+  }
+  for (long f = 0; f < counts[1]; ++f) {
+    const std::size_t li = first + 1 + static_cast<std::size_t>(counts[0] + f);
+    const auto k = parse_integer(lines[li][0]);
+    if (!k || *k < 1 || static_cast<std::uint64_t>(*k) + 1 > lines[li].size())
+      throw InputError(where(li) + "face " + std::to_string(f + 1) + " declares '" + lines[li][0] + "' vertices and lists " +
+                       std::to_string(lines[li].size() - 1) + " numbers");
+    for (std::size_t c = 1; c <= static_cast<std::size_t>(*k); ++c) {
+      const auto index = parse_integer(lines[li][c]);
+      if (!index || *index < 0 || *index >= counts[0])
+        throw InputError(where(li) + "face " + std::to_string(f + 1) + " refers to vertex '" + lines[li][c].substr(0, 40) +
+                         "', the file has " + std::to_string(counts[0]) + " vertices (0-based indices)");
+    }
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<Interface<3>> load_mesh(const std::string& path) {
@@ -96,6 +177,7 @@ std::unique_ptr<Interface<3>> load_mesh(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext != ".off" && ext != ".OFF" && ext != ".stl" && ext != ".STL")
     throw InputError(path + ": mesh: expected an OFF (.off) or STL (.stl) file");
+  precheck_sizes(path, ext);
   std::vector<P3> points;
   std::vector<std::vector<std::size_t>> faces;
   bool ok = false;
