@@ -36,6 +36,7 @@ mfv_add_test(schemes SOURCES schemes/test_schemes.cpp LIBS mfv_schemes mfv_field
 mfv_add_test(schemes_oracle SOURCES schemes/test_oracle.cpp LIBS mfv_verify FULL)
 mfv_add_test(seed_tables SOURCES verify/test_seed_tables.cpp LIBS mfv_verify)
 add_subdirectory(cli)
+add_subdirectory(corpus)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 mfv_add_test(runner SOURCES verify/test_runner.cpp LIBS mfv_verify nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
