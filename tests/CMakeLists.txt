@@ -33,6 +33,7 @@ mfv_add_test(neighbors SOURCES neighbors/test_neighbors.cpp LIBS mfv_neighbors m
 mfv_add_test(fields SOURCES fields/test_fields.cpp LIBS mfv_fields)
 mfv_add_test(schemes_reproduction SOURCES schemes/test_reproduction.cpp LIBS mfv_schemes mfv_fields FULL)
 mfv_add_test(schemes SOURCES schemes/test_schemes.cpp LIBS mfv_schemes mfv_fields)
+mfv_add_test(batch SOURCES schemes/test_batch.cpp LIBS mfv_schemes OpenMP::OpenMP_CXX)
 mfv_add_test(schemes_oracle SOURCES schemes/test_oracle.cpp LIBS mfv_verify FULL)
 mfv_add_test(seed_tables SOURCES verify/test_seed_tables.cpp LIBS mfv_verify)
 add_subdirectory(cli)

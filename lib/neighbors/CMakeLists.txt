@@ -1,4 +1,5 @@
-add_library(mfv_neighbors src/neighbor_lists.cpp)
+add_library(mfv_neighbors src/cell_grid.cpp src/neighbor_lists.cpp)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(MFVerify::neighbors ALIAS mfv_neighbors)
 target_include_directories(mfv_neighbors PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mfv_neighbors PUBLIC mfv_core PRIVATE mfv_warnings)
+target_link_libraries(mfv_neighbors PUBLIC mfv_core PRIVATE OpenMP::OpenMP_CXX mfv_warnings)

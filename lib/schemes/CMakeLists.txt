@@ -1,8 +1,18 @@
-add_library(mfv_schemes src/stencil.cpp src/moment_engine.cpp src/builtin_schemes.cpp src/evaluate.cpp)
+add_library(mfv_schemes src/stencil.cpp src/moment_engine.cpp src/builtin_schemes.cpp src/evaluate.cpp src/batch.cpp)
 add_library(MFVerify::schemes ALIAS mfv_schemes)
 target_include_directories(mfv_schemes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mfv_schemes PUBLIC mfv_kernels mfv_neighbors mfv_particles mfv_core PRIVATE mfv_warnings)
-
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(mfv_schemes PUBLIC mfv_kernels mfv_neighbors mfv_particles mfv_core PRIVATE OpenMP::OpenMP_CXX mfv_warnings)
+# The batch evaluators' candidate loop vectorises only without errno and trap semantics (neither
+# changes a result: no errno is read, no floating-point trap is enabled). MFV_NATIVE adds
+# -march=native for this one file (wider vectors, FMA): built and run on the same machine.
+option(MFV_NATIVE "Compile the batch evaluators for the build machine (-march=native)" ON)
+set(mfv_batch_flags -O3 -fno-math-errno -fno-trapping-math)
+set(mfv_batch_native -march=native)
+if(MFV_NATIVE)
+  list(APPEND mfv_batch_flags ${mfv_batch_native})
+endif()
+set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${mfv_batch_flags}")
 # The plugin ABI (mfv/schemes/plugin.h): plain C, header only; what a plugin compiles against.
 add_library(mfv_plugin_abi INTERFACE)
 add_library(MFVerify::plugin_abi ALIAS mfv_plugin_abi)

@@ -1,21 +1,44 @@
-// mfverify bench: particle evaluations per second per scheme x dimension x scalar, with and
-// without the neighbour search, the search time and the memory per particle (issue 8; one thread,
-// the library's own evaluate()). Figures are medians over --repeats runs.
+// mfverify bench: the performance figures of issue 8 (docs/performance.md).
+//
+// Sections (--sections, all by default):
+//   rates       particle evaluations per second per engine x scheme x dimension x scalar, with
+//               and without the neighbour search; search time; bytes per particle
+//   threads     one thread against --max-threads threads: speed-up and whether the output bits
+//               are identical (a hash of every value and diagnostic)
+//   scaling     cost against N from 1e4 to 1e6 particles in 2D and 3D (batch cspm, double,
+//               search included) and the fitted exponent of t ~ N^p
+//   arithmetic  rdsph2 in 3D, long double: operations per particle counted from the algorithm,
+//               the machine's long double multiply-add rate measured, the rate that arithmetic
+//               allows and the measured rate
+//   suite       wall time of the default suite (`mfverify run --quiet`, a child process)
+// With --particles FILE only the batch cspm on that file is timed (the PySPH comparison,
+// bench/pysph_compare.py), and --values OUT writes its double gradient.
+// Figures are medians over --repeats runs. Figures, not tests: compare ratios from one run.
 #include "commands.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/schemes/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <functional>
+#include <numeric>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,6 +57,17 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/// Median wall time of f over repeats calls (at least one).
+double time_median(int repeats, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int k = 0; k < std::max(1, repeats); ++k) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(seconds_since(t0));
+  }
+  return median(t);
+}
+
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
@@ -42,116 +76,390 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
-struct Row {
-  std::string scheme, scalar;
-  int dim = 0;
-  std::size_t n = 0;
-  double mean_neighbors = 0, t_search = 0, t_eval = 0, bytes = 0;
-};
-
+/// FNV-1a over the bytes of every value and diagnostic (long double: its 80 significant bits).
 template <int Dim, typename S>
-Row bench_one(const std::string& name, std::size_t n_target, int repeats, const std::string& kernel_name, double h_over_dx) {
-  const auto scheme = make_scheme<Dim, S>(name);
-  const Kernel kernel = Kernel::from_name(kernel_name);
-  check_kernel_supports(kernel, scheme->kernel_order(), name);
-  const int per_axis = std::max(2, static_cast<int>(std::lround(std::pow(static_cast<double>(n_target), 1.0 / Dim))));
+std::uint64_t hash_of(const Evaluation<Dim, S>& ev) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ULL;
+  };
+  const std::size_t value_bytes = std::is_same_v<S, long double> ? 10 : sizeof(S);
+  for (const S v : ev.values) mix(&v, value_bytes);
+  for (const auto& d : ev.diagnostics) {
+    mix(&d.cond, value_bytes);
+    mix(&d.n_neighbors, sizeof d.n_neighbors);
+    mix(&d.n_same_side, sizeof d.n_same_side);
+    mix(&d.status, sizeof d.status);
+    mix(&d.n_unknowns, sizeof d.n_unknowns);
+    mix(&d.n_used, sizeof d.n_used);
+  }
+  return h;
+}
+
+/// A perturbed lattice of about n particles in the unit box (0.1 dx, seed 1) with a smooth
+/// field f and zero prior-gradient columns.
+template <int Dim, typename S>
+ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx) {
+  const int per_axis = std::max(2, static_cast<int>(std::lround(std::pow(static_cast<double>(n), 1.0 / Dim))));
   std::array<int, Dim> counts{};
   counts.fill(per_axis);
-  const S dx = S(1) / S(per_axis);
+  dx = S(1) / S(per_axis);
   auto particles = lattice<Dim, S>(counts, dx, Vec<Dim, S>::Zero());
   perturb(particles, S(0.1) * dx, 1);
   auto& f = particles.set_field("f");
-  const auto prior = prior_gradient_columns<Dim>("f");
   for (std::size_t j = 0; j < particles.size(); ++j) {
     const auto& x = particles.positions[j];
     S v = 1;
     for (int a = 0; a < Dim; ++a) v *= std::sin(S(2 + a) * x[a] + S(0.3));
     f[j] = v;
   }
-  if (scheme->needs_prior_gradient())
-    for (int a = 0; a < Dim; ++a) particles.set_field(prior[static_cast<std::size_t>(a)]);  // zeros: the cost is what is measured
-  const S h = S(h_over_dx) * dx;
-  const S radius = S(kernel.support()) * h;
-  Row r;
-  r.scheme = name;
-  r.scalar = std::is_same_v<S, double> ? "double" : "long double";
-  r.dim = Dim;
-  r.n = particles.size();
-  std::vector<double> ts, te;
+  for (const auto& column : prior_gradient_columns<Dim>("f")) particles.set_field(column);  // zeros: cost only
+  return particles;
+}
+
+struct Rate {
+  std::string engine, scheme, scalar;
+  int dim = 0, threads = 1;
+  std::size_t n = 0;
+  double neighbors = 0, t_search = 0, t_eval = 0, bytes = 0;
+  std::uint64_t hash = 0;
+};
+
+template <typename T>
+double capacity_bytes(const std::vector<T>& v) {
+  return static_cast<double>(v.capacity() * sizeof(T));
+}
+
+/// The library's generic evaluate() (stencils + scheme objects) on neighbour lists.
+template <int Dim, typename S>
+Rate rate_generic(const std::string& name, const ParticleSet<Dim, S>& particles, const Kernel& kernel, S h, int repeats,
+                  int threads) {
+  const auto scheme = make_scheme<Dim, S>(name);
+  check_kernel_supports(kernel, scheme->kernel_order(), name);
+  omp_set_num_threads(threads);
+  Rate r{"generic", name, std::string(scalar_name<S>()), Dim, threads, particles.size()};
   NeighborLists nb;
-  const EvaluationRequest req;
-  for (int k = 0; k < repeats; ++k) {
-    auto t0 = Clock::now();
-    nb = find_neighbors<Dim, S>(particles.positions, radius);
-    ts.push_back(seconds_since(t0));
-    t0 = Clock::now();
-    const auto ev = evaluate(*scheme, particles, nb, kernel, h, req, default_cond_max<S>());
-    te.push_back(seconds_since(t0));
-    if (ev.n_not_ok() > 0 && k == 0)
-      std::fprintf(stderr, "bench: %s %dD: %zu particles not evaluated\n", name.c_str(), Dim, ev.n_not_ok());
-  }
-  r.t_search = median(ts);
-  r.t_eval = median(te);
-  r.mean_neighbors = static_cast<double>(nb.indices.size()) / static_cast<double>(r.n);
-  const double n_out = static_cast<double>(scheme->outputs().size());
-  // particle data (position, volume, side, field) + neighbour lists + outputs and diagnostics
-  r.bytes = static_cast<double>(sizeof(Vec<Dim, S>) + 2 * sizeof(S) + sizeof(int)) +
-            static_cast<double>(sizeof(std::size_t)) + r.mean_neighbors * static_cast<double>(sizeof(Index)) +
-            n_out * static_cast<double>(sizeof(S)) + static_cast<double>(sizeof(Diagnostics<S>));
+  r.t_search = time_median(repeats, [&] { nb = find_neighbors<Dim, S>(particles.positions, S(kernel.support()) * h); });
+  Evaluation<Dim, S> ev;
+  r.t_eval = time_median(repeats, [&] { ev = evaluate(*scheme, particles, nb, kernel, h, EvaluationRequest{}, default_cond_max<S>()); });
+  if (ev.n_not_ok() > 0) std::fprintf(stderr, "bench: %s %dD: %zu particles not evaluated\n", name.c_str(), Dim, ev.n_not_ok());
+  r.neighbors = static_cast<double>(nb.indices.size()) / static_cast<double>(r.n);
+  const double n = static_cast<double>(r.n);
+  r.bytes = (static_cast<double>(particles.size() * (sizeof(Vec<Dim, S>) + sizeof(S) + sizeof(int) + sizeof(S))) +
+             capacity_bytes(nb.offsets) + capacity_bytes(nb.indices) + capacity_bytes(ev.values) +
+             capacity_bytes(ev.diagnostics) + capacity_bytes(ev.targets)) / n;
+  r.hash = hash_of(ev);
   return r;
 }
 
+/// The batch evaluator: the grid build is the search.
+template <int Dim, typename S>
+Rate rate_batch(const std::string& name, const ParticleSet<Dim, S>& particles, const Kernel& kernel, S h, int repeats,
+                int threads, Evaluation<Dim, S>* keep = nullptr) {
+  omp_set_num_threads(threads);
+  Rate r{"batch", name, std::string(scalar_name<S>()), Dim, threads, particles.size()};
+  const S radius = S(kernel.support()) * h;
+  // As in a time-stepping loop: the grid is rebuilt and the outputs overwritten in place (the
+  // first build and evaluation, which allocate, are not timed).
+  std::optional<BatchGrid<Dim, S>> grid;
+  grid.emplace(particles, radius);
+  r.t_search = time_median(repeats, [&] { grid->rebuild(particles, radius); });
+  const auto& f = particles.field("f");
+  Evaluation<Dim, S> ev;
+  evaluate_batch<Dim, S>(name, *grid, f, kernel, h, default_cond_max<S>(), ev, threads);
+  r.t_eval = time_median(repeats, [&] { evaluate_batch<Dim, S>(name, *grid, f, kernel, h, default_cond_max<S>(), ev, threads); });
+  if (ev.n_not_ok() > 0) std::fprintf(stderr, "bench: %s %dD: %zu particles not evaluated\n", name.c_str(), Dim, ev.n_not_ok());
+  double sum = 0;
+  for (const auto& d : ev.diagnostics) sum += d.n_neighbors;
+  const double n = static_cast<double>(r.n);
+  r.neighbors = sum / n;
+  r.bytes = (static_cast<double>(particles.size() * (sizeof(Vec<Dim, S>) + sizeof(S) + sizeof(int) + sizeof(S))) +
+             grid->memory_bytes() + static_cast<double>(sizeof(S)) * n + capacity_bytes(ev.values) +
+             capacity_bytes(ev.diagnostics) + capacity_bytes(ev.targets)) / n;
+  r.hash = hash_of(ev);
+  if (keep) *keep = std::move(ev);
+  return r;
+}
+
+void print_rate_header() {
+  std::printf("%-8s %-8s %-3s %-12s %3s %9s %6s %11s %13s %13s %8s\n", "engine", "scheme", "dim", "scalar", "thr", "particles",
+              "nbrs", "search [s]", "eval [1/s]", "eval+search", "bytes/p");
+}
+
+void print_rate(const Rate& r) {
+  const double n = static_cast<double>(r.n);
+  std::printf("%-8s %-8s %-3d %-12s %3d %9zu %6.1f %11.4f %13.4g %13.4g %8.0f\n", r.engine.c_str(), r.scheme.c_str(), r.dim,
+              r.scalar.c_str(), r.threads, r.n, r.neighbors, r.t_search, n / r.t_eval, n / (r.t_eval + r.t_search), r.bytes);
+  std::fflush(stdout);
+}
+
+template <int Dim, typename S>
+std::vector<Rate> rates_for(const std::string& name, const BenchOptions& o, int threads) {
+  S dx;
+  const auto particles = bench_particles<Dim, S>(o.n, dx);
+  const Kernel kernel = Kernel::from_name(o.kernel);
+  const S h = S(o.h_over_dx) * dx;
+  std::vector<Rate> out;
+  out.push_back(rate_generic<Dim, S>(name, particles, kernel, h, o.repeats, threads));
+  if (batch_supports(name)) out.push_back(rate_batch<Dim, S>(name, particles, kernel, h, o.repeats, threads));
+  return out;
+}
+
 template <typename S>
-Row bench_dim(int dim, const std::string& name, std::size_t n, int repeats, const std::string& kernel, double h_over_dx) {
+std::vector<Rate> rates_dim(int dim, const std::string& name, const BenchOptions& o, int threads) {
   switch (dim) {
-    case 1: return bench_one<1, S>(name, n, repeats, kernel, h_over_dx);
-    case 2: return bench_one<2, S>(name, n, repeats, kernel, h_over_dx);
-    case 3: return bench_one<3, S>(name, n, repeats, kernel, h_over_dx);
+    case 1: return rates_for<1, S>(name, o, threads);
+    case 2: return rates_for<2, S>(name, o, threads);
+    case 3: return rates_for<3, S>(name, o, threads);
     default: throw InputError("--dims: " + std::to_string(dim) + " is not 1, 2 or 3");
   }
+}
+
+std::vector<Rate> rates(const std::string& name, int dim, const std::string& precision, const BenchOptions& o, int threads) {
+  if (precision == "double") return rates_dim<double>(dim, name, o, threads);
+  if (precision == "long-double") return rates_dim<long double>(dim, name, o, threads);
+  throw InputError("--precision: '" + precision + "' is not double or long-double");
+}
+
+std::vector<int> parse_dims(const std::string& text) {
+  std::vector<int> dims;
+  for (const auto& d : split_commas(text)) {
+    const auto v = parse_integer(d);
+    if (!v || *v < 1 || *v > 3) throw InputError("--dims: '" + d + "' is not 1, 2 or 3");
+    dims.push_back(static_cast<int>(*v));
+  }
+  return dims;
+}
+
+void section_rates(const BenchOptions& o) {
+  std::printf("\n== rates: one thread, about %zu particles, medians of %d ==\n", o.n, o.repeats);
+  print_rate_header();
+  for (const auto& name : split_commas(o.schemes))
+    for (const int d : parse_dims(o.dims))
+      for (const auto& p : split_commas(o.precision))
+        for (const auto& r : rates(name, d, p, o, 1)) print_rate(r);
+}
+
+void section_threads(const BenchOptions& o) {
+  const int t = o.max_threads;
+  std::printf("\n== threads: 1 against %d, same input; bits compared by a hash of every value and diagnostic ==\n", t);
+  std::printf("%-8s %-8s %-3s %-12s %14s %14s %9s %s\n", "engine", "scheme", "dim", "scalar", "1 thr [1/s]", "N thr [1/s]",
+              "speed-up", "bits");
+  struct Item {
+    std::string scheme, precision;
+    int dim;
+  };
+  for (const Item& it : {Item{"cspm", "double", 2}, Item{"cspm", "long-double", 2}, Item{"rdsph2", "long-double", 3}}) {
+    const auto one = rates(it.scheme, it.dim, it.precision, o, 1);
+    const auto many = rates(it.scheme, it.dim, it.precision, o, t);
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      const double n = static_cast<double>(one[k].n);
+      const double r1 = n / (one[k].t_eval + one[k].t_search), rn = n / (many[k].t_eval + many[k].t_search);
+      std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %s\n", one[k].engine.c_str(), it.scheme.c_str(), it.dim,
+                  one[k].scalar.c_str(), r1, rn, rn / r1, one[k].hash == many[k].hash ? "identical" : "DIFFERENT");
+      std::fflush(stdout);
+    }
+  }
+  omp_set_num_threads(1);
+}
+
+template <int Dim>
+void scaling_dim(const BenchOptions& o) {
+  const Kernel kernel = Kernel::from_name(o.kernel);
+  std::vector<double> log_n, log_t;
+  for (const double target : {1e4, 3e4, 1e5, 3e5, 1e6}) {
+    double dx;
+    const auto particles = bench_particles<Dim, double>(static_cast<std::size_t>(target), dx);
+    const double h = o.h_over_dx * dx;
+    const std::size_t n = particles.size();
+    // Enough calls per measurement that each lasts at least ~0.2 s (timer and noise).
+    const int inner = std::max(1, static_cast<int>(2e6 / static_cast<double>(n)));
+    const auto& f = particles.field("f");
+    const double radius = double(kernel.support()) * h;
+    BatchGrid<Dim, double> grid(particles, radius);
+    Evaluation<Dim, double> ev;
+    evaluate_batch<Dim, double>("cspm", grid, f, kernel, h, default_cond_max<double>(), ev, 1);
+    const double t = time_median(o.repeats, [&] {
+      for (int k = 0; k < inner; ++k) {
+        grid.rebuild(particles, radius);
+        evaluate_batch<Dim, double>("cspm", grid, f, kernel, h, default_cond_max<double>(), ev, 1);
+      }
+    }) / inner;
+    std::printf("%-3d %10zu %12.5f %14.4g %12.2f\n", Dim, n, t, static_cast<double>(n) / t, 1e9 * t / static_cast<double>(n));
+    std::fflush(stdout);
+    log_n.push_back(std::log(static_cast<double>(n)));
+    log_t.push_back(std::log(t));
+  }
+  const double mn = std::accumulate(log_n.begin(), log_n.end(), 0.0) / static_cast<double>(log_n.size());
+  const double mt = std::accumulate(log_t.begin(), log_t.end(), 0.0) / static_cast<double>(log_t.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t k = 0; k < log_n.size(); ++k) {
+    sxy += (log_n[k] - mn) * (log_t[k] - mt);
+    sxx += (log_n[k] - mn) * (log_n[k] - mn);
+  }
+  std::printf("%dD: fitted exponent of t ~ N^p: p = %.3f (goal 1.00 +- 0.05)\n", Dim, sxy / sxx);
+}
+
+void section_scaling(const BenchOptions& o) {
+  std::printf("\n== scaling: batch cspm, double, one thread, neighbour search included ==\n");
+  std::printf("%-3s %10s %12s %14s %12s\n", "dim", "particles", "time [s]", "rate [1/s]", "ns/particle");
+  omp_set_num_threads(1);
+  scaling_dim<2>(o);
+  scaling_dim<3>(o);
+}
+
+/// The machine's long double multiply-add rate for dot products of arrays in L1 cache, four
+/// independent sums in registers (x87 has eight registers, so a long double kernel with more
+/// than a handful of operands reads them from memory: this is the fastest shape such a kernel
+/// can have, and the shape of the moment-matrix product).
+double long_double_madd_rate() {
+  constexpr std::size_t n = 256;
+  std::vector<long double> x(4 * n), y(n);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = 1 + 1e-3L * static_cast<long double>(k % 17);
+  for (std::size_t k = 0; k < n; ++k) y[k] = 1 - 1e-3L * static_cast<long double>(k % 13);
+  const long rounds = 40'000;
+  long double sink = 0;
+  const double t = time_median(5, [&] {
+    for (long r = 0; r < rounds; ++r) {
+      long double c0 = 0, c1 = 0, c2 = 0, c3 = 0;
+      const long double *x0 = x.data(), *x1 = x0 + n, *x2 = x1 + n, *x3 = x2 + n;
+      for (std::size_t k = 0; k < n; ++k) {
+        const long double v = y[k];
+        c0 += x0[k] * v;
+        c1 += x1[k] * v;
+        c2 += x2[k] * v;
+        c3 += x3[k] * v;
+      }
+      sink += c0 + c1 + c2 + c3;
+    }
+  });
+  if (!std::isfinite(static_cast<double>(sink))) std::abort();
+  return static_cast<double>(rounds) * 4.0 * static_cast<double>(n) / t;
+}
+
+void section_arithmetic(const BenchOptions& o) {
+  std::printf("\n== arithmetic: rdsph2, 3D, long double, generic engine, one thread ==\n");
+  const auto r = rates("rdsph2", 3, "long-double", o, 1).front();
+  // Multiply-adds per particle (m = 10 unknowns, nn neighbours), counted from the algorithm;
+  // a lone add, multiply, divide or square root counts as one:
+  //   per neighbour: kernel derivatives to order 2 (~30), monomials (m), P = V psi (m), the
+  //     moment matrix M += P m^T (m^2), the right-hand side (m)
+  //   per particle: LU with full pivoting (m^3 / 3), the explicit inverse for the condition
+  //     number (m^3), the solve (m^2), the two 1-norms and the unscaling (2 m^2)
+  const double m = 10, nn = r.neighbors;
+  const double per_neighbor = 30 + 3 * m + m * m;
+  const double ops = nn * per_neighbor + m * m * m / 3 + m * m * m + 3 * m * m;
+  const double madd = long_double_madd_rate();
+  const double bound = madd / ops;
+  const double measured = static_cast<double>(r.n) / r.t_eval;
+  std::printf("%zu particles, %.1f neighbours each, 10 unknowns: %.0f multiply-adds per particle (%.0f per neighbour)\n", r.n, nn,
+              ops, per_neighbor);
+  std::printf("machine: %.4g long double multiply-adds per second (dot products from L1, 4 sums in registers)\n", madd);
+  std::printf("arithmetic bound %.4g particles/s; measured %.4g particles/s (evaluation, search excluded): %.2f of the bound (goal >= 0.5)\n",
+              bound, measured, measured / bound);
+}
+
+std::string self_path() {
+  char buffer[4096];
+  const ssize_t k = readlink("/proc/self/exe", buffer, sizeof buffer - 1);
+  if (k <= 0) throw InputError("bench: cannot find the mfverify executable (/proc/self/exe)");
+  buffer[k] = '\0';
+  return buffer;
+}
+
+void section_suite(const BenchOptions& o) {
+  std::printf("\n== suite: `mfverify run --quiet` (the default suite), wall time, all threads ==\n");
+  const std::string command = "'" + self_path() + "' run --quiet > /dev/null";
+  std::vector<double> times;
+  for (int k = 0; k < o.suite_repeats; ++k) {
+    const auto t0 = Clock::now();
+    const int status = std::system(command.c_str());
+    times.push_back(seconds_since(t0));
+    if (status != 0) std::printf("run %d: exit status %d (the suite did not pass)\n", k + 1, status);
+    std::printf("run %d: %.2f s\n", k + 1, times.back());
+    std::fflush(stdout);
+  }
+  std::printf("default suite: median %.2f s over %d runs (goal < 5 s)\n", median(times), o.suite_repeats);
+}
+
+template <typename S>
+void file_rates(const ParticleSet<2, S>& particles, const BenchOptions& o, const Kernel& kernel, S h) {
+  Evaluation<2, S> ev;
+  const Rate r = rate_batch<2, S>("cspm", particles, kernel, h, o.repeats, 1, &ev);
+  print_rate(r);
+  const double n = static_cast<double>(r.n);
+  std::printf("result: cspm %s with-search %.6g cached %.6g\n", std::is_same_v<S, double> ? "double" : "long-double",
+              n / (r.t_eval + r.t_search), n / r.t_eval);
+  if constexpr (std::is_same_v<S, double>) {
+    if (!o.values.empty()) {
+      std::string text = "d_x,d_y,status\n";
+      for (std::size_t i = 0; i < ev.targets.size(); ++i)
+        text += fmt::format("{:.17g},{:.17g},{}\n", ev.value(i, 1), ev.value(i, 2), to_string(ev.diagnostics[i].status));
+      write_file_atomically(o.values, text);
+    }
+  }
+}
+
+int run_particles(const BenchOptions& o) {
+  if (o.h.empty()) throw InputError("--particles needs --h");
+  const auto h = parse_number<long double>(o.h);
+  if (!h || !(*h > 0)) throw InputError("--h: '" + o.h + "' is not a positive number");
+  const Kernel kernel = Kernel::from_name(o.kernel);
+  std::printf("machine: %u hardware threads, %s; one thread; medians of %d; kernel %s, h = %s\n",
+              std::thread::hardware_concurrency(), cpu_model().c_str(), o.repeats, o.kernel.c_str(), o.h.c_str());
+  print_rate_header();
+  for (const auto& p : split_commas(o.precision)) {
+    if (p == "double") file_rates<double>(read_particle_csv<2, double>(o.particles), o, kernel, static_cast<double>(*h));
+    else if (p == "long-double") file_rates<long double>(read_particle_csv<2, long double>(o.particles), o, kernel, *h);
+    else throw InputError("--precision: '" + p + "' is not double or long-double");
+  }
+  return exit_code::ok;
 }
 
 }  // namespace
 
 void register_bench(CLI::App& app, BenchOptions& o) {
-  auto* cmd = app.add_subcommand("bench", "Evaluation rates per scheme, dimension and scalar (medians; one thread)");
+  auto* cmd = app.add_subcommand("bench", "Performance figures: rates, threads, scaling, arithmetic bound, suite time");
   cmd->footer(
-      "For each scheme x dimension x scalar: a perturbed lattice of about --n particles (0.1 dx,\n"
-      "seed 1), h = --h-over-dx dx, the neighbour search and the evaluation of every particle by the\n"
-      "library's evaluate(), each timed --repeats times; prints the medians as particles per second\n"
-      "with and without the search, the search time, mean neighbours and bytes per particle.\n"
-      "Figures, not a test: this machine is noisy, compare ratios measured in one run.");
-  cmd->add_option("--schemes", o.schemes, "comma-separated scheme names")->capture_default_str();
-  cmd->add_option("--dims", o.dims, "comma-separated dimensions")->capture_default_str();
+      "Particles: a perturbed lattice (0.1 dx, seed 1) of about --n particles in the unit box, h = --h-over-dx dx.\n"
+      "Engines: generic = the library's evaluate() (stencils, scheme objects, any scheme); batch = evaluate_batch()\n"
+      "(sph, shepard, cspm; spatially sorted, vectorised in double). Search: find_neighbors (generic) or the\n"
+      "BatchGrid build (batch). Figures, not a test: the machine is noisy, compare ratios from one run.\n"
+      "docs/performance.md has the figures and the commands that produced them.");
+  cmd->add_option("--sections", o.sections, "comma-separated: rates, threads, scaling, arithmetic, suite")->capture_default_str();
+  cmd->add_option("--schemes", o.schemes, "rates: comma-separated scheme names")->capture_default_str();
+  cmd->add_option("--dims", o.dims, "rates: comma-separated dimensions")->capture_default_str();
   cmd->add_option("--precision", o.precision, "comma-separated: double, long-double")->capture_default_str();
-  cmd->add_option("--n", o.n, "particles per configuration (rounded to a lattice)")->capture_default_str();
+  cmd->add_option("--n", o.n, "rates, threads: particles per configuration (rounded to a lattice)")->capture_default_str();
   cmd->add_option("--repeats", o.repeats, "timed repeats (median)")->capture_default_str();
+  cmd->add_option("--max-threads", o.max_threads, "threads: the thread count compared with one")->capture_default_str();
+  cmd->add_option("--suite-repeats", o.suite_repeats, "suite: runs of the default suite")->capture_default_str();
   cmd->add_option("--kernel", o.kernel, "kernel")->capture_default_str();
   cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str();
+  cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
+  cmd->add_option("--h", o.h, "with --particles: the smoothing length");
+  cmd->add_option("--values", o.values, "with --particles: write the double gradient (d_x,d_y,status) here");
 }
 
 int run_bench(const BenchOptions& o) {
   if (o.repeats < 1) throw InputError("--repeats must be at least 1");
   if (o.n < 8) throw InputError("--n must be at least 8");
   if (!(o.h_over_dx > 0)) throw InputError("--h-over-dx must be positive");
-  std::printf("machine: %u hardware threads, %s; one thread; medians of %d repeats; kernel %s, h = %g dx\n",
-              std::thread::hardware_concurrency(), cpu_model().c_str(), o.repeats, o.kernel.c_str(), o.h_over_dx);
-  std::printf("%-8s %-3s %-12s %9s %6s %12s %14s %14s %10s\n", "scheme", "dim", "scalar", "particles", "nbrs", "search [s]",
-              "eval [1/s]", "eval+search", "bytes/p");
-  for (const auto& name : split_commas(o.schemes))
-    for (const auto& d : split_commas(o.dims))
-      for (const auto& p : split_commas(o.precision)) {
-        const auto dim = parse_integer(d);
-        if (!dim) throw InputError("--dims: '" + d + "' is not an integer");
-        Row r;
-        if (p == "double") r = bench_dim<double>(static_cast<int>(*dim), name, o.n, o.repeats, o.kernel, o.h_over_dx);
-        else if (p == "long-double") r = bench_dim<long double>(static_cast<int>(*dim), name, o.n, o.repeats, o.kernel, o.h_over_dx);
-        else throw InputError("--precision: '" + p + "' is not double or long-double");
-        const double n = static_cast<double>(r.n);
-        std::printf("%-8s %-3d %-12s %9zu %6.1f %12.4f %14.4g %14.4g %10.0f\n", r.scheme.c_str(), r.dim, r.scalar.c_str(), r.n,
-                    r.mean_neighbors, r.t_search, n / r.t_eval, n / (r.t_eval + r.t_search), r.bytes);
-        std::fflush(stdout);
-      }
+  if (o.max_threads < 1) throw InputError("--max-threads must be at least 1");
+  if (!o.particles.empty()) return run_particles(o);
+  const auto sections = split_commas(o.sections);
+  for (const auto& s : sections)
+    if (s != "rates" && s != "threads" && s != "scaling" && s != "arithmetic" && s != "suite")
+      throw InputError("--sections: '" + s + "' is not one of rates, threads, scaling, arithmetic, suite");
+  const auto want = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
+  std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
+              std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);
+  if (want("rates")) section_rates(o);
+  if (want("threads")) section_threads(o);
+  if (want("scaling")) section_scaling(o);
+  if (want("arithmetic")) section_arithmetic(o);
+  if (want("suite")) section_suite(o);
   return exit_code::ok;
 }
 

@@ -1,4 +1,5 @@
 #include "mfv/core/error.hpp"
+#include "mfv/core/parallel.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <cmath>
@@ -47,28 +48,39 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
   const std::size_t n_out = ev.outputs.size();
   ev.values.assign(ev.targets.size() * n_out, std::numeric_limits<Scalar>::quiet_NaN());
   ev.diagnostics.resize(ev.targets.size());
-  Stencil<Dim, Scalar> stencil;
-  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-    const Index i = ev.targets[t];
-    build_stencil(particles, neighbors, kernel, h, i, scheme.kernel_order(), stencil);
-    SchemeInput<Dim, Scalar> in{stencil, std::span<const Scalar>(field), std::nullopt};
-    if (!prior.empty()) {
-      Vec<Dim, Scalar> g;
-      for (int a = 0; a < Dim; ++a) g[a] = (*prior[static_cast<std::size_t>(a)])[i];
-      in.prior_gradient = g;
-    }
-    std::span<Scalar> out(ev.values.data() + t * n_out, n_out);
-    Diagnostics<Scalar> d = scheme.evaluate(in, out);
-    d.n_neighbors = static_cast<int>(stencil.size());
-    d.n_same_side = stencil.n_same_side();
-    d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
-    bool finite = true;
-    for (const Scalar v : out) finite = finite && std::isfinite(v);
-    if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
-    if (d.status != SolveStatus::ok)
-      for (auto& v : out) v = std::numeric_limits<Scalar>::quiet_NaN();
-    ev.diagnostics[t] = d;
+  // One target per iteration, each with its own stencil: the results do not depend on the
+  // thread count or the schedule.
+  ExceptionCollector errors;
+  const auto n_targets = static_cast<long>(ev.targets.size());
+#pragma omp parallel
+  {
+    Stencil<Dim, Scalar> stencil;
+#pragma omp for schedule(dynamic, 64)
+    for (long tt = 0; tt < n_targets; ++tt)
+      errors.run(tt, [&] {
+        const auto t = static_cast<std::size_t>(tt);
+        const Index i = ev.targets[t];
+        build_stencil(particles, neighbors, kernel, h, i, scheme.kernel_order(), stencil);
+        SchemeInput<Dim, Scalar> in{stencil, std::span<const Scalar>(field), std::nullopt};
+        if (!prior.empty()) {
+          Vec<Dim, Scalar> g;
+          for (int a = 0; a < Dim; ++a) g[a] = (*prior[static_cast<std::size_t>(a)])[i];
+          in.prior_gradient = g;
+        }
+        std::span<Scalar> out(ev.values.data() + t * n_out, n_out);
+        Diagnostics<Scalar> d = scheme.evaluate(in, out);
+        d.n_neighbors = static_cast<int>(stencil.size());
+        d.n_same_side = stencil.n_same_side();
+        d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+        bool finite = true;
+        for (const Scalar v : out) finite = finite && std::isfinite(v);
+        if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+        if (d.status != SolveStatus::ok)
+          for (auto& v : out) v = std::numeric_limits<Scalar>::quiet_NaN();
+        ev.diagnostics[t] = d;
+      });
   }
+  errors.rethrow();
   return ev;
 }
 

@@ -1,6 +1,7 @@
 #include "mfv/schemes/moment_engine.hpp"
 
 #include <cmath>
+#include <memory>
 #include <limits>
 
 namespace mfv {
@@ -14,29 +15,142 @@ const char* to_string(SolveStatus s) {
   return "?";
 }
 
+namespace {
+
+/// c[t][a] = sum_u p[t][u] m[a][u], each entry summed in ascending u from zero (so the result
+/// does not depend on the blocking); 2 x 2 blocks keep four sums in registers.
+template <typename Scalar, typename Out>
+void product(const Scalar* p, const Scalar* m, std::size_t n, std::size_t nu, Out&& out) {
+  std::size_t t = 0;
+  for (; t + 1 < n; t += 2) {
+    const Scalar* p0 = p + t * nu;
+    const Scalar* p1 = p0 + nu;
+    std::size_t a = 0;
+    for (; a + 1 < n; a += 2) {
+      const Scalar* m0 = m + a * nu;
+      const Scalar* m1 = m0 + nu;
+      Scalar c00 = 0, c01 = 0, c10 = 0, c11 = 0;
+      for (std::size_t u = 0; u < nu; ++u) {
+        const Scalar x0 = p0[u], x1 = p1[u], y0 = m0[u], y1 = m1[u];
+        c00 += x0 * y0;
+        c01 += x0 * y1;
+        c10 += x1 * y0;
+        c11 += x1 * y1;
+      }
+      out(t, a, c00);
+      out(t, a + 1, c01);
+      out(t + 1, a, c10);
+      out(t + 1, a + 1, c11);
+    }
+    for (; a < n; ++a) {
+      const Scalar* m0 = m + a * nu;
+      Scalar c0 = 0, c1 = 0;
+      for (std::size_t u = 0; u < nu; ++u) {
+        c0 += p0[u] * m0[u];
+        c1 += p1[u] * m0[u];
+      }
+      out(t, a, c0);
+      out(t + 1, a, c1);
+    }
+  }
+  for (; t < n; ++t) {
+    const Scalar* p0 = p + t * nu;
+    for (std::size_t a = 0; a < n; ++a) {
+      const Scalar* m0 = m + a * nu;
+      Scalar c = 0;
+      for (std::size_t u = 0; u < nu; ++u) c += p0[u] * m0[u];
+      out(t, a, c);
+    }
+  }
+}
+
+}  // namespace
+
+/// Per-thread pool of workspaces: a system takes one in its constructor and gives it back in
+/// its destructor (both in the same thread: a system lives inside one call).
+template <typename Workspace>
+struct Pool {
+  std::vector<std::unique_ptr<Workspace>> all;
+  std::vector<Workspace*> free;
+  static Pool& local() {
+    thread_local Pool pool;
+    return pool;
+  }
+};
+
+template <int Dim, typename Scalar>
+typename MomentSystem<Dim, Scalar>::Workspace* MomentSystem<Dim, Scalar>::acquire() {
+  auto& pool = Pool<Workspace>::local();
+  if (pool.free.empty()) {
+    pool.all.push_back(std::make_unique<Workspace>());
+    return pool.all.back().get();
+  }
+  Workspace* w = pool.free.back();
+  pool.free.pop_back();
+  return w;
+}
+
+template <int Dim, typename Scalar>
+void MomentSystem<Dim, Scalar>::release(Workspace* w) {
+  Pool<Workspace>::local().free.push_back(w);
+}
+
+template <int Dim, typename Scalar>
+MomentSystem<Dim, Scalar>::~MomentSystem() {
+  release(work_);
+}
+
 template <int Dim, typename Scalar>
 MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Subset subset,
                                         std::span<const int> tests,
                                         std::span<const MultiIndex<Dim>> basis)
     : stencil_(stencil),
+      work_(acquire()),
       subset_(subset),
-      tests_(tests.begin(), tests.end()),
-      basis_(basis.begin(), basis.end()),
+      tests_(tests),
+      basis_(basis),
       cond_(std::numeric_limits<Scalar>::infinity()) {
   const auto n = static_cast<Eigen::Index>(basis_.size());
+  const auto un = static_cast<std::size_t>(n);
+  auto& used = work_->used;
+  used.clear();
+  for (std::size_t k = 0; k < stencil.size(); ++k)
+    if (subset == Subset::all || stencil.same_side[k]) used.push_back(k);
+  const std::size_t nu = used.size();
+  n_used_ = static_cast<int>(nu);
   m_.setZero(n, n);
-  Scalar mono[max_moment_unknowns];
-  for (std::size_t k = 0; k < stencil.size(); ++k) {
-    if (subset == Subset::same_side && !stencil.same_side[k]) continue;
-    ++n_used_;
-    for (Eigen::Index a = 0; a < n; ++a)
-      mono[a] = taylor_monomial<Dim, Scalar>(basis_[static_cast<std::size_t>(a)], stencil.rho[k]);
-    for (Eigen::Index t = 0; t < n; ++t) {
-      const Scalar pv = stencil.volume[k] * stencil.psi(k, tests_[static_cast<std::size_t>(t)]);
-      if (pv == Scalar(0)) continue;
-      for (Eigen::Index a = 0; a < n; ++a) m_(t, a) += pv * mono[a];
+  // P[t][u] = V psi_t and the monomials m_a(rho) of the used entries, then
+  // M[t][a] = sum_u P[t][u] m_a(rho_u) in ascending stencil order.
+  auto& p = work_->p;
+  auto& mono = work_->mono;
+  p.resize(un * nu);
+  mono.resize(un * nu);
+  // taylor_monomial(a, rho) = (product of rho's components, in order) / a!; where a! is a power
+  // of two the division is the multiplication by its exact reciprocal (the same rounded value).
+  Scalar divisor[max_moment_unknowns], reciprocal[max_moment_unknowns];
+  bool exact[max_moment_unknowns];
+  for (std::size_t a = 0; a < un; ++a) {
+    const long f = factorial<Dim>(basis_[a]);
+    divisor[a] = static_cast<Scalar>(f);
+    exact[a] = (f & (f - 1)) == 0;
+    reciprocal[a] = Scalar(1) / divisor[a];
+  }
+  for (std::size_t u = 0; u < nu; ++u) {
+    const std::size_t k = used[u];
+    const auto& r = stencil.rho[k];
+    const Scalar v = stencil.volume[k];
+    const Scalar* psi = stencil.psi_values.data() + k * static_cast<std::size_t>(stencil.n_terms);
+    for (std::size_t a = 0; a < un; ++a) {
+      p[a * nu + u] = v * psi[tests_[a]];
+      Scalar x = 1;
+      for (int c = 0; c < Dim; ++c)
+        for (int e = 0; e < basis_[a][static_cast<std::size_t>(c)]; ++e) x *= r[c];
+      mono[a * nu + u] = exact[a] ? x * reciprocal[a] : x / divisor[a];
     }
   }
+  product(p.data(), mono.data(), un, nu, [&](std::size_t t, std::size_t a, Scalar v) {
+    m_(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(a)) = v;
+  });
   if (n_used_ < n) {
     singular_ = true;
     return;
@@ -57,11 +171,14 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
 template <int Dim, typename Scalar>
 typename MomentSystem<Dim, Scalar>::Vector MomentSystem<Dim, Scalar>::solve(std::span<const Scalar> g) const {
   const auto n = static_cast<Eigen::Index>(basis_.size());
+  const auto& used = work_->used;
+  const std::size_t nu = used.size();
   Vector b = Vector::Zero(n);
-  for (std::size_t k = 0; k < stencil_.size(); ++k) {
-    if (subset_ == Subset::same_side && !stencil_.same_side[k]) continue;
-    for (Eigen::Index t = 0; t < n; ++t)
-      b[t] += stencil_.volume[k] * stencil_.psi(k, tests_[static_cast<std::size_t>(t)]) * g[k];
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const Scalar* pt = work_->p.data() + static_cast<std::size_t>(t) * nu;
+    Scalar sum = 0;
+    for (std::size_t u = 0; u < nu; ++u) sum += pt[u] * g[used[u]];
+    b[t] = sum;
   }
   return lu_.solve(b);
 }
@@ -70,13 +187,12 @@ template <int Dim, typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> MomentSystem<Dim, Scalar>::weights() const {
   const auto n = static_cast<Eigen::Index>(basis_.size());
   const auto m = static_cast<Eigen::Index>(stencil_.size());
+  const auto& used = work_->used;
+  const std::size_t nu = used.size();
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> p = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, m);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    if (subset_ == Subset::same_side && !stencil_.same_side[kk]) continue;
-    for (Eigen::Index t = 0; t < n; ++t)
-      p(t, k) = stencil_.volume[kk] * stencil_.psi(kk, tests_[static_cast<std::size_t>(t)]);
-  }
+  for (Eigen::Index t = 0; t < n; ++t)
+    for (std::size_t u = 0; u < nu; ++u)
+      p(t, static_cast<Eigen::Index>(used[u])) = work_->p[static_cast<std::size_t>(t) * nu + u];
   return lu_.solve(p);
 }
 

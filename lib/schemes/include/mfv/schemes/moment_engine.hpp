@@ -45,9 +45,13 @@ class MomentSystem {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, max_moment_unknowns, 1>;
 
   /// Assembles and factorises. tests and basis must have the same size (a square system),
-  /// tests given by canonical positions into the stencil's kernel-derivative table.
+  /// tests given by canonical positions into the stencil's kernel-derivative table. The system
+  /// keeps views of stencil, tests and basis (no copies): they must outlive it.
   MomentSystem(const Stencil<Dim, Scalar>& stencil, Subset subset, std::span<const int> tests,
                std::span<const MultiIndex<Dim>> basis);
+  ~MomentSystem();
+  MomentSystem(const MomentSystem&) = delete;
+  MomentSystem& operator=(const MomentSystem&) = delete;
 
   /// singular if the factorisation is rank-deficient at working precision or the subset has
   /// fewer particles than unknowns; otherwise ok (the caller compares cond() with its threshold).
@@ -70,10 +74,21 @@ class MomentSystem {
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> weights() const;
 
  private:
+  /// P (tests x used entries) and the monomials (basis x used entries), row-major, and the
+  /// stencil entries in the subset: scratch from a per-thread pool (no allocation per system
+  /// once warm).
+  struct Workspace {
+    std::vector<Scalar> p, mono;
+    std::vector<std::size_t> used;
+  };
+  static Workspace* acquire();
+  static void release(Workspace* w);
+
   const Stencil<Dim, Scalar>& stencil_;
+  Workspace* work_;
   Subset subset_;
-  std::vector<int> tests_;
-  std::vector<MultiIndex<Dim>> basis_;
+  std::span<const int> tests_;
+  std::span<const MultiIndex<Dim>> basis_;
   Matrix m_;
   Eigen::FullPivLU<Matrix> lu_;
   Scalar cond_;

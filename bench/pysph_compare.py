@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""PySPH's CSPM-type gradient and MFVerify's cspm side by side, in one run (issue 8).
+
+On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x + 0.3) cos(1.5y)):
+  1. PySPH's GradientCorrection (Bonet & Lok 1999) with its `tol` threshold disabled (tol = 1e300),
+     which makes sum_j V_j (f_j - f_i) L_i grad W_ij the CSPM gradient: the rate with the neighbour
+     search (update + evaluate) and with cached neighbours (evaluate), one thread, median of 3;
+  2. `mfverify bench --particles` on the same particles (written as CSV with 17 digits): the batch
+     cspm in double and in long double, one thread, median of 3, with the search and cached;
+  3. the agreement: max |PySPH - mfverify (double)| / max |grad f| over every particle;
+  4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included).
+Needs Debian's python3-pysph (apt-get install --no-install-recommends python3-pysph) and runs with
+Debian's /usr/bin/python3 (where that package lives). Usage:
+  bench/pysph_compare.py [N=1000] [--mfverify build/verify/mfverify]
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # before PySPH (and OpenMP) load
+
+import numpy as np
+from pysph.base.kernels import CubicSpline
+from pysph.base.utils import get_particle_array
+from pysph.sph.equation import Equation, Group
+from pysph.sph.wc.kernel_correction import GradientCorrection, GradientCorrectionPreStep
+from pysph.tools.sph_evaluator import SPHEvaluator
+
+
+class FieldGradient(Equation):
+    """sum_j V_j (f_j - f_i) DWIJ, DWIJ as corrected by GradientCorrection before it."""
+
+    def initialize(self, d_idx, d_gx, d_gy):
+        d_gx[d_idx] = 0.0
+        d_gy[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_f, s_f, s_m, s_rho, d_gx, d_gy, DWIJ):
+        V = s_m[s_idx] / s_rho[s_idx]
+        df = s_f[s_idx] - d_f[d_idx]
+        d_gx[d_idx] += V * df * DWIJ[0]
+        d_gy[d_idx] += V * df * DWIJ[1]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("n", nargs="?", type=int, default=1000)
+    ap.add_argument("--mfverify", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build", "verify", "mfverify"))
+    ap.add_argument("--repeats", type=int, default=3)
+    a = ap.parse_args()
+
+    n = a.n
+    dx = 1.0 / n
+    h = 1.3 * dx
+    x, y = np.mgrid[0:n, 0:n] * dx
+    x, y = x.ravel(), y.ravel()
+    f = np.sin(2 * x + 0.3) * np.cos(1.5 * y)
+    print(f"particles: {len(x)} ({n} x {n} lattice), h = 1.3 dx, cubic spline, one thread")
+
+    pa = get_particle_array(name="fluid", x=x, y=y, h=np.full_like(x, h), m=np.full_like(x, dx * dx),
+                            rho=np.ones_like(x), f=f)
+    pa.add_property("gx")
+    pa.add_property("gy")
+    pa.add_property("m_mat", stride=9)
+    eqs = [Group(equations=[GradientCorrectionPreStep("fluid", ["fluid"], dim=2)]),
+           Group(equations=[GradientCorrection("fluid", ["fluid"], dim=2, tol=1e300),  # always corrected
+                            FieldGradient("fluid", ["fluid"])])]
+    ev = SPHEvaluator([pa], eqs, dim=2, kernel=CubicSpline(dim=2))
+    ev.evaluate()  # compiles (Cython) on first use
+    with_search, cached = [], []
+    for _ in range(a.repeats):
+        t0 = time.perf_counter()
+        ev.update()  # the neighbour search
+        t1 = time.perf_counter()
+        ev.evaluate()
+        t2 = time.perf_counter()
+        with_search.append(t2 - t0)
+        cached.append(t2 - t1)
+    p_search = len(x) / statistics.median(with_search)
+    p_cached = len(x) / statistics.median(cached)
+    print(f"pysph: {p_search / 1e6:.3f} M particles/s with neighbour search, {p_cached / 1e6:.3f} M cached")
+    sys.stdout.flush()
+
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "p.csv")
+        values = os.path.join(d, "grad.csv")
+        np.savetxt(path, np.column_stack([x, y, np.full_like(x, dx * dx), f]), delimiter=",", fmt="%.17g",
+                   header="x,y,volume,f", comments="")
+        out = subprocess.run([a.mfverify, "bench", "--particles", path, "--h", repr(h), "--precision", "double,long-double",
+                              "--repeats", str(a.repeats), "--values", values], check=True, capture_output=True, text=True).stdout
+        print(out, end="")
+        m = {}
+        for line in out.splitlines():
+            if line.startswith("result: cspm "):
+                _, _, scalar, _, search, _, cache = line.split()
+                m[scalar] = (float(search), float(cache))
+        g = np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
+    diff = max(np.max(np.abs(pa.gx - g[:, 0])), np.max(np.abs(pa.gy - g[:, 1]))) / np.max(np.abs(g))
+    print(f"agreement: max |pysph - mfverify double| / max |grad f| = {diff:.3g} over {len(x)} particles")
+    for scalar, goal in (("double", 20), ("long-double", 5)):
+        s, c = m[scalar]
+        ok = "meets" if s / p_search >= goal else "MISSES"
+        print(f"ratio {scalar}: {s / p_search:.1f}x pysph with search ({ok} the goal {goal}x), {c / p_cached:.1f}x cached")
+    return 0 if diff < 1e-12 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

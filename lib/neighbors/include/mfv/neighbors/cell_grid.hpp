@@ -1,0 +1,90 @@
+// A cell grid over a particle set: the spatial sort behind the neighbour search and the batch
+// evaluators.
+//
+// Cells have an edge of at least the search radius, so every neighbour of a particle lies in
+// the 3^Dim cells around its own. Particles are put in cell order (x fastest, then y, then z;
+// ascending particle index inside a cell, a stable counting sort), which is a spatial sort: the
+// cells c + (-1..1, dy, dz) of one row are consecutive in that order, so the candidates of a
+// particle are 3^(Dim-1) contiguous ranges. Dense sets index the cells directly; sparse sets
+// (more than a few cells per particle in the bounding box) keep the occupied cells sorted and
+// find a row by binary search. Everything is deterministic: no hashing, no thread dependence.
+#pragma once
+
+#include "mfv/core/types.hpp"
+
+#include <algorithm>
+#include <array>
+#include <span>
+#include <vector>
+
+namespace mfv {
+
+template <int Dim, typename Scalar>
+class CellGrid {
+ public:
+  using Cell = std::array<long long, 3>;
+
+  /// Bins the points; throws InputError for a non-positive or non-finite radius, non-finite
+  /// coordinates and more than 2^32 - 2 particles.
+  CellGrid(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
+  /// Bins again (new positions or radius), reusing the storage.
+  void rebuild(std::span<const Vec<Dim, Scalar>> points, Scalar radius);
+
+  std::size_t size() const { return cells_.size(); }
+  /// Particle indices in cell order.
+  std::span<const Index> order() const { return order_; }
+  /// The cell of particle i.
+  const Cell& cell(std::size_t i) const { return cells_[i]; }
+  bool dense() const { return dense_; }
+  /// Heap memory held, in bytes.
+  double memory_bytes() const {
+    return static_cast<double>(cells_.capacity() * sizeof(Cell) + order_.capacity() * sizeof(Index) +
+                               (start_.capacity() + fill_.capacity()) * sizeof(std::size_t) +
+                               keys_.capacity() * sizeof(Cell));
+  }
+
+  /// Calls f(begin, end) for the rows of cells adjacent to c (c's own row included): positions
+  /// [begin, end) into order() of the particles in cells c + (-1..1, dy, dz), rows in ascending
+  /// (dz, dy). Empty rows are skipped.
+  template <typename F>
+  void for_each_adjacent_row(const Cell& c, F&& f) const {
+    const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
+    for (long long dz = z0; dz <= -z0; ++dz)
+      for (long long dy = y0; dy <= -y0; ++dy) {
+        const long long y = c[1] + dy, z = c[2] + dz;
+        if (y < 0 || y >= extent_[1] || z < 0 || z >= extent_[2]) continue;
+        const long long x0 = std::max(c[0] - 1, 0LL), x1 = std::min(c[0] + 1, extent_[0] - 1);
+        std::size_t b, e;
+        if (dense_) {
+          const long long row = (z * extent_[1] + y) * extent_[0];
+          b = start_[static_cast<std::size_t>(row + x0)];
+          e = start_[static_cast<std::size_t>(row + x1 + 1)];
+        } else {
+          const Cell lo_key{x0, y, z}, hi_key{x1, y, z};
+          const auto first = std::lower_bound(keys_.begin(), keys_.end(), lo_key, key_less);
+          const auto last = std::upper_bound(first, keys_.end(), hi_key, key_less);
+          b = start_[static_cast<std::size_t>(first - keys_.begin())];
+          e = start_[static_cast<std::size_t>(last - keys_.begin())];
+        }
+        if (b < e) f(b, e);
+      }
+  }
+
+ private:
+  /// (z, y, x) lexicographic: the cell order.
+  static bool key_less(const Cell& a, const Cell& b) {
+    if (a[2] != b[2]) return a[2] < b[2];
+    if (a[1] != b[1]) return a[1] < b[1];
+    return a[0] < b[0];
+  }
+
+  std::array<long long, 3> extent_{1, 1, 1};
+  bool dense_ = true;
+  std::vector<Cell> cells_;        ///< per particle
+  std::vector<Index> order_;       ///< particles in cell order
+  std::vector<std::size_t> start_; ///< dense: per linear cell (+1); sparse: per occupied cell (+1)
+  std::vector<Cell> keys_;         ///< sparse only: the occupied cells, sorted
+  std::vector<std::size_t> fill_;  ///< dense only: scratch of the counting sort
+};
+
+}  // namespace mfv

@@ -1,0 +1,94 @@
+// Batch evaluation of the pairwise-sum schemes over a whole particle set (issue 8).
+//
+// sph, shepard and cspm need, per particle, only sums over its neighbours:
+//   s0 = sum V w,  s1 = sum V w f,  g_b = sum V w'/q rho_b (f_j - f_i),
+//   B_ab = sum V w'/q rho_a rho_b                       (rho = (x_j - x_i) / h, q = |rho|)
+// so they are evaluated here without stencils, without virtual calls and without allocation
+// per particle: the particles are put in cell order once (BatchGrid, the spatial sort and the
+// neighbour structure in one), copied into structure-of-arrays form, and each particle's
+// candidates are the 3^(Dim-1) contiguous rows of adjacent cells, filtered by the same strict
+// test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in fixed
+// lanes that the compiler vectorises; each lane keeps its own partial sums, added in a fixed
+// order at the end, so a particle's result depends only on the input, never on the thread
+// count or the schedule (OpenMP over particles).
+//
+// The operators are the ones of mfv/schemes/scheme.hpp (same outputs, same diagnostics); only
+// the order of the sums differs, so the values agree with evaluate() to round-off (tested in
+// tests/schemes/test_batch.cpp). Singular: fewer neighbours than unknowns, a zero Shepard sum,
+// or a gradient system whose 1-norm condition number exceeds 1 / (eps Dim) (the rank test of a
+// pivoted LU at working precision); statuses are then classified against cond_max as in
+// evaluate(). Not for interfaces: every neighbour is used (the schemes' N(i)); n_same_side is
+// still counted from the sides.
+#pragma once
+
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/neighbors/cell_grid.hpp"
+#include "mfv/particles/particle_set.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace mfv {
+
+/// The schemes evaluate_batch() computes: sph, shepard, cspm.
+bool batch_supports(std::string_view scheme);
+
+/// The particles in cell order, as structure of arrays, with the cell grid of one radius.
+template <int Dim, typename Scalar>
+class BatchGrid {
+ public:
+  /// Bins and copies the particles (positions, volumes, sides). radius: the search radius,
+  /// kernel.support() * h.
+  BatchGrid(const ParticleSet<Dim, Scalar>& particles, Scalar radius);
+  /// Bins and copies again (moved particles, another radius), reusing the storage.
+  void rebuild(const ParticleSet<Dim, Scalar>& particles, Scalar radius);
+
+  std::size_t size() const { return order_.size(); }
+  /// Heap memory held (grid and copies), in bytes.
+  double memory_bytes() const;
+  Scalar radius() const { return radius_; }
+  const CellGrid<Dim, Scalar>& cells() const { return grid_; }
+  /// order()[p]: the particle at sorted position p.
+  std::span<const Index> order() const { return order_; }
+  /// Coordinate a of the particle at sorted position p (arrays padded for the vector lanes).
+  const std::vector<Scalar>& x(int a) const { return x_[static_cast<std::size_t>(a)]; }
+  /// Long double only: coordinate a relative to the box corner, rounded to double (the
+  /// prefilter of the candidate loop); empty in double.
+  const std::vector<double>& x_double(int a) const { return xd_[static_cast<std::size_t>(a)]; }
+  /// Radius of the double prefilter: the search radius plus a slack covering its rounding.
+  double prefilter_radius() const { return prefilter_radius_; }
+  const std::vector<Scalar>& volume() const { return volume_; }
+  const std::vector<int>& side() const { return side_; }
+  /// Cell of the particle at sorted position p.
+  const typename CellGrid<Dim, Scalar>::Cell& cell_at(std::size_t p) const { return grid_.cell(order_[p]); }
+
+ private:
+  void copy(const ParticleSet<Dim, Scalar>& particles);
+
+  Scalar radius_;
+  double prefilter_radius_ = 0;
+  CellGrid<Dim, Scalar> grid_;
+  std::vector<Index> order_;
+  std::array<std::vector<Scalar>, Dim> x_;
+  std::array<std::vector<double>, Dim> xd_;
+  std::vector<Scalar> volume_;
+  std::vector<int> side_;
+};
+
+/// Evaluates sph, shepard or cspm at every particle (Evaluation::targets = 0..n-1, values in
+/// particle order). The grid must have radius kernel.support() * h. threads <= 0: OpenMP's
+/// default. Throws InputError for an unsupported scheme, a field of the wrong size, a
+/// non-positive h or a grid of another radius.
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid,
+                                       std::span<const Scalar> field, const Kernel& kernel, Scalar h,
+                                       Scalar cond_max, int threads = 0);
+
+/// The same into `out`, reusing its storage (repeated evaluations allocate nothing).
+template <int Dim, typename Scalar>
+void evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid, std::span<const Scalar> field,
+                    const Kernel& kernel, Scalar h, Scalar cond_max, Evaluation<Dim, Scalar>& out, int threads = 0);
+
+}  // namespace mfv

@@ -1,0 +1,469 @@
+// Batch evaluation of sph, shepard and cspm (see batch.hpp). This translation unit is compiled
+// with -fno-math-errno -fno-trapping-math (and, with MFV_NATIVE, -march=native) so that the
+// double candidate loop vectorises; neither flag changes a result (no errno is read, no FP trap
+// is enabled).
+#include "mfv/schemes/batch.hpp"
+
+#include "mfv/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <omp.h>
+
+namespace mfv {
+
+namespace {
+
+enum class Kind { sph, shepard, cspm };
+
+/// Lanes of the candidate loop: vector width in double (the compiler maps them onto SIMD
+/// registers), one in long double (x87 has no vectors; a branch skips the non-neighbours).
+template <typename S>
+constexpr int lanes = std::is_same_v<S, double> ? 8 : 1;
+
+// Profiles w(q) and w'(q)/q without branches (selects), the same closed forms as
+// mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q.
+template <typename Profile, int Dim, typename S>
+struct Radial;
+
+template <int Dim, typename S>
+struct Radial<kernels::CubicSpline, Dim, S> {
+  static void eval(S q, S& w, S& dwq) {
+    const S u = std::max(S(2) - q, S(0));
+    const bool inner = q < S(1);
+    w = inner ? S(2) / S(3) - q * q + q * q * q / S(2) : u * u * u * (S(1) / S(6));
+    dwq = inner ? S(-2) + S(1.5) * q : -(u * u) / (S(2) * q);
+  }
+};
+
+template <int Dim, typename S>
+struct Radial<kernels::QuinticSpline, Dim, S> {
+  static void eval(S q, S& w, S& dwq) {
+    const S q2 = q * q;
+    const S u3 = std::max(S(3) - q, S(0)), u2 = std::max(S(2) - q, S(0)), u1 = std::max(S(1) - q, S(0));
+    const S u3_2 = u3 * u3, u2_2 = u2 * u2, u1_2 = u1 * u1;
+    const bool inner = q < S(1);
+    w = inner ? S(66) + q2 * (S(-60) + q2 * (S(30) - S(10) * q))
+              : u3_2 * u3_2 * u3 - S(6) * u2_2 * u2_2 * u2 + S(15) * u1_2 * u1_2 * u1;
+    dwq = inner ? S(-120) + q2 * (S(120) - S(50) * q)
+                : (S(-5) * u3_2 * u3_2 + S(30) * u2_2 * u2_2 - S(75) * u1_2 * u1_2) / q;
+  }
+};
+
+template <int Dim, typename S>
+struct Radial<kernels::WendlandC2, Dim, S> {
+  static void eval(S q, S& w, S& dwq) {
+    const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t;
+    if constexpr (Dim == 1) {
+      w = t2 * t * (S(1) + S(3) * s);
+      dwq = S(-12) * t2 / S(4);
+    } else {
+      w = t2 * t2 * (S(1) + S(4) * s);
+      dwq = S(-20) * t2 * t / S(4);
+    }
+  }
+};
+
+template <int Dim, typename S>
+struct Radial<kernels::WendlandC4, Dim, S> {
+  static void eval(S q, S& w, S& dwq) {
+    const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t, t3 = t2 * t;
+    if constexpr (Dim == 1) {
+      w = t3 * t2 * (S(1) + S(5) * s + S(8) * s * s);
+      dwq = S(-14) * (S(1) + S(4) * s) * t2 * t2 / S(4);
+    } else {
+      const S c = S(56) / S(3);
+      w = t3 * t3 * (S(1) + S(6) * s + S(35) / S(3) * s * s);
+      dwq = -c * (S(1) + S(5) * s) * t3 * t2 / S(4);
+    }
+  }
+};
+
+/// Number of independent entries of the symmetric Dim x Dim matrix B.
+template <int Dim>
+constexpr int n_sym = Dim * (Dim + 1) / 2;
+
+/// Partial sums of one particle, one set per lane.
+template <int Dim, typename S, int L>
+struct Sums {
+  S s0[L] = {}, s1[L] = {}, count[L] = {}, same[L] = {};
+  S g[Dim][L] = {};
+  S b[n_sym<Dim>][L] = {};
+};
+
+template <int Dim, typename S>
+struct Totals {
+  S s0 = 0, s1 = 0, g[Dim] = {}, b[n_sym<Dim>] = {};
+  int count = 0, same = 0;
+};
+
+/// Accumulates the candidates at sorted positions [begin, end) into the lane sums.
+template <typename Radial, int Dim, typename S, int L>
+inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f, const int* side,
+                       std::size_t begin, std::size_t end, const S* xi, const double* xid, S fi, int si, S inv_h, S r2_max,
+                       double r2_max_d, Sums<Dim, S, L>& acc) {
+  if constexpr (L == 1) {
+    // Long double: a branch-free prefilter in double (coordinates relative to the box corner,
+    // xd) keeps the candidates within radius + slack, then the exact test in the scalar.
+    std::size_t kept[256];
+    for (std::size_t chunk = begin; chunk < end; chunk += 256) {
+      const std::size_t stop = std::min(end, chunk + 256);
+      std::size_t m = 0;
+      for (std::size_t p = chunk; p < stop; ++p) {
+        double r2d = 0;
+        for (int a = 0; a < Dim; ++a) {
+          const double da = xd[a][p] - xid[a];
+          r2d += da * da;
+        }
+        kept[m] = p;
+        m += r2d < r2_max_d ? 1 : 0;
+      }
+      for (std::size_t c = 0; c < m; ++c) {
+        const std::size_t p = kept[c];
+        S d[Dim], r2 = 0;
+        for (int a = 0; a < Dim; ++a) {
+          d[a] = x[a][p] - xi[a];
+          r2 += d[a] * d[a];
+        }
+        if (!(r2 < r2_max)) continue;
+        S rho[Dim];
+        for (int a = 0; a < Dim; ++a) rho[a] = d[a] * inv_h;
+        S w, dwq;
+        Radial::eval(std::sqrt(r2) * inv_h, w, dwq);
+        const S v = vol[p], vw = v * w, vd = v * dwq, df = f[p] - fi;
+        acc.s0[0] += vw;
+        acc.s1[0] += vw * f[p];
+        acc.count[0] += S(1);
+        acc.same[0] += side[p] == si ? S(1) : S(0);
+        int e = 0;
+        for (int a = 0; a < Dim; ++a) {
+          const S t = vd * rho[a];
+          acc.g[a][0] += t * df;
+          for (int c2 = a; c2 < Dim; ++c2) acc.b[e++][0] += t * rho[c2];
+        }
+      }
+    }
+  } else {
+    const S inv_h2 = inv_h * inv_h;
+    for (std::size_t k = begin; k < end; k += L) {
+      // Distances first; a chunk with no neighbour in it skips the square roots and divisions.
+      S d[Dim][L], r2[L];
+      int hits = 0;
+#pragma omp simd reduction(+ : hits)
+      for (int l = 0; l < L; ++l) {
+        const std::size_t p = k + static_cast<std::size_t>(l);
+        S sum = 0;
+#pragma GCC unroll 3
+        for (int a = 0; a < Dim; ++a) {
+          d[a][l] = x[a][p] - xi[a];
+          sum += d[a][l] * d[a][l];
+        }
+        r2[l] = sum;
+        hits += (p < end) & (sum < r2_max) ? 1 : 0;
+      }
+      if (hits == 0) continue;
+#pragma omp simd
+      for (int l = 0; l < L; ++l) {
+        const std::size_t p = k + static_cast<std::size_t>(l);
+        const bool in = (p < end) & (r2[l] < r2_max);
+        S w, dwq;
+        Radial::eval(std::sqrt(r2[l] * inv_h2), w, dwq);
+        const S vp = vol[p];
+        const S v = in ? vp : S(0);
+        const S vw = v * w, vd = v * dwq, df = f[p] - fi;  // sums in x - x_i, scaled by h later
+        acc.s0[l] += vw;
+        acc.s1[l] += vw * f[p];
+        acc.count[l] += in ? S(1) : S(0);
+        acc.same[l] += in & (side[p] == si) ? S(1) : S(0);
+        int e = 0;
+#pragma GCC unroll 3
+        for (int a = 0; a < Dim; ++a) {
+          const S t = vd * d[a][l];
+          acc.g[a][l] += t * df;
+#pragma GCC unroll 3
+          for (int c = a; c < Dim; ++c) acc.b[e++][l] += t * d[c][l];
+        }
+      }
+    }
+  }
+}
+
+template <int Dim, typename S, int L>
+Totals<Dim, S> total(const Sums<Dim, S, L>& acc) {
+  Totals<Dim, S> t;
+  S count = 0, same = 0;
+  for (int l = 0; l < L; ++l) {
+    t.s0 += acc.s0[l];
+    t.s1 += acc.s1[l];
+    count += acc.count[l];
+    same += acc.same[l];
+    for (int a = 0; a < Dim; ++a) t.g[a] += acc.g[a][l];
+    for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] += acc.b[e][l];
+  }
+  t.count = static_cast<int>(count);
+  t.same = static_cast<int>(same);
+  return t;
+}
+
+/// Solves the symmetric gradient system B y = g (closed-form inverse); returns the 1-norm
+/// condition number, +inf when singular (cond > 1 / (eps Dim), or not finite).
+template <int Dim, typename S>
+S solve_gradient(const Totals<Dim, S>& t, S* y) {
+  S m[Dim][Dim], inv[Dim][Dim];
+  int e = 0;
+  for (int a = 0; a < Dim; ++a)
+    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = t.b[e++];
+  S det;
+  if constexpr (Dim == 1) {
+    det = m[0][0];
+    inv[0][0] = S(1) / det;
+  } else if constexpr (Dim == 2) {
+    det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    inv[0][0] = m[1][1] / det;
+    inv[1][1] = m[0][0] / det;
+    inv[0][1] = -m[0][1] / det;
+    inv[1][0] = -m[1][0] / det;
+  } else {
+    S cof[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+        cof[r][c] = m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1];
+      }
+    det = m[0][0] * cof[0][0] + m[0][1] * cof[0][1] + m[0][2] * cof[0][2];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) inv[r][c] = cof[c][r] / det;
+  }
+  S norm = 0, inv_norm = 0;
+  for (int c = 0; c < Dim; ++c) {
+    S col = 0, icol = 0;
+    for (int r = 0; r < Dim; ++r) {
+      col += std::abs(m[r][c]);
+      icol += std::abs(inv[r][c]);
+    }
+    norm = std::max(norm, col);
+    inv_norm = std::max(inv_norm, icol);
+  }
+  const S cond = norm * inv_norm;
+  if (!(det != S(0)) || !std::isfinite(cond) || cond * std::numeric_limits<S>::epsilon() * S(Dim) >= S(1))
+    return std::numeric_limits<S>::infinity();
+  for (int r = 0; r < Dim; ++r) {
+    y[r] = 0;
+    for (int c = 0; c < Dim; ++c) y[r] += inv[r][c] * t.g[c];
+  }
+  return cond;
+}
+
+template <Kind K, typename Radial, int Dim, typename S>
+void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
+         Evaluation<Dim, S>& ev) {
+  constexpr int L = lanes<S>;
+  const std::size_t n = grid.size();
+  const std::size_t n_out = ev.outputs.size();
+  const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
+  const S w_scale = normalisation / std::pow(h, Dim);
+  const S* x[Dim];
+  const double* xd[Dim];
+  for (int a = 0; a < Dim; ++a) {
+    x[a] = grid.x(a).data();
+    xd[a] = grid.x_double(a).data();
+  }
+  const double r2_max_d = grid.prefilter_radius() * grid.prefilter_radius();
+  const S* vol = grid.volume().data();
+  const S* f = f_sorted.data();
+  const int* side = grid.side().data();
+  const auto order = grid.order();
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  const int n_threads = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 512) num_threads(n_threads)
+  for (std::size_t p = 0; p < n; ++p) {
+    S xi[Dim];
+    double xid[Dim] = {};
+    for (int a = 0; a < Dim; ++a) {
+      xi[a] = x[a][p];
+      if constexpr (L == 1) xid[a] = xd[a][p];
+    }
+    Sums<Dim, S, L> acc;
+    grid.cells().for_each_adjacent_row(grid.cell_at(p), [&](std::size_t b, std::size_t e) {
+      accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, b, e, xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
+    });
+    Totals<Dim, S> t = total(acc);
+    if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
+      for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
+      for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
+    }
+    const std::size_t i = order[p];
+    S* out = ev.values.data() + i * n_out;
+    Diagnostics<S> d;
+    d.n_neighbors = t.count;
+    d.n_same_side = t.same;
+    bool singular = false;
+    if constexpr (K == Kind::sph) {
+      out[0] = t.s1 * w_scale;
+      for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
+    } else {
+      // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
+      d.n_unknowns = 1;
+      d.n_used = t.count;
+      if (t.s0 != S(0) && std::isfinite(t.s0)) {
+        d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
+        out[0] = t.s1 / t.s0;
+      } else {
+        singular = true;
+        d.cond = std::numeric_limits<S>::infinity();
+      }
+      if constexpr (K == Kind::cspm) {
+        d.n_unknowns = Dim;
+        S y[Dim];
+        const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
+        if (!std::isfinite(cond)) singular = true;
+        else
+          for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
+        d.cond = std::max(d.cond, cond);
+      }
+    }
+    d.status = classify(singular, d.cond, cond_max);
+    bool finite = true;
+    for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
+    if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+    if (d.status != SolveStatus::ok)
+      for (std::size_t c = 0; c < n_out; ++c) out[c] = nan;
+    ev.diagnostics[i] = d;
+  }
+}
+
+template <int Dim>
+std::vector<MultiIndex<Dim>> batch_outputs(Kind k) {
+  auto b = taylor_basis<Dim>(1);
+  if (k == Kind::shepard) b.resize(1);
+  return b;
+}
+
+}  // namespace
+
+bool batch_supports(std::string_view scheme) { return scheme == "sph" || scheme == "shepard" || scheme == "cspm"; }
+
+template <int Dim, typename Scalar>
+BatchGrid<Dim, Scalar>::BatchGrid(const ParticleSet<Dim, Scalar>& particles, Scalar radius)
+    : radius_(radius), grid_(std::span<const Vec<Dim, Scalar>>(particles.positions), radius) {
+  copy(particles);
+}
+
+template <int Dim, typename Scalar>
+void BatchGrid<Dim, Scalar>::rebuild(const ParticleSet<Dim, Scalar>& particles, Scalar radius) {
+  radius_ = radius;
+  grid_.rebuild(std::span<const Vec<Dim, Scalar>>(particles.positions), radius);
+  copy(particles);
+}
+
+template <int Dim, typename Scalar>
+void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
+  const std::size_t n = particles.size();
+  const auto sorted = grid_.order();
+  order_.assign(sorted.begin(), sorted.end());
+  const std::size_t padded = n + static_cast<std::size_t>(lanes<Scalar>);
+  Vec<Dim, Scalar> lo = Vec<Dim, Scalar>::Zero(), hi = Vec<Dim, Scalar>::Zero();
+  if (n > 0) lo = hi = particles.positions[0];
+  for (const auto& x : particles.positions) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  for (int a = 0; a < Dim; ++a) {
+    auto& xa = x_[static_cast<std::size_t>(a)];
+    xa.resize(padded);
+    for (std::size_t p = 0; p < n; ++p) xa[p] = particles.positions[order_[p]][a];
+    std::fill(xa.begin() + static_cast<std::ptrdiff_t>(n), xa.end(), Scalar(0));
+    if constexpr (!std::is_same_v<Scalar, double>) {
+      auto& xda = xd_[static_cast<std::size_t>(a)];
+      xda.resize(padded);
+      for (std::size_t p = 0; p < padded; ++p) xda[p] = static_cast<double>(xa[p] - lo[a]);
+    }
+  }
+  // The prefilter's slack covers the rounding of (x - lo) to double (2^-53 of the box each).
+  double box = 0;
+  for (int a = 0; a < Dim; ++a) box = std::max(box, static_cast<double>(hi[a] - lo[a]));
+  prefilter_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (box + static_cast<double>(radius_));
+  volume_.resize(padded);
+  side_.resize(padded);
+  for (std::size_t p = 0; p < n; ++p) {
+    volume_[p] = particles.volumes[order_[p]];
+    side_[p] = particles.sides[order_[p]];
+  }
+  std::fill(volume_.begin() + static_cast<std::ptrdiff_t>(n), volume_.end(), Scalar(0));
+  std::fill(side_.begin() + static_cast<std::ptrdiff_t>(n), side_.end(), 0);
+}
+
+template <int Dim, typename Scalar>
+double BatchGrid<Dim, Scalar>::memory_bytes() const {
+  double b = grid_.memory_bytes() + static_cast<double>(order_.capacity() * sizeof(Index) +
+                                                        volume_.capacity() * sizeof(Scalar) + side_.capacity() * sizeof(int));
+  for (const auto& xa : x_) b += static_cast<double>(xa.capacity() * sizeof(Scalar));
+  for (const auto& xa : xd_) b += static_cast<double>(xa.capacity() * sizeof(double));
+  return b;
+}
+
+template <int Dim, typename Scalar>
+void evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid, std::span<const Scalar> field,
+                    const Kernel& kernel, Scalar h, Scalar cond_max, Evaluation<Dim, Scalar>& ev, int threads) {
+  if (!batch_supports(scheme))
+    throw InputError("batch evaluation: scheme '" + std::string(scheme) + "' is not one of sph, shepard, cspm");
+  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
+  if (field.size() != grid.size()) throw InputError("batch evaluation: the field does not belong to this particle set");
+  if (grid.radius() != Scalar(kernel.support()) * h)
+    throw InputError("batch evaluation: the grid was built for another radius than support * h");
+  const Kind kind = scheme == "sph" ? Kind::sph : scheme == "shepard" ? Kind::shepard : Kind::cspm;
+  check_kernel_supports(kernel, kind == Kind::shepard ? 0 : 1, std::string(scheme));
+  const std::size_t n = grid.size();
+  ev.outputs = batch_outputs<Dim>(kind);
+  ev.targets.resize(n);
+  for (std::size_t i = 0; i < n; ++i) ev.targets[i] = static_cast<Index>(i);
+  ev.values.resize(n * ev.outputs.size());  // every entry is written below
+  ev.diagnostics.resize(n);
+  thread_local std::vector<Scalar> f_sorted;  // scratch, reused across calls
+  f_sorted.resize(n + static_cast<std::size_t>(lanes<Scalar>));
+  for (std::size_t p = 0; p < n; ++p) f_sorted[p] = field[grid.order()[p]];
+  std::fill(f_sorted.begin() + static_cast<std::ptrdiff_t>(n), f_sorted.end(), Scalar(0));
+  const Scalar norm = kernel.normalisation<Dim, Scalar>();
+  kernel.visit([&](auto k) {
+    using R = Radial<decltype(k), Dim, Scalar>;
+    switch (kind) {
+      case Kind::sph: run<Kind::sph, R>(grid, f_sorted, norm, h, cond_max, threads, ev); break;
+      case Kind::shepard: run<Kind::shepard, R>(grid, f_sorted, norm, h, cond_max, threads, ev); break;
+      case Kind::cspm: run<Kind::cspm, R>(grid, f_sorted, norm, h, cond_max, threads, ev); break;
+    }
+  });
+}
+
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid,
+                                       std::span<const Scalar> field, const Kernel& kernel, Scalar h,
+                                       Scalar cond_max, int threads) {
+  Evaluation<Dim, Scalar> ev;
+  evaluate_batch(scheme, grid, field, kernel, h, cond_max, ev, threads);
+  return ev;
+}
+
+template class BatchGrid<1, double>;
+template class BatchGrid<2, double>;
+template class BatchGrid<3, double>;
+template class BatchGrid<1, long double>;
+template class BatchGrid<2, long double>;
+template class BatchGrid<3, long double>;
+template Evaluation<1, double> evaluate_batch<1, double>(std::string_view, const BatchGrid<1, double>&, std::span<const double>, const Kernel&, double, double, int);
+template Evaluation<2, double> evaluate_batch<2, double>(std::string_view, const BatchGrid<2, double>&, std::span<const double>, const Kernel&, double, double, int);
+template Evaluation<3, double> evaluate_batch<3, double>(std::string_view, const BatchGrid<3, double>&, std::span<const double>, const Kernel&, double, double, int);
+template Evaluation<1, long double> evaluate_batch<1, long double>(std::string_view, const BatchGrid<1, long double>&, std::span<const long double>, const Kernel&, long double, long double, int);
+template Evaluation<2, long double> evaluate_batch<2, long double>(std::string_view, const BatchGrid<2, long double>&, std::span<const long double>, const Kernel&, long double, long double, int);
+template Evaluation<3, long double> evaluate_batch<3, long double>(std::string_view, const BatchGrid<3, long double>&, std::span<const long double>, const Kernel&, long double, long double, int);
+
+template void evaluate_batch<1, double>(std::string_view, const BatchGrid<1, double>&, std::span<const double>, const Kernel&, double, double, Evaluation<1, double>&, int);
+template void evaluate_batch<1, long double>(std::string_view, const BatchGrid<1, long double>&, std::span<const long double>, const Kernel&, long double, long double, Evaluation<1, long double>&, int);
+template void evaluate_batch<2, double>(std::string_view, const BatchGrid<2, double>&, std::span<const double>, const Kernel&, double, double, Evaluation<2, double>&, int);
+template void evaluate_batch<2, long double>(std::string_view, const BatchGrid<2, long double>&, std::span<const long double>, const Kernel&, long double, long double, Evaluation<2, long double>&, int);
+template void evaluate_batch<3, double>(std::string_view, const BatchGrid<3, double>&, std::span<const double>, const Kernel&, double, double, Evaluation<3, double>&, int);
+template void evaluate_batch<3, long double>(std::string_view, const BatchGrid<3, long double>&, std::span<const long double>, const Kernel&, long double, long double, Evaluation<3, long double>&, int);
+
+}  // namespace mfv

@@ -1,0 +1,165 @@
+// The batch evaluators (mfv/schemes/batch.hpp) against the generic evaluate(): the same
+// operators, so the same diagnostics and values equal to round-off; bit-identical results for
+// any thread count, for both engines.
+#define BOOST_TEST_MODULE batch
+#include "test_support.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/particles/generators.hpp"
+#include "mfv/schemes/batch.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+
+namespace {
+
+template <int Dim, typename S>
+mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed) {
+  std::array<int, Dim> counts{};
+  counts.fill(per_axis);
+  const S dx = S(1) / S(per_axis);
+  auto set = mfv::lattice<Dim, S>(counts, dx, mfv::Vec<Dim, S>::Zero());
+  mfv::perturb(set, S(0.2) * dx, seed);
+  auto& f = set.set_field("f");
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    S v = 1;
+    for (int a = 0; a < Dim; ++a) v *= std::cos(S(1 + a) * set.positions[j][a] + S(0.2));
+    f[j] = v;
+    set.sides[j] = set.positions[j][0] > S(0.5) ? 1 : 0;  // only counted (n_same_side)
+  }
+  return set;
+}
+
+/// Compares batch and generic on one set: diagnostics equal, condition numbers and values
+/// equal to round-off. Values: a sum of n terms of size V |w| |f| (or V |w'| |rho| |f| / h)
+/// carries n eps of its magnitude per summation order, amplified by cond through the solve;
+/// the bound below is 8 n eps cond max|f| (divided by h for the gradient).
+template <int Dim, typename S>
+void compare(const std::string& scheme, const std::string& kernel_name, const mfv::ParticleSet<Dim, S>& set, S h) {
+  const auto kernel = mfv::Kernel::from_name(kernel_name);
+  const mfv::BatchGrid<Dim, S> grid(set, S(kernel.support()) * h);
+  const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
+  const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{},
+                                     mfv::default_cond_max<S>());
+  BOOST_TEST_REQUIRE(batch.outputs == generic.outputs);
+  BOOST_TEST_REQUIRE(batch.targets == generic.targets);
+  const S eps = std::numeric_limits<S>::epsilon();
+  int checked = 0;
+  for (std::size_t t = 0; t < generic.targets.size(); ++t) {
+    const auto& db = batch.diagnostics[t];
+    const auto& dg = generic.diagnostics[t];
+    BOOST_TEST_CONTEXT(scheme << " " << kernel_name << " " << Dim << "D particle " << t) {
+      BOOST_TEST(db.n_neighbors == dg.n_neighbors);
+      BOOST_TEST(db.n_same_side == dg.n_same_side);
+      BOOST_TEST((db.status == dg.status));
+      BOOST_TEST(db.n_unknowns == dg.n_unknowns);
+      BOOST_TEST(db.n_used == dg.n_used);
+      if (dg.status != mfv::SolveStatus::ok) continue;
+      BOOST_TEST(std::fabs(db.cond - dg.cond) <= S(64) * eps * dg.cond * dg.cond);
+      const S base = S(8) * S(dg.n_neighbors) * eps * dg.cond;
+      for (std::size_t c = 0; c < generic.outputs.size(); ++c) {
+        const S tol = base * (c == 0 ? S(1) : S(1) / h);
+        BOOST_TEST(std::fabs(batch.value(t, c) - generic.value(t, c)) <= tol);
+      }
+      ++checked;
+    }
+  }
+  BOOST_TEST(checked > static_cast<int>(generic.targets.size()) / 2);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(profiles_match_the_kernel_module) {
+  // The branch-free profiles of the batch evaluators, seen through shepard and sph on a
+  // two-particle set at many distances: value sums V w and gradient sums V w'/q rho.
+  for (const auto& kernel_name : mfv::Kernel::names())
+    for (int k = 0; k <= 400; ++k) {
+      const long double r = 3.2L * k / 400;
+      mfv::ParticleSet<2, long double> set;
+      set.positions = {mfv::Vec<2, long double>(0, 0), mfv::Vec<2, long double>(0.6L * r, 0.8L * r)};
+      set.volumes = {1, 1};
+      set.sides = {0, 0};
+      set.set_field("f") = {1, 2};
+      compare<2, long double>("sph", kernel_name, set, 1);
+      compare<2, long double>("shepard", kernel_name, set, 1);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(batch_equals_generic_evaluate) {
+  for (const auto& kernel : mfv::Kernel::names())
+    for (const std::string scheme : {"sph", "shepard", "cspm"}) {
+      compare<1, long double>(scheme, kernel, perturbed<1, long double>(60, 1), 1.3L / 60);
+      compare<2, long double>(scheme, kernel, perturbed<2, long double>(18, 2), 1.3L / 18);
+      compare<3, long double>(scheme, kernel, perturbed<3, long double>(8, 3), 1.3L / 8);
+      compare<1, double>(scheme, kernel, perturbed<1, double>(60, 1), 1.3 / 60);
+      compare<2, double>(scheme, kernel, perturbed<2, double>(18, 2), 1.3 / 18);
+      compare<3, double>(scheme, kernel, perturbed<3, double>(8, 3), 1.3 / 8);
+    }
+}
+
+BOOST_AUTO_TEST_CASE(sparse_grids_and_singular_particles) {
+  // Two clusters far apart (the sparse branch of the cell grid), and h so small in a third
+  // cluster that its particles see no one (cspm singular there, as in evaluate()).
+  auto a = perturbed<2, double>(10, 4);
+  const auto b = perturbed<2, double>(10, 5);
+  std::vector<double> f = a.field("f");
+  for (std::size_t j = 0; j < b.size(); ++j) {
+    a.add(b.positions[j] + mfv::Vec<2, double>(1e6, -3e5), b.volumes[j], b.sides[j]);
+    f.push_back(b.field("f")[j]);
+  }
+  for (int k = 0; k < 5; ++k) {
+    a.add(mfv::Vec<2, double>(-1e5 + 10.0 * k, 0), 0.01, 0);
+    f.push_back(1);
+  }
+  a.set_field("f") = f;
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const mfv::BatchGrid<2, double> grid(a, 2 * 0.13);
+  BOOST_TEST(!grid.cells().dense());
+  compare<2, double>("cspm", "cubic", a, 0.13);
+  const auto ev = mfv::evaluate_batch<2, double>("cspm", grid, a.field("f"), kernel, 0.13, mfv::default_cond_max<double>());
+  for (std::size_t t = a.size() - 5; t < a.size(); ++t) {
+    BOOST_TEST((ev.diagnostics[t].status == mfv::SolveStatus::singular));
+    BOOST_TEST(std::isnan(ev.value(t, 1)));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(same_bits_for_any_thread_count) {
+  const auto set = perturbed<2, double>(120, 6);
+  const auto set_ld = perturbed<3, long double>(10, 7);
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const double h = 1.3 / 120;
+  const mfv::BatchGrid<2, double> grid(set, 2 * h);
+  const auto one = mfv::evaluate_batch<2, double>("cspm", grid, set.field("f"), kernel, h, 1e8, 1);
+  const auto two = mfv::evaluate_batch<2, double>("cspm", grid, set.field("f"), kernel, h, 1e8, 2);
+  const auto three = mfv::evaluate_batch<2, double>("cspm", grid, set.field("f"), kernel, h, 1e8, 3);
+  BOOST_TEST(mfv::test::same_bits(one.values, two.values));
+  BOOST_TEST(mfv::test::same_bits(one.values, three.values));
+  const auto scheme = mfv::make_scheme<3, long double>("rdsph2");
+  omp_set_num_threads(1);
+  const auto g1 = mfv::evaluate(*scheme, set_ld, kernel, 1.3L / 10, mfv::EvaluationRequest{}, mfv::default_cond_max<long double>());
+  omp_set_num_threads(2);
+  const auto g2 = mfv::evaluate(*scheme, set_ld, kernel, 1.3L / 10, mfv::EvaluationRequest{}, mfv::default_cond_max<long double>());
+  BOOST_TEST(mfv::test::same_bits(g1.values, g2.values));
+  std::vector<long double> c1, c2;
+  for (std::size_t t = 0; t < g1.diagnostics.size(); ++t) {
+    c1.push_back(g1.diagnostics[t].cond);
+    c2.push_back(g2.diagnostics[t].cond);
+  }
+  BOOST_TEST(mfv::test::same_bits(c1, c2));
+}
+
+BOOST_AUTO_TEST_CASE(refusals) {
+  const auto set = perturbed<2, double>(8, 8);
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const mfv::BatchGrid<2, double> grid(set, 0.5);
+  const auto& f = set.field("f");
+  const std::vector<double> short_field(3);
+  const auto run = [&](const char* scheme, const std::vector<double>& field, double h) {
+    return mfv::evaluate_batch<2, double>(scheme, grid, field, kernel, h, 1e8);
+  };
+  BOOST_CHECK_THROW(run("rsph1", f, 0.25), mfv::InputError);
+  BOOST_CHECK_THROW(run("cspm", f, 0.3), mfv::InputError);
+  BOOST_CHECK_THROW(run("cspm", short_field, 0.25), mfv::InputError);
+}
