@@ -17,6 +17,7 @@ CellGrid<Dim, Scalar>::CellGrid(std::span<const Vec<Dim, Scalar>> points, Scalar
 template <int Dim, typename Scalar>
 void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Scalar radius) {
   extent_ = {1, 1, 1};
+  lo_ = hi_ = Vec<Dim, Scalar>::Zero();
   dense_ = true;
   keys_.clear();
   start_.clear();
@@ -38,6 +39,8 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
+  lo_ = lo;
+  hi_ = hi;
   // With a cell edge of at least `radius`, every neighbour lies in one of the 3^Dim adjacent
   // cells; the edge is made larger by 2^-20 so that rounding in (p - lo) / edge cannot push a
   // pair at a distance just below the radius two cells apart (that would need a relative
@@ -51,6 +54,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     extent_[static_cast<std::size_t>(a)] = e < 4e18L ? static_cast<long long>(e) : (1LL << 62);
     wide = wide || e > 1e12L;
   }
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Cell c{0, 0, 0};
     for (int a = 0; a < Dim; ++a) {

@@ -31,17 +31,17 @@ struct Radial;
 
 template <int Dim, typename S>
 struct Radial<kernels::CubicSpline, Dim, S> {
-  static void eval(S q, S& w, S& dwq) {
+  static void eval(S q, S inv_q, S& w, S& dwq) {
     const S u = std::max(S(2) - q, S(0));
     const bool inner = q < S(1);
     w = inner ? S(2) / S(3) - q * q + q * q * q / S(2) : u * u * u * (S(1) / S(6));
-    dwq = inner ? S(-2) + S(1.5) * q : -(u * u) / (S(2) * q);
+    dwq = inner ? S(-2) + S(1.5) * q : S(-0.5) * (u * u) * inv_q;
   }
 };
 
 template <int Dim, typename S>
 struct Radial<kernels::QuinticSpline, Dim, S> {
-  static void eval(S q, S& w, S& dwq) {
+  static void eval(S q, S inv_q, S& w, S& dwq) {
     const S q2 = q * q;
     const S u3 = std::max(S(3) - q, S(0)), u2 = std::max(S(2) - q, S(0)), u1 = std::max(S(1) - q, S(0));
     const S u3_2 = u3 * u3, u2_2 = u2 * u2, u1_2 = u1 * u1;
@@ -49,13 +49,13 @@ struct Radial<kernels::QuinticSpline, Dim, S> {
     w = inner ? S(66) + q2 * (S(-60) + q2 * (S(30) - S(10) * q))
               : u3_2 * u3_2 * u3 - S(6) * u2_2 * u2_2 * u2 + S(15) * u1_2 * u1_2 * u1;
     dwq = inner ? S(-120) + q2 * (S(120) - S(50) * q)
-                : (S(-5) * u3_2 * u3_2 + S(30) * u2_2 * u2_2 - S(75) * u1_2 * u1_2) / q;
+                : (S(-5) * u3_2 * u3_2 + S(30) * u2_2 * u2_2 - S(75) * u1_2 * u1_2) * inv_q;
   }
 };
 
 template <int Dim, typename S>
 struct Radial<kernels::WendlandC2, Dim, S> {
-  static void eval(S q, S& w, S& dwq) {
+  static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
     const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t;
     if constexpr (Dim == 1) {
       w = t2 * t * (S(1) + S(3) * s);
@@ -69,7 +69,7 @@ struct Radial<kernels::WendlandC2, Dim, S> {
 
 template <int Dim, typename S>
 struct Radial<kernels::WendlandC4, Dim, S> {
-  static void eval(S q, S& w, S& dwq) {
+  static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
     const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t, t3 = t2 * t;
     if constexpr (Dim == 1) {
       w = t3 * t2 * (S(1) + S(5) * s + S(8) * s * s);
@@ -89,7 +89,8 @@ constexpr int n_sym = Dim * (Dim + 1) / 2;
 /// Partial sums of one particle, one set per lane.
 template <int Dim, typename S, int L>
 struct Sums {
-  S s0[L] = {}, s1[L] = {}, count[L] = {}, same[L] = {};
+  S s0[L] = {}, s1[L] = {}, count[L] = {}, same[L] = {};  // counts as S in the vector lanes
+  int icount = 0, isame = 0;                                // and as integers in the scalar loop
   S g[Dim][L] = {};
   S b[n_sym<Dim>][L] = {};
 };
@@ -132,12 +133,13 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
         S rho[Dim];
         for (int a = 0; a < Dim; ++a) rho[a] = d[a] * inv_h;
         S w, dwq;
-        Radial::eval(std::sqrt(r2) * inv_h, w, dwq);
+        const S q = std::sqrt(r2) * inv_h;
+        Radial::eval(q, S(1) / q, w, dwq);
         const S v = vol[p], vw = v * w, vd = v * dwq, df = f[p] - fi;
         acc.s0[0] += vw;
         acc.s1[0] += vw * f[p];
-        acc.count[0] += S(1);
-        acc.same[0] += side[p] == si ? S(1) : S(0);
+        ++acc.icount;
+        acc.isame += side[p] == si ? 1 : 0;
         int e = 0;
         for (int a = 0; a < Dim; ++a) {
           const S t = vd * rho[a];
@@ -170,7 +172,10 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
         const std::size_t p = k + static_cast<std::size_t>(l);
         const bool in = (p < end) & (r2[l] < r2_max);
         S w, dwq;
-        Radial::eval(std::sqrt(r2[l] * inv_h2), w, dwq);
+        // In the loop, not through arrays: measured 1.7x faster than computing the chunk's
+        // inverse square roots first (or with an AVX-512 estimate and Newton steps).
+        const S q = std::sqrt(r2[l] * inv_h2);
+        Radial::eval(q, S(1) / q, w, dwq);
         const S vp = vol[p];
         const S v = in ? vp : S(0);
         const S vw = v * w, vd = v * dwq, df = f[p] - fi;  // sums in x - x_i, scaled by h later
@@ -203,8 +208,8 @@ Totals<Dim, S> total(const Sums<Dim, S, L>& acc) {
     for (int a = 0; a < Dim; ++a) t.g[a] += acc.g[a][l];
     for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] += acc.b[e][l];
   }
-  t.count = static_cast<int>(count);
-  t.same = static_cast<int>(same);
+  t.count = static_cast<int>(count) + acc.icount;
+  t.same = static_cast<int>(same) + acc.isame;
   return t;
 }
 
@@ -362,19 +367,15 @@ void BatchGrid<Dim, Scalar>::rebuild(const ParticleSet<Dim, Scalar>& particles, 
 template <int Dim, typename Scalar>
 void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   const std::size_t n = particles.size();
-  const auto sorted = grid_.order();
-  order_.assign(sorted.begin(), sorted.end());
+  const auto order = grid_.order();
   const std::size_t padded = n + static_cast<std::size_t>(lanes<Scalar>);
-  Vec<Dim, Scalar> lo = Vec<Dim, Scalar>::Zero(), hi = Vec<Dim, Scalar>::Zero();
-  if (n > 0) lo = hi = particles.positions[0];
-  for (const auto& x : particles.positions) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
-  }
+  const Vec<Dim, Scalar>& lo = grid_.lower();
+  const Vec<Dim, Scalar>& hi = grid_.upper();
   for (int a = 0; a < Dim; ++a) {
     auto& xa = x_[static_cast<std::size_t>(a)];
     xa.resize(padded);
-    for (std::size_t p = 0; p < n; ++p) xa[p] = particles.positions[order_[p]][a];
+#pragma omp parallel for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) xa[p] = particles.positions[order[p]][a];
     std::fill(xa.begin() + static_cast<std::ptrdiff_t>(n), xa.end(), Scalar(0));
     if constexpr (!std::is_same_v<Scalar, double>) {
       auto& xda = xd_[static_cast<std::size_t>(a)];
@@ -388,9 +389,10 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   prefilter_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (box + static_cast<double>(radius_));
   volume_.resize(padded);
   side_.resize(padded);
+#pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
-    volume_[p] = particles.volumes[order_[p]];
-    side_[p] = particles.sides[order_[p]];
+    volume_[p] = particles.volumes[order[p]];
+    side_[p] = particles.sides[order[p]];
   }
   std::fill(volume_.begin() + static_cast<std::ptrdiff_t>(n), volume_.end(), Scalar(0));
   std::fill(side_.begin() + static_cast<std::ptrdiff_t>(n), side_.end(), 0);
@@ -398,8 +400,8 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
 
 template <int Dim, typename Scalar>
 double BatchGrid<Dim, Scalar>::memory_bytes() const {
-  double b = grid_.memory_bytes() + static_cast<double>(order_.capacity() * sizeof(Index) +
-                                                        volume_.capacity() * sizeof(Scalar) + side_.capacity() * sizeof(int));
+  double b = grid_.memory_bytes() +
+             static_cast<double>(volume_.capacity() * sizeof(Scalar) + side_.capacity() * sizeof(int));
   for (const auto& xa : x_) b += static_cast<double>(xa.capacity() * sizeof(Scalar));
   for (const auto& xa : xd_) b += static_cast<double>(xa.capacity() * sizeof(double));
   return b;
@@ -422,9 +424,13 @@ void evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid,
   for (std::size_t i = 0; i < n; ++i) ev.targets[i] = static_cast<Index>(i);
   ev.values.resize(n * ev.outputs.size());  // every entry is written below
   ev.diagnostics.resize(n);
-  thread_local std::vector<Scalar> f_sorted;  // scratch, reused across calls
+  thread_local std::vector<Scalar> scratch;  // the field in cell order, reused across calls
+  std::vector<Scalar>& f_sorted = scratch;    // (a plain reference: shared by the threads below)
   f_sorted.resize(n + static_cast<std::size_t>(lanes<Scalar>));
-  for (std::size_t p = 0; p < n; ++p) f_sorted[p] = field[grid.order()[p]];
+  const auto order = grid.order();
+  Scalar* fs = f_sorted.data();
+#pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (std::size_t p = 0; p < n; ++p) fs[p] = field[order[p]];
   std::fill(f_sorted.begin() + static_cast<std::ptrdiff_t>(n), f_sorted.end(), Scalar(0));
   const Scalar norm = kernel.normalisation<Dim, Scalar>();
   kernel.visit([&](auto k) {

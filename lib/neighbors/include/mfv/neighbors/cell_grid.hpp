@@ -36,6 +36,9 @@ class CellGrid {
   /// The cell of particle i.
   const Cell& cell(std::size_t i) const { return cells_[i]; }
   bool dense() const { return dense_; }
+  /// Corners of the particles' bounding box (zero for an empty set).
+  const Vec<Dim, Scalar>& lower() const { return lo_; }
+  const Vec<Dim, Scalar>& upper() const { return hi_; }
   /// Heap memory held, in bytes.
   double memory_bytes() const {
     return static_cast<double>(cells_.capacity() * sizeof(Cell) + order_.capacity() * sizeof(Index) +
@@ -79,6 +82,7 @@ class CellGrid {
   }
 
   std::array<long long, 3> extent_{1, 1, 1};
+  Vec<Dim, Scalar> lo_ = Vec<Dim, Scalar>::Zero(), hi_ = Vec<Dim, Scalar>::Zero();
   bool dense_ = true;
   std::vector<Cell> cells_;        ///< per particle
   std::vector<Index> order_;       ///< particles in cell order

@@ -45,13 +45,13 @@ class BatchGrid {
   /// Bins and copies again (moved particles, another radius), reusing the storage.
   void rebuild(const ParticleSet<Dim, Scalar>& particles, Scalar radius);
 
-  std::size_t size() const { return order_.size(); }
+  std::size_t size() const { return grid_.size(); }
   /// Heap memory held (grid and copies), in bytes.
   double memory_bytes() const;
   Scalar radius() const { return radius_; }
   const CellGrid<Dim, Scalar>& cells() const { return grid_; }
   /// order()[p]: the particle at sorted position p.
-  std::span<const Index> order() const { return order_; }
+  std::span<const Index> order() const { return grid_.order(); }
   /// Coordinate a of the particle at sorted position p (arrays padded for the vector lanes).
   const std::vector<Scalar>& x(int a) const { return x_[static_cast<std::size_t>(a)]; }
   /// Long double only: coordinate a relative to the box corner, rounded to double (the
@@ -62,7 +62,7 @@ class BatchGrid {
   const std::vector<Scalar>& volume() const { return volume_; }
   const std::vector<int>& side() const { return side_; }
   /// Cell of the particle at sorted position p.
-  const typename CellGrid<Dim, Scalar>::Cell& cell_at(std::size_t p) const { return grid_.cell(order_[p]); }
+  const typename CellGrid<Dim, Scalar>::Cell& cell_at(std::size_t p) const { return grid_.cell(grid_.order()[p]); }
 
  private:
   void copy(const ParticleSet<Dim, Scalar>& particles);
@@ -70,7 +70,6 @@ class BatchGrid {
   Scalar radius_;
   double prefilter_radius_ = 0;
   CellGrid<Dim, Scalar> grid_;
-  std::vector<Index> order_;
   std::array<std::vector<Scalar>, Dim> x_;
   std::array<std::vector<double>, Dim> xd_;
   std::vector<Scalar> volume_;
