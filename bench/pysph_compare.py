@@ -5,7 +5,7 @@ On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x
   1. PySPH's GradientCorrection (Bonet & Lok 1999) with its `tol` threshold disabled (tol = 1e300),
      which makes sum_j V_j (f_j - f_i) L_i grad W_ij the CSPM gradient: the rate with the neighbour
      search (update + evaluate) and with cached neighbours (evaluate), one thread, median of 3;
-  2. `mfverify bench --particles` on the same particles (written as CSV with 17 digits): the batch
+  2. `mfverify bench --particles` on the same particles (PySPH is timed before and after it) (written as CSV with 17 digits): the batch
      cspm in double and in long double, one thread, median of 3, with the search and cached;
   3. the agreement: max |PySPH - mfverify (double)| / max |grad f| over every particle;
   4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included).
@@ -71,18 +71,18 @@ def main():
     ev = SPHEvaluator([pa], eqs, dim=2, kernel=CubicSpline(dim=2))
     ev.evaluate()  # compiles (Cython) on first use
     with_search, cached = [], []
-    for _ in range(a.repeats):
-        t0 = time.perf_counter()
-        ev.update()  # the neighbour search
-        t1 = time.perf_counter()
-        ev.evaluate()
-        t2 = time.perf_counter()
-        with_search.append(t2 - t0)
-        cached.append(t2 - t1)
-    p_search = len(x) / statistics.median(with_search)
-    p_cached = len(x) / statistics.median(cached)
-    print(f"pysph: {p_search / 1e6:.3f} M particles/s with neighbour search, {p_cached / 1e6:.3f} M cached")
-    sys.stdout.flush()
+
+    def time_pysph():
+        for _ in range(a.repeats):
+            t0 = time.perf_counter()
+            ev.update()  # the neighbour search
+            t1 = time.perf_counter()
+            ev.evaluate()
+            t2 = time.perf_counter()
+            with_search.append(t2 - t0)
+            cached.append(t2 - t1)
+
+    time_pysph()  # PySPH is timed before and after mfverify (the machine drifts); medians of both
 
     with tempfile.TemporaryDirectory() as d:
         path = os.path.join(d, "p.csv")
@@ -98,6 +98,11 @@ def main():
                 _, _, scalar, _, search, _, cache = line.split()
                 m[scalar] = (float(search), float(cache))
         g = np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
+    time_pysph()
+    p_search = len(x) / statistics.median(with_search)
+    p_cached = len(x) / statistics.median(cached)
+    print(f"pysph: {p_search / 1e6:.3f} M particles/s with neighbour search, {p_cached / 1e6:.3f} M cached "
+          f"(median of {len(with_search)}, before and after mfverify)")
     diff = max(np.max(np.abs(pa.gx - g[:, 0])), np.max(np.abs(pa.gy - g[:, 1]))) / np.max(np.abs(g))
     print(f"agreement: max |pysph - mfverify double| / max |grad f| = {diff:.3g} over {len(x)} particles")
     for scalar, goal in (("double", 20), ("long-double", 5)):

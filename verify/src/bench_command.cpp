@@ -251,13 +251,25 @@ void section_threads(const BenchOptions& o) {
     int dim;
   };
   for (const Item& it : {Item{"cspm", "double", 2}, Item{"cspm", "long-double", 2}, Item{"rdsph2", "long-double", 3}}) {
-    const auto one = rates(it.scheme, it.dim, it.precision, o, 1);
-    const auto many = rates(it.scheme, it.dim, it.precision, o, t);
-    for (std::size_t k = 0; k < one.size(); ++k) {
-      const double n = static_cast<double>(one[k].n);
-      const double r1 = n / (one[k].t_eval + one[k].t_search), rn = n / (many[k].t_eval + many[k].t_search);
-      std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %s\n", one[k].engine.c_str(), it.scheme.c_str(), it.dim,
-                  one[k].scalar.c_str(), r1, rn, rn / r1, one[k].hash == many[k].hash ? "identical" : "DIFFERENT");
+    // One thread and t threads alternately, three times (the machine drifts): medians.
+    std::vector<std::vector<double>> r1, rn;
+    std::vector<Rate> one, many;
+    for (int k = 0; k < 3; ++k) {
+      one = rates(it.scheme, it.dim, it.precision, o, 1);
+      many = rates(it.scheme, it.dim, it.precision, o, t);
+      r1.resize(one.size());
+      rn.resize(one.size());
+      for (std::size_t e = 0; e < one.size(); ++e) {
+        const double n = static_cast<double>(one[e].n);
+        r1[e].push_back(n / (one[e].t_eval + one[e].t_search));
+        rn[e].push_back(n / (many[e].t_eval + many[e].t_search));
+        if (one[e].hash != many[e].hash) one[e].hash = ~many[e].hash;  // any difference sticks
+      }
+    }
+    for (std::size_t e = 0; e < one.size(); ++e) {
+      const double a = median(r1[e]), b = median(rn[e]);
+      std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %s\n", one[e].engine.c_str(), it.scheme.c_str(), it.dim,
+                  one[e].scalar.c_str(), a, b, b / a, one[e].hash == many[e].hash ? "identical" : "DIFFERENT");
       std::fflush(stdout);
     }
   }
@@ -350,9 +362,16 @@ void section_arithmetic(const BenchOptions& o) {
   const double m = 10, nn = r.neighbors;
   const double per_neighbor = 30 + 3 * m + m * m;
   const double ops = nn * per_neighbor + m * m * m / 3 + m * m * m + 3 * m * m;
-  const double madd = long_double_madd_rate();
+  // The machine rate and the evaluation alternately, three times: medians of each.
+  std::vector<double> madds{long_double_madd_rate()}, evals{static_cast<double>(r.n) / r.t_eval};
+  for (int k = 0; k < 2; ++k) {
+    const auto again = rates("rdsph2", 3, "long-double", o, 1).front();
+    evals.push_back(static_cast<double>(again.n) / again.t_eval);
+    madds.push_back(long_double_madd_rate());
+  }
+  const double madd = median(madds);
   const double bound = madd / ops;
-  const double measured = static_cast<double>(r.n) / r.t_eval;
+  const double measured = median(evals);
   std::printf("%zu particles, %.1f neighbours each, 10 unknowns: %.0f multiply-adds per particle (%.0f per neighbour)\n", r.n, nn,
               ops, per_neighbor);
   std::printf("machine: %.4g long double multiply-adds per second (dot products from L1, 4 sums in registers)\n", madd);
