@@ -34,3 +34,9 @@ if(MFV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets for every parser (tests/fuzz, scripts/fuzz.sh); clang only.
+option(MFV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(MFV_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

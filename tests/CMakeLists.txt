@@ -55,6 +55,8 @@ target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:e
 add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)
 
 # The CMake package: install to a temporary prefix, build examples/ against it, run its tests.
+# The examples are built with this build's compiler and flags: an instrumented build
+# (scripts/sanitize.sh) installs instrumented libraries, which only link with the same flags.
 add_test(NAME package_examples COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
+         -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
 set_tests_properties(package_examples PROPERTIES LABELS quick)

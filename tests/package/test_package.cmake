@@ -1,7 +1,7 @@
 # Installs MFVerify into a temporary prefix, builds examples/ as a separate project against it
 # with find_package(MFVerify), and runs that project's tests (mfverify run --plugin on the
 # example plugin, --external on the example programs, the C++ MLS scheme).
-# -DBUILD=<MFVerify build dir> -DWORK=<scratch dir>
+# -DBUILD=<MFVerify build dir> -DWORK=<scratch dir> [-DCXX=<compiler> -DCXX_FLAGS=<flags of that build>]
 file(REMOVE_RECURSE ${WORK})
 set(prefix ${WORK}/prefix)
 function(step what)
@@ -19,8 +19,12 @@ foreach(f bin/mfverify include/mfv/schemes/plugin.h include/mfv/verify/registry.
     message(FATAL_ERROR "the installation lacks ${f}")
   endif()
 endforeach()
+set(same_compiler "")
+if(CXX)
+  list(APPEND same_compiler -DCMAKE_CXX_COMPILER=${CXX} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+endif()
 step("configure examples" ${CMAKE_COMMAND} -S ${prefix}/share/mfverify/examples -B ${WORK}/examples -DCMAKE_PREFIX_PATH=${prefix}
-     -DCMAKE_BUILD_TYPE=Release)
+     -DCMAKE_BUILD_TYPE=Release ${same_compiler})
 step("build examples" ${CMAKE_COMMAND} --build ${WORK}/examples -j2)
 step("test examples" ${CMAKE_CTEST_COMMAND} --test-dir ${WORK}/examples --output-on-failure)
 message(STATUS "${last_output}")

@@ -6,6 +6,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/core/sha256.hpp"
 #include "mfv/verify/references.hpp"
 #include "mfv/verify/results.hpp"
 #include "mfv/verify/runner.hpp"
@@ -201,6 +202,28 @@ BOOST_AUTO_TEST_CASE(references) {
   BOOST_TEST(diff.find("ABOVE tolerance") != std::string::npos);
   BOOST_TEST(mfv::verify::read_reference_file(ref).entries.front().value == original);
   BOOST_TEST(mfv::verify::exit_code(mfv::verify::run_suite(suite, {})) == 0);
+  // The checksum: SHA-256 (FIPS 180-4 vectors) of all lines but the last two; one byte changed
+  // by hand is refused naming the file, and bless rewrites the file with a valid checksum.
+  BOOST_TEST(mfv::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  BOOST_TEST(mfv::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  BOOST_TEST(mfv::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  {
+    const std::string text = mfv::read_file(ref);
+    const auto last_two = text.rfind('\n', text.rfind('\n', text.size() - 2) - 1);
+    BOOST_TEST(text.find(mfv::sha256_hex(text.substr(0, last_two + 1))) == text.size() - 68);
+    std::string edited = text;
+    const auto digit = edited.find("\"value\": \"") + 10;
+    edited[digit] = edited[digit] == '1' ? '2' : '1';
+    mfv::write_file_atomically(ref, edited);
+    const auto hand_edited = mfv::verify::run_suite(suite, {});
+    BOOST_TEST(mfv::verify::exit_code(hand_edited) == 2);
+    BOOST_TEST(hand_edited.checks.back().message.find("ref.json: checksum mismatch") != std::string::npos);
+    const auto reblessed = mfv::verify::bless_references(suite, {}, false);
+    BOOST_TEST(reblessed.find("previous file unreadable") != std::string::npos);
+    BOOST_TEST(mfv::read_file(ref) != edited);
+    BOOST_TEST(mfv::verify::exit_code(mfv::verify::run_suite(suite, {})) == 0);
+  }
   // A corrupt file is an error with its name.
   mfv::write_file_atomically(ref, "{ not json");
   const auto corrupt = mfv::verify::run_suite(suite, {});

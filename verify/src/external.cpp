@@ -192,7 +192,11 @@ ExternalValues parse_external_output(const std::string& text, const std::string&
     const auto st = status_from(cell("status"));
     if (!st) fail(fmt::format("column 'status': '{}' is not ok, singular or ill-conditioned", cell("status")));
     ev.status[i] = *st;
-    if (column.count("cond") && !cell("cond").empty()) {
+    if (column.count("cond") && cell("cond") == "inf") {
+      // `mfverify eval` writes cond inf for a singular particle: its own format must read back.
+      if (*st == SolveStatus::ok) fail("column 'cond': 'inf' with status ok (an infinite condition number is not ok)");
+      ev.cond[i] = std::numeric_limits<S>::infinity();
+    } else if (column.count("cond") && !cell("cond").empty()) {
       const auto c = parse_number<S>(cell("cond"));
       if (!c || std::isnan(*c) || *c < 0) fail(fmt::format("column 'cond': '{}' is not a condition number", cell("cond")));
       ev.cond[i] = std::max(*c, S(1));

@@ -3,11 +3,13 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/core/sha256.hpp"
 #include "mfv/verify/suite.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <string_view>
 #include <vector>
 #include <type_traits>
 
@@ -74,6 +77,32 @@ std::string position_of(const std::string& text, std::size_t byte) {
       line_start = k + 1;
     }
   return "line " + std::to_string(line) + ", column " + std::to_string(byte - line_start + (byte > line_start ? 0 : 1));
+}
+
+/// The checksum member, the file's last (docs/formats.md, "Integrity"): the SHA-256 of every
+/// byte before its line, i.e. of all lines but the last two (`head -n -2 FILE | sha256sum`).
+constexpr std::string_view kChecksumLine = "\n \"sha256\": \"";
+constexpr std::size_t kChecksumDigits = 64;
+
+/// Checks the checksum of a file whose content has been read and validated.
+void verify_checksum(const std::string& text, const nlohmann::json& j, const std::string& path) {
+  const std::string rebless = "re-bless it with `mfverify bless`, or restore it from version control";
+  if (!j.contains("sha256"))
+    throw InputError(path + ": no checksum ('sha256'): reference files are written by mfverify bless, which adds one; " + rebless);
+  const auto& member = j["sha256"];
+  const auto is_hex = [](const std::string& h) {
+    return h.size() == kChecksumDigits && std::all_of(h.begin(), h.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+  };
+  if (!member.is_string() || !is_hex(member.get<std::string>()))
+    throw InputError(path + ": 'sha256' must be 64 lowercase hexadecimal digits, got " + member.dump().substr(0, 80));
+  const std::string stored = member.get<std::string>();
+  const std::string tail = std::string(kChecksumLine) + stored + "\"\n}\n";
+  if (text.size() < tail.size() || text.compare(text.size() - tail.size(), tail.size(), tail) != 0)
+    throw InputError(path + ": the checksum is not the last member where mfverify bless writes it: the file was reformatted or edited by hand; " + rebless);
+  const std::string actual = sha256_hex(std::string_view(text).substr(0, text.size() - tail.size() + 1));
+  if (actual != stored)
+    throw InputError(path + ": checksum mismatch: the content's SHA-256 is " + actual + ", mfverify bless wrote " + stored +
+                     ": the file was edited by hand or corrupted; " + rebless);
 }
 
 }  // namespace
@@ -175,6 +204,9 @@ ReferenceFile read_reference_file(const std::string& path) {
     if (r.status == "ok" && !(r.cond >= 1)) throw InputError(path + ": " + where + ": 'cond' must be at least 1 (or inf), got '" + e["cond"].get<std::string>() + "'");
     f.entries.push_back(r);
   }
+  // Last, so that a malformed file is named by its first defect; a well-formed one whose bytes
+  // differ from what bless wrote (a value edited by hand, a flipped digit) fails here.
+  verify_checksum(text, j, path);
   return f;
 }
 
@@ -204,7 +236,13 @@ void write_reference_file(const std::string& path, const ReferenceFile& f) {
                        {"value", format_roundtrip(e.value)},
                        {"tolerance", format_significant(e.tolerance, 3)},
                        {"cond", format_significant(e.cond, 6)}});
-  write_file_atomically(path, j.dump(1) + "\n");
+  // The checksum goes last, over every byte before its line: written as zeros, then replaced.
+  j["sha256"] = std::string(kChecksumDigits, '0');
+  std::string text = j.dump(1) + "\n";
+  const auto at = text.rfind(kChecksumLine);
+  const auto digits = at + kChecksumLine.size();
+  text.replace(digits, kChecksumDigits, sha256_hex(std::string_view(text).substr(0, at + 1)));
+  write_file_atomically(path, text);
 }
 
 std::string diff_reference_files(const std::optional<ReferenceFile>& old, const ReferenceFile& fresh, const std::string& path) {

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 #include <cfloat>
 #include <filesystem>
 #include <map>
@@ -223,11 +225,25 @@ std::vector<std::string> failed_ids_from_json(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not a results file: " + e.what());
   }
-  if (j.value("format", "") != "mfverify-results-1" || !j.contains("checks"))
+  // Every member type-checked: nlohmann's value() and iteration throw type errors (an internal
+  // error, exit 4) on a "format" that is not a string or "checks" that are not objects.
+  const auto string_member = [](const nlohmann::json& o, const char* key) -> std::optional<std::string> {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
+    return o[key].get<std::string>();
+  };
+  if (string_member(j, "format") != "mfverify-results-1" || !j.contains("checks"))
     throw InputError(path + ": not a results file (written by mfverify run --json)");
+  if (!j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
   std::vector<std::string> ids;
-  for (const auto& c : j["checks"])
-    if (c.value("status", "") != "pass") ids.push_back(c.value("id", ""));
+  std::size_t k = 0;
+  for (const auto& c : j["checks"]) {
+    ++k;
+    const auto id = string_member(c, "id");
+    const auto status = string_member(c, "status");
+    if (!id || !status)
+      throw InputError(path + ": check " + std::to_string(k) + ": expected an object with string members 'id' and 'status'");
+    if (*status != "pass") ids.push_back(*id);
+  }
   return ids;
 }
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <system_error>
+#include <type_traits>
 
 namespace mfv {
 
@@ -49,20 +51,44 @@ std::string format_roundtrip(Scalar value) {
 
 template <typename Scalar>
 std::optional<Scalar> parse_number(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text.front() == '-') return std::nullopt;  // "+-5": one sign at most
+  }
   if (text.empty()) return std::nullopt;
   // from_chars accepts "inf"/"nan" spellings: reject anything that is not a plain decimal.
   const char c0 = text.front();
   if (!(c0 == '-' || c0 == '.' || (c0 >= '0' && c0 <= '9'))) return std::nullopt;
   Scalar value{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  if constexpr (std::is_same_v<Scalar, long double>) {
+    // libstdc++ 12's from_chars(long double) goes through strtold and calls strlen on the
+    // caller's pointer: on a view that is not NUL-terminated it reads past the end (found by
+    // tests/fuzz/fuzz_number: an ASan heap-buffer-overflow). Parse a NUL-terminated copy.
+    char small[64];
+    std::string large;
+    const char* first = small;
+    if (text.size() < sizeof small) {
+      text.copy(small, text.size());
+      small[text.size()] = '\0';
+    } else {
+      large.assign(text);
+      first = large.c_str();
+    }
+    const auto [end, ec] = std::from_chars(first, first + text.size(), value);
+    if (ec != std::errc{} || end != first + text.size()) return std::nullopt;
+  } else {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+  }
   if (!std::isfinite(value)) return std::nullopt;
   return value;
 }
 
 std::optional<long> parse_integer(std::string_view text) {
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text.front() == '-') return std::nullopt;  // "+-5": one sign at most
+  }
   if (text.empty()) return std::nullopt;
   long value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);

@@ -157,6 +157,8 @@ std::string why_not_a_number(std::string_view cell) {
   }
   std::string_view t = cell;
   if (!t.empty() && (t.front() == '+' || t.front() == '-')) t.remove_prefix(1);
+  if (t.size() < cell.size() && !t.empty() && (t.front() == '+' || t.front() == '-'))
+    return " (two signs: at most one leading + or -)";
   if (t.size() > 1 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) return " (hexadecimal is not allowed, only decimal)";
   if (!cell.empty() && (cell.front() == '"' || cell.front() == '\'')) return " (quoted cells are not supported)";
   if (cell.size() > 40) return "";  // the message shows only the first 40 characters

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz) with clang, ASan and UBSan in a separate build
+# directory and runs each, one at a time, in one process on one core (libFuzzer's default
+# in-process mode: no -jobs/-workers forks) (docs/robustness.md, "Fuzzing").
+#
+#   scripts/fuzz.sh [RUNS | SECONDSs] [TARGET...]
+#     RUNS       executions per target (default 10000000), e.g. scripts/fuzz.sh 1000000
+#     SECONDSs   a time budget per target instead, e.g. scripts/fuzz.sh 300s
+#     TARGET     fuzz_number, fuzz_particle_csv, ... (default: all)
+# Environment: BUILD_DIR (default build-fuzz), CXX (default clang++-14), FUZZ_JOBS (parallel
+# builds, default 2), NICE (default 19: fuzzing must not disturb timing runs), MAX_TIME (seconds:
+# also stop a target after that long when RUNS are given, e.g. MAX_TIME=600 scripts/fuzz.sh),
+# FUZZ_NO_BUILD=1 (run the targets already built).
+# Corpora: the seeds (tests/corpus, tests/cli/data, reference/, verify/suites) are copied into
+# BUILD_DIR/corpus/TARGET, which keeps what libFuzzer adds between runs; crash inputs go to
+# BUILD_DIR/crashes/TARGET/. Exit code 1 when any target found a crash, leak or timeout.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+build=${BUILD_DIR:-build-fuzz}
+cxx=${CXX:-clang++-14}
+nice_level=${NICE:-19}
+budget=${1:-10000000}
+shift || true
+all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
+     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json)
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
+case "$budget" in
+  *s) limit=(-max_total_time="${budget%s}" -runs=-1) ;;
+  *)  limit=(-runs="$budget") ;;
+esac
+[ -n "${MAX_TIME:-}" ] && limit+=(-max_total_time="$MAX_TIME")
+
+if [ "${FUZZ_NO_BUILD:-0}" != "1" ]; then
+mkdir -p "$build"
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1"
+nice -n "$nice_level" cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DMFV_FUZZ=ON -DMFV_BUILD_TESTS=OFF \
+  -DMFV_BUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 2; }
+nice -n "$nice_level" cmake --build "$build" -j"${FUZZ_JOBS:-2}" --target "${targets[@]}"
+fi
+
+# Seeds per target: the corpus files of the format it parses.
+seeds() {
+  case "$1" in
+    fuzz_number) printf '%s\n' "$root/tests/fuzz/seeds/number" ;;
+    fuzz_particle_csv) printf '%s\n' "$root"/tests/corpus/csv/*.csv "$root"/tests/cli/data/*.csv ;;
+    fuzz_external_output) printf '%s\n' "$root/tests/fuzz/seeds/external" ;;
+    fuzz_reference_json) printf '%s\n' "$root"/tests/corpus/reference/*.json "$root"/reference/computed/*.json ;;
+    fuzz_suite_toml) printf '%s\n' "$root"/tests/corpus/suite/*.toml "$root"/verify/suites/*.toml "$root"/reference/tolerances.toml ;;
+    fuzz_interface_toml) printf '%s\n' "$root"/tests/corpus/geometry/*.toml "$root"/tests/cli/data/*.toml ;;
+    fuzz_polygon_csv) printf '%s\n' "$root"/tests/corpus/geometry/*.csv ;;
+    fuzz_mesh) printf '%s\n' "$root/tests/fuzz/seeds/mesh" ;;
+    fuzz_published_csv) printf '%s\n' "$root"/reference/published/*.csv ;;
+    fuzz_results_json) printf '%s\n' "$root/tests/fuzz/seeds/results" ;;
+  esac
+}
+
+status=0
+printf '%-22s %12s %10s %8s %s\n' target executions exec/s seconds result
+for t in "${targets[@]}"; do
+  corpus="$build/corpus/$t"
+  crashes="$build/crashes/$t"
+  mkdir -p "$corpus" "$crashes"
+  for s in $(seeds "$t"); do
+    if [ -d "$s" ]; then cp -n "$s"/* "$corpus"/ 2>/dev/null || true
+    elif [ -f "$s" ]; then cp -n "$s" "$corpus/seed-$(basename "$(dirname "$s")")-$(basename "$s")"; fi
+  done
+  log="$build/$t.log"
+  start=$(date +%s.%N)
+  set +e
+  ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
+  UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+    nice -n "$nice_level" "$build/tests/fuzz/$t" "${limit[@]}" -timeout=20 -rss_limit_mb=2048 \
+      -max_len=16384 -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" > "$log" 2>&1
+  rc=$?
+  set -e
+  end=$(date +%s.%N)
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  # crash-, leak-, timeout-, oom- inputs are findings; slow-unit- files only record an input that
+  # took over 10 s of wall time, which is also what a stopped or starved process shows.
+  found=$(find "$crashes" -type f ! -name 'slow-unit-*' | wc -l)
+  result="ok"
+  if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
+    result="FOUND $found input(s) in $crashes (exit $rc; log $log)"
+    status=1
+  fi
+  printf '%-22s %12s %10s %8.0f %s\n' "$t" "${runs:-?}" "${rate:-?}" "$(echo "$end - $start" | bc)" "$result"
+done
+exit $status

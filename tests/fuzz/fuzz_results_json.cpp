@@ -1,0 +1,11 @@
+// libFuzzer target: the results-file reader of `mfverify run --rerun-failed FILE`
+// (verify/src/results.cpp failed_ids_from_json; a path: the input is written to a scratch file).
+#include "fuzz_common.hpp"
+
+#include "mfv/verify/results.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto path = mfv::fuzz::write_scratch("results.json", mfv::fuzz::as_text(data, size));
+  mfv::fuzz::expect_input_error_only([&] { (void)mfv::verify::failed_ids_from_json(path); });
+  return 0;
+}
