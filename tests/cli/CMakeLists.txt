@@ -231,3 +231,22 @@ mfv_cli_case(bench_small EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 
              STDOUT "machine: .*generic +cspm +2 +double +1 +400 .*batch +cspm +2 +double +1 +400 .*generic +rdsph2 +2 +long double +1 +400 ")
 mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, suite")
 mfv_cli_case(bench_bad_precision EXIT 2 ARGS bench --n 400 --repeats 1 --precision quad STDERR "--precision: 'quad' is not double or long-double")
+
+# --- determinism: same bits for 1 and 2 threads and on a second run (tests/cli/determinism.cmake)
+function(mfv_determinism_case name drop setup)
+  list(JOIN ARGN "|" joined)
+  string(REPLACE ";" "|" setup_joined "${setup}")
+  add_test(NAME determinism_${name} COMMAND ${CMAKE_COMMAND} -DMFVERIFY=$<TARGET_FILE:mfverify> "-DARGS=${joined}"
+           -DWORKDIR=${work} -DNAME=determinism_${name} "-DDROP=${drop}" "-DSETUP=${setup_joined}"
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+  set_tests_properties(determinism_${name} PROPERTIES LABELS "quick;cli;determinism")
+endfunction()
+set(lattice3 generate lattice --dim 3 --count 12 --dx 0.1 --perturb 0.02 --seed 7 --field "sin(2*x)*cos(y)+z*z"
+    --out determinism_lattice3.csv)
+foreach(precision long-double double)
+  mfv_determinism_case(eval_rdsph2_3d_${precision} "^$" "${lattice3}" eval --particles determinism_lattice3.csv
+                       --scheme rdsph2 --kernel cubic --h 0.13 --precision ${precision} --out @OUT@)
+  mfv_determinism_case(eval_cspm_3d_${precision} "^$" "${lattice3}" eval --particles determinism_lattice3.csv
+                       --scheme cspm --kernel quintic --h 0.09 --precision ${precision} --out @OUT@)
+endforeach()
+mfv_determinism_case(suite_3d_rdsph2 "\"seconds\"" "" run --filter reproduction/*/*/rdsph2/* --json @OUT@)
