@@ -86,9 +86,8 @@ constexpr std::size_t kChecksumDigits = 64;
 
 /// Checks the checksum of a file whose content has been read and validated.
 void verify_checksum(const std::string& text, const nlohmann::json& j, const std::string& path) {
-  const std::string rebless = "re-bless it with `mfverify bless`, or restore it from version control";
   if (!j.contains("sha256"))
-    throw InputError(path + ": no checksum ('sha256'): reference files are written by mfverify bless, which adds one; " + rebless);
+    throw InputError(path + ": no checksum ('sha256', which mfverify bless writes): the file was not written by bless, or by an older version");
   const auto& member = j["sha256"];
   const auto is_hex = [](const std::string& h) {
     return h.size() == kChecksumDigits && std::all_of(h.begin(), h.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
@@ -98,11 +97,11 @@ void verify_checksum(const std::string& text, const nlohmann::json& j, const std
   const std::string stored = member.get<std::string>();
   const std::string tail = std::string(kChecksumLine) + stored + "\"\n}\n";
   if (text.size() < tail.size() || text.compare(text.size() - tail.size(), tail.size(), tail) != 0)
-    throw InputError(path + ": the checksum is not the last member where mfverify bless writes it: the file was reformatted or edited by hand; " + rebless);
+    throw InputError(path + ": the checksum is not the file's last member, where mfverify bless writes it: the file was reformatted or edited by hand");
   const std::string actual = sha256_hex(std::string_view(text).substr(0, text.size() - tail.size() + 1));
   if (actual != stored)
-    throw InputError(path + ": checksum mismatch: the content's SHA-256 is " + actual + ", mfverify bless wrote " + stored +
-                     ": the file was edited by hand or corrupted; " + rebless);
+    throw InputError(path + ": checksum mismatch (the content's SHA-256 is " + actual + ", bless wrote " + stored +
+                     "): the file was edited by hand or corrupted");
 }
 
 }  // namespace
