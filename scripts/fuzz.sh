@@ -47,7 +47,7 @@ seeds() {
     fuzz_number) printf '%s\n' "$root/tests/fuzz/seeds/number" ;;
     fuzz_particle_csv) printf '%s\n' "$root"/tests/corpus/csv/*.csv "$root"/tests/cli/data/*.csv ;;
     fuzz_external_output) printf '%s\n' "$root/tests/fuzz/seeds/external" ;;
-    fuzz_reference_json) printf '%s\n' "$root"/tests/corpus/reference/*.json "$root"/reference/computed/*.json ;;
+    fuzz_reference_json) printf '%s\n' "$root"/tests/corpus/reference/*.json "$root"/reference/computed/*.json "$root/tests/fuzz/seeds/reference" ;;
     fuzz_suite_toml) printf '%s\n' "$root"/tests/corpus/suite/*.toml "$root"/verify/suites/*.toml "$root"/reference/tolerances.toml ;;
     fuzz_interface_toml) printf '%s\n' "$root"/tests/corpus/geometry/*.toml "$root"/tests/cli/data/*.toml ;;
     fuzz_polygon_csv) printf '%s\n' "$root"/tests/corpus/geometry/*.csv ;;

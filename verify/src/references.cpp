@@ -149,6 +149,12 @@ ReferenceFile read_reference_file(const std::string& path) {
     if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     if (what.rfind("syntax error while parsing value - ", 0) == 0) what = what.substr(35);
     throw InputError(path + ": not valid JSON (at " + position_of(text, e.byte) + "): " + what);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A JSON number beyond double ("particle": 1e99999) is out_of_range.406, not a parse error:
+    // it escaped as an internal error (exit 4). Found by tests/fuzz/fuzz_reference_json.
+    std::string what = e.what();
+    if (const auto bracket = what.find("] "); bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InputError(path + ": not valid JSON: " + what + " (values are decimal strings; a JSON number must fit a double)");
   }
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != kFormat)
     throw InputError(path + ": not a reference file (expected \"format\": \"" + kFormat + "\")");
