@@ -107,6 +107,18 @@ void precheck_sizes(const std::string& path, const std::string& ext) {
     if (need != text.size())
       throw InputError(path + ": mesh: binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(need) +
                        " bytes), the file has " + std::to_string(text.size()) + " bytes");
+    // Each triangle: a normal and 3 vertices (12 little-endian floats), 2 attribute bytes. CGAL
+    // converts the vertices exactly to GMP rationals, and GMP raises SIGFPE on NaN or infinity
+    // (found by tests/fuzz/fuzz_mesh: mfverify died by a signal): refuse them here.
+    for (std::uint32_t t = 0; t < n; ++t)
+      for (int c = 3; c < 12; ++c) {
+        std::uint32_t bits = 0;
+        const std::size_t at = 84 + 50 * static_cast<std::size_t>(t) + 4 * static_cast<std::size_t>(c);
+        for (int b = 3; b >= 0; --b) bits = (bits << 8) | static_cast<unsigned char>(text[at + static_cast<std::size_t>(b)]);
+        if ((bits & 0x7f800000u) == 0x7f800000u)  // exponent all ones: infinity or NaN
+          throw InputError(path + ": mesh: binary STL triangle " + std::to_string(t) + " (0-based), vertex " + std::to_string(c / 3 - 1) +
+                           " (0-based): a coordinate is " + ((bits & 0x007fffffu) ? "NaN" : "infinite") + " (vertices must be finite)");
+      }
     return;
   }
   // OFF: "OFF", then "V F E", V vertex lines, F face lines "k i1 .. ik"; '#' comments.
