@@ -6,9 +6,12 @@ target_link_libraries(mfv_schemes PUBLIC mfv_kernels mfv_neighbors mfv_particles
 # The batch evaluators' candidate loop vectorises only without errno and trap semantics (neither
 # changes a result: no errno is read, no floating-point trap is enabled). MFV_NATIVE adds
 # -march=native for this one file (wider vectors, FMA): built and run on the same machine.
+# EIGEN_MAX_STATIC_ALIGN_BYTES=16 keeps Eigen's fixed-size types laid out as in every other
+# translation unit (with AVX, Eigen would align them to 32 or 64 bytes: classes holding them,
+# like CellGrid, would then differ between files - an ODR violation that crashed a test).
 option(MFV_NATIVE "Compile the batch evaluators for the build machine (-march=native)" ON)
 set(mfv_batch_flags -O3 -fno-math-errno -fno-trapping-math)
-set(mfv_batch_native -march=native)
+set(mfv_batch_native -march=native -DEIGEN_MAX_STATIC_ALIGN_BYTES=16)
 if(MFV_NATIVE)
   list(APPEND mfv_batch_flags ${mfv_batch_native})
 endif()

@@ -73,7 +73,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   }
   dense_ = n_cells <= 4.0L * static_cast<long double>(n) + 64;
   if (dense_) {
-    // Counting sort by linear cell index (stable: ascending index within a cell).
+    // Counting sort by linear cell index.
     const auto total = static_cast<std::size_t>(n_cells);
     start_.assign(total + 1, 0);
     fill_.resize(total);
@@ -84,10 +84,24 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     std::partial_sum(start_.begin(), start_.end(), start_.begin());
     std::copy(start_.begin(), start_.end() - 1, fill_.begin());
     for (std::size_t i = 0; i < n; ++i) order_[fill_[linear(cells_[i])]++] = static_cast<Index>(i);
+    // Inside each cell by x, then index: every row of cells is then sorted by x.
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < total; ++c) {
+      Index* first = order_.data() + start_[c];
+      const std::size_t m = start_[c + 1] - start_[c];
+      for (std::size_t a = 1; a < m; ++a) {
+        const Index v = first[a];
+        std::size_t b = a;
+        for (; b > 0 && x_less(points, v, first[b - 1]); --b) first[b] = first[b - 1];
+        first[b] = v;
+      }
+    }
     return;
   }
   std::iota(order_.begin(), order_.end(), Index{0});
-  std::stable_sort(order_.begin(), order_.end(), [&](Index a, Index b) { return key_less(cells_[a], cells_[b]); });
+  std::sort(order_.begin(), order_.end(), [&](Index a, Index b) {
+    return cells_[a] != cells_[b] ? key_less(cells_[a], cells_[b]) : x_less(points, a, b);
+  });
   for (std::size_t k = 0; k < n; ++k) {
     const Cell& c = cells_[order_[k]];
     if (keys_.empty() || keys_.back() != c) {

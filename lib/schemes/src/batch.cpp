@@ -266,7 +266,6 @@ template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
   constexpr int L = lanes<S>;
-  const std::size_t n = grid.size();
   const std::size_t n_out = ev.outputs.size();
   const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
   const S w_scale = normalisation / std::pow(h, Dim);
@@ -283,18 +282,43 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
   const auto order = grid.order();
   const S nan = std::numeric_limits<S>::quiet_NaN();
   const int n_threads = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 512) num_threads(n_threads)
-  for (std::size_t p = 0; p < n; ++p) {
+  // Targets row by row (a row of cells: all x at one y, z), in ascending x; the candidates in
+  // each adjacent row are the window |x_j - x_i| < W of that row (W: the radius plus a slack
+  // covering the rounding of the comparison), found by two pointers that only move forward.
+  const auto& rows = grid.rows();
+  const double* xw = grid.x_window();
+  const double window = grid.window_radius();
+  const auto n_rows = static_cast<long>(rows.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
+  for (long rr = 0; rr < n_rows; ++rr) {
+   const auto& row = rows[static_cast<std::size_t>(rr)];
+   constexpr int max_rows = Dim == 1 ? 1 : Dim == 2 ? 3 : 9;
+   std::size_t lo[max_rows] = {}, hi[max_rows] = {}, end_of[max_rows] = {};
+   int n_cand = 0;
+   const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
+   for (long long dz = z0; dz <= -z0; ++dz)
+     for (long long dy = y0; dy <= -y0; ++dy) {
+       const auto [b, e] = grid.cells().row(row.y + dy, row.z + dz);
+       if (b >= e) continue;
+       lo[n_cand] = hi[n_cand] = b;
+       end_of[n_cand++] = e;
+     }
+   for (std::size_t p = row.begin; p < row.end; ++p) {
     S xi[Dim];
     double xid[Dim] = {};
     for (int a = 0; a < Dim; ++a) {
       xi[a] = x[a][p];
       if constexpr (L == 1) xid[a] = xd[a][p];
     }
+    const double left = xw[p] - window, right = xw[p] + window;
     Sums<Dim, S, L> acc;
-    grid.cells().for_each_adjacent_row(grid.cell_at(p), [&](std::size_t b, std::size_t e) {
-      accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, b, e, xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
-    });
+    for (int k = 0; k < n_cand; ++k) {
+      while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
+      if (hi[k] < lo[k]) hi[k] = lo[k];
+      while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
+      if (lo[k] < hi[k])
+        accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
+    }
     Totals<Dim, S> t = total(acc);
     if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
       for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
@@ -337,6 +361,7 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
     if (d.status != SolveStatus::ok)
       for (std::size_t c = 0; c < n_out; ++c) out[c] = nan;
     ev.diagnostics[i] = d;
+   }
   }
 }
 
@@ -384,9 +409,27 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
     }
   }
   // The prefilter's slack covers the rounding of (x - lo) to double (2^-53 of the box each).
-  double box = 0;
-  for (int a = 0; a < Dim; ++a) box = std::max(box, static_cast<double>(hi[a] - lo[a]));
+  double box = 0, extent = 0;
+  for (int a = 0; a < Dim; ++a) {
+    box = std::max(box, static_cast<double>(hi[a] - lo[a]));
+    extent = std::max({extent, std::abs(static_cast<double>(hi[a])), std::abs(static_cast<double>(lo[a]))});
+  }
   prefilter_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (box + static_cast<double>(radius_));
+  // The x window compares doubles: the shifted copy in long double, x itself in double (whose
+  // comparison rounds on the scale of |x|).
+  if constexpr (std::is_same_v<Scalar, double>)
+    window_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (extent + static_cast<double>(radius_));
+  else
+    window_radius_ = prefilter_radius_;
+  // The rows of cells that hold particles: consecutive in cell order.
+  rows_.clear();
+  for (std::size_t p = 0; p < n; ++p) {
+    const auto& c = grid_.cell(order[p]);
+    if (rows_.empty() || rows_.back().y != c[1] || rows_.back().z != c[2]) {
+      if (!rows_.empty()) rows_.back().end = p;
+      rows_.push_back(Row{p, n, c[1], c[2]});
+    }
+  }
   volume_.resize(padded);
   side_.resize(padded);
 #pragma omp parallel for schedule(static)

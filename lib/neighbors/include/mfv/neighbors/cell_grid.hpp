@@ -2,12 +2,13 @@
 // evaluators.
 //
 // Cells have an edge of at least the search radius, so every neighbour of a particle lies in
-// the 3^Dim cells around its own. Particles are put in cell order (x fastest, then y, then z;
-// ascending particle index inside a cell, a stable counting sort), which is a spatial sort: the
-// cells c + (-1..1, dy, dz) of one row are consecutive in that order, so the candidates of a
-// particle are 3^(Dim-1) contiguous ranges. Dense sets index the cells directly; sparse sets
-// (more than a few cells per particle in the bounding box) keep the occupied cells sorted and
-// find a row by binary search. Everything is deterministic: no hashing, no thread dependence.
+// the 3^Dim cells around its own. Particles are put in cell order (x fastest, then y, then z; by
+// x, then index, inside a cell), which is a spatial sort: the cells c + (-1..1, dy, dz) of one
+// row are consecutive in that order, so the candidates of a particle are 3^(Dim-1) contiguous
+// ranges, and every whole row of cells (all x at one y, z) is one range sorted by x. Dense sets
+// index the cells directly; sparse sets (more than a few cells per particle in the bounding box)
+// keep the occupied cells sorted and find a row by binary search. Everything is deterministic:
+// no hashing, no thread dependence.
 #pragma once
 
 #include "mfv/core/types.hpp"
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace mfv {
@@ -46,6 +48,23 @@ class CellGrid {
                                keys_.capacity() * sizeof(Cell));
   }
 
+  /// Number of cells along axis a (1 beyond Dim).
+  long long extent(int a) const { return extent_[static_cast<std::size_t>(a)]; }
+
+  /// Positions [begin, end) into order() of the whole row of cells at (y, z), sorted by x
+  /// (empty when out of range or unoccupied).
+  std::pair<std::size_t, std::size_t> row(long long y, long long z) const {
+    if (y < 0 || y >= extent_[1] || z < 0 || z >= extent_[2]) return {0, 0};
+    if (dense_) {
+      const auto first = static_cast<std::size_t>((z * extent_[1] + y) * extent_[0]);
+      return {start_[first], start_[first + static_cast<std::size_t>(extent_[0])]};
+    }
+    const Cell lo_key{0, y, z}, hi_key{extent_[0], y, z};
+    const auto first = std::lower_bound(keys_.begin(), keys_.end(), lo_key, key_less);
+    const auto last = std::lower_bound(first, keys_.end(), hi_key, key_less);
+    return {start_[static_cast<std::size_t>(first - keys_.begin())], start_[static_cast<std::size_t>(last - keys_.begin())]};
+  }
+
   /// Calls f(begin, end) for the rows of cells adjacent to c (c's own row included): positions
   /// [begin, end) into order() of the particles in cells c + (-1..1, dy, dz), rows in ascending
   /// (dz, dy). Empty rows are skipped.
@@ -74,6 +93,9 @@ class CellGrid {
   }
 
  private:
+  static bool x_less(std::span<const Vec<Dim, Scalar>> points, Index a, Index b) {
+    return points[a][0] != points[b][0] ? points[a][0] < points[b][0] : a < b;
+  }
   /// (z, y, x) lexicographic: the cell order.
   static bool key_less(const Cell& a, const Cell& b) {
     if (a[2] != b[2]) return a[2] < b[2];

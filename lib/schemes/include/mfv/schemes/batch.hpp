@@ -59,6 +59,19 @@ class BatchGrid {
   const std::vector<double>& x_double(int a) const { return xd_[static_cast<std::size_t>(a)]; }
   /// Radius of the double prefilter: the search radius plus a slack covering its rounding.
   double prefilter_radius() const { return prefilter_radius_; }
+  /// A row of cells holding particles: sorted positions [begin, end) at (y, z), sorted by x.
+  struct Row {
+    std::size_t begin, end;
+    long long y, z;
+  };
+  const std::vector<Row>& rows() const { return rows_; }
+  /// The x coordinates the candidate windows compare (double; shifted in long double) and the
+  /// window's half width: the radius plus a slack covering the comparison's rounding.
+  const double* x_window() const {
+    if constexpr (std::is_same_v<Scalar, double>) return x_[0].data();
+    else return xd_[0].data();
+  }
+  double window_radius() const { return window_radius_; }
   const std::vector<Scalar>& volume() const { return volume_; }
   const std::vector<int>& side() const { return side_; }
   /// Cell of the particle at sorted position p.
@@ -68,7 +81,8 @@ class BatchGrid {
   void copy(const ParticleSet<Dim, Scalar>& particles);
 
   Scalar radius_;
-  double prefilter_radius_ = 0;
+  double prefilter_radius_ = 0, window_radius_ = 0;
+  std::vector<Row> rows_;
   CellGrid<Dim, Scalar> grid_;
   std::array<std::vector<Scalar>, Dim> x_;
   std::array<std::vector<double>, Dim> xd_;
