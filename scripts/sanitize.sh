@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds MFVerify and its tests with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
-# quick test tier (ctest -LE full) under them; .ci/run calls it after ./scripts/test.sh
+# quick test tier (ctest -LE full) under them; meant for .ci/run after ./scripts/test.sh, once its
+# wall time is measured
 # (docs/robustness.md, "Sanitizers"). Any sanitizer report fails the test that produced it:
 # every error is fatal (-fno-sanitize-recover=all) and leaks are detected (LeakSanitizer).
 # Environment: BUILD_DIR (default build-asan), CXX (default g++), JOBS (default nproc),
