@@ -164,7 +164,7 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
           sum += d[a][l] * d[a][l];
         }
         r2[l] = sum;
-        hits += (p < end) & (sum < r2_max) ? 1 : 0;
+        hits += ((p < end) & (sum < r2_max)) ? 1 : 0;  // & not &&: no branch in the lanes
       }
       if (hits == 0) continue;
 #pragma omp simd
@@ -182,7 +182,7 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
         acc.s0[l] += vw;
         acc.s1[l] += vw * f[p];
         acc.count[l] += in ? S(1) : S(0);
-        acc.same[l] += in & (side[p] == si) ? S(1) : S(0);
+        acc.same[l] += (in & (side[p] == si)) ? S(1) : S(0);
         int e = 0;
 #pragma GCC unroll 3
         for (int a = 0; a < Dim; ++a) {
