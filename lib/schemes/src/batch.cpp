@@ -291,77 +291,77 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
   const auto n_rows = static_cast<long>(rows.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
   for (long rr = 0; rr < n_rows; ++rr) {
-   const auto& row = rows[static_cast<std::size_t>(rr)];
-   constexpr int max_rows = Dim == 1 ? 1 : Dim == 2 ? 3 : 9;
-   std::size_t lo[max_rows] = {}, hi[max_rows] = {}, end_of[max_rows] = {};
-   int n_cand = 0;
-   const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
-   for (long long dz = z0; dz <= -z0; ++dz)
-     for (long long dy = y0; dy <= -y0; ++dy) {
-       const auto [b, e] = grid.cells().row(row.y + dy, row.z + dz);
-       if (b >= e) continue;
-       lo[n_cand] = hi[n_cand] = b;
-       end_of[n_cand++] = e;
-     }
-   for (std::size_t p = row.begin; p < row.end; ++p) {
-    S xi[Dim];
-    double xid[Dim] = {};
-    for (int a = 0; a < Dim; ++a) {
-      xi[a] = x[a][p];
-      if constexpr (L == 1) xid[a] = xd[a][p];
-    }
-    const double left = xw[p] - window, right = xw[p] + window;
-    Sums<Dim, S, L> acc;
-    for (int k = 0; k < n_cand; ++k) {
-      while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
-      if (hi[k] < lo[k]) hi[k] = lo[k];
-      while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
-      if (lo[k] < hi[k])
-        accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
-    }
-    Totals<Dim, S> t = total(acc);
-    if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
-      for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
-      for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
-    }
-    const std::size_t i = order[p];
-    S* out = ev.values.data() + i * n_out;
-    Diagnostics<S> d;
-    d.n_neighbors = t.count;
-    d.n_same_side = t.same;
-    bool singular = false;
-    if constexpr (K == Kind::sph) {
-      out[0] = t.s1 * w_scale;
-      for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
-    } else {
-      // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
-      d.n_unknowns = 1;
-      d.n_used = t.count;
-      if (t.s0 != S(0) && std::isfinite(t.s0)) {
-        d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
-        out[0] = t.s1 / t.s0;
+    const auto& row = rows[static_cast<std::size_t>(rr)];
+    constexpr int max_rows = Dim == 1 ? 1 : Dim == 2 ? 3 : 9;
+    std::size_t lo[max_rows] = {}, hi[max_rows] = {}, end_of[max_rows] = {};
+    int n_cand = 0;
+    const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
+    for (long long dz = z0; dz <= -z0; ++dz)
+      for (long long dy = y0; dy <= -y0; ++dy) {
+        const auto [b, e] = grid.cells().row(row.y + dy, row.z + dz);
+        if (b >= e) continue;
+        lo[n_cand] = hi[n_cand] = b;
+        end_of[n_cand++] = e;
+      }
+    for (std::size_t p = row.begin; p < row.end; ++p) {
+      S xi[Dim];
+      double xid[Dim] = {};
+      for (int a = 0; a < Dim; ++a) {
+        xi[a] = x[a][p];
+        if constexpr (L == 1) xid[a] = xd[a][p];
+      }
+      const double left = xw[p] - window, right = xw[p] + window;
+      Sums<Dim, S, L> acc;
+      for (int k = 0; k < n_cand; ++k) {
+        while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
+        if (hi[k] < lo[k]) hi[k] = lo[k];
+        while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
+        if (lo[k] < hi[k])
+          accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
+      }
+      Totals<Dim, S> t = total(acc);
+      if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
+        for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
+        for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
+      }
+      const std::size_t i = order[p];
+      S* out = ev.values.data() + i * n_out;
+      Diagnostics<S> d;
+      d.n_neighbors = t.count;
+      d.n_same_side = t.same;
+      bool singular = false;
+      if constexpr (K == Kind::sph) {
+        out[0] = t.s1 * w_scale;
+        for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
       } else {
-        singular = true;
-        d.cond = std::numeric_limits<S>::infinity();
+        // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
+        d.n_unknowns = 1;
+        d.n_used = t.count;
+        if (t.s0 != S(0) && std::isfinite(t.s0)) {
+          d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
+          out[0] = t.s1 / t.s0;
+        } else {
+          singular = true;
+          d.cond = std::numeric_limits<S>::infinity();
+        }
+        if constexpr (K == Kind::cspm) {
+          d.n_unknowns = Dim;
+          S y[Dim];
+          const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
+          if (!std::isfinite(cond)) singular = true;
+          else
+            for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
+          d.cond = std::max(d.cond, cond);
+        }
       }
-      if constexpr (K == Kind::cspm) {
-        d.n_unknowns = Dim;
-        S y[Dim];
-        const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
-        if (!std::isfinite(cond)) singular = true;
-        else
-          for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
-        d.cond = std::max(d.cond, cond);
-      }
+      d.status = classify(singular, d.cond, cond_max);
+      bool finite = true;
+      for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
+      if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+      if (d.status != SolveStatus::ok)
+        for (std::size_t c = 0; c < n_out; ++c) out[c] = nan;
+      ev.diagnostics[i] = d;
     }
-    d.status = classify(singular, d.cond, cond_max);
-    bool finite = true;
-    for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
-    if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
-    if (d.status != SolveStatus::ok)
-      for (std::size_t c = 0; c < n_out; ++c) out[c] = nan;
-    ev.diagnostics[i] = d;
-   }
   }
 }
 

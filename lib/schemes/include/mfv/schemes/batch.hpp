@@ -6,11 +6,12 @@
 // so they are evaluated here without stencils, without virtual calls and without allocation
 // per particle: the particles are put in cell order once (BatchGrid, the spatial sort and the
 // neighbour structure in one), copied into structure-of-arrays form, and each particle's
-// candidates are the 3^(Dim-1) contiguous rows of adjacent cells, filtered by the same strict
+// candidates are, in each of the 3^(Dim-1) adjacent rows of cells (sorted by x), the window
+// |x_j - x_i| < radius + slack, filtered by the same strict
 // test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in fixed
 // lanes that the compiler vectorises; each lane keeps its own partial sums, added in a fixed
 // order at the end, so a particle's result depends only on the input, never on the thread
-// count or the schedule (OpenMP over particles).
+// count or the schedule (OpenMP over rows of cells).
 //
 // The operators are the ones of mfv/schemes/scheme.hpp (same outputs, same diagnostics); only
 // the order of the sums differs, so the values agree with evaluate() to round-off (tested in
@@ -74,8 +75,6 @@ class BatchGrid {
   double window_radius() const { return window_radius_; }
   const std::vector<Scalar>& volume() const { return volume_; }
   const std::vector<int>& side() const { return side_; }
-  /// Cell of the particle at sorted position p.
-  const typename CellGrid<Dim, Scalar>::Cell& cell_at(std::size_t p) const { return grid_.cell(grid_.order()[p]); }
 
  private:
   void copy(const ParticleSet<Dim, Scalar>& particles);
