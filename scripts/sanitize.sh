@@ -14,11 +14,12 @@ jobs=${JOBS:-$(nproc)}
 n=${NICE:-0}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 start=$(date +%s)
-# -O1: ASan's recommended level (fast enough, precise stacks). MFV_WERROR stays off: the normal
+# -O1: ASan's recommended level (fast enough, precise stacks); -g1: line tables only, enough for
+# file:line in every report and much cheaper to compile than -g (CGAL). MFV_WERROR stays off: the normal
 # build holds the warnings line; optimiser warnings that only instrumented code shows are not
 # defects. Benchmarks are not built (their timings mean nothing under ASan).
 nice -n "$n" cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="${CXX:-g++}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DMFV_BUILD_BENCHMARKS=OFF -DMFV_FULL_TESTS=OFF
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMFV_BUILD_BENCHMARKS=OFF -DMFV_FULL_TESTS=OFF
 nice -n "$n" cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 # The options every instrumented process gets (mfverify, the tests, the example programs and
