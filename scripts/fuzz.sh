@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz) with clang, ASan and UBSan in a separate build
 # directory and runs each, one at a time, in one process on one core (libFuzzer's default
-# in-process mode: no -jobs/-workers forks) (docs/robustness.md, "Fuzzing").
+# in-process mode: no -jobs/-workers forks; PARALLEL=2 runs two targets at once) (docs/robustness.md,
+# "Fuzzing").
 #
 #   scripts/fuzz.sh [RUNS | SECONDSs] [TARGET...]
 #     RUNS       executions per target (default 10000000), e.g. scripts/fuzz.sh 1000000
@@ -10,7 +11,11 @@
 # Environment: BUILD_DIR (default build-fuzz), CXX (default clang++-14), FUZZ_JOBS (parallel
 # builds, default 2), NICE (default 19: fuzzing must not disturb timing runs), MAX_TIME (seconds:
 # also stop a target after that long when RUNS are given, e.g. MAX_TIME=600 scripts/fuzz.sh),
-# FUZZ_NO_BUILD=1 (run the targets already built).
+# FUZZ_NO_BUILD=1 (run the targets already built), PARALLEL (targets run at once, default 1;
+# each is still one single-threaded libFuzzer process), MAX_LEN (largest input, default 4096:
+# libFuzzer's own default; longer inputs slow every target down 2-3x and add little for these
+# line- and token-structured formats), FUZZ_TMPDIR (scratch files of the targets that read a path,
+# default /dev/shm: on ext4 the per-input write and fsync cost 3-4x the parse itself).
 # Corpora: the seeds (tests/corpus, tests/cli/data, reference/, verify/suites) are copied into
 # BUILD_DIR/corpus/TARGET, which keeps what libFuzzer adds between runs; crash inputs go to
 # BUILD_DIR/crashes/TARGET/. Exit code 1 when any target found a crash, leak or timeout.
@@ -57,9 +62,14 @@ seeds() {
   esac
 }
 
-status=0
-printf '%-22s %12s %10s %8s %s\n' target executions exec/s seconds result
-for t in "${targets[@]}"; do
+scratch=${FUZZ_TMPDIR:-/dev/shm}
+[ -d "$scratch" ] && [ -w "$scratch" ] || scratch=${TMPDIR:-/tmp}
+max_len=${MAX_LEN:-4096}
+parallel=${PARALLEL:-1}
+
+# run_target T: fuzzes T and writes its row of the table to BUILD_DIR/T.row.
+run_target() {
+  local t=$1
   corpus="$build/corpus/$t"
   crashes="$build/crashes/$t"
   mkdir -p "$corpus" "$crashes"
@@ -70,10 +80,11 @@ for t in "${targets[@]}"; do
   log="$build/$t.log"
   start=$(date +%s.%N)
   set +e
+  TMPDIR=$scratch \
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
     nice -n "$nice_level" "$build/tests/fuzz/$t" "${limit[@]}" -timeout=20 -rss_limit_mb=2048 \
-      -max_len=16384 -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" > "$log" 2>&1
+      -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" > "$log" 2>&1
   rc=$?
   set -e
   end=$(date +%s.%N)
@@ -85,8 +96,21 @@ for t in "${targets[@]}"; do
   result="ok"
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
     result="FOUND $found input(s) in $crashes (exit $rc; log $log)"
-    status=1
   fi
-  printf '%-22s %12s %10s %8.0f %s\n' "$t" "${runs:-?}" "${rate:-?}" "$(echo "$end - $start" | bc)" "$result"
+  printf '%-22s %12s %10s %8.0f %s\n' "$t" "${runs:-?}" "${rate:-?}" "$(echo "$end - $start" | bc)" "$result" \
+    > "$build/$t.row"
+}
+
+for t in "${targets[@]}"; do
+  rm -f "$build/$t.row"
+  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+  run_target "$t" &
+done
+wait
+status=0
+printf '%-22s %12s %10s %8s %s\n' target executions exec/s seconds result
+for t in "${targets[@]}"; do
+  if [ -f "$build/$t.row" ]; then cat "$build/$t.row"; else echo "$t: no result"; status=1; fi
+  grep -q ' ok$' "$build/$t.row" 2>/dev/null || status=1
 done
 exit $status
