@@ -8,6 +8,7 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/Simple_cartesian.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -190,18 +191,28 @@ std::unique_ptr<Interface<3>> load_mesh(const std::string& path) {
   if (ext != ".off" && ext != ".OFF" && ext != ".stl" && ext != ".STL")
     throw InputError(path + ": mesh: expected an OFF (.off) or STL (.stl) file");
   precheck_sizes(path, ext);
-  std::vector<P3> points;
+  // CGAL reads into double points first and the exact points are made here, after the finiteness
+  // check: reading straight into the exact kernel converts every coordinate to a GMP rational as
+  // it is read, and GMP raises SIGFPE on NaN or infinity. An STL that starts with "solid" but is
+  // not valid ASCII is re-read by CGAL as binary (IO/STL.h), so no byte-level precheck can rule
+  // that out (tests/fuzz/fuzz_mesh found it: "solid t" and NaN floats killed mfverify).
+  std::vector<CGAL::Simple_cartesian<double>::Point_3> raw;
   std::vector<std::vector<std::size_t>> faces;
   bool ok = false;
   try {
-    ok = CGAL::IO::read_polygon_soup(path, points, faces, CGAL::parameters::verbose(false));
+    ok = CGAL::IO::read_polygon_soup(path, raw, faces, CGAL::parameters::verbose(false));
   } catch (const std::exception&) {
     ok = false;
   }
-  if (!ok || points.empty() || faces.empty()) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
-  for (const auto& p : points)
-    if (!std::isfinite(CGAL::to_double(p.x())) || !std::isfinite(CGAL::to_double(p.y())) || !std::isfinite(CGAL::to_double(p.z())))
-      throw InputError(path + ": mesh: a vertex is not finite");
+  if (!ok || raw.empty() || faces.empty()) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
+  std::vector<P3> points;
+  points.reserve(raw.size());
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    const auto& p = raw[k];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw InputError(path + ": mesh: vertex " + std::to_string(k) + " (0-based, in reading order) is not finite");
+    points.emplace_back(p.x(), p.y(), p.z());  // exact: every double is a rational
+  }
   // Merge duplicate points (STL stores every triangle's corners separately).
   std::map<P3, std::size_t> index;
   std::vector<P3> unique;
