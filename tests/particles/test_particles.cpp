@@ -75,6 +75,14 @@ BOOST_AUTO_TEST_CASE(full_precision_and_round_trip) {
     BOOST_TEST(*mfv::parse_number<LD>(mfv::format_roundtrip(v)) == v);
   BOOST_TEST(mfv::format_roundtrip(231.0L) == "231");
   BOOST_TEST(mfv::format_roundtrip(0.1L) == "0.1");
+  // Integers with trailing zeros in full, not "1e+02"; an exponent only beyond the scalar's digits.
+  BOOST_TEST(mfv::format_roundtrip(100.0L) == "100");
+  BOOST_TEST(mfv::format_roundtrip(-2500.0) == "-2500");
+  BOOST_TEST(mfv::format_roundtrip(1e20L) == "100000000000000000000");
+  BOOST_TEST(mfv::format_roundtrip(1e21L) == "1e+21");
+  BOOST_TEST(mfv::format_roundtrip(1e17) == "1e+17");
+  for (const LD v : {100.0L, 2500.0L, 1e20L, 1e21L, 120.5L})
+    BOOST_TEST(*mfv::parse_number<LD>(mfv::format_roundtrip(v)) == v);
 }
 
 // Every malformed input names the file, the line and (where there is one) the column.

@@ -1,7 +1,9 @@
 #include "mfv/core/format.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -46,7 +48,15 @@ std::string format_roundtrip(Scalar value) {
     else
       lo = mid + 1;
   }
-  return printf_g(value, lo);
+  // %g switches to an exponent when the exponent reaches the precision ("1e+02" for 100 at one
+  // digit): print such a value in full while the digits before the point fit the scalar's
+  // round-trip digits (100, 2500), which only adds correctly rounded digits.
+  std::string text = printf_g(value, lo);
+  if (const auto e = text.find("e+"); e != std::string::npos) {
+    const int exponent = std::atoi(text.c_str() + e + 2);
+    if (exponent < std::numeric_limits<Scalar>::max_digits10) text = printf_g(value, std::max(lo, exponent + 1));
+  }
+  return text;
 }
 
 template <typename Scalar>
