@@ -60,6 +60,22 @@ mfv_cli_case(eval_singular_stdout EXIT 3 DEPENDS table1
 mfv_cli_case(eval_ill_conditioned EXIT 3 DEPENDS table1
              ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 1.5 --targets 10 --cond-max 10
              STDOUT "\n10,,,,5,3,163\\.778,ill-conditioned\n" STDERR "condition number 164 above the threshold")
+# --- the opt-in lower-order fallback: counted in its own column and on standard error
+mfv_cli_case(eval_fallback EXIT 0 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 0.6 --targets 8,9,10 --fallback lower-order --digits 7
+             STDOUT "^index,value,d_x,d_xx,n_neighbors,n_same_side,cond,status,fallback\n8,9,1,0,3,3,10\\.8667,ok,\n9,10,1,,3,2,8\\.06091,ok,rdsph1\n10,231,33,,3,2,8\\.06091,ok,rdsph1\n$"
+             STDERR "2 of 3 particles evaluated by a lower-order fallback \\(rdsph2 is singular or ill-conditioned there\\):\nparticle 9: singular \\(2 particles in the neighbour subset for 3 unknowns\\); rdsph1, cond 8\\.06\n.*fallbacks used: rdsph1 2\n$")
+mfv_cli_case(eval_fallback_fails_too EXIT 3 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 0.6 --targets 9,10 --fallback lower-order --cond-max 5
+             STDOUT "\n9,,,,3,2,inf,singular,\n10,,,,3,2,inf,singular,\n$"
+             STDERR "2 of 2 particles not evaluated \\(no value printed\\):\nparticle 9: singular \\(2 particles in the neighbour subset for 3 unknowns\\)")
+mfv_cli_case(eval_fallback_refused EXIT 2 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme cspm --kernel cubic --h 0.6 --fallback lower-order --out refused.csv
+             NO_FILE ${work}/refused.csv
+             STDERR "option --fallback: lower-order fallback: scheme 'cspm' has none")
+mfv_cli_case(eval_fallback_unknown EXIT 2 DEPENDS table1
+             ARGS eval --particles table1.csv --scheme rdsph2 --kernel cubic --h 0.6 --fallback pinv
+             STDERR "option --fallback: expected none or lower-order, got 'pinv'")
 
 # --- bad input: exit 2, message naming file, line and column; no output file left behind
 foreach(case

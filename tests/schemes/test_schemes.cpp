@@ -126,6 +126,69 @@ BOOST_AUTO_TEST_CASE(singular_configuration_is_reported) {
   BOOST_TEST(std::isnan(strict.value(0, 1)));
 }
 
+// The lower-order fallback (opt-in): only where the scheme fails, the values are exactly those of
+// the lower-order scheme run on its own (same bits), the higher derivatives stay NaN, what the
+// requested scheme reported is kept, and every fallback is counted.
+BOOST_AUTO_TEST_CASE(lower_order_fallback) {
+  auto set = mfv::seed::fig4<LD>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), true);
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const auto eval = [&](const std::string& scheme, mfv::Fallback fb, LD cond_max) {
+    mfv::EvaluationRequest req;
+    req.fallback = fb;
+    return mfv::evaluate(*mfv::make_scheme<1, LD>(scheme), set, kernel, 0.6L, req, cond_max);
+  };
+  const LD cmax = mfv::default_cond_max<LD>();
+  const auto plain = eval("rdsph2", mfv::Fallback::none, cmax);
+  const auto with = eval("rdsph2", mfv::Fallback::lower_order, cmax);
+  const auto first = eval("rdsph1", mfv::Fallback::none, cmax);
+  BOOST_TEST(plain.n_not_ok() > 0u);  // the configuration must exercise the fallback
+  BOOST_TEST(with.fallback_schemes == std::vector<std::string>{"rdsph1"});
+  BOOST_TEST(with.fallback_outputs == std::vector<std::size_t>{2});
+  std::size_t fell_back = 0;
+  for (std::size_t t = 0; t < set.size(); ++t) {
+    const auto& d = with.diagnostics[t];
+    const bool failed = plain.diagnostics[t].status != mfv::SolveStatus::ok;
+    BOOST_TEST(with.primary[t].status == plain.diagnostics[t].status);
+    if (!failed) {
+      BOOST_TEST(d.fallback == 0);
+      for (std::size_t c = 0; c < 3; ++c) BOOST_TEST(with.value(t, c) == plain.value(t, c));
+      continue;
+    }
+    BOOST_TEST_CONTEXT("particle " << t) {
+      BOOST_TEST(first.diagnostics[t].status == mfv::SolveStatus::ok);  // rdsph1 needs 2 same-side particles
+      BOOST_TEST(d.fallback == 1);
+      BOOST_TEST(d.status == mfv::SolveStatus::ok);
+      BOOST_TEST(d.cond == first.diagnostics[t].cond);
+      BOOST_TEST(d.n_unknowns == first.diagnostics[t].n_unknowns);
+      for (std::size_t c = 0; c < 2; ++c) BOOST_TEST(with.value(t, c) == first.value(t, c));
+      BOOST_TEST(std::isnan(with.value(t, 2)));  // d_xx: rdsph1 does not estimate it
+    }
+    ++fell_back;
+  }
+  BOOST_TEST(fell_back == plain.n_not_ok());
+  BOOST_TEST(with.n_fallback() == fell_back);
+  BOOST_TEST(with.n_not_ok() == 0u);
+  // A fallback that fails too leaves the particle without values, with the requested scheme's
+  // diagnostics (cond_max 1.5 is below every cond here).
+  const auto strict = eval("rdsph2", mfv::Fallback::lower_order, 1.5L);
+  BOOST_TEST(strict.n_not_ok() > 0u);
+  for (std::size_t t = 0; t < set.size(); ++t)
+    if (strict.diagnostics[t].status != mfv::SolveStatus::ok) {
+      BOOST_TEST(strict.diagnostics[t].fallback == 0);
+      BOOST_TEST(strict.diagnostics[t].cond == strict.primary[t].cond);
+      BOOST_TEST(std::isnan(strict.value(t, 0)));
+    }
+  // rsph3 walks the whole chain; schemes without a lower order refuse the request.
+  const auto chain = mfv::lower_order_chain<1, LD>("rsph3");
+  BOOST_TEST(chain.size() == 2u);
+  BOOST_TEST(chain.back()->name() == "rsph1");
+  const auto chain_of = [](const std::string& s) { return mfv::lower_order_chain<1, LD>(s); };
+  for (const std::string s : {"cspm", "dsph", "shepard", "sph", "rsph1", "rdsph1", "rdsph9", "mls"})
+    BOOST_CHECK_THROW(chain_of(s), mfv::InputError);
+  BOOST_CHECK_THROW(eval("cspm", mfv::Fallback::lower_order, cmax), mfv::InputError);
+}
+
 BOOST_AUTO_TEST_CASE(refusals) {
   auto set = mfv::seed::fig4<LD>();
   mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), false);

@@ -19,6 +19,7 @@ struct EvalOptions {
   std::string particles, scheme, kernel, h, field = "f", targets = "all", out, precision = "long-double", interface;
   bool override_sides = false;
   std::string cond_max;
+  std::string fallback = "none";
   int order = 0;
   int digits = 0;
 };

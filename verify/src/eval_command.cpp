@@ -52,6 +52,12 @@ void register_eval(CLI::App& app, EvalOptions& o) {
       "(|S(i)|), cond (1-norm condition number of the scaled system; 1 when nothing is solved)\n"
       "and status (ok, ill-conditioned, singular). A particle that is not ok gets empty value\n"
       "cells and the command exits with 3.\n\n"
+      "--fallback lower-order (rsph2/3, rdsph2/3 only; never the default): where the scheme is\n"
+      "singular or ill-conditioned, the same family one order lower is tried, down to order 1. The\n"
+      "output then has a last column 'fallback' (the scheme that gave the particle's values, empty\n"
+      "for the scheme's own); such a particle's derivatives above the fallback's order are empty,\n"
+      "its n_neighbors..status are the fallback's, and standard error counts and lists them. The\n"
+      "exit code is 3 only if a particle is left without values.\n\n"
       "Schemes: sph, shepard, cspm, dsph (needs the prior gradient columns f_x[,f_y[,f_z]]),\n"
       "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work).\n"
       "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
@@ -75,6 +81,10 @@ void register_eval(CLI::App& app, EvalOptions& o) {
   cmd->add_option("--cond-max", o.cond_max,
                   "condition-number threshold above which a particle is ill-conditioned "
                   "(default 1/sqrt(eps): 3.0e9 in long double, 6.7e7 in double)");
+  cmd->add_option("--fallback", o.fallback,
+                  "none, or lower-order: where the scheme is singular or ill-conditioned, use the same family one\n"
+                  "order lower (counted in the 'fallback' column and on standard error)")
+      ->capture_default_str();
 }
 
 namespace {
@@ -128,6 +138,15 @@ int run(const EvalOptions& o, const std::string& text) {
   if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
   EvaluationRequest req;
   req.field = o.field;
+  if (o.fallback == "lower-order") req.fallback = Fallback::lower_order;
+  else if (o.fallback != "none") throw InputError("option --fallback: expected none or lower-order, got '" + o.fallback + "'");
+  if (req.fallback == Fallback::lower_order) {
+    try {
+      (void)lower_order_chain<Dim, Scalar>(scheme->name());
+    } catch (const InputError& e) {
+      throw InputError(std::string("option --fallback: ") + e.what());
+    }
+  }
   try {
     particles.field(o.field);
   } catch (const InputError& e) {
@@ -153,6 +172,9 @@ int run(const EvalOptions& o, const std::string& text) {
   }
   const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
   write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
+  if (ev.n_fallback() > 0)
+    std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",
+                 ev.n_fallback(), ev.targets.size(), scheme->name().c_str(), verify::describe_fallbacks(ev, 10).c_str());
   if (ev.n_not_ok() == 0) return exit_code::ok;
   std::fprintf(stderr, "mfverify: %zu of %zu particles not evaluated (no value printed):\n%s", ev.n_not_ok(),
                ev.targets.size(), verify::describe_failures(ev, 10).c_str());

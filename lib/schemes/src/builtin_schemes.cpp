@@ -335,6 +335,20 @@ std::unique_ptr<Scheme<Dim, Scalar>> make_scheme(std::string_view name) {
   throw InputError("unknown scheme '" + std::string(name) + "' (known: " + known + ")");
 }
 
+template <int Dim, typename Scalar>
+std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> lower_order_chain(const std::string& scheme) {
+  std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> chain;
+  for (const std::string family : {"rdsph", "rsph"}) {
+    if (scheme.size() != family.size() + 1 || scheme.compare(0, family.size(), family) != 0) continue;
+    const int k = scheme.back() - '0';
+    if (k < 2 || k > max_kernel_derivative_order) break;
+    for (int j = k - 1; j >= 1; --j) chain.push_back(make_scheme<Dim, Scalar>(family + std::to_string(j)));
+    return chain;
+  }
+  throw InputError("lower-order fallback: scheme '" + scheme +
+                   "' has none (rsph2, rsph3, rdsph2 and rdsph3 fall back to the same family one order lower, down to order 1)");
+}
+
 void check_kernel_supports(const Kernel& kernel, int kernel_order, const std::string& scheme) {
   if (kernel.smoothness() >= kernel_order) return;
   throw UnsupportedError("scheme " + scheme + " uses kernel derivatives of order " +
@@ -361,6 +375,12 @@ template std::unique_ptr<Scheme<3, double>> make_scheme<3, double>(std::string_v
 template std::unique_ptr<Scheme<1, long double>> make_scheme<1, long double>(std::string_view);
 template std::unique_ptr<Scheme<2, long double>> make_scheme<2, long double>(std::string_view);
 template std::unique_ptr<Scheme<3, long double>> make_scheme<3, long double>(std::string_view);
+template std::vector<std::unique_ptr<Scheme<1, double>>> lower_order_chain<1, double>(const std::string&);
+template std::vector<std::unique_ptr<Scheme<2, double>>> lower_order_chain<2, double>(const std::string&);
+template std::vector<std::unique_ptr<Scheme<3, double>>> lower_order_chain<3, double>(const std::string&);
+template std::vector<std::unique_ptr<Scheme<1, long double>>> lower_order_chain<1, long double>(const std::string&);
+template std::vector<std::unique_ptr<Scheme<2, long double>>> lower_order_chain<2, long double>(const std::string&);
+template std::vector<std::unique_ptr<Scheme<3, long double>>> lower_order_chain<3, long double>(const std::string&);
 template SolveStatus classify<double>(bool, double, double);
 template SolveStatus classify<long double>(bool, long double, long double);
 template double default_cond_max<double>();

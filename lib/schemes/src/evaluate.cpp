@@ -2,9 +2,11 @@
 #include "mfv/core/parallel.hpp"
 #include "mfv/schemes/scheme.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace mfv {
 
@@ -12,6 +14,13 @@ template <int Dim, typename Scalar>
 std::size_t Evaluation<Dim, Scalar>::n_not_ok() const {
   std::size_t n = 0;
   for (const auto& d : diagnostics) n += d.status != SolveStatus::ok;
+  return n;
+}
+
+template <int Dim, typename Scalar>
+std::size_t Evaluation<Dim, Scalar>::n_fallback() const {
+  std::size_t n = 0;
+  for (const auto& d : diagnostics) n += d.fallback > 0;
   return n;
 }
 
@@ -48,6 +57,19 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
   const std::size_t n_out = ev.outputs.size();
   ev.values.assign(ev.targets.size() * n_out, std::numeric_limits<Scalar>::quiet_NaN());
   ev.diagnostics.resize(ev.targets.size());
+  std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> chain;
+  if (request.fallback == Fallback::lower_order) {
+    chain = lower_order_chain<Dim, Scalar>(scheme.name());
+    for (const auto& fb : chain) {
+      const auto outs = fb->outputs();
+      if (outs.size() > n_out || !std::equal(outs.begin(), outs.end(), ev.outputs.begin()))
+        throw std::logic_error("fallback " + fb->name() + ": its outputs are not the first outputs of " + scheme.name());
+      check_kernel_supports(kernel, fb->kernel_order(), fb->name());
+      ev.fallback_schemes.push_back(fb->name());
+      ev.fallback_outputs.push_back(outs.size());
+    }
+    ev.primary.resize(ev.targets.size());
+  }
   // One target per iteration, each with its own stencil: the results do not depend on the
   // thread count or the schedule.
   ExceptionCollector errors;
@@ -55,28 +77,45 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
 #pragma omp parallel
   {
     Stencil<Dim, Scalar> stencil;
+    std::vector<Scalar> buffer(n_out);
 #pragma omp for schedule(dynamic, 64)
     for (long tt = 0; tt < n_targets; ++tt)
       errors.run(tt, [&] {
         const auto t = static_cast<std::size_t>(tt);
         const Index i = ev.targets[t];
-        build_stencil(particles, neighbors, kernel, h, i, scheme.kernel_order(), stencil);
-        SchemeInput<Dim, Scalar> in{stencil, std::span<const Scalar>(field), std::nullopt};
-        if (!prior.empty()) {
-          Vec<Dim, Scalar> g;
-          for (int a = 0; a < Dim; ++a) g[a] = (*prior[static_cast<std::size_t>(a)])[i];
-          in.prior_gradient = g;
-        }
+        // One scheme at particle i: its values in out (NaN unless ok) and its classified diagnostics.
+        const auto run = [&](const Scheme<Dim, Scalar>& s, std::span<Scalar> out) {
+          build_stencil(particles, neighbors, kernel, h, i, s.kernel_order(), stencil);
+          SchemeInput<Dim, Scalar> in{stencil, std::span<const Scalar>(field), std::nullopt};
+          if (!prior.empty()) {
+            Vec<Dim, Scalar> g;
+            for (int a = 0; a < Dim; ++a) g[a] = (*prior[static_cast<std::size_t>(a)])[i];
+            in.prior_gradient = g;
+          }
+          Diagnostics<Scalar> d = s.evaluate(in, out);
+          d.n_neighbors = static_cast<int>(stencil.size());
+          d.n_same_side = stencil.n_same_side();
+          d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+          bool finite = true;
+          for (const Scalar v : out) finite = finite && std::isfinite(v);
+          if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+          if (d.status != SolveStatus::ok)
+            for (auto& v : out) v = std::numeric_limits<Scalar>::quiet_NaN();
+          return d;
+        };
         std::span<Scalar> out(ev.values.data() + t * n_out, n_out);
-        Diagnostics<Scalar> d = scheme.evaluate(in, out);
-        d.n_neighbors = static_cast<int>(stencil.size());
-        d.n_same_side = stencil.n_same_side();
-        d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
-        bool finite = true;
-        for (const Scalar v : out) finite = finite && std::isfinite(v);
-        if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
-        if (d.status != SolveStatus::ok)
-          for (auto& v : out) v = std::numeric_limits<Scalar>::quiet_NaN();
+        Diagnostics<Scalar> d = run(scheme, out);
+        if (!chain.empty()) ev.primary[t] = d;
+        // The fallback chain, in order, only where the scheme itself failed; the first that is
+        // ok gives the values of its outputs (the first ones), the rest stay NaN.
+        for (std::size_t k = 0; d.status != SolveStatus::ok && k < chain.size(); ++k) {
+          std::span<Scalar> fout(buffer.data(), ev.fallback_outputs[k]);
+          const Diagnostics<Scalar> fd = run(*chain[k], fout);
+          if (fd.status != SolveStatus::ok) continue;
+          std::copy(fout.begin(), fout.end(), out.begin());
+          d = fd;
+          d.fallback = static_cast<int>(k + 1);
+        }
         ev.diagnostics[t] = d;
       });
   }

@@ -9,7 +9,10 @@ namespace mfv::verify {
 
 /// CSV: index,value,d_x,...,n_neighbors,n_same_side,cond,status. Values in their shortest
 /// round-trip form (digits = 0) or with `digits` significant digits; cond with 6 significant
-/// digits. A particle whose status is not ok gets empty value cells: never a number.
+/// digits. A particle whose status is not ok gets empty value cells: never a number. With a
+/// fallback chain (ev.fallback_schemes not empty) a last column 'fallback' names the scheme that
+/// gave a particle's values (empty: the scheme's own), and the cells of the derivatives that
+/// scheme does not estimate are empty.
 template <int Dim, typename Scalar>
 std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits);
 
@@ -17,5 +20,10 @@ std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits)
 /// "particle 11: singular (2 particles in the neighbour subset for 3 unknowns)".
 template <int Dim, typename Scalar>
 std::string describe_failures(const Evaluation<Dim, Scalar>& ev, std::size_t max_lines);
+
+/// One line per particle evaluated by a fallback (at most max_lines, then a count of the rest):
+/// "particle 9: singular (2 particles in the neighbour subset for 3 unknowns); rdsph1, cond 1.5".
+template <int Dim, typename Scalar>
+std::string describe_fallbacks(const Evaluation<Dim, Scalar>& ev, std::size_t max_lines);
 
 }  // namespace mfv::verify

@@ -50,6 +50,10 @@ struct Diagnostics {
   SolveStatus status = SolveStatus::ok;
   int n_unknowns = 0;  ///< size of the system that decided the status (0: none solved)
   int n_used = 0;      ///< particles in that system's subset
+  /// 0: the values are the scheme's own; k > 0: the scheme was singular or ill-conditioned here
+  /// and the values (and the fields above) come from the k-th scheme of the lower-order
+  /// fallback chain (EvaluationRequest::fallback, Evaluation::fallback_schemes).
+  int fallback = 0;
 };
 
 /// What a scheme receives for one particle.
@@ -129,14 +133,38 @@ struct Evaluation {
   std::vector<Index> targets;
   std::vector<Scalar> values;  ///< values[t * outputs.size() + c]
   std::vector<Diagnostics<Scalar>> diagnostics;
+  /// The lower-order fallback chain, when one was requested (empty otherwise): a particle with
+  /// diagnostics.fallback == k was evaluated by fallback_schemes[k - 1], whose outputs are the
+  /// first fallback_outputs[k - 1] of `outputs` (the higher derivatives are NaN there), and
+  /// primary[t] keeps what the requested scheme reported at that particle.
+  std::vector<std::string> fallback_schemes;
+  std::vector<std::size_t> fallback_outputs;
+  std::vector<Diagnostics<Scalar>> primary;  ///< one per target when a chain was requested
   Scalar value(std::size_t t, std::size_t c) const { return values[t * outputs.size() + c]; }
   std::size_t n_not_ok() const;
+  std::size_t n_fallback() const;  ///< particles whose values come from a fallback
+};
+
+/// What to do at a particle whose scheme is singular or ill-conditioned (DESIGN.md section 8:
+/// only when asked for, always counted).
+enum class Fallback {
+  none,         ///< report it (no value)
+  lower_order,  ///< try the same family one order lower, down to order 1 (lower_order_chain)
 };
 
 struct EvaluationRequest {
   std::string field = "f";
   std::vector<Index> targets;  ///< empty: every particle
+  Fallback fallback = Fallback::none;
 };
+
+/// The lower-order fallback chain of a built-in scheme: rsphK -> rsph(K-1), ..., rsph1 and
+/// rdsphK -> rdsph(K-1), ..., rdsph1 (each one's outputs are a prefix of the one before: the
+/// derivatives up to its order). Throws InputError for a scheme without one (sph, shepard, cspm,
+/// dsph, dsph-fixed, rsph1, rdsph1, plugin schemes): their gradient systems have no lower order
+/// that still estimates a gradient with first-order consistency.
+template <int Dim, typename Scalar>
+std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> lower_order_chain(const std::string& scheme);
 
 /// Evaluates a scheme at the targets: checks the kernel, reads the field (and the prior
 /// gradient columns when the scheme needs them; InputError if absent), builds each stencil and
