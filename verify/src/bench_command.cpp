@@ -474,6 +474,7 @@ int run_bench(const BenchOptions& o) {
   const auto want = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
   std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);
+  std::printf("particles: lattices in the unit box perturbed by 0.1 dx, SplitMix64 seed 1\n");
   if (want("rates")) section_rates(o);
   if (want("threads")) section_threads(o);
   if (want("scaling")) section_scaling(o);

@@ -100,15 +100,21 @@ int run_decomposition(const ContinuousOptions& o, const std::string& text) {
   std::map<std::string, Worst> by_class;
   std::string csv =
       "index,class,output,exact,discrete,continuous,smoothing,discretisation,total,quadrature_error,quadrature_fallbacks,"
-      "quadrature_rounding,status\n";
+      "quadrature_rounding,discrete_cond,continuous_cond,status\n";
   std::size_t failed = 0;
+  // A value that could not be computed (a singular or ill-conditioned system, a failed
+  // quadrature) is an empty cell, never a number (DESIGN.md section 8); the status says why.
+  const auto cell = [](auto v, int digits) {
+    if (!std::isfinite(static_cast<long double>(v))) return std::string();
+    return digits == 0 ? format_roundtrip(v) : format_significant(v, digits);
+  };
   for (const auto& r : rows) {
     auto& w = by_class[verify::to_string(r.particle_class)];
     ++w.rows;
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.particle, verify::to_string(r.particle_class), r.output,
-                       format_roundtrip(r.exact), format_roundtrip(r.discrete), format_roundtrip(r.continuous),
-                       format_significant(r.smoothing, 6), format_significant(r.discretisation, 6), format_significant(r.total, 6),
-                       format_significant(r.quadrature_error, 3), r.quadrature_fallbacks, r.quadrature_rounding, r.status);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.particle, verify::to_string(r.particle_class), r.output,
+                       cell(r.exact, 0), cell(r.discrete, 0), cell(r.continuous, 0), cell(r.smoothing, 6),
+                       cell(r.discretisation, 6), cell(r.total, 6), cell(r.quadrature_error, 3), r.quadrature_fallbacks,
+                       r.quadrature_rounding, format_significant(r.discrete_cond, 6), format_significant(r.continuous_cond, 6), r.status);
     if (r.status != "ok") {
       ++w.failed;
       ++failed;

@@ -255,10 +255,18 @@ Gci grid_convergence_index(double h1, double h2, double h3, double phi1, double 
 std::string study_markdown(const StudyResult& r) {
   std::string md = fmt::format("### {} with {} on case '{}' ({}D, {})\n\n", r.spec.scheme, r.spec.kernel, r.spec.base.name,
                                r.dimension, r.spec.fixed_h ? "dx -> 0 at fixed h" : "dx/h fixed");
-  md += "| level | particles | dx | h | seconds |\n|---|---|---|---|---|\n";
-  for (std::size_t l = 0; l < r.levels.size(); ++l)
-    md += fmt::format("| {} | {} | {:.4g} | {:.4g} | {:.2f} |\n", l, r.levels[l].n_particles, r.levels[l].dx, r.levels[l].h,
-                      r.levels[l].seconds);
+  // The perturbation of level l is drawn from SplitMix64(seed + l) (run_study): recorded here so
+  // that every level can be regenerated (`mfverify generate lattice ... --perturb --seed`).
+  md += "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated | seconds |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t l = 0; l < r.levels.size(); ++l) {
+    std::size_t missing = 0;  // particles without a value (singular or ill-conditioned), output 0 of every class
+    for (const auto& [cls, norms] : r.levels[l].norms)
+      if (!norms.empty()) missing += norms.front().not_evaluated;
+    const bool random = r.spec.base.perturbation > 0;
+    md += fmt::format("| {} | {} | {:.4g} | {:.4g} | {} | {} | {} | {:.2f} |\n", l, r.levels[l].n_particles, r.levels[l].dx,
+                      r.levels[l].h, random ? format_significant(static_cast<double>(r.spec.base.perturbation), 6) : std::string("0"),
+                      random ? std::to_string(r.spec.base.seed + l) : std::string("-"), missing, r.levels[l].seconds);
+  }
   md += "\n";
   for (const auto& [cls, fits] : r.orders) {
     md += fmt::format("**{}** — L2 per level, pairwise orders, least-squares order over the asymptotic range (of L2; "

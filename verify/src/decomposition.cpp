@@ -86,6 +86,8 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& inp
       cont = quadrature::continuous_evaluate<Dim>(scheme_name, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
       if (!cont.report.ok()) failure = "quadrature: " + cont.report.message;
       if (cont.singular) failure = "continuous system singular";
+      else if (cont.cond > default_cond_max<double>())
+        failure = "continuous system ill-conditioned (cond " + format_significant(cont.cond, 3) + " above 1/sqrt(eps) of double)";
     } catch (const InputError& e) {
       failure = e.what();
     }
@@ -97,6 +99,8 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& inp
       r.exact = f_ld.derivative(ev.outputs[c], particles.positions[i], particles.sides[i]);
       r.discrete = ev.value(t, c);
       r.status = ev.diagnostics[t].status == SolveStatus::ok ? (failure.empty() ? "ok" : failure) : to_string(ev.diagnostics[t].status);
+      r.discrete_cond = static_cast<double>(ev.diagnostics[t].cond);
+      r.continuous_cond = cont.cond;
       r.quadrature_fallbacks = cont.report.fallbacks;
       r.quadrature_rounding = cont.report.rounding_limited;
       if (failure.empty() && c < cont.values.size()) {

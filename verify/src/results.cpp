@@ -112,6 +112,33 @@ std::string console_summary(const RunResult& r) {
     out += fmt::format("{:<13} {:>6} checks: {} pass, {} fail, {} error\n", type, n[0] + n[1] + n[2], n[0], n[1], n[2]);
   for (const auto& c : r.checks)
     if (c.type == "canary") out += fmt::format("canary {}: {}\n", c.scheme, c.status == CheckStatus::pass ? "caught" : c.message);
+  {
+    // Singular and ill-conditioned particles never get a value and are left out of the check
+    // that meets them; the report says how many, so that a check passing on few particles shows.
+    std::size_t evaluations = 0, missing = 0, checks_with = 0;
+    const CheckResult* worst = nullptr;
+    for (const auto& c : r.checks) {
+      if (c.type != "reproduction" && c.type != "moments" && c.type != "same-as") continue;
+      evaluations += c.n_particles;
+      if (c.n_not_evaluated == 0) continue;
+      missing += c.n_not_evaluated;
+      ++checks_with;
+      if (!worst || c.n_not_evaluated * worst->n_particles > worst->n_not_evaluated * c.n_particles) worst = &c;
+    }
+    if (evaluations > 0 && missing == 0)
+      out += fmt::format("not evaluated: none of {} particle evaluations (singular or ill-conditioned systems; no fallbacks in runs)\n",
+                         evaluations);
+    else if (missing > 0)
+      out += fmt::format("not evaluated: {} of {} particle evaluations in {} checks were singular or ill-conditioned (no value, "
+                         "left out of their check; no fallbacks in runs); largest share: {} ({} of {})\n",
+                         missing, evaluations, checks_with, worst->id, worst->n_not_evaluated, worst->n_particles);
+  }
+  if (!r.seeds.empty()) {
+    // Random particle sets are reproducible from these (convergence levels use seed + level).
+    std::string list;
+    for (const auto& s : r.seeds) list += fmt::format("{}{} {}", list.empty() ? "" : ", ", s.case_name, s.seed);
+    out += fmt::format("seeds (SplitMix64) of the perturbed cases: {}\n", list);
+  }
   if (!LDBL_MANT_DIG || LDBL_MANT_DIG <= DBL_MANT_DIG)
     out += "note: long double is no wider than double on this platform; reference tolerances are scaled accordingly\n";
   const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
@@ -161,6 +188,10 @@ std::string results_json(const RunResult& r) {
   j["seconds"] = r.seconds;
   j["exit_code"] = exit_code(r);
   j["counts"] = {{"pass", r.count(CheckStatus::pass)}, {"fail", r.count(CheckStatus::fail)}, {"error", r.count(CheckStatus::error)}};
+  auto& seeds = j["seeds"] = nlohmann::ordered_json::array();
+  for (const auto& s : r.seeds)
+    seeds.push_back({{"case", s.case_name}, {"generator", "SplitMix64"}, {"seed", s.seed},
+                     {"perturbation_over_dx", static_cast<double>(s.perturbation)}});
   auto& checks = j["checks"] = nlohmann::ordered_json::array();
   for (const auto& c : r.checks) {
     nlohmann::ordered_json e{{"id", c.id}, {"type", c.type}, {"status", to_string(c.status)}};

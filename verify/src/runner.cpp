@@ -1218,6 +1218,8 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   result.suite_name = suite.name;
   result.suite_path = suite.path;
   result.tolerance_source = suite.tolerances.source;
+  for (const auto& c : suite.cases)
+    if (c.perturbation > 0) result.seeds.push_back({c.name, c.seed, c.perturbation});
   const Selection sel{options};
   Context ctx{suite, sel, result, {}, {}, {}, {}};
   run_cases(ctx);

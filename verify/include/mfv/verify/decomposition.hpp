@@ -25,6 +25,9 @@ struct DecompositionRow {
   double continuous = 0;
   double smoothing = 0, discretisation = 0, total = 0;  ///< continuous - exact, discrete - continuous, discrete - exact
   double quadrature_error = 0;                          ///< estimated error of the continuous value
+  /// 1-norm condition numbers of the particle's discrete system and of the continuous form's
+  /// (scaled) system; inf when singular. Either above 1/sqrt(eps) of its scalar fails the row.
+  double discrete_cond = 1, continuous_cond = 1;
   std::string status;                                   ///< discrete status, or the quadrature's failure
   std::size_t quadrature_fallbacks = 0;                 ///< angular integrals that needed GSL's CQUAD
   std::size_t quadrature_rounding = 0;                  ///< integrals accepted at the rounding floor

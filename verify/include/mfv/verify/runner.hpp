@@ -3,6 +3,7 @@
 
 #include "mfv/verify/suite.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,16 @@ struct RunOptions {
   bool progress = false;             ///< a progress bar on standard error for convergence studies
 };
 
+/// A case whose particles are drawn at random: its generator's seed, recorded in every output.
+struct SeedRecord {
+  std::string case_name;
+  std::uint64_t seed = 0;
+  long double perturbation = 0;  ///< amplitude in units of dx
+};
+
 struct RunResult {
   std::string suite_name, suite_path, tolerance_source;
+  std::vector<SeedRecord> seeds;  ///< the suite's perturbed cases (SplitMix64 seeds), in suite order
   std::vector<CheckResult> checks;
   double seconds = 0;
   std::size_t count(CheckStatus s) const;
