@@ -6,18 +6,40 @@
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mfv::geometry::detail {
 
 using Q = CGAL::Exact_rational;
 using EK = CGAL::Simple_cartesian<Q>;
 
-/// The exact value of a long double (its 64-bit mantissa split into two doubles: exact).
+/// The exact value of a finite long double. Inside double's normal range the 64-bit mantissa is
+/// split into two doubles (both exact); outside it (|x| > DBL_MAX / 2 or below 2^-900, where the
+/// double parts would overflow to infinity, which GMP refuses with SIGFPE, or lose bits in
+/// underflow) the mantissa is taken as two 32-bit integers and scaled by a power of two.
+/// tests/fuzz/fuzz_polygon_csv found the overflow: a polygon vertex y = 1E777 killed mfverify.
 inline Q exact(Real x) {
-  const double hi = static_cast<double>(x);
-  const double lo = static_cast<double>(x - static_cast<Real>(hi));
-  return Q(hi) + Q(lo);
+  const Real ax = std::fabs(x);
+  if (ax == 0) return Q(0);
+  if (ax <= static_cast<Real>(std::numeric_limits<double>::max()) / 2 && ax >= std::ldexp(Real(1), -900)) {
+    const double hi = static_cast<double>(x);
+    const double lo = static_cast<double>(x - static_cast<Real>(hi));
+    return Q(hi) + Q(lo);
+  }
+  int e = 0;
+  const Real m = std::frexp(ax, &e);                // ax = m 2^e, 0.5 <= m < 1
+  const Real top = std::floor(std::ldexp(m, 32));  // the first 32 mantissa bits
+  const Real bottom = std::ldexp(std::ldexp(m, 32) - top, 32);  // the other 32, an integer
+  Q q = Q(static_cast<double>(top)) * Q(4294967296.0) + Q(static_cast<double>(bottom));  // m 2^64
+  // times 2^(e - 64), in steps that double represents exactly
+  for (int k = e - 64; k != 0;) {
+    const int step = k > 0 ? std::min(k, 1000) : std::max(k, -1000);
+    q *= Q(std::ldexp(1.0, step));
+    k -= step;
+  }
+  return x < 0 ? -q : q;
 }
 
 /// A long double close to q (two rounds of double: about 106 bits, then one rounding).

@@ -140,7 +140,19 @@ void precheck_sizes(const std::string& path, const std::string& ext) {
   }
   if (lines.empty()) throw InputError(path + ": mesh: empty file (expected an OFF header)");
   std::size_t first = 0, pos = 0;
-  if (lines[0][0] != "OFF") return;  // COFF, NOFF, ...: left to CGAL
+  // Only plain OFF: CGAL also reads COFF, NOFF, nOFF, ... and even "OFF" glued to other bytes,
+  // with counts this check would not see (tests/fuzz/fuzz_mesh: "OFF\xfc 0 2000000000 0" made
+  // CGAL reserve 4.8 GB for the faces).
+  if (lines[0][0] != "OFF") {
+    std::string shown;  // the word as printable ASCII, other bytes as \xHH
+    for (const char c : lines[0][0].substr(0, 40)) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u >= 0x20 && u < 0x7f) shown += c;
+      else shown += "\\x" + std::string(1, "0123456789abcdef"[u >> 4]) + "0123456789abcdef"[u & 15];
+    }
+    throw InputError(path + ":" + std::to_string(line_no[0]) + ": mesh: expected 'OFF' as the first word, got '" + shown +
+                     "' (COFF, NOFF and the other OFF variants are not supported)");
+  }
   if (lines[0].size() == 1) first = 1;
   else pos = 1;
   const auto where = [&](std::size_t line) { return path + ":" + std::to_string(line_no[std::min(line, lines.size() - 1)]) + ": mesh: "; };
