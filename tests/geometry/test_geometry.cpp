@@ -97,6 +97,20 @@ BOOST_AUTO_TEST_CASE(polygon) {
   BOOST_TEST(along.size() == 1u);
   BOOST_TEST(along[0].first == 0.25L);
   BOOST_TEST(along[0].second == 0.75L);
+  // Coordinates beyond double's range and below its normal range are still exact (long double
+  // has both): a triangle with legs 1e777 (overflowed to inf and killed mfverify with SIGFPE,
+  // found by fuzz_polygon_csv) and one with legs 1e-4000 (lost to underflow before).
+  for (const LD s : {1e777L, 1e-4000L}) {
+    BOOST_TEST_CONTEXT("scale " << s) {
+      const auto tri = mfv::geometry::make_polygon({{0, 0}, {s, 0}, {0, s}}, "tri");
+      BOOST_TEST(tri->side(V2(s / 4, s / 4)) == 1);
+      BOOST_TEST(tri->side(V2(s, s)) == 0);
+      // Just inside and just outside the hypotenuse x + y = s, one ulp apart.
+      const LD x = s / 2, y_in = std::nextafter(s / 2, LD(0)), y_out = std::nextafter(s / 2, s);
+      BOOST_TEST(tri->side(V2(x, y_in)) == 1);
+      BOOST_TEST(tri->side(V2(x, y_out)) == 0);
+    }
+  }
 }
 
 // Cracks: opposite faces do not see each other; beyond the tip they do; a particle on the crack
@@ -198,7 +212,7 @@ BOOST_AUTO_TEST_CASE(mesh_classification_and_validation) {
   std::string flipped = kCubeOff;
   flipped.replace(flipped.find("3 0 2 1"), 7, "3 0 1 2");
   expect_input_error([&] { mfv::geometry::load_mesh(temp("flipped.off", flipped)); }, "flipped.off: mesh: not consistently oriented");
-  expect_input_error([&] { mfv::geometry::load_mesh(temp("junk.off", "this is not a mesh\n")); }, "junk.off: mesh: not a readable OFF or STL triangle mesh");
+  expect_input_error([&] { mfv::geometry::load_mesh(temp("junk.off", "this is not a mesh\n")); }, "junk.off:1: mesh: expected 'OFF' as the first word, got 'this'");
   expect_input_error([&] { mfv::geometry::load_mesh(temp("mesh.obj", kCubeOff)); }, "expected an OFF (.off) or STL (.stl) file");
   expect_input_error([&] { mfv::geometry::load_mesh("/nonexistent/m.off"); }, "/nonexistent/m.off: mesh: cannot read");
   std::string degenerate = "OFF\n4 4 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 2\n3 0 2 3\n3 0 3 1\n3 1 3 2\n";
