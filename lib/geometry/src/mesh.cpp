@@ -92,14 +92,17 @@ std::string vertex_text(const P3& p) {
   return "(" + format_roundtrip(v[0]) + ", " + format_roundtrip(v[1]) + ", " + format_roundtrip(v[2]) + ")";
 }
 
-/// Checks the sizes a mesh file declares against the bytes it has, before CGAL reads it (and
-/// reserves memory for them): an OFF header's counts, a face's vertex count, a binary STL's
-/// triangle count. Only absurd or truncated files are refused here; CGAL parses the rest.
-void precheck_sizes(const std::string& path, const std::string& ext) {
+/// OFF: reads and validates the whole file (header counts against the lines it has, every vertex
+/// a finite decimal, every face's indices in range). STL: checks a binary STL's triangle count
+/// against its size and its floats for NaN/infinity before CGAL reads it (and reserves memory).
+/// Returns true when it has read the file itself (OFF: points and faces filled in); false for an
+/// STL, which it only prechecks and leaves to CGAL.
+bool read_or_precheck(const std::string& path, const std::string& ext, std::vector<P3>& points,
+                      std::vector<std::vector<std::size_t>>& faces) {
   const std::string text = read_file(path);
   if (ext == ".stl" || ext == ".STL") {
     const bool ascii = text.compare(0, 5, "solid") == 0 && text.find('\0') == std::string::npos;
-    if (ascii) return;
+    if (ascii) return false;
     if (text.size() < 84)
       throw InputError(path + ": mesh: binary STL of " + std::to_string(text.size()) + " bytes, shorter than its 84-byte header");
     std::uint32_t n = 0;
@@ -120,7 +123,7 @@ void precheck_sizes(const std::string& path, const std::string& ext) {
           throw InputError(path + ": mesh: binary STL triangle " + std::to_string(t) + " (0-based), vertex " + std::to_string(c / 3 - 1) +
                            " (0-based): a coordinate is " + ((bits & 0x007fffffu) ? "NaN" : "infinite") + " (vertices must be finite)");
       }
-    return;
+    return false;
   }
   // OFF: "OFF", then "V F E", V vertex lines, F face lines "k i1 .. ik"; '#' comments.
   std::istringstream in(text);
@@ -174,10 +177,15 @@ void precheck_sizes(const std::string& path, const std::string& ext) {
     const std::size_t li = first + 1 + static_cast<std::size_t>(v);
     if (lines[li].size() < 3)
       throw InputError(where(li) + "vertex " + std::to_string(v) + " has " + std::to_string(lines[li].size()) + " coordinates, expected 3");
-    for (std::size_t a = 0; a < 3; ++a)
-      if (!parse_number<long double>(lines[li][a]))
+    Real x[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto c = parse_number<long double>(lines[li][a]);
+      if (!c)
         throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
                          "' is not a finite decimal number");
+      x[a] = *c;
+    }
+    points.emplace_back(detail::exact(x[0]), detail::exact(x[1]), detail::exact(x[2]));
   }
   for (long f = 0; f < counts[1]; ++f) {
     const std::size_t li = first + 1 + static_cast<std::size_t>(counts[0] + f);
@@ -185,13 +193,17 @@ void precheck_sizes(const std::string& path, const std::string& ext) {
     if (!k || *k < 1 || static_cast<std::uint64_t>(*k) + 1 > lines[li].size())
       throw InputError(where(li) + "face " + std::to_string(f + 1) + " declares '" + lines[li][0] + "' vertices and lists " +
                        std::to_string(lines[li].size() - 1) + " numbers");
+    std::vector<std::size_t> face;
     for (std::size_t c = 1; c <= static_cast<std::size_t>(*k); ++c) {
       const auto index = parse_integer(lines[li][c]);
       if (!index || *index < 0 || *index >= counts[0])
         throw InputError(where(li) + "face " + std::to_string(f + 1) + " refers to vertex '" + lines[li][c].substr(0, 40) +
                          "', the file has " + std::to_string(counts[0]) + " vertices (0-based indices)");
+      face.push_back(static_cast<std::size_t>(*index));
     }
+    faces.push_back(std::move(face));
   }
+  return true;
 }
 
 }  // namespace
@@ -202,29 +214,34 @@ std::unique_ptr<Interface<3>> load_mesh(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext != ".off" && ext != ".OFF" && ext != ".stl" && ext != ".STL")
     throw InputError(path + ": mesh: expected an OFF (.off) or STL (.stl) file");
-  precheck_sizes(path, ext);
-  // CGAL reads into double points first and the exact points are made here, after the finiteness
-  // check: reading straight into the exact kernel converts every coordinate to a GMP rational as
-  // it is read, and GMP raises SIGFPE on NaN or infinity. An STL that starts with "solid" but is
-  // not valid ASCII is re-read by CGAL as binary (IO/STL.h), so no byte-level precheck can rule
-  // that out (tests/fuzz/fuzz_mesh found it: "solid t" and NaN floats killed mfverify).
-  std::vector<CGAL::Simple_cartesian<double>::Point_3> raw;
-  std::vector<std::vector<std::size_t>> faces;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, raw, faces, CGAL::parameters::verbose(false));
-  } catch (const std::exception&) {
-    ok = false;
-  }
-  if (!ok || raw.empty() || faces.empty()) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
+  // OFF is read here, by the same code that validates it: CGAL's OFF scanner reads the header and
+  // the lines differently from any precheck (tests/fuzz/fuzz_mesh: "OFF#4 4 0" is a header with
+  // counts for CGAL and a comment here, and a face "-1 ..." then converted -1.0 to size_t, UB).
   std::vector<P3> points;
-  points.reserve(raw.size());
-  for (std::size_t k = 0; k < raw.size(); ++k) {
-    const auto& p = raw[k];
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-      throw InputError(path + ": mesh: vertex " + std::to_string(k) + " (0-based, in reading order) is not finite");
-    points.emplace_back(p.x(), p.y(), p.z());  // exact: every double is a rational
+  std::vector<std::vector<std::size_t>> faces;
+  if (!read_or_precheck(path, ext, points, faces)) {
+    // STL: CGAL reads into double points and the exact points are made here, after the finiteness
+    // check: reading straight into the exact kernel converts every coordinate to a GMP rational as
+    // it is read, and GMP raises SIGFPE on NaN or infinity. An STL that starts with "solid" but is
+    // not valid ASCII is re-read by CGAL as binary (IO/STL.h), so no byte-level precheck can rule
+    // that out (tests/fuzz/fuzz_mesh found it: "solid t" and NaN floats killed mfverify).
+    std::vector<CGAL::Simple_cartesian<double>::Point_3> raw;
+    bool ok = false;
+    try {
+      ok = CGAL::IO::read_polygon_soup(path, raw, faces, CGAL::parameters::verbose(false));
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
+    points.reserve(raw.size());
+    for (std::size_t k = 0; k < raw.size(); ++k) {
+      const auto& p = raw[k];
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+        throw InputError(path + ": mesh: vertex " + std::to_string(k) + " (0-based, in reading order) is not finite");
+      points.emplace_back(p.x(), p.y(), p.z());  // exact: every double is a rational
+    }
   }
+  if (points.empty() || faces.empty()) throw InputError(path + ": mesh: not a readable OFF or STL triangle mesh");
   // Merge duplicate points (STL stores every triangle's corners separately).
   std::map<P3, std::size_t> index;
   std::vector<P3> unique;
