@@ -68,12 +68,27 @@ double time_median(int repeats, const std::function<void()>& f) {
   return median(t);
 }
 
+/// The CPU as /proc/cpuinfo names it, with family and model (a VM may show only "AMD EPYC")
+/// and the widest vector extension it reports: the batch evaluators' speed depends on it.
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
+  std::string line, name = "unknown CPU", family, model, flags;
+  const auto value = [&] {  // the text after ':' without leading blanks ("" when there is none)
+    const auto colon = line.find(':');
+    const auto start = colon == std::string::npos ? std::string::npos : line.find_first_not_of(" \t", colon + 1);
+    return start == std::string::npos ? std::string() : line.substr(start);
+  };
+  while (std::getline(in, line) && flags.empty()) {
+    if (line.rfind("model name", 0) == 0) name = value();
+    else if (line.rfind("cpu family", 0) == 0) family = value();
+    else if (line.rfind("model", 0) == 0 && model.empty()) model = value();
+    else if (line.rfind("flags", 0) == 0) flags = " " + value() + " ";
+  }
+  const auto has = [&](const char* f) { return flags.find(std::string(" ") + f + " ") != std::string::npos; };
+  std::string out = name;
+  if (!family.empty()) out += " (family " + family + ", model " + model + ")";
+  if (flags.empty()) return out;  // no flags line: say nothing about vectors
+  return out + ", " + (has("avx512f") ? "AVX-512" : has("avx2") ? "AVX2" : has("avx") ? "AVX" : "no AVX");
 }
 
 /// FNV-1a over the bytes of every value and diagnostic (long double: its 80 significant bits).
