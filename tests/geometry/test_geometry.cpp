@@ -9,6 +9,7 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 
 namespace {
@@ -217,6 +218,35 @@ BOOST_AUTO_TEST_CASE(mesh_classification_and_validation) {
   expect_input_error([&] { mfv::geometry::load_mesh("/nonexistent/m.off"); }, "/nonexistent/m.off: mesh: cannot read");
   std::string degenerate = "OFF\n4 4 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 2\n3 0 2 3\n3 0 3 1\n3 1 3 2\n";
   expect_input_error([&] { mfv::geometry::load_mesh(temp("flat.off", degenerate)); }, "face 1 is a degenerate triangle");
+  // A mesh below double's normal range (long double has it): the unit cube scaled by 1e-4000
+  // classifies, cuts lines and gives its vertices back exactly (they were flushed to zero on their
+  // way back to long double before). Beyond double's range a mesh is refused: CGAL's bounding
+  // boxes are doubles (fuzz_mesh found a vertex 7.7E790 killing mfverify with SIGFPE).
+  const auto scaled = [&](const char* scale) {
+    std::string off;
+    for (std::size_t k = 0, line = 0; k < kCubeOff.size(); ++k) {
+      const char c = kCubeOff[k];
+      if (c == '\n') ++line;
+      off += (line >= 2 && line <= 9 && c == '1') ? std::string(scale) : std::string(1, c);  // the vertex lines
+    }
+    return off;
+  };
+  const LD s = 1e-4000L;
+  const auto tiny = mfv::geometry::load_mesh(temp("tiny.off", scaled("1e-4000")));
+  BOOST_TEST(tiny->side(V3(s / 2, s / 2, s / 2)) == 1);
+  BOOST_TEST(tiny->side(V3(s, s / 2, s / 4)) == 1);  // on a face
+  BOOST_TEST(tiny->side(V3(above(s), s / 2, s / 2)) == 0);
+  const auto c = tiny->inside_intervals(V3(-s, s / 2, s / 2), V3(3 * s, s / 2, s / 2));
+  BOOST_TEST(c.size() == 1u);
+  if (c.size() == 1u) {
+    BOOST_TEST(c[0].first == 0.25L);
+    BOOST_TEST(c[0].second == 0.5L);
+  }
+  const auto corners = tiny->points_on(s, V3::Zero(), V3::Ones());
+  BOOST_TEST(corners.size() == 8u);
+  if (corners.size() == 8u) BOOST_TEST((corners[6] == V3(s, s, s)));
+  expect_input_error([&] { mfv::geometry::load_mesh(temp("huge.off", scaled("1e777"))); },
+                     "huge.off:4: mesh: vertex 1 (0-based): coordinate '1e777' is beyond double's range (|x| <= 1.7976931348623157e308), which CGAL's bounding boxes need");
 }
 
 // The support domain cut by a region along a line: the disk's chord intersected with the

@@ -183,6 +183,13 @@ bool read_or_precheck(const std::string& path, const std::string& ext, std::vect
       if (!c)
         throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
                          "' is not a finite decimal number");
+      // CGAL's bounding boxes (the AABB tree, Side_of_triangle_mesh) are doubles: a coordinate
+      // beyond double's range would be an infinite bound, which GMP refuses with SIGFPE when the
+      // exact query compares against it (found by tests/geometry at 1e777 after fuzz_mesh's
+      // finding). Below double's range is fine: the boxes round outwards.
+      if (std::fabs(*c) > static_cast<long double>(std::numeric_limits<double>::max()))
+        throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
+                         "' is beyond double's range (|x| <= 1.7976931348623157e308), which CGAL's bounding boxes need");
       x[a] = *c;
     }
     points.emplace_back(detail::exact(x[0]), detail::exact(x[1]), detail::exact(x[2]));
