@@ -9,7 +9,6 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 
 namespace {
@@ -246,7 +245,7 @@ BOOST_AUTO_TEST_CASE(mesh_classification_and_validation) {
   BOOST_TEST(corners.size() == 8u);
   if (corners.size() == 8u) BOOST_TEST((corners[6] == V3(s, s, s)));
   expect_input_error([&] { mfv::geometry::load_mesh(temp("huge.off", scaled("1e777"))); },
-                     "huge.off:4: mesh: vertex 1 (0-based): coordinate '1e777' is beyond double's range (|x| <= 1.7976931348623157e308), which CGAL's bounding boxes need");
+                     "huge.off:4: mesh: vertex 1 (0-based): coordinate '1e777' is beyond double's range (|x| <= 1.7976931348623157e+308), which CGAL's bounding boxes need");
 }
 
 // The support domain cut by a region along a line: the disk's chord intersected with the

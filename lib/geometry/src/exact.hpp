@@ -48,32 +48,27 @@ inline Q exact(Real x) {
 /// operation (SIGFPE). tests/fuzz/fuzz_mesh found it: an OFF vertex 7.7E790 in the message of a
 /// degenerate face killed mfverify.
 inline Real approx(const Q& q) {
-  const double lower = std::ldexp(1.0, -900), upper = std::numeric_limits<double>::max() / 2;
-  const auto in_range = [&](const Q& v) {
-    const double a = std::fabs(CGAL::to_double(v));
-    return a >= lower && a <= upper;  // false for infinity and for values that round to zero
-  };
-  const auto two_doubles = [](const Q& v) {
-    const double hi = CGAL::to_double(v);
-    const double lo = CGAL::to_double(v - Q(hi));
-    return static_cast<Real>(hi) + static_cast<Real>(lo);
-  };
   if (q == Q(0)) return 0;
-  if (in_range(q)) return two_doubles(q);
+  const double lower = std::ldexp(1.0, -900), upper = std::numeric_limits<double>::max() / 2;
   // Steps of 2^1000 cannot jump over [2^-900, DBL_MAX / 2] (wider than 1900 binary orders); long
   // double spans fewer than 33,000, so 40 steps reach the range from anything it can hold.
-  Q v = q;
+  const Q* v = &q;  // q itself while in range (the common case: no copy)
+  Q scaled;
   int e = 0;
-  for (int k = 0; k < 40 && !in_range(v); ++k) {
-    const bool down = !(std::fabs(CGAL::to_double(v)) < upper);  // too large (or infinite)
-    v *= Q(std::ldexp(1.0, down ? -1000 : 1000));
+  double hi = CGAL::to_double(q);
+  for (int k = 0; !(std::fabs(hi) >= lower && std::fabs(hi) <= upper); ++k) {
+    if (k == 40) {  // beyond long double's range (not reached from long double inputs)
+      const Real magnitude = e > 0 ? std::numeric_limits<Real>::infinity() : Real(0);
+      return q < Q(0) ? -magnitude : magnitude;
+    }
+    const bool down = !(std::fabs(hi) < upper);  // too large (or infinite)
+    scaled = *v * Q(std::ldexp(1.0, down ? -1000 : 1000));
+    v = &scaled;
     e += down ? 1000 : -1000;
+    hi = CGAL::to_double(*v);
   }
-  if (!in_range(v)) {  // beyond long double's range (not reached from long double inputs)
-    const Real magnitude = e > 0 ? std::numeric_limits<Real>::infinity() : Real(0);
-    return q < Q(0) ? -magnitude : magnitude;
-  }
-  return std::ldexp(two_doubles(v), e);
+  const double lo = CGAL::to_double(*v - Q(hi));
+  return std::ldexp(static_cast<Real>(hi) + static_cast<Real>(lo), e);
 }
 
 inline EK::Point_2 point(const Vec<2, Real>& x) { return {exact(x[0]), exact(x[1])}; }

@@ -189,7 +189,8 @@ bool read_or_precheck(const std::string& path, const std::string& ext, std::vect
       // finding). Below double's range is fine: the boxes round outwards.
       if (std::fabs(*c) > static_cast<long double>(std::numeric_limits<double>::max()))
         throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
-                         "' is beyond double's range (|x| <= 1.7976931348623157e308), which CGAL's bounding boxes need");
+                         "' is beyond double's range (|x| <= " +
+                         format_roundtrip(std::numeric_limits<double>::max()) + "), which CGAL's bounding boxes need");
       x[a] = *c;
     }
     points.emplace_back(detail::exact(x[0]), detail::exact(x[1]), detail::exact(x[2]));
