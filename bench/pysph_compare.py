@@ -8,7 +8,9 @@ On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x
   2. `mfverify bench --particles` on the same particles (PySPH is timed before and after it) (written as CSV with 17 digits): the batch
      cspm in double and in long double, one thread, median of 3, with the search and cached;
   3. the agreement: max |PySPH - mfverify (double)| / max |grad f| over every particle;
-  4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included).
+  4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included);
+  5. the bound: the ratio mfverify's packed cspm (its arithmetic on each particle's neighbours
+     only, no candidate selection; `mfverify bench --bound`) would reach with the same search.
 Needs Debian's python3-pysph (apt-get install --no-install-recommends python3-pysph) and runs with
 Debian's /usr/bin/python3 (where that package lives). Usage:
   bench/pysph_compare.py [N=1000] [--mfverify build/verify/mfverify]
@@ -90,13 +92,16 @@ def main():
         np.savetxt(path, np.column_stack([x, y, np.full_like(x, dx * dx), f]), delimiter=",", fmt="%.17g",
                    header="x,y,volume,f", comments="")
         out = subprocess.run([a.mfverify, "bench", "--particles", path, "--h", repr(h), "--precision", "double,long-double",
-                              "--repeats", str(a.repeats), "--values", values], check=True, capture_output=True, text=True).stdout
+                              "--repeats", str(a.repeats), "--values", values, "--bound"], check=True, capture_output=True, text=True).stdout
         print(out, end="")
-        m = {}
+        m, bound = {}, {}
         for line in out.splitlines():
             if line.startswith("result: cspm "):
                 _, _, scalar, _, search, _, cache = line.split()
                 m[scalar] = (float(search), float(cache))
+            elif line.startswith("result: packed "):
+                _, _, scalar, _, search, _, cache, _, agree = line.split()
+                bound[scalar] = (float(search), float(cache), float(agree))
         g = np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
     time_pysph()
     p_search = len(x) / statistics.median(with_search)
@@ -109,7 +114,14 @@ def main():
         s, c = m[scalar]
         ok = "meets" if s / p_search >= goal else "MISSES"
         print(f"ratio {scalar}: {s / p_search:.1f}x pysph with search ({ok} the goal {goal}x), {c / p_cached:.1f}x cached")
-    return 0 if diff < 1e-12 else 1
+    # The packed cspm: the same arithmetic on neighbours only (no candidate selection), the grid
+    # build added; a ratio no candidate selection in the batch loop can exceed on this machine.
+    for scalar, goal in (("double", 20), ("long-double", 5)):
+        s, c, agree = bound[scalar]
+        print(f"bound {scalar}: the packed cspm (neighbours only) + the search would be {s / p_search:.1f}x pysph "
+              f"(goal {goal}x), {c / p_cached:.1f}x cached; packed vs batch values: {agree:.2g} of max |grad f|")
+    agree_ok = all(b[2] < 1e-12 for b in bound.values())
+    return 0 if diff < 1e-12 and agree_ok else 1
 
 
 if __name__ == "__main__":

@@ -245,7 +245,9 @@ mfv_cli_case(random_zero EXIT 2 ARGS random --count 0 STDERR "--count must be at
 mfv_cli_case(run_claims_without_external EXIT 2 ARGS run --claims 0,1 STDERR "describe an --external scheme; give --external CMD")
 mfv_cli_case(bench_small EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm,rdsph2 --dims 2 --precision double,long-double
              STDOUT "machine: .*generic +cspm +2 +double +1 +400 .*batch +cspm +2 +double +1 +400 .*generic +rdsph2 +2 +long double +1 +400 ")
-mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, suite")
+mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, bound, suite")
+mfv_cli_case(bench_bound EXIT 0 ARGS bench --sections bound --n 400 --repeats 1 --dims 2,3 --precision double,long-double
+             STDOUT "== bound: .*\n2 +double +[0-9.e+]+ +[0-9.]+ +[0-9.e+]+ .*\n3 +double .*\n2 +long double .*\n3 +long double ")
 mfv_cli_case(bench_bad_precision EXIT 2 ARGS bench --n 400 --repeats 1 --precision quad STDERR "--precision: 'quad' is not double or long-double")
 
 # --- determinism: same bits for 1 and 2 threads and on a second run (tests/cli/determinism.cmake)

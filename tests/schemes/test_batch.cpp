@@ -5,6 +5,7 @@
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
@@ -32,6 +33,10 @@ mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed) {
   return set;
 }
 
+template <int Dim, typename S>
+void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<Dim, S>& generic, const std::string& what,
+                   S h);
+
 /// Compares batch and generic on one set: diagnostics equal, condition numbers and values
 /// equal to round-off. Values: a sum of n terms of size V |w| |f| (or V |w'| |rho| |f| / h)
 /// carries n eps of its magnitude per summation order, amplified by cond through the solve;
@@ -43,6 +48,23 @@ void compare(const std::string& scheme, const std::string& kernel_name, const mf
   const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
   const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{},
                                      mfv::default_cond_max<S>());
+  check_against(batch, generic, scheme + " " + kernel_name, h);
+  if (scheme == "cspm") {  // the bench's instrument, cspm on packed neighbours (all targets)
+    const S radius = S(kernel.support()) * h;
+    std::vector<mfv::Index> all(set.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<mfv::Index>(i);
+    const auto lists = mfv::find_neighbors<Dim, S>(set.positions, radius);
+    const auto packed = mfv::pack_neighbors<Dim, S>(set, lists, radius, all, set.field("f"));
+    mfv::Evaluation<Dim, S> ev;
+    mfv::evaluate_packed<Dim, S>(packed, kernel, h, mfv::default_cond_max<S>(), ev);
+    check_against(ev, generic, "packed " + kernel_name, h);
+  }
+}
+
+/// The checks of compare(): `got` against the generic evaluation.
+template <int Dim, typename S>
+void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<Dim, S>& generic, const std::string& what,
+                   S h) {
   BOOST_TEST_REQUIRE(batch.outputs == generic.outputs);
   BOOST_TEST_REQUIRE(batch.targets == generic.targets);
   const S eps = std::numeric_limits<S>::epsilon();
@@ -50,7 +72,7 @@ void compare(const std::string& scheme, const std::string& kernel_name, const mf
   for (std::size_t t = 0; t < generic.targets.size(); ++t) {
     const auto& db = batch.diagnostics[t];
     const auto& dg = generic.diagnostics[t];
-    BOOST_TEST_CONTEXT(scheme << " " << kernel_name << " " << Dim << "D particle " << t) {
+    BOOST_TEST_CONTEXT(what << " " << Dim << "D particle " << t) {
       BOOST_TEST(db.n_neighbors == dg.n_neighbors);
       BOOST_TEST(db.n_same_side == dg.n_same_side);
       BOOST_TEST((db.status == dg.status));
@@ -162,4 +184,19 @@ BOOST_AUTO_TEST_CASE(refusals) {
   BOOST_CHECK_THROW(run("rsph1", f, 0.25), mfv::InputError);
   BOOST_CHECK_THROW(run("cspm", f, 0.3), mfv::InputError);
   BOOST_CHECK_THROW(run("cspm", short_field, 0.25), mfv::InputError);
+  const auto lists = mfv::find_neighbors<2, double>(set.positions, 0.5);
+  const std::vector<mfv::Index> targets{0, 5}, outside{0, 64};
+  const auto pack = [&](const mfv::NeighborLists& l, const std::vector<mfv::Index>& t, const std::vector<double>& field) {
+    return mfv::pack_neighbors<2, double>(set, l, 0.5, t, field);
+  };
+  BOOST_CHECK_THROW(pack(lists, outside, f), mfv::InputError);
+  BOOST_CHECK_THROW(pack(lists, targets, short_field), mfv::InputError);
+  BOOST_CHECK_THROW(pack(mfv::NeighborLists{}, targets, f), mfv::InputError);
+  const auto packed = pack(lists, targets, f);
+  BOOST_TEST(packed.offsets.back() % 8 == 0);  // padded to the double lanes
+  mfv::Evaluation<2, double> ev;
+  const auto evaluate = [&](double h) { mfv::evaluate_packed<2, double>(packed, kernel, h, 1e8, ev); };
+  BOOST_CHECK_THROW(evaluate(0.3), mfv::InputError);
+  evaluate(0.25);
+  BOOST_TEST(ev.targets == targets);
 }

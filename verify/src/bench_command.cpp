@@ -10,9 +10,11 @@
 //   arithmetic  rdsph2 in 3D, long double: operations per particle counted from the algorithm,
 //               the machine's long double multiply-add rate measured, the rate that arithmetic
 //               allows and the measured rate
+//   bound       batch cspm (2D, 3D) against its own arithmetic on neighbours only (packed
+//               neighbour data, no candidate selection): the rate no candidate selection can beat
 //   suite       wall time of the default suite (`mfverify run --quiet`, a child process)
 // With --particles FILE only the batch cspm on that file is timed (the PySPH comparison,
-// bench/pysph_compare.py), and --values OUT writes its double gradient.
+// bench/pysph_compare.py; --bound adds the packed cspm), and --values OUT writes its double gradient.
 // Figures are medians over --repeats runs. Figures, not tests: compare ratios from one run.
 #include "commands.hpp"
 
@@ -37,6 +39,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -402,6 +405,94 @@ std::string self_path() {
   return buffer;
 }
 
+/// The batch cspm's arithmetic on neighbours only (PackedNeighbors, mfv/schemes/batch.hpp): a
+/// block of targets spread evenly over the set, as many as fit in about 192 KiB
+/// (the data stay in L2 while the block is evaluated again and again, as the batch loop's
+/// candidates stay in L1 and L2), evaluated n / block times per repeat. `batch` is the batch
+/// evaluation of the same particles, to check that both compute the same values.
+struct Packed {
+  std::size_t block = 0;
+  double rate = 0, lanes = 0, neighbors = 0, max_diff = 0, scale = 0;
+};
+
+template <int Dim, typename S>
+Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S h, int repeats, const Evaluation<Dim, S>& batch) {
+  omp_set_num_threads(1);
+  const S radius = S(kernel.support()) * h;
+  const auto lists = find_neighbors<Dim, S>(particles.positions, radius);
+  const std::size_t n = particles.size();
+  constexpr double lanes = std::is_same_v<S, double> ? 8 : 1;
+  const double mean = static_cast<double>(lists.indices.size()) / static_cast<double>(n);
+  const double per_target = std::ceil(mean / lanes) * lanes * (Dim + 2) * sizeof(S);
+  Packed out;
+  out.block = std::clamp<std::size_t>(static_cast<std::size_t>(196608 / per_target), 1, n);
+  std::vector<Index> block(out.block);
+  for (std::size_t k = 0; k < out.block; ++k) block[k] = static_cast<Index>(k * n / out.block);  // boundaries in their share
+  const auto packed = pack_neighbors<Dim, S>(particles, lists, radius, block, particles.field("f"));
+  Evaluation<Dim, S> ev;
+  evaluate_packed<Dim, S>(packed, kernel, h, default_cond_max<S>(), ev, 1);
+  const std::size_t passes = std::max<std::size_t>(1, n / out.block);
+  const double t = time_median(repeats, [&] {
+    for (std::size_t k = 0; k < passes; ++k) evaluate_packed<Dim, S>(packed, kernel, h, default_cond_max<S>(), ev, 1);
+  });
+  out.rate = static_cast<double>(passes * out.block) / t;
+  out.lanes = static_cast<double>(packed.offsets.back()) / static_cast<double>(out.block);
+  for (std::size_t k = 0; k < out.block; ++k) {
+    out.neighbors += ev.diagnostics[k].n_neighbors;
+    if (ev.diagnostics[k].status != batch.diagnostics[block[k]].status ||
+        ev.diagnostics[k].n_neighbors != batch.diagnostics[block[k]].n_neighbors)
+      out.max_diff = std::numeric_limits<double>::infinity();  // not the same operator: say so
+    for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
+      const S b = batch.value(block[k], c);  // the difference in S: long double's last bits count
+      out.max_diff = std::max(out.max_diff, static_cast<double>(std::fabs(ev.value(k, c) - b)));
+      out.scale = std::max(out.scale, static_cast<double>(std::fabs(b)));
+    }
+  }
+  out.neighbors /= static_cast<double>(out.block);
+  return out;
+}
+
+void print_packed_header() {
+  std::printf("%-3s %-12s %13s %6s %13s %7s %8s %12s %13s %10s\n", "dim", "scalar", "batch [1/s]", "nbrs", "packed [1/s]",
+              "lanes", "block", "batch/packed", "packed+search", "agreement");
+}
+
+template <int Dim, typename S>
+void print_packed(const Rate& r, const Packed& p) {
+  const double n = static_cast<double>(r.n);
+  const double with_search = 1 / (1 / p.rate + r.t_search / n);
+  std::printf("%-3d %-12s %13.4g %6.1f %13.4g %7.1f %8zu %12.2f %13.4g %10.2g\n", Dim, r.scalar.c_str(), n / r.t_eval,
+              p.neighbors, p.rate, p.lanes, p.block, n / r.t_eval / p.rate, with_search, p.max_diff / p.scale);
+  std::fflush(stdout);
+}
+
+/// One dimension and scalar of the bound section.
+template <int Dim, typename S>
+void bound_for(const BenchOptions& o) {
+  S dx;
+  const auto particles = bench_particles<Dim, S>(o.n, dx);
+  const Kernel kernel = Kernel::from_name(o.kernel);
+  const S h = S(o.h_over_dx) * dx;
+  Evaluation<Dim, S> ev;
+  const Rate r = rate_batch<Dim, S>("cspm", particles, kernel, h, o.repeats, 1, &ev);
+  print_packed<Dim, S>(r, packed_rate<Dim, S>(particles, kernel, h, o.repeats, ev));
+}
+
+void section_bound(const BenchOptions& o) {
+  std::printf("\n== bound: batch cspm against its own arithmetic on neighbours only (packed), one thread ==\n");
+  std::printf("packed: each target's neighbours stored contiguously (x_j - x_i, V_j, f_j), padded to the lanes;\n"
+              "the same kernel, sums and solve with no candidate selection (no windows, no distance test);\n"
+              "packed+search: the packed rate with the batch grid build added; agreement: max |packed - batch| / max |batch|\n");
+  print_packed_header();
+  for (const auto& p : split_commas(o.precision))
+    for (const int dim : parse_dims(o.dims)) {
+      if (dim == 1) continue;
+      if (p == "double") dim == 2 ? bound_for<2, double>(o) : bound_for<3, double>(o);
+      else if (p == "long-double") dim == 2 ? bound_for<2, long double>(o) : bound_for<3, long double>(o);
+      else throw InputError("--precision: '" + p + "' is not double or long-double");
+    }
+}
+
 void section_suite(const BenchOptions& o) {
   std::printf("\n== suite: `mfverify run --quiet` (the default suite), wall time, all threads ==\n");
   const std::string command = "'" + self_path() + "' run --quiet > /dev/null";
@@ -423,8 +514,15 @@ void file_rates(const ParticleSet<2, S>& particles, const BenchOptions& o, const
   const Rate r = rate_batch<2, S>("cspm", particles, kernel, h, o.repeats, 1, &ev);
   print_rate(r);
   const double n = static_cast<double>(r.n);
-  std::printf("result: cspm %s with-search %.6g cached %.6g\n", std::is_same_v<S, double> ? "double" : "long-double",
-              n / (r.t_eval + r.t_search), n / r.t_eval);
+  const char* scalar = std::is_same_v<S, double> ? "double" : "long-double";
+  std::printf("result: cspm %s with-search %.6g cached %.6g\n", scalar, n / (r.t_eval + r.t_search), n / r.t_eval);
+  if (o.bound) {
+    const Packed p = packed_rate<2, S>(particles, kernel, h, o.repeats, ev);
+    print_packed_header();
+    print_packed<2, S>(r, p);
+    std::printf("result: packed %s with-search %.6g cached %.6g agreement %.3g\n", scalar, 1 / (1 / p.rate + r.t_search / n),
+                p.rate, p.max_diff / p.scale);
+  }
   if constexpr (std::is_same_v<S, double>) {
     if (!o.values.empty()) {
       std::string text = "d_x,d_y,status\n";
@@ -454,14 +552,14 @@ int run_particles(const BenchOptions& o) {
 }  // namespace
 
 void register_bench(CLI::App& app, BenchOptions& o) {
-  auto* cmd = app.add_subcommand("bench", "Performance figures: rates, threads, scaling, arithmetic bound, suite time");
+  auto* cmd = app.add_subcommand("bench", "Performance figures: rates, threads, scaling, arithmetic bound, packed bound, suite time");
   cmd->footer(
       "Particles: a perturbed lattice (0.1 dx, seed 1) of about --n particles in the unit box, h = --h-over-dx dx.\n"
       "Engines: generic = the library's evaluate() (stencils, scheme objects, any scheme); batch = evaluate_batch()\n"
       "(sph, shepard, cspm; spatially sorted, vectorised in double). Search: find_neighbors (generic) or the\n"
       "BatchGrid build (batch). Figures, not a test: the machine is noisy, compare ratios from one run.\n"
       "docs/performance.md has the figures and the commands that produced them.");
-  cmd->add_option("--sections", o.sections, "comma-separated: rates, threads, scaling, arithmetic, suite")->capture_default_str();
+  cmd->add_option("--sections", o.sections, "comma-separated: rates, threads, scaling, arithmetic, bound, suite")->capture_default_str();
   cmd->add_option("--schemes", o.schemes, "rates: comma-separated scheme names")->capture_default_str();
   cmd->add_option("--dims", o.dims, "rates: comma-separated dimensions")->capture_default_str();
   cmd->add_option("--precision", o.precision, "comma-separated: double, long-double")->capture_default_str();
@@ -473,6 +571,7 @@ void register_bench(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str();
   cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
   cmd->add_option("--h", o.h, "with --particles: the smoothing length");
+  cmd->add_flag("--bound", o.bound, "with --particles: also the packed (neighbours-only) cspm, as in --sections bound");
   cmd->add_option("--values", o.values, "with --particles: write the double gradient (d_x,d_y,status) here");
 }
 
@@ -484,8 +583,8 @@ int run_bench(const BenchOptions& o) {
   if (!o.particles.empty()) return run_particles(o);
   const auto sections = split_commas(o.sections);
   for (const auto& s : sections)
-    if (s != "rates" && s != "threads" && s != "scaling" && s != "arithmetic" && s != "suite")
-      throw InputError("--sections: '" + s + "' is not one of rates, threads, scaling, arithmetic, suite");
+    if (s != "rates" && s != "threads" && s != "scaling" && s != "arithmetic" && s != "bound" && s != "suite")
+      throw InputError("--sections: '" + s + "' is not one of rates, threads, scaling, arithmetic, bound, suite");
   const auto want = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
   std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);
@@ -494,6 +593,7 @@ int run_bench(const BenchOptions& o) {
   if (want("threads")) section_threads(o);
   if (want("scaling")) section_scaling(o);
   if (want("arithmetic")) section_arithmetic(o);
+  if (want("bound")) section_bound(o);
   if (want("suite")) section_suite(o);
   return exit_code::ok;
 }

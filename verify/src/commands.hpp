@@ -77,12 +77,13 @@ int run_mutants(const RunOptions& o);
 int run_random(const RunOptions& o);
 
 struct BenchOptions {
-  std::string sections = "rates,threads,scaling,arithmetic,suite";
+  std::string sections = "rates,threads,scaling,arithmetic,bound,suite";
   std::string schemes = "cspm,rdsph2", dims = "2,3", precision = "double,long-double", kernel = "cubic";
   std::size_t n = 100000;
   int repeats = 5, max_threads = 2, suite_repeats = 3;
   double h_over_dx = 1.3;
   std::string particles, h, values;
+  bool bound = false;
 };
 void register_bench(CLI::App& app, BenchOptions& o);
 int run_bench(const BenchOptions& o);

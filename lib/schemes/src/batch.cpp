@@ -101,6 +101,49 @@ struct Totals {
   int count = 0, same = 0;
 };
 
+/// One neighbour in lane l of the vector loop (double): the kernel at r2 = |x_j - x_i|^2 and
+/// its terms of the sums, in x - x_i (the totals are scaled by powers of h afterwards). v = 0
+/// adds nothing (a lane without a neighbour).
+template <typename Radial, int Dim, typename S, int L>
+inline void add_lane(Sums<Dim, S, L>& acc, int l, const S (&d)[Dim][L], S r2, S inv_h2, S v, S fj, S fi) {
+  S w, dwq;
+  // In the loop, not through arrays: measured 1.7x faster than computing the chunk's inverse
+  // square roots first (or with an AVX-512 estimate and Newton steps).
+  const S q = std::sqrt(r2 * inv_h2);
+  Radial::eval(q, S(1) / q, w, dwq);
+  const S vw = v * w, vd = v * dwq, df = fj - fi;
+  acc.s0[l] += vw;
+  acc.s1[l] += vw * fj;
+  int e = 0;
+#pragma GCC unroll 3
+  for (int a = 0; a < Dim; ++a) {
+    const S t = vd * d[a][l];
+    acc.g[a][l] += t * df;
+#pragma GCC unroll 3
+    for (int c = a; c < Dim; ++c) acc.b[e++][l] += t * d[c][l];
+  }
+}
+
+/// One neighbour of the scalar loop (long double), with its offset d = x_j - x_i: the sums in
+/// rho = d / h.
+template <typename Radial, int Dim, typename S>
+inline void add_neighbor(Sums<Dim, S, 1>& acc, const S (&d)[Dim], S r2, S inv_h, S v, S fj, S fi) {
+  S rho[Dim];
+  for (int a = 0; a < Dim; ++a) rho[a] = d[a] * inv_h;
+  S w, dwq;
+  const S q = std::sqrt(r2) * inv_h;
+  Radial::eval(q, S(1) / q, w, dwq);
+  const S vw = v * w, vd = v * dwq, df = fj - fi;
+  acc.s0[0] += vw;
+  acc.s1[0] += vw * fj;
+  int e = 0;
+  for (int a = 0; a < Dim; ++a) {
+    const S t = vd * rho[a];
+    acc.g[a][0] += t * df;
+    for (int c2 = a; c2 < Dim; ++c2) acc.b[e++][0] += t * rho[c2];
+  }
+}
+
 /// Accumulates the candidates at sorted positions [begin, end) into the lane sums.
 template <typename Radial, int Dim, typename S, int L>
 inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f, const int* side,
@@ -130,22 +173,9 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
           r2 += d[a] * d[a];
         }
         if (!(r2 < r2_max)) continue;
-        S rho[Dim];
-        for (int a = 0; a < Dim; ++a) rho[a] = d[a] * inv_h;
-        S w, dwq;
-        const S q = std::sqrt(r2) * inv_h;
-        Radial::eval(q, S(1) / q, w, dwq);
-        const S v = vol[p], vw = v * w, vd = v * dwq, df = f[p] - fi;
-        acc.s0[0] += vw;
-        acc.s1[0] += vw * f[p];
+        add_neighbor<Radial>(acc, d, r2, inv_h, vol[p], f[p], fi);
         ++acc.icount;
         acc.isame += side[p] == si ? 1 : 0;
-        int e = 0;
-        for (int a = 0; a < Dim; ++a) {
-          const S t = vd * rho[a];
-          acc.g[a][0] += t * df;
-          for (int c2 = a; c2 < Dim; ++c2) acc.b[e++][0] += t * rho[c2];
-        }
       }
     }
   } else {
@@ -171,26 +201,10 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
       for (int l = 0; l < L; ++l) {
         const std::size_t p = k + static_cast<std::size_t>(l);
         const bool in = (p < end) & (r2[l] < r2_max);
-        S w, dwq;
-        // In the loop, not through arrays: measured 1.7x faster than computing the chunk's
-        // inverse square roots first (or with an AVX-512 estimate and Newton steps).
-        const S q = std::sqrt(r2[l] * inv_h2);
-        Radial::eval(q, S(1) / q, w, dwq);
         const S vp = vol[p];
-        const S v = in ? vp : S(0);
-        const S vw = v * w, vd = v * dwq, df = f[p] - fi;  // sums in x - x_i, scaled by h later
-        acc.s0[l] += vw;
-        acc.s1[l] += vw * f[p];
+        add_lane<Radial>(acc, l, d, r2[l], inv_h2, in ? vp : S(0), f[p], fi);
         acc.count[l] += in ? S(1) : S(0);
         acc.same[l] += (in & (side[p] == si)) ? S(1) : S(0);
-        int e = 0;
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) {
-          const S t = vd * d[a][l];
-          acc.g[a][l] += t * df;
-#pragma GCC unroll 3
-          for (int c = a; c < Dim; ++c) acc.b[e++][l] += t * d[c][l];
-        }
       }
     }
   }
@@ -262,6 +276,52 @@ S solve_gradient(const Totals<Dim, S>& t, S* y) {
   return cond;
 }
 
+/// A particle's outputs and diagnostics from its totals (lanes > 1: sums in x - x_i, rescaled
+/// to rho here).
+template <Kind K, int L, int Dim, typename S>
+void finish(Totals<Dim, S> t, S w_scale, S h, S cond_max, S* out, std::size_t n_out, Diagnostics<S>& diag) {
+  if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
+    const S inv_h = S(1) / h;
+    for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
+    for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
+  }
+  Diagnostics<S> d;
+  d.n_neighbors = t.count;
+  d.n_same_side = t.same;
+  bool singular = false;
+  if constexpr (K == Kind::sph) {
+    out[0] = t.s1 * w_scale;
+    for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
+  } else {
+    // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
+    d.n_unknowns = 1;
+    d.n_used = t.count;
+    if (t.s0 != S(0) && std::isfinite(t.s0)) {
+      d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
+      out[0] = t.s1 / t.s0;
+    } else {
+      singular = true;
+      d.cond = std::numeric_limits<S>::infinity();
+    }
+    if constexpr (K == Kind::cspm) {
+      d.n_unknowns = Dim;
+      S y[Dim];
+      const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
+      if (!std::isfinite(cond)) singular = true;
+      else
+        for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
+      d.cond = std::max(d.cond, cond);
+    }
+  }
+  d.status = classify(singular, d.cond, cond_max);
+  bool finite = true;
+  for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
+  if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
+  if (d.status != SolveStatus::ok)
+    for (std::size_t c = 0; c < n_out; ++c) out[c] = std::numeric_limits<S>::quiet_NaN();
+  diag = d;
+}
+
 template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
@@ -280,7 +340,6 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
   const S* f = f_sorted.data();
   const int* side = grid.side().data();
   const auto order = grid.order();
-  const S nan = std::numeric_limits<S>::quiet_NaN();
   const int n_threads = threads > 0 ? threads : omp_get_max_threads();
   // Targets row by row (a row of cells: all x at one y, z), in ascending x; the candidates in
   // each adjacent row are the window |x_j - x_i| < W of that row (W: the radius plus a slack
@@ -319,49 +378,61 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         if (lo[k] < hi[k])
           accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
       }
-      Totals<Dim, S> t = total(acc);
-      if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
-        for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
-        for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
-      }
       const std::size_t i = order[p];
-      S* out = ev.values.data() + i * n_out;
-      Diagnostics<S> d;
-      d.n_neighbors = t.count;
-      d.n_same_side = t.same;
-      bool singular = false;
-      if constexpr (K == Kind::sph) {
-        out[0] = t.s1 * w_scale;
-        for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
-      } else {
-        // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
-        d.n_unknowns = 1;
-        d.n_used = t.count;
-        if (t.s0 != S(0) && std::isfinite(t.s0)) {
-          d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
-          out[0] = t.s1 / t.s0;
-        } else {
-          singular = true;
-          d.cond = std::numeric_limits<S>::infinity();
+      finish<K, L>(total(acc), w_scale, h, cond_max, ev.values.data() + i * n_out, n_out, ev.diagnostics[i]);
+    }
+  }
+}
+
+/// The batch cspm's arithmetic on packed neighbours (PackedNeighbors): the lane loop of
+/// accumulate() without its distance test, then the same totals and finish().
+template <typename Radial, int Dim, typename S>
+void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_max, int threads,
+                Evaluation<Dim, S>& ev) {
+  constexpr int L = lanes<S>;
+  const std::size_t n_out = ev.outputs.size();
+  const S inv_h = S(1) / h, inv_h2 = inv_h * inv_h;
+  const S w_scale = normalisation / std::pow(h, Dim);
+  const S* d[Dim];
+  for (int a = 0; a < Dim; ++a) d[a] = pk.d[static_cast<std::size_t>(a)].data();
+  const S* vol = pk.volume.data();
+  const S* f = pk.f.data();
+  const auto n = static_cast<long>(pk.targets.size());
+#pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (long tt = 0; tt < n; ++tt) {
+    const auto t = static_cast<std::size_t>(tt);
+    Sums<Dim, S, L> acc;
+    const S fi = pk.f_target[t];
+    for (std::size_t k = pk.offsets[t]; k < pk.offsets[t + 1]; k += L) {
+      if constexpr (L == 1) {
+        S dk[Dim], r2 = 0;
+        for (int a = 0; a < Dim; ++a) {
+          dk[a] = d[a][k];
+          r2 += dk[a] * dk[a];
         }
-        if constexpr (K == Kind::cspm) {
-          d.n_unknowns = Dim;
-          S y[Dim];
-          const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
-          if (!std::isfinite(cond)) singular = true;
-          else
-            for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
-          d.cond = std::max(d.cond, cond);
+        add_neighbor<Radial>(acc, dk, r2, inv_h, vol[k], f[k], fi);
+      } else {
+        S dl[Dim][L], r2[L];
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          S sum = 0;
+#pragma GCC unroll 3
+          for (int a = 0; a < Dim; ++a) {
+            dl[a][l] = d[a][k + static_cast<std::size_t>(l)];
+            sum += dl[a][l] * dl[a][l];
+          }
+          r2[l] = sum;
+        }
+#pragma omp simd
+        for (int l = 0; l < L; ++l) {
+          const std::size_t p = k + static_cast<std::size_t>(l);
+          add_lane<Radial>(acc, l, dl, r2[l], inv_h2, vol[p], f[p], fi);
         }
       }
-      d.status = classify(singular, d.cond, cond_max);
-      bool finite = true;
-      for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
-      if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
-      if (d.status != SolveStatus::ok)
-        for (std::size_t c = 0; c < n_out; ++c) out[c] = nan;
-      ev.diagnostics[i] = d;
     }
+    acc.icount = pk.n_neighbors[t];
+    acc.isame = pk.n_same_side[t];
+    finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
   }
 }
 
@@ -495,6 +566,67 @@ Evaluation<Dim, Scalar> evaluate_batch(std::string_view scheme, const BatchGrid<
   return ev;
 }
 
+template <int Dim, typename Scalar>
+double PackedNeighbors<Dim, Scalar>::memory_bytes() const {
+  double b = static_cast<double>(targets.capacity() * sizeof(Index) + offsets.capacity() * sizeof(std::size_t) +
+                                 (n_neighbors.capacity() + n_same_side.capacity()) * sizeof(int) +
+                                 (f_target.capacity() + volume.capacity() + f.capacity()) * sizeof(Scalar));
+  for (const auto& da : d) b += static_cast<double>(da.capacity() * sizeof(Scalar));
+  return b;
+}
+
+template <int Dim, typename Scalar>
+PackedNeighbors<Dim, Scalar> pack_neighbors(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& lists,
+                                            Scalar radius, std::span<const Index> targets,
+                                            std::span<const Scalar> field) {
+  const std::size_t n = particles.size();
+  if (lists.size() != n) throw InputError("pack_neighbors: the neighbour lists do not belong to this particle set");
+  if (field.size() != n) throw InputError("pack_neighbors: the field does not belong to this particle set");
+  if (!(radius > Scalar(0)) || !std::isfinite(radius)) throw InputError("pack_neighbors: the radius must be positive and finite");
+  constexpr std::size_t L = lanes<Scalar>;
+  PackedNeighbors<Dim, Scalar> pk;
+  pk.radius = radius;
+  pk.targets.assign(targets.begin(), targets.end());
+  pk.offsets.reserve(targets.size() + 1);
+  pk.offsets.push_back(0);
+  for (const Index i : targets) {
+    if (i >= n) throw InputError("pack_neighbors: target " + std::to_string(i) + " is not a particle (n = " + std::to_string(n) + ")");
+    const auto nb = lists.of(i);
+    const std::size_t padded = (nb.size() + L - 1) / L * L;
+    int same = 0;
+    for (std::size_t k = 0; k < padded; ++k) {
+      const bool real = k < nb.size();
+      const Index j = real ? nb[k] : i;
+      for (int a = 0; a < Dim; ++a)
+        pk.d[static_cast<std::size_t>(a)].push_back(real ? particles.positions[j][a] - particles.positions[i][a]
+                                                          : a == 0 ? radius / 2 : Scalar(0));
+      pk.volume.push_back(real ? particles.volumes[j] : Scalar(0));
+      pk.f.push_back(field[j]);
+      same += real && particles.sides[j] == particles.sides[i] ? 1 : 0;
+    }
+    pk.offsets.push_back(pk.volume.size());
+    pk.n_neighbors.push_back(static_cast<int>(nb.size()));
+    pk.n_same_side.push_back(same);
+    pk.f_target.push_back(field[i]);
+  }
+  return pk;
+}
+
+template <int Dim, typename Scalar>
+void evaluate_packed(const PackedNeighbors<Dim, Scalar>& packed, const Kernel& kernel, Scalar h, Scalar cond_max,
+                     Evaluation<Dim, Scalar>& ev, int threads) {
+  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
+  if (packed.radius != Scalar(kernel.support()) * h)
+    throw InputError("evaluate_packed: the neighbours were packed for another radius than support * h");
+  check_kernel_supports(kernel, 1, "cspm");
+  ev.outputs = batch_outputs<Dim>(Kind::cspm);
+  ev.targets = packed.targets;
+  ev.values.resize(packed.targets.size() * ev.outputs.size());  // every entry is written
+  ev.diagnostics.resize(packed.targets.size());
+  const Scalar norm = kernel.normalisation<Dim, Scalar>();
+  kernel.visit([&](auto k) { run_packed<Radial<decltype(k), Dim, Scalar>>(packed, norm, h, cond_max, threads, ev); });
+}
+
 template class BatchGrid<1, double>;
 template class BatchGrid<2, double>;
 template class BatchGrid<3, double>;
@@ -514,5 +646,24 @@ template void evaluate_batch<2, double>(std::string_view, const BatchGrid<2, dou
 template void evaluate_batch<2, long double>(std::string_view, const BatchGrid<2, long double>&, std::span<const long double>, const Kernel&, long double, long double, Evaluation<2, long double>&, int);
 template void evaluate_batch<3, double>(std::string_view, const BatchGrid<3, double>&, std::span<const double>, const Kernel&, double, double, Evaluation<3, double>&, int);
 template void evaluate_batch<3, long double>(std::string_view, const BatchGrid<3, long double>&, std::span<const long double>, const Kernel&, long double, long double, Evaluation<3, long double>&, int);
+
+template struct PackedNeighbors<1, double>;
+template PackedNeighbors<1, double> pack_neighbors<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, std::span<const Index>, std::span<const double>);
+template void evaluate_packed<1, double>(const PackedNeighbors<1, double>&, const Kernel&, double, double, Evaluation<1, double>&, int);
+template struct PackedNeighbors<2, double>;
+template PackedNeighbors<2, double> pack_neighbors<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, std::span<const Index>, std::span<const double>);
+template void evaluate_packed<2, double>(const PackedNeighbors<2, double>&, const Kernel&, double, double, Evaluation<2, double>&, int);
+template struct PackedNeighbors<3, double>;
+template PackedNeighbors<3, double> pack_neighbors<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, std::span<const Index>, std::span<const double>);
+template void evaluate_packed<3, double>(const PackedNeighbors<3, double>&, const Kernel&, double, double, Evaluation<3, double>&, int);
+template struct PackedNeighbors<1, long double>;
+template PackedNeighbors<1, long double> pack_neighbors<1, long double>(const ParticleSet<1, long double>&, const NeighborLists&, long double, std::span<const Index>, std::span<const long double>);
+template void evaluate_packed<1, long double>(const PackedNeighbors<1, long double>&, const Kernel&, long double, long double, Evaluation<1, long double>&, int);
+template struct PackedNeighbors<2, long double>;
+template PackedNeighbors<2, long double> pack_neighbors<2, long double>(const ParticleSet<2, long double>&, const NeighborLists&, long double, std::span<const Index>, std::span<const long double>);
+template void evaluate_packed<2, long double>(const PackedNeighbors<2, long double>&, const Kernel&, long double, long double, Evaluation<2, long double>&, int);
+template struct PackedNeighbors<3, long double>;
+template PackedNeighbors<3, long double> pack_neighbors<3, long double>(const ParticleSet<3, long double>&, const NeighborLists&, long double, std::span<const Index>, std::span<const long double>);
+template void evaluate_packed<3, long double>(const PackedNeighbors<3, long double>&, const Kernel&, long double, long double, Evaluation<3, long double>&, int);
 
 }  // namespace mfv
