@@ -406,7 +406,7 @@ std::string self_path() {
 }
 
 /// The batch cspm's arithmetic on neighbours only (PackedNeighbors, mfv/schemes/batch.hpp): a
-/// block of targets spread evenly over the set, as many as fit in about 192 KiB
+/// block of targets spread over the set, as many as fit in about 192 KiB
 /// (the data stay in L2 while the block is evaluated again and again, as the batch loop's
 /// candidates stay in L1 and L2), evaluated n / block times per repeat. `batch` is the batch
 /// evaluation of the same particles, to check that both compute the same values.
@@ -427,7 +427,11 @@ Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S
   Packed out;
   out.block = std::clamp<std::size_t>(static_cast<std::size_t>(196608 / per_target), 1, n);
   std::vector<Index> block(out.block);
-  for (std::size_t k = 0; k < out.block; ++k) block[k] = static_cast<Index>(k * n / out.block);  // boundaries in their share
+  // One target in each of `block` equal stretches of the set, at a scrambled place in it (a fixed
+  // stride would alias with the rows of a lattice): boundaries get their share.
+  const std::size_t stride = n / out.block;
+  for (std::size_t k = 0; k < out.block; ++k)
+    block[k] = static_cast<Index>(k * stride + (k * 2654435761ULL) % stride);
   const auto packed = pack_neighbors<Dim, S>(particles, lists, radius, block, particles.field("f"));
   Evaluation<Dim, S> ev;
   evaluate_packed<Dim, S>(packed, kernel, h, default_cond_max<S>(), ev, 1);
