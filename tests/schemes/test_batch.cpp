@@ -61,7 +61,7 @@ void compare(const std::string& scheme, const std::string& kernel_name, const mf
   }
 }
 
-/// The checks of compare(): `got` against the generic evaluation.
+/// The checks of compare(): `batch` (the batch or the packed evaluation) against the generic one.
 template <int Dim, typename S>
 void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<Dim, S>& generic, const std::string& what,
                    S h) {
