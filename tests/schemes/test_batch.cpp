@@ -33,34 +33,6 @@ mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed) {
   return set;
 }
 
-template <int Dim, typename S>
-void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<Dim, S>& generic, const std::string& what,
-                   S h);
-
-/// Compares batch and generic on one set: diagnostics equal, condition numbers and values
-/// equal to round-off. Values: a sum of n terms of size V |w| |f| (or V |w'| |rho| |f| / h)
-/// carries n eps of its magnitude per summation order, amplified by cond through the solve;
-/// the bound below is 8 n eps cond max|f| (divided by h for the gradient).
-template <int Dim, typename S>
-void compare(const std::string& scheme, const std::string& kernel_name, const mfv::ParticleSet<Dim, S>& set, S h) {
-  const auto kernel = mfv::Kernel::from_name(kernel_name);
-  const mfv::BatchGrid<Dim, S> grid(set, S(kernel.support()) * h);
-  const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
-  const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{},
-                                     mfv::default_cond_max<S>());
-  check_against(batch, generic, scheme + " " + kernel_name, h);
-  if (scheme == "cspm") {  // the bench's instrument, cspm on packed neighbours (all targets)
-    const S radius = S(kernel.support()) * h;
-    std::vector<mfv::Index> all(set.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<mfv::Index>(i);
-    const auto lists = mfv::find_neighbors<Dim, S>(set.positions, radius);
-    const auto packed = mfv::pack_neighbors<Dim, S>(set, lists, radius, all, set.field("f"));
-    mfv::Evaluation<Dim, S> ev;
-    mfv::evaluate_packed<Dim, S>(packed, kernel, h, mfv::default_cond_max<S>(), ev);
-    check_against(ev, generic, "packed " + kernel_name, h);
-  }
-}
-
 /// The checks of compare(): `batch` (the batch or the packed evaluation) against the generic one.
 template <int Dim, typename S>
 void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<Dim, S>& generic, const std::string& what,
@@ -89,6 +61,30 @@ void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<D
     }
   }
   BOOST_TEST(checked > static_cast<int>(generic.targets.size()) / 2);
+}
+
+/// Compares batch and generic on one set: diagnostics equal, condition numbers and values
+/// equal to round-off. Values: a sum of n terms of size V |w| |f| (or V |w'| |rho| |f| / h)
+/// carries n eps of its magnitude per summation order, amplified by cond through the solve;
+/// check_against() allows 8 n eps cond max|f| (divided by h for the gradient).
+template <int Dim, typename S>
+void compare(const std::string& scheme, const std::string& kernel_name, const mfv::ParticleSet<Dim, S>& set, S h) {
+  const auto kernel = mfv::Kernel::from_name(kernel_name);
+  const mfv::BatchGrid<Dim, S> grid(set, S(kernel.support()) * h);
+  const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
+  const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{},
+                                     mfv::default_cond_max<S>());
+  check_against(batch, generic, scheme + " " + kernel_name, h);
+  if (scheme == "cspm") {  // the bench's instrument, cspm on packed neighbours (all targets)
+    const S radius = S(kernel.support()) * h;
+    std::vector<mfv::Index> all(set.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<mfv::Index>(i);
+    const auto lists = mfv::find_neighbors<Dim, S>(set.positions, radius);
+    const auto packed = mfv::pack_neighbors<Dim, S>(set, lists, radius, all, set.field("f"));
+    mfv::Evaluation<Dim, S> ev;
+    mfv::evaluate_packed<Dim, S>(packed, kernel, h, mfv::default_cond_max<S>(), ev);
+    check_against(ev, generic, "packed " + kernel_name, h);
+  }
 }
 
 }  // namespace

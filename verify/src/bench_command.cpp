@@ -28,10 +28,12 @@
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +45,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -412,17 +415,22 @@ std::string self_path() {
 /// evaluation of the same particles, to check that both compute the same values.
 struct Packed {
   std::size_t block = 0;
-  double rate = 0, lanes = 0, neighbors = 0, max_diff = 0, scale = 0;
+  double rate = 0, with_search = 0, lanes = 0, neighbors = 0, max_diff = 0, scale = 0;
 };
 
+/// `r` is the batch's rate on the same particles (its search time is added to the packed rate)
+/// and `batch` its evaluation: the block is sized by its mean neighbour count, and the packed
+/// values are compared with it.
 template <int Dim, typename S>
-Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S h, int repeats, const Evaluation<Dim, S>& batch) {
+Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S h, int repeats, const Rate& r,
+                   const Evaluation<Dim, S>& batch) {
   omp_set_num_threads(1);
   const S radius = S(kernel.support()) * h;
-  const auto lists = find_neighbors<Dim, S>(particles.positions, radius);
   const std::size_t n = particles.size();
-  constexpr double lanes = std::is_same_v<S, double> ? 8 : 1;
-  const double mean = static_cast<double>(lists.indices.size()) / static_cast<double>(n);
+  double mean = 0;
+  for (const auto& d : batch.diagnostics) mean += d.n_neighbors;
+  mean /= static_cast<double>(n);
+  constexpr double lanes = std::is_same_v<S, double> ? 8 : 1;  // the batch's vector lanes
   const double per_target = std::ceil(mean / lanes) * lanes * (Dim + 2) * sizeof(S);
   Packed out;
   out.block = std::clamp<std::size_t>(static_cast<std::size_t>(196608 / per_target), 1, n);
@@ -432,6 +440,7 @@ Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S
   const std::size_t stride = n / out.block;
   for (std::size_t k = 0; k < out.block; ++k)
     block[k] = static_cast<Index>(k * stride + (k * 2654435761ULL) % stride);
+  const auto lists = find_neighbors_of<Dim, S>(particles.positions, radius, block);
   const auto packed = pack_neighbors<Dim, S>(particles, lists, radius, block, particles.field("f"));
   Evaluation<Dim, S> ev;
   evaluate_packed<Dim, S>(packed, kernel, h, default_cond_max<S>(), ev, 1);
@@ -440,6 +449,7 @@ Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S
     for (std::size_t k = 0; k < passes; ++k) evaluate_packed<Dim, S>(packed, kernel, h, default_cond_max<S>(), ev, 1);
   });
   out.rate = static_cast<double>(passes * out.block) / t;
+  out.with_search = 1 / (1 / out.rate + r.t_search / static_cast<double>(r.n));
   out.lanes = static_cast<double>(packed.offsets.back()) / static_cast<double>(out.block);
   for (std::size_t k = 0; k < out.block; ++k) {
     out.neighbors += ev.diagnostics[k].n_neighbors;
@@ -461,12 +471,10 @@ void print_packed_header() {
               "lanes", "block", "batch/packed", "packed+search", "agreement");
 }
 
-template <int Dim, typename S>
 void print_packed(const Rate& r, const Packed& p) {
-  const double n = static_cast<double>(r.n);
-  const double with_search = 1 / (1 / p.rate + r.t_search / n);
-  std::printf("%-3d %-12s %13.4g %6.1f %13.4g %7.1f %8zu %12.2f %13.4g %10.2g\n", Dim, r.scalar.c_str(), n / r.t_eval,
-              p.neighbors, p.rate, p.lanes, p.block, n / r.t_eval / p.rate, with_search, p.max_diff / p.scale);
+  const double batch_rate = static_cast<double>(r.n) / r.t_eval;
+  std::printf("%-3d %-12s %13.4g %6.1f %13.4g %7.1f %8zu %12.2f %13.4g %10.2g\n", r.dim, r.scalar.c_str(), batch_rate,
+              p.neighbors, p.rate, p.lanes, p.block, batch_rate / p.rate, p.with_search, p.max_diff / p.scale);
   std::fflush(stdout);
 }
 
@@ -479,7 +487,7 @@ void bound_for(const BenchOptions& o) {
   const S h = S(o.h_over_dx) * dx;
   Evaluation<Dim, S> ev;
   const Rate r = rate_batch<Dim, S>("cspm", particles, kernel, h, o.repeats, 1, &ev);
-  print_packed<Dim, S>(r, packed_rate<Dim, S>(particles, kernel, h, o.repeats, ev));
+  print_packed(r, packed_rate<Dim, S>(particles, kernel, h, o.repeats, r, ev));
 }
 
 void section_bound(const BenchOptions& o) {
@@ -521,11 +529,11 @@ void file_rates(const ParticleSet<2, S>& particles, const BenchOptions& o, const
   const char* scalar = std::is_same_v<S, double> ? "double" : "long-double";
   std::printf("result: cspm %s with-search %.6g cached %.6g\n", scalar, n / (r.t_eval + r.t_search), n / r.t_eval);
   if (o.bound) {
-    const Packed p = packed_rate<2, S>(particles, kernel, h, o.repeats, ev);
+    const Packed p = packed_rate<2, S>(particles, kernel, h, o.repeats, r, ev);
     print_packed_header();
-    print_packed<2, S>(r, p);
-    std::printf("result: packed %s with-search %.6g cached %.6g agreement %.3g\n", scalar, 1 / (1 / p.rate + r.t_search / n),
-                p.rate, p.max_diff / p.scale);
+    print_packed(r, p);
+    std::printf("result: packed %s with-search %.6g cached %.6g agreement %.3g\n", scalar, p.with_search, p.rate,
+                p.max_diff / p.scale);
   }
   if constexpr (std::is_same_v<S, double>) {
     if (!o.values.empty()) {
@@ -553,6 +561,9 @@ int run_particles(const BenchOptions& o) {
   return exit_code::ok;
 }
 
+/// The sections of --sections, in the order they run.
+constexpr std::array<std::string_view, 6> section_names{"rates", "threads", "scaling", "arithmetic", "bound", "suite"};
+
 }  // namespace
 
 void register_bench(CLI::App& app, BenchOptions& o) {
@@ -563,7 +574,7 @@ void register_bench(CLI::App& app, BenchOptions& o) {
       "(sph, shepard, cspm; spatially sorted, vectorised in double). Search: find_neighbors (generic) or the\n"
       "BatchGrid build (batch). Figures, not a test: the machine is noisy, compare ratios from one run.\n"
       "docs/performance.md has the figures and the commands that produced them.");
-  cmd->add_option("--sections", o.sections, "comma-separated: rates, threads, scaling, arithmetic, bound, suite")->capture_default_str();
+  cmd->add_option("--sections", o.sections, "comma-separated: " + fmt::format("{}", fmt::join(section_names, ", ")))->capture_default_str();
   cmd->add_option("--schemes", o.schemes, "rates: comma-separated scheme names")->capture_default_str();
   cmd->add_option("--dims", o.dims, "rates: comma-separated dimensions")->capture_default_str();
   cmd->add_option("--precision", o.precision, "comma-separated: double, long-double")->capture_default_str();
@@ -587,8 +598,8 @@ int run_bench(const BenchOptions& o) {
   if (!o.particles.empty()) return run_particles(o);
   const auto sections = split_commas(o.sections);
   for (const auto& s : sections)
-    if (s != "rates" && s != "threads" && s != "scaling" && s != "arithmetic" && s != "bound" && s != "suite")
-      throw InputError("--sections: '" + s + "' is not one of rates, threads, scaling, arithmetic, bound, suite");
+    if (std::find(section_names.begin(), section_names.end(), s) == section_names.end())
+      throw InputError("--sections: '" + s + "' is not one of " + fmt::format("{}", fmt::join(section_names, ", ")));
   const auto want = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
   std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);

@@ -567,15 +567,6 @@ Evaluation<Dim, Scalar> evaluate_batch(std::string_view scheme, const BatchGrid<
 }
 
 template <int Dim, typename Scalar>
-double PackedNeighbors<Dim, Scalar>::memory_bytes() const {
-  double b = static_cast<double>(targets.capacity() * sizeof(Index) + offsets.capacity() * sizeof(std::size_t) +
-                                 (n_neighbors.capacity() + n_same_side.capacity()) * sizeof(int) +
-                                 (f_target.capacity() + volume.capacity() + f.capacity()) * sizeof(Scalar));
-  for (const auto& da : d) b += static_cast<double>(da.capacity() * sizeof(Scalar));
-  return b;
-}
-
-template <int Dim, typename Scalar>
 PackedNeighbors<Dim, Scalar> pack_neighbors(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& lists,
                                             Scalar radius, std::span<const Index> targets,
                                             std::span<const Scalar> field) {

@@ -122,7 +122,6 @@ struct PackedNeighbors {
   std::array<std::vector<Scalar>, Dim> d;     ///< x_j - x_i per entry (padding: radius / 2 in x)
   std::vector<Scalar> volume, f;              ///< V_j and f_j per entry (padding: 0 and f_i)
   Scalar radius = 0;
-  double memory_bytes() const;
 };
 
 /// Packs the neighbours (the lists of find_neighbors at radius) of the targets. Throws
