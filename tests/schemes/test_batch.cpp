@@ -117,6 +117,22 @@ BOOST_AUTO_TEST_CASE(batch_equals_generic_evaluate) {
     }
 }
 
+BOOST_AUTO_TEST_CASE(strips_narrower_than_the_radius) {
+  // One column of cells: a row's window is the whole row, and the lanes of its last chunk run
+  // past the row's end into the next row, whose particles are neighbours too (counted there):
+  // those lanes must add nothing here.
+  for (const std::string scheme : {"sph", "shepard", "cspm"}) {
+    auto strip2 = mfv::lattice<2, double>({3, 40}, 0.025, mfv::Vec<2, double>::Zero());
+    auto strip3 = mfv::lattice<3, double>({2, 2, 30}, 0.025, mfv::Vec<3, double>::Zero());
+    mfv::perturb(strip2, 0.005, 9);
+    mfv::perturb(strip3, 0.005, 10);
+    for (auto* f : {&strip2.set_field("f"), &strip3.set_field("f")})
+      for (std::size_t j = 0; j < f->size(); ++j) (*f)[j] = std::cos(0.1 * static_cast<double>(j));
+    compare<2, double>(scheme, "cubic", strip2, 1.3 * 0.025);
+    compare<3, double>(scheme, "quintic", strip3, 1.3 * 0.025);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(sparse_grids_and_singular_particles) {
   // Two clusters far apart (the sparse branch of the cell grid), and h so small in a third
   // cluster that its particles see no one (cspm singular there, as in evaluate()).
@@ -189,7 +205,7 @@ BOOST_AUTO_TEST_CASE(refusals) {
   BOOST_CHECK_THROW(pack(lists, targets, short_field), mfv::InputError);
   BOOST_CHECK_THROW(pack(mfv::NeighborLists{}, targets, f), mfv::InputError);
   const auto packed = pack(lists, targets, f);
-  BOOST_TEST(packed.offsets.back() % 8 == 0);  // padded to the double lanes
+  BOOST_TEST(packed.offsets.back() % mfv::batch_lanes<double> == 0);  // padded to the double lanes
   mfv::Evaluation<2, double> ev;
   const auto evaluate = [&](double h) { mfv::evaluate_packed<2, double>(packed, kernel, h, 1e8, ev); };
   BOOST_CHECK_THROW(evaluate(0.3), mfv::InputError);

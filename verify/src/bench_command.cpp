@@ -430,7 +430,7 @@ Packed packed_rate(const ParticleSet<Dim, S>& particles, const Kernel& kernel, S
   double mean = 0;
   for (const auto& d : batch.diagnostics) mean += d.n_neighbors;
   mean /= static_cast<double>(n);
-  constexpr double lanes = std::is_same_v<S, double> ? 8 : 1;  // the batch's vector lanes
+  constexpr double lanes = batch_lanes<S>;
   const double per_target = std::ceil(mean / lanes) * lanes * (Dim + 2) * sizeof(S);
   Packed out;
   out.block = std::clamp<std::size_t>(static_cast<std::size_t>(196608 / per_target), 1, n);

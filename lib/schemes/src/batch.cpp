@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <experimental/simd>
 #include <limits>
 #include <string>
 
@@ -19,65 +20,107 @@ namespace {
 
 enum class Kind { sph, shepard, cspm };
 
-/// Lanes of the candidate loop: vector width in double (the compiler maps them onto SIMD
-/// registers), one in long double (x87 has no vectors; a branch skips the non-neighbours).
+namespace stdx = std::experimental;
+
+/// Lanes of the double loops: four doubles in explicit vectors (std::experimental::simd, one
+/// AVX register with vector masks), the same on every machine so that a particle's lane sums
+/// are added in the same order everywhere. Long double: one lane (x87 has no vectors; a branch
+/// skips the non-neighbours).
+constexpr int vector_lanes = batch_lanes<double>;
+using VD = stdx::simd<double, stdx::simd_abi::deduce_t<double, vector_lanes>>;
+using VI = stdx::simd<int, stdx::simd_abi::deduce_t<int, vector_lanes>>;
+
 template <typename S>
-constexpr int lanes = std::is_same_v<S, double> ? 8 : 1;
+constexpr int lanes = batch_lanes<S>;
+
+/// The element type of a scalar or of VD (the profiles' constants are folded in it).
+template <typename S>
+struct element {
+  using type = S;
+};
+template <>
+struct element<VD> {
+  using type = double;
+};
+
+template <typename S>
+S vmax(S a, S b) {
+  return std::max(a, b);
+}
+inline VD vmax(VD a, VD b) { return stdx::max(a, b); }
+template <typename S>
+S pick(bool m, S a, S b) {
+  return m ? a : b;
+}
+inline VD pick(const VD::mask_type& m, VD a, VD b) {
+  stdx::where(m, b) = a;
+  return b;
+}
 
 // Profiles w(q) and w'(q)/q without branches (selects), the same closed forms as
-// mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q.
-template <typename Profile, int Dim, typename S>
+// mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q. S: a scalar
+// (one lane) or VD (vector_lanes) for Scalar = double; the constants are computed in the element type
+// at compile time.
+template <typename Profile, int Dim, typename Scalar>
 struct Radial;
 
-template <int Dim, typename S>
-struct Radial<kernels::CubicSpline, Dim, S> {
-  static void eval(S q, S inv_q, S& w, S& dwq) {
-    const S u = std::max(S(2) - q, S(0));
-    const bool inner = q < S(1);
-    w = inner ? S(2) / S(3) - q * q + q * q * q / S(2) : u * u * u * (S(1) / S(6));
-    dwq = inner ? S(-2) + S(1.5) * q : S(-0.5) * (u * u) * inv_q;
+template <int Dim, typename Scalar>
+struct Radial<kernels::CubicSpline, Dim, Scalar> {
+  template <typename S>
+  [[gnu::always_inline]] static void eval(S q, S inv_q, S& w, S& dwq) {
+    using E = typename element<S>::type;
+    constexpr E two_thirds = E(2) / E(3), sixth = E(1) / E(6);
+    const S u = vmax(S(2) - q, S(0));
+    const auto inner = q < S(1);
+    w = pick(inner, S(two_thirds) - q * q + q * q * q * S(E(0.5)), u * u * u * S(sixth));
+    dwq = pick(inner, S(-2) + S(E(1.5)) * q, S(E(-0.5)) * (u * u) * inv_q);
   }
 };
 
-template <int Dim, typename S>
-struct Radial<kernels::QuinticSpline, Dim, S> {
-  static void eval(S q, S inv_q, S& w, S& dwq) {
+template <int Dim, typename Scalar>
+struct Radial<kernels::QuinticSpline, Dim, Scalar> {
+  template <typename S>
+  [[gnu::always_inline]] static void eval(S q, S inv_q, S& w, S& dwq) {
     const S q2 = q * q;
-    const S u3 = std::max(S(3) - q, S(0)), u2 = std::max(S(2) - q, S(0)), u1 = std::max(S(1) - q, S(0));
+    const S u3 = vmax(S(3) - q, S(0)), u2 = vmax(S(2) - q, S(0)), u1 = vmax(S(1) - q, S(0));
     const S u3_2 = u3 * u3, u2_2 = u2 * u2, u1_2 = u1 * u1;
-    const bool inner = q < S(1);
-    w = inner ? S(66) + q2 * (S(-60) + q2 * (S(30) - S(10) * q))
-              : u3_2 * u3_2 * u3 - S(6) * u2_2 * u2_2 * u2 + S(15) * u1_2 * u1_2 * u1;
-    dwq = inner ? S(-120) + q2 * (S(120) - S(50) * q)
-                : (S(-5) * u3_2 * u3_2 + S(30) * u2_2 * u2_2 - S(75) * u1_2 * u1_2) * inv_q;
+    const auto inner = q < S(1);
+    w = pick(inner, S(66) + q2 * (S(-60) + q2 * (S(30) - S(10) * q)),
+             u3_2 * u3_2 * u3 - S(6) * u2_2 * u2_2 * u2 + S(15) * u1_2 * u1_2 * u1);
+    dwq = pick(inner, S(-120) + q2 * (S(120) - S(50) * q),
+               (S(-5) * u3_2 * u3_2 + S(30) * u2_2 * u2_2 - S(75) * u1_2 * u1_2) * inv_q);
   }
 };
 
-template <int Dim, typename S>
-struct Radial<kernels::WendlandC2, Dim, S> {
-  static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
-    const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t;
+template <int Dim, typename Scalar>
+struct Radial<kernels::WendlandC2, Dim, Scalar> {
+  template <typename S>
+  [[gnu::always_inline]] static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
+    using E = typename element<S>::type;
+    const S s = q * S(E(0.5)), t = vmax(S(1) - s, S(0)), t2 = t * t;
     if constexpr (Dim == 1) {
       w = t2 * t * (S(1) + S(3) * s);
-      dwq = S(-12) * t2 / S(4);
+      dwq = S(-3) * t2;  // -12 t^2 / 4
     } else {
       w = t2 * t2 * (S(1) + S(4) * s);
-      dwq = S(-20) * t2 * t / S(4);
+      dwq = S(-5) * t2 * t;  // -20 t^3 / 4
     }
   }
 };
 
-template <int Dim, typename S>
-struct Radial<kernels::WendlandC4, Dim, S> {
-  static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
-    const S s = q / S(2), t = std::max(S(1) - s, S(0)), t2 = t * t, t3 = t2 * t;
+template <int Dim, typename Scalar>
+struct Radial<kernels::WendlandC4, Dim, Scalar> {
+  template <typename S>
+  [[gnu::always_inline]] static void eval(S q, S /*inv_q*/, S& w, S& dwq) {
+    using E = typename element<S>::type;
+    const S s = q * S(E(0.5)), t = vmax(S(1) - s, S(0)), t2 = t * t, t3 = t2 * t;
     if constexpr (Dim == 1) {
       w = t3 * t2 * (S(1) + S(5) * s + S(8) * s * s);
-      dwq = S(-14) * (S(1) + S(4) * s) * t2 * t2 / S(4);
+      dwq = S(E(-3.5)) * (S(1) + S(4) * s) * t2 * t2;  // -14 / 4
     } else {
-      const S c = S(56) / S(3);
-      w = t3 * t3 * (S(1) + S(6) * s + S(35) / S(3) * s * s);
-      dwq = -c * (S(1) + S(5) * s) * t3 * t2 / S(4);
+      constexpr E c = E(56) / E(3) / E(4), c2 = E(35) / E(3);
+      w = t3 * t3 * (S(1) + S(6) * s + S(c2) * s * s);
+      dwq = S(-c) * (S(1) + S(5) * s) * t3 * t2;
     }
   }
 };
@@ -86,13 +129,14 @@ struct Radial<kernels::WendlandC4, Dim, S> {
 template <int Dim>
 constexpr int n_sym = Dim * (Dim + 1) / 2;
 
-/// Partial sums of one particle, one set per lane.
-template <int Dim, typename S, int L>
+/// Partial sums of one particle: S = long double (one lane), or S = VD (vector_lanes lanes). The
+/// neighbour counts are integers in both.
+template <int Dim, typename S>
 struct Sums {
-  S s0[L] = {}, s1[L] = {}, count[L] = {}, same[L] = {};  // counts as S in the vector lanes
-  int icount = 0, isame = 0;                                // and as integers in the scalar loop
-  S g[Dim][L] = {};
-  S b[n_sym<Dim>][L] = {};
+  S s0{}, s1{};
+  S g[Dim] = {};
+  S b[n_sym<Dim>] = {};
+  int icount = 0, isame = 0;
 };
 
 template <int Dim, typename S>
@@ -101,55 +145,53 @@ struct Totals {
   int count = 0, same = 0;
 };
 
-/// One neighbour in lane l of the vector loop (double): the kernel at r2 = |x_j - x_i|^2 and
-/// its terms of the sums, in x - x_i (the totals are scaled by powers of h afterwards). v = 0
-/// adds nothing (a lane without a neighbour).
-template <typename Radial, int Dim, typename S, int L>
-inline void add_lane(Sums<Dim, S, L>& acc, int l, const S (&d)[Dim][L], S r2, S inv_h2, S v, S fj, S fi) {
-  S w, dwq;
-  // In the loop, not through arrays: measured 1.7x faster than computing the chunk's inverse
-  // square roots first (or with an AVX-512 estimate and Newton steps).
-  const S q = std::sqrt(r2 * inv_h2);
-  Radial::eval(q, S(1) / q, w, dwq);
-  const S vw = v * w, vd = v * dwq, df = fj - fi;
-  acc.s0[l] += vw;
-  acc.s1[l] += vw * fj;
+/// The neighbours in the lanes of a VD chunk: the kernel at r2 = |x_j - x_i|^2 and its terms of
+/// the sums, in x - x_i (the totals are scaled by powers of h afterwards). A lane with v = 0
+/// adds nothing (no neighbour in it). Flattened: GCC does not inline the simd operators by itself.
+template <typename Radial, int Dim>
+[[gnu::always_inline, gnu::flatten]] inline void add_lanes(Sums<Dim, VD>& acc, const VD (&d)[Dim], VD r2, double inv_h2, VD v, VD fj, double fi) {
+  VD w, dwq;
+  const VD q = stdx::sqrt(r2 * inv_h2);
+  Radial::eval(q, VD(1) / q, w, dwq);
+  const VD vw = v * w, vd = v * dwq, df = fj - fi;
+  acc.s0 += vw;
+  acc.s1 += vw * fj;
   int e = 0;
-#pragma GCC unroll 3
   for (int a = 0; a < Dim; ++a) {
-    const S t = vd * d[a][l];
-    acc.g[a][l] += t * df;
-#pragma GCC unroll 3
-    for (int c = a; c < Dim; ++c) acc.b[e++][l] += t * d[c][l];
+    const VD t = vd * d[a];
+    acc.g[a] += t * df;
+    for (int c = a; c < Dim; ++c) acc.b[e++] += t * d[c];
   }
 }
 
 /// One neighbour of the scalar loop (long double), with its offset d = x_j - x_i: the sums in
 /// rho = d / h.
 template <typename Radial, int Dim, typename S>
-inline void add_neighbor(Sums<Dim, S, 1>& acc, const S (&d)[Dim], S r2, S inv_h, S v, S fj, S fi) {
+inline void add_neighbor(Sums<Dim, S>& acc, const S (&d)[Dim], S r2, S inv_h, S v, S fj, S fi) {
   S rho[Dim];
   for (int a = 0; a < Dim; ++a) rho[a] = d[a] * inv_h;
   S w, dwq;
   const S q = std::sqrt(r2) * inv_h;
   Radial::eval(q, S(1) / q, w, dwq);
   const S vw = v * w, vd = v * dwq, df = fj - fi;
-  acc.s0[0] += vw;
-  acc.s1[0] += vw * fj;
+  acc.s0 += vw;
+  acc.s1 += vw * fj;
   int e = 0;
   for (int a = 0; a < Dim; ++a) {
     const S t = vd * rho[a];
-    acc.g[a][0] += t * df;
-    for (int c2 = a; c2 < Dim; ++c2) acc.b[e++][0] += t * rho[c2];
+    acc.g[a] += t * df;
+    for (int c2 = a; c2 < Dim; ++c2) acc.b[e++] += t * rho[c2];
   }
 }
 
-/// Accumulates the candidates at sorted positions [begin, end) into the lane sums.
-template <typename Radial, int Dim, typename S, int L>
-inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f, const int* side,
+inline VD load(const double* p) { return VD(p, stdx::element_aligned); }
+
+/// Accumulates the candidates at sorted positions [begin, end) into the sums.
+template <typename Radial, int Dim, typename S>
+[[gnu::flatten]] inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f, const int* side,
                        std::size_t begin, std::size_t end, const S* xi, const double* xid, S fi, int si, S inv_h, S r2_max,
-                       double r2_max_d, Sums<Dim, S, L>& acc) {
-  if constexpr (L == 1) {
+                       double r2_max_d, Sums<Dim, std::conditional_t<std::is_same_v<S, double>, VD, S>>& acc) {
+  if constexpr (!std::is_same_v<S, double>) {
     // Long double: a branch-free prefilter in double (coordinates relative to the box corner,
     // xd) keeps the candidates within radius + slack, then the exact test in the scalar.
     std::size_t kept[256];
@@ -179,51 +221,53 @@ inline void accumulate(const S* const* x, const double* const* xd, const S* vol,
       }
     }
   } else {
-    const S inv_h2 = inv_h * inv_h;
-    for (std::size_t k = begin; k < end; k += L) {
-      // Distances first; a chunk with no neighbour in it skips the square roots and divisions.
-      S d[Dim][L], r2[L];
-      int hits = 0;
-#pragma omp simd reduction(+ : hits)
-      for (int l = 0; l < L; ++l) {
-        const std::size_t p = k + static_cast<std::size_t>(l);
-        S sum = 0;
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) {
-          d[a][l] = x[a][p] - xi[a];
-          sum += d[a][l] * d[a][l];
-        }
-        r2[l] = sum;
-        hits += ((p < end) & (sum < r2_max)) ? 1 : 0;  // & not &&: no branch in the lanes
+    // Chunks of four candidates (the arrays are padded past the last particle); the lanes
+    // past `end` or at |x_j - x_i| >= radius carry a zero volume.
+    const double inv_h2 = inv_h * inv_h;
+    const VD lane([](int l) { return double(l); });
+    for (std::size_t k = begin; k < end; k += vector_lanes) {
+      VD d[Dim], r2 = 0;
+      for (int a = 0; a < Dim; ++a) {
+        d[a] = load(x[a] + k) - xi[a];
+        r2 += d[a] * d[a];
       }
-      if (hits == 0) continue;
-#pragma omp simd
-      for (int l = 0; l < L; ++l) {
-        const std::size_t p = k + static_cast<std::size_t>(l);
-        const bool in = (p < end) & (r2[l] < r2_max);
-        const S vp = vol[p];
-        add_lane<Radial>(acc, l, d, r2[l], inv_h2, in ? vp : S(0), f[p], fi);
-        acc.count[l] += in ? S(1) : S(0);
-        acc.same[l] += (in & (side[p] == si)) ? S(1) : S(0);
-      }
+      const auto in = (lane < double(end - k)) && (r2 < r2_max);
+      // A chunk with no neighbour in it skips the square roots and divisions.
+      if (stdx::none_of(in)) continue;
+      VD v = load(vol + k);
+      stdx::where(!in, v) = 0.0;
+      add_lanes<Radial>(acc, d, r2, inv_h2, v, load(f + k), fi);
+      acc.icount += stdx::popcount(in);
+      const VD sides = stdx::static_simd_cast<VD>(VI(side + k, stdx::element_aligned));
+      acc.isame += stdx::popcount(in && (sides == double(si)));
     }
   }
 }
 
-template <int Dim, typename S, int L>
-Totals<Dim, S> total(const Sums<Dim, S, L>& acc) {
+/// The lanes' sums added in lane order (the same order on every machine and thread count).
+template <int Dim, typename S>
+Totals<Dim, S> total(const Sums<Dim, S>& acc) {
   Totals<Dim, S> t;
-  S count = 0, same = 0;
-  for (int l = 0; l < L; ++l) {
+  t.s0 = acc.s0;
+  t.s1 = acc.s1;
+  for (int a = 0; a < Dim; ++a) t.g[a] = acc.g[a];
+  for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] = acc.b[e];
+  t.count = acc.icount;
+  t.same = acc.isame;
+  return t;
+}
+
+template <int Dim>
+Totals<Dim, double> total(const Sums<Dim, VD>& acc) {
+  Totals<Dim, double> t;
+  for (int l = 0; l < vector_lanes; ++l) {
     t.s0 += acc.s0[l];
     t.s1 += acc.s1[l];
-    count += acc.count[l];
-    same += acc.same[l];
     for (int a = 0; a < Dim; ++a) t.g[a] += acc.g[a][l];
     for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] += acc.b[e][l];
   }
-  t.count = static_cast<int>(count) + acc.icount;
-  t.same = static_cast<int>(same) + acc.isame;
+  t.count = acc.icount;
+  t.same = acc.isame;
   return t;
 }
 
@@ -370,13 +414,13 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         if constexpr (L == 1) xid[a] = xd[a][p];
       }
       const double left = xw[p] - window, right = xw[p] + window;
-      Sums<Dim, S, L> acc;
+      Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
       for (int k = 0; k < n_cand; ++k) {
         while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
         if (hi[k] < lo[k]) hi[k] = lo[k];
         while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
         if (lo[k] < hi[k])
-          accumulate<Radial, Dim, S, L>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
+          accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
       }
       const std::size_t i = order[p];
       finish<K, L>(total(acc), w_scale, h, cond_max, ev.values.data() + i * n_out, n_out, ev.diagnostics[i]);
@@ -401,7 +445,7 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
 #pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (long tt = 0; tt < n; ++tt) {
     const auto t = static_cast<std::size_t>(tt);
-    Sums<Dim, S, L> acc;
+    Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
     const S fi = pk.f_target[t];
     for (std::size_t k = pk.offsets[t]; k < pk.offsets[t + 1]; k += L) {
       if constexpr (L == 1) {
@@ -412,22 +456,12 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
         }
         add_neighbor<Radial>(acc, dk, r2, inv_h, vol[k], f[k], fi);
       } else {
-        S dl[Dim][L], r2[L];
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-          S sum = 0;
-#pragma GCC unroll 3
-          for (int a = 0; a < Dim; ++a) {
-            dl[a][l] = d[a][k + static_cast<std::size_t>(l)];
-            sum += dl[a][l] * dl[a][l];
-          }
-          r2[l] = sum;
+        VD dl[Dim], r2 = 0;
+        for (int a = 0; a < Dim; ++a) {
+          dl[a] = load(d[a] + k);
+          r2 += dl[a] * dl[a];
         }
-#pragma omp simd
-        for (int l = 0; l < L; ++l) {
-          const std::size_t p = k + static_cast<std::size_t>(l);
-          add_lane<Radial>(acc, l, dl, r2[l], inv_h2, vol[p], f[p], fi);
-        }
+        add_lanes<Radial>(acc, dl, r2, inv_h2, load(vol + k), load(f + k), fi);
       }
     }
     acc.icount = pk.n_neighbors[t];

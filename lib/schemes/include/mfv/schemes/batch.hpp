@@ -8,8 +8,9 @@
 // neighbour structure in one), copied into structure-of-arrays form, and each particle's
 // candidates are, in each of the 3^(Dim-1) adjacent rows of cells (sorted by x), the window
 // |x_j - x_i| < radius + slack, filtered by the same strict
-// test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in fixed
-// lanes that the compiler vectorises; each lane keeps its own partial sums, added in a fixed
+// test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in
+// explicit vectors of batch_lanes doubles (std::experimental::simd: the vectorisation does not
+// depend on the compiler's heuristics); each lane keeps its own partial sums, added in a fixed
 // order at the end, so a particle's result depends only on the input, never on the thread
 // count or the schedule (OpenMP over rows of cells).
 //
@@ -29,6 +30,7 @@
 #include "mfv/schemes/scheme.hpp"
 
 #include <array>
+#include <type_traits>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -37,6 +39,11 @@ namespace mfv {
 
 /// The schemes evaluate_batch() computes: sph, shepard, cspm.
 bool batch_supports(std::string_view scheme);
+
+/// Lanes of the batch loops: four doubles (explicit std::experimental::simd vectors, the same on
+/// every machine), one long double. A particle's lane sums are added in lane order.
+template <typename Scalar>
+inline constexpr int batch_lanes = std::is_same_v<Scalar, double> ? 4 : 1;
 
 /// The particles in cell order, as structure of arrays, with the cell grid of one radius.
 template <int Dim, typename Scalar>
