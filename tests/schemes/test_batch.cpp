@@ -68,12 +68,12 @@ void check_against(const mfv::Evaluation<Dim, S>& batch, const mfv::Evaluation<D
 /// carries n eps of its magnitude per summation order, amplified by cond through the solve;
 /// check_against() allows 8 n eps cond max|f| (divided by h for the gradient).
 template <int Dim, typename S>
-void compare(const std::string& scheme, const std::string& kernel_name, const mfv::ParticleSet<Dim, S>& set, S h) {
+void compare(const std::string& scheme, const std::string& kernel_name, const mfv::ParticleSet<Dim, S>& set, S h,
+             S cond_max = mfv::default_cond_max<S>()) {
   const auto kernel = mfv::Kernel::from_name(kernel_name);
   const mfv::BatchGrid<Dim, S> grid(set, S(kernel.support()) * h);
-  const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
-  const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{},
-                                     mfv::default_cond_max<S>());
+  const auto batch = mfv::evaluate_batch<Dim, S>(scheme, grid, set.field("f"), kernel, h, cond_max);
+  const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>(scheme), set, kernel, h, mfv::EvaluationRequest{}, cond_max);
   check_against(batch, generic, scheme + " " + kernel_name, h);
   if (scheme == "cspm") {  // the bench's instrument, cspm on packed neighbours (all targets)
     const S radius = S(kernel.support()) * h;
@@ -82,7 +82,7 @@ void compare(const std::string& scheme, const std::string& kernel_name, const mf
     const auto lists = mfv::find_neighbors<Dim, S>(set.positions, radius);
     const auto packed = mfv::pack_neighbors<Dim, S>(set, lists, radius, all, set.field("f"));
     mfv::Evaluation<Dim, S> ev;
-    mfv::evaluate_packed<Dim, S>(packed, kernel, h, mfv::default_cond_max<S>(), ev);
+    mfv::evaluate_packed<Dim, S>(packed, kernel, h, cond_max, ev);
     check_against(ev, generic, "packed " + kernel_name, h);
   }
 }
@@ -115,6 +115,66 @@ BOOST_AUTO_TEST_CASE(batch_equals_generic_evaluate) {
       compare<2, double>(scheme, kernel, perturbed<2, double>(18, 2), 1.3 / 18);
       compare<3, double>(scheme, kernel, perturbed<3, double>(8, 3), 1.3 / 8);
     }
+}
+
+BOOST_AUTO_TEST_CASE(ill_conditioned_particles) {
+  // A cond_max between the condition numbers of the interior and of the boundary particles
+  // (about 1.3-3 here): some particles of each group of four are ill-conditioned and are
+  // finished one at a time, the others in the lanes; statuses and values as evaluate()'s.
+  for (const std::string scheme : {"sph", "shepard", "cspm"}) {
+    compare<2, double>(scheme, "cubic", perturbed<2, double>(18, 11), 1.3 / 18, 1.5);
+    compare<3, double>(scheme, "wendland-c2", perturbed<3, double>(8, 12), 1.3 / 8, 2.0);
+  }
+  const auto set = perturbed<2, double>(18, 11);
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const double h = 1.3 / 18;
+  const mfv::BatchGrid<2, double> grid(set, 2 * h);
+  const auto ev = mfv::evaluate_batch<2, double>("cspm", grid, set.field("f"), kernel, h, 1.5);
+  std::size_t ill = 0;
+  for (const auto& d : ev.diagnostics) ill += d.status == mfv::SolveStatus::ill_conditioned ? 1 : 0;
+  BOOST_TEST(ill > ev.diagnostics.size() / 10);  // both kinds are present
+  BOOST_TEST(ill < ev.diagnostics.size() * 9 / 10);
+  // cond_max below 1: even sph's cond = 1 is ill-conditioned, everywhere, as in evaluate().
+  for (const std::string scheme : {"sph", "shepard", "cspm"}) {
+    const auto batch = mfv::evaluate_batch<2, double>(scheme, grid, set.field("f"), kernel, h, 0.5);
+    const auto generic = mfv::evaluate(*mfv::make_scheme<2, double>(scheme), set, kernel, h, mfv::EvaluationRequest{}, 0.5);
+    for (std::size_t t = 0; t < set.size(); ++t) {
+      BOOST_TEST((batch.diagnostics[t].status == mfv::SolveStatus::ill_conditioned));
+      BOOST_TEST((generic.diagnostics[t].status == mfv::SolveStatus::ill_conditioned));
+      BOOST_TEST(std::isnan(batch.value(t, 0)));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(outputs_that_overflow) {
+  // Field values of +-1e308, the sign changing at x = 0.5: f_j - f_i overflows for the
+  // particles near that line and is zero elsewhere (the candidates that are not neighbours
+  // must not bring it in), and one NaN. A particle whose
+  // output is not finite is singular with NaN values, as in evaluate(), also when the rest of its
+  // group of four is fine.
+  auto set = perturbed<2, double>(14, 14);
+  auto& f = set.set_field("f");
+  for (std::size_t j = 0; j < f.size(); ++j) f[j] = (set.positions[j][0] < 0.5 ? -1.0 : 1.0) * 1e308;
+  f[100] = std::numeric_limits<double>::quiet_NaN();  // poisons its neighbours only
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const double h = 1.3 / 14;
+  const mfv::BatchGrid<2, double> grid(set, 2 * h);
+  for (const std::string scheme : {"sph", "cspm"}) {
+    const auto batch = mfv::evaluate_batch<2, double>(scheme, grid, f, kernel, h, 1e8);
+    const auto generic = mfv::evaluate(*mfv::make_scheme<2, double>(scheme), set, kernel, h, mfv::EvaluationRequest{}, 1e8);
+    std::size_t singular = 0;
+    for (std::size_t t = 0; t < set.size(); ++t) {
+      BOOST_TEST_CONTEXT(scheme << " particle " << t) {
+        const bool bad = batch.diagnostics[t].status != mfv::SolveStatus::ok;
+        singular += bad ? 1 : 0;
+        for (std::size_t c = 0; c < batch.outputs.size(); ++c)
+          BOOST_TEST((bad ? std::isnan(batch.value(t, c)) : std::isfinite(batch.value(t, c))));
+        BOOST_TEST((batch.diagnostics[t].status == generic.diagnostics[t].status));
+      }
+    }
+    BOOST_TEST(singular > 0);
+    BOOST_TEST(singular < set.size());
+  }
 }
 
 BOOST_AUTO_TEST_CASE(strips_narrower_than_the_radius) {

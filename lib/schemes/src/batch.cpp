@@ -234,9 +234,12 @@ template <typename Radial, int Dim, typename S>
       const auto in = (lane < double(end - k)) && (r2 < r2_max);
       // A chunk with no neighbour in it skips the square roots and divisions.
       if (stdx::none_of(in)) continue;
-      VD v = load(vol + k);
+      // The lanes without a neighbour get V = 0 and f = f_i: they add exact zeros whatever the
+      // candidate's values (an f_j - f_i that overflows would otherwise give 0 * inf = NaN).
+      VD v = load(vol + k), fj = load(f + k);
       stdx::where(!in, v) = 0.0;
-      add_lanes<Radial>(acc, d, r2, inv_h2, v, load(f + k), fi);
+      stdx::where(!in, fj) = fi;
+      add_lanes<Radial>(acc, d, r2, inv_h2, v, fj, fi);
       acc.icount += stdx::popcount(in);
       const VD sides = stdx::static_simd_cast<VD>(VI(side + k, stdx::element_aligned));
       acc.isame += stdx::popcount(in && (sides == double(si)));
@@ -271,15 +274,21 @@ Totals<Dim, double> total(const Sums<Dim, VD>& acc) {
   return t;
 }
 
-/// Solves the symmetric gradient system B y = g (closed-form inverse); returns the 1-norm
-/// condition number, +inf when singular (cond > 1 / (eps Dim), or not finite).
+template <typename S>
+S vabs(S a) {
+  return std::abs(a);
+}
+inline VD vabs(VD a) { return stdx::abs(a); }
+
+/// The closed-form inverse of the symmetric gradient matrix B (its n_sym entries b) and its
+/// 1-norm condition number |B|_1 |B^-1|_1 (S: a scalar, or VD for vector_lanes particles with
+/// the same operations in each lane).
 template <int Dim, typename S>
-S solve_gradient(const Totals<Dim, S>& t, S* y) {
-  S m[Dim][Dim], inv[Dim][Dim];
+S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
+  S m[Dim][Dim];
   int e = 0;
   for (int a = 0; a < Dim; ++a)
-    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = t.b[e++];
-  S det;
+    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = b[e++];
   if constexpr (Dim == 1) {
     det = m[0][0];
     inv[0][0] = S(1) / det;
@@ -304,19 +313,33 @@ S solve_gradient(const Totals<Dim, S>& t, S* y) {
   for (int c = 0; c < Dim; ++c) {
     S col = 0, icol = 0;
     for (int r = 0; r < Dim; ++r) {
-      col += std::abs(m[r][c]);
-      icol += std::abs(inv[r][c]);
+      col += vabs(m[r][c]);
+      icol += vabs(inv[r][c]);
     }
-    norm = std::max(norm, col);
-    inv_norm = std::max(inv_norm, icol);
+    norm = vmax(norm, col);
+    inv_norm = vmax(inv_norm, icol);
   }
-  const S cond = norm * inv_norm;
-  if (!(det != S(0)) || !std::isfinite(cond) || cond * std::numeric_limits<S>::epsilon() * S(Dim) >= S(1))
-    return std::numeric_limits<S>::infinity();
+  return norm * inv_norm;
+}
+
+/// y = B^-1 g.
+template <int Dim, typename S>
+void apply_inverse(const S (&inv)[Dim][Dim], const S (&g)[Dim], S (&y)[Dim]) {
   for (int r = 0; r < Dim; ++r) {
     y[r] = 0;
-    for (int c = 0; c < Dim; ++c) y[r] += inv[r][c] * t.g[c];
+    for (int c = 0; c < Dim; ++c) y[r] += inv[r][c] * g[c];
   }
+}
+
+/// Solves the symmetric gradient system B y = g (closed-form inverse); returns the 1-norm
+/// condition number, +inf when singular (cond > 1 / (eps Dim), or not finite).
+template <int Dim, typename S>
+S solve_gradient(const Totals<Dim, S>& t, S (&y)[Dim]) {
+  S inv[Dim][Dim], det;
+  const S cond = invert_gradient_matrix<Dim>(t.b, inv, det);
+  if (!(det != S(0)) || !std::isfinite(cond) || cond * std::numeric_limits<S>::epsilon() * S(Dim) >= S(1))
+    return std::numeric_limits<S>::infinity();
+  apply_inverse<Dim>(inv, t.g, y);
   return cond;
 }
 
@@ -366,6 +389,91 @@ void finish(Totals<Dim, S> t, S w_scale, S h, S cond_max, S* out, std::size_t n_
   diag = d;
 }
 
+/// finish() for up to vector_lanes particles at once (double): the totals of consecutive
+/// targets are queued, and a full queue is finished in the lanes with finish()'s operations
+/// (the same inverse, condition numbers and scaling). A particle whose outcome is not a plain ok
+/// (too few neighbours, a zero or non-finite Shepard sum, a singular or ill-conditioned system,
+/// an output that is not finite) and a queue that is not full are left to finish() itself, so
+/// the statuses, NaN outputs and diagnostics are finish()'s. Which particles share a queue
+/// depends only on the input (consecutive targets of one row), never on the thread count.
+template <Kind K, int Dim>
+class FinishQueue {
+ public:
+  FinishQueue(double w_scale, double h, double cond_max, std::size_t n_out)
+      : w_scale_(w_scale), h_(h), cond_max_(cond_max), n_out_(n_out) {}
+  void push(const Totals<Dim, double>& t, double* out, Diagnostics<double>* diag) {
+    t_[n_] = t;
+    out_[n_] = out;
+    diag_[n_] = diag;
+    if (++n_ == vector_lanes) run();
+  }
+  /// Finishes what is queued (one particle at a time).
+  void flush() {
+    for (int l = 0; l < n_; ++l) finish<K, vector_lanes>(t_[l], w_scale_, h_, cond_max_, out_[l], n_out_, *diag_[l]);
+    n_ = 0;
+  }
+
+ private:
+  VD lane(double Totals<Dim, double>::*field) const {
+    return VD([&](int l) { return t_[l].*field; });
+  }
+  void run() {
+    const double inv_h = 1.0 / h_;
+    const VD s0 = lane(&Totals<Dim, double>::s0), s1 = lane(&Totals<Dim, double>::s1);
+    VD g[Dim], b[n_sym<Dim>];
+    for (int a = 0; a < Dim; ++a) g[a] = VD([&](int l) { return t_[l].g[a]; }) * inv_h;
+    for (int e = 0; e < n_sym<Dim>; ++e) b[e] = VD([&](int l) { return t_[l].b[e]; }) * (inv_h * inv_h);
+    VD out[1 + Dim];
+    VD cond = 1;
+    VD::mask_type ok(true);
+    if constexpr (K == Kind::sph) {
+      out[0] = s1 * w_scale_;
+      for (int a = 0; a < Dim; ++a) out[1 + a] = -g[a] * w_scale_ / h_;
+    } else {
+      ok = (s0 != 0.0) && stdx::isfinite(s0);
+      cond = stdx::abs(s0) * stdx::abs(VD(1) / s0);
+      out[0] = s1 / s0;
+      if constexpr (K == Kind::cspm) {
+        VD inv[Dim][Dim], det, y[Dim];
+        const VD cond_g = invert_gradient_matrix<Dim>(b, inv, det);
+        const VD counts([&](int l) { return double(t_[l].count); });
+        ok = ok && (counts >= double(Dim)) && (det != 0.0) && stdx::isfinite(cond_g) &&
+             (cond_g * std::numeric_limits<double>::epsilon() * double(Dim) < 1.0);
+        apply_inverse<Dim>(inv, g, y);
+        for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] * inv_h;
+        cond = stdx::max(cond, cond_g);
+      }
+    }
+    ok = ok && (cond <= cond_max_);  // classify(): also for sph's cond = 1
+    const int n_values = K == Kind::shepard ? 1 : 1 + Dim;
+    for (int c = 0; c < n_values; ++c) ok = ok && stdx::isfinite(out[c]);
+    for (int l = 0; l < vector_lanes; ++l) {
+      if (!ok[l]) {
+        finish<K, vector_lanes>(t_[l], w_scale_, h_, cond_max_, out_[l], n_out_, *diag_[l]);
+        continue;
+      }
+      for (int c = 0; c < n_values; ++c) out_[l][c] = out[c][l];
+      Diagnostics<double> d;
+      d.n_neighbors = t_[l].count;
+      d.n_same_side = t_[l].same;
+      if constexpr (K != Kind::sph) {
+        d.n_unknowns = K == Kind::cspm ? Dim : 1;
+        d.n_used = t_[l].count;
+        d.cond = cond[l];
+      }
+      *diag_[l] = d;
+    }
+    n_ = 0;
+  }
+
+  Totals<Dim, double> t_[vector_lanes];
+  double* out_[vector_lanes] = {};
+  Diagnostics<double>* diag_[vector_lanes] = {};
+  int n_ = 0;
+  double w_scale_, h_, cond_max_;
+  std::size_t n_out_;
+};
+
 template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
@@ -406,6 +514,8 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         lo[n_cand] = hi[n_cand] = b;
         end_of[n_cand++] = e;
       }
+    [[maybe_unused]] FinishQueue<K, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
+                                               static_cast<double>(cond_max), n_out);
     for (std::size_t p = row.begin; p < row.end; ++p) {
       S xi[Dim];
       double xid[Dim] = {};
@@ -423,8 +533,10 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
           accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
       }
       const std::size_t i = order[p];
-      finish<K, L>(total(acc), w_scale, h, cond_max, ev.values.data() + i * n_out, n_out, ev.diagnostics[i]);
+      if constexpr (L > 1) queue.push(total(acc), ev.values.data() + i * n_out, &ev.diagnostics[i]);
+      else finish<K, L>(total(acc), w_scale, h, cond_max, ev.values.data() + i * n_out, n_out, ev.diagnostics[i]);
     }
+    if constexpr (L > 1) queue.flush();
   }
 }
 
@@ -441,10 +553,16 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
   for (int a = 0; a < Dim; ++a) d[a] = pk.d[static_cast<std::size_t>(a)].data();
   const S* vol = pk.volume.data();
   const S* f = pk.f.data();
-  const auto n = static_cast<long>(pk.targets.size());
+  const std::size_t n = pk.targets.size();
+  // Blocks of L consecutive targets (one finish queue each in double): the same groups for
+  // any thread count.
+  const auto n_blocks = static_cast<long>((n + L - 1) / L);
 #pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
-  for (long tt = 0; tt < n; ++tt) {
-    const auto t = static_cast<std::size_t>(tt);
+  for (long block = 0; block < n_blocks; ++block) {
+   [[maybe_unused]] FinishQueue<Kind::cspm, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
+                                                       static_cast<double>(cond_max), n_out);
+   const auto first = static_cast<std::size_t>(block) * L;
+   for (std::size_t t = first; t < std::min(n, first + L); ++t) {
     Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
     const S fi = pk.f_target[t];
     for (std::size_t k = pk.offsets[t]; k < pk.offsets[t + 1]; k += L) {
@@ -466,7 +584,10 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
     }
     acc.icount = pk.n_neighbors[t];
     acc.isame = pk.n_same_side[t];
-    finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
+    if constexpr (L > 1) queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
+    else finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
+   }
+   if constexpr (L > 1) queue.flush();
   }
 }
 
