@@ -4,8 +4,15 @@
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/neighbors/cell_grid.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 
 namespace {
 using LD = long double;
@@ -77,6 +84,61 @@ BOOST_AUTO_TEST_CASE(support_radius_policy) {
 }
 
 // Full tier: a larger random set.
+BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
+  // The cell grid sorts in parallel (per-thread counting sort, then each cell by x and
+  // index). Its order must be the sort by (cell, x, index), whatever the thread count: checked
+  // against std::sort of the same keys, for 1, 2 and 3 threads, on sets large enough that the
+  // grid uses several threads, with ties in x (a lattice) and without (perturbed).
+  const auto check = [](const auto& pts, auto radius, const std::string& what) {
+    constexpr int Dim = std::decay_t<decltype(pts[0])>::RowsAtCompileTime;
+    using S = std::decay_t<decltype(radius)>;
+    std::vector<std::vector<mfv::Index>> orders;
+    for (int threads : {1, 2, 3}) {
+      omp_set_num_threads(threads);
+      const mfv::CellGrid<Dim, S> grid(std::span<const mfv::Vec<Dim, S>>(pts), radius);
+      orders.emplace_back(grid.order().begin(), grid.order().end());
+      std::vector<mfv::Index> expected(pts.size());
+      std::iota(expected.begin(), expected.end(), mfv::Index{0});
+      std::sort(expected.begin(), expected.end(), [&](mfv::Index a, mfv::Index b) {
+        const auto &ca = grid.cell(a), &cb = grid.cell(b);
+        if (ca[2] != cb[2]) return ca[2] < cb[2];
+        if (ca[1] != cb[1]) return ca[1] < cb[1];
+        if (ca[0] != cb[0]) return ca[0] < cb[0];
+        return pts[a][0] != pts[b][0] ? pts[a][0] < pts[b][0] : a < b;
+      });
+      BOOST_TEST_CONTEXT(what << ", " << threads << " threads") {
+        BOOST_TEST(grid.dense());
+        BOOST_TEST(orders.back() == expected, boost::test_tools::per_element());
+      }
+    }
+    omp_set_num_threads(omp_get_num_procs());
+    BOOST_TEST((orders[0] == orders[1] && orders[0] == orders[2]));
+  };
+  auto set2 = mfv::lattice<2, double>({150, 150}, 0.01, mfv::Vec<2, double>::Zero());
+  check(set2.positions, 0.026, "2D lattice");
+  mfv::perturb(set2, 0.002, 5);
+  check(set2.positions, 0.026, "2D perturbed");
+  auto set3 = mfv::lattice<3, LD>({30, 30, 30}, 0.1L, mfv::Vec<3, LD>::Zero());
+  mfv::perturb(set3, 0.02L, 6);
+  check(set3.positions, 0.26L, "3D perturbed, long double");
+}
+
+BOOST_AUTO_TEST_CASE(non_finite_coordinates_are_named) {
+  auto set = mfv::lattice<2, double>({100, 100}, 0.01, mfv::Vec<2, double>::Zero());
+  set.positions[9000][1] = std::numeric_limits<double>::infinity();
+  set.positions[3][0] = std::nan("");
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    try {
+      mfv::find_neighbors<2, double>(set.positions, 0.02);
+      BOOST_TEST(false, "no error for a NaN coordinate");
+    } catch (const mfv::InputError& e) {
+      BOOST_TEST(std::string(e.what()) == "neighbour search: particle 3 has a non-finite coordinate");
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 BOOST_AUTO_TEST_CASE(large_random_sets, *boost::unit_test::label("full")) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     std::vector<mfv::Vec<3, LD>> pts;

@@ -7,6 +7,8 @@
 #include <numeric>
 #include <string>
 
+#include <omp.h>
+
 namespace mfv {
 
 template <int Dim, typename Scalar>
@@ -31,14 +33,32 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     start_.assign(2, 0);
     return;
   }
+  // The bounding box in parallel (min and max do not depend on the order); the first
+  // non-finite particle, if any, is then found in order for the message.
   Vec<Dim, Scalar> lo = points[0], hi = points[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = points[i];
-    if (!p.allFinite())
-      throw InputError("neighbour search: particle " + std::to_string(i) + " has a non-finite coordinate");
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  bool finite = true;
+#pragma omp parallel
+  {
+    Vec<Dim, Scalar> tlo = points[0], thi = points[0];
+    bool tfinite = true;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& p = points[i];
+      tfinite = tfinite && p.allFinite();
+      tlo = tlo.cwiseMin(p);
+      thi = thi.cwiseMax(p);
+    }
+#pragma omp critical(mfv_cell_grid_box)
+    {
+      finite = finite && tfinite;
+      lo = lo.cwiseMin(tlo);
+      hi = hi.cwiseMax(thi);
+    }
   }
+  if (!finite)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!points[i].allFinite())
+        throw InputError("neighbour search: particle " + std::to_string(i) + " has a non-finite coordinate");
   lo_ = lo;
   hi_ = hi;
   // With a cell edge of at least `radius`, every neighbour lies in one of the 3^Dim adjacent
@@ -73,27 +93,51 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   }
   dense_ = n_cells <= 4.0L * static_cast<long double>(n) + 64;
   if (dense_) {
-    // Counting sort by linear cell index.
+    // Counting sort by linear cell index, in parallel: each thread counts a contiguous part of
+    // the particles into its own histogram, the offsets are laid out cell by cell (thread parts
+    // in thread order), and each thread places its part. The order inside a cell that this
+    // leaves depends on the thread count, but the insertion sort below puts every cell in the
+    // total order (x, index), so order() does not.
     const auto total = static_cast<std::size_t>(n_cells);
     start_.assign(total + 1, 0);
-    fill_.resize(total);
+    const int max_threads = static_cast<int>(std::clamp<std::size_t>(n / 4096, 1, static_cast<std::size_t>(omp_get_max_threads())));
+    fill_.assign(static_cast<std::size_t>(max_threads) * total, 0);
     const auto linear = [&](const Cell& c) {
       return static_cast<std::size_t>((c[2] * extent_[1] + c[1]) * extent_[0] + c[0]);
     };
-    for (const auto& c : cells_) ++start_[linear(c) + 1];
-    std::partial_sum(start_.begin(), start_.end(), start_.begin());
-    std::copy(start_.begin(), start_.end() - 1, fill_.begin());
-    for (std::size_t i = 0; i < n; ++i) order_[fill_[linear(cells_[i])]++] = static_cast<Index>(i);
-    // Inside each cell by x, then index: every row of cells is then sorted by x.
-#pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < total; ++c) {
-      Index* first = order_.data() + start_[c];
-      const std::size_t m = start_[c + 1] - start_[c];
-      for (std::size_t a = 1; a < m; ++a) {
-        const Index v = first[a];
-        std::size_t b = a;
-        for (; b > 0 && x_less(points, v, first[b - 1]); --b) first[b] = first[b - 1];
-        first[b] = v;
+#pragma omp parallel num_threads(max_threads)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+      std::size_t* const count = fill_.data() + t * total;
+      for (std::size_t i = begin; i < end; ++i) ++count[linear(cells_[i])];
+#pragma omp barrier
+#pragma omp single
+      {
+        std::size_t running = 0;
+        for (std::size_t c = 0; c < total; ++c) {
+          start_[c] = running;
+          for (std::size_t u = 0; u < nt; ++u) {
+            const std::size_t k = fill_[u * total + c];
+            fill_[u * total + c] = running;
+            running += k;
+          }
+        }
+        start_[total] = running;
+      }
+      for (std::size_t i = begin; i < end; ++i) order_[count[linear(cells_[i])]++] = static_cast<Index>(i);
+#pragma omp barrier
+      // Inside each cell by x, then index: every row of cells is then sorted by x.
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < total; ++c) {
+        Index* first = order_.data() + start_[c];
+        const std::size_t m = start_[c + 1] - start_[c];
+        for (std::size_t a2 = 1; a2 < m; ++a2) {
+          const Index v = first[a2];
+          std::size_t b2 = a2;
+          for (; b2 > 0 && x_less(points, v, first[b2 - 1]); --b2) first[b2] = first[b2 - 1];
+          first[b2] = v;
+        }
       }
     }
     return;

@@ -631,6 +631,7 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
     if constexpr (!std::is_same_v<Scalar, double>) {
       auto& xda = xd_[static_cast<std::size_t>(a)];
       xda.resize(padded);
+#pragma omp parallel for schedule(static)
       for (std::size_t p = 0; p < padded; ++p) xda[p] = static_cast<double>(xa[p] - lo[a]);
     }
   }
@@ -647,13 +648,22 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
     window_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (extent + static_cast<double>(radius_));
   else
     window_radius_ = prefilter_radius_;
-  // The rows of cells that hold particles: consecutive in cell order.
+  // The rows of cells that hold particles: consecutive in cell order. Dense grids: from the
+  // grid's row ranges (one look-up per row); sparse ones: from the particles' cells.
   rows_.clear();
-  for (std::size_t p = 0; p < n; ++p) {
-    const auto& c = grid_.cell(order[p]);
-    if (rows_.empty() || rows_.back().y != c[1] || rows_.back().z != c[2]) {
-      if (!rows_.empty()) rows_.back().end = p;
-      rows_.push_back(Row{p, n, c[1], c[2]});
+  if (grid_.dense()) {
+    for (long long z = 0; z < grid_.extent(2); ++z)
+      for (long long y = 0; y < grid_.extent(1); ++y) {
+        const auto [b, e] = grid_.row(y, z);
+        if (b < e) rows_.push_back(Row{b, e, y, z});
+      }
+  } else {
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto& c = grid_.cell(order[p]);
+      if (rows_.empty() || rows_.back().y != c[1] || rows_.back().z != c[2]) {
+        if (!rows_.empty()) rows_.back().end = p;
+        rows_.push_back(Row{p, n, c[1], c[2]});
+      }
     }
   }
   volume_.resize(padded);
