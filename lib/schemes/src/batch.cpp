@@ -1,7 +1,8 @@
-// Batch evaluation of sph, shepard and cspm (see batch.hpp). This translation unit is compiled
-// with -fno-math-errno -fno-trapping-math (and, with MFV_NATIVE, -march=native) so that the
-// double candidate loop vectorises; neither flag changes a result (no errno is read, no FP trap
-// is enabled).
+// Batch evaluation of sph, shepard and cspm (see batch.hpp). The double loops are explicit
+// std::experimental::simd vectors. This translation unit is compiled with -fno-math-errno
+// -fno-trapping-math (and, with MFV_NATIVE, -march=native) so that square roots and selects
+// compile to plain instructions; neither flag changes a result (no errno is read, no FP trap is
+// enabled).
 #include "mfv/schemes/batch.hpp"
 
 #include "mfv/core/error.hpp"
@@ -59,8 +60,8 @@ inline VD pick(const VD::mask_type& m, VD a, VD b) {
 
 // Profiles w(q) and w'(q)/q without branches (selects), the same closed forms as
 // mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q. S: a scalar
-// (one lane) or VD (vector_lanes) for Scalar = double; the constants are computed in the element type
-// at compile time.
+// (one lane) or, for Scalar = double, VD (vector_lanes); the constants are computed in the
+// element type at compile time.
 template <typename Profile, int Dim, typename Scalar>
 struct Radial;
 
@@ -149,7 +150,8 @@ struct Totals {
 /// the sums, in x - x_i (the totals are scaled by powers of h afterwards). A lane with v = 0
 /// adds nothing (no neighbour in it). Flattened: GCC does not inline the simd operators by itself.
 template <typename Radial, int Dim>
-[[gnu::always_inline, gnu::flatten]] inline void add_lanes(Sums<Dim, VD>& acc, const VD (&d)[Dim], VD r2, double inv_h2, VD v, VD fj, double fi) {
+[[gnu::always_inline, gnu::flatten]] inline void add_lanes(Sums<Dim, VD>& acc, const VD (&d)[Dim], VD r2, double inv_h2,
+                                                           VD v, VD fj, double fi) {
   VD w, dwq;
   const VD q = stdx::sqrt(r2 * inv_h2);
   Radial::eval(q, VD(1) / q, w, dwq);
@@ -188,9 +190,10 @@ inline VD load(const double* p) { return VD(p, stdx::element_aligned); }
 
 /// Accumulates the candidates at sorted positions [begin, end) into the sums.
 template <typename Radial, int Dim, typename S>
-[[gnu::flatten]] inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f, const int* side,
-                       std::size_t begin, std::size_t end, const S* xi, const double* xid, S fi, int si, S inv_h, S r2_max,
-                       double r2_max_d, Sums<Dim, std::conditional_t<std::is_same_v<S, double>, VD, S>>& acc) {
+[[gnu::flatten]] inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f,
+                                        const int* side, std::size_t begin, std::size_t end, const S* xi,
+                                        const double* xid, S fi, int si, S inv_h, S r2_max, double r2_max_d,
+                                        Sums<Dim, std::conditional_t<std::is_same_v<S, double>, VD, S>>& acc) {
   if constexpr (!std::is_same_v<S, double>) {
     // Long double: a branch-free prefilter in double (coordinates relative to the box corner,
     // xd) keeps the candidates within radius + slack, then the exact test in the scalar.
@@ -514,6 +517,7 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         lo[n_cand] = hi[n_cand] = b;
         end_of[n_cand++] = e;
       }
+    // (double only; unused in long double)
     [[maybe_unused]] FinishQueue<K, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
                                                static_cast<double>(cond_max), n_out);
     for (std::size_t p = row.begin; p < row.end; ++p) {
@@ -559,35 +563,36 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
   const auto n_blocks = static_cast<long>((n + L - 1) / L);
 #pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (long block = 0; block < n_blocks; ++block) {
-   [[maybe_unused]] FinishQueue<Kind::cspm, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
-                                                       static_cast<double>(cond_max), n_out);
-   const auto first = static_cast<std::size_t>(block) * L;
-   for (std::size_t t = first; t < std::min(n, first + L); ++t) {
-    Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
-    const S fi = pk.f_target[t];
-    for (std::size_t k = pk.offsets[t]; k < pk.offsets[t + 1]; k += L) {
-      if constexpr (L == 1) {
-        S dk[Dim], r2 = 0;
-        for (int a = 0; a < Dim; ++a) {
-          dk[a] = d[a][k];
-          r2 += dk[a] * dk[a];
+    // (double only; unused in long double)
+    [[maybe_unused]] FinishQueue<Kind::cspm, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
+                                                        static_cast<double>(cond_max), n_out);
+    const auto first = static_cast<std::size_t>(block) * L;
+    for (std::size_t t = first; t < std::min(n, first + L); ++t) {
+      Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
+      const S fi = pk.f_target[t];
+      for (std::size_t k = pk.offsets[t]; k < pk.offsets[t + 1]; k += L) {
+        if constexpr (L == 1) {
+          S dk[Dim], r2 = 0;
+          for (int a = 0; a < Dim; ++a) {
+            dk[a] = d[a][k];
+            r2 += dk[a] * dk[a];
+          }
+          add_neighbor<Radial>(acc, dk, r2, inv_h, vol[k], f[k], fi);
+        } else {
+          VD dl[Dim], r2 = 0;
+          for (int a = 0; a < Dim; ++a) {
+            dl[a] = load(d[a] + k);
+            r2 += dl[a] * dl[a];
+          }
+          add_lanes<Radial>(acc, dl, r2, inv_h2, load(vol + k), load(f + k), fi);
         }
-        add_neighbor<Radial>(acc, dk, r2, inv_h, vol[k], f[k], fi);
-      } else {
-        VD dl[Dim], r2 = 0;
-        for (int a = 0; a < Dim; ++a) {
-          dl[a] = load(d[a] + k);
-          r2 += dl[a] * dl[a];
-        }
-        add_lanes<Radial>(acc, dl, r2, inv_h2, load(vol + k), load(f + k), fi);
       }
+      acc.icount = pk.n_neighbors[t];
+      acc.isame = pk.n_same_side[t];
+      if constexpr (L > 1) queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
+      else finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
     }
-    acc.icount = pk.n_neighbors[t];
-    acc.isame = pk.n_same_side[t];
-    if constexpr (L > 1) queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
-    else finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
-   }
-   if constexpr (L > 1) queue.flush();
+    if constexpr (L > 1) queue.flush();
   }
 }
 
