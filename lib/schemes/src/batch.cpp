@@ -31,9 +31,6 @@ constexpr int vector_lanes = batch_lanes<double>;
 using VD = stdx::simd<double, stdx::simd_abi::deduce_t<double, vector_lanes>>;
 using VI = stdx::simd<int, stdx::simd_abi::deduce_t<int, vector_lanes>>;
 
-template <typename S>
-constexpr int lanes = batch_lanes<S>;
-
 /// The element type of a scalar or of VD (the profiles' constants are folded in it).
 template <typename S>
 struct element {
@@ -480,7 +477,7 @@ class FinishQueue {
 template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
-  constexpr int L = lanes<S>;
+  constexpr int L = batch_lanes<S>;
   const std::size_t n_out = ev.outputs.size();
   const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
   const S w_scale = normalisation / std::pow(h, Dim);
@@ -549,7 +546,7 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
 template <typename Radial, int Dim, typename S>
 void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_max, int threads,
                 Evaluation<Dim, S>& ev) {
-  constexpr int L = lanes<S>;
+  constexpr int L = batch_lanes<S>;
   const std::size_t n_out = ev.outputs.size();
   const S inv_h = S(1) / h, inv_h2 = inv_h * inv_h;
   const S w_scale = normalisation / std::pow(h, Dim);
@@ -624,7 +621,7 @@ template <int Dim, typename Scalar>
 void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   const std::size_t n = particles.size();
   const auto order = grid_.order();
-  const std::size_t padded = n + static_cast<std::size_t>(lanes<Scalar>);
+  const std::size_t padded = n + static_cast<std::size_t>(batch_lanes<Scalar>);
   const Vec<Dim, Scalar>& lo = grid_.lower();
   const Vec<Dim, Scalar>& hi = grid_.upper();
   for (int a = 0; a < Dim; ++a) {
@@ -710,7 +707,7 @@ void evaluate_batch(std::string_view scheme, const BatchGrid<Dim, Scalar>& grid,
   ev.diagnostics.resize(n);
   thread_local std::vector<Scalar> scratch;  // the field in cell order, reused across calls
   std::vector<Scalar>& f_sorted = scratch;    // (a plain reference: shared by the threads below)
-  f_sorted.resize(n + static_cast<std::size_t>(lanes<Scalar>));
+  f_sorted.resize(n + static_cast<std::size_t>(batch_lanes<Scalar>));
   const auto order = grid.order();
   Scalar* fs = f_sorted.data();
 #pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
@@ -744,7 +741,7 @@ PackedNeighbors<Dim, Scalar> pack_neighbors(const ParticleSet<Dim, Scalar>& part
   if (lists.size() != n) throw InputError("pack_neighbors: the neighbour lists do not belong to this particle set");
   if (field.size() != n) throw InputError("pack_neighbors: the field does not belong to this particle set");
   if (!(radius > Scalar(0)) || !std::isfinite(radius)) throw InputError("pack_neighbors: the radius must be positive and finite");
-  constexpr std::size_t L = lanes<Scalar>;
+  constexpr std::size_t L = batch_lanes<Scalar>;
   PackedNeighbors<Dim, Scalar> pk;
   pk.radius = radius;
   pk.targets.assign(targets.begin(), targets.end());

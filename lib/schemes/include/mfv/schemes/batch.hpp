@@ -30,9 +30,9 @@
 #include "mfv/schemes/scheme.hpp"
 
 #include <array>
-#include <type_traits>
 #include <span>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace mfv {
