@@ -219,6 +219,55 @@ BOOST_AUTO_TEST_CASE(sparse_grids_and_singular_particles) {
   }
 }
 
+namespace {
+
+/// Isolated pairs in 3D: each particle sees itself and one other, so its gradient matrix has
+/// rank 1. Rounded, the closed-form (cofactor) inverse of a rank-1 3 x 3 matrix is all rounding
+/// noise and its condition number can come out small (71 for one offset direction: cofactors
+/// and determinant are noise of the same order), so only the neighbour count (< Dim) marks such
+/// a particle singular, as evaluate() does.
+template <typename S>
+void check_isolated_pairs() {
+  const S h = S(0.1);
+  mfv::ParticleSet<3, S> set;
+  std::vector<S> f;
+  std::uint64_t state = 12345;
+  const auto uniform = [&] {  // in (-1, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return S(2) * S(state >> 11) * S(0x1p-53) - S(1);
+  };
+  for (int k = 0; k < 64; ++k) {
+    const mfv::Vec<3, S> c(S(10) * S(k), 0, 0);
+    mfv::Vec<3, S> d(uniform(), uniform(), uniform());
+    d *= S(1.5) * h / d.norm();
+    set.add(c, S(0.01), 0);
+    set.add(c + d, S(0.02), 0);
+    f.push_back(1);
+    f.push_back(uniform());
+  }
+  set.set_field("f") = f;
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const mfv::BatchGrid<3, S> grid(set, S(2) * h);
+  const auto batch = mfv::evaluate_batch<3, S>("cspm", grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
+  const auto generic =
+      mfv::evaluate(*mfv::make_scheme<3, S>("cspm"), set, kernel, h, mfv::EvaluationRequest{}, mfv::default_cond_max<S>());
+  for (std::size_t t = 0; t < set.size(); ++t) {
+    BOOST_TEST_CONTEXT("particle " << t) {
+      BOOST_TEST(batch.diagnostics[t].n_neighbors == 2);
+      BOOST_TEST((generic.diagnostics[t].status == mfv::SolveStatus::singular));
+      BOOST_TEST((batch.diagnostics[t].status == mfv::SolveStatus::singular));
+      BOOST_TEST(std::isnan(batch.value(t, 1)));
+    }
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(isolated_pairs_in_3d) {
+  check_isolated_pairs<double>();
+  check_isolated_pairs<long double>();
+}
+
 BOOST_AUTO_TEST_CASE(same_bits_for_any_thread_count) {
   const auto set = perturbed<2, double>(120, 6);
   const auto set_ld = perturbed<3, long double>(10, 7);

@@ -137,9 +137,17 @@ struct Sums {
   int icount = 0, isame = 0;
 };
 
+/// The moments of one particle (S: long double or double), or of vector_lanes particles in the
+/// lanes of a VD.
+template <int Dim, typename S>
+struct Moments {
+  S s0 = 0, s1 = 0, g[Dim] = {}, b[n_sym<Dim>] = {};
+};
+
+/// A particle's moments and its neighbour counts.
 template <int Dim, typename S>
 struct Totals {
-  S s0 = 0, s1 = 0, g[Dim] = {}, b[n_sym<Dim>] = {};
+  Moments<Dim, S> m;
   int count = 0, same = 0;
 };
 
@@ -251,10 +259,10 @@ template <typename Radial, int Dim, typename S>
 template <int Dim, typename S>
 Totals<Dim, S> total(const Sums<Dim, S>& acc) {
   Totals<Dim, S> t;
-  t.s0 = acc.s0;
-  t.s1 = acc.s1;
-  for (int a = 0; a < Dim; ++a) t.g[a] = acc.g[a];
-  for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] = acc.b[e];
+  t.m.s0 = acc.s0;
+  t.m.s1 = acc.s1;
+  for (int a = 0; a < Dim; ++a) t.m.g[a] = acc.g[a];
+  for (int e = 0; e < n_sym<Dim>; ++e) t.m.b[e] = acc.b[e];
   t.count = acc.icount;
   t.same = acc.isame;
   return t;
@@ -264,10 +272,10 @@ template <int Dim>
 Totals<Dim, double> total(const Sums<Dim, VD>& acc) {
   Totals<Dim, double> t;
   for (int l = 0; l < vector_lanes; ++l) {
-    t.s0 += acc.s0[l];
-    t.s1 += acc.s1[l];
-    for (int a = 0; a < Dim; ++a) t.g[a] += acc.g[a][l];
-    for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] += acc.b[e][l];
+    t.m.s0 += acc.s0[l];
+    t.m.s1 += acc.s1[l];
+    for (int a = 0; a < Dim; ++a) t.m.g[a] += acc.g[a][l];
+    for (int e = 0; e < n_sym<Dim>; ++e) t.m.b[e] += acc.b[e][l];
   }
   t.count = acc.icount;
   t.same = acc.isame;
@@ -279,6 +287,19 @@ S vabs(S a) {
   return std::abs(a);
 }
 inline VD vabs(VD a) { return stdx::abs(a); }
+template <typename S>
+bool visfinite(S a) {
+  return std::isfinite(a);
+}
+inline VD::mask_type visfinite(VD a) { return stdx::isfinite(a); }
+
+/// Lane l of a vector, or the scalar itself (a one-lane "vector").
+template <typename S>
+S lane_of(S a, int /*l*/) {
+  return a;
+}
+inline double lane_of(const VD& a, int l) { return a[l]; }
+inline bool lane_of(const VD::mask_type& a, int l) { return a[l]; }
 
 /// The closed-form inverse of the symmetric gradient matrix B (its n_sym entries b) and its
 /// 1-norm condition number |B|_1 |B^-1|_1 (S: a scalar, or VD for vector_lanes particles with
@@ -331,146 +352,130 @@ void apply_inverse(const S (&inv)[Dim][Dim], const S (&g)[Dim], S (&y)[Dim]) {
   }
 }
 
-/// Solves the symmetric gradient system B y = g (closed-form inverse); returns the 1-norm
-/// condition number, +inf when singular (cond > 1 / (eps Dim), or not finite).
-template <int Dim, typename S>
-S solve_gradient(const Totals<Dim, S>& t, S (&y)[Dim]) {
-  S inv[Dim][Dim], det;
-  const S cond = invert_gradient_matrix<Dim>(t.b, inv, det);
-  if (!(det != S(0)) || !std::isfinite(cond) || cond * std::numeric_limits<S>::epsilon() * S(Dim) >= S(1))
-    return std::numeric_limits<S>::infinity();
-  apply_inverse<Dim>(inv, t.g, y);
-  return cond;
-}
+/// The truth values of S: bool for a scalar, a vector mask for VD.
+template <typename S>
+using Mask = decltype(S() < S());
 
-/// A particle's outputs and diagnostics from its totals (lanes > 1: sums in x - x_i, rescaled
-/// to rho here).
-template <Kind K, int L, int Dim, typename S>
-void finish(Totals<Dim, S> t, S w_scale, S h, S cond_max, S* out, std::size_t n_out, Diagnostics<S>& diag) {
-  if constexpr (L > 1) {  // the vector lanes sum in physical differences: rescale to rho
-    const S inv_h = S(1) / h;
-    for (int a = 0; a < Dim; ++a) t.g[a] *= inv_h;
-    for (int e = 0; e < n_sym<Dim>; ++e) t.b[e] *= inv_h * inv_h;
-  }
-  Diagnostics<S> d;
-  d.n_neighbors = t.count;
-  d.n_same_side = t.same;
-  bool singular = false;
+/// What the moments give (S: one particle in a scalar, or vector_lanes particles in VD, with the
+/// same operations in each lane): the outputs, the largest condition number of the systems
+/// solved (1 for sph; +inf where a system is singular, as evaluate() reports it) and whether one
+/// was singular. The moments are in rho = (x_j - x_i) / h; `count` is the neighbour count.
+template <Kind K, int Dim, typename S>
+struct Solved {
+  S out[1 + Dim] = {};
+  S cond = S(1);
+  Mask<S> singular = Mask<S>(false);
+};
+
+template <Kind K, int Dim, typename S, typename E>
+Solved<K, Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
+  constexpr E inf = std::numeric_limits<E>::infinity();
+  Solved<K, Dim, S> r;
   if constexpr (K == Kind::sph) {
-    out[0] = t.s1 * w_scale;
-    for (int a = 0; a < Dim; ++a) out[1 + a] = -t.g[a] * w_scale / h;
+    r.out[0] = m.s1 * w_scale;
+    for (int a = 0; a < Dim; ++a) r.out[1 + a] = -m.g[a] * w_scale / h;
   } else {
     // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
-    d.n_unknowns = 1;
-    d.n_used = t.count;
-    if (t.s0 != S(0) && std::isfinite(t.s0)) {
-      d.cond = std::abs(t.s0) * std::abs(S(1) / t.s0);
-      out[0] = t.s1 / t.s0;
-    } else {
-      singular = true;
-      d.cond = std::numeric_limits<S>::infinity();
-    }
+    const auto ok = (m.s0 != S(0)) && visfinite(m.s0);
+    r.cond = pick(ok, vabs(m.s0) * vabs(S(1) / m.s0), S(inf));
+    r.out[0] = m.s1 / m.s0;
+    r.singular = !ok;
     if constexpr (K == Kind::cspm) {
-      d.n_unknowns = Dim;
-      S y[Dim];
-      const S cond = t.count < Dim ? std::numeric_limits<S>::infinity() : solve_gradient(t, y);
-      if (!std::isfinite(cond)) singular = true;
-      else
-        for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] / h;
-      d.cond = std::max(d.cond, cond);
+      // The gradient system B y = g by its closed-form inverse: singular with fewer than Dim
+      // neighbours, a zero determinant, or cond > 1 / (eps Dim) (or not finite).
+      S inv[Dim][Dim], det, y[Dim];
+      const S cond_g = invert_gradient_matrix<Dim>(m.b, inv, det);
+      const auto ok_g = (count >= S(Dim)) && (det != S(0)) && visfinite(cond_g) &&
+                        (cond_g * S(std::numeric_limits<E>::epsilon()) * S(Dim) < S(1));
+      apply_inverse<Dim>(inv, m.g, y);
+      for (int a = 0; a < Dim; ++a) r.out[1 + a] = y[a] / h;
+      r.cond = vmax(r.cond, pick(ok_g, cond_g, S(inf)));
+      r.singular = r.singular || !ok_g;
     }
   }
-  d.status = classify(singular, d.cond, cond_max);
+  return r;
+}
+
+/// One particle's status, outputs (NaN unless ok) and diagnostics from its lane of solve().
+template <Kind K, int Dim, typename E>
+void conclude(const E (&value)[1 + Dim], E cond, bool singular, int count, int same, E cond_max, E* out,
+              std::size_t n_out, Diagnostics<E>& diag) {
+  Diagnostics<E> d;
+  d.n_neighbors = count;
+  d.n_same_side = same;
+  if constexpr (K != Kind::sph) {
+    d.n_unknowns = K == Kind::cspm ? Dim : 1;
+    d.n_used = count;
+  }
+  d.cond = cond;
+  d.status = classify(singular, cond, cond_max);
   bool finite = true;
-  for (std::size_t c = 0; c < n_out; ++c) finite = finite && std::isfinite(out[c]);
+  for (std::size_t c = 0; c < n_out; ++c) {
+    out[c] = value[c];
+    finite = finite && std::isfinite(value[c]);
+  }
   if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
   if (d.status != SolveStatus::ok)
-    for (std::size_t c = 0; c < n_out; ++c) out[c] = std::numeric_limits<S>::quiet_NaN();
+    for (std::size_t c = 0; c < n_out; ++c) out[c] = std::numeric_limits<E>::quiet_NaN();
   diag = d;
 }
 
-/// finish() for up to vector_lanes particles at once (double): the totals of consecutive
-/// targets are queued, and a full queue is finished in the lanes with finish()'s operations
-/// (the same inverse, condition numbers and scaling). A particle whose outcome is not a plain ok
-/// (too few neighbours, a zero or non-finite Shepard sum, a singular or ill-conditioned system,
-/// an output that is not finite) and a queue that is not full are left to finish() itself, so
-/// the statuses, NaN outputs and diagnostics are finish()'s. Which particles share a queue
-/// depends only on the input (consecutive targets of one row), never on the thread count.
-template <Kind K, int Dim>
+/// Finishes particles from their totals, batch_lanes<E> at a time: consecutive targets are
+/// queued, and a full queue (or the rest, at flush()) is solved in the lanes with solve(),
+/// then each particle concluded. Which particles share the lanes depends only on the input
+/// (consecutive targets of one row or block), never on the thread count; the lanes do not
+/// interact, so a particle's bits do not depend on its neighbours in the queue either.
+template <Kind K, int Dim, typename E>
 class FinishQueue {
+  static constexpr int L = batch_lanes<E>;
+  using S = std::conditional_t<(L > 1), VD, E>;
+
  public:
-  FinishQueue(double w_scale, double h, double cond_max, std::size_t n_out)
+  FinishQueue(E w_scale, E h, E cond_max, std::size_t n_out)
       : w_scale_(w_scale), h_(h), cond_max_(cond_max), n_out_(n_out) {}
-  void push(const Totals<Dim, double>& t, double* out, Diagnostics<double>* diag) {
+  void push(const Totals<Dim, E>& t, E* out, Diagnostics<E>* diag) {
     t_[n_] = t;
     out_[n_] = out;
     diag_[n_] = diag;
-    if (++n_ == vector_lanes) run();
+    if (++n_ == L) run();
   }
-  /// Finishes what is queued (one particle at a time).
   void flush() {
-    for (int l = 0; l < n_; ++l) finish<K, vector_lanes>(t_[l], w_scale_, h_, cond_max_, out_[l], n_out_, *diag_[l]);
-    n_ = 0;
+    if (n_ > 0) run();
   }
 
  private:
-  VD lane(double Totals<Dim, double>::*field) const {
-    return VD([&](int l) { return t_[l].*field; });
-  }
   void run() {
-    const double inv_h = 1.0 / h_;
-    const VD s0 = lane(&Totals<Dim, double>::s0), s1 = lane(&Totals<Dim, double>::s1);
-    VD g[Dim], b[n_sym<Dim>];
-    for (int a = 0; a < Dim; ++a) g[a] = VD([&](int l) { return t_[l].g[a]; }) * inv_h;
-    for (int e = 0; e < n_sym<Dim>; ++e) b[e] = VD([&](int l) { return t_[l].b[e]; }) * (inv_h * inv_h);
-    VD out[1 + Dim];
-    VD cond = 1;
-    VD::mask_type ok(true);
-    if constexpr (K == Kind::sph) {
-      out[0] = s1 * w_scale_;
-      for (int a = 0; a < Dim; ++a) out[1 + a] = -g[a] * w_scale_ / h_;
+    Moments<Dim, S> m;
+    S count;
+    if constexpr (L == 1) {
+      m = t_[0].m;  // the scalar loops sum in rho already
+      count = E(t_[0].count);
     } else {
-      ok = (s0 != 0.0) && stdx::isfinite(s0);
-      cond = stdx::abs(s0) * stdx::abs(VD(1) / s0);
-      out[0] = s1 / s0;
-      if constexpr (K == Kind::cspm) {
-        VD inv[Dim][Dim], det, y[Dim];
-        const VD cond_g = invert_gradient_matrix<Dim>(b, inv, det);
-        const VD counts([&](int l) { return double(t_[l].count); });
-        ok = ok && (counts >= double(Dim)) && (det != 0.0) && stdx::isfinite(cond_g) &&
-             (cond_g * std::numeric_limits<double>::epsilon() * double(Dim) < 1.0);
-        apply_inverse<Dim>(inv, g, y);
-        for (int a = 0; a < Dim; ++a) out[1 + a] = y[a] * inv_h;
-        cond = stdx::max(cond, cond_g);
-      }
+      // The lanes past n_ repeat the first particle (their results are not used).
+      const auto at = [&](int l) -> const Totals<Dim, E>& { return t_[l < n_ ? l : 0]; };
+      const E inv_h = E(1) / h_;
+      m.s0 = S([&](int l) { return at(l).m.s0; });
+      m.s1 = S([&](int l) { return at(l).m.s1; });
+      // The vector lanes sum in x_j - x_i: rescaled to rho here.
+      for (int a = 0; a < Dim; ++a) m.g[a] = S([&](int l) { return at(l).m.g[a]; }) * inv_h;
+      for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = S([&](int l) { return at(l).m.b[e]; }) * (inv_h * inv_h);
+      count = S([&](int l) { return E(at(l).count); });
     }
-    ok = ok && (cond <= cond_max_);  // classify(): also for sph's cond = 1
-    const int n_values = K == Kind::shepard ? 1 : 1 + Dim;
-    for (int c = 0; c < n_values; ++c) ok = ok && stdx::isfinite(out[c]);
-    for (int l = 0; l < vector_lanes; ++l) {
-      if (!ok[l]) {
-        finish<K, vector_lanes>(t_[l], w_scale_, h_, cond_max_, out_[l], n_out_, *diag_[l]);
-        continue;
-      }
-      for (int c = 0; c < n_values; ++c) out_[l][c] = out[c][l];
-      Diagnostics<double> d;
-      d.n_neighbors = t_[l].count;
-      d.n_same_side = t_[l].same;
-      if constexpr (K != Kind::sph) {
-        d.n_unknowns = K == Kind::cspm ? Dim : 1;
-        d.n_used = t_[l].count;
-        d.cond = cond[l];
-      }
-      *diag_[l] = d;
+    const auto r = solve<K, Dim>(m, count, w_scale_, h_);
+    for (int l = 0; l < n_; ++l) {
+      E value[1 + Dim];
+      for (int c = 0; c < 1 + Dim; ++c) value[c] = lane_of(r.out[c], l);
+      conclude<K, Dim>(value, lane_of(r.cond, l), lane_of(r.singular, l), t_[l].count, t_[l].same, cond_max_,
+                       out_[l], n_out_, *diag_[l]);
     }
     n_ = 0;
   }
 
-  Totals<Dim, double> t_[vector_lanes];
-  double* out_[vector_lanes] = {};
-  Diagnostics<double>* diag_[vector_lanes] = {};
+  Totals<Dim, E> t_[L];
+  E* out_[L] = {};
+  Diagnostics<E>* diag_[L] = {};
   int n_ = 0;
-  double w_scale_, h_, cond_max_;
+  E w_scale_, h_, cond_max_;
   std::size_t n_out_;
 };
 
@@ -514,9 +519,7 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         lo[n_cand] = hi[n_cand] = b;
         end_of[n_cand++] = e;
       }
-    // (double only; unused in long double)
-    [[maybe_unused]] FinishQueue<K, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
-                                               static_cast<double>(cond_max), n_out);
+    FinishQueue<K, Dim, S> queue(w_scale, h, cond_max, n_out);
     for (std::size_t p = row.begin; p < row.end; ++p) {
       S xi[Dim];
       double xid[Dim] = {};
@@ -534,10 +537,9 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
           accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
       }
       const std::size_t i = order[p];
-      if constexpr (L > 1) queue.push(total(acc), ev.values.data() + i * n_out, &ev.diagnostics[i]);
-      else finish<K, L>(total(acc), w_scale, h, cond_max, ev.values.data() + i * n_out, n_out, ev.diagnostics[i]);
+      queue.push(total(acc), ev.values.data() + i * n_out, &ev.diagnostics[i]);
     }
-    if constexpr (L > 1) queue.flush();
+    queue.flush();
   }
 }
 
@@ -560,9 +562,7 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
   const auto n_blocks = static_cast<long>((n + L - 1) / L);
 #pragma omp parallel for schedule(static) num_threads(threads > 0 ? threads : omp_get_max_threads())
   for (long block = 0; block < n_blocks; ++block) {
-    // (double only; unused in long double)
-    [[maybe_unused]] FinishQueue<Kind::cspm, Dim> queue(static_cast<double>(w_scale), static_cast<double>(h),
-                                                        static_cast<double>(cond_max), n_out);
+    FinishQueue<Kind::cspm, Dim, S> queue(w_scale, h, cond_max, n_out);
     const auto first = static_cast<std::size_t>(block) * L;
     for (std::size_t t = first; t < std::min(n, first + L); ++t) {
       Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
@@ -586,10 +586,9 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
       }
       acc.icount = pk.n_neighbors[t];
       acc.isame = pk.n_same_side[t];
-      if constexpr (L > 1) queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
-      else finish<Kind::cspm, L>(total(acc), w_scale, h, cond_max, ev.values.data() + t * n_out, n_out, ev.diagnostics[t]);
+      queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
     }
-    if constexpr (L > 1) queue.flush();
+    queue.flush();
   }
 }
 
