@@ -261,11 +261,59 @@ void check_isolated_pairs() {
   }
 }
 
+/// A line of particles in 3D (every gradient matrix rank 1, with 3-5 neighbours each): before
+/// the residual test the batch cspm reported these ok, cond 4e2-4e4, with a gradient of -69
+/// for a field whose derivative is below 1.5. Singular in both engines, on the lanes' path and
+/// the packed one; in 2D a line is caught by the condition number alone (checked too).
+template <int Dim, typename S>
+void check_line() {
+  const S h = S(0.1);
+  mfv::ParticleSet<Dim, S> set;
+  std::vector<S> f;
+  mfv::Vec<Dim, S> d;
+  const S direction[3] = {S(0.02364325), S(0.90092739), S(-0.71168077)};
+  for (int a = 0; a < Dim; ++a) d[a] = direction[a];
+  d *= S(0.7) * h / d.norm();
+  for (int k = 0; k < 40; ++k) {
+    set.add(S(k) * d, S(0.01), 0);
+    f.push_back(std::cos(S(k) * S(0.1)));
+  }
+  set.set_field("f") = f;
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const S radius = S(2) * h;
+  const mfv::BatchGrid<Dim, S> grid(set, radius);
+  const auto batch = mfv::evaluate_batch<Dim, S>("cspm", grid, set.field("f"), kernel, h, mfv::default_cond_max<S>());
+  const auto generic =
+      mfv::evaluate(*mfv::make_scheme<Dim, S>("cspm"), set, kernel, h, mfv::EvaluationRequest{}, mfv::default_cond_max<S>());
+  std::vector<mfv::Index> all(set.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<mfv::Index>(i);
+  const auto packed = mfv::pack_neighbors<Dim, S>(set, mfv::find_neighbors<Dim, S>(set.positions, radius), radius, all,
+                                                  set.field("f"));
+  mfv::Evaluation<Dim, S> ev;
+  mfv::evaluate_packed<Dim, S>(packed, kernel, h, mfv::default_cond_max<S>(), ev);
+  for (std::size_t t = 0; t < set.size(); ++t) {
+    BOOST_TEST_CONTEXT(Dim << "D particle " << t) {
+      BOOST_TEST(batch.diagnostics[t].n_neighbors >= 3);
+      BOOST_TEST((generic.diagnostics[t].status == mfv::SolveStatus::singular));
+      BOOST_TEST((batch.diagnostics[t].status == mfv::SolveStatus::singular));
+      BOOST_TEST((ev.diagnostics[t].status == mfv::SolveStatus::singular));
+      BOOST_TEST(std::isnan(batch.value(t, 1)));
+    }
+  }
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(isolated_pairs_in_3d) {
   check_isolated_pairs<double>();
   check_isolated_pairs<long double>();
+}
+
+BOOST_AUTO_TEST_CASE(particles_on_a_line) {
+  check_line<3, double>();
+  check_line<3, long double>();
+  check_line<2, double>();
+  check_line<2, long double>();
 }
 
 BOOST_AUTO_TEST_CASE(same_bits_for_any_thread_count) {

@@ -343,6 +343,32 @@ S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
   return norm * inv_norm;
 }
 
+/// ||I - X B||_1 for a computed inverse X of the symmetric B (its n_sym entries b). Below 1/2 it
+/// certifies that B is invertible and that |B^-1|_1 <= |X|_1 / (1 - 1/2) (B^-1 = (X B)^-1 X), so
+/// the condition number from X is within a factor 2 of the true one, up to the product's own
+/// rounding (about Dim eps cond: 1e-7 at the default cond_max). The closed form alone is no such certificate: for a
+/// rank-1 B (3D, all neighbours on a line through x_i) the rounded cofactors and determinant
+/// are noise of the same order, and X can look well conditioned (cond 1e3-1e4 on a line of
+/// particles, where evaluate()'s rank-revealing LU reports singular).
+template <int Dim, typename S>
+S inverse_residual(const S (&b)[n_sym<Dim>], const S (&inv)[Dim][Dim]) {
+  S m[Dim][Dim];
+  int e = 0;
+  for (int a = 0; a < Dim; ++a)
+    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = b[e++];
+  S norm = 0;
+  for (int c = 0; c < Dim; ++c) {
+    S col = 0;
+    for (int r = 0; r < Dim; ++r) {
+      S xb = 0;
+      for (int k = 0; k < Dim; ++k) xb += inv[r][k] * m[k][c];
+      col += vabs(S(r == c ? 1 : 0) - xb);
+    }
+    norm = vmax(norm, col);
+  }
+  return norm;
+}
+
 /// y = B^-1 g.
 template <int Dim, typename S>
 void apply_inverse(const S (&inv)[Dim][Dim], const S (&g)[Dim], S (&y)[Dim]) {
@@ -360,7 +386,7 @@ using Mask = decltype(S() < S());
 /// same operations in each lane): the outputs, the largest condition number of the systems
 /// solved (1 for sph; +inf where a system is singular, as evaluate() reports it) and whether one
 /// was singular. The moments are in rho = (x_j - x_i) / h; `count` is the neighbour count.
-template <Kind K, int Dim, typename S>
+template <int Dim, typename S>
 struct Solved {
   S out[1 + Dim] = {};
   S cond = S(1);
@@ -368,9 +394,9 @@ struct Solved {
 };
 
 template <Kind K, int Dim, typename S, typename E>
-Solved<K, Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
+Solved<Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
   constexpr E inf = std::numeric_limits<E>::infinity();
-  Solved<K, Dim, S> r;
+  Solved<Dim, S> r;
   if constexpr (K == Kind::sph) {
     r.out[0] = m.s1 * w_scale;
     for (int a = 0; a < Dim; ++a) r.out[1 + a] = -m.g[a] * w_scale / h;
@@ -382,11 +408,13 @@ Solved<K, Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
     r.singular = !ok;
     if constexpr (K == Kind::cspm) {
       // The gradient system B y = g by its closed-form inverse: singular with fewer than Dim
-      // neighbours, a zero determinant, or cond > 1 / (eps Dim) (or not finite).
+      // neighbours, a zero determinant, cond > 1 / (eps Dim) (or not finite), or an inverse
+      // that its residual does not certify (inverse_residual()).
       S inv[Dim][Dim], det, y[Dim];
       const S cond_g = invert_gradient_matrix<Dim>(m.b, inv, det);
       const auto ok_g = (count >= S(Dim)) && (det != S(0)) && visfinite(cond_g) &&
-                        (cond_g * S(std::numeric_limits<E>::epsilon()) * S(Dim) < S(1));
+                        (cond_g * S(std::numeric_limits<E>::epsilon()) * S(Dim) < S(1)) &&
+                        (inverse_residual<Dim>(m.b, inv) <= S(E(0.5)));
       apply_inverse<Dim>(inv, m.g, y);
       for (int a = 0; a < Dim; ++a) r.out[1 + a] = y[a] / h;
       r.cond = vmax(r.cond, pick(ok_g, cond_g, S(inf)));
@@ -444,7 +472,9 @@ class FinishQueue {
   }
 
  private:
-  void run() {
+  // Out of line: inlined into the row loop it made GCC compile the candidate loop worse (the
+  // batch cspm 2D double at 3.4 instead of 6.1 M/s once the residual test was added).
+  [[gnu::noinline]] void run() {
     Moments<Dim, S> m;
     S count;
     if constexpr (L == 1) {
