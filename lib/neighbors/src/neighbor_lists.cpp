@@ -108,8 +108,13 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.indices.resize(out.offsets[n]);
-  for (std::size_t b = 0; b < n_blocks; ++b)
-    std::copy(lists[b].begin(), lists[b].end(), out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[b * block]));
+  // Each block to its place, in parallel (a serial copy held two threads below 1.8x in 2D).
+  const auto n_copy = static_cast<long>(n_blocks);
+#pragma omp parallel for schedule(static)
+  for (long b = 0; b < n_copy; ++b) {
+    const auto& l = lists[static_cast<std::size_t>(b)];
+    std::copy(l.begin(), l.end(), out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[static_cast<std::size_t>(b) * block]));
+  }
   return out;
 }
 
