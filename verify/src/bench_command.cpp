@@ -342,33 +342,60 @@ void section_scaling(const BenchOptions& o) {
   scaling_dim<3>(o);
 }
 
-/// The machine's long double multiply-add rate for dot products of arrays in L1 cache, four
-/// independent sums in registers (x87 has eight registers, so a long double kernel with more
-/// than a handful of operands reads them from memory: this is the fastest shape such a kernel
-/// can have, and the shape of the moment-matrix product).
-double long_double_madd_rate() {
+/// The machine's long double multiply-add rate with 80-bit operands from L1, in the shape of
+/// the moment engine's product (lib/schemes/src/moment_engine.cpp, `product`): a 2 x 2 block of
+/// dot products, four sums and four operands in x87's eight registers, one load per
+/// multiply-add (no larger block fits). The rate of the moment assembly's largest part, not an
+/// upper bound of a whole evaluation (the kernel derivatives run in registers).
+double long_double_madd_rate_l1() {
   constexpr std::size_t n = 256;
-  std::vector<long double> x(4 * n), y(n);
+  std::vector<long double> x(2 * n), y(2 * n);
   for (std::size_t k = 0; k < x.size(); ++k) x[k] = 1 + 1e-3L * static_cast<long double>(k % 17);
-  for (std::size_t k = 0; k < n; ++k) y[k] = 1 - 1e-3L * static_cast<long double>(k % 13);
+  for (std::size_t k = 0; k < y.size(); ++k) y[k] = 1 - 1e-3L * static_cast<long double>(k % 13);
   const long rounds = 40'000;
   long double sink = 0;
   const double t = time_median(5, [&] {
     for (long r = 0; r < rounds; ++r) {
-      long double c0 = 0, c1 = 0, c2 = 0, c3 = 0;
-      const long double *x0 = x.data(), *x1 = x0 + n, *x2 = x1 + n, *x3 = x2 + n;
+      long double c00 = 0, c01 = 0, c10 = 0, c11 = 0;
+      const long double *x0 = x.data(), *x1 = x0 + n, *y0 = y.data(), *y1 = y0 + n;
       for (std::size_t k = 0; k < n; ++k) {
-        const long double v = y[k];
-        c0 += x0[k] * v;
-        c1 += x1[k] * v;
-        c2 += x2[k] * v;
-        c3 += x3[k] * v;
+        const long double a0 = x0[k], a1 = x1[k], b0 = y0[k], b1 = y1[k];
+        c00 += a0 * b0;
+        c01 += a0 * b1;
+        c10 += a1 * b0;
+        c11 += a1 * b1;
       }
-      sink += c0 + c1 + c2 + c3;
+      sink += c00 + c01 + c10 + c11;
     }
   });
   if (!std::isfinite(static_cast<double>(sink))) std::abort();
   return static_cast<double>(rounds) * 4.0 * static_cast<double>(n) / t;
+}
+
+/// The machine's long double rate with every operand in a register: per step one multiply
+/// (t = p a, the only dependency chain) and four multiply-adds into independent sums, 5
+/// operations counted as in the operation count (a lone multiply counts as one). Seven values,
+/// within x87's eight registers; the multiplies (one per cycle on Zen 3) bound it, not a
+/// latency. The upper bound of the arithmetic section: no evaluation can do its counted
+/// operations faster than the machine does them with no memory operand at all.
+double long_double_madd_rate_registers() {
+  const long steps = 20'000'000;
+  const long double a = 1 - 0x1p-30L;  // p stays near 1 (no underflow, no overflow)
+  long double sink = 0;
+  const double t = time_median(5, [&] {
+    long double p = 1, s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (long k = 0; k < steps; ++k) {
+      const long double q = p * a;
+      s0 += q * q;
+      s1 += q * p;
+      s2 += p * p;
+      s3 += q * a;
+      p = q;
+    }
+    sink += s0 + s1 + s2 + s3 + p;
+  });
+  if (!std::isfinite(static_cast<double>(sink))) std::abort();
+  return 5.0 * static_cast<double>(steps) / t;
 }
 
 void section_arithmetic(const BenchOptions& o) {
@@ -383,21 +410,33 @@ void section_arithmetic(const BenchOptions& o) {
   const double m = 10, nn = r.neighbors;
   const double per_neighbor = 30 + 3 * m + m * m;
   const double ops = nn * per_neighbor + m * m * m / 3 + m * m * m + 3 * m * m;
-  // The machine rate and the evaluation alternately, three times: medians of each.
-  std::vector<double> madds{long_double_madd_rate()}, evals{static_cast<double>(r.n) / r.t_eval};
+  // The machine rates and the evaluation alternately, three times: medians of each.
+  std::vector<double> regs{long_double_madd_rate_registers()}, l1{long_double_madd_rate_l1()},
+      evals{static_cast<double>(r.n) / r.t_eval};
   for (int k = 0; k < 2; ++k) {
     const auto again = rates("rdsph2", 3, "long-double", o, 1).front();
     evals.push_back(static_cast<double>(again.n) / again.t_eval);
-    madds.push_back(long_double_madd_rate());
+    regs.push_back(long_double_madd_rate_registers());
+    l1.push_back(long_double_madd_rate_l1());
   }
-  const double madd = median(madds);
-  const double bound = madd / ops;
+  const double reg = median(regs), dot = median(l1);
   const double measured = median(evals);
-  std::printf("%zu particles, %.1f neighbours each, 10 unknowns: %.0f multiply-adds per particle (%.0f per neighbour)\n", r.n, nn,
-              ops, per_neighbor);
-  std::printf("machine: %.4g long double multiply-adds per second (dot products from L1, 4 sums in registers)\n", madd);
-  std::printf("arithmetic bound %.4g particles/s; measured %.4g particles/s (evaluation, search excluded): %.2f of the bound (goal >= 0.5)\n",
-              bound, measured, measured / bound);
+  // Two bounds. Registers: every counted operation at the register rate, the machine's long
+  // double throughput (an upper bound of any evaluation). Operands: the moment product (nn m^2
+  // of the operations) at the L1-operand rate - x87's eight registers hold no block larger than
+  // 2 x 2, so it needs one 80-bit load per multiply-add - and the rest at the register rate.
+  const double product_ops = nn * m * m;
+  const double bound = reg / ops;
+  const double operand_bound = 1 / (product_ops / dot + (ops - product_ops) / reg);
+  std::printf("%zu particles, %.1f neighbours each, 10 unknowns: %.0f multiply-adds per particle (%.0f per neighbour, %.0f of\n"
+              "them the moment product)\n", r.n, nn, ops, per_neighbor, m * m);
+  std::printf("machine: %.4g long double multiply-adds per second with every operand in a register\n", reg);
+  std::printf("machine: %.4g long double multiply-adds per second with 80-bit operands from L1 (2 x 2 blocks of dot products, the\n"
+              "         moment product's shape: one load per multiply-add)\n", dot);
+  std::printf("measured %.4g particles/s (evaluation, search excluded)\n", measured);
+  std::printf("register bound %.4g particles/s: %.2f of it (goal >= 0.5)\n", bound, measured / bound);
+  std::printf("operand bound %.4g particles/s (the product at the L1-operand rate, the rest in registers): %.2f of it (goal >= 0.5)\n",
+              operand_bound, measured / operand_bound);
 }
 
 std::string self_path() {
