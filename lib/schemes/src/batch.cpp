@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <experimental/simd>
 #include <limits>
 #include <string>
@@ -144,13 +145,6 @@ struct Moments {
   S s0 = 0, s1 = 0, g[Dim] = {}, b[n_sym<Dim>] = {};
 };
 
-/// A particle's moments and its neighbour counts.
-template <int Dim, typename S>
-struct Totals {
-  Moments<Dim, S> m;
-  int count = 0, same = 0;
-};
-
 /// The neighbours in the lanes of a VD chunk: the kernel at r2 = |x_j - x_i|^2 and its terms of
 /// the sums, in x - x_i (the totals are scaled by powers of h afterwards). A lane with v = 0
 /// adds nothing (no neighbour in it). Flattened: GCC does not inline the simd operators by itself.
@@ -255,31 +249,24 @@ template <typename Radial, int Dim, typename S>
   }
 }
 
-/// The lanes' sums added in lane order (the same order on every machine and thread count).
-template <int Dim, typename S>
-Totals<Dim, S> total(const Sums<Dim, S>& acc) {
-  Totals<Dim, S> t;
-  t.m.s0 = acc.s0;
-  t.m.s1 = acc.s1;
-  for (int a = 0; a < Dim; ++a) t.m.g[a] = acc.g[a];
-  for (int e = 0; e < n_sym<Dim>; ++e) t.m.b[e] = acc.b[e];
-  t.count = acc.icount;
-  t.same = acc.isame;
-  return t;
-}
-
-template <int Dim>
-Totals<Dim, double> total(const Sums<Dim, VD>& acc) {
-  Totals<Dim, double> t;
-  for (int l = 0; l < vector_lanes; ++l) {
-    t.m.s0 += acc.s0[l];
-    t.m.s1 += acc.s1[l];
-    for (int a = 0; a < Dim; ++a) t.m.g[a] += acc.g[a][l];
-    for (int e = 0; e < n_sym<Dim>; ++e) t.m.b[e] += acc.b[e][l];
-  }
-  t.count = acc.icount;
-  t.same = acc.isame;
-  return t;
+/// Four particles' lane sums reduced at once: lane p of the result is (a_p[0] + a_p[1]) +
+/// (a_p[2] + a_p[3]) for a_p the p-th argument - the same pairs in the same order on every
+/// machine and thread count. GCC's generic vectors (SSE pairs without AVX), a transpose in four
+/// shuffles.
+inline VD reduce_lanes(const VD& a0, const VD& a1, const VD& a2, const VD& a3) {
+  static_assert(vector_lanes == 4 && sizeof(VD) == 4 * sizeof(double));
+  using V = double __attribute__((vector_size(32)));
+  V v0, v1, v2, v3;
+  std::memcpy(&v0, &a0, sizeof v0);
+  std::memcpy(&v1, &a1, sizeof v1);
+  std::memcpy(&v2, &a2, sizeof v2);
+  std::memcpy(&v3, &a3, sizeof v3);
+  const V h01 = __builtin_shufflevector(v0, v1, 0, 4, 2, 6) + __builtin_shufflevector(v0, v1, 1, 5, 3, 7);
+  const V h23 = __builtin_shufflevector(v2, v3, 0, 4, 2, 6) + __builtin_shufflevector(v2, v3, 1, 5, 3, 7);
+  const V r = __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
+  alignas(32) double t[vector_lanes];
+  std::memcpy(t, &r, sizeof r);
+  return VD(t, stdx::vector_aligned);
 }
 
 template <typename S>
@@ -461,8 +448,9 @@ class FinishQueue {
  public:
   FinishQueue(E w_scale, E h, E cond_max, std::size_t n_out)
       : w_scale_(w_scale), h_(h), cond_max_(cond_max), n_out_(n_out) {}
-  void push(const Totals<Dim, E>& t, E* out, Diagnostics<E>* diag) {
-    t_[n_] = t;
+  /// Queues a particle's sums (S: its four lanes in double, the scalar sums in long double).
+  void push(const Sums<Dim, S>& acc, E* out, Diagnostics<E>* diag) {
+    acc_[n_] = acc;
     out_[n_] = out;
     diag_[n_] = diag;
     if (++n_ == L) run();
@@ -478,30 +466,37 @@ class FinishQueue {
     Moments<Dim, S> m;
     S count;
     if constexpr (L == 1) {
-      m = t_[0].m;  // the scalar loops sum in rho already
-      count = E(t_[0].count);
+      const Sums<Dim, S>& a = acc_[0];  // the scalar loops sum in rho already
+      m.s0 = a.s0;
+      m.s1 = a.s1;
+      for (int c = 0; c < Dim; ++c) m.g[c] = a.g[c];
+      for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = a.b[e];
+      count = E(a.icount);
     } else {
       // The lanes past n_ repeat the first particle (their results are not used).
-      const auto at = [&](int l) -> const Totals<Dim, E>& { return t_[l < n_ ? l : 0]; };
+      const Sums<Dim, S>& a0 = acc_[0];
+      const Sums<Dim, S>& a1 = acc_[n_ > 1 ? 1 : 0];
+      const Sums<Dim, S>& a2 = acc_[n_ > 2 ? 2 : 0];
+      const Sums<Dim, S>& a3 = acc_[n_ > 3 ? 3 : 0];
       const E inv_h = E(1) / h_;
-      m.s0 = S([&](int l) { return at(l).m.s0; });
-      m.s1 = S([&](int l) { return at(l).m.s1; });
+      m.s0 = reduce_lanes(a0.s0, a1.s0, a2.s0, a3.s0);
+      m.s1 = reduce_lanes(a0.s1, a1.s1, a2.s1, a3.s1);
       // The vector lanes sum in x_j - x_i: rescaled to rho here.
-      for (int a = 0; a < Dim; ++a) m.g[a] = S([&](int l) { return at(l).m.g[a]; }) * inv_h;
-      for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = S([&](int l) { return at(l).m.b[e]; }) * (inv_h * inv_h);
-      count = S([&](int l) { return E(at(l).count); });
+      for (int c = 0; c < Dim; ++c) m.g[c] = reduce_lanes(a0.g[c], a1.g[c], a2.g[c], a3.g[c]) * inv_h;
+      for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = reduce_lanes(a0.b[e], a1.b[e], a2.b[e], a3.b[e]) * (inv_h * inv_h);
+      count = S([&](int l) { return E(acc_[l < n_ ? l : 0].icount); });
     }
     const auto r = solve<K, Dim>(m, count, w_scale_, h_);
     for (int l = 0; l < n_; ++l) {
       E value[1 + Dim];
       for (int c = 0; c < 1 + Dim; ++c) value[c] = lane_of(r.out[c], l);
-      conclude<K, Dim>(value, lane_of(r.cond, l), lane_of(r.singular, l), t_[l].count, t_[l].same, cond_max_,
+      conclude<K, Dim>(value, lane_of(r.cond, l), lane_of(r.singular, l), acc_[l].icount, acc_[l].isame, cond_max_,
                        out_[l], n_out_, *diag_[l]);
     }
     n_ = 0;
   }
 
-  Totals<Dim, E> t_[L];
+  Sums<Dim, S> acc_[L];
   E* out_[L] = {};
   Diagnostics<E>* diag_[L] = {};
   int n_ = 0;
@@ -567,7 +562,7 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
           accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
       }
       const std::size_t i = order[p];
-      queue.push(total(acc), ev.values.data() + i * n_out, &ev.diagnostics[i]);
+      queue.push(acc, ev.values.data() + i * n_out, &ev.diagnostics[i]);
     }
     queue.flush();
   }
@@ -616,7 +611,7 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
       }
       acc.icount = pk.n_neighbors[t];
       acc.isame = pk.n_same_side[t];
-      queue.push(total(acc), ev.values.data() + t * n_out, &ev.diagnostics[t]);
+      queue.push(acc, ev.values.data() + t * n_out, &ev.diagnostics[t]);
     }
     queue.flush();
   }

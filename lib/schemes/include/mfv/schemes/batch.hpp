@@ -41,7 +41,7 @@ namespace mfv {
 bool batch_supports(std::string_view scheme);
 
 /// Lanes of the batch loops: four doubles (explicit std::experimental::simd vectors, the same on
-/// every machine), one long double. A particle's lane sums are added in lane order.
+/// every machine), one long double. A particle's lane sums are added as (l0 + l1) + (l2 + l3).
 template <typename Scalar>
 inline constexpr int batch_lanes = std::is_same_v<Scalar, double> ? 4 : 1;
 
