@@ -224,8 +224,9 @@ namespace {
 /// Isolated pairs in 3D: each particle sees itself and one other, so its gradient matrix has
 /// rank 1. Rounded, the closed-form (cofactor) inverse of a rank-1 3 x 3 matrix is all rounding
 /// noise and its condition number can come out small (71 for one offset direction: cofactors
-/// and determinant are noise of the same order), so only the neighbour count (< Dim) marks such
-/// a particle singular, as evaluate() does.
+/// and determinant are noise of the same order). Two tests mark such a particle singular, as
+/// evaluate() does: the neighbour count (< Dim) and the inverse's residual; either alone
+/// suffices (without both, 238 of the 256 particles here fail).
 template <typename S>
 void check_isolated_pairs() {
   const S h = S(0.1);
