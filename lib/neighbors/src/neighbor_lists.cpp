@@ -108,7 +108,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.indices.resize(out.offsets[n]);
-  // Each block to its place, in parallel (a serial copy held two threads below 1.8x in 2D).
+  // Each block to its place, in parallel (serial, it was about 1 % of the one-thread search).
   const auto n_copy = static_cast<long>(n_blocks);
 #pragma omp parallel for schedule(static)
   for (long b = 0; b < n_copy; ++b) {

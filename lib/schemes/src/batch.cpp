@@ -129,7 +129,8 @@ template <int Dim>
 constexpr int n_sym = Dim * (Dim + 1) / 2;
 
 /// Partial sums of one particle: S = long double (one lane), or S = VD (vector_lanes lanes). The
-/// neighbour counts are integers in both.
+/// neighbour counts are integers in both. (Not derived from Moments: that cost the packed loop
+/// 6-15 % on GCC 12, for the same source in the loops.)
 template <int Dim, typename S>
 struct Sums {
   S s0{}, s1{};
@@ -288,15 +289,21 @@ S lane_of(S a, int /*l*/) {
 inline double lane_of(const VD& a, int l) { return a[l]; }
 inline bool lane_of(const VD::mask_type& a, int l) { return a[l]; }
 
+/// The full Dim x Dim matrix of the symmetric B from its n_sym entries b (row by row, upper part).
+template <int Dim, typename S>
+void expand_symmetric(const S (&b)[n_sym<Dim>], S (&m)[Dim][Dim]) {
+  int e = 0;
+  for (int a = 0; a < Dim; ++a)
+    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = b[e++];
+}
+
 /// The closed-form inverse of the symmetric gradient matrix B (its n_sym entries b) and its
 /// 1-norm condition number |B|_1 |B^-1|_1 (S: a scalar, or VD for vector_lanes particles with
 /// the same operations in each lane).
 template <int Dim, typename S>
 S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
   S m[Dim][Dim];
-  int e = 0;
-  for (int a = 0; a < Dim; ++a)
-    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = b[e++];
+  expand_symmetric<Dim>(b, m);
   if constexpr (Dim == 1) {
     det = m[0][0];
     inv[0][0] = S(1) / det;
@@ -333,16 +340,14 @@ S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
 /// ||I - X B||_1 for a computed inverse X of the symmetric B (its n_sym entries b). Below 1/2 it
 /// certifies that B is invertible and that |B^-1|_1 <= |X|_1 / (1 - 1/2) (B^-1 = (X B)^-1 X), so
 /// the condition number from X is within a factor 2 of the true one, up to the product's own
-/// rounding (about Dim eps cond: 1e-7 at the default cond_max). The closed form alone is no such certificate: for a
-/// rank-1 B (3D, all neighbours on a line through x_i) the rounded cofactors and determinant
-/// are noise of the same order, and X can look well conditioned (cond 1e3-1e4 on a line of
+/// rounding (about Dim eps cond: 1e-7 at the default cond_max). The closed form alone is no
+/// such certificate: for a rank-1 B (3D, all neighbours on a line through x_i) the rounded cofactors and determinant
+/// are noise of the same order, and X can look well conditioned (cond 4e2-4e4 on a line of
 /// particles, where evaluate()'s rank-revealing LU reports singular).
 template <int Dim, typename S>
 S inverse_residual(const S (&b)[n_sym<Dim>], const S (&inv)[Dim][Dim]) {
   S m[Dim][Dim];
-  int e = 0;
-  for (int a = 0; a < Dim; ++a)
-    for (int c = a; c < Dim; ++c) m[a][c] = m[c][a] = b[e++];
+  expand_symmetric<Dim>(b, m);
   S norm = 0;
   for (int c = 0; c < Dim; ++c) {
     S col = 0;
