@@ -1,5 +1,7 @@
 #include "mfv/schemes/moment_engine.hpp"
 
+#include "mfv/core/blocked_product.hpp"
+
 #include <cmath>
 #include <memory>
 #include <limits>
@@ -14,57 +16,6 @@ const char* to_string(SolveStatus s) {
   }
   return "?";
 }
-
-namespace {
-
-/// c[t][a] = sum_u p[t][u] m[a][u], each entry summed in ascending u from zero (so the result
-/// does not depend on the blocking); 2 x 2 blocks keep four sums in registers.
-template <typename Scalar, typename Out>
-void product(const Scalar* p, const Scalar* m, std::size_t n, std::size_t nu, Out&& out) {
-  std::size_t t = 0;
-  for (; t + 1 < n; t += 2) {
-    const Scalar* p0 = p + t * nu;
-    const Scalar* p1 = p0 + nu;
-    std::size_t a = 0;
-    for (; a + 1 < n; a += 2) {
-      const Scalar* m0 = m + a * nu;
-      const Scalar* m1 = m0 + nu;
-      Scalar c00 = 0, c01 = 0, c10 = 0, c11 = 0;
-      for (std::size_t u = 0; u < nu; ++u) {
-        const Scalar x0 = p0[u], x1 = p1[u], y0 = m0[u], y1 = m1[u];
-        c00 += x0 * y0;
-        c01 += x0 * y1;
-        c10 += x1 * y0;
-        c11 += x1 * y1;
-      }
-      out(t, a, c00);
-      out(t, a + 1, c01);
-      out(t + 1, a, c10);
-      out(t + 1, a + 1, c11);
-    }
-    for (; a < n; ++a) {
-      const Scalar* m0 = m + a * nu;
-      Scalar c0 = 0, c1 = 0;
-      for (std::size_t u = 0; u < nu; ++u) {
-        c0 += p0[u] * m0[u];
-        c1 += p1[u] * m0[u];
-      }
-      out(t, a, c0);
-      out(t + 1, a, c1);
-    }
-  }
-  for (; t < n; ++t) {
-    const Scalar* p0 = p + t * nu;
-    for (std::size_t a = 0; a < n; ++a) {
-      const Scalar* m0 = m + a * nu;
-      Scalar c = 0;
-      for (std::size_t u = 0; u < nu; ++u) c += p0[u] * m0[u];
-      out(t, a, c);
-    }
-  }
-}
-
-}  // namespace
 
 /// Per-thread pool of workspaces: a system takes one in its constructor and gives it back in
 /// its destructor (both in the same thread: a system lives inside one call).
@@ -148,7 +99,7 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
       mono[a * nu + u] = exact[a] ? x * reciprocal[a] : x / divisor[a];
     }
   }
-  product(p.data(), mono.data(), un, nu, [&](std::size_t t, std::size_t a, Scalar v) {
+  blocked_product(p.data(), mono.data(), un, un, nu, [&](std::size_t t, std::size_t a, Scalar v) {
     m_(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(a)) = v;
   });
   if (n_used_ < n) {
@@ -162,6 +113,12 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
   }
   const Matrix inverse = lu_.inverse();
   cond_ = m_.cwiseAbs().colwise().sum().maxCoeff() * inverse.cwiseAbs().colwise().sum().maxCoeff();
+  // Kept row by row for weights().
+  auto& inv = work_->inverse;
+  inv.resize(un * un);
+  for (std::size_t t = 0; t < un; ++t)
+    for (std::size_t a = 0; a < un; ++a)
+      inv[t * un + a] = inverse(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(a));
   if (!std::isfinite(cond_)) {
     singular_ = true;
     cond_ = std::numeric_limits<Scalar>::infinity();
@@ -189,11 +146,19 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> MomentSystem<Dim, Scalar>:
   const auto m = static_cast<Eigen::Index>(stencil_.size());
   const auto& used = work_->used;
   const std::size_t nu = used.size();
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> p = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, m);
-  for (Eigen::Index t = 0; t < n; ++t)
-    for (std::size_t u = 0; u < nu; ++u)
-      p(t, static_cast<Eigen::Index>(used[u])) = work_->p[static_cast<std::size_t>(t) * nu + u];
-  return lu_.solve(p);
+  const auto un = static_cast<std::size_t>(n);
+  // Phi = M^-1 P as the product of the inverse (computed for cond) with P: the same round-off
+  // bound, cond eps, as the LU solve it replaces, at a fraction of its cost for these small
+  // systems (Eigen's blocked triangular solves were a third of the 3D suite's time).
+  auto& pt = work_->p_transposed;
+  pt.resize(nu * un);
+  for (std::size_t t = 0; t < un; ++t)
+    for (std::size_t u = 0; u < nu; ++u) pt[u * un + t] = work_->p[t * nu + u];
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> phi = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, m);
+  blocked_product(work_->inverse.data(), pt.data(), un, nu, un, [&](std::size_t t, std::size_t u, Scalar v) {
+    phi(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(used[u])) = v;
+  });
+  return phi;
 }
 
 template class MomentSystem<1, double>;

@@ -75,10 +75,10 @@ class MomentSystem {
 
  private:
   /// P (tests x used entries) and the monomials (basis x used entries), row-major, and the
-  /// stencil entries in the subset: scratch from a per-thread pool (no allocation per system
-  /// once warm).
+  /// stencil entries in the subset; M^-1 row by row and P transposed for weights(): scratch
+  /// from a per-thread pool (no allocation per system once warm).
   struct Workspace {
-    std::vector<Scalar> p, mono;
+    std::vector<Scalar> p, mono, inverse, p_transposed;
     std::vector<std::size_t> used;
   };
   static Workspace* acquire();
