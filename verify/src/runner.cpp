@@ -1,5 +1,6 @@
 #include "mfv/verify/runner.hpp"
 
+#include "mfv/core/blocked_product.hpp"
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/core/parallel.hpp"
@@ -304,10 +305,19 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
   }
 }
 
-/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index, b, o)
-/// is the scheme's output o at particle i for the field m_b(x - centre) restricted to side
-/// s.sides_present[side_index] (and its exact gradient as the prior gradient there); diag[i] the
-/// particle's diagnostics (cond, status); mono = monomial_table(s, max_degree).
+/// The numbers of a particle's first failure for one output, formatted only if it is the
+/// example a class keeps (formatting every failing particle's was a tenth of the suite's time).
+struct ReproductionFailure {
+  std::size_t b = 0;
+  int side = 0;
+  S estimate = 0, exact = 0, error = 0, allowed = 0;
+};
+
+/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index, e)
+/// sets e[b * n_outputs + o] to the scheme's output o at particle i for the field m_b(x - centre)
+/// restricted to side s.sides_present[side_index] (and its exact gradient as the prior gradient
+/// there), for every b and o; diag[i] the particle's diagnostics (cond, status); mono =
+/// monomial_table(s, max_degree).
 template <int Dim, typename Estimate>
 void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
                        bool prior_gradient, const Claims<Dim>& claims, int max_degree,
@@ -316,53 +326,78 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
   const S eps = static_cast<S>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto n_particles = s.particles.size();
-  std::vector<Outcome> outcomes(n_particles, Outcome(outputs.size()));
-#pragma omp parallel for schedule(dynamic, 16)
-  for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Outcome& oc = outcomes[i];
-    const auto& d = diag[i];
-    if (d.status != SolveStatus::ok) continue;
-    oc.evaluated = true;
-    const auto nb = s.neighbors.of(i);
-    const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
-    for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
-      const int side = s.sides_present[si];
-      bool touches = false;
-      for (const Index j : nb) touches = touches || s.particles.sides[j] == side;
-      if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
-      const bool own = s.particles.sides[i] == side;
-      for (std::size_t b = 0; b < basis.size(); ++b) {
-        const int p = degree<Dim>(basis[b]);
-        S big = 0;
-        for (const Index j : nb)
-          if (s.particles.sides[j] == side) big = std::max(big, std::fabs(mono[b][j]));
-        for (std::size_t o = 0; o < outputs.size(); ++o) {
-          if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
-          const S e = est(i, si, b, o);
-          const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
-          S scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
-          if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
-            // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
-            scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
-          const S allowed = tolerance(tol, eps, d.cond, exact, scale);
-          const S err = std::fabs(e - exact);
-          if (err <= allowed) {
-            if (p <= claims.for_class(o, s.classes[i]))
-              oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
-            continue;
+  const std::size_t n_out = outputs.size();
+  std::vector<S> h_power(n_out), h_prior_power(n_out);  // h^|a| and h^(1 - |a|) of output a
+  for (std::size_t o = 0; o < n_out; ++o) {
+    h_power[o] = std::pow(s.h, degree<Dim>(outputs[o]));
+    h_prior_power[o] = std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+  }
+  std::vector<Outcome> outcomes(n_particles, Outcome(n_out));
+  std::vector<ReproductionFailure> failures(n_particles * n_out);
+#pragma omp parallel
+  {
+    std::vector<S> e(basis.size() * n_out);
+#pragma omp for schedule(dynamic, 16)
+    for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Outcome& oc = outcomes[i];
+      const auto& d = diag[i];
+      if (d.status != SolveStatus::ok) continue;
+      oc.evaluated = true;
+      const auto nb = s.neighbors.of(i);
+      const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
+      for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
+        const int side = s.sides_present[si];
+        bool touches = false;
+        for (const Index j : nb) touches = touches || s.particles.sides[j] == side;
+        if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
+        const bool own = s.particles.sides[i] == side;
+        est(i, si, e);
+        for (std::size_t b = 0; b < basis.size(); ++b) {
+          const int p = degree<Dim>(basis[b]);
+          S big = 0;
+          for (const Index j : nb)
+            if (s.particles.sides[j] == side) big = std::max(big, std::fabs(mono[b][j]));
+          for (std::size_t o = 0; o < n_out; ++o) {
+            if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
+            const S estimate = e[b * n_out + o];
+            const S exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : S(0);
+            S scale = big / h_power[o];
+            if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
+              // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
+              scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * h_prior_power[o];
+            const S allowed = tolerance(tol, eps, d.cond, exact, scale);
+            const S err = std::fabs(estimate - exact);
+            if (err <= allowed) {
+              if (p <= claims.for_class(o, s.classes[i]))
+                oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
+              continue;
+            }
+            oc.first_failure[o] = p;
+            failures[i * n_out + o] = ReproductionFailure{b, side, estimate, exact, err, allowed};
           }
-          oc.first_failure[o] = p;
-          oc.example[o] = fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}",
-                                      i, s.particles.sides[i], monomial_label<Dim>(basis[b]), side, format_significant(e, 10),
-                                      format_significant(exact, 10), format_significant(err, 3), format_significant(allowed, 3));
         }
       }
     }
   }
+  // The examples fold() keeps: per class and output, a particle failing at a lower degree than
+  // every particle before it.
+  std::vector<std::vector<int>> lowest(n_particle_classes, std::vector<int>(n_out, std::numeric_limits<int>::max()));
+  for (std::size_t i = 0; i < n_particles; ++i) {
+    auto& low = lowest[static_cast<std::size_t>(s.classes[i])];
+    for (std::size_t o = 0; o < n_out; ++o) {
+      if (!outcomes[i].evaluated || outcomes[i].first_failure[o] >= low[o]) continue;
+      low[o] = outcomes[i].first_failure[o];
+      const auto& f = failures[i * n_out + o];
+      outcomes[i].example[o] =
+          fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}", i,
+                      s.particles.sides[i], monomial_label<Dim>(basis[f.b]), f.side, format_significant(f.estimate, 10),
+                      format_significant(f.exact, 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
+    }
+  }
   std::vector<Index> all(n_particles);
   for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
-  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(outputs.size()));
+  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
   fold(outcomes, s.classes, all, tally);
   emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, sel, out);
 }
@@ -383,18 +418,32 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto mono = monomial_table(s, max_degree);
   const bool prior = scheme.needs_prior_gradient();
-  const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
+  const std::size_t n_out = scheme.outputs().size();
+  // e[b][o] = sum over the neighbours k on the side (ascending) of w_ok m_b(x_k), then the prior
+  // gradient's terms: the neighbours on the side gathered once, the sums as blocked dot products.
+  const auto est = [&](std::size_t i, std::size_t si, std::vector<S>& e) {
+    thread_local std::vector<S> wk, mk;
     const int side = s.sides_present[si];
     const auto nb = s.neighbors.of(i);
     const auto& w = aw.w[i];
-    S e = 0;
-    for (std::size_t k = 0; k < nb.size(); ++k)
-      if (s.particles.sides[nb[k]] == side) e += w.at(o, k) * mono[b][nb[k]];
-    if (prior && s.particles.sides[i] == side) {
-      const Vec<Dim, S> g = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[i] - s.centre));
-      for (int a = 0; a < Dim; ++a) e += w.prior[o * Dim + static_cast<std::size_t>(a)] * g[a];
+    std::size_t nu = 0;
+    for (std::size_t k = 0; k < nb.size(); ++k) nu += s.particles.sides[nb[k]] == side ? 1 : 0;
+    wk.resize(n_out * nu);
+    mk.resize(basis.size() * nu);
+    std::size_t u = 0;
+    for (std::size_t k = 0; k < nb.size(); ++k) {
+      if (s.particles.sides[nb[k]] != side) continue;
+      for (std::size_t o = 0; o < n_out; ++o) wk[o * nu + u] = w.at(o, k);
+      for (std::size_t b = 0; b < basis.size(); ++b) mk[b * nu + u] = mono[b][nb[k]];
+      ++u;
     }
-    return e;
+    blocked_product(mk.data(), wk.data(), basis.size(), n_out, nu, [&](std::size_t b, std::size_t o, S v) { e[b * n_out + o] = v; });
+    if (prior && s.particles.sides[i] == side)
+      for (std::size_t b = 0; b < basis.size(); ++b) {
+        const Vec<Dim, S> g = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[i] - s.centre));
+        for (std::size_t o = 0; o < n_out; ++o)
+          for (int a = 0; a < Dim; ++a) e[b * n_out + o] += w.prior[o * Dim + static_cast<std::size_t>(a)] * g[a];
+      }
   };
   reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, mono, aw.d, est, tol, sel, out);
 }
@@ -464,8 +513,9 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
       diag[i].cond = std::max(diag[i].cond, v.cond[i]);
       diag[i].status = std::max(diag[i].status, v.status[i]);
     }
-  const auto est = [&](std::size_t i, std::size_t si, std::size_t b, std::size_t o) {
-    return calls[si * basis.size() + b].values[i][o];
+  const auto est = [&](std::size_t i, std::size_t si, std::vector<S>& e) {
+    for (std::size_t b = 0; b < basis.size(); ++b)
+      for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
   };
   reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, mono, diag, est, tol, sel, out);
 }
