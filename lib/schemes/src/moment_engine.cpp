@@ -86,6 +86,27 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
     exact[a] = (f & (f - 1)) == 0;
     reciprocal[a] = Scalar(1) / divisor[a];
   }
+  // The product of rho's components for entry a is that of its parent (a less one power of its
+  // last non-zero component, found earlier in the basis) times that component: the
+  // multiplications of the loop over components, in the same order, one per entry. parent -1:
+  // the constant; -2: no parent earlier in the basis, the loop itself.
+  int parent[max_moment_unknowns], axis[max_moment_unknowns];
+  for (std::size_t a = 0; a < un; ++a) {
+    int last = -1;
+    for (int c = 0; c < Dim; ++c)
+      if (basis_[a][static_cast<std::size_t>(c)] > 0) last = c;
+    parent[a] = last < 0 ? -1 : -2;
+    axis[a] = last;
+    if (last < 0) continue;
+    MultiIndex<Dim> q = basis_[a];
+    --q[static_cast<std::size_t>(last)];
+    for (std::size_t b = 0; b < a; ++b)
+      if (basis_[b] == q) {
+        parent[a] = static_cast<int>(b);
+        break;
+      }
+  }
+  Scalar x[max_moment_unknowns];
   for (std::size_t u = 0; u < nu; ++u) {
     const std::size_t k = used[u];
     const auto& r = stencil.rho[k];
@@ -93,10 +114,15 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
     const Scalar* psi = stencil.psi_values.data() + k * static_cast<std::size_t>(stencil.n_terms);
     for (std::size_t a = 0; a < un; ++a) {
       p[a * nu + u] = v * psi[tests_[a]];
-      Scalar x = 1;
-      for (int c = 0; c < Dim; ++c)
-        for (int e = 0; e < basis_[a][static_cast<std::size_t>(c)]; ++e) x *= r[c];
-      mono[a * nu + u] = exact[a] ? x * reciprocal[a] : x / divisor[a];
+      if (parent[a] >= 0) {
+        x[a] = x[parent[a]] * r[axis[a]];
+      } else {
+        x[a] = 1;
+        if (parent[a] == -2)
+          for (int c = 0; c < Dim; ++c)
+            for (int e = 0; e < basis_[a][static_cast<std::size_t>(c)]; ++e) x[a] *= r[c];
+      }
+      mono[a * nu + u] = exact[a] ? x[a] * reciprocal[a] : x[a] / divisor[a];
     }
   }
   blocked_product(p.data(), mono.data(), un, un, nu, [&](std::size_t t, std::size_t a, Scalar v) {
