@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fnmatch.h>
 #include <limits>
@@ -337,6 +338,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
 #pragma omp parallel
   {
     std::vector<S> e(basis.size() * n_out);
+    std::vector<Index> on_side;
 #pragma omp for schedule(dynamic, 16)
     for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
@@ -353,11 +355,22 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
         if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
         const bool own = s.particles.sides[i] == side;
         est(i, si, e);
+        on_side.clear();
+        for (const Index j : nb)
+          if (s.particles.sides[j] == side) on_side.push_back(j);
         for (std::size_t b = 0; b < basis.size(); ++b) {
           const int p = degree<Dim>(basis[b]);
-          S big = 0;
-          for (const Index j : nb)
-            if (s.particles.sides[j] == side) big = std::max(big, std::fabs(mono[b][j]));
+          // The largest |m_b| on the side, in two interleaved maxima (a shorter dependency chain;
+          // a maximum does not depend on the order).
+          S big = 0, big_odd = 0;
+          const S* mb = mono[b].data();
+          std::size_t u = 0;
+          for (; u + 1 < on_side.size(); u += 2) {
+            big = std::max(big, std::fabs(mb[on_side[u]]));
+            big_odd = std::max(big_odd, std::fabs(mb[on_side[u + 1]]));
+          }
+          if (u < on_side.size()) big = std::max(big, std::fabs(mb[on_side[u]]));
+          big = std::max(big, big_odd);
           for (std::size_t o = 0; o < n_out; ++o) {
             if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
             const S estimate = e[b * n_out + o];
@@ -421,6 +434,9 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   const std::size_t n_out = scheme.outputs().size();
   // e[b][o] = sum over the neighbours k on the side (ascending) of w_ok m_b(x_k), then the prior
   // gradient's terms: the neighbours on the side gathered once, the sums as blocked dot products.
+  // (The copies are of the values' bytes: an x87 load and store of a long double costs ten
+  // times a 16-byte move.)
+  const auto copy = [](S& to, const S& from) { std::memcpy(&to, &from, sizeof(S)); };
   const auto est = [&](std::size_t i, std::size_t si, std::vector<S>& e) {
     thread_local std::vector<S> wk, mk;
     const int side = s.sides_present[si];
@@ -428,16 +444,19 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
     const auto& w = aw.w[i];
     std::size_t nu = 0;
     for (std::size_t k = 0; k < nb.size(); ++k) nu += s.particles.sides[nb[k]] == side ? 1 : 0;
-    wk.resize(n_out * nu);
+    // Every neighbour on the side (the usual case): the weights' rows are the operand as they are.
+    const bool all = nu == nb.size();
+    if (!all) wk.resize(n_out * nu);
     mk.resize(basis.size() * nu);
-    std::size_t u = 0;
-    for (std::size_t k = 0; k < nb.size(); ++k) {
+    for (std::size_t k = 0, u = 0; k < nb.size(); ++k) {
       if (s.particles.sides[nb[k]] != side) continue;
-      for (std::size_t o = 0; o < n_out; ++o) wk[o * nu + u] = w.at(o, k);
-      for (std::size_t b = 0; b < basis.size(); ++b) mk[b * nu + u] = mono[b][nb[k]];
+      if (!all)
+        for (std::size_t o = 0; o < n_out; ++o) copy(wk[o * nu + u], w.phi[o * w.n_stencil + k]);
+      for (std::size_t b = 0; b < basis.size(); ++b) copy(mk[b * nu + u], mono[b][nb[k]]);
       ++u;
     }
-    blocked_product(mk.data(), wk.data(), basis.size(), n_out, nu, [&](std::size_t b, std::size_t o, S v) { e[b * n_out + o] = v; });
+    blocked_product(mk.data(), all ? w.phi.data() : wk.data(), basis.size(), n_out, nu,
+                    [&](std::size_t b, std::size_t o, S v) { e[b * n_out + o] = v; });
     if (prior && s.particles.sides[i] == side)
       for (std::size_t b = 0; b < basis.size(); ++b) {
         const Vec<Dim, S> g = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[i] - s.centre));
