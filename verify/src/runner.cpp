@@ -760,10 +760,12 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
   } else {
     sides.push_back(everywhere);
   }
+  std::vector<S> mono_b(m);
   for (const int side : sides) {
     const bool own = side == everywhere || side == st.side_i;
     for (std::size_t b = 0; b < basis.size(); ++b) {
       const int p = degree<Dim>(basis[b]);
+      for (std::size_t k = 0; k < m; ++k) mono_b[k] = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(st.rho[k] * st.h));
       for (std::size_t o = 0; o < outputs.size(); ++o) {
         if (p >= oc.first_failure[o]) continue;
         // Round-off scale: every weight carries an error of order cond eps max_k |phi_k|, so the
@@ -771,7 +773,7 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
         S sum = 0, weight_sum = 0, biggest = 0;
         for (std::size_t k = 0; k < m; ++k) {
           if (side != everywhere && s.particles.sides[st.j[k]] != side) continue;
-          const S mono = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(st.rho[k] * st.h));
+          const S mono = mono_b[k];
           sum += phi[o][k] * mono;
           weight_sum += std::fabs(phi[o][k]);
           biggest = std::max(biggest, std::fabs(mono));
