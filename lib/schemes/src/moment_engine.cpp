@@ -137,14 +137,8 @@ MomentSystem<Dim, Scalar>::MomentSystem(const Stencil<Dim, Scalar>& stencil, Sub
     singular_ = true;
     return;
   }
-  const Matrix inverse = lu_.inverse();
-  cond_ = m_.cwiseAbs().colwise().sum().maxCoeff() * inverse.cwiseAbs().colwise().sum().maxCoeff();
-  // Kept row by row for weights().
-  auto& inv = work_->inverse;
-  inv.resize(un * un);
-  for (std::size_t t = 0; t < un; ++t)
-    for (std::size_t a = 0; a < un; ++a)
-      inv[t * un + a] = inverse(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(a));
+  inverse_ = lu_.inverse();
+  cond_ = m_.cwiseAbs().colwise().sum().maxCoeff() * inverse_.cwiseAbs().colwise().sum().maxCoeff();
   if (!std::isfinite(cond_)) {
     singular_ = true;
     cond_ = std::numeric_limits<Scalar>::infinity();
@@ -176,12 +170,16 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> MomentSystem<Dim, Scalar>:
   // Phi = M^-1 P as the product of the inverse (computed for cond) with P: the same round-off
   // bound, cond eps, as the LU solve it replaces, at a fraction of its cost for these small
   // systems (Eigen's blocked triangular solves were a third of the 3D suite's time).
+  auto& inv = work_->inverse;
   auto& pt = work_->p_transposed;
+  inv.resize(un * un);
   pt.resize(nu * un);
+  for (std::size_t t = 0; t < un; ++t)
+    for (std::size_t a = 0; a < un; ++a) inv[t * un + a] = inverse_(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(a));
   for (std::size_t t = 0; t < un; ++t)
     for (std::size_t u = 0; u < nu; ++u) pt[u * un + t] = work_->p[t * nu + u];
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> phi = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, m);
-  blocked_product(work_->inverse.data(), pt.data(), un, nu, un, [&](std::size_t t, std::size_t u, Scalar v) {
+  blocked_product(inv.data(), pt.data(), un, nu, un, [&](std::size_t t, std::size_t u, Scalar v) {
     phi(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(used[u])) = v;
   });
   return phi;

@@ -75,7 +75,7 @@ class MomentSystem {
 
  private:
   /// P (tests x used entries) and the monomials (basis x used entries), row-major, and the
-  /// stencil entries in the subset; M^-1 row by row and P transposed for weights(): scratch
+  /// stencil entries in the subset; M^-1 row by row and P transposed, for weights(): scratch
   /// from a per-thread pool (no allocation per system once warm).
   struct Workspace {
     std::vector<Scalar> p, mono, inverse, p_transposed;
@@ -89,7 +89,7 @@ class MomentSystem {
   Subset subset_;
   std::span<const int> tests_;
   std::span<const MultiIndex<Dim>> basis_;
-  Matrix m_;
+  Matrix m_, inverse_;
   Eigen::FullPivLU<Matrix> lu_;
   Scalar cond_;
   int n_used_ = 0;
