@@ -307,7 +307,8 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
 }
 
 /// The numbers of a particle's first failure for one output, formatted only if it is the
-/// example a class keeps (formatting every failing particle's was a tenth of the suite's time).
+/// example a class keeps (formatting every failing particle's message, four long double
+/// snprintf calls each, was about 4 % of the suite's samples in perf).
 struct ReproductionFailure {
   std::size_t b = 0;
   int side = 0;
@@ -445,7 +446,7 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
     std::size_t nu = 0;
     for (std::size_t k = 0; k < nb.size(); ++k) nu += s.particles.sides[nb[k]] == side ? 1 : 0;
     // Every neighbour on the side (the usual case): the weights' rows are the operand as they are.
-    const bool all = nu == nb.size();
+    const bool all = nu == nb.size() && w.n_stencil == nb.size();
     if (!all) wk.resize(n_out * nu);
     mk.resize(basis.size() * nu);
     for (std::size_t k = 0, u = 0; k < nb.size(); ++k) {
