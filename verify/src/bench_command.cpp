@@ -272,7 +272,9 @@ void section_threads(const BenchOptions& o) {
     int dim;
   };
   for (const Item& it : {Item{"cspm", "double", 2}, Item{"cspm", "long-double", 2}, Item{"rdsph2", "long-double", 3}}) {
-    // One thread and t threads alternately, three times (the machine drifts): medians.
+    // One thread and t threads alternately, three times (the machine drifts): the rates are
+    // medians, the speed-up the median of the three pairs' ratios (each pair measured back to
+    // back, so a drift between pairs does not enter it).
     std::vector<std::vector<double>> r1, rn;
     std::vector<Rate> one, many;
     for (int k = 0; k < 3; ++k) {
@@ -289,8 +291,10 @@ void section_threads(const BenchOptions& o) {
     }
     for (std::size_t e = 0; e < one.size(); ++e) {
       const double a = median(r1[e]), b = median(rn[e]);
+      std::vector<double> pairs(r1[e].size());
+      for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = rn[e][k] / r1[e][k];
       std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %s\n", one[e].engine.c_str(), it.scheme.c_str(), it.dim,
-                  one[e].scalar.c_str(), a, b, b / a, one[e].hash == many[e].hash ? "identical" : "DIFFERENT");
+                  one[e].scalar.c_str(), a, b, median(pairs), one[e].hash == many[e].hash ? "identical" : "DIFFERENT");
       std::fflush(stdout);
     }
   }
