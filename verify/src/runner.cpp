@@ -283,11 +283,13 @@ struct Outcome {
   explicit Outcome(std::size_t n) : first_failure(n, std::numeric_limits<int>::max()), worst_ratio(n, 0), example(n) {}
 };
 
-/// Folds per-particle outcomes into per-class tallies, in particle order (so that the example
-/// kept for a class, the lowest-index particle at the lowest failing degree, does not depend on
-/// the thread count).
+/// Folds per-particle outcomes into per-class tallies, in particle order: the example a class
+/// keeps for an output is that of the lowest-index particle at the lowest failing degree (so it
+/// does not depend on the thread count). describe(n, o) gives the example of outcomes[n] for
+/// output o; it is called only for the examples kept along the way.
+template <typename Describe>
 void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>& classes, const std::vector<Index>& which,
-          std::vector<std::vector<Tally>>& tally) {
+          std::vector<std::vector<Tally>>& tally, const Describe& describe) {
   for (std::size_t n = 0; n < which.size(); ++n) {
     const auto& oc = outcomes[n];
     auto& tc = tally[static_cast<std::size_t>(classes[which[n]])];
@@ -300,14 +302,20 @@ void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>
       tc[o].worst_ratio = std::max(tc[o].worst_ratio, oc.worst_ratio[o]);
       if (oc.first_failure[o] < tc[o].first_failure) {
         tc[o].first_failure = oc.first_failure[o];
-        tc[o].example = oc.example[o];
+        tc[o].example = describe(n, o);
       }
     }
   }
 }
 
-/// The numbers of a particle's first failure for one output, formatted only if it is the
-/// example a class keeps (formatting every failing particle's message, four long double
+/// fold() with the examples the outcomes carry.
+void fold(const std::vector<Outcome>& outcomes, const std::vector<ParticleClass>& classes, const std::vector<Index>& which,
+          std::vector<std::vector<Tally>>& tally) {
+  fold(outcomes, classes, which, tally, [&](std::size_t n, std::size_t o) { return outcomes[n].example[o]; });
+}
+
+/// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
+/// as its class's example (formatting every failing particle's message, four long double
 /// snprintf calls each, was about 4 % of the suite's samples in perf).
 struct ReproductionFailure {
   std::size_t b = 0;
@@ -315,10 +323,12 @@ struct ReproductionFailure {
   S estimate = 0, exact = 0, error = 0, allowed = 0;
 };
 
-/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index, e)
-/// sets e[b * n_outputs + o] to the scheme's output o at particle i for the field m_b(x - centre)
-/// restricted to side s.sides_present[side_index] (and its exact gradient as the prior gradient
-/// there), for every b and o; diag[i] the particle's diagnostics (cond, status); mono =
+/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index,
+/// on_side, e) sets e[b * n_outputs + o] to the scheme's output o at particle i for the field
+/// m_b(x - centre) restricted to side s.sides_present[side_index] (and its exact gradient as the
+/// prior gradient there), for every b and o; on_side holds the positions k in
+/// s.neighbors.of(i), ascending, of the neighbours on that side (never empty: a side no
+/// neighbour is on is skipped); diag[i] the particle's diagnostics (cond, status); mono =
 /// monomial_table(s, max_degree).
 template <int Dim, typename Estimate>
 void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
@@ -339,7 +349,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
 #pragma omp parallel
   {
     std::vector<S> e(basis.size() * n_out);
-    std::vector<Index> on_side;
+    std::vector<std::size_t> on_side;
 #pragma omp for schedule(dynamic, 16)
     for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
@@ -351,14 +361,12 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
       const Vec<Dim, S> ri = s.particles.positions[i] - s.centre;
       for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
         const int side = s.sides_present[si];
-        bool touches = false;
-        for (const Index j : nb) touches = touches || s.particles.sides[j] == side;
-        if (!touches) continue;  // the field is zero on the whole stencil: trivially reproduced
-        const bool own = s.particles.sides[i] == side;
-        est(i, si, e);
         on_side.clear();
-        for (const Index j : nb)
-          if (s.particles.sides[j] == side) on_side.push_back(j);
+        for (std::size_t k = 0; k < nb.size(); ++k)
+          if (s.particles.sides[nb[k]] == side) on_side.push_back(k);
+        if (on_side.empty()) continue;  // the field is zero on the whole stencil: trivially reproduced
+        const bool own = s.particles.sides[i] == side;
+        est(i, si, on_side, e);
         for (std::size_t b = 0; b < basis.size(); ++b) {
           const int p = degree<Dim>(basis[b]);
           // The largest |m_b| on the side, in two interleaved maxima (a shorter dependency chain;
@@ -367,10 +375,10 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           const S* mb = mono[b].data();
           std::size_t u = 0;
           for (; u + 1 < on_side.size(); u += 2) {
-            big = std::max(big, std::fabs(mb[on_side[u]]));
-            big_odd = std::max(big_odd, std::fabs(mb[on_side[u + 1]]));
+            big = std::max(big, std::fabs(mb[nb[on_side[u]]]));
+            big_odd = std::max(big_odd, std::fabs(mb[nb[on_side[u + 1]]]));
           }
-          if (u < on_side.size()) big = std::max(big, std::fabs(mb[on_side[u]]));
+          if (u < on_side.size()) big = std::max(big, std::fabs(mb[nb[on_side[u]]]));
           big = std::max(big, big_odd);
           for (std::size_t o = 0; o < n_out; ++o) {
             if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
@@ -394,25 +402,15 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
       }
     }
   }
-  // The examples fold() keeps: per class and output, a particle failing at a lower degree than
-  // every particle before it.
-  std::vector<std::vector<int>> lowest(n_particle_classes, std::vector<int>(n_out, std::numeric_limits<int>::max()));
-  for (std::size_t i = 0; i < n_particles; ++i) {
-    auto& low = lowest[static_cast<std::size_t>(s.classes[i])];
-    for (std::size_t o = 0; o < n_out; ++o) {
-      if (!outcomes[i].evaluated || outcomes[i].first_failure[o] >= low[o]) continue;
-      low[o] = outcomes[i].first_failure[o];
-      const auto& f = failures[i * n_out + o];
-      outcomes[i].example[o] =
-          fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}", i,
-                      s.particles.sides[i], monomial_label<Dim>(basis[f.b]), f.side, format_significant(f.estimate, 10),
-                      format_significant(f.exact, 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
-    }
-  }
   std::vector<Index> all(n_particles);
   for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
   std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
-  fold(outcomes, s.classes, all, tally);
+  fold(outcomes, s.classes, all, tally, [&](std::size_t i, std::size_t o) {
+    const auto& f = failures[i * n_out + o];
+    return fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}", i,
+                       s.particles.sides[i], monomial_label<Dim>(basis[f.b]), f.side, format_significant(f.estimate, 10),
+                       format_significant(f.exact, 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
+  });
   emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, sel, out);
 }
 
@@ -438,23 +436,21 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   // (The copies are of the values' bytes: an x87 load and store of a long double costs ten
   // times a 16-byte move.)
   const auto copy = [](S& to, const S& from) { std::memcpy(&to, &from, sizeof(S)); };
-  const auto est = [&](std::size_t i, std::size_t si, std::vector<S>& e) {
+  const auto est = [&](std::size_t i, std::size_t si, const std::vector<std::size_t>& on_side, std::vector<S>& e) {
     thread_local std::vector<S> wk, mk;
     const int side = s.sides_present[si];
     const auto nb = s.neighbors.of(i);
     const auto& w = aw.w[i];
-    std::size_t nu = 0;
-    for (std::size_t k = 0; k < nb.size(); ++k) nu += s.particles.sides[nb[k]] == side ? 1 : 0;
+    const std::size_t nu = on_side.size();
     // Every neighbour on the side (the usual case): the weights' rows are the operand as they are.
     const bool all = nu == nb.size() && w.n_stencil == nb.size();
     if (!all) wk.resize(n_out * nu);
     mk.resize(basis.size() * nu);
-    for (std::size_t k = 0, u = 0; k < nb.size(); ++k) {
-      if (s.particles.sides[nb[k]] != side) continue;
+    for (std::size_t u = 0; u < nu; ++u) {
+      const std::size_t k = on_side[u];
       if (!all)
         for (std::size_t o = 0; o < n_out; ++o) copy(wk[o * nu + u], w.phi[o * w.n_stencil + k]);
       for (std::size_t b = 0; b < basis.size(); ++b) copy(mk[b * nu + u], mono[b][nb[k]]);
-      ++u;
     }
     blocked_product(mk.data(), all ? w.phi.data() : wk.data(), basis.size(), n_out, nu,
                     [&](std::size_t b, std::size_t o, S v) { e[b * n_out + o] = v; });
@@ -533,7 +529,7 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
       diag[i].cond = std::max(diag[i].cond, v.cond[i]);
       diag[i].status = std::max(diag[i].status, v.status[i]);
     }
-  const auto est = [&](std::size_t i, std::size_t si, std::vector<S>& e) {
+  const auto est = [&](std::size_t i, std::size_t si, const std::vector<std::size_t>&, std::vector<S>& e) {
     for (std::size_t b = 0; b < basis.size(); ++b)
       for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
   };
@@ -761,12 +757,14 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
   } else {
     sides.push_back(everywhere);
   }
-  std::vector<S> mono_b(m);
+  std::vector<std::vector<S>> monomials(basis.size(), std::vector<S>(m));  // m_b(r_k), once for every side
+  for (std::size_t b = 0; b < basis.size(); ++b)
+    for (std::size_t k = 0; k < m; ++k) monomials[b][k] = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(st.rho[k] * st.h));
   for (const int side : sides) {
     const bool own = side == everywhere || side == st.side_i;
     for (std::size_t b = 0; b < basis.size(); ++b) {
       const int p = degree<Dim>(basis[b]);
-      for (std::size_t k = 0; k < m; ++k) mono_b[k] = taylor_monomial<Dim, S>(basis[b], Vec<Dim, S>(st.rho[k] * st.h));
+      const std::vector<S>& mono_b = monomials[b];
       for (std::size_t o = 0; o < outputs.size(); ++o) {
         if (p >= oc.first_failure[o]) continue;
         // Round-off scale: every weight carries an error of order cond eps max_k |phi_k|, so the
