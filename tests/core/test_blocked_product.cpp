@@ -1,0 +1,58 @@
+// blocked_product: every entry is the dot product summed in ascending index from zero, bit for bit,
+// for every shape (odd and even row counts on both sides, empty and short sums), in double and in
+// long double. The reproduction check and the moment-based weights rely on this order: their bits
+// must not depend on the 2 x 2 blocking, nor on which other entries are computed.
+#define BOOST_TEST_MODULE core
+#include "test_support.hpp"
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "mfv/core/blocked_product.hpp"
+
+namespace {
+
+template <typename S>
+void check_every_shape() {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto value = [&] { return static_cast<S>(u(rng)) + static_cast<S>(u(rng)) * S(1e-9); };  // all 64 bits used
+  const std::size_t significant = sizeof(S) < 10 ? sizeof(S) : 10;  // long double on x87: 10 of its 16 bytes
+  std::size_t compared = 0, mismatched = 0, written_twice = 0, missing = 0;
+  for (std::size_t n_p = 1; n_p <= 5; ++n_p)
+    for (std::size_t n_m = 1; n_m <= 5; ++n_m)
+      for (std::size_t nu = 0; nu <= 9; ++nu) {
+        std::vector<S> p(n_p * nu), m(n_m * nu);
+        for (auto& x : p) x = value();
+        for (auto& x : m) x = value();
+        std::vector<S> got(n_p * n_m, S(0));
+        std::vector<int> hits(n_p * n_m, 0);
+        mfv::blocked_product(p.data(), m.data(), n_p, n_m, nu, [&](std::size_t t, std::size_t a, S c) {
+          got[t * n_m + a] = c;
+          ++hits[t * n_m + a];
+        });
+        for (std::size_t t = 0; t < n_p; ++t)
+          for (std::size_t a = 0; a < n_m; ++a) {
+            S want = 0;
+            for (std::size_t k = 0; k < nu; ++k) want += p[t * nu + k] * m[a * nu + k];
+            ++compared;
+            if (hits[t * n_m + a] == 0) ++missing;
+            if (hits[t * n_m + a] > 1) ++written_twice;
+            if (std::memcmp(&want, &got[t * n_m + a], significant) != 0) {
+              ++mismatched;
+              BOOST_TEST_MESSAGE("n_p " << n_p << " n_m " << n_m << " nu " << nu << " entry (" << t << ", " << a << ")");
+            }
+          }
+      }
+  BOOST_TEST(compared == 15u * 15u * 10u);  // (1 + ... + 5)^2 entries for each of the 10 lengths
+  BOOST_TEST(missing == 0u);
+  BOOST_TEST(written_twice == 0u);
+  BOOST_TEST(mismatched == 0u);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(ascending_sums_in_double) { check_every_shape<double>(); }
+
+BOOST_AUTO_TEST_CASE(ascending_sums_in_long_double) { check_every_shape<long double>(); }
