@@ -1,7 +1,8 @@
 // blocked_product: every entry is the dot product summed in ascending index from zero, bit for bit,
 // for every shape (odd and even row counts on both sides, empty and short sums), in double and in
-// long double. The reproduction check and the moment-based weights rely on this order: their bits
-// must not depend on the 2 x 2 blocking, nor on which other entries are computed.
+// long double. The moment matrix M = P m^T, the effective weights M^-1 P and the reproduction
+// check's estimates are computed by it and rely on this order: their bits must not depend on the
+// 2 x 2 blocking, nor on which other entries are computed.
 #define BOOST_TEST_MODULE core
 #include "test_support.hpp"
 
