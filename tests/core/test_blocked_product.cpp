@@ -20,7 +20,7 @@ void check_every_shape() {
   std::uniform_real_distribution<double> u(-1, 1);
   const auto value = [&] { return static_cast<S>(u(rng)) + static_cast<S>(u(rng)) * S(1e-9); };  // all 64 bits used
   const std::size_t significant = sizeof(S) < 10 ? sizeof(S) : 10;  // long double on x87: 10 of its 16 bytes
-  std::size_t compared = 0, mismatched = 0, written_twice = 0, missing = 0;
+  std::size_t mismatched = 0, written_twice = 0, missing = 0, out_of_range = 0;
   for (std::size_t n_p = 1; n_p <= 5; ++n_p)
     for (std::size_t n_m = 1; n_m <= 5; ++n_m)
       for (std::size_t nu = 0; nu <= 9; ++nu) {
@@ -30,6 +30,10 @@ void check_every_shape() {
         std::vector<S> got(n_p * n_m, S(0));
         std::vector<int> hits(n_p * n_m, 0);
         mfv::blocked_product(p.data(), m.data(), n_p, n_m, nu, [&](std::size_t t, std::size_t a, S c) {
+          if (t >= n_p || a >= n_m) {
+            ++out_of_range;
+            return;
+          }
           got[t * n_m + a] = c;
           ++hits[t * n_m + a];
         });
@@ -37,7 +41,6 @@ void check_every_shape() {
           for (std::size_t a = 0; a < n_m; ++a) {
             S want = 0;
             for (std::size_t k = 0; k < nu; ++k) want += p[t * nu + k] * m[a * nu + k];
-            ++compared;
             if (hits[t * n_m + a] == 0) ++missing;
             if (hits[t * n_m + a] > 1) ++written_twice;
             if (std::memcmp(&want, &got[t * n_m + a], significant) != 0) {
@@ -46,7 +49,7 @@ void check_every_shape() {
             }
           }
       }
-  BOOST_TEST(compared == 15u * 15u * 10u);  // (1 + ... + 5)^2 entries for each of the 10 lengths
+  BOOST_TEST(out_of_range == 0u);
   BOOST_TEST(missing == 0u);
   BOOST_TEST(written_twice == 0u);
   BOOST_TEST(mismatched == 0u);
