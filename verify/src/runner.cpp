@@ -324,9 +324,10 @@ struct ReproductionFailure {
 };
 
 /// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index,
-/// on_side, e) sets e[b * n_outputs + o] to the scheme's output o at particle i for the field
+/// own, on_side, e) sets e[b * n_outputs + o] to the scheme's output o at particle i for the field
 /// m_b(x - centre) restricted to side s.sides_present[side_index] (and its exact gradient as the
-/// prior gradient there), for every b and o; on_side holds the positions k in
+/// prior gradient there), for every b and o; own says whether particle i itself is on that side
+/// (the prior gradient is the field's there, zero elsewhere); on_side holds the positions k in
 /// s.neighbors.of(i), ascending, of the neighbours on that side (never empty: a side no
 /// neighbour is on is skipped); diag[i] the particle's diagnostics (cond, status); mono =
 /// monomial_table(s, max_degree).
@@ -366,7 +367,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           if (s.particles.sides[nb[k]] == side) on_side.push_back(k);
         if (on_side.empty()) continue;  // the field is zero on the whole stencil: trivially reproduced
         const bool own = s.particles.sides[i] == side;
-        est(i, si, on_side, e);
+        est(i, si, own, on_side, e);
         for (std::size_t b = 0; b < basis.size(); ++b) {
           const int p = degree<Dim>(basis[b]);
           // The largest |m_b| on the side, in two interleaved maxima (a shorter dependency chain;
@@ -436,9 +437,8 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
   // (The copies are of the values' bytes: an x87 load and store of a long double costs ten
   // times a 16-byte move.)
   const auto copy = [](S& to, const S& from) { std::memcpy(&to, &from, sizeof(S)); };
-  const auto est = [&](std::size_t i, std::size_t si, const std::vector<std::size_t>& on_side, std::vector<S>& e) {
+  const auto est = [&](std::size_t i, std::size_t, bool own, const std::vector<std::size_t>& on_side, std::vector<S>& e) {
     thread_local std::vector<S> wk, mk;
-    const int side = s.sides_present[si];
     const auto nb = s.neighbors.of(i);
     const auto& w = aw.w[i];
     const std::size_t nu = on_side.size();
@@ -454,7 +454,7 @@ void reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const Claim
     }
     blocked_product(mk.data(), all ? w.phi.data() : wk.data(), basis.size(), n_out, nu,
                     [&](std::size_t b, std::size_t o, S v) { e[b * n_out + o] = v; });
-    if (prior && s.particles.sides[i] == side)
+    if (prior && own)
       for (std::size_t b = 0; b < basis.size(); ++b) {
         const Vec<Dim, S> g = monomial_gradient<Dim>(basis[b], Vec<Dim, S>(s.particles.positions[i] - s.centre));
         for (std::size_t o = 0; o < n_out; ++o)
@@ -529,7 +529,7 @@ void external_reproduction(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, co
       diag[i].cond = std::max(diag[i].cond, v.cond[i]);
       diag[i].status = std::max(diag[i].status, v.status[i]);
     }
-  const auto est = [&](std::size_t i, std::size_t si, const std::vector<std::size_t>&, std::vector<S>& e) {
+  const auto est = [&](std::size_t i, std::size_t si, bool, const std::vector<std::size_t>&, std::vector<S>& e) {
     for (std::size_t b = 0; b < basis.size(); ++b)
       for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
   };
