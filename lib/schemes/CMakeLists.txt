@@ -16,6 +16,30 @@ if(MFV_NATIVE)
   list(APPEND mfv_batch_flags ${mfv_batch_native})
 endif()
 set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${mfv_batch_flags}")
+# The double lanes of the batch loops (batch_lanes<double>): 8 where batch.cpp is compiled for
+# AVX-512 (measured 1.6x faster than 4 on Zen 5, docs/performance.md), else 4. A PUBLIC
+# definition, so that every translation unit and every user of the target sees the same value;
+# MFV_BATCH_LANES=4 or 8 set by hand overrides the choice (both widths are correct anywhere).
+set(MFV_BATCH_LANES "" CACHE STRING "Double lanes of the batch loops: 4, 8, or empty to choose by the build machine")
+if(MFV_BATCH_LANES STREQUAL "")
+  set(mfv_lanes 4)
+  if(MFV_NATIVE)
+    include(CheckCXXSourceCompiles)
+    set(CMAKE_REQUIRED_FLAGS -march=native)
+    check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }" MFV_NATIVE_HAS_AVX512)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(MFV_NATIVE_HAS_AVX512)
+      set(mfv_lanes 8)
+    endif()
+  endif()
+elseif(MFV_BATCH_LANES STREQUAL "4" OR MFV_BATCH_LANES STREQUAL "8")
+  set(mfv_lanes ${MFV_BATCH_LANES})
+else()
+  message(FATAL_ERROR "MFV_BATCH_LANES must be 4, 8 or empty, not '${MFV_BATCH_LANES}'")
+endif()
+message(STATUS "MFVerify batch loops: ${mfv_lanes} double lanes")
+target_compile_definitions(mfv_schemes PUBLIC MFV_BATCH_LANES=${mfv_lanes})
+
 # The plugin ABI (mfv/schemes/plugin.h): plain C, header only; what a plugin compiles against.
 add_library(mfv_plugin_abi INTERFACE)
 add_library(MFVerify::plugin_abi ALIAS mfv_plugin_abi)

@@ -75,7 +75,8 @@ double time_median(int repeats, const std::function<void()>& f) {
 }
 
 /// The CPU as /proc/cpuinfo names it, with family and model (a VM may show only "AMD EPYC")
-/// and the widest vector extension it reports: the batch evaluators' speed depends on it.
+/// and the widest vector extension it reports, and the batch loops' double lanes of this build:
+/// the batch evaluators' speed depends on both.
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
   std::string line, name = "unknown CPU", family, model, flags;
@@ -93,8 +94,9 @@ std::string cpu_model() {
   const auto has = [&](const char* f) { return flags.find(std::string(" ") + f + " ") != std::string::npos; };
   std::string out = name;
   if (!family.empty()) out += " (family " + family + ", model " + model + ")";
-  if (flags.empty()) return out;  // no flags line: say nothing about vectors
-  return out + ", " + (has("avx512f") ? "AVX-512" : has("avx2") ? "AVX2" : has("avx") ? "AVX" : "no AVX");
+  if (!flags.empty())  // no flags line: say nothing about vectors
+    out += std::string(", ") + (has("avx512f") ? "AVX-512" : has("avx2") ? "AVX2" : has("avx") ? "AVX" : "no AVX");
+  return out + "; batch built with " + std::to_string(batch_lanes<double>) + " double lanes";
 }
 
 /// FNV-1a over the bytes of every value and diagnostic (long double: its 80 significant bits).

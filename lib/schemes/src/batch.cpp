@@ -3,6 +3,13 @@
 // -fno-trapping-math (and, with MFV_NATIVE, -march=native) so that square roots and selects
 // compile to plain instructions; neither flag changes a result (no errno is read, no FP trap is
 // enabled).
+// GCC 12's AVX-512 intrinsics pass an undefined vector as the unused source of masked operations,
+// which -Wmaybe-uninitialized reports once the simd operators are inlined (a false positive of GCC 12);
+// the warning is silenced for the intrinsics' text only (included first: Eigen includes them too).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
 #include "mfv/schemes/batch.hpp"
 
 #include "mfv/core/error.hpp"
@@ -24,10 +31,10 @@ enum class Kind { sph, shepard, cspm };
 
 namespace stdx = std::experimental;
 
-/// Lanes of the double loops: four doubles in explicit vectors (std::experimental::simd, one
-/// AVX register with vector masks), the same on every machine so that a particle's lane sums
-/// are added in the same order everywhere. Long double: one lane (x87 has no vectors; a branch
-/// skips the non-neighbours).
+/// Lanes of the double loops: batch_lanes<double> doubles in explicit vectors
+/// (std::experimental::simd with vector masks): 8 (one AVX-512 register) where this file is
+/// compiled for AVX-512, else 4 (one AVX register; measured the fastest width on AVX2). Long
+/// double: one lane (x87 has no vectors; a branch skips the non-neighbours).
 constexpr int vector_lanes = batch_lanes<double>;
 using VD = stdx::simd<double, stdx::simd_abi::deduce_t<double, vector_lanes>>;
 using VI = stdx::simd<int, stdx::simd_abi::deduce_t<int, vector_lanes>>;
@@ -224,7 +231,7 @@ template <typename Radial, int Dim, typename S>
       }
     }
   } else {
-    // Chunks of four candidates (the arrays are padded past the last particle); the lanes
+    // Chunks of vector_lanes candidates (the arrays are padded past the last particle); the lanes
     // past `end` or at |x_j - x_i| >= radius carry a zero volume.
     const double inv_h2 = inv_h * inv_h;
     const VD lane([](int l) { return double(l); });
@@ -250,24 +257,41 @@ template <typename Radial, int Dim, typename S>
   }
 }
 
-/// Four particles' lane sums reduced at once: lane p of the result is (a_p[0] + a_p[1]) +
-/// (a_p[2] + a_p[3]) for a_p the p-th argument - the same pairs in the same order on every
-/// machine and thread count. GCC's generic vectors (SSE pairs without AVX), a transpose in four
-/// shuffles.
-inline VD reduce_lanes(const VD& a0, const VD& a1, const VD& a2, const VD& a3) {
-  static_assert(vector_lanes == 4 && sizeof(VD) == 4 * sizeof(double));
-  using V = double __attribute__((vector_size(32)));
-  V v0, v1, v2, v3;
-  std::memcpy(&v0, &a0, sizeof v0);
-  std::memcpy(&v1, &a1, sizeof v1);
-  std::memcpy(&v2, &a2, sizeof v2);
-  std::memcpy(&v3, &a3, sizeof v3);
-  const V h01 = __builtin_shufflevector(v0, v1, 0, 4, 2, 6) + __builtin_shufflevector(v0, v1, 1, 5, 3, 7);
-  const V h23 = __builtin_shufflevector(v2, v3, 0, 4, 2, 6) + __builtin_shufflevector(v2, v3, 1, 5, 3, 7);
-  const V r = __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
-  alignas(32) double t[vector_lanes];
-  std::memcpy(t, &r, sizeof r);
-  return VD(t, stdx::vector_aligned);
+/// The lane sums of up to vector_lanes particles reduced at once: lane p of the result is
+/// particle p's lanes added in a fixed order (the same pairs on every machine with the same
+/// lanes, at any thread count), get(p) giving particle p's vector; the lanes from n on repeat
+/// particle 0 (their results are not used). 4 lanes: (l0 + l1) + (l2 + l3). 8 lanes: the halves
+/// first, h_q = l_q + l_(q+4), then the same on h; the 4 x 4 reduction is a transpose in four
+/// shuffles, in GCC's generic vectors (SSE pairs without AVX).
+using V4 = double __attribute__((vector_size(32)));
+inline V4 reduce4(V4 v0, V4 v1, V4 v2, V4 v3) {
+  const V4 h01 = __builtin_shufflevector(v0, v1, 0, 4, 2, 6) + __builtin_shufflevector(v0, v1, 1, 5, 3, 7);
+  const V4 h23 = __builtin_shufflevector(v2, v3, 0, 4, 2, 6) + __builtin_shufflevector(v2, v3, 1, 5, 3, 7);
+  return __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
+}
+
+template <typename Get>
+inline VD reduce_lanes(int n, Get get) {
+  static_assert(sizeof(VD) == vector_lanes * sizeof(double));
+  alignas(64) double out[vector_lanes];
+  if constexpr (vector_lanes == 4) {
+    V4 v[4];
+    for (int p = 0; p < 4; ++p) std::memcpy(&v[p], &get(p < n ? p : 0), sizeof(V4));
+    const V4 r = reduce4(v[0], v[1], v[2], v[3]);
+    std::memcpy(out, &r, sizeof r);
+  } else {
+    using V8 = double __attribute__((vector_size(64)));
+    V4 h[8];
+    for (int p = 0; p < 8; ++p) {
+      V8 a;
+      std::memcpy(&a, &get(p < n ? p : 0), sizeof a);
+      h[p] = __builtin_shufflevector(a, a, 0, 1, 2, 3) + __builtin_shufflevector(a, a, 4, 5, 6, 7);
+    }
+    const V4 lo = reduce4(h[0], h[1], h[2], h[3]), hi = reduce4(h[4], h[5], h[6], h[7]);
+    const V8 r = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+    std::memcpy(out, &r, sizeof r);
+  }
+  return VD(out, stdx::vector_aligned);
 }
 
 template <typename S>
@@ -453,7 +477,7 @@ class FinishQueue {
  public:
   FinishQueue(E w_scale, E h, E cond_max, std::size_t n_out)
       : w_scale_(w_scale), h_(h), cond_max_(cond_max), n_out_(n_out) {}
-  /// Queues a particle's sums (S: its four lanes in double, the scalar sums in long double).
+  /// Queues a particle's sums (S: its vector lanes in double, the scalar sums in long double).
   void push(const Sums<Dim, S>& acc, E* out, Diagnostics<E>* diag) {
     acc_[n_] = acc;
     out_[n_] = out;
@@ -478,17 +502,14 @@ class FinishQueue {
       for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = a.b[e];
       count = E(a.icount);
     } else {
-      // The lanes past n_ repeat the first particle (their results are not used).
-      const Sums<Dim, S>& a0 = acc_[0];
-      const Sums<Dim, S>& a1 = acc_[n_ > 1 ? 1 : 0];
-      const Sums<Dim, S>& a2 = acc_[n_ > 2 ? 2 : 0];
-      const Sums<Dim, S>& a3 = acc_[n_ > 3 ? 3 : 0];
       const E inv_h = E(1) / h_;
-      m.s0 = reduce_lanes(a0.s0, a1.s0, a2.s0, a3.s0);
-      m.s1 = reduce_lanes(a0.s1, a1.s1, a2.s1, a3.s1);
+      const auto sum = [&](auto member) { return reduce_lanes(n_, [&](int p) -> const VD& { return member(acc_[p]); }); };
+      m.s0 = sum([](const Sums<Dim, S>& a) -> const VD& { return a.s0; });
+      m.s1 = sum([](const Sums<Dim, S>& a) -> const VD& { return a.s1; });
       // The vector lanes sum in x_j - x_i: rescaled to rho here.
-      for (int c = 0; c < Dim; ++c) m.g[c] = reduce_lanes(a0.g[c], a1.g[c], a2.g[c], a3.g[c]) * inv_h;
-      for (int e = 0; e < n_sym<Dim>; ++e) m.b[e] = reduce_lanes(a0.b[e], a1.b[e], a2.b[e], a3.b[e]) * (inv_h * inv_h);
+      for (int c = 0; c < Dim; ++c) m.g[c] = sum([c](const Sums<Dim, S>& a) -> const VD& { return a.g[c]; }) * inv_h;
+      for (int e = 0; e < n_sym<Dim>; ++e)
+        m.b[e] = sum([e](const Sums<Dim, S>& a) -> const VD& { return a.b[e]; }) * (inv_h * inv_h);
       count = S([&](int l) { return E(acc_[l < n_ ? l : 0].icount); });
     }
     const auto r = solve<K, Dim>(m, count, w_scale_, h_);

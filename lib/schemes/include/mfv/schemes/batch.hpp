@@ -9,7 +9,7 @@
 // candidates are, in each of the 3^(Dim-1) adjacent rows of cells (sorted by x), the window
 // |x_j - x_i| < radius + slack, filtered by the same strict
 // test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in
-// explicit vectors of batch_lanes doubles (std::experimental::simd: the vectorisation does not
+// explicit vectors of batch_lanes (4 or 8, see below) doubles (std::experimental::simd: the vectorisation does not
 // depend on the compiler's heuristics); each lane keeps its own partial sums, added in a fixed
 // order at the end, so a particle's result depends only on the input, never on the thread
 // count or the schedule (OpenMP over rows of cells).
@@ -40,10 +40,19 @@ namespace mfv {
 /// The schemes evaluate_batch() computes: sph, shepard, cspm.
 bool batch_supports(std::string_view scheme);
 
-/// Lanes of the batch loops: four doubles (explicit std::experimental::simd vectors, the same on
-/// every machine), one long double. A particle's lane sums are added as (l0 + l1) + (l2 + l3).
+#ifndef MFV_BATCH_LANES
+#error "MFV_BATCH_LANES (4 or 8) is a compile definition of the MFVerify::schemes target (lib/schemes/CMakeLists.txt)"
+#endif
+
+/// Lanes of the batch loops: MFV_BATCH_LANES doubles (explicit std::experimental::simd vectors),
+/// one long double. The build chooses 8 where batch.cpp is compiled for AVX-512 (MFV_NATIVE on
+/// such a machine), else 4. A particle's lane sums are added in a fixed order: with 4 lanes
+/// (l0 + l1) + (l2 + l3); with 8, the halves first, h_q = l_q + l_(q+4), then (h0 + h1) + (h2 + h3).
+/// So the double batch's bits depend on the build (the lanes, and FMA with MFV_NATIVE), never on
+/// the thread count.
 template <typename Scalar>
-inline constexpr int batch_lanes = std::is_same_v<Scalar, double> ? 4 : 1;
+inline constexpr int batch_lanes = std::is_same_v<Scalar, double> ? MFV_BATCH_LANES : 1;
+static_assert(MFV_BATCH_LANES == 4 || MFV_BATCH_LANES == 8, "MFV_BATCH_LANES must be 4 or 8");
 
 /// The particles in cell order, as structure of arrays, with the cell grid of one radius.
 template <int Dim, typename Scalar>
