@@ -4,7 +4,7 @@
 # wall time is measured
 # (docs/robustness.md, "Sanitizers"). Any sanitizer report fails the test that produced it:
 # every error is fatal (-fno-sanitize-recover=all) and leaks are detected (LeakSanitizer).
-# Environment: BUILD_DIR (default build-asan), CXX (default g++), JOBS (default nproc),
+# Environment: BUILD_DIR (default build-asan), CXX (default g++), JOBS (default nproc), LANES,
 # NICE (default 0; 19 when sharing the machine with timing runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,13 +13,21 @@ build=${BUILD_DIR:-build-asan}
 jobs=${JOBS:-$(nproc)}
 n=${NICE:-0}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# The batch loops' other vector width: the normal build (test.sh) takes this machine's (8 double
+# lanes where -march=native has AVX-512, else 4; lib/schemes/CMakeLists.txt), this one the
+# other, so that each CI run tests both widths (LANES=4 or 8 overrides).
+if [ -n "${LANES:-}" ]; then lanes=$LANES
+elif grep -qw avx512f /proc/cpuinfo; then lanes=4
+else lanes=8
+fi
 start=$(date +%s)
 # -O1: ASan's recommended level (fast enough, precise stacks); -g1: line tables only, enough for
 # file:line in every report and much cheaper to compile than -g (CGAL). MFV_WERROR stays off: the normal
 # build holds the warnings line; optimiser warnings that only instrumented code shows are not
 # defects. Benchmarks are not built (their timings mean nothing under ASan).
 nice -n "$n" cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="${CXX:-g++}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMFV_BUILD_BENCHMARKS=OFF -DMFV_FULL_TESTS=OFF
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMFV_BUILD_BENCHMARKS=OFF -DMFV_FULL_TESTS=OFF \
+  -DMFV_BATCH_LANES="$lanes"
 nice -n "$n" cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 # The options every instrumented process gets (mfverify, the tests, the example programs and
