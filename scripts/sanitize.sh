@@ -16,10 +16,12 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 # The batch loops' other vector width: the normal build (test.sh) takes this machine's (8 double
 # lanes where -march=native has AVX-512, else 4; lib/schemes/CMakeLists.txt), this one the
 # other, so that each CI run tests both widths (LANES=4 or 8 overrides).
+# The same question as lib/schemes/CMakeLists.txt asks: does -march=native define __AVX512F__?
 if [ -n "${LANES:-}" ]; then lanes=$LANES
-elif grep -qw avx512f /proc/cpuinfo; then lanes=4
+elif "${CXX:-g++}" -march=native -dM -E -x c++ /dev/null 2>/dev/null | grep -q '__AVX512F__'; then lanes=4
 else lanes=8
 fi
+echo "sanitize: batch loops at $lanes double lanes"
 start=$(date +%s)
 # -O1: ASan's recommended level (fast enough, precise stacks); -g1: line tables only, enough for
 # file:line in every report and much cheaper to compile than -g (CGAL). MFV_WERROR stays off: the normal

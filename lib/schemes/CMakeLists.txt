@@ -17,17 +17,22 @@ if(MFV_NATIVE)
 endif()
 set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${mfv_batch_flags}")
 # The double lanes of the batch loops (batch_lanes<double>): 8 where batch.cpp is compiled for
-# AVX-512 (measured 1.6x faster than 4 on Zen 5, docs/performance.md), else 4. A PUBLIC
+# AVX-512 (measured 1.6x faster than 4 on Zen 5, docs/performance.md; not measured on AVX-512
+# machines with 256-bit units, where MFV_BATCH_LANES=4 may be faster), else 4. A PUBLIC
 # definition, so that every translation unit and every user of the target sees the same value;
 # MFV_BATCH_LANES=4 or 8 set by hand overrides the choice (both widths are correct anywhere).
 set(MFV_BATCH_LANES "" CACHE STRING "Double lanes of the batch loops: 4, 8, or empty to choose by the build machine")
 if(MFV_BATCH_LANES STREQUAL "")
   set(mfv_lanes 4)
   if(MFV_NATIVE)
+    # Asked again at every configure (a build directory may move to another machine).
     include(CheckCXXSourceCompiles)
+    include(CMakePushCheckState)
+    cmake_push_check_state(RESET)
     set(CMAKE_REQUIRED_FLAGS -march=native)
+    unset(MFV_NATIVE_HAS_AVX512 CACHE)
     check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }" MFV_NATIVE_HAS_AVX512)
-    unset(CMAKE_REQUIRED_FLAGS)
+    cmake_pop_check_state()
     if(MFV_NATIVE_HAS_AVX512)
       set(mfv_lanes 8)
     endif()

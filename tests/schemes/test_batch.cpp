@@ -119,7 +119,7 @@ BOOST_AUTO_TEST_CASE(batch_equals_generic_evaluate) {
 
 BOOST_AUTO_TEST_CASE(ill_conditioned_particles) {
   // A cond_max between the condition numbers of the interior and of the boundary particles
-  // (about 1.3-3 here): some particles of each group of four are ill-conditioned and are
+  // (about 1.3-3 here): some particles of each group of batch_lanes are ill-conditioned and are
   // finished one at a time, the others in the lanes; statuses and values as evaluate()'s.
   for (const std::string scheme : {"sph", "shepard", "cspm"}) {
     compare<2, double>(scheme, "cubic", perturbed<2, double>(18, 11), 1.3 / 18, 1.5);
@@ -151,7 +151,7 @@ BOOST_AUTO_TEST_CASE(outputs_that_overflow) {
   // particles near that line and is zero elsewhere (the candidates that are not neighbours
   // must not bring it in), and one NaN. A particle whose
   // output is not finite is singular with NaN values, as in evaluate(), also when the rest of its
-  // group of four is fine.
+  // group of batch_lanes is fine.
   auto set = perturbed<2, double>(14, 14);
   auto& f = set.set_field("f");
   for (std::size_t j = 0; j < f.size(); ++j) f[j] = (set.positions[j][0] < 0.5 ? -1.0 : 1.0) * 1e308;

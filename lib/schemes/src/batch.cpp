@@ -6,10 +6,12 @@
 // GCC 12's AVX-512 intrinsics pass an undefined vector as the unused source of masked operations,
 // which -Wmaybe-uninitialized reports once the simd operators are inlined (a false positive of GCC 12);
 // the warning is silenced for the intrinsics' text only (included first: Eigen includes them too).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
+#endif
 #include "mfv/schemes/batch.hpp"
 
 #include "mfv/core/error.hpp"
@@ -264,10 +266,12 @@ template <typename Radial, int Dim, typename S>
 /// first, h_q = l_q + l_(q+4), then the same on h; the 4 x 4 reduction is a transpose in four
 /// shuffles, in GCC's generic vectors (SSE pairs without AVX).
 using V4 = double __attribute__((vector_size(32)));
-inline V4 reduce4(V4 v0, V4 v1, V4 v2, V4 v3) {
+// By reference: a 32-byte vector passed or returned by value changes the ABI without AVX
+// (GCC's -Wpsabi, an error with MFV_WERROR when MFV_NATIVE is off).
+inline void reduce4(const V4& v0, const V4& v1, const V4& v2, const V4& v3, V4& r) {
   const V4 h01 = __builtin_shufflevector(v0, v1, 0, 4, 2, 6) + __builtin_shufflevector(v0, v1, 1, 5, 3, 7);
   const V4 h23 = __builtin_shufflevector(v2, v3, 0, 4, 2, 6) + __builtin_shufflevector(v2, v3, 1, 5, 3, 7);
-  return __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
+  r = __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
 }
 
 template <typename Get>
@@ -277,7 +281,8 @@ inline VD reduce_lanes(int n, Get get) {
   if constexpr (vector_lanes == 4) {
     V4 v[4];
     for (int p = 0; p < 4; ++p) std::memcpy(&v[p], &get(p < n ? p : 0), sizeof(V4));
-    const V4 r = reduce4(v[0], v[1], v[2], v[3]);
+    V4 r;
+    reduce4(v[0], v[1], v[2], v[3], r);
     std::memcpy(out, &r, sizeof r);
   } else {
     using V8 = double __attribute__((vector_size(64)));
@@ -287,7 +292,9 @@ inline VD reduce_lanes(int n, Get get) {
       std::memcpy(&a, &get(p < n ? p : 0), sizeof a);
       h[p] = __builtin_shufflevector(a, a, 0, 1, 2, 3) + __builtin_shufflevector(a, a, 4, 5, 6, 7);
     }
-    const V4 lo = reduce4(h[0], h[1], h[2], h[3]), hi = reduce4(h[4], h[5], h[6], h[7]);
+    V4 lo, hi;
+    reduce4(h[0], h[1], h[2], h[3], lo);
+    reduce4(h[4], h[5], h[6], h[7], hi);
     const V8 r = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
     std::memcpy(out, &r, sizeof r);
   }
