@@ -276,29 +276,31 @@ inline void reduce4(const V4& v0, const V4& v1, const V4& v2, const V4& v3, V4& 
 
 template <typename Get>
 inline VD reduce_lanes(int n, Get get) {
+  static_assert(vector_lanes == 4 || vector_lanes == 8);
   static_assert(sizeof(VD) == vector_lanes * sizeof(double));
-  alignas(64) double out[vector_lanes];
-  if constexpr (vector_lanes == 4) {
-    V4 v[4];
-    for (int p = 0; p < 4; ++p) std::memcpy(&v[p], &get(p < n ? p : 0), sizeof(V4));
-    V4 r;
-    reduce4(v[0], v[1], v[2], v[3], r);
-    std::memcpy(out, &r, sizeof r);
-  } else {
-    using V8 = double __attribute__((vector_size(64)));
-    V4 h[8];
-    for (int p = 0; p < 8; ++p) {
-      V8 a;
-      std::memcpy(&a, &get(p < n ? p : 0), sizeof a);
+  // h[p]: particle p's lanes folded to four, by the halves' sum with eight lanes.
+  using VN = double __attribute__((vector_size(sizeof(VD))));
+  V4 h[vector_lanes];
+  for (int p = 0; p < vector_lanes; ++p) {
+    VN a;
+    std::memcpy(&a, &get(p < n ? p : 0), sizeof a);
+    if constexpr (vector_lanes == 4)
+      h[p] = a;
+    else
       h[p] = __builtin_shufflevector(a, a, 0, 1, 2, 3) + __builtin_shufflevector(a, a, 4, 5, 6, 7);
-    }
-    V4 lo, hi;
-    reduce4(h[0], h[1], h[2], h[3], lo);
-    reduce4(h[4], h[5], h[6], h[7], hi);
-    const V8 r = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
-    std::memcpy(out, &r, sizeof r);
   }
-  return VD(out, stdx::vector_aligned);
+  V4 r[vector_lanes / 4];
+  for (int g = 0; g < vector_lanes / 4; ++g) reduce4(h[4 * g], h[4 * g + 1], h[4 * g + 2], h[4 * g + 3], r[g]);
+  // Joined in registers: storing the two halves and loading them as one 64-byte vector measured
+  // 2-3 % slower (presumably a failed store forwarding).
+  VN out;
+  if constexpr (vector_lanes == 4)
+    out = r[0];
+  else
+    out = __builtin_shufflevector(r[0], r[1], 0, 1, 2, 3, 4, 5, 6, 7);
+  alignas(64) double buf[vector_lanes];
+  std::memcpy(buf, &out, sizeof out);
+  return VD(buf, stdx::vector_aligned);
 }
 
 template <typename S>
