@@ -85,7 +85,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   out.offsets.assign(n + 1, 0);
 #pragma omp parallel
   {
-    std::vector<Index> mine;
+    std::vector<Index> mine, candidates;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       auto& buffer = lists[b];
@@ -93,12 +93,18 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
         mine.clear();
         if (!wanted || (*wanted)[i]) {
           const auto& xi = points[i];
+          // Without a branch on the distance (about a third of the candidates pass, which a
+          // branch predicts badly): every candidate is written, only the neighbours are kept.
+          std::size_t count = 0;
           grid.for_each_adjacent_row(grid.cell(i), [&](std::size_t begin, std::size_t end) {
+            if (candidates.size() < count + (end - begin)) candidates.resize(2 * (count + (end - begin)));
             for (std::size_t k = begin; k < end; ++k) {
               const Index j = order[k];
-              if ((points[j] - xi).squaredNorm() < r2) mine.push_back(j);
+              candidates[count] = j;
+              count += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
             }
           });
+          mine.assign(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
           sort_small(mine);
         }
         buffer.insert(buffer.end(), mine.begin(), mine.end());
