@@ -12,8 +12,21 @@
 #include <cstdio>
 #include <exception>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 int main(int argc, char** argv) {
   using namespace mfv::cli;
+#ifdef __GLIBC__
+  // Keep freed memory in the process for the next allocation (up to glibc's largest threshold,
+  // 32 MiB per block): the commands allocate and free the same large buffers over and over
+  // (neighbour lists, evaluations), and a first-touched page is expensive - about 10 us on the
+  // VM of docs/performance.md, where fresh pages were most of the generic search's time.
+  // Memory only: no result depends on it.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   CLI::App app{
       "MFVerify: verification and regression harness for the consistency of meshfree (SPH-family)\n"
       "operators. The reference library computes the operators in long double.\n\n"
