@@ -267,8 +267,8 @@ void section_rates(const BenchOptions& o) {
 void section_threads(const BenchOptions& o) {
   const int t = o.max_threads;
   std::printf("\n== threads: 1 against %d, same input; bits compared by a hash of every value and diagnostic ==\n", t);
-  std::printf("%-8s %-8s %-3s %-12s %14s %14s %9s %s\n", "engine", "scheme", "dim", "scalar", "1 thr [1/s]", "N thr [1/s]",
-              "speed-up", "bits");
+  std::printf("%-8s %-8s %-3s %-12s %14s %14s %9s %9s %9s %s\n", "engine", "scheme", "dim", "scalar", "1 thr [1/s]",
+              "N thr [1/s]", "speed-up", "search", "eval", "bits");
   struct Item {
     std::string scheme, precision;
     int dim;
@@ -277,17 +277,21 @@ void section_threads(const BenchOptions& o) {
     // One thread and t threads alternately, three times (the machine drifts): the rates are
     // medians, the speed-up the median of the three pairs' ratios (each pair measured back to
     // back, so a drift between pairs does not enter it).
-    std::vector<std::vector<double>> r1, rn;
+    std::vector<std::vector<double>> r1, rn, search, eval;  // search, eval: the parts' speed-ups
     std::vector<Rate> one, many;
     for (int k = 0; k < 3; ++k) {
       one = rates(it.scheme, it.dim, it.precision, o, 1);
       many = rates(it.scheme, it.dim, it.precision, o, t);
       r1.resize(one.size());
       rn.resize(one.size());
+      search.resize(one.size());
+      eval.resize(one.size());
       for (std::size_t e = 0; e < one.size(); ++e) {
         const double n = static_cast<double>(one[e].n);
         r1[e].push_back(n / (one[e].t_eval + one[e].t_search));
         rn[e].push_back(n / (many[e].t_eval + many[e].t_search));
+        search[e].push_back(one[e].t_search / many[e].t_search);
+        eval[e].push_back(one[e].t_eval / many[e].t_eval);
         if (one[e].hash != many[e].hash) one[e].hash = ~many[e].hash;  // any difference sticks
       }
     }
@@ -295,8 +299,9 @@ void section_threads(const BenchOptions& o) {
       const double a = median(r1[e]), b = median(rn[e]);
       std::vector<double> pairs(r1[e].size());
       for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = rn[e][k] / r1[e][k];
-      std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %s\n", one[e].engine.c_str(), it.scheme.c_str(), it.dim,
-                  one[e].scalar.c_str(), a, b, median(pairs), one[e].hash == many[e].hash ? "identical" : "DIFFERENT");
+      std::printf("%-8s %-8s %-3d %-12s %14.4g %14.4g %9.2f %9.2f %9.2f %s\n", one[e].engine.c_str(), it.scheme.c_str(),
+                  it.dim, one[e].scalar.c_str(), a, b, median(pairs), median(search[e]), median(eval[e]),
+                  one[e].hash == many[e].hash ? "identical" : "DIFFERENT");
       std::fflush(stdout);
     }
   }
