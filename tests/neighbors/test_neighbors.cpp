@@ -56,6 +56,42 @@ BOOST_AUTO_TEST_CASE(cell_list_equals_brute_force) {
   run_all<3, double>();
 }
 
+// The long double search filters candidates in double first (with a margin) and decides in
+// long double: pairs within a few long double ulps of the radius, which double cannot tell
+// apart, must come out as the exact test alone says; and scales double cannot hold (beyond
+// 2^450 or below 2^-450) must bypass the double filter.
+BOOST_AUTO_TEST_CASE(long_double_filter_at_the_radius_and_at_extreme_scales) {
+  const auto near_radius = [](LD scale, LD radius) {
+    std::vector<mfv::Vec<3, LD>> pts;
+    const mfv::Vec<3, LD> dir(1.0L / 3, 2.0L / 3, 2.0L / 3);
+    for (int c = 0; c < 6; ++c) {
+      const mfv::Vec<3, LD> origin = mfv::Vec<3, LD>::Constant(scale * LD(c) * 4 * radius);
+      pts.push_back(origin);
+      for (int k = -6; k <= 6; ++k) {
+        const LD t = radius * (1 + LD(k) * std::numeric_limits<LD>::epsilon());
+        pts.push_back(origin + t * dir);
+        pts.push_back(origin - t * dir);
+      }
+    }
+    return pts;
+  };
+  // A box much larger than the radius: the double margin (2^-40 of it) covers every case here.
+  expect_same_as_brute_force<3, LD>(near_radius(1, 0.3L), 0.3L, "pairs within ulps of the radius");
+  expect_same_as_brute_force<3, LD>(near_radius(1e3L, 0.3L), 0.3L, "pairs within ulps of the radius, wide box");
+  const auto nb = mfv::find_neighbors<3, LD>(near_radius(1, 0.3L), 0.3L);
+  std::size_t inside = 0;
+  for (const auto j : nb.of(0)) inside += j != 0;
+  BOOST_TEST(inside > 0u);  // some of the near pairs are in, so the case tests the boundary
+  BOOST_TEST(inside < 26u);  // and some are out
+  // Beyond double's range, and below it: only the exact test can decide.
+  for (const LD scale : {1e2000L, 1e-2000L}) {  // squares still within long double
+    const auto pts = near_radius(1, 0.3L * scale);
+    expect_same_as_brute_force<3, LD>(pts, 0.3L * scale, "scale beyond double");
+    const auto lists = mfv::find_neighbors<3, LD>(pts, 0.3L * scale);
+    BOOST_TEST(lists.of(0).size() > 1u);
+  }
+}
+
 // Lists for chosen targets only: identical to the full lists there, empty elsewhere.
 BOOST_AUTO_TEST_CASE(targets_only) {
   auto set = mfv::lattice<2, LD>({25, 25}, 0.1L, mfv::Vec<2, LD>::Zero());

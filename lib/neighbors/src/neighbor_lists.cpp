@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 
 namespace mfv {
 
@@ -70,12 +71,66 @@ void sort_small(std::vector<Index>& v) {
   }
 }
 
+/// The double prefilter of a search in a wider scalar: near(i, j) is true for every pair whose
+/// distance in the scalar type is below the radius (and for some a little farther). Inactive
+/// for double, and where double cannot hold the scales (coordinates, box or radius outside
+/// [2^-450, 2^450]), where every candidate goes to the exact test.
+template <int Dim, typename Scalar>
+struct Prefilter {
+  bool active = false;
+  std::vector<double> shifted;  ///< (x - lo) in double, Dim per particle, by particle index
+  double limit2 = 0;            ///< the squared double distance below which a pair is kept
+
+  Prefilter(std::span<const Vec<Dim, Scalar>> points, Scalar radius, const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi) {
+    if constexpr (!std::is_same_v<Scalar, double>) {
+      constexpr Scalar big = 0x1p450L, small = 0x1p-450L;
+      Scalar box = 0;
+      bool fits = radius >= small && radius <= big;
+      for (int a = 0; a < Dim; ++a) {
+        box = std::max(box, hi[a] - lo[a]);
+        fits = fits && std::abs(lo[a]) <= big && std::abs(hi[a]) <= big;
+      }
+      if (!fits || box > big) return;
+      // Each shifted coordinate is (x - lo) rounded to double: off by at most 2^-53 of the box
+      // (plus the scalar's own rounding of the difference, far smaller); a difference of two
+      // such, rounded again, by at most 2^-51 of (box + radius) in all, and the distance over
+      // Dim <= 3 axes by less than 2^-49 of (box + radius). The margin is 2^-40 of it, and the
+      // squared limit is rounded up by 2^-40 more: no pair below the radius is dropped.
+      const double r = static_cast<double>(radius);
+      const double margin = 0x1p-40 * (static_cast<double>(box) + r);
+      limit2 = (r + margin) * (r + margin) * (1 + 0x1p-40);
+      const std::size_t n = points.size();
+      shifted.resize(n * static_cast<std::size_t>(Dim));
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        for (int a = 0; a < Dim; ++a)
+          shifted[i * Dim + static_cast<std::size_t>(a)] = static_cast<double>(points[i][a] - lo[a]);
+      active = true;
+    } else {
+      (void)points, (void)radius, (void)lo, (void)hi;
+    }
+  }
+
+  bool near(std::size_t i, std::size_t j) const {
+    double d2 = 0;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) {
+      const double d = shifted[j * Dim + a] - shifted[i * Dim + a];
+      d2 += d * d;
+    }
+    return d2 < limit2;
+  }
+};
+
 template <int Dim, typename Scalar>
 NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radius, const std::vector<char>* wanted) {
   const CellGrid<Dim, Scalar> grid(points, radius);
   const std::size_t n = points.size();
   const Scalar r2 = radius * radius;
   const auto order = grid.order();
+  // Wider scalars (long double): a prefilter in double on coordinates shifted by the box's lower
+  // corner, with a margin that no rounding reaches, then the exact test in the scalar type on
+  // the candidates it keeps (in 3D about a fifth). The lists are those of the exact test alone.
+  const Prefilter<Dim, Scalar> pre(points, radius, grid.lower(), grid.upper());
   // Fixed blocks of particles, each filled by one thread into its own buffer: the lists do not
   // depend on the thread count.
   constexpr std::size_t block = 2048;
@@ -98,12 +153,29 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
           std::size_t count = 0;
           grid.for_each_adjacent_row(grid.cell(i), [&](std::size_t begin, std::size_t end) {
             if (candidates.size() < count + (end - begin)) candidates.resize(2 * (count + (end - begin)));
-            for (std::size_t k = begin; k < end; ++k) {
-              const Index j = order[k];
-              candidates[count] = j;
-              count += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
+            if (pre.active) {
+              for (std::size_t k = begin; k < end; ++k) {
+                const Index j = order[k];
+                candidates[count] = j;
+                count += static_cast<std::size_t>(pre.near(i, j));
+              }
+            } else {
+              for (std::size_t k = begin; k < end; ++k) {
+                const Index j = order[k];
+                candidates[count] = j;
+                count += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
+              }
             }
           });
+          if (pre.active) {
+            std::size_t kept = 0;
+            for (std::size_t c = 0; c < count; ++c) {
+              const Index j = candidates[c];
+              candidates[kept] = j;
+              kept += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
+            }
+            count = kept;
+          }
           mine.assign(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
           sort_small(mine);
         }
