@@ -37,6 +37,8 @@ void run_all() {
   expect_same_as_brute_force<Dim, S>(set.positions, S(0.13), "lattice, radius = 1.3 dx");
   mfv::perturb(set, S(0.04), 3);
   expect_same_as_brute_force<Dim, S>(set.positions, S(0.26), "perturbed lattice");
+  // Lists longer than the insertion sort's limit (128): about 180 neighbours in 3D.
+  if constexpr (Dim == 3) expect_same_as_brute_force<Dim, S>(set.positions, S(0.35), "perturbed lattice, long lists");
   // Clustered plus far outliers: the sparse (sorted-cell) path.
   std::vector<mfv::Vec<Dim, S>> sparse(set.positions.begin(), set.positions.begin() + 50);
   mfv::Vec<Dim, S> far = mfv::Vec<Dim, S>::Constant(S(1e6));

@@ -57,9 +57,10 @@ NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> point
   });
 }
 
-/// Sorts a short, nearly sorted list (candidates arrive cell by cell).
+/// Sorts a short, nearly sorted list (candidates arrive cell by cell): by insertion up to 128
+/// entries (at 75, the 3D lists of h = 1.3 dx, 20-25 % faster than std::sort), std::sort above.
 void sort_small(std::vector<Index>& v) {
-  if (v.size() > 64) {
+  if (v.size() > 128) {
     std::sort(v.begin(), v.end());
     return;
   }
@@ -78,10 +79,12 @@ void sort_small(std::vector<Index>& v) {
 template <int Dim, typename Scalar>
 struct Prefilter {
   bool active = false;
-  std::vector<double> shifted;  ///< (x - lo) in double, Dim per particle, by particle index
+  std::vector<double> shifted;  ///< (x - lo) in double, Dim per particle, in cell order
   double limit2 = 0;            ///< the squared double distance below which a pair is kept
 
-  Prefilter(std::span<const Vec<Dim, Scalar>> points, Scalar radius, const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi) {
+  Prefilter(std::span<const Vec<Dim, Scalar>> points, std::span<const Index> order, Scalar radius,
+            const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi)
+      : lo_(lo) {
     if constexpr (!std::is_same_v<Scalar, double>) {
       constexpr Scalar big = 0x1p450L, small = 0x1p-450L;
       Scalar box = 0;
@@ -102,23 +105,30 @@ struct Prefilter {
       const std::size_t n = points.size();
       shifted.resize(n * static_cast<std::size_t>(Dim));
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        for (int a = 0; a < Dim; ++a)
-          shifted[i * Dim + static_cast<std::size_t>(a)] = static_cast<double>(points[i][a] - lo[a]);
+      for (std::size_t k = 0; k < n; ++k) shift(points[order[k]], shifted.data() + k * Dim);
       active = true;
     } else {
-      (void)points, (void)radius, (void)lo, (void)hi;
+      (void)points, (void)order, (void)radius, (void)hi;
     }
   }
 
-  bool near(std::size_t i, std::size_t j) const {
+  /// A particle's shifted coordinates, the same bits for a target as for a candidate.
+  void shift(const Vec<Dim, Scalar>& x, double* out) const {
+    for (int a = 0; a < Dim; ++a) out[a] = static_cast<double>(x[a] - lo_[a]);
+  }
+  /// Whether candidate k (a position in cell order) may be within the radius of the target
+  /// whose shifted coordinates are `si`.
+  bool near(const double* si, std::size_t k) const {
     double d2 = 0;
     for (std::size_t a = 0; a < static_cast<std::size_t>(Dim); ++a) {
-      const double d = shifted[j * Dim + a] - shifted[i * Dim + a];
+      const double d = shifted[k * Dim + a] - si[a];
       d2 += d * d;
     }
     return d2 < limit2;
   }
+
+ private:
+  Vec<Dim, Scalar> lo_;
 };
 
 template <int Dim, typename Scalar>
@@ -130,7 +140,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   // Wider scalars (long double): a prefilter in double on coordinates shifted by the box's lower
   // corner, with a margin that no rounding reaches, then the exact test in the scalar type on
   // the candidates it keeps (in 3D about a fifth). The lists are those of the exact test alone.
-  const Prefilter<Dim, Scalar> pre(points, radius, grid.lower(), grid.upper());
+  const Prefilter<Dim, Scalar> pre(points, order, radius, grid.lower(), grid.upper());
   // Fixed blocks of particles, each filled by one thread into its own buffer: the lists do not
   // depend on the thread count.
   constexpr std::size_t block = 2048;
@@ -148,6 +158,8 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
         mine.clear();
         if (!wanted || (*wanted)[i]) {
           const auto& xi = points[i];
+          double si[Dim];
+          if (pre.active) pre.shift(xi, si);
           // Without a branch on the distance (about a third of the candidates pass, which a
           // branch predicts badly): every candidate is written, only the neighbours are kept.
           std::size_t count = 0;
@@ -157,7 +169,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
               for (std::size_t k = begin; k < end; ++k) {
                 const Index j = order[k];
                 candidates[count] = j;
-                count += static_cast<std::size_t>(pre.near(i, j));
+                count += static_cast<std::size_t>(pre.near(si, k));
               }
             } else {
               for (std::size_t k = begin; k < end; ++k) {
