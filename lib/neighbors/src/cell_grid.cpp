@@ -6,6 +6,8 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <omp.h>
 
@@ -62,17 +64,31 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   lo_ = lo;
   hi_ = hi;
   // With a cell edge of at least `radius`, every neighbour lies in one of the 3^Dim adjacent
-  // cells; the edge is made larger by 2^-20 so that rounding in (p - lo) / edge cannot push a
-  // pair at a distance just below the radius two cells apart (that would need a relative
-  // rounding error of 2^-20 over the whole box).
-  const Scalar edge = radius * (Scalar(1) + std::ldexp(Scalar(1), -20));
-  long double n_cells = 1;
-  bool wide = false;  // some axis has more cells than the scalar's cell arithmetic resolves
-  for (int a = 0; a < Dim; ++a) {
-    const long double e = std::floor(static_cast<long double>(hi[a] - lo[a]) / static_cast<long double>(edge)) + 1;
-    n_cells *= e;
-    extent_[static_cast<std::size_t>(a)] = e < 4e18L ? static_cast<long long>(e) : (1LL << 62);
-    wide = wide || e > 1e12L;
+  // cells, provided the binning's rounding cannot push a pair at a distance just below the
+  // radius two cells apart. The binning computes q = (p - lo) / edge, at most e (the cells on
+  // the axis), with a relative error of at most 2 u (u the unit roundoff of its arithmetic): two
+  // particles' q differ from the exact ones by at most 4 u e together, while the edge's margin
+  // over the radius leaves 1 - 1 / (1 + delta), about delta. So: double arithmetic (u = 2^-53)
+  // with delta = 2^-20 while e <= 2^28 (4 u e <= 2^-23); beyond that, long double (u = 2^-64)
+  // with delta = max(2^-20, 2^-58 e) (4 u e <= delta / 16), the difference p - lo taken in long
+  // double too. A wider edge only adds candidates: no list changes, the distance test decides.
+  const auto cells_on_axes = [&](Scalar edge_) {
+    long double total = 1, widest = 0;
+    for (int a = 0; a < Dim; ++a) {
+      const long double e = std::floor(static_cast<long double>(hi[a] - lo[a]) / static_cast<long double>(edge_)) + 1;
+      total *= e;
+      widest = std::max(widest, e);
+      extent_[static_cast<std::size_t>(a)] = e < 4e18L ? static_cast<long long>(e) : (1LL << 62);
+    }
+    return std::pair{total, widest};
+  };
+  Scalar edge = radius * (Scalar(1) + std::ldexp(Scalar(1), -20));
+  auto [n_cells, widest] = cells_on_axes(edge);
+  const bool wide = widest > 0x1p28L;  // the binning in long double
+  if (wide && 0x1p-58L * widest > 0x1p-20L) {
+    // e only shrinks as the edge grows, so the margin chosen from the first count still holds.
+    edge = static_cast<Scalar>(static_cast<long double>(radius) * (1 + 0x1p-58L * widest));
+    std::tie(n_cells, widest) = cells_on_axes(edge);
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,11 +96,12 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     for (int a = 0; a < Dim; ++a) {
       const auto ua = static_cast<std::size_t>(a);
       if (wide) {
-        const long double v = std::floor(static_cast<long double>(points[i][a] - lo[a]) / static_cast<long double>(edge));
+        const long double v = std::floor((static_cast<long double>(points[i][a]) - static_cast<long double>(lo[a])) /
+                                         static_cast<long double>(edge));
         c[ua] = static_cast<long long>(std::clamp(v, 0.0L, static_cast<long double>(extent_[ua] - 1)));
       } else {
         // In double whatever the scalar: monotone in the coordinate (so a consistent binning),
-        // its rounding (2^-53) far inside the 2^-20 margin, and no x87 control-word switches.
+        // its rounding inside the margin (above), and no x87 control-word switches.
         const double v = std::floor(static_cast<double>(points[i][a] - lo[a]) / static_cast<double>(edge));
         c[ua] = std::clamp(static_cast<long long>(v), 0LL, extent_[ua] - 1);
       }
