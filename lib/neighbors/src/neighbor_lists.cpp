@@ -72,10 +72,10 @@ void sort_small(std::vector<Index>& v) {
   }
 }
 
-/// The double prefilter of a search in a wider scalar: near(i, j) is true for every pair whose
+/// The double prefilter of a search in a wider scalar: near(si, k) is true for every pair whose
 /// distance in the scalar type is below the radius (and for some a little farther). Inactive
-/// for double, and where double cannot hold the scales (coordinates, box or radius outside
-/// [2^-450, 2^450]), where every candidate goes to the exact test.
+/// for double, and where double cannot hold the scales (a coordinate or the box above 2^450, or
+/// the radius outside [2^-450, 2^450]), where every candidate goes to the exact test.
 template <int Dim, typename Scalar>
 struct Prefilter {
   bool active = false;
