@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
+#include <type_traits>
 
 namespace {
 using LD = long double;
@@ -151,6 +153,56 @@ BOOST_AUTO_TEST_CASE(pairs_near_the_radius_in_boxes_of_many_cells) {
   check(1e10, 1.3, 0x1p-16, "1e10 box (binning in long double)");
   check(1e15L, 1.3L, 0x1p-12L, "1e15 box, long double");
   check(1e17L, 1.3L, 0x1p-7L, "1e17 box, long double (a wider cell margin)");
+}
+
+// A property test: random sets at random scales (radii from 2^-450 to 2^450 and 1e-100 to 1e100,
+// boxes from 1e-3 to 1e15 radii, offset far from the origin or not, some pairs placed within a
+// few ulps of the radius), in long double and double, 1-3 D: the cell search equals the
+// brute-force twin on every one. A fuzzer of this kind found the many-cells bug above, in 5 of
+// 45,000 sets; these 1800 do not catch that bug (it needs pairs at cell boundaries, as placed in
+// the test above), they guard the scales, the prefilter and its bypass in general.
+template <int Dim, typename S>
+void random_scales(std::uint64_t seed, int trials) {
+  mfv::SplitMix64 rng(seed);
+  const auto u = [&] { return rng.uniform<S>(); };
+  for (int t = 0; t < trials; ++t) {
+    const int mode = static_cast<int>(rng.next() % 4);
+    const S limit = std::is_same_v<S, double> ? S(100) : S(450);  // double: 2^+-450 would square out of range
+    const S radius = mode == 0   ? std::ldexp(S(1), static_cast<int>(limit)) * (1 - u() * S(1e-3))
+                     : mode == 1 ? std::ldexp(S(1), -static_cast<int>(limit)) * (1 + u() * S(1e-3))
+                                 : std::pow(S(10), (2 * u() - 1) * 100);
+    const S box = radius * std::pow(S(10), u() * 18 - 3);
+    const S offset = rng.next() % 2 ? S(0) : (rng.next() % 2 ? 1 : -1) * box * u() * 1000;
+    std::vector<mfv::Vec<Dim, S>> pts;
+    const int n = 2 + static_cast<int>(rng.next() % 60);
+    for (int i = 0; i < n; ++i) {
+      mfv::Vec<Dim, S> p;
+      for (int a = 0; a < Dim; ++a) p[a] = offset + (2 * u() - 1) * box;
+      pts.push_back(p);
+    }
+    for (int k = 0; k < 10; ++k) {  // pairs at the radius, give or take a few ulps
+      mfv::Vec<Dim, S> dir;
+      for (int a = 0; a < Dim; ++a) dir[a] = 2 * u() - 1;
+      if (dir.norm() == 0) continue;
+      dir /= dir.norm();
+      const S d = radius * (1 + S(static_cast<int>(rng.next() % 7) - 3) * std::numeric_limits<S>::epsilon());
+      const auto& base = pts[static_cast<std::size_t>(rng.next() % pts.size())];
+      pts.push_back(base + d * dir);
+    }
+    bool finite = true;
+    for (const auto& p : pts) finite = finite && p.allFinite();
+    if (!finite) continue;
+    expect_same_as_brute_force<Dim, S>(pts, radius, "random scales, trial " + std::to_string(t));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(random_scales_against_brute_force) {
+  random_scales<1, LD>(1, 300);
+  random_scales<2, LD>(2, 300);
+  random_scales<3, LD>(3, 300);
+  random_scales<1, double>(4, 300);
+  random_scales<2, double>(5, 300);
+  random_scales<3, double>(6, 300);
 }
 
 // Lists for chosen targets only: identical to the full lists there, empty elsewhere.
