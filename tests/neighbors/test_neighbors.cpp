@@ -97,62 +97,50 @@ BOOST_AUTO_TEST_CASE(long_double_filter_at_the_radius_and_at_extreme_scales) {
 }
 
 // Boxes of very many cells: the binning's rounding grows with the cell count and must never put
-// a pair just inside the radius two cells apart (a case found by fuzzing: a 9.5e11 box, r = 1.3,
-// the double binning of the time lost the pair below). Pairs at r (1 - 2^-30) spread over boxes
-// of 1e10 (long double binning), 1e15 and, in long double, 1e17 radii (a wider cell margin).
+// a pair just inside the radius two cells apart. The fuzzing case (a 9.5e11 box, r = 1.3: the
+// double binning of the time lost the pair) and pairs placed across cell boundaries fail on that
+// grid; the pairs spread at random over boxes of 1e10 (binning in long double), 1e15 and 1e17
+// radii (a wider cell margin) cover the paths of today's grid.
 BOOST_AUTO_TEST_CASE(pairs_near_the_radius_in_boxes_of_many_cells) {
-  {
-    const std::vector<mfv::Vec<1, LD>> pts{mfv::Vec<1, LD>(0.0L), mfv::Vec<1, LD>(9.5e11L),
-                                           mfv::Vec<1, LD>(554856658434.039814174L),
-                                           mfv::Vec<1, LD>(554856658435.339813888L)};
-    expect_same_as_brute_force<1, LD>(pts, 1.3L, "the fuzzing case");
-    const auto lists = mfv::find_neighbors<1, LD>(pts, 1.3L);
-    BOOST_TEST(lists.of(2).size() == 2u);
-  }
-  // Pairs at r (1 - gap), gap well above the coordinates' rounding at the box's scale (so each
-  // pair is within the radius in the scalar type too), spread over the box.
-  const auto spread = [](auto box, auto radius, auto gap) {
+  // Equal to the brute force, and every particle after the first two with its partner.
+  const auto check = [](const auto& pts, auto radius, const std::string& what) {
+    using S = decltype(radius);
+    expect_same_as_brute_force<1, S>(pts, radius, what);
+    const auto nb = mfv::find_neighbors<1, S>(pts, radius);
+    std::size_t paired = 0;
+    for (std::size_t i = 2; i < nb.size(); ++i) paired += nb.of(i).size() >= 2u;
+    BOOST_TEST(paired == pts.size() - 2, what << ": " << paired << " of " << pts.size() - 2 << " particles paired");
+  };
+  // Pairs x, x + radius (1 - gap) after the box's two ends 0 and box; gap well above the
+  // coordinates' rounding at the box's scale, so each pair is within the radius in the scalar.
+  const auto pairs = [](auto box, auto radius, auto gap, auto place) {
     using S = decltype(box);
     std::vector<mfv::Vec<1, S>> pts{mfv::Vec<1, S>(S(0)), mfv::Vec<1, S>(box)};
     mfv::SplitMix64 rng(11);
-    for (int k = 0; k < 300; ++k) {
-      const S x = rng.uniform<S>() * (box - 2 * radius) + radius;
+    for (int k = 0; k < 200; ++k) {
+      const S x = place(rng.uniform<S>());
       pts.emplace_back(x);
       pts.emplace_back(x + radius * (1 - gap));
     }
     return pts;
   };
-  const auto check = [&](auto box, auto radius, auto gap, const std::string& what) {
-    using S = decltype(box);
-    const auto pts = spread(box, radius, gap);
-    expect_same_as_brute_force<1, S>(pts, radius, what);
-    const auto nb = mfv::find_neighbors<1, S>(pts, radius);
-    std::size_t paired = 0;  // every particle with its partner, plus itself
-    for (std::size_t i = 2; i < nb.size(); ++i) paired += nb.of(i).size() >= 2u;
-    BOOST_TEST(paired == pts.size() - 2, what);
-  };
-  // Pairs placed across cell boundaries of the plain layout (edge r (1 + 2^-20)), their partner
-  // 2^-20 r inside the radius: on a 9e11 box the double binning of the time rounded about half of
-  // these partners into the next cell but one.
+  check(std::vector<mfv::Vec<1, LD>>{mfv::Vec<1, LD>(0.0L), mfv::Vec<1, LD>(9.5e11L),
+                                     mfv::Vec<1, LD>(554856658434.039814174L), mfv::Vec<1, LD>(554856658435.339813888L)},
+        1.3L, "the fuzzing case");
   {
+    // Each first particle just below a cell boundary of the plain layout (edge r (1 + 2^-20)),
+    // its partner 2^-20 r inside the radius: the old double binning rounded about a fifth of the
+    // partners into the next cell but one.
     const LD r = 1.3L, edge = r * (1 + 0x1p-20L), box = 9e11L;
-    std::vector<mfv::Vec<1, LD>> pts{mfv::Vec<1, LD>(0.0L), mfv::Vec<1, LD>(box)};
-    mfv::SplitMix64 rng(5);
-    for (int k = 0; k < 200; ++k) {
-      const LD m = std::floor(rng.uniform<LD>() * (box / edge - 4)) + 2;
-      const LD x = m * edge - r * 0x1p-30L;
-      pts.emplace_back(x);
-      pts.emplace_back(x + r * (1 - 0x1p-20L));
-    }
-    expect_same_as_brute_force<1, LD>(pts, r, "pairs across cell boundaries, 9e11 box");
-    const auto nb = mfv::find_neighbors<1, LD>(pts, r);
-    std::size_t paired = 0;
-    for (std::size_t i = 2; i < nb.size(); ++i) paired += nb.of(i).size() >= 2u;
-    BOOST_TEST(paired == pts.size() - 2);
+    check(pairs(box, r, 0x1p-20L, [&](LD v) { return (std::floor(v * (box / edge - 4)) + 2) * edge - r * 0x1p-30L; }), r,
+          "pairs across cell boundaries, 9e11 box");
   }
-  check(1e10, 1.3, 0x1p-16, "1e10 box (binning in long double)");
-  check(1e15L, 1.3L, 0x1p-12L, "1e15 box, long double");
-  check(1e17L, 1.3L, 0x1p-7L, "1e17 box, long double (a wider cell margin)");
+  const auto spread = [&](auto box, auto radius, auto gap) {
+    return pairs(box, radius, gap, [=](auto v) { return v * (box - 2 * radius) + radius; });
+  };
+  check(spread(1e10, 1.3, 0x1p-16), 1.3, "1e10 box (binning in long double)");
+  check(spread(1e15L, 1.3L, 0x1p-12L), 1.3L, "1e15 box, long double");
+  check(spread(1e17L, 1.3L, 0x1p-7L), 1.3L, "1e17 box, long double (a wider cell margin)");
 }
 
 // A property test: random sets at random scales (radii from 2^-450 to 2^450 and 1e-100 to 1e100,

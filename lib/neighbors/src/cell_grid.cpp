@@ -6,7 +6,6 @@
 #include <limits>
 #include <numeric>
 #include <string>
-#include <tuple>
 #include <utility>
 
 #include <omp.h>
@@ -72,6 +71,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   // with delta = 2^-20 while e <= 2^28 (4 u e <= 2^-23); beyond that, long double (u = 2^-64)
   // with delta = max(2^-20, 2^-58 e) (4 u e <= delta / 16), the difference p - lo taken in long
   // double too. A wider edge only adds candidates: no list changes, the distance test decides.
+  // The cells per axis for a cell edge (into extent_): their product and the largest.
   const auto cells_on_axes = [&](Scalar edge_) {
     long double total = 1, widest = 0;
     for (int a = 0; a < Dim; ++a) {
@@ -88,7 +88,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   if (wide && 0x1p-58L * widest > 0x1p-20L) {
     // e only shrinks as the edge grows, so the margin chosen from the first count still holds.
     edge = static_cast<Scalar>(static_cast<long double>(radius) * (1 + 0x1p-58L * widest));
-    std::tie(n_cells, widest) = cells_on_axes(edge);
+    n_cells = cells_on_axes(edge).first;
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

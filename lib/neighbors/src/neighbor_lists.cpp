@@ -59,16 +59,16 @@ NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> point
 
 /// Sorts a short, nearly sorted list (candidates arrive cell by cell): by insertion up to 128
 /// entries (at 75, the 3D lists of h = 1.3 dx, 20-25 % faster than std::sort), std::sort above.
-void sort_small(std::vector<Index>& v) {
-  if (v.size() > 128) {
-    std::sort(v.begin(), v.end());
+void sort_small(Index* first, Index* last) {
+  if (last - first > 128) {
+    std::sort(first, last);
     return;
   }
-  for (std::size_t a = 1; a < v.size(); ++a) {
-    const Index x = v[a];
-    std::size_t b = a;
-    for (; b > 0 && v[b - 1] > x; --b) v[b] = v[b - 1];
-    v[b] = x;
+  for (Index* a = first + 1; a < last; ++a) {
+    const Index x = *a;
+    Index* b = a;
+    for (; b > first && b[-1] > x; --b) *b = b[-1];
+    *b = x;
   }
 }
 
@@ -150,49 +150,47 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   out.offsets.assign(n + 1, 0);
 #pragma omp parallel
   {
-    std::vector<Index> mine, candidates;
+    std::vector<Index> candidates;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       auto& buffer = lists[b];
       for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
-        mine.clear();
+        std::size_t count = 0;
         if (!wanted || (*wanted)[i]) {
           const auto& xi = points[i];
-          double si[Dim];
-          if (pre.active) pre.shift(xi, si);
-          // Without a branch on the distance (about a third of the candidates pass, which a
-          // branch predicts badly): every candidate is written, only the neighbours are kept.
-          std::size_t count = 0;
-          grid.for_each_adjacent_row(grid.cell(i), [&](std::size_t begin, std::size_t end) {
-            if (candidates.size() < count + (end - begin)) candidates.resize(2 * (count + (end - begin)));
-            if (pre.active) {
+          const auto exact = [&](Index j) { return (points[j] - xi).squaredNorm() < r2; };
+          // Every candidate k (position in cell order) for which keep(k, j) holds, without a
+          // branch on the test (about a third of the candidates pass, which a branch predicts
+          // badly): each is written, the count advances only for those kept.
+          const auto collect = [&](auto keep) {
+            grid.for_each_adjacent_row(grid.cell(i), [&](std::size_t begin, std::size_t end) {
+              if (candidates.size() < count + (end - begin)) candidates.resize(2 * (count + (end - begin)));
               for (std::size_t k = begin; k < end; ++k) {
                 const Index j = order[k];
                 candidates[count] = j;
-                count += static_cast<std::size_t>(pre.near(si, k));
+                count += static_cast<std::size_t>(keep(k, j));
               }
-            } else {
-              for (std::size_t k = begin; k < end; ++k) {
-                const Index j = order[k];
-                candidates[count] = j;
-                count += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
-              }
-            }
-          });
+            });
+          };
           if (pre.active) {
+            double si[Dim];
+            pre.shift(xi, si);
+            collect([&](std::size_t k, Index) { return pre.near(si, k); });
+            // Then the exact test on those the double filter kept, compacted the same way.
             std::size_t kept = 0;
             for (std::size_t c = 0; c < count; ++c) {
               const Index j = candidates[c];
               candidates[kept] = j;
-              kept += static_cast<std::size_t>((points[j] - xi).squaredNorm() < r2);
+              kept += static_cast<std::size_t>(exact(j));
             }
             count = kept;
+          } else {
+            collect([&](std::size_t, Index j) { return exact(j); });
           }
-          mine.assign(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
-          sort_small(mine);
+          sort_small(candidates.data(), candidates.data() + count);
+          buffer.insert(buffer.end(), candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
         }
-        buffer.insert(buffer.end(), mine.begin(), mine.end());
-        out.offsets[i + 1] = mine.size();
+        out.offsets[i + 1] = count;
       }
     }
   }
