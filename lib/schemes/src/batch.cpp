@@ -274,31 +274,46 @@ inline void reduce4(const V4& v0, const V4& v1, const V4& v2, const V4& v3, V4& 
   r = __builtin_shufflevector(h01, h23, 0, 1, 4, 5) + __builtin_shufflevector(h01, h23, 2, 3, 6, 7);
 }
 
-template <typename Get>
+/// GCC's vector of N doubles (4 or 8).
+template <int N>
+struct DoubleVector;
+template <>
+struct DoubleVector<4> {
+  using type = V4;
+};
+template <>
+struct DoubleVector<8> {
+  using type = double __attribute__((vector_size(64)));
+};
+
+// Lanes: a template parameter so that the branch for the other width is discarded unchecked
+// (clang checks the non-dependent statements of a discarded if constexpr branch, GCC does not:
+// the clang build of scripts/fuzz.sh failed on the version with vector_lanes).
+template <typename Get, int Lanes = vector_lanes>
 inline VD reduce_lanes(int n, Get get) {
-  static_assert(vector_lanes == 4 || vector_lanes == 8);
-  static_assert(sizeof(VD) == vector_lanes * sizeof(double));
+  static_assert(Lanes == 4 || Lanes == 8);
+  static_assert(sizeof(VD) == Lanes * sizeof(double));
   // h[p]: particle p's lanes folded to four, by the halves' sum with eight lanes.
-  using VN = double __attribute__((vector_size(sizeof(VD))));
-  V4 h[vector_lanes];
-  for (int p = 0; p < vector_lanes; ++p) {
+  using VN = typename DoubleVector<Lanes>::type;
+  V4 h[Lanes];
+  for (int p = 0; p < Lanes; ++p) {
     VN a;
     std::memcpy(&a, &get(p < n ? p : 0), sizeof a);
-    if constexpr (vector_lanes == 4)
+    if constexpr (Lanes == 4)
       h[p] = a;
     else
       h[p] = __builtin_shufflevector(a, a, 0, 1, 2, 3) + __builtin_shufflevector(a, a, 4, 5, 6, 7);
   }
-  V4 r[vector_lanes / 4];
-  for (int g = 0; g < vector_lanes / 4; ++g) reduce4(h[4 * g], h[4 * g + 1], h[4 * g + 2], h[4 * g + 3], r[g]);
+  V4 r[Lanes / 4];
+  for (int g = 0; g < Lanes / 4; ++g) reduce4(h[4 * g], h[4 * g + 1], h[4 * g + 2], h[4 * g + 3], r[g]);
   // Joined in registers: storing the two halves and loading them as one 64-byte vector measured
   // 2-3 % slower (presumably a failed store forwarding).
   VN out;
-  if constexpr (vector_lanes == 4)
+  if constexpr (Lanes == 4)
     out = r[0];
   else
     out = __builtin_shufflevector(r[0], r[1], 0, 1, 2, 3, 4, 5, 6, 7);
-  alignas(64) double buf[vector_lanes];
+  alignas(64) double buf[Lanes];
   std::memcpy(buf, &out, sizeof out);
   return VD(buf, stdx::vector_aligned);
 }
