@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 #include <string>
 #include <utility>
 
@@ -84,7 +85,16 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   };
   Scalar edge = radius * (Scalar(1) + std::ldexp(Scalar(1), -20));
   auto [n_cells, widest] = cells_on_axes(edge);
-  const bool wide = widest > 0x1p28L;  // the binning in long double
+  // Double binning also needs double to hold the scales: a long double edge below 2^-450 or a
+  // box above 2^450 (a wider scalar's range) would round to 0 or overflow to inf in double, and
+  // 0 / 0 or inf / inf then converts to an integer (undefined behaviour; before this check such
+  // sets were all binned to one cell, correct by accident).
+  bool double_holds = true;
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    double_holds = edge >= Scalar(0x1p-450L) && edge <= Scalar(0x1p450L);
+    for (int a = 0; a < Dim; ++a) double_holds = double_holds && hi[a] - lo[a] <= Scalar(0x1p450L);
+  }
+  const bool wide = widest > 0x1p28L || !double_holds;  // the binning in long double
   if (wide && 0x1p-58L * widest > 0x1p-20L) {
     // e only shrinks as the edge grows, so the margin chosen from the first count still holds.
     edge = static_cast<Scalar>(static_cast<long double>(radius) * (1 + 0x1p-58L * widest));

@@ -17,6 +17,7 @@
 #include "mfv/core/error.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <experimental/simd>
@@ -197,6 +198,43 @@ inline void add_neighbor(Sums<Dim, S>& acc, const S (&d)[Dim], S r2, S inv_h, S 
 
 inline VD load(const double* p) { return VD(p, stdx::element_aligned); }
 
+/// d * d rounded to double on its own, before it is summed into |x_j - x_i|^2: GCC's C++
+/// default is -ffp-contract=fast, and with the FMA of -march=native it fused r2 += d * d into one
+/// multiply-add, so that r2 was not find_neighbors' sum of rounded squares and a pair at
+/// r2 = radius^2 exactly became a neighbour (found by tests/fuzz/fuzz_neighbors.cpp). The empty
+/// asm makes the product an opaque value GCC cannot fuse; it emits no instruction. Without FMA
+/// nothing can be fused and nothing is needed.
+// (A template, V = VD, so that the branch not taken is discarded unchecked.)
+template <typename V>
+[[gnu::always_inline]] inline V rounded_square(V d) {
+  const V s = d * d;
+#if defined(__FMA__) && defined(__GNUC__)
+#if defined(__AVX512F__)
+  if constexpr (sizeof(V) == sizeof(__m512d)) {
+    auto r = std::bit_cast<__m512d>(s);
+    asm("" : "+v"(r));
+    return std::bit_cast<V>(r);
+  }
+#endif
+  struct Parts {
+    __m256d p[sizeof(V) / sizeof(__m256d)];
+  };
+  if constexpr (std::is_trivially_copyable_v<V> && sizeof(V) == sizeof(Parts)) {
+    auto r = std::bit_cast<Parts>(s);
+    for (auto& part : r.p) asm("" : "+x"(part));
+    return std::bit_cast<V>(r);
+  } else {
+    // (eight lanes without AVX-512: a fixed_size simd, not bit-castable) through memory
+    alignas(64) double buf[vector_lanes];
+    s.copy_to(buf, stdx::vector_aligned);
+    asm("" : : "r"(buf) : "memory");
+    return V(buf, stdx::vector_aligned);
+  }
+#else
+  return s;
+#endif
+}
+
 /// Accumulates the candidates at sorted positions [begin, end) into the sums.
 template <typename Radial, int Dim, typename S>
 [[gnu::flatten]] inline void accumulate(const S* const* x, const double* const* xd, const S* vol, const S* f,
@@ -241,7 +279,7 @@ template <typename Radial, int Dim, typename S>
       VD d[Dim], r2 = 0;
       for (int a = 0; a < Dim; ++a) {
         d[a] = load(x[a] + k) - xi[a];
-        r2 += d[a] * d[a];
+        r2 += rounded_square(d[a]);
       }
       const auto in = (lane < double(end - k)) && (r2 < r2_max);
       // A chunk with no neighbour in it skips the square roots and divisions.
@@ -704,24 +742,42 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
 #pragma omp parallel for schedule(static)
     for (std::size_t p = 0; p < n; ++p) xa[p] = particles.positions[order[p]][a];
     std::fill(xa.begin() + static_cast<std::ptrdiff_t>(n), xa.end(), Scalar(0));
-    if constexpr (!std::is_same_v<Scalar, double>) {
+  }
+  // Wider scalars: the prefilter's and the windows' copies are (x - lo) 2^-k in double, with
+  // 2^k the radius's binade: the power of two is exact, so the copies' rounding is that of
+  // (x - lo) alone, while any radius of the scalar's range fits double's (the copies at 1e-3000
+  // were 0 and at 1e3000 inf, and the batch found no neighbour: the property fuzzer
+  // fuzz_neighbors, 2026-12-18). A box above 2^900 radii would still overflow double: there the
+  // copies are all 0 and every candidate of a row goes to the exact test.
+  Scalar scale = 1;
+  bool bypass = false;
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    scale = std::ldexp(Scalar(1), -std::ilogb(radius_));
+    bypass = !std::isfinite(scale);  // a subnormal radius: 2^-k overflows
+    for (int a = 0; a < Dim; ++a) bypass = bypass || (hi[a] - lo[a]) * scale > Scalar(0x1p900L);
+    for (int a = 0; a < Dim; ++a) {
+      const auto& xa = x_[static_cast<std::size_t>(a)];
       auto& xda = xd_[static_cast<std::size_t>(a)];
-      xda.resize(padded);
+      xda.assign(padded, 0.0);
+      if (!bypass) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t p = 0; p < padded; ++p) xda[p] = static_cast<double>(xa[p] - lo[a]);
+        for (std::size_t p = 0; p < n; ++p) xda[p] = static_cast<double>((xa[p] - lo[a]) * scale);
+      }
     }
   }
   // The prefilter's slack covers the rounding of (x - lo) to double (2^-53 of the box each).
   double box = 0, extent = 0;
+  const auto r = static_cast<double>(radius_ * scale);
   for (int a = 0; a < Dim; ++a) {
-    box = std::max(box, static_cast<double>(hi[a] - lo[a]));
-    extent = std::max({extent, std::abs(static_cast<double>(hi[a])), std::abs(static_cast<double>(lo[a]))});
+    box = std::max(box, static_cast<double>((hi[a] - lo[a]) * scale));
+    if constexpr (std::is_same_v<Scalar, double>)
+      extent = std::max({extent, std::abs(static_cast<double>(hi[a])), std::abs(static_cast<double>(lo[a]))});
   }
-  prefilter_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (box + static_cast<double>(radius_));
-  // The x window compares doubles: the shifted copy in long double, x itself in double (whose
-  // comparison rounds on the scale of |x|).
+  prefilter_radius_ = bypass ? 1.0 : r * (1 + 0x1p-40) + 0x1p-48 * (box + r);
+  // The x window compares doubles: the shifted, scaled copy in long double, x itself in double
+  // (whose comparison rounds on the scale of |x|).
   if constexpr (std::is_same_v<Scalar, double>)
-    window_radius_ = static_cast<double>(radius_) * (1 + 0x1p-40) + 0x1p-48 * (extent + static_cast<double>(radius_));
+    window_radius_ = r * (1 + 0x1p-40) + 0x1p-48 * (extent + r);
   else
     window_radius_ = prefilter_radius_;
   // The rows of cells that hold particles: consecutive in cell order. Dense grids: from the

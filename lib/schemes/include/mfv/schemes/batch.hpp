@@ -73,10 +73,12 @@ class BatchGrid {
   std::span<const Index> order() const { return grid_.order(); }
   /// Coordinate a of the particle at sorted position p (arrays padded for the vector lanes).
   const std::vector<Scalar>& x(int a) const { return x_[static_cast<std::size_t>(a)]; }
-  /// Long double only: coordinate a relative to the box corner, rounded to double (the
-  /// prefilter of the candidate loop); empty in double.
+  /// Long double only: coordinate a relative to the box corner, times 2^-k for the radius's
+  /// binade 2^k, rounded to double (the prefilter of the candidate loop; all 0 for a box above
+  /// 2^900 radii, where every candidate of a row is tested exactly); empty in double.
   const std::vector<double>& x_double(int a) const { return xd_[static_cast<std::size_t>(a)]; }
-  /// Radius of the double prefilter: the search radius plus a slack covering its rounding.
+  /// Radius of the double prefilter, in the units of x_double: the search radius plus a slack
+  /// covering its rounding.
   double prefilter_radius() const { return prefilter_radius_; }
   /// A row of cells holding particles: sorted positions [begin, end) at (y, z), sorted by x.
   struct Row {
