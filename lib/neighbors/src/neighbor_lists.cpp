@@ -38,7 +38,7 @@ NeighborLists assemble(std::span<const Vec<Dim, Scalar>> points, Scalar radius,
       continue;
     }
     for_each_candidate(i, [&](std::size_t j) {
-      if ((points[j] - points[i]).squaredNorm() < r2) mine.push_back(static_cast<Index>(j));
+      if (squared_distance(points[j], points[i]) < r2) mine.push_back(static_cast<Index>(j));
     });
     std::sort(mine.begin(), mine.end());
     out.indices.insert(out.indices.end(), mine.begin(), mine.end());
@@ -158,7 +158,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
         std::size_t count = 0;
         if (!wanted || (*wanted)[i]) {
           const auto& xi = points[i];
-          const auto exact = [&](Index j) { return (points[j] - xi).squaredNorm() < r2; };
+          const auto exact = [&](Index j) { return squared_distance(points[j], xi) < r2; };
           // Every candidate k (position in cell order) for which keep(k, j) holds, without a
           // branch on the test (about a third of the candidates pass, which a branch predicts
           // badly): each is written, the count advances only for those kept.

@@ -1,7 +1,8 @@
 // Fixed-radius neighbour search.
 //
 // Policy at the support radius: j is a neighbour of i when |x_j - x_i| < radius (strict), the
-// squared distance compared with radius^2 in the scalar type. A particle at exactly the support
+// squared distance (squared_distance() below, summed axis by axis) compared with radius^2 in
+// the scalar type. A particle at exactly the support
 // radius has W = 0 and, for every kernel and derivative order the library allows, zero kernel
 // derivatives there as well (cubic and Wendland C2: C2, used up to second derivatives; quintic
 // and Wendland C4: C4, up to third), so leaving it out changes no value; it only keeps it out
@@ -17,6 +18,24 @@
 #include <vector>
 
 namespace mfv {
+
+/// The squared distance of the neighbour test: the squares of x_j - x_i rounded one by one and
+/// summed over the axes in order, (d_0^2 + d_1^2) + d_2^2. Every search compares this with
+/// radius^2 (find_neighbors, find_neighbors_of, the brute-force twin, and the batch loops of
+/// mfv/schemes/batch.hpp, which sum the same way), so they agree at the radius to the last bit.
+/// (Eigen's squaredNorm adds d_0^2 + (d_1^2 + d_2^2) in 3D, which can differ by an ulp: the
+/// batch, summing in axis order, lost pairs at the radius that the lists had; found by
+/// tests/fuzz/fuzz_neighbors.cpp.) Compiled without FMA contraction: lib/neighbors is built for
+/// generic x86-64, and the batch rounds its squares explicitly.
+template <int Dim, typename Scalar>
+inline Scalar squared_distance(const Vec<Dim, Scalar>& xj, const Vec<Dim, Scalar>& xi) {
+  Scalar r2 = 0;
+  for (int a = 0; a < Dim; ++a) {
+    const Scalar d = xj[a] - xi[a];
+    r2 += d * d;
+  }
+  return r2;
+}
 
 /// Neighbour lists in compressed-row form: the neighbours of i are
 /// indices[offsets[i] .. offsets[i+1]), ascending.
