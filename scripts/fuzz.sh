@@ -28,7 +28,7 @@ nice_level=${NICE:-19}
 budget=${1:-10000000}
 shift || true
 all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
-     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json)
+     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_neighbors)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 case "$budget" in
@@ -59,6 +59,7 @@ seeds() {
     fuzz_mesh) printf '%s\n' "$root/tests/fuzz/seeds/mesh" ;;
     fuzz_published_csv) printf '%s\n' "$root"/reference/published/*.csv ;;
     fuzz_results_json) printf '%s\n' "$root/tests/fuzz/seeds/results" ;;
+    fuzz_neighbors) printf '%s\n' "$root/tests/fuzz/seeds/neighbors" ;;
   esac
 }
 

@@ -1,6 +1,7 @@
-# libFuzzer targets, one per parser (docs/robustness.md, "Fuzzing"). Built only with
-# -DMFV_FUZZ=ON and clang: scripts/fuzz.sh configures build-fuzz with the whole project compiled
-# -fsanitize=fuzzer-no-link,address,undefined and links each target with -fsanitize=fuzzer.
+# libFuzzer targets, one per parser and one for the neighbour searches (docs/robustness.md,
+# "Fuzzing"). Built only with -DMFV_FUZZ=ON and clang: scripts/fuzz.sh configures build-fuzz with
+# the whole project compiled -fsanitize=fuzzer-no-link,address,undefined and links each target
+# with -fsanitize=fuzzer.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MFV_FUZZ=ON needs clang (libFuzzer); configure with CMAKE_CXX_COMPILER=clang++-14")
 endif()
@@ -25,4 +26,5 @@ mfv_add_fuzzer(fuzz_polygon_csv mfv_geometry)
 mfv_add_fuzzer(fuzz_mesh mfv_geometry)
 mfv_add_fuzzer(fuzz_published_csv mfv_verify)
 mfv_add_fuzzer(fuzz_results_json mfv_verify)
+mfv_add_fuzzer(fuzz_neighbors mfv_schemes)
 add_custom_target(fuzzers DEPENDS ${mfv_fuzz_targets})
