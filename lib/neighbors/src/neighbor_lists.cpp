@@ -74,32 +74,34 @@ void sort_small(Index* first, Index* last) {
 
 /// The double prefilter of a search in a wider scalar: near(si, k) is true for every pair whose
 /// distance in the scalar type is below the radius (and for some a little farther). Inactive
-/// for double, and where double cannot hold the scales (a coordinate or the box above 2^450, or
-/// the radius outside [2^-450, 2^450]), where every candidate goes to the exact test.
+/// for double. The copies are (x - lo) 2^-k in double, with 2^k the radius's binade (as the
+/// batch's, lib/schemes/src/batch.cpp): the power of two is exact, so a copy's rounding is that
+/// of (x - lo) alone, and any radius of the scalar's range fits double's. Inactive (every
+/// candidate to the exact test) only for a box above 2^500 radii, where a squared distance of
+/// two copies could overflow (below it d^2 <= 3 box^2 < 2^1002), or a subnormal radius (2^-k
+/// overflows).
 template <int Dim, typename Scalar>
 struct Prefilter {
   bool active = false;
-  std::vector<double> shifted;  ///< (x - lo) in double, Dim per particle, in cell order
+  std::vector<double> shifted;  ///< (x - lo) 2^-k in double, Dim per particle, in cell order
   double limit2 = 0;            ///< the squared double distance below which a pair is kept
 
   Prefilter(std::span<const Vec<Dim, Scalar>> points, std::span<const Index> order, Scalar radius,
             const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi)
       : lo_(lo) {
     if constexpr (!std::is_same_v<Scalar, double>) {
-      constexpr Scalar big = 0x1p450L, small = 0x1p-450L;
+      scale_ = std::ldexp(Scalar(1), -std::ilogb(radius));
+      if (!std::isfinite(scale_)) return;
       Scalar box = 0;
-      bool fits = radius >= small && radius <= big;
-      for (int a = 0; a < Dim; ++a) {
-        box = std::max(box, hi[a] - lo[a]);
-        fits = fits && std::abs(lo[a]) <= big && std::abs(hi[a]) <= big;
-      }
-      if (!fits || box > big) return;
-      // Each shifted coordinate is (x - lo) rounded to double: off by at most 2^-53 of the box
-      // (plus the scalar's own rounding of the difference, far smaller); a difference of two
-      // such, rounded again, by at most 2^-51 of (box + radius) in all, and the distance over
-      // Dim <= 3 axes by less than 2^-49 of (box + radius). The margin is 2^-40 of it, and the
-      // squared limit is rounded up by 2^-40 more: no pair below the radius is dropped.
-      const double r = static_cast<double>(radius);
+      for (int a = 0; a < Dim; ++a) box = std::max(box, (hi[a] - lo[a]) * scale_);
+      if (!(box <= Scalar(0x1p500L))) return;
+      // Each shifted coordinate is (x - lo) 2^-k rounded to double: off by at most 2^-53 of the
+      // scaled box (plus the scalar's own rounding of the difference, far smaller); a
+      // difference of two such, rounded again, by at most 2^-51 of (box + radius) in all, and
+      // the distance over Dim <= 3 axes by less than 2^-49 of (box + radius), all scaled. The
+      // margin is 2^-40 of it, and the squared limit is rounded up by 2^-40 more: no pair below
+      // the radius is dropped. The scaled radius is in [1, 2).
+      const double r = static_cast<double>(radius * scale_);
       const double margin = 0x1p-40 * (static_cast<double>(box) + r);
       limit2 = (r + margin) * (r + margin) * (1 + 0x1p-40);
       const std::size_t n = points.size();
@@ -114,7 +116,7 @@ struct Prefilter {
 
   /// A particle's shifted coordinates, the same bits for a target as for a candidate.
   void shift(const Vec<Dim, Scalar>& x, double* out) const {
-    for (int a = 0; a < Dim; ++a) out[a] = static_cast<double>(x[a] - lo_[a]);
+    for (int a = 0; a < Dim; ++a) out[a] = static_cast<double>((x[a] - lo_[a]) * scale_);
   }
   /// Whether candidate k (a position in cell order) may be within the radius of the target
   /// whose shifted coordinates are `si`.
@@ -129,6 +131,7 @@ struct Prefilter {
 
  private:
   Vec<Dim, Scalar> lo_;
+  Scalar scale_ = 1;  ///< 2^-k, k the binade of the radius
 };
 
 template <int Dim, typename Scalar>

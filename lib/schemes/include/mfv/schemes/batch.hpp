@@ -75,7 +75,7 @@ class BatchGrid {
   const std::vector<Scalar>& x(int a) const { return x_[static_cast<std::size_t>(a)]; }
   /// Long double only: coordinate a relative to the box corner, times 2^-k for the radius's
   /// binade 2^k, rounded to double (the prefilter of the candidate loop; all 0 for a box above
-  /// 2^900 radii, where every candidate of a row is tested exactly); empty in double.
+  /// 2^500 radii, where every candidate of a row is tested exactly); empty in double.
   const std::vector<double>& x_double(int a) const { return xd_[static_cast<std::size_t>(a)]; }
   /// Radius of the double prefilter, in the units of x_double: the search radius plus a slack
   /// covering its rounding.
