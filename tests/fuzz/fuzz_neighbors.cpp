@@ -9,7 +9,8 @@
 // - find_neighbors_of(targets) == the full lists at the targets, empty elsewhere;
 // - the batch loops' neighbour counts (evaluate_batch "shepard", Diagnostics::n_neighbors:
 //   the BatchGrid's rows and x windows, and in long double its double prefilter) == the sizes
-//   of the brute-force lists.
+//   of the brute-force lists, and its statuses and Shepard values those of the generic
+//   evaluate() (values to round-off).
 // The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
 // this target keeps it in the repository (docs/robustness.md, "Fuzzing").
 #include "fuzz_common.hpp"
@@ -18,6 +19,7 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/schemes/batch.hpp"
+#include "mfv/schemes/scheme.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -107,16 +109,38 @@ void run(Bytes& in) {
   // The batch loops' own search: cubic spline (support 2 h), so h = radius / 2 exactly.
   mfv::ParticleSet<Dim, S> set;
   for (const auto& x : pts) set.add(x, S(1));
-  const std::vector<S> field(n, S(1));
+  std::vector<S> field(n);
+  for (std::size_t j = 0; j < n; ++j) field[j] = S(1) + S(j % 7) / S(8);
+  set.set_field("f") = field;
   const auto kernel = mfv::Kernel::from_name("cubic");
   const S h = radius / 2;
   if (S(kernel.support()) * h != radius) return;  // radius / 2 underflowed
   mfv::fuzz::expect_no_error("evaluate_batch", [&] {
     const mfv::BatchGrid<Dim, S> grid(set, radius);
-    const auto ev = mfv::evaluate_batch<Dim, S>("shepard", grid, field, kernel, h, S(1) / std::numeric_limits<S>::epsilon(), 1);
+    const S cond_max = S(1) / std::numeric_limits<S>::epsilon();
+    const auto ev = mfv::evaluate_batch<Dim, S>("shepard", grid, field, kernel, h, cond_max, 1);
+    const auto generic = mfv::evaluate(*mfv::make_scheme<Dim, S>("shepard"), set, kernel, h, mfv::EvaluationRequest{}, cond_max);
     for (std::size_t i = 0; i < n; ++i) {
       const auto got = static_cast<std::size_t>(ev.diagnostics[i].n_neighbors);
       if (got != brute.of(i).size()) fail<S>("evaluate_batch", i, got, brute.of(i).size());
+      // Status and value against the generic engine's (Shepard: a weighted mean of f in [1, 2], two
+      // sums of positive terms, so within 8 (n + 1) eps of max |f| = 2). The clang build's batch
+      // differed here (libstdc++'s where() under clang with AVX-512; batch.cpp, pick()).
+      const auto& dg = generic.diagnostics[i];
+      if (ev.diagnostics[i].status != dg.status) {
+        std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: status %s, generic %s\n",
+                     sizeof(S) == sizeof(double) ? "double" : "long double", i, mfv::to_string(ev.diagnostics[i].status),
+                     mfv::to_string(dg.status));
+        std::abort();
+      }
+      if (dg.status != mfv::SolveStatus::ok) continue;
+      const S tol = S(16) * S(got + 1) * std::numeric_limits<S>::epsilon();
+      if (!(std::fabs(ev.value(i, 0) - generic.value(i, 0)) <= tol)) {
+        std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: shepard %.20Lg, generic %.20Lg\n",
+                     sizeof(S) == sizeof(double) ? "double" : "long double", i, static_cast<long double>(ev.value(i, 0)),
+                     static_cast<long double>(generic.value(i, 0)));
+        std::abort();
+      }
     }
   });
 }

@@ -61,10 +61,24 @@ template <typename S>
 S pick(bool m, S a, S b) {
   return m ? a : b;
 }
+#if defined(__clang__) && defined(__AVX512F__)
+// Clang with AVX-512: a select lane by lane, because libstdc++ 12's masked assignment there does
+// not blend: its _S_blend_avx512 (bits/simd_x86.h) reads "#ifdef __clang__ // FIXME: this does
+// a boolean choice, not a blend", and every where() assignment left its target unchanged (the
+// clang build's batch gave NaN for every double value: the kernel's selects took the outer
+// branch at q = 0, and the lanes past the last candidate were not zeroed; test_batch, 85,629
+// failures). Clang compiles the lane loop to mask shifts and blends: slower, but right. GCC
+// keeps libstdc++'s where() (the same text as before, so the same code).
+#define MFV_SIMD_WHERE_IS_BROKEN 1
+inline VD pick(const VD::mask_type& m, VD a, VD b) {
+  return VD([&](auto i) { return m[i] ? double(a[i]) : double(b[i]); });
+}
+#else
 inline VD pick(const VD::mask_type& m, VD a, VD b) {
   stdx::where(m, b) = a;
   return b;
 }
+#endif
 
 // Profiles w(q) and w'(q)/q without branches (selects), the same closed forms as
 // mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q. S: a scalar
@@ -202,13 +216,15 @@ inline VD load(const double* p) { return VD(p, stdx::element_aligned); }
 /// default is -ffp-contract=fast, and with the FMA of -march=native it fused r2 += d * d into one
 /// multiply-add, so that r2 was not find_neighbors' sum of rounded squares and a pair at
 /// r2 = radius^2 exactly became a neighbour (found by tests/fuzz/fuzz_neighbors.cpp). The empty
-/// asm makes the product an opaque value GCC cannot fuse; it emits no instruction. Without FMA
-/// nothing can be fused and nothing is needed.
+/// asm makes the product an opaque value GCC cannot fuse; on x86 it emits no instruction. x86
+/// without FMA: nothing can be fused and nothing is needed. Other targets (aarch64, ppc64le)
+/// have FMA in their base instruction set: there the product goes through memory (correct on
+/// any GCC target, slower; not run here: no such machine).
 // (A template, V = VD, so that the branch not taken is discarded unchecked.)
 template <typename V>
 [[gnu::always_inline]] inline V rounded_square(V d) {
   const V s = d * d;
-#if defined(__FMA__) && defined(__GNUC__)
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__FMA__)
 #if defined(__AVX512F__)
   if constexpr (sizeof(V) == sizeof(__m512d)) {
     auto r = std::bit_cast<__m512d>(s);
@@ -230,6 +246,11 @@ template <typename V>
     asm("" : : "r"(buf) : "memory");
     return V(buf, stdx::vector_aligned);
   }
+#elif defined(__GNUC__) && !defined(__x86_64__) && !defined(__i386__)
+  alignas(64) double buf[vector_lanes];
+  s.copy_to(buf, stdx::vector_aligned);
+  asm("" : : "r"(buf) : "memory");
+  return V(buf, stdx::vector_aligned);
 #else
   return s;
 #endif
@@ -287,8 +308,13 @@ template <typename Radial, int Dim, typename S>
       // The lanes without a neighbour get V = 0 and f = f_i: they add exact zeros whatever the
       // candidate's values (an f_j - f_i that overflows would otherwise give 0 * inf = NaN).
       VD v = load(vol + k), fj = load(f + k);
+#ifdef MFV_SIMD_WHERE_IS_BROKEN
+      v = pick(in, v, VD(0.0));
+      fj = pick(in, fj, VD(fi));
+#else
       stdx::where(!in, v) = 0.0;
       stdx::where(!in, fj) = fi;
+#endif
       add_lanes<Radial>(acc, d, r2, inv_h2, v, fj, fi);
       acc.icount += stdx::popcount(in);
       const VD sides = stdx::static_simd_cast<VD>(VI(side + k, stdx::element_aligned));

@@ -25,8 +25,8 @@ namespace mfv {
 /// mfv/schemes/batch.hpp, which sum the same way), so they agree at the radius to the last bit.
 /// (Eigen's squaredNorm adds d_0^2 + (d_1^2 + d_2^2) in 3D, which can differ by an ulp: the
 /// batch, summing in axis order, lost pairs at the radius that the lists had; found by
-/// tests/fuzz/fuzz_neighbors.cpp.) Compiled without FMA contraction: lib/neighbors is built for
-/// generic x86-64, and the batch rounds its squares explicitly.
+/// tests/fuzz/fuzz_neighbors.cpp.) Compiled without FMA contraction: lib/neighbors with
+/// -ffp-contract=off (its CMakeLists.txt), and the batch rounds its squares explicitly.
 template <int Dim, typename Scalar>
 inline Scalar squared_distance(const Vec<Dim, Scalar>& xj, const Vec<Dim, Scalar>& xi) {
   Scalar r2 = 0;
