@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages MFVerify builds with. Idempotent; uses sudo when not root.
+#   scripts/install-deps.sh [PACKAGE...]   also the packages named (scripts/sanitize.sh: clang)
 set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libboost-dev libboost-test-dev libgsl-dev libcgal-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libbenchmark-dev gnuplot-nox
   python3
+  "$@"
 )
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  # (Captured, not piped into grep -q: with pipefail a writer killed by SIGPIPE fails the test.)
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ $status == *"install ok installed"* ]] || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
