@@ -65,7 +65,7 @@ S pick(bool m, S a, S b) {
   return m ? a : b;
 }
 #if defined(__clang__) && defined(__AVX512F__)
-// Clang with AVX-512: a select lane by lane, because libstdc++ 12's masked assignment there does
+// Clang with AVX-512: a select of our own, because libstdc++ 12's masked assignment there does
 // not blend: its _S_blend_avx512 (bits/simd_x86.h) reads "#ifdef __clang__ // FIXME: this does
 // a boolean choice, not a blend", and every where() assignment left its target unchanged (the
 // clang build's batch gave NaN for every double value: the kernel's selects took the outer
