@@ -28,7 +28,7 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 # The same question as lib/schemes/CMakeLists.txt asks: does -march=native define __AVX512F__?
 # (The macros captured first: piped into grep -q, which stops reading at the match, the
 # compiler could die of SIGPIPE and pipefail then made the test false: g++ and clang alike got
-# 8 lanes on an AVX-512 machine in 3-4 of 5 tries.)
+# 8 lanes on an AVX-512 machine in 3 of 5 tries each.)
 native_macros=$("$cxx" -march=native -dM -E -x c++ /dev/null 2>/dev/null || true)
 if [ -n "${LANES:-}" ]; then lanes=$LANES
 elif grep -q '__AVX512F__' <<< "$native_macros"; then lanes=4
