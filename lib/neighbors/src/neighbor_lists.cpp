@@ -74,12 +74,7 @@ void sort_small(Index* first, Index* last) {
 
 /// The double prefilter of a search in a wider scalar: near(si, k) is true for every pair whose
 /// distance in the scalar type is below the radius (and for some a little farther). Inactive
-/// for double. The copies are (x - lo) 2^-k in double, with 2^k the radius's binade (as the
-/// batch's, lib/schemes/src/batch.cpp): the power of two is exact, so a copy's rounding is that
-/// of (x - lo) alone, and any radius of the scalar's range fits double's. Inactive (every
-/// candidate to the exact test) only for a box above 2^500 radii, where a squared distance of
-/// two copies could overflow (below it d^2 <= 3 box^2 < 2^1002), or a subnormal radius (2^-k
-/// overflows).
+/// for double; the copies and where it is bypassed: prefilter_scale() (neighbor_lists.hpp).
 template <int Dim, typename Scalar>
 struct Prefilter {
   bool active = false;
@@ -90,11 +85,10 @@ struct Prefilter {
             const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi)
       : lo_(lo) {
     if constexpr (!std::is_same_v<Scalar, double>) {
-      scale_ = std::ldexp(Scalar(1), -std::ilogb(radius));
-      if (!std::isfinite(scale_)) return;
+      scale_ = prefilter_scale<Dim, Scalar>(radius, lo, hi);
+      if (scale_ == 0) return;
       Scalar box = 0;
       for (int a = 0; a < Dim; ++a) box = std::max(box, (hi[a] - lo[a]) * scale_);
-      if (!(box <= Scalar(0x1p500L))) return;
       // Each shifted coordinate is (x - lo) 2^-k rounded to double: off by at most 2^-53 of the
       // scaled box (plus the scalar's own rounding of the difference, far smaller); a
       // difference of two such, rounded again, by at most 2^-51 of (box + radius) in all, and

@@ -791,23 +791,13 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
     std::fill(xa.begin() + static_cast<std::ptrdiff_t>(n), xa.end(), Scalar(0));
   }
   // Wider scalars: the prefilter's and the windows' copies are (x - lo) 2^-k in double, with
-  // 2^k the radius's binade: the power of two is exact, so the copies' rounding is that of
-  // (x - lo) alone, while any radius of the scalar's range fits double's (the copies at 1e-3000
-  // were 0 and at 1e3000 inf, and the batch found no neighbour: the property fuzzer
-  // fuzz_neighbors, 2026-12-18). Above 2^500 radii a squared distance of two copies, or the
-  // squared prefilter radius, could overflow (below, d^2 <= 3 box^2 < 2^1002): there the copies
-  // are all 0 and every candidate of a row goes to the exact test. (The bound was 2^900: between
-  // 2^560 and 2^900 radii the squared prefilter radius, 2^-48 box, is inf, and a pair whose
-  // copies rounded to adjacent doubles, 2^-52 box apart, would have d^2 = inf and be dropped. No
-  // set reaches that: two distinct long doubles within a radius of each other lie within about
-  // 2^64 radii of 0, and (x - lo) at more than 2^128 radii rounds both to one value. The bound
-  // should not rest on that argument.)
+  // 2^k the radius's binade; bypassed (copies all 0, every candidate of a row to the exact
+  // test) where prefilter_scale() says so (neighbor_lists.hpp).
   Scalar scale = 1;
   bool bypass = false;
   if constexpr (!std::is_same_v<Scalar, double>) {
-    scale = std::ldexp(Scalar(1), -std::ilogb(radius_));
-    bypass = !std::isfinite(scale);  // a subnormal radius: 2^-k overflows
-    for (int a = 0; a < Dim; ++a) bypass = bypass || !((hi[a] - lo[a]) * scale <= Scalar(0x1p500L));
+    scale = prefilter_scale<Dim, Scalar>(radius_, lo, hi);
+    bypass = scale == 0;
     for (int a = 0; a < Dim; ++a) {
       const auto& xa = x_[static_cast<std::size_t>(a)];
       auto& xda = xd_[static_cast<std::size_t>(a)];

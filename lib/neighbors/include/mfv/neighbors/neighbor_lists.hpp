@@ -14,6 +14,9 @@
 
 #include "mfv/core/types.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <span>
 #include <vector>
 
@@ -35,6 +38,27 @@ inline Scalar squared_distance(const Vec<Dim, Scalar>& xj, const Vec<Dim, Scalar
     r2 += d * d;
   }
   return r2;
+}
+
+/// The scale of a wider scalar's double prefilter (the generic search's, neighbor_lists.cpp, and
+/// the batch loops', mfv/schemes/batch.hpp): the copies are (x - lo) 2^-k in double, 2^k the
+/// radius's binade. The power of two is exact, so a copy's rounding is that of (x - lo) alone,
+/// and any radius of the scalar's range fits double's (at 1e-3000 unscaled copies were 0, at
+/// 1e3000 inf: tests/fuzz/fuzz_neighbors.cpp). Returns 0 where the prefilter must be bypassed
+/// (every candidate to the exact test): a subnormal radius (2^-k overflows), or a box above 2^500
+/// radii, where a squared difference of two copies or the squared prefilter radius could
+/// overflow (below, d^2 <= 3 box^2 < 2^1002). (The batch's bound was 2^900: between 2^560 and
+/// 2^900 radii its squared prefilter radius was inf, and a pair whose copies rounded to adjacent
+/// doubles, 2^-52 box apart, would have had d^2 = inf and been dropped. No set reaches that: two
+/// distinct long doubles within a radius of each other lie within about 2^64 radii of 0, and
+/// (x - lo) at more than 2^128 radii rounds both to one value; the bound should not rest on it.)
+template <int Dim, typename Scalar>
+Scalar prefilter_scale(Scalar radius, const Vec<Dim, Scalar>& lo, const Vec<Dim, Scalar>& hi) {
+  const Scalar scale = std::ldexp(Scalar(1), -std::ilogb(radius));
+  if (!std::isfinite(scale)) return 0;
+  for (int a = 0; a < Dim; ++a)
+    if (!((hi[a] - lo[a]) * scale <= Scalar(0x1p500L))) return 0;
+  return scale;
 }
 
 /// Neighbour lists in compressed-row form: the neighbours of i are
