@@ -100,44 +100,60 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     edge = static_cast<Scalar>(static_cast<long double>(radius) * (1 + 0x1p-58L * widest));
     n_cells = cells_on_axes(edge).first;
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Cell c{0, 0, 0};
-    for (int a = 0; a < Dim; ++a) {
-      const auto ua = static_cast<std::size_t>(a);
-      if (wide) {
-        const long double v = std::floor((static_cast<long double>(points[i][a]) - static_cast<long double>(lo[a])) /
-                                         static_cast<long double>(edge));
-        c[ua] = static_cast<long long>(std::clamp(v, 0.0L, static_cast<long double>(extent_[ua] - 1)));
-      } else {
-        // In double whatever the scalar: monotone in the coordinate (so a consistent binning),
-        // its rounding inside the margin (above), and no x87 control-word switches.
-        const double v = std::floor(static_cast<double>(points[i][a] - lo[a]) / static_cast<double>(edge));
-        c[ua] = std::clamp(static_cast<long long>(v), 0LL, extent_[ua] - 1);
-      }
-    }
-    cells_[i] = c;
-  }
   dense_ = n_cells <= 4.0L * static_cast<long double>(n) + 64;
+  // Dense grids: each particle's linear cell index too, the counting sort's key.
+  if (dense_) linear_.resize(n);
+  else linear_.clear();
+  const auto linear = [&](const Cell& c) {
+    return static_cast<std::size_t>((c[2] * extent_[1] + c[1]) * extent_[0] + c[0]);
+  };
+  // q = (p - lo) / edge >= 0 (lo is the minimum, and the subtraction's rounding is monotone), so
+  // truncation is the floor; the clamp takes q = e (the upper corner) into the last cell.
+  if (wide) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Cell& c = cells_[i];  // written in place: a local copy made GCC store it twice
+      c = Cell{0, 0, 0};
+      for (int a = 0; a < Dim; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        const long double q = (static_cast<long double>(points[i][a]) - static_cast<long double>(lo[a])) /
+                              static_cast<long double>(edge);
+        c[ua] = std::min(static_cast<long long>(std::min(q, 0x1p62L)), extent_[ua] - 1);
+      }
+      if (dense_) linear_[i] = linear(c);
+    }
+  } else {
+    // In double whatever the scalar: monotone in the coordinate (so a consistent binning), its
+    // rounding inside the margin (above), and no x87 control-word switches.
+    const auto edge_d = static_cast<double>(edge);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Cell& c = cells_[i];
+      c = Cell{0, 0, 0};
+      for (int a = 0; a < Dim; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        const double q = static_cast<double>(points[i][a] - lo[a]) / edge_d;
+        c[ua] = std::min(static_cast<long long>(q), extent_[ua] - 1);
+      }
+      if (dense_) linear_[i] = linear(c);
+    }
+  }
   if (dense_) {
     // Counting sort by linear cell index, in parallel: each thread counts a contiguous part of
     // the particles into its own histogram, the offsets are laid out cell by cell (thread parts
-    // in thread order), and each thread places its part. The order inside a cell that this
-    // leaves depends on the thread count, but the insertion sort below puts every cell in the
-    // total order (x, index), so order() does not.
+    // in thread order), and each thread places its part, so every cell is in index order
+    // whatever the thread count; the insertion sort below then puts it in the total order
+    // (x, index).
     const auto total = static_cast<std::size_t>(n_cells);
     start_.assign(total + 1, 0);
     const int max_threads = static_cast<int>(std::clamp<std::size_t>(n / 4096, 1, static_cast<std::size_t>(omp_get_max_threads())));
     fill_.assign(static_cast<std::size_t>(max_threads) * total, 0);
-    const auto linear = [&](const Cell& c) {
-      return static_cast<std::size_t>((c[2] * extent_[1] + c[1]) * extent_[0] + c[0]);
-    };
 #pragma omp parallel num_threads(max_threads)
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
       const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
       std::size_t* const count = fill_.data() + t * total;
-      for (std::size_t i = begin; i < end; ++i) ++count[linear(cells_[i])];
+      for (std::size_t i = begin; i < end; ++i) ++count[linear_[i]];
 #pragma omp barrier
 #pragma omp single
       {
@@ -152,7 +168,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
         }
         start_[total] = running;
       }
-      for (std::size_t i = begin; i < end; ++i) order_[count[linear(cells_[i])]++] = static_cast<Index>(i);
+      for (std::size_t i = begin; i < end; ++i) order_[count[linear_[i]]++] = static_cast<Index>(i);
 #pragma omp barrier
       // Inside each cell by x, then index: every row of cells is then sorted by x.
 #pragma omp for schedule(static)

@@ -783,13 +783,26 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   const std::size_t padded = n + static_cast<std::size_t>(batch_lanes<Scalar>);
   const Vec<Dim, Scalar>& lo = grid_.lower();
   const Vec<Dim, Scalar>& hi = grid_.upper();
+  std::array<Scalar*, Dim> xs;
   for (int a = 0; a < Dim; ++a) {
     auto& xa = x_[static_cast<std::size_t>(a)];
     xa.resize(padded);
-#pragma omp parallel for schedule(static)
-    for (std::size_t p = 0; p < n; ++p) xa[p] = particles.positions[order[p]][a];
     std::fill(xa.begin() + static_cast<std::ptrdiff_t>(n), xa.end(), Scalar(0));
+    xs[static_cast<std::size_t>(a)] = xa.data();
   }
+  // One pass for all axes and the volumes and sides (each particle's data read once).
+  volume_.resize(padded);
+  side_.resize(padded);
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    const Index i = order[p];
+    const auto& xi = particles.positions[i];
+    for (int a = 0; a < Dim; ++a) xs[static_cast<std::size_t>(a)][p] = xi[a];
+    volume_[p] = particles.volumes[i];
+    side_[p] = particles.sides[i];
+  }
+  std::fill(volume_.begin() + static_cast<std::ptrdiff_t>(n), volume_.end(), Scalar(0));
+  std::fill(side_.begin() + static_cast<std::ptrdiff_t>(n), side_.end(), 0);
   // Wider scalars: the prefilter's and the windows' copies are (x - lo) 2^-k in double, with
   // 2^k the radius's binade; bypassed (copies all 0, every candidate of a row to the exact
   // test) where prefilter_scale() says so (neighbor_lists.hpp).
@@ -841,15 +854,6 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
       }
     }
   }
-  volume_.resize(padded);
-  side_.resize(padded);
-#pragma omp parallel for schedule(static)
-  for (std::size_t p = 0; p < n; ++p) {
-    volume_[p] = particles.volumes[order[p]];
-    side_[p] = particles.sides[order[p]];
-  }
-  std::fill(volume_.begin() + static_cast<std::ptrdiff_t>(n), volume_.end(), Scalar(0));
-  std::fill(side_.begin() + static_cast<std::ptrdiff_t>(n), side_.end(), 0);
 }
 
 template <int Dim, typename Scalar>

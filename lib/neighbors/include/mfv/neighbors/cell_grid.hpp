@@ -44,7 +44,7 @@ class CellGrid {
   /// Heap memory held, in bytes.
   double memory_bytes() const {
     return static_cast<double>(cells_.capacity() * sizeof(Cell) + order_.capacity() * sizeof(Index) +
-                               (start_.capacity() + fill_.capacity()) * sizeof(std::size_t) +
+                               (start_.capacity() + fill_.capacity() + linear_.capacity()) * sizeof(std::size_t) +
                                keys_.capacity() * sizeof(Cell));
   }
 
@@ -111,6 +111,7 @@ class CellGrid {
   std::vector<std::size_t> start_; ///< dense: per linear cell (+1); sparse: per occupied cell (+1)
   std::vector<Cell> keys_;         ///< sparse only: the occupied cells, sorted
   std::vector<std::size_t> fill_;  ///< dense only: scratch of the counting sort
+  std::vector<std::size_t> linear_; ///< dense only: per particle, its cell's linear index
 };
 
 }  // namespace mfv
