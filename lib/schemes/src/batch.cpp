@@ -414,13 +414,6 @@ bool visfinite(S a) {
 }
 inline VD::mask_type visfinite(VD a) { return stdx::isfinite(a); }
 
-/// Lane l of a vector, or the scalar itself (a one-lane "vector").
-template <typename S>
-S lane_of(S a, int /*l*/) {
-  return a;
-}
-inline double lane_of(const VD& a, int l) { return a[l]; }
-inline bool lane_of(const VD::mask_type& a, int l) { return a[l]; }
 
 /// The full Dim x Dim matrix of the symmetric B from its n_sym entries b (row by row, upper part).
 template <int Dim, typename S>
@@ -625,12 +618,7 @@ class FinishQueue {
     if constexpr (L > 1) {
       conclude_lanes(r);
     } else {
-      for (int l = 0; l < n_; ++l) {
-        E value[1 + Dim];
-        for (int c = 0; c < 1 + Dim; ++c) value[c] = lane_of(r.out[c], l);
-        conclude<K, Dim>(value, lane_of(r.cond, l), lane_of(r.singular, l), acc_[l].icount, acc_[l].isame, cond_max_,
-                         out_[l], n_out_, *diag_[l]);
-      }
+      conclude<K, Dim>(r.out, r.cond, r.singular, acc_[0].icount, acc_[0].isame, cond_max_, out_[0], n_out_, *diag_[0]);
     }
     n_ = 0;
   }
