@@ -20,7 +20,9 @@ set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${mfv_batc
 # AVX-512 (measured 1.6x faster than 4 on Zen 5, docs/performance.md; not measured on AVX-512
 # machines with 256-bit units, where MFV_BATCH_LANES=4 may be faster), else 4. A PUBLIC
 # definition, so that every translation unit and every user of the target sees the same value;
-# MFV_BATCH_LANES=4 or 8 set by hand overrides the choice (both widths are correct anywhere).
+# MFV_BATCH_LANES=4 or 8 set by hand overrides the choice (both widths pass the tests on
+# x86-64; on other processors only 4 is allowed: at 8 lanes on aarch64, GCC 12 -O3, the packed
+# instrument's values were wrong, docs/robustness.md "Other architectures").
 set(MFV_BATCH_LANES "" CACHE STRING "Double lanes of the batch loops: 4, 8, or empty to choose by the build machine")
 if(MFV_BATCH_LANES STREQUAL "")
   set(mfv_lanes 4)
@@ -38,6 +40,10 @@ if(MFV_BATCH_LANES STREQUAL "")
     endif()
   endif()
 elseif(MFV_BATCH_LANES STREQUAL "4" OR MFV_BATCH_LANES STREQUAL "8")
+  if(MFV_BATCH_LANES STREQUAL "8" AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    message(FATAL_ERROR "MFV_BATCH_LANES=8 is tested only on x86-64 (on aarch64 a batch test fails at 8 lanes: "
+                        "docs/robustness.md, \"Other architectures\"); use 4 or leave it empty")
+  endif()
   set(mfv_lanes ${MFV_BATCH_LANES})
 else()
   message(FATAL_ERROR "MFV_BATCH_LANES must be 4, 8 or empty, not '${MFV_BATCH_LANES}'")

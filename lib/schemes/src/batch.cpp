@@ -240,7 +240,7 @@ inline VD load(const double* p) { return VD(p, stdx::element_aligned); }
 /// asm makes the product an opaque value GCC cannot fuse; on x86 it emits no instruction. x86
 /// without FMA: nothing can be fused and nothing is needed. Other targets (aarch64, ppc64le)
 /// have FMA in their base instruction set: there the product goes through memory (correct on
-/// any GCC target, slower; not run here: no such machine).
+/// any GCC target, slower; run on aarch64 under qemu by scripts/cross-aarch64.sh).
 // (A template, V = VD, so that the branch not taken is discarded unchecked.)
 template <typename V>
 [[gnu::always_inline]] inline V rounded_square(V d) {
