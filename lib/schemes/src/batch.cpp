@@ -414,7 +414,6 @@ bool visfinite(S a) {
 }
 inline VD::mask_type visfinite(VD a) { return stdx::isfinite(a); }
 
-
 /// The full Dim x Dim matrix of the symmetric B from its n_sym entries b (row by row, upper part).
 template <int Dim, typename S>
 void expand_symmetric(const S (&b)[n_sym<Dim>], S (&m)[Dim][Dim]) {
