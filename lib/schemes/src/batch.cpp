@@ -541,28 +541,11 @@ Solved<Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
   return r;
 }
 
-/// One particle's status, outputs (NaN unless ok) and diagnostics from its lane of solve().
-template <Kind K, int Dim, typename E>
-void conclude(const E (&value)[1 + Dim], E cond, bool singular, int count, int same, E cond_max, E* out,
-              std::size_t n_out, Diagnostics<E>& diag) {
-  Diagnostics<E> d;
-  d.n_neighbors = count;
-  d.n_same_side = same;
-  if constexpr (K != Kind::sph) {
-    d.n_unknowns = K == Kind::cspm ? Dim : 1;
-    d.n_used = count;
-  }
-  d.cond = cond;
-  d.status = classify(singular, cond, cond_max);
-  bool finite = true;
-  for (std::size_t c = 0; c < n_out; ++c) {
-    out[c] = value[c];
-    finite = finite && std::isfinite(value[c]);
-  }
-  if (!finite && d.status == SolveStatus::ok) d.status = SolveStatus::singular;
-  if (d.status != SolveStatus::ok)
-    for (std::size_t c = 0; c < n_out; ++c) out[c] = std::numeric_limits<E>::quiet_NaN();
-  diag = d;
+/// The lanes of v stored at dst (L values; aligned for a vector), or the scalar itself.
+template <typename S, typename E>
+void store_lanes(const S& v, E* dst) {
+  if constexpr (std::is_same_v<S, E>) *dst = v;
+  else v.copy_to(dst, stdx::vector_aligned);
 }
 
 /// Finishes particles from their totals, batch_lanes<E> at a time: consecutive targets are
@@ -613,22 +596,18 @@ class FinishQueue {
         m.b[e] = sum([e](const Sums<Dim, S>& a) -> const VD& { return a.b[e]; }) * (inv_h * inv_h);
       count = S([&](int l) { return E(acc_[l < n_ ? l : 0].icount); });
     }
-    const auto r = solve<K, Dim>(m, count, w_scale_, h_);
-    if constexpr (L > 1) {
-      conclude_lanes(r);
-    } else {
-      conclude<K, Dim>(r.out, r.cond, r.singular, acc_[0].icount, acc_[0].isame, cond_max_, out_[0], n_out_, *diag_[0]);
-    }
+    conclude(solve<K, Dim>(m, count, w_scale_, h_));
     n_ = 0;
   }
 
-  /// conclude() for the lanes at once: the statuses (classify(), then singular for an ok
-  /// particle with a non-finite output) and the NaN outputs as selects, stored once per vector
-  /// and copied out per particle: cspm 2D double, 1e6 particles, one thread, 8 lanes: 69 ->
-  /// 65 ms against conclude() lane by lane (alternated 8 times). The same decisions as
-  /// conclude(); tests/schemes/test_batch.cpp checks every status and value against evaluate().
-  void conclude_lanes(const Solved<Dim, S>& r) {
-    using M = typename S::mask_type;
+  /// Each queued particle's status, outputs (NaN unless ok) and diagnostics: the statuses of
+  /// classify() (singular, ill-conditioned above cond_max, ok), then singular for an ok particle
+  /// with a non-finite output, decided for all lanes at once as selects and stored once per
+  /// vector (cspm 2D double, 1e6 particles, one thread, 8 lanes: 69 -> 65 ms against deciding
+  /// lane by lane, alternated 8 times); with one lane (long double) S is the scalar.
+  /// tests/schemes/test_batch.cpp checks every status and value against evaluate().
+  void conclude(const Solved<Dim, S>& r) {
+    using M = Mask<S>;
     constexpr E nan = std::numeric_limits<E>::quiet_NaN();
     M finite(true);
     for (std::size_t c = 0; c < n_out_; ++c) finite = finite && visfinite(r.out[c]);
@@ -636,10 +615,10 @@ class FinishQueue {
     const M ill = !singular && (r.cond > S(cond_max_));
     const M ok = !singular && !ill && finite;
     alignas(64) E value[1 + Dim][L], cond[L], status[L];
-    for (std::size_t c = 0; c < n_out_; ++c) pick(ok, r.out[c], S(nan)).copy_to(value[c], stdx::vector_aligned);
-    r.cond.copy_to(cond, stdx::vector_aligned);
-    pick(ok, S(E(SolveStatus::ok)), pick(ill, S(E(SolveStatus::ill_conditioned)), S(E(SolveStatus::singular))))
-        .copy_to(status, stdx::vector_aligned);
+    for (std::size_t c = 0; c < n_out_; ++c) store_lanes(pick(ok, r.out[c], S(nan)), value[c]);
+    store_lanes(r.cond, cond);
+    store_lanes(pick(ok, S(E(SolveStatus::ok)), pick(ill, S(E(SolveStatus::ill_conditioned)), S(E(SolveStatus::singular)))),
+                status);
     for (int l = 0; l < n_; ++l) {
       for (std::size_t c = 0; c < n_out_; ++c) out_[l][c] = value[c][l];
       Diagnostics<E>& d = *diag_[l];
