@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Cross-builds the batch loops' tests for aarch64 with Debian's GCC 12 cross compiler and runs
-# them under qemu-aarch64 (user-mode emulation), at 4 and 8 double lanes. What it checks that no
+# them under qemu-aarch64 (user-mode emulation), at 4 double lanes (LANES below). What it checks that no
 # x86-64 build can: batch.cpp's non-x86 code (rounded_square's square through memory on a target
 # whose base instruction set has FMA, std::experimental::simd without AVX), the neighbour
 # library's -ffp-contract=off policy there, and the long double paths with a long double that
@@ -25,8 +25,9 @@ build=${BUILD_DIR:-build-aarch64}
 jobs=${JOBS:-$(nproc)}
 cxx=aarch64-linux-gnu-g++
 mkdir -p "$build"
+modules=(core fields kernels neighbors particles schemes)
 inc=()
-for d in core fields kernels neighbors particles schemes; do inc+=("-I$src/lib/$d/include"); done
+for d in "${modules[@]}"; do inc+=("-I$src/lib/$d/include"); done
 inc+=("-I$src/tests/common" -isystem /usr/include/eigen3)
 warn=(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wno-psabi -Werror)
 # Boost.Test, header-only (the Debian arm64 library is not installed): a wrapper that includes
@@ -43,7 +44,7 @@ for lanes in ${LANES:-4}; do
   common=(-std=c++20 -O2 -DNDEBUG -fopenmp "-DMFV_BATCH_LANES=$lanes" "${inc[@]}")
   echo "cross-aarch64: $lanes lanes: compiling the libraries"
   pids=()
-  for f in lib/{core,fields,kernels,neighbors,particles,schemes}/src/*.cpp; do
+  for f in $(printf 'lib/%s/src/*.cpp ' "${modules[@]}"); do
     # The per-file flags of lib/schemes/CMakeLists.txt (batch.cpp; MFV_NATIVE's -march=native
     # is left out: the host is not the target) and lib/neighbors/CMakeLists.txt.
     case $f in
