@@ -369,6 +369,60 @@ BOOST_AUTO_TEST_CASE(same_bits_for_any_thread_count) {
   BOOST_TEST(mfv::test::same_bits(c1, c2));
 }
 
+namespace {
+
+/// The batch cspm of `set` and of the same particles in the order perm (new particle k is
+/// set's perm[k]): the same bits at each particle, and the same diagnostics.
+template <int Dim, typename S>
+void check_numbering(const mfv::ParticleSet<Dim, S>& set, S h, const std::string& what) {
+  std::vector<std::size_t> perm(set.size());
+  for (std::size_t k = 0; k < perm.size(); ++k) perm[k] = k;
+  std::uint64_t state = 2026;
+  for (std::size_t k = perm.size() - 1; k > 0; --k) {  // Fisher-Yates with a fixed LCG: portable
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(perm[k], perm[(state >> 33) % (k + 1)]);
+  }
+  mfv::ParticleSet<Dim, S> shuffled;
+  const auto& f = set.field("f");
+  for (const auto j : perm) shuffled.add(set.positions[j], set.volumes[j], set.sides[j]);
+  auto& g = shuffled.set_field("f");
+  for (std::size_t k = 0; k < perm.size(); ++k) g[k] = f[perm[k]];
+  const auto kernel = mfv::Kernel::from_name("cubic");
+  const S radius = S(kernel.support()) * h;
+  const auto a = mfv::evaluate_batch<Dim, S>("cspm", mfv::BatchGrid<Dim, S>(set, radius), f, kernel, h, S(1e8), 1);
+  const auto b = mfv::evaluate_batch<Dim, S>("cspm", mfv::BatchGrid<Dim, S>(shuffled, radius), g, kernel, h, S(1e8), 1);
+  const std::size_t n_out = a.outputs.size();
+  std::vector<S> va, vb;
+  int differ = 0;
+  for (std::size_t k = 0; k < perm.size(); ++k) {
+    for (std::size_t c = 0; c < n_out; ++c) {
+      va.push_back(a.value(perm[k], c));
+      vb.push_back(b.value(k, c));
+    }
+    const auto& da = a.diagnostics[perm[k]];
+    const auto& db = b.diagnostics[k];
+    differ += da.n_neighbors != db.n_neighbors || da.status != db.status || da.n_used != db.n_used ||
+              !mfv::test::same_bits(std::vector<S>{da.cond}, std::vector<S>{db.cond});
+  }
+  BOOST_TEST_CONTEXT(what) {
+    BOOST_TEST(mfv::test::same_bits(va, vb));
+    BOOST_TEST(differ == 0);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_numbering_does_not_change_the_bits) {
+  // The batch finishes a block of targets straight into the outputs where the particles'
+  // numbers lie close together (the generator's numbering here) and through a buffer copied
+  // afterwards where they do not (the shuffled copy: spans of ~n > 8 * 2048): both give the
+  // same bits. The perturbed lattice has no two x coordinates equal, so the grid's order of the
+  // particles, and with it every sum's order, is the same under any numbering.
+  check_numbering<2, double>(perturbed<2, double>(200, 11), 1.3 / 200, "2D double");
+  check_numbering<2, long double>(perturbed<2, long double>(200, 12), 1.3L / 200, "2D long double");
+  check_numbering<3, double>(perturbed<3, double>(30, 13), 1.3 / 30, "3D double");
+}
+
 BOOST_AUTO_TEST_CASE(refusals) {
   const auto set = perturbed<2, double>(8, 8);
   const auto kernel = mfv::Kernel::from_name("cubic");

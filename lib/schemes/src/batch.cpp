@@ -35,6 +35,10 @@ namespace {
 
 enum class Kind { sph, shepard, cspm };
 
+/// Outputs per particle: the value, and the gradient unless shepard (batch_outputs()).
+template <Kind K, int Dim>
+constexpr std::size_t n_outputs = K == Kind::shepard ? 1 : 1 + Dim;
+
 namespace stdx = std::experimental;
 
 /// Lanes of the double loops: batch_lanes<double> doubles in explicit vectors
@@ -664,7 +668,9 @@ template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
   constexpr int L = batch_lanes<S>;
-  const std::size_t n_out = ev.outputs.size();
+  // (a constant: the copy of each particle's outputs below is then a few moves, no memmove call)
+  constexpr std::size_t n_out = n_outputs<K, Dim>;
+  if (ev.outputs.size() != n_out) throw std::logic_error("batch evaluation: the outputs are not batch_outputs()");
   const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
   const S w_scale = normalisation / std::pow(h, Dim);
   const S* x[Dim];
@@ -686,41 +692,84 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
   const double* xw = grid.x_window();
   const double window = grid.window_radius();
   const auto n_rows = static_cast<long>(rows.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
-  for (long rr = 0; rr < n_rows; ++rr) {
-    const auto& row = rows[static_cast<std::size_t>(rr)];
-    constexpr int max_rows = Dim == 1 ? 1 : Dim == 2 ? 3 : 9;
-    std::size_t lo[max_rows] = {}, hi[max_rows] = {}, end_of[max_rows] = {};
-    int n_cand = 0;
-    const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
-    for (long long dz = z0; dz <= -z0; ++dz)
-      for (long long dy = y0; dy <= -y0; ++dy) {
-        const auto [b, e] = grid.cells().row(row.y + dy, row.z + dz);
-        if (b >= e) continue;
-        lo[n_cand] = hi[n_cand] = b;
-        end_of[n_cand++] = e;
+  // Each row is finished block by block. Where the caller's numbering puts a block's targets
+  // far apart in ev (a lattice numbered x-major, as bench/pysph_compare.py numbers it, or
+  // shuffled particles), finishing straight into ev scattered the stores through the evaluation
+  // loop and cost the 2D double evaluation 22 % (x-major) and 43 % (shuffled): such a block is
+  // finished into a buffer of the thread (it stays in L2) and copied to ev in a loop of its own.
+  // Where the targets' places lie within direct_span of each other (a few sequential streams,
+  // as for a lattice numbered along x in rows of up to a few thousand), the block is finished
+  // straight into ev: through the buffer it cost 3 % more there (the copy's writes no longer
+  // overlap the arithmetic). docs/performance.md, "2026-12-21, third session". The same bits
+  // either way. block: a multiple of the lanes, so that the queue is empty after a full block.
+  constexpr std::size_t block = 2048, direct_span = 8 * block;
+  static_assert(block % static_cast<std::size_t>(L) == 0);
+  std::size_t longest = 0;
+  for (const auto& row : rows) longest = std::max(longest, row.end - row.begin);
+  const std::size_t buffered = std::min(longest, block);
+  // (allocated here: an allocation that throws inside the parallel region would terminate)
+  std::vector<S> buffer_values(static_cast<std::size_t>(n_threads) * buffered * n_out);
+  std::vector<Diagnostics<S>> buffer_diagnostics(static_cast<std::size_t>(n_threads) * buffered);
+#pragma omp parallel num_threads(n_threads)
+  {
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    S* const block_values = buffer_values.data() + thread * buffered * n_out;
+    Diagnostics<S>* const block_diagnostics = buffer_diagnostics.data() + thread * buffered;
+#pragma omp for schedule(dynamic, 1)
+    for (long rr = 0; rr < n_rows; ++rr) {
+      const auto& row = rows[static_cast<std::size_t>(rr)];
+      constexpr int max_rows = Dim == 1 ? 1 : Dim == 2 ? 3 : 9;
+      std::size_t lo[max_rows] = {}, hi[max_rows] = {}, end_of[max_rows] = {};
+      int n_cand = 0;
+      const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
+      for (long long dz = z0; dz <= -z0; ++dz)
+        for (long long dy = y0; dy <= -y0; ++dy) {
+          const auto [b, e] = grid.cells().row(row.y + dy, row.z + dz);
+          if (b >= e) continue;
+          lo[n_cand] = hi[n_cand] = b;
+          end_of[n_cand++] = e;
+        }
+      FinishQueue<K, Dim, S> queue(w_scale, h, cond_max, n_out);
+      for (std::size_t first = row.begin; first < row.end; first += block) {
+        const std::size_t last = std::min(row.end, first + block);
+        Index lowest = order[first], highest = order[first];
+        for (std::size_t p = first + 1; p < last; ++p) {
+          lowest = std::min(lowest, order[p]);
+          highest = std::max(highest, order[p]);
+        }
+        const bool direct = highest - lowest < direct_span;
+        for (std::size_t p = first; p < last; ++p) {
+          S xi[Dim];
+          double xid[Dim] = {};
+          for (int a = 0; a < Dim; ++a) {
+            xi[a] = x[a][p];
+            if constexpr (L == 1) xid[a] = xd[a][p];
+          }
+          const double left = xw[p] - window, right = xw[p] + window;
+          Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
+          for (int k = 0; k < n_cand; ++k) {
+            while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
+            if (hi[k] < lo[k]) hi[k] = lo[k];
+            while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
+            if (lo[k] < hi[k])
+              accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d,
+                                         acc);
+          }
+          const std::size_t q = p - first, i = order[p];
+          if (direct)
+            queue.push(acc, ev.values.data() + i * n_out, &ev.diagnostics[i]);
+          else
+            queue.push(acc, block_values + q * n_out, block_diagnostics + q);
+        }
+        queue.flush();
+        if (direct) continue;
+        for (std::size_t p = first; p < last; ++p) {
+          const std::size_t i = order[p], q = p - first;
+          std::copy_n(block_values + q * n_out, n_out, ev.values.data() + i * n_out);
+          ev.diagnostics[i] = block_diagnostics[q];
+        }
       }
-    FinishQueue<K, Dim, S> queue(w_scale, h, cond_max, n_out);
-    for (std::size_t p = row.begin; p < row.end; ++p) {
-      S xi[Dim];
-      double xid[Dim] = {};
-      for (int a = 0; a < Dim; ++a) {
-        xi[a] = x[a][p];
-        if constexpr (L == 1) xid[a] = xd[a][p];
-      }
-      const double left = xw[p] - window, right = xw[p] + window;
-      Sums<Dim, std::conditional_t<L == 1, S, VD>> acc;
-      for (int k = 0; k < n_cand; ++k) {
-        while (lo[k] < end_of[k] && !(xw[lo[k]] > left)) ++lo[k];
-        if (hi[k] < lo[k]) hi[k] = lo[k];
-        while (hi[k] < end_of[k] && xw[hi[k]] < right) ++hi[k];
-        if (lo[k] < hi[k])
-          accumulate<Radial, Dim, S>(x, xd, vol, f, side, lo[k], hi[k], xi, xid, f[p], side[p], inv_h, r2_max, r2_max_d, acc);
-      }
-      const std::size_t i = order[p];
-      queue.push(acc, ev.values.data() + i * n_out, &ev.diagnostics[i]);
     }
-    queue.flush();
   }
 }
 
@@ -776,7 +825,7 @@ void run_packed(const PackedNeighbors<Dim, S>& pk, S normalisation, S h, S cond_
 template <int Dim>
 std::vector<MultiIndex<Dim>> batch_outputs(Kind k) {
   auto b = taylor_basis<Dim>(1);
-  if (k == Kind::shepard) b.resize(1);
+  if (k == Kind::shepard) b.resize(n_outputs<Kind::shepard, Dim>);
   return b;
 }
 
