@@ -138,8 +138,18 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   // corner, with a margin that no rounding reaches, then the exact test in the scalar type on
   // the candidates it keeps (in 3D about a fifth). The lists are those of the exact test alone.
   const Prefilter<Dim, Scalar> pre(points, order, radius, grid.lower(), grid.upper());
-  // Fixed blocks of particles, each filled by one thread into its own buffer: the lists do not
-  // depend on the thread count.
+  // The exact test in double reads the candidates' positions in cell order, from a copy: read
+  // at the particles' own numbers they were scattered wherever the numbering is unlike the cell
+  // order (docs/performance.md, "2026-12-21, third session": a shuffled set's search 4x slower).
+  // The same values, so the same lists.
+  std::vector<Vec<Dim, Scalar>> sorted;
+  if (!pre.active) {
+    sorted.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
+  }
+  // Fixed blocks of targets in cell order, each filled by one thread into its own buffer: the
+  // lists do not depend on the thread count. (In cell order, not by number, for the same reason.)
   constexpr std::size_t block = 2048;
   const std::size_t n_blocks = (n + block - 1) / block;
   std::vector<std::vector<Index>> lists(n_blocks);
@@ -151,11 +161,11 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       auto& buffer = lists[b];
-      for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+      for (std::size_t p = b * block; p < std::min(n, (b + 1) * block); ++p) {
+        const Index i = order[p];
         std::size_t count = 0;
         if (!wanted || (*wanted)[i]) {
           const auto& xi = points[i];
-          const auto exact = [&](Index j) { return squared_distance(points[j], xi) < r2; };
           // Every candidate k (position in cell order) for which keep(k, j) holds, without a
           // branch on the test (about a third of the candidates pass, which a branch predicts
           // badly): each is written, the count advances only for those kept.
@@ -178,11 +188,11 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
             for (std::size_t c = 0; c < count; ++c) {
               const Index j = candidates[c];
               candidates[kept] = j;
-              kept += static_cast<std::size_t>(exact(j));
+              kept += static_cast<std::size_t>(squared_distance(points[j], xi) < r2);
             }
             count = kept;
           } else {
-            collect([&](std::size_t, Index j) { return exact(j); });
+            collect([&](std::size_t k, Index) { return squared_distance(sorted[k], xi) < r2; });
           }
           sort_small(candidates.data(), candidates.data() + count);
           buffer.insert(buffer.end(), candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
@@ -193,12 +203,19 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.indices.resize(out.offsets[n]);
-  // Each block to its place, in parallel (serial, it was about 1 % of the one-thread search).
+  // Each target's list to its place, block by block in parallel (serial, the copy was about 1 %
+  // of the one-thread search).
   const auto n_copy = static_cast<long>(n_blocks);
 #pragma omp parallel for schedule(static)
-  for (long b = 0; b < n_copy; ++b) {
-    const auto& l = lists[static_cast<std::size_t>(b)];
-    std::copy(l.begin(), l.end(), out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[static_cast<std::size_t>(b) * block]));
+  for (long bb = 0; bb < n_copy; ++bb) {
+    const auto b = static_cast<std::size_t>(bb);
+    const Index* from = lists[b].data();
+    for (std::size_t p = b * block; p < std::min(n, (b + 1) * block); ++p) {
+      const Index i = order[p];
+      const std::size_t count = out.offsets[i + 1] - out.offsets[i];
+      std::copy_n(from, count, out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[i]));
+      from += count;
+    }
   }
   return out;
 }
