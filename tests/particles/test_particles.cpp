@@ -159,6 +159,35 @@ BOOST_AUTO_TEST_CASE(perturbation_is_seeded_and_bounded) {
   BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(shuffle_is_a_seeded_permutation) {
+  auto base = mfv::lattice<2, LD>({7, 6}, 1, mfv::Vec<2, LD>::Zero());
+  for (std::size_t j = 0; j < base.size(); ++j) {
+    base.volumes[j] = LD(j + 1);
+    base.sides[j] = static_cast<int>(j % 3);
+  }
+  auto& f = base.set_field("f");
+  for (std::size_t j = 0; j < base.size(); ++j) f[j] = LD(1) / LD(j + 2);
+  auto a = base, b = base, c = base;
+  const auto pa = mfv::shuffle(a, 5), pb = mfv::shuffle(b, 5), pc = mfv::shuffle(c, 6);
+  BOOST_TEST(pa == pb);
+  BOOST_TEST(pa != pc);
+  std::vector<bool> seen(base.size(), false);
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < base.size(); ++k) {
+    const std::size_t j = pa[k];
+    BOOST_TEST_REQUIRE(j < base.size());
+    BOOST_TEST(!seen[j]);
+    seen[j] = true;
+    moved += j != k;
+    BOOST_TEST((a.positions[k] == base.positions[j]));  // every column moves with the particle
+    BOOST_TEST(a.volumes[k] == base.volumes[j]);
+    BOOST_TEST(a.sides[k] == base.sides[j]);
+    BOOST_TEST(a.field("f")[k] == base.field("f")[j]);
+  }
+  BOOST_TEST(moved > base.size() / 2);
+  BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(seed_layouts) {
   const auto fig4 = mfv::seed::fig4<LD>();
   BOOST_TEST(fig4.size() == 20u);

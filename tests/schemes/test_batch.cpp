@@ -371,22 +371,14 @@ BOOST_AUTO_TEST_CASE(same_bits_for_any_thread_count) {
 
 namespace {
 
-/// The batch cspm of `set` and of the same particles in the order perm (new particle k is
-/// set's perm[k]): the same bits at each particle, and the same diagnostics.
+/// The batch cspm of `set` and of a shuffled copy (mfv::shuffle: new particle k is set's
+/// perm[k]): the same bits at each particle, and the same diagnostics.
 template <int Dim, typename S>
 void check_numbering(const mfv::ParticleSet<Dim, S>& set, S h, const std::string& what) {
-  std::vector<std::size_t> perm(set.size());
-  for (std::size_t k = 0; k < perm.size(); ++k) perm[k] = k;
-  std::uint64_t state = 2026;
-  for (std::size_t k = perm.size() - 1; k > 0; --k) {  // Fisher-Yates with a fixed LCG: portable
-    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    std::swap(perm[k], perm[(state >> 33) % (k + 1)]);
-  }
-  mfv::ParticleSet<Dim, S> shuffled;
+  auto shuffled = set;
+  const auto perm = mfv::shuffle(shuffled, 2026);
   const auto& f = set.field("f");
-  for (const auto j : perm) shuffled.add(set.positions[j], set.volumes[j], set.sides[j]);
-  auto& g = shuffled.set_field("f");
-  for (std::size_t k = 0; k < perm.size(); ++k) g[k] = f[perm[k]];
+  const auto& g = shuffled.field("f");
   const auto kernel = mfv::Kernel::from_name("cubic");
   const S radius = S(kernel.support()) * h;
   const auto a = mfv::evaluate_batch<Dim, S>("cspm", mfv::BatchGrid<Dim, S>(set, radius), f, kernel, h, S(1e8), 1);

@@ -121,9 +121,10 @@ std::uint64_t hash_of(const Evaluation<Dim, S>& ev) {
 }
 
 /// A perturbed lattice of about n particles in the unit box (0.1 dx, seed 1) with a smooth
-/// field f and zero prior-gradient columns.
+/// field f and zero prior-gradient columns; numbered as the lattice (x fastest) or, with
+/// numbering "shuffled", renumbered at random (mfv::shuffle, seed 2).
 template <int Dim, typename S>
-ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx) {
+ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx, const std::string& numbering) {
   const int per_axis = std::max(2, static_cast<int>(std::lround(std::pow(static_cast<double>(n), 1.0 / Dim))));
   std::array<int, Dim> counts{};
   counts.fill(per_axis);
@@ -138,6 +139,7 @@ ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx) {
     f[j] = v;
   }
   for (const auto& column : prior_gradient_columns<Dim>("f")) particles.set_field(column);  // zeros: cost only
+  if (numbering == "shuffled") shuffle(particles, 2);
   return particles;
 }
 
@@ -220,7 +222,7 @@ void print_rate(const Rate& r) {
 template <int Dim, typename S>
 std::vector<Rate> rates_for(const std::string& name, const BenchOptions& o, int threads) {
   S dx;
-  const auto particles = bench_particles<Dim, S>(o.n, dx);
+  const auto particles = bench_particles<Dim, S>(o.n, dx, o.numbering);
   const Kernel kernel = Kernel::from_name(o.kernel);
   const S h = S(o.h_over_dx) * dx;
   std::vector<Rate> out;
@@ -314,7 +316,7 @@ void scaling_dim(const BenchOptions& o) {
   std::vector<double> log_n, log_t;
   for (const double target : {1e4, 3e4, 1e5, 3e5, 1e6}) {
     double dx;
-    const auto particles = bench_particles<Dim, double>(static_cast<std::size_t>(target), dx);
+    const auto particles = bench_particles<Dim, double>(static_cast<std::size_t>(target), dx, o.numbering);
     const double h = o.h_over_dx * dx;
     const std::size_t n = particles.size();
     // Enough calls per measurement that each lasts at least ~0.2 s (timer and noise).
@@ -532,7 +534,7 @@ void print_packed(const Rate& r, const Packed& p) {
 template <int Dim, typename S>
 void bound_for(const BenchOptions& o) {
   S dx;
-  const auto particles = bench_particles<Dim, S>(o.n, dx);
+  const auto particles = bench_particles<Dim, S>(o.n, dx, o.numbering);
   const Kernel kernel = Kernel::from_name(o.kernel);
   const S h = S(o.h_over_dx) * dx;
   Evaluation<Dim, S> ev;
@@ -634,6 +636,10 @@ void register_bench(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--suite-repeats", o.suite_repeats, "suite: runs of the default suite")->capture_default_str();
   cmd->add_option("--kernel", o.kernel, "kernel")->capture_default_str();
   cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str();
+  cmd->add_option("--numbering", o.numbering,
+                  "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the particles' order costs")
+      ->check(CLI::IsMember({"lattice", "shuffled"}))
+      ->capture_default_str();
   cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
   cmd->add_option("--h", o.h, "with --particles: the smoothing length");
   cmd->add_flag("--bound", o.bound, "with --particles: also the packed (neighbours-only) cspm, as in --sections bound");
@@ -653,7 +659,8 @@ int run_bench(const BenchOptions& o) {
   const auto want = [&](const char* s) { return std::find(sections.begin(), sections.end(), s) != sections.end(); };
   std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);
-  std::printf("particles: lattices in the unit box perturbed by 0.1 dx, SplitMix64 seed 1\n");
+  std::printf("particles: lattices in the unit box perturbed by 0.1 dx, SplitMix64 seed 1%s\n",
+              o.numbering == "shuffled" ? "; numbered at random (shuffle, seed 2)" : "; numbered x fastest");
   if (want("rates")) section_rates(o);
   if (want("threads")) section_threads(o);
   if (want("scaling")) section_scaling(o);

@@ -79,6 +79,7 @@ int run_random(const RunOptions& o);
 struct BenchOptions {
   std::string sections = "rates,threads,scaling,arithmetic,bound,suite";
   std::string schemes = "cspm,rdsph2", dims = "2,3", precision = "double,long-double", kernel = "cubic";
+  std::string numbering = "lattice";  ///< or "shuffled" (mfv::shuffle, seed 2)
   std::size_t n = 100000;
   int repeats = 5, max_threads = 2, suite_repeats = 3;
   double h_over_dx = 1.3;

@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <utility>
+#include <vector>
 
 namespace mfv {
 
@@ -103,6 +106,26 @@ void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_
   particles.provenance.push_back("perturbed: uniform in [-a, a] per coordinate, a = " +
                                  format_roundtrip(amplitude) + ", SplitMix64 seed = " +
                                  std::to_string(seed));
+}
+
+template <int Dim, typename Scalar>
+std::vector<std::size_t> shuffle(ParticleSet<Dim, Scalar>& particles, std::uint64_t seed) {
+  const std::size_t n = particles.size();
+  std::vector<std::size_t> perm(n);
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  SplitMix64 rng(seed);
+  for (std::size_t k = n; k-- > 1;) std::swap(perm[k], perm[static_cast<std::size_t>(rng.next() % (k + 1))]);
+  const auto permute = [&](auto& column) {
+    auto old = column;
+    for (std::size_t k = 0; k < n; ++k) column[k] = old[perm[k]];
+  };
+  permute(particles.positions);
+  permute(particles.volumes);
+  permute(particles.sides);
+  for (auto& column : particles.fields) permute(column);
+  particles.provenance.push_back("shuffled: renumbered by a Fisher-Yates permutation, SplitMix64 seed = " +
+                                 std::to_string(seed));
+  return perm;
 }
 
 namespace seed {
@@ -226,5 +249,11 @@ template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t)
 template void perturb<1, long double>(ParticleSet<1, long double>&, long double, std::uint64_t);
 template void perturb<2, long double>(ParticleSet<2, long double>&, long double, std::uint64_t);
 template void perturb<3, long double>(ParticleSet<3, long double>&, long double, std::uint64_t);
+template std::vector<std::size_t> shuffle<1, double>(ParticleSet<1, double>&, std::uint64_t);
+template std::vector<std::size_t> shuffle<2, double>(ParticleSet<2, double>&, std::uint64_t);
+template std::vector<std::size_t> shuffle<3, double>(ParticleSet<3, double>&, std::uint64_t);
+template std::vector<std::size_t> shuffle<1, long double>(ParticleSet<1, long double>&, std::uint64_t);
+template std::vector<std::size_t> shuffle<2, long double>(ParticleSet<2, long double>&, std::uint64_t);
+template std::vector<std::size_t> shuffle<3, long double>(ParticleSet<3, long double>&, std::uint64_t);
 
 }  // namespace mfv

@@ -41,6 +41,14 @@ ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scal
 template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);
 
+/// Renumbers the particles at random: particle k becomes the old particle perm[k], perm a
+/// Fisher-Yates permutation (k from the last down to 1, swapped with j = next() mod (k + 1)) of
+/// SplitMix64(seed). Positions, volumes, sides and every field column move together. Records the
+/// seed in the provenance and returns perm. For measuring what a numbering unlike the particles'
+/// positions costs, and for checking that results do not depend on it.
+template <int Dim, typename Scalar>
+std::vector<std::size_t> shuffle(ParticleSet<Dim, Scalar>& particles, std::uint64_t seed);
+
 /// The layouts of Yan & Xu (2015). Particle numbers in the paper are 1-based positions in the
 /// row: particle p sits at x = p (before any move) and is row p - 1 here (Figs. 2, 4, 6), and
 /// row p - 7 of Fig. 5. Spacing 1, V = 1.
