@@ -141,9 +141,11 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   // The exact test in double reads the candidates' positions in cell order, from a copy: read
   // at the particles' own numbers they were scattered wherever the numbering is unlike the cell
   // order (docs/performance.md, "2026-12-21, third session": a shuffled set's search 4x slower).
-  // The same values, so the same lists.
+  // The same values, so the same lists. Not for a subset of targets (find_neighbors_of): there
+  // the copy of every position cost more than the scattered reads it saves (100 targets of 1e6
+  // particles: 12.4 -> 15.2 ms with it).
   std::vector<Vec<Dim, Scalar>> sorted;
-  if (!pre.active) {
+  if (!pre.active && !wanted) {
     sorted.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k) sorted[k] = points[order[k]];
@@ -191,8 +193,10 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
               kept += static_cast<std::size_t>(squared_distance(points[j], xi) < r2);
             }
             count = kept;
-          } else {
+          } else if (!sorted.empty()) {
             collect([&](std::size_t k, Index) { return squared_distance(sorted[k], xi) < r2; });
+          } else {
+            collect([&](std::size_t, Index j) { return squared_distance(points[j], xi) < r2; });
           }
           sort_small(candidates.data(), candidates.data() + count);
           buffer.insert(buffer.end(), candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(count));
@@ -209,6 +213,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
 #pragma omp parallel for schedule(static)
   for (long bb = 0; bb < n_copy; ++bb) {
     const auto b = static_cast<std::size_t>(bb);
+    if (lists[b].empty()) continue;  // (a subset of targets: most blocks have none)
     const Index* from = lists[b].data();
     for (std::size_t p = b * block; p < std::min(n, (b + 1) * block); ++p) {
       const Index i = order[p];
