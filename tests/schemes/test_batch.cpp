@@ -384,7 +384,7 @@ void check_numbering(const mfv::ParticleSet<Dim, S>& set, S h, const std::string
   const auto a = mfv::evaluate_batch<Dim, S>("cspm", mfv::BatchGrid<Dim, S>(set, radius), f, kernel, h, S(1e8), 1);
   const auto b = mfv::evaluate_batch<Dim, S>("cspm", mfv::BatchGrid<Dim, S>(shuffled, radius), g, kernel, h, S(1e8), 1);
   const std::size_t n_out = a.outputs.size();
-  std::vector<S> va, vb;
+  std::vector<S> va, vb, ca, cb;
   int differ = 0;
   for (std::size_t k = 0; k < perm.size(); ++k) {
     for (std::size_t c = 0; c < n_out; ++c) {
@@ -393,11 +393,14 @@ void check_numbering(const mfv::ParticleSet<Dim, S>& set, S h, const std::string
     }
     const auto& da = a.diagnostics[perm[k]];
     const auto& db = b.diagnostics[k];
-    differ += da.n_neighbors != db.n_neighbors || da.status != db.status || da.n_used != db.n_used ||
-              !mfv::test::same_bits(std::vector<S>{da.cond}, std::vector<S>{db.cond});
+    ca.push_back(da.cond);
+    cb.push_back(db.cond);
+    differ += da.n_neighbors != db.n_neighbors || da.n_same_side != db.n_same_side || da.status != db.status ||
+              da.n_unknowns != db.n_unknowns || da.n_used != db.n_used || da.fallback != db.fallback;
   }
   BOOST_TEST_CONTEXT(what) {
     BOOST_TEST(mfv::test::same_bits(va, vb));
+    BOOST_TEST(mfv::test::same_bits(ca, cb));
     BOOST_TEST(differ == 0);
   }
 }

@@ -668,7 +668,8 @@ template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
   constexpr int L = batch_lanes<S>;
-  // (a constant: the copy of each particle's outputs below is then a few moves, no memmove call)
+  // (a constant: the copy of each particle's outputs from the buffer below is then a few moves;
+  // with the count at run time the shuffled 2D double evaluation took 1.5-2 % longer)
   constexpr std::size_t n_out = n_outputs<K, Dim>;
   if (ev.outputs.size() != n_out) throw std::logic_error("batch evaluation: the outputs are not batch_outputs()");
   const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
