@@ -793,7 +793,19 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         }
         queue.flush();
         if (direct) continue;
+        // The places 32 targets ahead prefetched for writing: the x-major lattice's copy touches
+        // a new cache line of ev for every second or third target, and without the prefetch
+        // those misses were taken one after the other (2D double x-major 57.2-57.3 -> 54.7-55.4
+        // ms; 16 and 64 ahead measured the same, shuffled within the noise; docs/performance.md,
+        // "2026-12-21, fourth session"). A prefetch inside the evaluation loop instead was slower
+        // (shuffled 68 -> 104 ms: it competes with the candidates' loads).
+        constexpr std::size_t ahead = 32;
         for (std::size_t p = first; p < last; ++p) {
+          if (p + ahead < last) {
+            const std::size_t next = order[p + ahead];
+            __builtin_prefetch(ev.values.data() + next * n_out, 1, 3);
+            __builtin_prefetch(&ev.diagnostics[next], 1, 3);
+          }
           const std::size_t i = order[p], q = p - first;
           std::copy_n(block_values + q * n_out, n_out, ev.values.data() + i * n_out);
           ev.diagnostics[i] = block_diagnostics[q];
