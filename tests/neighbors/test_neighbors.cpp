@@ -260,20 +260,31 @@ BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
   check(set3.positions, 0.26L, "3D perturbed, long double");
 }
 
-BOOST_AUTO_TEST_CASE(non_finite_coordinates_are_named) {
-  auto set = mfv::lattice<2, double>({100, 100}, 0.01, mfv::Vec<2, double>::Zero());
-  set.positions[9000][1] = std::numeric_limits<double>::infinity();
-  set.positions[3][0] = std::nan("");
+template <typename S>
+void check_non_finite_is_named(std::size_t i, int axis, S value) {
+  auto set = mfv::lattice<2, S>({100, 100}, S(0.01), mfv::Vec<2, S>::Zero());
+  set.positions[i][axis] = value;
+  if (i != 9000) set.positions[9000][1] = std::numeric_limits<S>::infinity();  // a later one too
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     try {
-      mfv::find_neighbors<2, double>(set.positions, 0.02);
-      BOOST_TEST(false, "no error for a NaN coordinate");
+      mfv::find_neighbors<2, S>(set.positions, S(0.02));
+      BOOST_TEST(false, "no error for a non-finite coordinate " << double(value) << " at " << i);
     } catch (const mfv::InputError& e) {
-      BOOST_TEST(std::string(e.what()) == "neighbour search: particle 3 has a non-finite coordinate");
+      BOOST_TEST(std::string(e.what()) == "neighbour search: particle " + std::to_string(i) + " has a non-finite coordinate");
     }
   }
   omp_set_num_threads(omp_get_num_procs());
+}
+
+BOOST_AUTO_TEST_CASE(non_finite_coordinates_are_named) {
+  // NaN, +inf and -inf alone (the grid's finiteness test sums p * 0), in both scalars.
+  check_non_finite_is_named<double>(3, 0, std::nan(""));
+  check_non_finite_is_named<double>(9000, 1, std::numeric_limits<double>::infinity());
+  check_non_finite_is_named<double>(42, 0, -std::numeric_limits<double>::infinity());
+  check_non_finite_is_named<LD>(3, 1, std::numeric_limits<LD>::quiet_NaN());
+  check_non_finite_is_named<LD>(9000, 1, std::numeric_limits<LD>::infinity());
+  check_non_finite_is_named<LD>(7, 0, -std::numeric_limits<LD>::infinity());
 }
 
 BOOST_AUTO_TEST_CASE(large_random_sets, *boost::unit_test::label("full")) {

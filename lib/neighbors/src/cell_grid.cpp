@@ -42,15 +42,19 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   bool finite = true;
 #pragma omp parallel
   {
-    Vec<Dim, Scalar> tlo = points[0], thi = points[0];
-    bool tfinite = true;
+    // Finiteness without a branch per coordinate: p * 0 is a zero for a finite p and NaN for
+    // an infinite or NaN one, and a NaN stays in the sum (a test per coordinate was 0.5-0.8 ms
+    // of the 11 ms 2D grid build at 1e6 particles; docs/performance.md, "2026-12-21, fourth
+    // session").
+    Vec<Dim, Scalar> tlo = points[0], thi = points[0], zeros = Vec<Dim, Scalar>::Zero();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       const auto& p = points[i];
-      tfinite = tfinite && p.allFinite();
+      zeros += p * Scalar(0);
       tlo = tlo.cwiseMin(p);
       thi = thi.cwiseMax(p);
     }
+    const bool tfinite = (zeros.array() == Scalar(0)).all();
 #pragma omp critical(mfv_cell_grid_box)
     {
       finite = finite && tfinite;
