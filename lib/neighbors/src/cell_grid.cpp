@@ -115,13 +115,15 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     cells_.resize(n);
     linear_.clear();
   }
-  // The binning, with quotient(i, a) particle i's cell along axis a.
-  const auto bin = [&](auto quotient) {
+  // The binning, with quotients(i, c) writing particle i's cell along every axis into c.
+  const auto bin = [&](auto quotients) {
     if (dense_) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
+        long long c[Dim];
+        quotients(i, c);
         long long l = 0;
-        for (int a = Dim - 1; a >= 0; --a) l = l * extent_[static_cast<std::size_t>(a)] + quotient(i, a);
+        for (int a = Dim - 1; a >= 0; --a) l = l * extent_[static_cast<std::size_t>(a)] + c[a];
         linear_[i] = static_cast<std::size_t>(l);
       }
     } else {
@@ -129,7 +131,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
       for (std::size_t i = 0; i < n; ++i) {
         Cell& c = cells_[i];  // in place: a local copy made GCC store it twice
         c = Cell{0, 0, 0};
-        for (int a = 0; a < Dim; ++a) c[static_cast<std::size_t>(a)] = quotient(i, a);
+        quotients(i, c.data());
       }
     }
   };
@@ -137,17 +139,22 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   // truncation is the floor; the clamp takes q = e (the upper corner) into the last cell.
   if (wide) {
     const auto edge_l = static_cast<long double>(edge);
-    bin([&](std::size_t i, int a) {
-      const long double q = (static_cast<long double>(points[i][a]) - static_cast<long double>(lo[a])) / edge_l;
-      return std::min(static_cast<long long>(std::min(q, 0x1p62L)), extent_[static_cast<std::size_t>(a)] - 1);
+    bin([&](std::size_t i, long long* c) {
+      for (int a = 0; a < Dim; ++a) {
+        const long double q = (static_cast<long double>(points[i][a]) - static_cast<long double>(lo[a])) / edge_l;
+        c[a] = std::min(static_cast<long long>(std::min(q, 0x1p62L)), extent_[static_cast<std::size_t>(a)] - 1);
+      }
     });
   } else {
     // In double whatever the scalar: monotone in the coordinate (so a consistent binning), its
-    // rounding inside the margin (above), and no x87 control-word switches.
-    const auto edge_d = static_cast<double>(edge);
-    bin([&](std::size_t i, int a) {
-      const double q = static_cast<double>(points[i][a] - lo[a]) / edge_d;
-      return std::min(static_cast<long long>(q), extent_[static_cast<std::size_t>(a)] - 1);
+    // rounding inside the margin (above), and no x87 control-word switches. The axes divided as
+    // one vector (Eigen's packet division in 2D: one divpd for two divsd, the same quotients;
+    // 2D grid build at 1e6 10.2-10.4 -> 9.6-9.75 ms, docs/performance.md, "2026-12-21, fourth
+    // session").
+    const Vec<Dim, double> edges = Vec<Dim, double>::Constant(static_cast<double>(edge));
+    bin([&](std::size_t i, long long* c) {
+      const Vec<Dim, double> q = (points[i] - lo).template cast<double>().cwiseQuotient(edges);
+      for (int a = 0; a < Dim; ++a) c[a] = std::min(static_cast<long long>(q[a]), extent_[static_cast<std::size_t>(a)] - 1);
     });
   }
   if (dense_) {
