@@ -260,11 +260,13 @@ BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
   check(set3.positions, 0.26L, "3D perturbed, long double");
 }
 
+/// A non-finite `value` at particle i's coordinate `axis` (and, with `later`, an infinity at
+/// particle 9999 too): the error names particle i, for one and two threads.
 template <typename S>
-void check_non_finite_is_named(std::size_t i, int axis, S value) {
+void check_non_finite_is_named(std::size_t i, int axis, S value, bool later = false) {
   auto set = mfv::lattice<2, S>({100, 100}, S(0.01), mfv::Vec<2, S>::Zero());
   set.positions[i][axis] = value;
-  if (i != 9000) set.positions[9000][1] = std::numeric_limits<S>::infinity();  // a later one too
+  if (later) set.positions[9999][1] = std::numeric_limits<S>::infinity();
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     try {
@@ -278,7 +280,9 @@ void check_non_finite_is_named(std::size_t i, int axis, S value) {
 }
 
 BOOST_AUTO_TEST_CASE(non_finite_coordinates_are_named) {
-  // NaN, +inf and -inf alone (the grid's finiteness test sums p * 0), in both scalars.
+  // NaN, +inf and -inf each alone (the grid's finiteness test sums p * 0), in both scalars;
+  // and the first of two named.
+  check_non_finite_is_named<double>(3, 0, std::nan(""), true);
   check_non_finite_is_named<double>(3, 0, std::nan(""));
   check_non_finite_is_named<double>(9000, 1, std::numeric_limits<double>::infinity());
   check_non_finite_is_named<double>(42, 0, -std::numeric_limits<double>::infinity());

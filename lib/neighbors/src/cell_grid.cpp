@@ -149,7 +149,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     // In double whatever the scalar: monotone in the coordinate (so a consistent binning), its
     // rounding inside the margin (above), and no x87 control-word switches. The axes divided as
     // one vector (Eigen's packet division in 2D: one divpd for two divsd, the same quotients;
-    // 2D grid build at 1e6 10.2-10.4 -> 9.6-9.75 ms, docs/performance.md, "2026-12-21, fourth
+    // 2D grid build at 1e6 10.4-10.6 -> 9.75-9.86 ms, docs/performance.md, "2026-12-21, fourth
     // session").
     const Vec<Dim, double> edges = Vec<Dim, double>::Constant(static_cast<double>(edge));
     bin([&](std::size_t i, long long* c) {
