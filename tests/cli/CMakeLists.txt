@@ -249,6 +249,10 @@ mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sect
 mfv_cli_case(bench_bound EXIT 0 ARGS bench --sections bound --n 400 --repeats 1 --dims 2,3 --precision double,long-double
              STDOUT "== bound: .*\n2 +double +[0-9.e+]+ +[0-9.]+ +[0-9.e+]+ .*\n3 +double .*\n2 +long double .*\n3 +long double ")
 mfv_cli_case(bench_bad_precision EXIT 2 ARGS bench --n 400 --repeats 1 --precision quad STDERR "--precision: 'quad' is not double or long-double")
+mfv_cli_case(bench_shuffled EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm --dims 2 --precision double --numbering shuffled
+             STDOUT "numbered at random \\(shuffle, seed 2\\).*batch +cspm +2 +double +1 +400 ")
+mfv_cli_case(bench_bad_numbering EXIT 2 ARGS bench --numbering sorted STDERR "--numbering: sorted not in \\{lattice,shuffled\\}")
+mfv_cli_case(bench_particles_numbering EXIT 2 ARGS bench --particles none.csv --h 1 --numbering shuffled STDERR "--numbering excludes --particles")
 
 # --- determinism: same bits for 1 and 2 threads and on a second run (tests/cli/determinism.cmake)
 function(mfv_determinism_case name drop setup)

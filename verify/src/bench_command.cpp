@@ -636,11 +636,14 @@ void register_bench(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--suite-repeats", o.suite_repeats, "suite: runs of the default suite")->capture_default_str();
   cmd->add_option("--kernel", o.kernel, "kernel")->capture_default_str();
   cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str();
-  cmd->add_option("--numbering", o.numbering,
-                  "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the particles' order costs")
-      ->check(CLI::IsMember({"lattice", "shuffled"}))
-      ->capture_default_str();
-  cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
+  auto* numbering = cmd->add_option("--numbering", o.numbering,
+                                    "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the "
+                                    "particles' order costs")
+                       ->check(CLI::IsMember({"lattice", "shuffled"}))
+                       ->capture_default_str();
+  // (a file's particles are timed in the file's own numbering: --numbering would be ignored)
+  cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)")
+      ->excludes(numbering);
   cmd->add_option("--h", o.h, "with --particles: the smoothing length");
   cmd->add_flag("--bound", o.bound, "with --particles: also the packed (neighbours-only) cspm, as in --sections bound");
   cmd->add_option("--values", o.values, "with --particles: write the double gradient (d_x,d_y,status) here");
