@@ -253,6 +253,17 @@ mfv_cli_case(bench_shuffled EXIT 0 ARGS bench --sections rates --n 400 --repeats
              STDOUT "numbered at random \\(shuffle, seed 2\\).*batch +cspm +2 +double +1 +400 ")
 mfv_cli_case(bench_bad_numbering EXIT 2 ARGS bench --numbering sorted STDERR "--numbering: sorted not in \\{lattice,shuffled\\}")
 mfv_cli_case(bench_particles_numbering EXIT 2 ARGS bench --particles none.csv --h 1 --numbering shuffled STDERR "--numbering excludes --particles")
+mfv_cli_case(bench_particles_sections EXIT 2 ARGS bench --particles none.csv --h 1 --sections rates STDERR "--sections excludes --particles")
+mfv_cli_case(bench_particles_n EXIT 2 ARGS bench --particles none.csv --h 1 --n 400 STDERR "--n excludes --particles")
+mfv_cli_case(bench_h_without_particles EXIT 2 ARGS bench --sections rates --h 0.01 STDERR "--h requires --particles")
+mfv_cli_case(bench_particles_missing EXIT 2 ARGS bench --particles none.csv --h 1 STDOUT "^$" STDERR "none.csv: cannot read")
+mfv_cli_case(generate_bench_lattice EXIT 0 ARGS generate lattice --dim 2 --count 20 --dx 0.05 --perturb 0.005 --field "x*y" --out bench20.csv
+             CREATES ${work}/bench20.csv)
+set_tests_properties(cli_generate_bench_lattice PROPERTIES FIXTURES_SETUP bench20)
+mfv_cli_case(bench_particles_file EXIT 0 DEPENDS bench20
+             ARGS bench --particles bench20.csv --h 0.065 --repeats 1 --precision double,long-double --bound --values bench20_values.csv
+             STDOUT "result: cspm double with-search .*result: packed double .*result: cspm long-double with-search "
+             CREATES ${work}/bench20_values.csv)
 
 # --- determinism: same bits for 1 and 2 threads and on a second run (tests/cli/determinism.cmake)
 function(mfv_determinism_case name drop setup)

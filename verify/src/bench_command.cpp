@@ -602,13 +602,22 @@ int run_particles(const BenchOptions& o) {
   const auto h = parse_number<long double>(o.h);
   if (!h || !(*h > 0)) throw InputError("--h: '" + o.h + "' is not a positive number");
   const Kernel kernel = Kernel::from_name(o.kernel);
+  // The file is read (and every precision checked) before a line is printed: a bad file or
+  // option leaves no half-printed table.
+  std::optional<ParticleSet<2, double>> in_double;
+  std::optional<ParticleSet<2, long double>> in_long_double;
+  const auto precisions = split_commas(o.precision);
+  for (const auto& p : precisions) {
+    if (p == "double") { if (!in_double) in_double = read_particle_csv<2, double>(o.particles); }
+    else if (p == "long-double") { if (!in_long_double) in_long_double = read_particle_csv<2, long double>(o.particles); }
+    else throw InputError("--precision: '" + p + "' is not double or long-double");
+  }
   std::printf("machine: %u hardware threads, %s; one thread; medians of %d; kernel %s, h = %s\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.repeats, o.kernel.c_str(), o.h.c_str());
   print_rate_header();
-  for (const auto& p : split_commas(o.precision)) {
-    if (p == "double") file_rates<double>(read_particle_csv<2, double>(o.particles), o, kernel, static_cast<double>(*h));
-    else if (p == "long-double") file_rates<long double>(read_particle_csv<2, long double>(o.particles), o, kernel, *h);
-    else throw InputError("--precision: '" + p + "' is not double or long-double");
+  for (const auto& p : precisions) {
+    if (p == "double") file_rates<double>(*in_double, o, kernel, static_cast<double>(*h));
+    else file_rates<long double>(*in_long_double, o, kernel, *h);
   }
   return exit_code::ok;
 }
@@ -626,27 +635,33 @@ void register_bench(CLI::App& app, BenchOptions& o) {
       "(sph, shepard, cspm; spatially sorted, vectorised in double). Search: find_neighbors (generic) or the\n"
       "BatchGrid build (batch). Figures, not a test: the machine is noisy, compare ratios from one run.\n"
       "docs/performance.md has the figures and the commands that produced them.");
-  cmd->add_option("--sections", o.sections, "comma-separated: " + fmt::format("{}", fmt::join(section_names, ", ")))->capture_default_str();
-  cmd->add_option("--schemes", o.schemes, "rates: comma-separated scheme names")->capture_default_str();
-  cmd->add_option("--dims", o.dims, "rates: comma-separated dimensions")->capture_default_str();
+  // The lattice's options: a --particles run times the file's particles only and would ignore them.
+  std::vector<CLI::Option*> lattice_only;
+  lattice_only.push_back(
+      cmd->add_option("--sections", o.sections, "comma-separated: " + fmt::format("{}", fmt::join(section_names, ", ")))->capture_default_str());
+  lattice_only.push_back(cmd->add_option("--schemes", o.schemes, "rates: comma-separated scheme names")->capture_default_str());
+  lattice_only.push_back(cmd->add_option("--dims", o.dims, "rates: comma-separated dimensions")->capture_default_str());
   cmd->add_option("--precision", o.precision, "comma-separated: double, long-double")->capture_default_str();
-  cmd->add_option("--n", o.n, "rates, threads: particles per configuration (rounded to a lattice)")->capture_default_str();
+  lattice_only.push_back(
+      cmd->add_option("--n", o.n, "rates, threads: particles per configuration (rounded to a lattice)")->capture_default_str());
   cmd->add_option("--repeats", o.repeats, "timed repeats (median)")->capture_default_str();
-  cmd->add_option("--max-threads", o.max_threads, "threads: the thread count compared with one")->capture_default_str();
-  cmd->add_option("--suite-repeats", o.suite_repeats, "suite: runs of the default suite")->capture_default_str();
+  lattice_only.push_back(
+      cmd->add_option("--max-threads", o.max_threads, "threads: the thread count compared with one")->capture_default_str());
+  lattice_only.push_back(cmd->add_option("--suite-repeats", o.suite_repeats, "suite: runs of the default suite")->capture_default_str());
   cmd->add_option("--kernel", o.kernel, "kernel")->capture_default_str();
-  cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str();
-  auto* numbering = cmd->add_option("--numbering", o.numbering,
-                                    "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the "
-                                    "particles' order costs")
-                       ->check(CLI::IsMember({"lattice", "shuffled"}))
-                       ->capture_default_str();
-  // (a file's particles are timed in the file's own numbering: --numbering would be ignored)
-  cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)")
-      ->excludes(numbering);
-  cmd->add_option("--h", o.h, "with --particles: the smoothing length");
-  cmd->add_flag("--bound", o.bound, "with --particles: also the packed (neighbours-only) cspm, as in --sections bound");
-  cmd->add_option("--values", o.values, "with --particles: write the double gradient (d_x,d_y,status) here");
+  lattice_only.push_back(cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str());
+  lattice_only.push_back(cmd->add_option("--numbering", o.numbering,
+                                         "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the "
+                                         "particles' order costs")
+                             ->check(CLI::IsMember({"lattice", "shuffled"}))
+                             ->capture_default_str());
+  auto* particles = cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
+  for (auto* option : lattice_only) particles->excludes(option);
+  // ... and the file's options mean nothing without a file.
+  cmd->add_option("--h", o.h, "with --particles: the smoothing length")->needs(particles);
+  cmd->add_flag("--bound", o.bound, "with --particles: also the packed (neighbours-only) cspm, as in --sections bound")
+      ->needs(particles);
+  cmd->add_option("--values", o.values, "with --particles: write the double gradient (d_x,d_y,status) here")->needs(particles);
 }
 
 int run_bench(const BenchOptions& o) {
