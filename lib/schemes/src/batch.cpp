@@ -482,15 +482,18 @@ template <int Dim, typename S>
 S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
   S m[Dim][Dim];
   expand_symmetric<Dim>(b, m);
+  // One division, by det, then products: the divider is the slowest unit in the finish (2D
+  // double: 4 divisions by det -> 1; with Shepard's and the 1/h below, 8 -> 2 per particle).
   if constexpr (Dim == 1) {
     det = m[0][0];
     inv[0][0] = S(1) / det;
   } else if constexpr (Dim == 2) {
     det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    inv[0][0] = m[1][1] / det;
-    inv[1][1] = m[0][0] / det;
-    inv[0][1] = -m[0][1] / det;
-    inv[1][0] = -m[1][0] / det;
+    const S inv_det = S(1) / det;
+    inv[0][0] = m[1][1] * inv_det;
+    inv[1][1] = m[0][0] * inv_det;
+    inv[0][1] = -m[0][1] * inv_det;
+    inv[1][0] = -m[1][0] * inv_det;
   } else {
     S cof[3][3];
     for (int r = 0; r < 3; ++r)
@@ -499,8 +502,9 @@ S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
         cof[r][c] = m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1];
       }
     det = m[0][0] * cof[0][0] + m[0][1] * cof[0][1] + m[0][2] * cof[0][2];
+    const S inv_det = S(1) / det;
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) inv[r][c] = cof[c][r] / det;
+      for (int c = 0; c < 3; ++c) inv[r][c] = cof[c][r] * inv_det;
   }
   S norm = 0, inv_norm = 0;
   for (int c = 0; c < Dim; ++c) {
@@ -567,14 +571,16 @@ template <Kind K, int Dim, typename S, typename E>
 Solved<Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
   constexpr E inf = std::numeric_limits<E>::infinity();
   Solved<Dim, S> r;
+  const E inv_h = E(1) / h;  // a scalar: once per queue
   if constexpr (K == Kind::sph) {
     r.out[0] = m.s1 * w_scale;
-    for (int a = 0; a < Dim; ++a) r.out[1 + a] = -m.g[a] * w_scale / h;
+    for (int a = 0; a < Dim; ++a) r.out[1 + a] = -m.g[a] * (w_scale * inv_h);
   } else {
     // Shepard: the 1 x 1 moment system sum V w (its condition number |m| |1/m|).
     const auto ok = (m.s0 != S(0)) && visfinite(m.s0);
-    r.cond = pick(ok, vabs(m.s0) * vabs(S(1) / m.s0), S(inf));
-    r.out[0] = m.s1 / m.s0;
+    const S inv_s0 = S(1) / m.s0;
+    r.cond = pick(ok, vabs(m.s0) * vabs(inv_s0), S(inf));
+    r.out[0] = m.s1 * inv_s0;
     r.singular = !ok;
     if constexpr (K == Kind::cspm) {
       // The gradient system B y = g by its closed-form inverse: singular with fewer than Dim
@@ -586,7 +592,7 @@ Solved<Dim, S> solve(const Moments<Dim, S>& m, S count, E w_scale, E h) {
                         (cond_g * S(std::numeric_limits<E>::epsilon()) * S(Dim) < S(1)) &&
                         (inverse_residual<Dim>(m.b, inv) <= S(E(0.5)));
       apply_inverse<Dim>(inv, m.g, y);
-      for (int a = 0; a < Dim; ++a) r.out[1 + a] = y[a] / h;
+      for (int a = 0; a < Dim; ++a) r.out[1 + a] = y[a] * inv_h;
       r.cond = vmax(r.cond, pick(ok_g, cond_g, S(inf)));
       r.singular = r.singular || !ok_g;
     }
