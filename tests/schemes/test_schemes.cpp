@@ -8,6 +8,9 @@
 #include "mfv/core/error.hpp"
 #include "mfv/schemes/scheme.hpp"
 
+#include <cstring>
+#include <memory>
+
 
 
 namespace {
@@ -321,4 +324,96 @@ BOOST_AUTO_TEST_CASE(weights_match_evaluate) {
   check_weights_match_evaluate<1>("quintic");
   check_weights_match_evaluate<2>("wendland-c4");
   check_weights_match_evaluate<3>("cubic");
+}
+
+// evaluate_fields() gives evaluate()'s bits for every field (the moment checks probe through
+// it): the built-in schemes' overrides (systems built once for all fields) and the default
+// (one evaluate() per field), here through a scheme that forwards evaluate() and does not override it.
+namespace {
+template <int Dim>
+class Forwarding final : public mfv::Scheme<Dim, LD> {
+ public:
+  explicit Forwarding(std::unique_ptr<mfv::Scheme<Dim, LD>> s) : s_(std::move(s)) {}
+  std::string name() const override { return s_->name(); }
+  std::vector<mfv::MultiIndex<Dim>> outputs() const override { return s_->outputs(); }
+  int claimed_degree(const mfv::MultiIndex<Dim>& a) const override { return s_->claimed_degree(a); }
+  bool piecewise_by_side() const override { return s_->piecewise_by_side(); }
+  int kernel_order() const override { return s_->kernel_order(); }
+  bool needs_prior_gradient() const override { return s_->needs_prior_gradient(); }
+  mfv::Diagnostics<LD> evaluate(const mfv::SchemeInput<Dim, LD>& in, std::span<LD> out) const override {
+    return s_->evaluate(in, out);
+  }
+  mfv::Diagnostics<LD> weights(const mfv::Stencil<Dim, LD>& st, mfv::Weights<Dim, LD>& w) const override {
+    return s_->weights(st, w);
+  }
+
+ private:
+  std::unique_ptr<mfv::Scheme<Dim, LD>> s_;
+};
+
+/// The value bits of a and b (x87's 80 of the 16 bytes, whose padding is arbitrary; all bytes of
+/// other formats).
+bool same_bits(LD a, LD b) {
+  constexpr std::size_t bytes = std::numeric_limits<LD>::digits == 64 ? 10 : sizeof(LD);
+  return std::memcmp(&a, &b, bytes) == 0;
+}
+
+template <int Dim>
+void check_evaluate_fields(const std::string& kernel_name) {
+  auto set = mfv::test::perturbed_case<Dim, LD>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
+  const auto kernel = mfv::Kernel::from_name(kernel_name);
+  const LD h = 0.15L;
+  const auto nb = mfv::find_neighbors<Dim, LD>(set.positions, kernel.support() * h);
+  mfv::SplitMix64 rng(9);
+  for (const auto& name : mfv::scheme_names()) {
+    for (const bool forwarded : {false, true}) {
+      std::unique_ptr<mfv::Scheme<Dim, LD>> scheme = mfv::make_scheme<Dim, LD>(name);
+      if (forwarded) scheme = std::make_unique<Forwarding<Dim>>(std::move(scheme));
+      if (scheme->kernel_order() > kernel.smoothness()) continue;
+      const std::size_t n_out = scheme->outputs().size();
+      mfv::Stencil<Dim, LD> st;
+      std::size_t n_compared = 0, n_differing = 0;
+      for (mfv::Index i = 0; i < static_cast<mfv::Index>(set.size()); i += 7) {
+        mfv::build_stencil(set, nb, kernel, h, i, scheme->kernel_order(), st);
+        const std::size_t m = st.size(), n_fields = 3;
+        std::vector<LD> values(n_fields * m);
+        for (auto& v : values) v = rng.uniform<LD>() - 0.5L;
+        std::vector<mfv::Vec<Dim, LD>> priors(n_fields);
+        for (auto& g : priors)
+          for (int a = 0; a < Dim; ++a) g[a] = rng.uniform<LD>();
+        std::vector<LD> got(n_fields * n_out, -1);
+        std::vector<mfv::Diagnostics<LD>> diag(n_fields);
+        scheme->evaluate_fields(st, n_fields, values, priors, got, diag);
+        std::vector<LD> field(set.size(), 0.25L);  // off the stencil: never read
+        for (std::size_t f = 0; f < n_fields; ++f) {
+          for (std::size_t k = 0; k < m; ++k) field[st.j[k]] = values[f * m + k];
+          mfv::SchemeInput<Dim, LD> in{st, field, std::nullopt};
+          if (scheme->needs_prior_gradient()) in.prior_gradient = priors[f];
+          std::vector<LD> want(n_out, -1);
+          const auto d = scheme->evaluate(in, want);
+          BOOST_TEST_CONTEXT(name << (forwarded ? " (default)" : "") << " " << Dim << "D particle " << i << " field " << f) {
+            BOOST_TEST(d.status == diag[f].status);
+            BOOST_TEST(same_bits(d.cond, diag[f].cond));
+            BOOST_TEST(d.n_unknowns == diag[f].n_unknowns);
+            if (d.status != mfv::SolveStatus::ok) continue;
+            for (std::size_t o = 0; o < n_out; ++o) {
+              ++n_compared;
+              if (!same_bits(want[o], got[f * n_out + o])) ++n_differing;
+            }
+          }
+        }
+      }
+      BOOST_TEST_CONTEXT(name << (forwarded ? " (default)" : "") << " " << Dim << "D") {
+        BOOST_TEST(n_compared > 0u);
+        BOOST_TEST(n_differing == 0u);
+      }
+    }
+  }
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(evaluate_fields_has_evaluates_bits) {
+  check_evaluate_fields<1>("quintic");
+  check_evaluate_fields<2>("wendland-c4");
+  check_evaluate_fields<3>("cubic");
 }

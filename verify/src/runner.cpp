@@ -29,6 +29,8 @@
 #include <map>
 #include <set>
 
+#include <omp.h>
+
 namespace mfv::verify {
 
 using S = long double;
@@ -709,41 +711,50 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, S>& scheme, const 
   std::vector<std::vector<S>> prior(outputs.size(), std::vector<S>(Dim, S(0)));
   std::vector<S> conds(m);
   bool ok = true;
+  // The probes (field k: 1 at stencil entry k, 0 elsewhere; zero prior gradient) in one
+  // evaluate_fields() call per thread, on contiguous ranges of k: a built-in scheme builds its
+  // systems once per range instead of once per probe (the same bits; the default suite's 3D
+  // moment checks took ~2 s of its ~5.5 s on a Zen 4 machine, docs/performance.md).
+  const std::size_t n_out = outputs.size();
   ExceptionCollector errors;
 #pragma omp parallel
   {
-    std::vector<S> field(s.particles.size(), S(0)), values(outputs.size());
-#pragma omp for schedule(static)
-    for (long kk = 0; kk < static_cast<long>(m); ++kk) {
-      errors.run(kk, [&] {
-        const auto k = static_cast<std::size_t>(kk);
-        field[st.j[k]] = 1;
-        SchemeInput<Dim, S> in{st, field, std::nullopt};
-        if (scheme.needs_prior_gradient()) in.prior_gradient = Vec<Dim, S>::Zero();
-        const auto d = scheme.evaluate(in, values);
-        field[st.j[k]] = 0;
+    const auto n_threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto thread = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = m * thread / n_threads, end = m * (thread + 1) / n_threads, n_probes = end - begin;
+    errors.run(static_cast<long>(begin), [&] {
+      if (n_probes == 0) return;
+      std::vector<S> values(n_probes * m, S(0)), got(n_probes * n_out);
+      for (std::size_t f = 0; f < n_probes; ++f) values[f * m + begin + f] = 1;
+      const std::vector<Vec<Dim, S>> priors(n_probes, Vec<Dim, S>::Zero());
+      std::vector<Diagnostics<S>> diag(n_probes);
+      scheme.evaluate_fields(st, n_probes, values, priors, got, diag);
+      for (std::size_t f = 0; f < n_probes; ++f) {
+        const std::size_t k = begin + f;
+        const auto& d = diag[f];
         if (classify(d.status == SolveStatus::singular, d.cond, cond_max) != SolveStatus::ok || d.status != SolveStatus::ok) {
 #pragma omp atomic write
           ok = false;
         }
         conds[k] = d.cond;
-        for (std::size_t o = 0; o < outputs.size(); ++o) phi[o][k] = values[o];
-      });
-    }
+        for (std::size_t o = 0; o < n_out; ++o) phi[o][k] = got[f * n_out + o];
+      }
+    });
   }
   errors.rethrow();
   if (!ok) return oc;
   oc.evaluated = true;
   const S cond = *std::max_element(conds.begin(), conds.end());
   if (scheme.needs_prior_gradient()) {
-    std::vector<S> field(s.particles.size(), S(0)), values(outputs.size());
-    for (int a = 0; a < Dim; ++a) {
-      Vec<Dim, S> g = Vec<Dim, S>::Zero();
-      g[a] = 1;
-      SchemeInput<Dim, S> in{st, field, g};
-      scheme.evaluate(in, values);
-      for (std::size_t o = 0; o < outputs.size(); ++o) prior[o][static_cast<std::size_t>(a)] = values[o];
-    }
+    // Dim probes: field 0, prior gradient e_a.
+    const std::vector<S> values(static_cast<std::size_t>(Dim) * m, S(0));
+    std::vector<Vec<Dim, S>> priors(Dim, Vec<Dim, S>::Zero());
+    for (int a = 0; a < Dim; ++a) priors[static_cast<std::size_t>(a)][a] = 1;
+    std::vector<S> got(static_cast<std::size_t>(Dim) * n_out);
+    std::vector<Diagnostics<S>> diag(Dim);
+    scheme.evaluate_fields(st, Dim, values, priors, got, diag);
+    for (int a = 0; a < Dim; ++a)
+      for (std::size_t o = 0; o < n_out; ++o) prior[o][static_cast<std::size_t>(a)] = got[static_cast<std::size_t>(a) * n_out + o];
   }
   // sum_k phi_k^a m_b(r_k) (+ prior . grad m_b(0)) = delta_ab: per side for piecewise schemes,
   // over the whole stencil otherwise.

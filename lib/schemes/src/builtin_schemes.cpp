@@ -43,39 +43,45 @@ void record(const MomentSystem<Dim, Scalar>& system, Diagnostics<Scalar>& d) {
   d.cond = std::max(d.cond, system.cond());
 }
 
-/// Shepard value of values g over a subset: sum V W g / sum V W.
+/// The Shepard system (the 1 x 1 moment system sum V W) and the CSPM gradient system (B[b][a] =
+/// sum V dW/dx_b r_a) of a stencil over a subset.
 template <int Dim, typename Scalar>
-Scalar shepard_value(const Stencil<Dim, Scalar>& st, Subset subset, std::span<const Scalar> g,
-                     Diagnostics<Scalar>& d) {
+MomentSystem<Dim, Scalar> shepard_system(const Stencil<Dim, Scalar>& st, Subset subset) {
   static const std::vector<int> tests{0};
   static const std::vector<MultiIndex<Dim>> basis{MultiIndex<Dim>{}};
-  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  return MomentSystem<Dim, Scalar>(st, subset, tests, basis);
+}
+template <int Dim, typename Scalar>
+MomentSystem<Dim, Scalar> gradient_system(const Stencil<Dim, Scalar>& st, Subset subset) {
+  static const std::vector<int> tests = gradient_tests<Dim>();
+  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
+  return MomentSystem<Dim, Scalar>(st, subset, tests, basis);
+}
+
+/// Shepard value of values g (on the stencil) from its system: sum V W g / sum V W.
+template <int Dim, typename Scalar>
+Scalar shepard_value(const MomentSystem<Dim, Scalar>& system, std::span<const Scalar> g, Diagnostics<Scalar>& d) {
   record(system, d);
   if (system.singular()) return std::numeric_limits<Scalar>::quiet_NaN();
   return system.solve(g)[0];
 }
 
-/// CSPM gradient of values g (already differenced: g_k = f_j - f_i or a substitute) over a
-/// subset: solves B grad = sum V (g) dW, B[b][a] = sum V dW/dx_b r_a.
+/// CSPM gradient of values g (already differenced: g_k = f_j - f_i or a substitute) from its
+/// system: solves B grad = sum V (g) dW.
 template <int Dim, typename Scalar>
-void cspm_gradient(const Stencil<Dim, Scalar>& st, Subset subset, std::span<const Scalar> g,
-                   std::span<Scalar> out, Diagnostics<Scalar>& d) {
-  static const std::vector<int> tests = gradient_tests<Dim>();
-  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
-  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+void cspm_gradient(const MomentSystem<Dim, Scalar>& system, Scalar h, std::span<const Scalar> g, std::span<Scalar> out,
+                   Diagnostics<Scalar>& d) {
   record(system, d);
   if (system.singular()) return;
   const auto y = system.solve(g);
-  for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(a)] = y[a] / st.h;
+  for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(a)] = y[a] / h;
 }
 
 /// Weights of the Shepard value over a subset into output row c.
 template <int Dim, typename Scalar>
 void shepard_weights(const Stencil<Dim, Scalar>& st, Subset subset, Weights<Dim, Scalar>& w, std::size_t c,
                      Diagnostics<Scalar>& d) {
-  static const std::vector<int> tests{0};
-  static const std::vector<MultiIndex<Dim>> basis{MultiIndex<Dim>{}};
-  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  const auto system = shepard_system(st, subset);
   record(system, d);
   if (system.singular()) return;
   const auto phi = system.weights();
@@ -87,9 +93,7 @@ void shepard_weights(const Stencil<Dim, Scalar>& st, Subset subset, Weights<Dim,
 template <int Dim, typename Scalar>
 bool cspm_gradient_weights(const Stencil<Dim, Scalar>& st, Subset subset, Weights<Dim, Scalar>& w,
                            Diagnostics<Scalar>& d) {
-  static const std::vector<int> tests = gradient_tests<Dim>();
-  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
-  const MomentSystem<Dim, Scalar> system(st, subset, tests, basis);
+  const auto system = gradient_system(st, subset);
   record(system, d);
   if (system.singular()) return false;
   const auto g = system.weights();
@@ -116,6 +120,50 @@ std::vector<Scalar> field_on_stencil(const SchemeInput<Dim, Scalar>& in) {
   for (std::size_t k = 0; k < g.size(); ++k) g[k] = in.field[in.stencil.j[k]];
   return g;
 }
+
+/// A scheme whose evaluate() solves moment systems that depend on the stencil only: evaluate()
+/// and evaluate_fields() build them once (build()) and apply them to each field (apply(), with
+/// the field's values on the stencil), so that the two give the same bits.
+template <int Dim, typename Scalar, typename Systems>
+class SystemScheme : public Scheme<Dim, Scalar> {
+ public:
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const final {
+    const Systems systems = build(in.stencil);
+    return apply(systems, in.stencil, field_on_stencil(in), in.prior_gradient, out);
+  }
+  void evaluate_fields(const Stencil<Dim, Scalar>& st, std::size_t n_fields, std::span<const Scalar> values,
+                       std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
+                       std::span<Diagnostics<Scalar>> diag) const final {
+    const Systems systems = build(st);
+    const std::size_t m = st.size(), n_out = this->outputs().size();
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      std::vector<Scalar> g(values.begin() + static_cast<std::ptrdiff_t>(f * m),
+                            values.begin() + static_cast<std::ptrdiff_t>((f + 1) * m));
+      std::optional<Vec<Dim, Scalar>> prior;
+      if (this->needs_prior_gradient()) prior = priors[f];
+      diag[f] = apply(systems, st, std::move(g), prior, out.subspan(f * n_out, n_out));
+    }
+  }
+
+ protected:
+  virtual Systems build(const Stencil<Dim, Scalar>& st) const = 0;
+  /// The outputs for the field's values g on the stencil (and the prior gradient, if needed).
+  virtual Diagnostics<Scalar> apply(const Systems& systems, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
+                                    const std::optional<Vec<Dim, Scalar>>& prior, std::span<Scalar> out) const = 0;
+};
+
+/// The Shepard and gradient systems of a stencil over one subset (built in that order).
+template <int Dim, typename Scalar>
+struct ShepardAndGradient {
+  MomentSystem<Dim, Scalar> shepard, gradient;
+  ShepardAndGradient(const Stencil<Dim, Scalar>& st, Subset subset)
+      : shepard(shepard_system(st, subset)), gradient(gradient_system(st, subset)) {}
+};
+template <int Dim, typename Scalar>
+struct ShepardOnly {
+  MomentSystem<Dim, Scalar> shepard;
+  explicit ShepardOnly(const Stencil<Dim, Scalar>& st) : shepard(shepard_system(st, Subset::all)) {}
+};
 
 template <int Dim, typename Scalar>
 class Sph final : public Scheme<Dim, Scalar> {
@@ -154,43 +202,42 @@ class Sph final : public Scheme<Dim, Scalar> {
 };
 
 template <int Dim, typename Scalar>
-class Shepard final : public Scheme<Dim, Scalar> {
+class Shepard final : public SystemScheme<Dim, Scalar, ShepardOnly<Dim, Scalar>> {
+  using Systems = ShepardOnly<Dim, Scalar>;
+
  public:
   std::string name() const override { return "shepard"; }
   std::vector<MultiIndex<Dim>> outputs() const override { return {MultiIndex<Dim>{}}; }
   int claimed_degree(const MultiIndex<Dim>&) const override { return 0; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 0; }
-  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
-    Diagnostics<Scalar> d;
-    out[0] = shepard_value(in.stencil, Subset::all, std::span<const Scalar>(field_on_stencil(in)), d);
-    return d;
-  }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
     Diagnostics<Scalar> d;
     w.reset(1, st.size());
     shepard_weights(st, Subset::all, w, 0, d);
     return d;
   }
+
+ private:
+  Systems build(const Stencil<Dim, Scalar>& st) const override { return Systems(st); }
+  Diagnostics<Scalar> apply(const Systems& sys, const Stencil<Dim, Scalar>&, std::vector<Scalar> g,
+                            const std::optional<Vec<Dim, Scalar>>&, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
+    return d;
+  }
 };
 
 template <int Dim, typename Scalar>
-class Cspm final : public Scheme<Dim, Scalar> {
+class Cspm final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scalar>> {
+  using Systems = ShepardAndGradient<Dim, Scalar>;
+
  public:
   std::string name() const override { return "cspm"; }
   std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
   int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? 0 : 1; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
-  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
-    Diagnostics<Scalar> d;
-    auto g = field_on_stencil(in);
-    out[0] = shepard_value(in.stencil, Subset::all, std::span<const Scalar>(g), d);
-    const Scalar fi = in.field[in.stencil.i];
-    for (auto& v : g) v -= fi;
-    cspm_gradient(in.stencil, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
-    return d;
-  }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
     Diagnostics<Scalar> d;
     w.reset(1 + Dim, st.size());
@@ -198,11 +245,25 @@ class Cspm final : public Scheme<Dim, Scalar> {
     if (cspm_gradient_weights(st, Subset::all, w, d)) difference_form(st, w, false);
     return d;
   }
+
+ private:
+  Systems build(const Stencil<Dim, Scalar>& st) const override { return Systems(st, Subset::all); }
+  Diagnostics<Scalar> apply(const Systems& sys, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
+                            const std::optional<Vec<Dim, Scalar>>&, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
+    const Scalar fi = g[st.self];
+    for (auto& v : g) v -= fi;
+    cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
+    return d;
+  }
 };
 
 /// dsph with a prior gradient (Yan & Xu eq. 11, 12), or its fixed point (shepard and cspm on S).
 template <int Dim, typename Scalar>
-class Dsph final : public Scheme<Dim, Scalar> {
+class Dsph final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scalar>> {
+  using Systems = ShepardAndGradient<Dim, Scalar>;
+
  public:
   explicit Dsph(bool fixed_point) : fixed_(fixed_point) {}
   std::string name() const override { return fixed_ ? "dsph-fixed" : "dsph"; }
@@ -211,28 +272,6 @@ class Dsph final : public Scheme<Dim, Scalar> {
   bool piecewise_by_side() const override { return true; }
   int kernel_order() const override { return 1; }
   bool needs_prior_gradient() const override { return !fixed_; }
-  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
-    Diagnostics<Scalar> d;
-    const auto& st = in.stencil;
-    auto g = field_on_stencil(in);
-    const Scalar fi = in.field[st.i];
-    if (fixed_) {
-      out[0] = shepard_value(st, Subset::same_side, std::span<const Scalar>(g), d);
-      for (auto& v : g) v -= fi;
-      cspm_gradient(st, Subset::same_side, std::span<const Scalar>(g), out.subspan(1), d);
-      return d;
-    }
-    // Value, eq. 11: other-side f_j replaced by f_i.
-    for (std::size_t k = 0; k < g.size(); ++k)
-      if (!st.same_side[k]) g[k] = fi;
-    out[0] = shepard_value(st, Subset::all, std::span<const Scalar>(g), d);
-    // Gradient, eq. 12: other-side f_j - f_i replaced by r_ij . g_i.
-    const Vec<Dim, Scalar>& prior = *in.prior_gradient;
-    for (std::size_t k = 0; k < g.size(); ++k)
-      g[k] = st.same_side[k] ? in.field[st.j[k]] - fi : st.h * st.rho[k].dot(prior);
-    cspm_gradient(st, Subset::all, std::span<const Scalar>(g), out.subspan(1), d);
-    return d;
-  }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
     Diagnostics<Scalar> d;
     w.reset(1 + Dim, st.size());
@@ -261,12 +300,37 @@ class Dsph final : public Scheme<Dim, Scalar> {
   }
 
  private:
+  Systems build(const Stencil<Dim, Scalar>& st) const override {
+    return Systems(st, fixed_ ? Subset::same_side : Subset::all);
+  }
+  Diagnostics<Scalar> apply(const Systems& sys, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
+                            const std::optional<Vec<Dim, Scalar>>& prior_gradient, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    const Scalar fi = g[st.self];
+    if (fixed_) {
+      out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
+      for (auto& v : g) v -= fi;
+      cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
+      return d;
+    }
+    // Value, eq. 11: other-side f_j replaced by f_i.
+    const std::vector<Scalar> f = g;
+    for (std::size_t k = 0; k < g.size(); ++k)
+      if (!st.same_side[k]) g[k] = fi;
+    out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
+    // Gradient, eq. 12: other-side f_j - f_i replaced by r_ij . g_i.
+    const Vec<Dim, Scalar>& prior = *prior_gradient;
+    for (std::size_t k = 0; k < g.size(); ++k) g[k] = st.same_side[k] ? f[k] - fi : st.h * st.rho[k].dot(prior);
+    cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
+    return d;
+  }
+
   bool fixed_;
 };
 
 /// rsph-k (subset N) and rdsph-k (subset S): square moment system of order k.
 template <int Dim, typename Scalar>
-class MomentMatching final : public Scheme<Dim, Scalar> {
+class MomentMatching final : public SystemScheme<Dim, Scalar, MomentSystem<Dim, Scalar>> {
  public:
   MomentMatching(int order, Subset subset) : order_(order), subset_(subset), basis_(taylor_basis<Dim>(order)) {
     for (std::size_t t = 0; t < basis_.size(); ++t) tests_.push_back(static_cast<int>(t));
@@ -278,17 +342,6 @@ class MomentMatching final : public Scheme<Dim, Scalar> {
   int claimed_degree(const MultiIndex<Dim>&) const override { return order_; }
   bool piecewise_by_side() const override { return subset_ == Subset::same_side; }
   int kernel_order() const override { return order_; }
-  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
-    Diagnostics<Scalar> d;
-    const MomentSystem<Dim, Scalar> system(in.stencil, subset_, tests_, basis_);
-    record(system, d);
-    if (system.singular()) return d;
-    const auto g = field_on_stencil(in);
-    const auto y = system.solve(std::span<const Scalar>(g));
-    for (std::size_t a = 0; a < basis_.size(); ++a)
-      out[a] = y[static_cast<Eigen::Index>(a)] / std::pow(in.stencil.h, degree<Dim>(basis_[a]));
-    return d;
-  }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
     Diagnostics<Scalar> d;
     w.reset(basis_.size(), st.size());
@@ -305,6 +358,20 @@ class MomentMatching final : public Scheme<Dim, Scalar> {
   }
 
  private:
+  MomentSystem<Dim, Scalar> build(const Stencil<Dim, Scalar>& st) const override {
+    return MomentSystem<Dim, Scalar>(st, subset_, tests_, basis_);
+  }
+  Diagnostics<Scalar> apply(const MomentSystem<Dim, Scalar>& system, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
+                            const std::optional<Vec<Dim, Scalar>>&, std::span<Scalar> out) const override {
+    Diagnostics<Scalar> d;
+    record(system, d);
+    if (system.singular()) return d;
+    const auto y = system.solve(std::span<const Scalar>(g));
+    for (std::size_t a = 0; a < basis_.size(); ++a)
+      out[a] = y[static_cast<Eigen::Index>(a)] / std::pow(st.h, degree<Dim>(basis_[a]));
+    return d;
+  }
+
   int order_;
   Subset subset_;
   std::vector<MultiIndex<Dim>> basis_;

@@ -30,6 +30,7 @@
 #include "mfv/schemes/moment_engine.hpp"
 #include "mfv/schemes/stencil.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <span>
@@ -102,6 +103,26 @@ class Scheme {
   /// Writes outputs().size() values into out and returns the diagnostics (n_neighbors and
   /// n_same_side are filled in by the caller). Values are unspecified unless status is ok.
   virtual Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const = 0;
+  /// evaluate() for n_fields fields on one stencil, given by their values there: values[f * m + k]
+  /// is field f at stencil entry k (m = stencil.size()), priors[f] its prior gradient (read only
+  /// by schemes that need_prior_gradient()); writes out[f * outputs().size() + o] and diag[f].
+  /// The same bits as n_fields calls of evaluate(); this default makes those calls (with a field
+  /// of the set that is zero off the stencil), the built-in schemes that solve systems build
+  /// them once for all the fields (the moment checks' probes: one field per stencil entry).
+  virtual void evaluate_fields(const Stencil<Dim, Scalar>& stencil, std::size_t n_fields, std::span<const Scalar> values,
+                               std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
+                               std::span<Diagnostics<Scalar>> diag) const {
+    const std::size_t m = stencil.size(), n_out = outputs().size();
+    std::size_t n_set = 0;
+    for (const Index j : stencil.j) n_set = std::max(n_set, static_cast<std::size_t>(j) + 1);
+    std::vector<Scalar> field(n_set, Scalar(0));
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      for (std::size_t k = 0; k < m; ++k) field[stencil.j[k]] = values[f * m + k];
+      SchemeInput<Dim, Scalar> in{stencil, field, std::nullopt};
+      if (needs_prior_gradient()) in.prior_gradient = priors[f];
+      diag[f] = evaluate(in, out.subspan(f * n_out, n_out));
+    }
+  }
   /// The effective weights at the stencil's particle (same diagnostics as evaluate). Applied
   /// to a field they give evaluate()'s values up to round-off (the solve order differs).
   virtual Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& stencil, Weights<Dim, Scalar>& out) const = 0;
