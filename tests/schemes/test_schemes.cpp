@@ -406,6 +406,11 @@ void check_evaluate_fields(const std::string& kernel_name) {
       BOOST_TEST_CONTEXT(name << (forwarded ? " (default)" : "") << " " << Dim << "D") {
         BOOST_TEST(n_compared > 0u);
         BOOST_TEST(n_differing == 0u);
+        // Spans shorter than n_fields fields are refused, not read past.
+        std::vector<LD> short_values(st.size()), got(2 * n_out);
+        const std::vector<mfv::Vec<Dim, LD>> priors(2, mfv::Vec<Dim, LD>::Zero());
+        std::vector<mfv::Diagnostics<LD>> diag(2);
+        BOOST_CHECK_THROW(scheme->evaluate_fields(st, 2, short_values, priors, got, diag), std::invalid_argument);
       }
     }
   }

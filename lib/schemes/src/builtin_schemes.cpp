@@ -134,6 +134,7 @@ class SystemScheme : public Scheme<Dim, Scalar> {
   void evaluate_fields(const Stencil<Dim, Scalar>& st, std::size_t n_fields, std::span<const Scalar> values,
                        std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
                        std::span<Diagnostics<Scalar>> diag) const final {
+    this->check_fields_sizes(st, n_fields, values, priors, out, diag);
     const Systems systems = build(st);
     const std::size_t m = st.size(), n_out = this->outputs().size();
     for (std::size_t f = 0; f < n_fields; ++f) {

@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <span>
 #include <string>
 #include <string_view>
@@ -112,6 +113,7 @@ class Scheme {
   virtual void evaluate_fields(const Stencil<Dim, Scalar>& stencil, std::size_t n_fields, std::span<const Scalar> values,
                                std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
                                std::span<Diagnostics<Scalar>> diag) const {
+    check_fields_sizes(stencil, n_fields, values, priors, out, diag);
     const std::size_t m = stencil.size(), n_out = outputs().size();
     std::size_t n_set = 0;
     for (const Index j : stencil.j) n_set = std::max(n_set, static_cast<std::size_t>(j) + 1);
@@ -122,6 +124,14 @@ class Scheme {
       if (needs_prior_gradient()) in.prior_gradient = priors[f];
       diag[f] = evaluate(in, out.subspan(f * n_out, n_out));
     }
+  }
+  /// Throws std::invalid_argument unless the spans of evaluate_fields() hold n_fields fields.
+  void check_fields_sizes(const Stencil<Dim, Scalar>& stencil, std::size_t n_fields, std::span<const Scalar> values,
+                          std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
+                          std::span<Diagnostics<Scalar>> diag) const {
+    if (values.size() < n_fields * stencil.size() || out.size() < n_fields * outputs().size() || diag.size() < n_fields ||
+        (needs_prior_gradient() && priors.size() < n_fields))
+      throw std::invalid_argument("evaluate_fields: the spans hold fewer than n_fields fields");
   }
   /// The effective weights at the stencil's particle (same diagnostics as evaluate). Applied
   /// to a field they give evaluate()'s values up to round-off (the solve order differs).
