@@ -25,8 +25,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
 endif()
 set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${mfv_batch_flags}")
 # The double lanes of the batch loops (batch_lanes<double>): 8 where batch.cpp is compiled for
-# AVX-512 (measured 1.6x faster than 4 on Zen 5, docs/performance.md; not measured on AVX-512
-# machines with 256-bit units, where MFV_BATCH_LANES=4 may be faster), else 4. A PUBLIC
+# AVX-512 (measured 1.6x faster than 4 on Zen 5, and 1.1x on Zen 4, whose AVX-512 runs on
+# 256-bit units: docs/performance.md, 2026-12-18 and 2026-12-22), else 4. A PUBLIC
 # definition, so that every translation unit and every user of the target sees the same value;
 # MFV_BATCH_LANES=4 or 8 set by hand overrides the choice (both widths pass the tests, with
 # native vectors and as std::experimental::simd's fixed_size: scripts/generic-x86-64.sh and
