@@ -21,7 +21,7 @@ void time_one(G& grid, const ParticleSet<Dim, double>& p, double radius, Fn eval
 }
 template <int Dim, typename S> unsigned long long hash(const Evaluation<Dim, S>& ev) {
   unsigned long long h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < ev.targets.size(); ++i) for (int c = 0; c < 1 + Dim; ++c) { double v = double(ev.value(i, c)); unsigned long long u; std::memcpy(&u, &v, 8); h = (h ^ u) * 1099511628211ull; }
+  for (std::size_t i = 0; i < ev.targets.size(); ++i) for (std::size_t c = 0; c < ev.outputs.size(); ++c) { double v = double(ev.value(i, c)); unsigned long long u; std::memcpy(&u, &v, 8); h = (h ^ u) * 1099511628211ull; }
   return h;
 }
 template <int Dim> void go(int rounds, int reps) {

@@ -160,6 +160,19 @@ struct ShepardAndGradient {
   ShepardAndGradient(const Stencil<Dim, Scalar>& st, Subset subset)
       : shepard(shepard_system(st, subset)), gradient(gradient_system(st, subset)) {}
 };
+
+/// shepard value and cspm gradient of the values g on the stencil from their systems (cspm, and
+/// dsph-fixed on S(i)).
+template <int Dim, typename Scalar>
+Diagnostics<Scalar> shepard_and_cspm(const ShepardAndGradient<Dim, Scalar>& sys, const Stencil<Dim, Scalar>& st,
+                                     std::vector<Scalar> g, std::span<Scalar> out) {
+  Diagnostics<Scalar> d;
+  out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
+  const Scalar fi = g[st.self];
+  for (auto& v : g) v -= fi;
+  cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
+  return d;
+}
 template <int Dim, typename Scalar>
 struct ShepardOnly {
   MomentSystem<Dim, Scalar> shepard;
@@ -251,12 +264,7 @@ class Cspm final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scal
   Systems build(const Stencil<Dim, Scalar>& st) const override { return Systems(st, Subset::all); }
   Diagnostics<Scalar> apply(const Systems& sys, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
                             const std::optional<Vec<Dim, Scalar>>&, std::span<Scalar> out) const override {
-    Diagnostics<Scalar> d;
-    out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
-    const Scalar fi = g[st.self];
-    for (auto& v : g) v -= fi;
-    cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
-    return d;
+    return shepard_and_cspm(sys, st, std::move(g), out);
   }
 };
 
@@ -306,22 +314,16 @@ class Dsph final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scal
   }
   Diagnostics<Scalar> apply(const Systems& sys, const Stencil<Dim, Scalar>& st, std::vector<Scalar> g,
                             const std::optional<Vec<Dim, Scalar>>& prior_gradient, std::span<Scalar> out) const override {
+    if (fixed_) return shepard_and_cspm(sys, st, std::move(g), out);
     Diagnostics<Scalar> d;
     const Scalar fi = g[st.self];
-    if (fixed_) {
-      out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
-      for (auto& v : g) v -= fi;
-      cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
-      return d;
-    }
-    // Value, eq. 11: other-side f_j replaced by f_i.
-    const std::vector<Scalar> f = g;
+    // Value, eq. 11: other-side f_j replaced by f_i (the same-side entries keep f_j).
     for (std::size_t k = 0; k < g.size(); ++k)
       if (!st.same_side[k]) g[k] = fi;
     out[0] = shepard_value(sys.shepard, std::span<const Scalar>(g), d);
     // Gradient, eq. 12: other-side f_j - f_i replaced by r_ij . g_i.
     const Vec<Dim, Scalar>& prior = *prior_gradient;
-    for (std::size_t k = 0; k < g.size(); ++k) g[k] = st.same_side[k] ? f[k] - fi : st.h * st.rho[k].dot(prior);
+    for (std::size_t k = 0; k < g.size(); ++k) g[k] = st.same_side[k] ? g[k] - fi : st.h * st.rho[k].dot(prior);
     cspm_gradient(sys.gradient, st.h, std::span<const Scalar>(g), out.subspan(1), d);
     return d;
   }

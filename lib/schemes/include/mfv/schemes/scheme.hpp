@@ -125,6 +125,11 @@ class Scheme {
       diag[f] = evaluate(in, out.subspan(f * n_out, n_out));
     }
   }
+  /// The effective weights at the stencil's particle (same diagnostics as evaluate). Applied
+  /// to a field they give evaluate()'s values up to round-off (the solve order differs).
+  virtual Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& stencil, Weights<Dim, Scalar>& out) const = 0;
+
+ protected:
   /// Throws std::invalid_argument unless the spans of evaluate_fields() hold n_fields fields.
   void check_fields_sizes(const Stencil<Dim, Scalar>& stencil, std::size_t n_fields, std::span<const Scalar> values,
                           std::span<const Vec<Dim, Scalar>> priors, std::span<Scalar> out,
@@ -133,9 +138,6 @@ class Scheme {
         (needs_prior_gradient() && priors.size() < n_fields))
       throw std::invalid_argument("evaluate_fields: the spans hold fewer than n_fields fields");
   }
-  /// The effective weights at the stencil's particle (same diagnostics as evaluate). Applied
-  /// to a field they give evaluate()'s values up to round-off (the solve order differs).
-  virtual Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& stencil, Weights<Dim, Scalar>& out) const = 0;
 };
 
 /// Built-in scheme names: sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3.
