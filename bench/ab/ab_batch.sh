@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# A/B timing of two versions of the batch engine (lib/schemes/src/batch.cpp and its header) in ONE
+# A/B timing of two versions of the batch engine (lib/schemes/src/batch.cpp, its header, and the
+# cell grid it bins with: lib/neighbors/src/cell_grid.cpp and its header) in ONE
 # process, alternated round by round: on a noisy VM (2026-12-22: a Zen 4 host whose speed changed
 # by 1.5x for minutes at a time) separate runs of two binaries compare the host's moods, not the
 # code. Each version is compiled into its own namespace (mfv::va, mfv::vb) with batch.cpp's own
@@ -24,6 +25,7 @@ inc=""
 for d in "$root"/lib/*/include; do inc="$inc -I$d"; done
 flags="-std=c++20 -O3 -DNDEBUG -fopenmp -D$lanes $inc -isystem /usr/include/eigen3 -fno-math-errno -fno-trapping-math -march=native -DEIGEN_MAX_STATIC_ALIGN_BYTES=16"
 [[ $(uname -m) == x86_64 ]] && flags="$flags -mno-mmx"
+grid_flags="-std=c++20 -O2 -DNDEBUG -fopenmp -ffp-contract=off $inc -isystem /usr/include/eigen3"
 pids=()
 for v in a b; do
   rev=$1; shift
@@ -35,12 +37,25 @@ for v in a b; do
     git -C "$root" show "$rev:lib/schemes/src/batch.cpp" > "$work/$v/batch.cpp"
     git -C "$root" show "$rev:lib/schemes/include/mfv/schemes/batch.hpp" > "$work/$v/batch_$v.hpp"
   fi
-  for f in "$work/$v/batch.cpp" "$work/$v/batch_$v.hpp"; do
+  # The cell grid (lib/neighbors/src/cell_grid.cpp and its header) goes with each version too,
+  # compiled with its library's own flags: its binning and sorts are the grid build's time.
+  if [ "$rev" = WT ]; then
+    cp "$root/lib/neighbors/src/cell_grid.cpp" "$work/$v/cell_grid.cpp"
+    cp "$root/lib/neighbors/include/mfv/neighbors/cell_grid.hpp" "$work/$v/cell_grid_$v.hpp"
+  else
+    git -C "$root" show "$rev:lib/neighbors/src/cell_grid.cpp" > "$work/$v/cell_grid.cpp"
+    git -C "$root" show "$rev:lib/neighbors/include/mfv/neighbors/cell_grid.hpp" > "$work/$v/cell_grid_$v.hpp"
+  fi
+  for f in "$work/$v/batch.cpp" "$work/$v/batch_$v.hpp" "$work/$v/cell_grid.cpp" "$work/$v/cell_grid_$v.hpp"; do
     sed -i "0,/^namespace mfv {/s//namespace mfv { namespace v$v {/; s|^}  // namespace mfv\$|} }  // namespace mfv::v$v|" "$f"
+    sed -i "s|#include \"mfv/neighbors/cell_grid.hpp\"|#include \"cell_grid_$v.hpp\"|" "$f"
   done
   sed -i "s|#include \"mfv/schemes/batch.hpp\"|#include \"batch_$v.hpp\"|" "$work/$v/batch.cpp"
   # shellcheck disable=SC2086
   g++ $flags -I"$work/$v" -c "$work/$v/batch.cpp" -o "$work/$v/batch.o" &
+  pids+=($!)
+  # shellcheck disable=SC2086
+  g++ $grid_flags -I"$work/$v" -c "$work/$v/cell_grid.cpp" -o "$work/$v/cell_grid.o" &
   pids+=($!)
 done
 for p in "${pids[@]}"; do wait "$p"; done  # (a bare wait would hide a failed compile)
@@ -50,6 +65,6 @@ for l in schemes neighbors kernels particles fields core; do
   [ -n "$f" ] && libs="$libs $f"
 done
 # shellcheck disable=SC2086
-g++ $flags -I"$work/a" -I"$work/b" "$root/bench/ab/ab_batch.cpp" "$work/a/batch.o" "$work/b/batch.o" -o "$work/ab" \
+g++ $flags -I"$work/a" -I"$work/b" "$root/bench/ab/ab_batch.cpp" "$work/a/batch.o" "$work/b/batch.o" "$work/a/cell_grid.o" "$work/b/cell_grid.o" -o "$work/ab" \
   -Wl,--start-group $libs -Wl,--end-group -lfmt
 "$work/ab" "${1:-20}" "${2:-3}"

@@ -71,10 +71,12 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   // With a cell edge of at least `radius`, every neighbour lies in one of the 3^Dim adjacent
   // cells, provided the binning's rounding cannot push a pair at a distance just below the
   // radius two cells apart. The binning computes q = (p - lo) / edge, at most e (the cells on
-  // the axis), with a relative error of at most 2 u (u the unit roundoff of its arithmetic): two
-  // particles' q differ from the exact ones by at most 4 u e together, while the edge's margin
-  // over the radius leaves 1 - 1 / (1 + delta), about delta. So: double arithmetic (u = 2^-53)
-  // with delta = 2^-20 while e <= 2^28 (4 u e <= 2^-23); beyond that, long double (u = 2^-64)
+  // the axis), with a relative error of at most 3 u (u the unit roundoff of its arithmetic; in
+  // double the quotient is a product by the rounded 1 / edge: the difference, the reciprocal and
+  // the product round once each): two particles' q differ from the exact ones by at most 6 u e
+  // together, while the edge's margin over the radius leaves 1 - 1 / (1 + delta), about delta.
+  // So: double arithmetic (u = 2^-53) with delta = 2^-20 while e <= 2^28 (6 u e <= 2^-22.4);
+  // beyond that, long double (u = 2^-64, a division: 2 u)
   // with delta = max(2^-20, 2^-58 e) (4 u e <= delta / 16), the difference p - lo taken in long
   // double too. A wider edge only adds candidates: no list changes, the distance test decides.
   // The cells per axis for a cell edge (into extent_): their product and the largest.
@@ -147,13 +149,14 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     });
   } else {
     // In double whatever the scalar: monotone in the coordinate (so a consistent binning), its
-    // rounding inside the margin (above), and no x87 control-word switches. The axes divided as
-    // one vector (Eigen's packet division in 2D: one divpd for two divsd, the same quotients;
-    // 2D grid build at 1e6 10.4-10.6 -> 9.75-9.86 ms, docs/performance.md, "2026-12-21, fourth
-    // session").
-    const Vec<Dim, double> edges = Vec<Dim, double>::Constant(static_cast<double>(edge));
+    // rounding inside the margin (above), and no x87 control-word switches. The axes scaled as
+    // one vector, by the reciprocal of the edge: a multiply where a division (divpd, the
+    // binning's bottleneck) was; 2D double grid build at 1e6, one thread, in one process
+    // alternated with the division (bench/ab/ab_batch.sh): 0.979 of its time (x-major
+    // numbering), 0.963 (the lattice's own). docs/performance.md, "2026-12-22, second session".
+    const Vec<Dim, double> inv_edges = Vec<Dim, double>::Constant(1.0 / static_cast<double>(edge));
     bin([&](std::size_t i, long long* c) {
-      const Vec<Dim, double> q = (points[i] - lo).template cast<double>().cwiseQuotient(edges);
+      const Vec<Dim, double> q = (points[i] - lo).template cast<double>().cwiseProduct(inv_edges);
       for (int a = 0; a < Dim; ++a) c[a] = std::min(static_cast<long long>(q[a]), extent_[static_cast<std::size_t>(a)] - 1);
     });
   }
