@@ -107,9 +107,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     edge = static_cast<Scalar>(static_cast<long double>(radius) * (1 + 0x1p-58L * widest));
     n_cells = cells_on_axes(edge).first;
   }
-  // (and a linear cell index that fits the 32 bits of linear_: above 2^32 cells, 2^30 particles,
-  // the sparse path)
-  dense_ = n_cells <= 4.0L * static_cast<long double>(n) + 64 && n_cells < 0x1p32L;
+  dense_ = n_cells <= 4.0L * static_cast<long double>(n) + 64;
   // Dense grids keep each particle's linear cell index (the counting sort's key; cell() decodes
   // it), sparse ones its cell.
   if (dense_) {
@@ -128,7 +126,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
         quotients(i, c);
         long long l = 0;
         for (int a = Dim - 1; a >= 0; --a) l = l * extent_[static_cast<std::size_t>(a)] + c[a];
-        linear_[i] = static_cast<std::uint32_t>(l);
+        linear_[i] = static_cast<std::size_t>(l);
       }
     } else {
 #pragma omp parallel for schedule(static)

@@ -48,8 +48,7 @@ class CellGrid {
   /// Heap memory held, in bytes.
   double memory_bytes() const {
     return static_cast<double>(cells_.capacity() * sizeof(Cell) + order_.capacity() * sizeof(Index) +
-                               (start_.capacity() + fill_.capacity()) * sizeof(std::size_t) +
-                               linear_.capacity() * sizeof(std::uint32_t) +
+                               (start_.capacity() + fill_.capacity() + linear_.capacity()) * sizeof(std::size_t) +
                                keys_.capacity() * sizeof(Cell));
   }
 
@@ -116,9 +115,7 @@ class CellGrid {
   std::vector<std::size_t> start_; ///< dense: per linear cell (+1); sparse: per occupied cell (+1)
   std::vector<Cell> keys_;         ///< sparse only: the occupied cells, sorted
   std::vector<std::size_t> fill_;  ///< dense only: scratch of the counting sort
-  /// dense only: per particle, its cell's linear index (32 bits: half the binning's and the
-  /// counting sort's traffic of size_t)
-  std::vector<std::uint32_t> linear_;
+  std::vector<std::size_t> linear_; ///< dense only: per particle, its cell's linear index
 };
 
 }  // namespace mfv
