@@ -26,26 +26,20 @@ for d in "$root"/lib/*/include; do inc="$inc -I$d"; done
 flags="-std=c++20 -O3 -DNDEBUG -fopenmp -D$lanes $inc -isystem /usr/include/eigen3 -fno-math-errno -fno-trapping-math -march=native -DEIGEN_MAX_STATIC_ALIGN_BYTES=16"
 [[ $(uname -m) == x86_64 ]] && flags="$flags -mno-mmx"
 grid_flags="-std=c++20 -O2 -DNDEBUG -fopenmp -ffp-contract=off $inc -isystem /usr/include/eigen3"
+# fetch REV PATH DEST: the file at PATH (from the root) of revision REV, or of the working tree.
+fetch() {
+  if [ "$1" = WT ]; then cp "$root/$2" "$3"; else git -C "$root" show "$1:$2" > "$3"; fi
+}
 pids=()
 for v in a b; do
   rev=$1; shift
   mkdir -p "$work/$v"
-  if [ "$rev" = WT ]; then
-    cp "$root/lib/schemes/src/batch.cpp" "$work/$v/batch.cpp"
-    cp "$root/lib/schemes/include/mfv/schemes/batch.hpp" "$work/$v/batch_$v.hpp"
-  else
-    git -C "$root" show "$rev:lib/schemes/src/batch.cpp" > "$work/$v/batch.cpp"
-    git -C "$root" show "$rev:lib/schemes/include/mfv/schemes/batch.hpp" > "$work/$v/batch_$v.hpp"
-  fi
   # The cell grid (lib/neighbors/src/cell_grid.cpp and its header) goes with each version too,
   # compiled with its library's own flags: its binning and sorts are the grid build's time.
-  if [ "$rev" = WT ]; then
-    cp "$root/lib/neighbors/src/cell_grid.cpp" "$work/$v/cell_grid.cpp"
-    cp "$root/lib/neighbors/include/mfv/neighbors/cell_grid.hpp" "$work/$v/cell_grid_$v.hpp"
-  else
-    git -C "$root" show "$rev:lib/neighbors/src/cell_grid.cpp" > "$work/$v/cell_grid.cpp"
-    git -C "$root" show "$rev:lib/neighbors/include/mfv/neighbors/cell_grid.hpp" > "$work/$v/cell_grid_$v.hpp"
-  fi
+  fetch "$rev" lib/schemes/src/batch.cpp "$work/$v/batch.cpp"
+  fetch "$rev" lib/schemes/include/mfv/schemes/batch.hpp "$work/$v/batch_$v.hpp"
+  fetch "$rev" lib/neighbors/src/cell_grid.cpp "$work/$v/cell_grid.cpp"
+  fetch "$rev" lib/neighbors/include/mfv/neighbors/cell_grid.hpp "$work/$v/cell_grid_$v.hpp"
   for f in "$work/$v/batch.cpp" "$work/$v/batch_$v.hpp" "$work/$v/cell_grid.cpp" "$work/$v/cell_grid_$v.hpp"; do
     sed -i "0,/^namespace mfv {/s//namespace mfv { namespace v$v {/; s|^}  // namespace mfv\$|} }  // namespace mfv::v$v|" "$f"
     sed -i "s|#include \"mfv/neighbors/cell_grid.hpp\"|#include \"cell_grid_$v.hpp\"|" "$f"

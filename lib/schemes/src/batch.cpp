@@ -913,13 +913,14 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   side_.resize(padded);
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < n; ++p) {
-    // The particles 128 places ahead prefetched: in a numbering far from cell order (x-major, as
-    // PySPH's lattice) every gather is a cache and TLB miss, taken one after the other without
-    // it. 2D double grid build at 1e6, one thread, A/B in one process: 9.80 -> 8.16 ns per
-    // particle x-major (16 / 32 / 64 / 256 ahead: 0.97 / 0.89 / 0.86 / 0.88 of the time, 128:
-    // 0.84), 0.94 on the lattice's own numbering, 0.97 perturbed, 0.88 in 3D.
-    if (p + 128 < n) {
-      const Index ia = order[p + 128];
+    // The particles `ahead` places ahead prefetched: in a numbering far from cell order (x-major,
+    // as PySPH's lattice) every gather is a cache and TLB miss, taken one after the other
+    // without it. 2D double grid build at 1e6, one thread, A/B in one process: 9.80 -> 8.16 ns
+    // per particle x-major (16 / 32 / 64 / 256 ahead: 0.97 / 0.89 / 0.86 / 0.88 of the time,
+    // 128: 0.84), 0.94 on the lattice's own numbering, 0.97 perturbed, 0.88 in 3D.
+    constexpr std::size_t ahead = 128;
+    if (p + ahead < n) {
+      const Index ia = order[p + ahead];
       __builtin_prefetch(&particles.positions[ia], 0, 3);
       __builtin_prefetch(&particles.volumes[ia], 0, 3);
       __builtin_prefetch(&particles.sides[ia], 0, 3);
