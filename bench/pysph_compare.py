@@ -10,7 +10,9 @@ On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x
   3. the agreement: max |PySPH - mfverify (double)| / max |grad f| over every particle;
   4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included);
   5. the bound: the ratio mfverify's packed cspm (its arithmetic on each particle's neighbours
-     only, no candidate selection; `mfverify bench --bound`) would reach with the same search.
+     only, no candidate selection; `mfverify bench --bound`) would reach with the same search;
+  6. the numbering: mfverify's double rate on the same particles numbered x fastest (PySPH's
+     lattice is y fastest), and whether the gradient has the same bits (it must).
 Needs Debian's python3-pysph (apt-get install --no-install-recommends python3-pysph) and runs with
 Debian's /usr/bin/python3 (where that package lives). Usage:
   bench/pysph_compare.py [N=1000] [--mfverify build/verify/mfverify]
@@ -103,6 +105,21 @@ def main():
                 _, _, scalar, _, search, _, cache, _, agree = line.split()
                 bound[scalar] = (float(search), float(cache), float(agree))
         g = np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
+        # The same particles numbered x fastest (PySPH's lattice is numbered y fastest): what the
+        # numbering alone costs. MFVerify's results do not depend on the numbering (the same bits,
+        # checked here); its grid sorts the particles, but the outputs are written in the caller's
+        # order, which for a y-fastest numbering scatters them.
+        perm = np.lexsort((x, y))  # y slow, x fast
+        path2, values2 = os.path.join(d, "p2.csv"), os.path.join(d, "grad2.csv")
+        np.savetxt(path2, np.column_stack([x[perm], y[perm], np.full_like(x, dx * dx), f[perm]]), delimiter=",",
+                   fmt="%.17g", header="x,y,volume,f", comments="")
+        out2 = subprocess.run([a.mfverify, "bench", "--particles", path2, "--h", repr(h), "--precision", "double",
+                               "--repeats", str(a.repeats), "--values", values2], check=True, capture_output=True,
+                              text=True).stdout
+        renumbered = next(tuple(map(float, line.split()[4::2])) for line in out2.splitlines()
+                          if line.startswith("result: cspm double "))
+        g2 = np.loadtxt(values2, delimiter=",", skiprows=1, usecols=(0, 1))
+        same_bits = np.array_equal(g2, g[perm])
     time_pysph()
     p_search = len(x) / statistics.median(with_search)
     p_cached = len(x) / statistics.median(cached)
@@ -114,6 +131,9 @@ def main():
         s, c = m[scalar]
         ok = "meets" if s / p_search >= goal else "MISSES"
         print(f"ratio {scalar}: {s / p_search:.1f}x pysph with search ({ok} the goal {goal}x), {c / p_cached:.1f}x cached")
+    print(f"numbering: the same particles numbered x fastest: {renumbered[0] / p_search:.1f}x pysph with search, "
+          f"{renumbered[1] / p_cached:.1f}x cached; gradient {'bit-identical' if same_bits else 'DIFFERENT'} "
+          f"to the y-fastest run's (the goal is judged on PySPH's own numbering, above)")
     # The packed cspm: the same arithmetic on neighbours only (no candidate selection), the grid
     # build added; a ratio no candidate selection in the batch loop can exceed on this machine.
     for scalar, goal in (("double", 20), ("long-double", 5)):
@@ -121,7 +141,7 @@ def main():
         print(f"bound {scalar}: the packed cspm (neighbours only) + the search would be {s / p_search:.1f}x pysph "
               f"(goal {goal}x), {c / p_cached:.1f}x cached; packed vs batch values: {agree:.2g} of max |grad f|")
     agree_ok = all(b[2] < 1e-12 for b in bound.values())
-    return 0 if diff < 1e-12 and agree_ok else 1
+    return 0 if diff < 1e-12 and agree_ok and same_bits else 1
 
 
 if __name__ == "__main__":
