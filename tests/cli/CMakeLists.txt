@@ -251,7 +251,9 @@ mfv_cli_case(bench_bound EXIT 0 ARGS bench --sections bound --n 400 --repeats 1 
 mfv_cli_case(bench_bad_precision EXIT 2 ARGS bench --n 400 --repeats 1 --precision quad STDERR "--precision: 'quad' is not double or long-double")
 mfv_cli_case(bench_shuffled EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm --dims 2 --precision double --numbering shuffled
              STDOUT "numbered at random \\(shuffle, seed 2\\).*batch +cspm +2 +double +1 +400 ")
-mfv_cli_case(bench_bad_numbering EXIT 2 ARGS bench --numbering sorted STDERR "--numbering: sorted not in \\{lattice,shuffled\\}")
+mfv_cli_case(bench_reversed EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm --dims 2 --precision double --numbering reversed
+             STDOUT "numbered with the last axis fastest \\(y in 2D, z in 3D\\).*batch +cspm +2 +double +1 +400 ")
+mfv_cli_case(bench_bad_numbering EXIT 2 ARGS bench --numbering sorted STDERR "--numbering: sorted not in \\{lattice,reversed,shuffled\\}")
 mfv_cli_case(bench_particles_numbering EXIT 2 ARGS bench --particles none.csv --h 1 --numbering shuffled STDERR "--numbering excludes --particles")
 mfv_cli_case(bench_particles_sections EXIT 2 ARGS bench --particles none.csv --h 1 --sections rates STDERR "--sections excludes --particles")
 mfv_cli_case(bench_particles_n EXIT 2 ARGS bench --particles none.csv --h 1 --n 400 STDERR "--n excludes --particles")

@@ -188,6 +188,35 @@ BOOST_AUTO_TEST_CASE(shuffle_is_a_seeded_permutation) {
   BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(renumber_moves_every_column_and_refuses_non_permutations) {
+  auto base = mfv::lattice<2, LD>({3, 2}, 1, mfv::Vec<2, LD>::Zero());
+  for (std::size_t j = 0; j < base.size(); ++j) {
+    base.volumes[j] = LD(j + 1);
+    base.sides[j] = static_cast<int>(j % 2);
+  }
+  auto& f = base.set_field("f");
+  for (std::size_t j = 0; j < base.size(); ++j) f[j] = LD(10 + j);
+  const std::vector<std::size_t> perm = {5, 3, 1, 4, 2, 0};
+  auto a = base;
+  mfv::renumber(a, std::span<const std::size_t>(perm), "test order");
+  for (std::size_t k = 0; k < perm.size(); ++k) {
+    BOOST_TEST((a.positions[k] == base.positions[perm[k]]));
+    BOOST_TEST(a.volumes[k] == base.volumes[perm[k]]);
+    BOOST_TEST(a.sides[k] == base.sides[perm[k]]);
+    BOOST_TEST(a.field("f")[k] == base.field("f")[perm[k]]);
+  }
+  BOOST_TEST(a.provenance.back() == "test order");
+  const auto refused = [&](std::vector<std::size_t> p, const std::string& what) {
+    auto b = base;
+    BOOST_CHECK_EXCEPTION(mfv::renumber(b, std::span<const std::size_t>(p), "x"), InputError,
+                          [&](const InputError& e) { return std::string(e.what()).find(what) != std::string::npos; });
+    BOOST_TEST((b.positions == base.positions));  // nothing moved
+  };
+  refused({0, 1, 2, 3, 4}, "5 entries for 6 particles");
+  refused({0, 1, 2, 3, 4, 4}, "entry 5 (4)");
+  refused({0, 1, 2, 3, 4, 6}, "entry 5 (6)");
+}
+
 BOOST_AUTO_TEST_CASE(seed_layouts) {
   const auto fig4 = mfv::seed::fig4<LD>();
   BOOST_TEST(fig4.size() == 20u);

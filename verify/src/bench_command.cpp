@@ -121,8 +121,10 @@ std::uint64_t hash_of(const Evaluation<Dim, S>& ev) {
 }
 
 /// A perturbed lattice of about n particles in the unit box (0.1 dx, seed 1) with a smooth
-/// field f and zero prior-gradient columns; numbered as the lattice (x fastest) or, with
-/// numbering "shuffled", renumbered at random (mfv::shuffle, seed 2).
+/// field f and zero prior-gradient columns; numbered as the lattice (x fastest), with numbering
+/// "reversed" renumbered with the last axis fastest (y in 2D, z in 3D: numpy's mgrid order, as
+/// bench/pysph_compare.py numbers its lattice), with "shuffled" at random (mfv::shuffle, seed 2).
+/// The perturbation comes first: the same particles under every numbering.
 template <int Dim, typename S>
 ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx, const std::string& numbering) {
   const int per_axis = std::max(2, static_cast<int>(std::lround(std::pow(static_cast<double>(n), 1.0 / Dim))));
@@ -140,6 +142,23 @@ ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx, const std::string& num
   }
   for (const auto& column : prior_gradient_columns<Dim>("f")) particles.set_field(column);  // zeros: cost only
   if (numbering == "shuffled") shuffle(particles, 2);
+  if (numbering == "reversed") {
+    // New particle k has the lattice indices of k's digits in base per_axis, the last axis the
+    // fastest; the lattice's own number of those indices has the first axis the fastest.
+    const auto m = static_cast<std::size_t>(per_axis);
+    std::vector<std::size_t> perm(particles.size());
+    for (std::size_t k = 0; k < perm.size(); ++k) {
+      std::size_t rest = k, old = 0, weight = 1;
+      std::array<std::size_t, Dim> index{};
+      for (int a = Dim - 1; a >= 0; --a) {
+        index[static_cast<std::size_t>(a)] = rest % m;
+        rest /= m;
+      }
+      for (int a = 0; a < Dim; ++a, weight *= m) old += index[static_cast<std::size_t>(a)] * weight;
+      perm[k] = old;
+    }
+    renumber(particles, std::span<const std::size_t>(perm), "renumbered with the last axis fastest");
+  }
   return particles;
 }
 
@@ -651,9 +670,10 @@ void register_bench(CLI::App& app, BenchOptions& o) {
   cmd->add_option("--kernel", o.kernel, "kernel")->capture_default_str();
   lattice_only.push_back(cmd->add_option("--h-over-dx", o.h_over_dx, "smoothing length in lattice spacings")->capture_default_str());
   lattice_only.push_back(cmd->add_option("--numbering", o.numbering,
-                                         "lattice (x fastest) or shuffled (renumbered at random, seed 2): what the "
-                                         "particles' order costs")
-                             ->check(CLI::IsMember({"lattice", "shuffled"}))
+                                         "lattice (x fastest), reversed (the last axis fastest: y in 2D, z in 3D, as "
+                                         "numpy's mgrid and bench/pysph_compare.py) or shuffled (renumbered at random, "
+                                         "seed 2): what the particles' order costs")
+                             ->check(CLI::IsMember({"lattice", "reversed", "shuffled"}))
                              ->capture_default_str());
   auto* particles = cmd->add_option("--particles", o.particles, "time the batch cspm on this 2D particle CSV only (needs --h)");
   for (auto* option : lattice_only) particles->excludes(option);
@@ -678,7 +698,9 @@ int run_bench(const BenchOptions& o) {
   std::printf("machine: %u hardware threads, %s; kernel %s, h = %g dx; medians of %d repeats\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), o.kernel.c_str(), o.h_over_dx, o.repeats);
   std::printf("particles: lattices in the unit box perturbed by 0.1 dx, SplitMix64 seed 1%s\n",
-              o.numbering == "shuffled" ? "; numbered at random (shuffle, seed 2)" : "; numbered x fastest");
+              o.numbering == "shuffled"   ? "; numbered at random (shuffle, seed 2)"
+              : o.numbering == "reversed" ? "; numbered with the last axis fastest (y in 2D, z in 3D)"
+                                          : "; numbered x fastest");
   if (want("rates")) section_rates(o);
   if (want("threads")) section_threads(o);
   if (want("scaling")) section_scaling(o);

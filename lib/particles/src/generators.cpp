@@ -109,12 +109,18 @@ void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_
 }
 
 template <int Dim, typename Scalar>
-std::vector<std::size_t> shuffle(ParticleSet<Dim, Scalar>& particles, std::uint64_t seed) {
+void renumber(ParticleSet<Dim, Scalar>& particles, std::span<const std::size_t> perm, const std::string& why) {
   const std::size_t n = particles.size();
-  std::vector<std::size_t> perm(n);
-  std::iota(perm.begin(), perm.end(), std::size_t{0});
-  SplitMix64 rng(seed);
-  for (std::size_t k = n; k-- > 1;) std::swap(perm[k], perm[static_cast<std::size_t>(rng.next() % (k + 1))]);
+  if (perm.size() != n)
+    throw InputError("renumber: the permutation has " + std::to_string(perm.size()) + " entries for " +
+                     std::to_string(n) + " particles");
+  std::vector<char> seen(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (perm[k] >= n || seen[perm[k]])
+      throw InputError("renumber: entry " + std::to_string(k) + " (" + std::to_string(perm[k]) +
+                       ") makes it no permutation of 0.." + std::to_string(n - 1));
+    seen[perm[k]] = 1;
+  }
   const auto permute = [&](auto& column) {
     auto old = column;
     for (std::size_t k = 0; k < n; ++k) column[k] = old[perm[k]];
@@ -123,8 +129,18 @@ std::vector<std::size_t> shuffle(ParticleSet<Dim, Scalar>& particles, std::uint6
   permute(particles.volumes);
   permute(particles.sides);
   for (auto& column : particles.fields) permute(column);
-  particles.provenance.push_back("shuffled: renumbered by a Fisher-Yates permutation, SplitMix64 seed = " +
-                                 std::to_string(seed));
+  particles.provenance.push_back(why);
+}
+
+template <int Dim, typename Scalar>
+std::vector<std::size_t> shuffle(ParticleSet<Dim, Scalar>& particles, std::uint64_t seed) {
+  const std::size_t n = particles.size();
+  std::vector<std::size_t> perm(n);
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  SplitMix64 rng(seed);
+  for (std::size_t k = n; k-- > 1;) std::swap(perm[k], perm[static_cast<std::size_t>(rng.next() % (k + 1))]);
+  renumber(particles, std::span<const std::size_t>(perm),
+           "shuffled: renumbered by a Fisher-Yates permutation, SplitMix64 seed = " + std::to_string(seed));
   return perm;
 }
 
@@ -249,6 +265,12 @@ template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t)
 template void perturb<1, long double>(ParticleSet<1, long double>&, long double, std::uint64_t);
 template void perturb<2, long double>(ParticleSet<2, long double>&, long double, std::uint64_t);
 template void perturb<3, long double>(ParticleSet<3, long double>&, long double, std::uint64_t);
+template void renumber<1, double>(ParticleSet<1, double>&, std::span<const std::size_t>, const std::string&);
+template void renumber<1, long double>(ParticleSet<1, long double>&, std::span<const std::size_t>, const std::string&);
+template void renumber<2, double>(ParticleSet<2, double>&, std::span<const std::size_t>, const std::string&);
+template void renumber<2, long double>(ParticleSet<2, long double>&, std::span<const std::size_t>, const std::string&);
+template void renumber<3, double>(ParticleSet<3, double>&, std::span<const std::size_t>, const std::string&);
+template void renumber<3, long double>(ParticleSet<3, long double>&, std::span<const std::size_t>, const std::string&);
 template std::vector<std::size_t> shuffle<1, double>(ParticleSet<1, double>&, std::uint64_t);
 template std::vector<std::size_t> shuffle<2, double>(ParticleSet<2, double>&, std::uint64_t);
 template std::vector<std::size_t> shuffle<3, double>(ParticleSet<3, double>&, std::uint64_t);

@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
+#include <string>
 
 namespace mfv {
 
@@ -40,6 +42,12 @@ ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scal
 /// seed in the provenance. Throws InputError unless 0 <= amplitude.
 template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);
+
+/// Renumbers the particles: particle k becomes the old particle perm[k]. Positions, volumes,
+/// sides and every field column move together; `why` is recorded in the provenance. Throws
+/// InputError unless perm is a permutation of 0, ..., size() - 1.
+template <int Dim, typename Scalar>
+void renumber(ParticleSet<Dim, Scalar>& particles, std::span<const std::size_t> perm, const std::string& why);
 
 /// Renumbers the particles at random: particle k becomes the old particle perm[k], perm a
 /// Fisher-Yates permutation (k from the last down to 1, swapped with j = next() mod (k + 1)) of
