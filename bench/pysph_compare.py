@@ -88,37 +88,36 @@ def main():
 
     time_pysph()  # PySPH is timed before and after mfverify (the machine drifts); medians of both
 
-    with tempfile.TemporaryDirectory() as d:
-        path = os.path.join(d, "p.csv")
-        values = os.path.join(d, "grad.csv")
-        np.savetxt(path, np.column_stack([x, y, np.full_like(x, dx * dx), f]), delimiter=",", fmt="%.17g",
-                   header="x,y,volume,f", comments="")
-        out = subprocess.run([a.mfverify, "bench", "--particles", path, "--h", repr(h), "--precision", "double,long-double",
-                              "--repeats", str(a.repeats), "--values", values, "--bound"], check=True, capture_output=True, text=True).stdout
-        print(out, end="")
-        m, bound = {}, {}
+    def mfverify(d, name, order, precision, extra=()):
+        """`mfverify bench --particles` on the particles in `order`: its result lines parsed
+        ({scalar: (with search, cached)} and {scalar: (with search, cached, agreement)} of the
+        packed bound) and its double gradient (rows in `order`)."""
+        path, values = os.path.join(d, name + ".csv"), os.path.join(d, name + "-grad.csv")
+        np.savetxt(path, np.column_stack([x[order], y[order], np.full_like(x, dx * dx), f[order]]), delimiter=",",
+                   fmt="%.17g", header="x,y,volume,f", comments="")
+        out = subprocess.run([a.mfverify, "bench", "--particles", path, "--h", repr(h), "--precision", precision,
+                              "--repeats", str(a.repeats), "--values", values, *extra], check=True, capture_output=True,
+                             text=True).stdout
+        rates, bounds = {}, {}
         for line in out.splitlines():
             if line.startswith("result: cspm "):
                 _, _, scalar, _, search, _, cache = line.split()
-                m[scalar] = (float(search), float(cache))
+                rates[scalar] = (float(search), float(cache))
             elif line.startswith("result: packed "):
                 _, _, scalar, _, search, _, cache, _, agree = line.split()
-                bound[scalar] = (float(search), float(cache), float(agree))
-        g = np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
+                bounds[scalar] = (float(search), float(cache), float(agree))
+        return out, rates, bounds, np.loadtxt(values, delimiter=",", skiprows=1, usecols=(0, 1))
+
+    with tempfile.TemporaryDirectory() as d:
+        out, m, bound, g = mfverify(d, "p", np.arange(len(x)), "double,long-double", ("--bound",))
+        print(out, end="")
         # The same particles numbered x fastest (PySPH's lattice is numbered y fastest): what the
         # numbering alone costs. MFVerify's results do not depend on the numbering (the same bits,
         # checked here); its grid sorts the particles, but the outputs are written in the caller's
         # order, which for a y-fastest numbering scatters them.
         perm = np.lexsort((x, y))  # y slow, x fast
-        path2, values2 = os.path.join(d, "p2.csv"), os.path.join(d, "grad2.csv")
-        np.savetxt(path2, np.column_stack([x[perm], y[perm], np.full_like(x, dx * dx), f[perm]]), delimiter=",",
-                   fmt="%.17g", header="x,y,volume,f", comments="")
-        out2 = subprocess.run([a.mfverify, "bench", "--particles", path2, "--h", repr(h), "--precision", "double",
-                               "--repeats", str(a.repeats), "--values", values2], check=True, capture_output=True,
-                              text=True).stdout
-        renumbered = next(tuple(map(float, line.split()[4::2])) for line in out2.splitlines()
-                          if line.startswith("result: cspm double "))
-        g2 = np.loadtxt(values2, delimiter=",", skiprows=1, usecols=(0, 1))
+        _, m2, _, g2 = mfverify(d, "p2", perm, "double")
+        renumbered = m2["double"]
         same_bits = np.array_equal(g2, g[perm])
     time_pysph()
     p_search = len(x) / statistics.median(with_search)

@@ -8,6 +8,7 @@
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
 
+#include <array>
 #include <set>
 
 namespace {
@@ -159,52 +160,62 @@ BOOST_AUTO_TEST_CASE(perturbation_is_seeded_and_bounded) {
   BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
 }
 
-BOOST_AUTO_TEST_CASE(shuffle_is_a_seeded_permutation) {
-  auto base = mfv::lattice<2, LD>({7, 6}, 1, mfv::Vec<2, LD>::Zero());
-  for (std::size_t j = 0; j < base.size(); ++j) {
-    base.volumes[j] = LD(j + 1);
-    base.sides[j] = static_cast<int>(j % 3);
+namespace {
+
+/// A lattice whose every column tells its particles apart (volume j + 1, side j mod 3, f =
+/// 1 / (j + 2)), for checking that a renumbering moves all of them together.
+mfv::ParticleSet<2, LD> marked_lattice(const std::array<int, 2>& counts) {
+  auto set = mfv::lattice<2, LD>(counts, 1, mfv::Vec<2, LD>::Zero());
+  auto& f = set.set_field("f");
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    set.volumes[j] = LD(j + 1);
+    set.sides[j] = static_cast<int>(j % 3);
+    f[j] = LD(1) / LD(j + 2);
   }
-  auto& f = base.set_field("f");
-  for (std::size_t j = 0; j < base.size(); ++j) f[j] = LD(1) / LD(j + 2);
+  return set;
+}
+
+/// Whether particle k of `after` is particle perm[k] of `before` in every column.
+void check_renumbered(const mfv::ParticleSet<2, LD>& after, const mfv::ParticleSet<2, LD>& before,
+                      const std::vector<std::size_t>& perm) {
+  BOOST_TEST_REQUIRE(after.size() == perm.size());
+  for (std::size_t k = 0; k < perm.size(); ++k) {
+    const std::size_t j = perm[k];
+    BOOST_TEST_REQUIRE(j < before.size());
+    BOOST_TEST((after.positions[k] == before.positions[j]));
+    BOOST_TEST(after.volumes[k] == before.volumes[j]);
+    BOOST_TEST(after.sides[k] == before.sides[j]);
+    BOOST_TEST(after.field("f")[k] == before.field("f")[j]);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(shuffle_is_a_seeded_permutation) {
+  const auto base = marked_lattice({7, 6});
   auto a = base, b = base, c = base;
   const auto pa = mfv::shuffle(a, 5), pb = mfv::shuffle(b, 5), pc = mfv::shuffle(c, 6);
   BOOST_TEST(pa == pb);
   BOOST_TEST(pa != pc);
   std::vector<bool> seen(base.size(), false);
   std::size_t moved = 0;
-  for (std::size_t k = 0; k < base.size(); ++k) {
-    const std::size_t j = pa[k];
-    BOOST_TEST_REQUIRE(j < base.size());
-    BOOST_TEST(!seen[j]);
-    seen[j] = true;
-    moved += j != k;
-    BOOST_TEST((a.positions[k] == base.positions[j]));  // every column moves with the particle
-    BOOST_TEST(a.volumes[k] == base.volumes[j]);
-    BOOST_TEST(a.sides[k] == base.sides[j]);
-    BOOST_TEST(a.field("f")[k] == base.field("f")[j]);
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    BOOST_TEST_REQUIRE(pa[k] < base.size());
+    BOOST_TEST(!seen[pa[k]]);
+    seen[pa[k]] = true;
+    moved += pa[k] != k;
   }
+  check_renumbered(a, base, pa);
   BOOST_TEST(moved > base.size() / 2);
   BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
 }
 
 BOOST_AUTO_TEST_CASE(renumber_moves_every_column_and_refuses_non_permutations) {
-  auto base = mfv::lattice<2, LD>({3, 2}, 1, mfv::Vec<2, LD>::Zero());
-  for (std::size_t j = 0; j < base.size(); ++j) {
-    base.volumes[j] = LD(j + 1);
-    base.sides[j] = static_cast<int>(j % 2);
-  }
-  auto& f = base.set_field("f");
-  for (std::size_t j = 0; j < base.size(); ++j) f[j] = LD(10 + j);
+  const auto base = marked_lattice({3, 2});
   const std::vector<std::size_t> perm = {5, 3, 1, 4, 2, 0};
   auto a = base;
   mfv::renumber(a, std::span<const std::size_t>(perm), "test order");
-  for (std::size_t k = 0; k < perm.size(); ++k) {
-    BOOST_TEST((a.positions[k] == base.positions[perm[k]]));
-    BOOST_TEST(a.volumes[k] == base.volumes[perm[k]]);
-    BOOST_TEST(a.sides[k] == base.sides[perm[k]]);
-    BOOST_TEST(a.field("f")[k] == base.field("f")[perm[k]]);
-  }
+  check_renumbered(a, base, perm);
   BOOST_TEST(a.provenance.back() == "test order");
   const auto refused = [&](std::vector<std::size_t> p, const std::string& what) {
     auto b = base;

@@ -143,18 +143,14 @@ ParticleSet<Dim, S> bench_particles(std::size_t n, S& dx, const std::string& num
   for (const auto& column : prior_gradient_columns<Dim>("f")) particles.set_field(column);  // zeros: cost only
   if (numbering == "shuffled") shuffle(particles, 2);
   if (numbering == "reversed") {
-    // New particle k has the lattice indices of k's digits in base per_axis, the last axis the
-    // fastest; the lattice's own number of those indices has the first axis the fastest.
+    // New particle k is the lattice point whose indices are k's digits in base per_axis, the
+    // last axis the least significant; the lattice's own number has the first axis the least
+    // significant: k's Dim digits reversed.
     const auto m = static_cast<std::size_t>(per_axis);
     std::vector<std::size_t> perm(particles.size());
     for (std::size_t k = 0; k < perm.size(); ++k) {
-      std::size_t rest = k, old = 0, weight = 1;
-      std::array<std::size_t, Dim> index{};
-      for (int a = Dim - 1; a >= 0; --a) {
-        index[static_cast<std::size_t>(a)] = rest % m;
-        rest /= m;
-      }
-      for (int a = 0; a < Dim; ++a, weight *= m) old += index[static_cast<std::size_t>(a)] * weight;
+      std::size_t rest = k, old = 0;
+      for (int a = 0; a < Dim; ++a, rest /= m) old = old * m + rest % m;
       perm[k] = old;
     }
     renumber(particles, std::span<const std::size_t>(perm), "renumbered with the last axis fastest");

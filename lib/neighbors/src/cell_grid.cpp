@@ -77,7 +77,8 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
   // together, while the edge's margin over the radius leaves 1 - 1 / (1 + delta), about delta.
   // So: double arithmetic (u = 2^-53) with delta = 2^-20 while e <= 2^28 (6 u e <= 2^-22.4);
   // beyond that, long double (u = 2^-64; a division, 2 u) with delta = max(2^-20, 2^-58 e)
-  // (4 u e <= delta / 16), the difference p - lo taken in long double too. A wider edge only adds candidates: no list changes, the distance test decides.
+  // (4 u e <= delta / 16), the difference p - lo taken in long double too. A wider edge only
+  // adds candidates: no list changes, the distance test decides.
   // The cells per axis for a cell edge (into extent_): their product and the largest.
   const auto cells_on_axes = [&](Scalar edge_) {
     long double total = 1, widest = 0;
