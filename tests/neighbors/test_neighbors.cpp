@@ -222,10 +222,10 @@ BOOST_AUTO_TEST_CASE(support_radius_policy) {
 
 // Full tier: a larger random set.
 BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
-  // The cell grid sorts in parallel (per-thread counting sort, then each cell by x and
-  // index). Its order must be the sort by (cell, x, index), whatever the thread count: checked
+  // The cell grid sorts in parallel (per-thread counting sort, then each cell by x, y, z and
+  // index). Its order must be the sort by (cell, x, y, z, index), whatever the thread count: checked
   // against std::sort of the same keys, for 1, 2 and 3 threads, on sets large enough that the
-  // grid uses several threads, with ties in x (a lattice) and without (perturbed).
+  // grid uses several threads, with ties in x (lattices; in 3D in x and y) and without (perturbed).
   const auto check = [](const auto& pts, auto radius, const std::string& what) {
     constexpr int Dim = std::decay_t<decltype(pts[0])>::RowsAtCompileTime;
     using S = std::decay_t<decltype(radius)>;
@@ -241,7 +241,9 @@ BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
         if (ca[2] != cb[2]) return ca[2] < cb[2];
         if (ca[1] != cb[1]) return ca[1] < cb[1];
         if (ca[0] != cb[0]) return ca[0] < cb[0];
-        return pts[a][0] != pts[b][0] ? pts[a][0] < pts[b][0] : a < b;
+        for (int d = 0; d < Dim; ++d)
+          if (pts[a][d] != pts[b][d]) return pts[a][d] < pts[b][d];
+        return a < b;
       });
       BOOST_TEST_CONTEXT(what << ", " << threads << " threads") {
         BOOST_TEST(grid.dense());
@@ -256,6 +258,7 @@ BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
   mfv::perturb(set2, 0.002, 5);
   check(set2.positions, 0.026, "2D perturbed");
   auto set3 = mfv::lattice<3, LD>({30, 30, 30}, 0.1L, mfv::Vec<3, LD>::Zero());
+  check(set3.positions, 0.26L, "3D lattice, long double");  // ties in x and y: z decides
   mfv::perturb(set3, 0.02L, 6);
   check(set3.positions, 0.26L, "3D perturbed, long double");
 }

@@ -19,12 +19,12 @@
 namespace {
 
 template <int Dim, typename S>
-mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed) {
+mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed, double amplitude = 0.2) {
   std::array<int, Dim> counts{};
   counts.fill(per_axis);
   const S dx = S(1) / S(per_axis);
   auto set = mfv::lattice<Dim, S>(counts, dx, mfv::Vec<Dim, S>::Zero());
-  mfv::perturb(set, S(0.2) * dx, seed);
+  if (amplitude > 0) mfv::perturb(set, S(amplitude) * dx, seed);
   auto& f = set.set_field("f");
   for (std::size_t j = 0; j < set.size(); ++j) {
     S v = 1;
@@ -411,11 +411,15 @@ BOOST_AUTO_TEST_CASE(the_numbering_does_not_change_the_bits) {
   // The batch finishes a block of targets straight into the outputs where the particles'
   // numbers lie close together (the generator's numbering here) and through a buffer copied
   // afterwards where they do not (the shuffled copy: spans of ~n > 8 * 2048): both give the
-  // same bits. The perturbed lattice has no two x coordinates equal, so the grid's order of the
-  // particles, and with it every sum's order, is the same under any numbering.
+  // same bits. The grid's order of the particles, and with it every sum's order, is the same
+  // under any numbering: by position, ties in x (the exact lattices, where every cell has them)
+  // broken by y and z, not by the particles' numbers.
   check_numbering<2, double>(perturbed<2, double>(200, 11), 1.3 / 200, "2D double");
   check_numbering<2, long double>(perturbed<2, long double>(200, 12), 1.3L / 200, "2D long double");
   check_numbering<3, double>(perturbed<3, double>(30, 13), 1.3 / 30, "3D double");
+  check_numbering<2, double>(perturbed<2, double>(200, 0, 0), 1.3 / 200, "2D double, exact lattice");
+  check_numbering<2, long double>(perturbed<2, long double>(200, 0, 0), 1.3L / 200, "2D long double, exact lattice");
+  check_numbering<3, double>(perturbed<3, double>(30, 0, 0), 1.3 / 30, "3D double, exact lattice");
 }
 
 BOOST_AUTO_TEST_CASE(refusals) {

@@ -165,7 +165,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
     // the particles into its own histogram, the offsets are laid out cell by cell (thread parts
     // in thread order), and each thread places its part, so every cell is in index order
     // whatever the thread count; the insertion sort below then puts it in the total order
-    // (x, index).
+    // (x, y, z, index).
     const auto total = static_cast<std::size_t>(n_cells);
     start_.assign(total + 1, 0);
     const int max_threads = static_cast<int>(std::clamp<std::size_t>(n / 4096, 1, static_cast<std::size_t>(omp_get_max_threads())));
@@ -192,7 +192,7 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
       }
       for (std::size_t i = begin; i < end; ++i) order_[count[linear_[i]]++] = static_cast<Index>(i);
 #pragma omp barrier
-      // Inside each cell by x, then index: every row of cells is then sorted by x.
+      // Inside each cell by x, then y, z and index: every row of cells is then sorted by x.
 #pragma omp for schedule(static)
       for (std::size_t c = 0; c < total; ++c) {
         Index* first = order_.data() + start_[c];

@@ -3,7 +3,7 @@
 //
 // Cells have an edge of at least the search radius, so every neighbour of a particle lies in
 // the 3^Dim cells around its own. Particles are put in cell order (x fastest, then y, then z; by
-// x, then index, inside a cell), which is a spatial sort: the cells c + (-1..1, dy, dz) of one
+// x, then y, z and index, inside a cell), which is a spatial sort: the cells c + (-1..1, dy, dz) of one
 // row are consecutive in that order, so the candidates of a particle are 3^(Dim-1) contiguous
 // ranges, and every whole row of cells (all x at one y, z) is one range sorted by x. Dense sets
 // index the cells directly; sparse sets (more than a few cells per particle in the bounding box)
@@ -97,8 +97,18 @@ class CellGrid {
   }
 
  private:
+  /// The order inside a cell: by x, ties by y, then z, then index. Ties in x are the rule on a
+  /// lattice; broken by index, they made the batch's sums (and bits) depend on the numbering
+  /// there. Only coincident particles (equal in every coordinate) are left to the index.
   static bool x_less(std::span<const Vec<Dim, Scalar>> points, Index a, Index b) {
-    return points[a][0] != points[b][0] ? points[a][0] < points[b][0] : a < b;
+    const Scalar xa = points[a][0], xb = points[b][0];
+    return xa != xb ? xa < xb : tie_less(points, a, b);
+  }
+  /// x_less() for equal x.
+  static bool tie_less(std::span<const Vec<Dim, Scalar>> points, Index a, Index b) {
+    for (int d = 1; d < Dim; ++d)
+      if (points[a][d] != points[b][d]) return points[a][d] < points[b][d];
+    return a < b;
   }
   /// (z, y, x) lexicographic: the cell order.
   static bool key_less(const Cell& a, const Cell& b) {
