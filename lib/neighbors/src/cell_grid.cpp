@@ -199,8 +199,15 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
         const std::size_t m = start_[c + 1] - start_[c];
         for (std::size_t a2 = 1; a2 < m; ++a2) {
           const Index v = first[a2];
+          const Scalar xv = points[v][0];
           std::size_t b2 = a2;
-          for (; b2 > 0 && x_less(points, v, first[b2 - 1]); --b2) first[b2] = first[b2 - 1];
+          for (; b2 > 0; --b2) {  // x_less(points, v, u), in two tests: x first
+            const Index u = first[b2 - 1];
+            const Scalar xu = points[u][0];
+            if (!(xv <= xu)) break;
+            if (!(xv < xu) && !tie_less(points, v, u)) break;
+            first[b2] = u;
+          }
           first[b2] = v;
         }
       }
