@@ -10,7 +10,11 @@
 // - the batch loops' neighbour counts (evaluate_batch "shepard", Diagnostics::n_neighbors:
 //   the BatchGrid's rows and x windows, and in long double its double prefilter) == the sizes
 //   of the brute-force lists, and its statuses and Shepard values those of the generic
-//   evaluate() (values to round-off).
+//   evaluate() (values to round-off);
+// - the batch's bits do not depend on the numbering: the set numbered backwards gives every
+//   particle the same value, condition number and diagnostics, bit for bit, unless two points
+//   coincide (the one case the grid orders by index; docs/decisions.md). Points placed along an
+//   axis from an earlier one share its other coordinates: the ties the grid breaks by position.
 // The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
 // this target keeps it in the repository (docs/robustness.md, "Fuzzing").
 #include "fuzz_common.hpp"
@@ -46,6 +50,12 @@ void fail(const char* what, std::size_t i, std::size_t got, std::size_t want) {
   std::fprintf(stderr, "fuzz_neighbors: %s (%s): particle %zu: %zu, brute force %zu\n", what,
                sizeof(S) == sizeof(double) ? "double" : "long double", i, got, want);
   std::abort();
+}
+
+/// The same bits (a signed zero is not the other; NaN is any NaN: a non-ok particle's outputs).
+template <typename S>
+bool same_bits(S a, S b) {
+  return (a == b && std::signbit(a) == std::signbit(b)) || (std::isnan(a) && std::isnan(b));
 }
 
 template <int Dim, typename S>
@@ -139,6 +149,28 @@ void run(Bytes& in) {
         std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: shepard %.20Lg, generic %.20Lg\n",
                      sizeof(S) == sizeof(double) ? "double" : "long double", i, static_cast<long double>(ev.value(i, 0)),
                      static_cast<long double>(generic.value(i, 0)));
+        std::abort();
+      }
+    }
+    bool coincident = false;
+    for (std::size_t i = 0; i < n && !coincident; ++i)
+      for (std::size_t j = 0; j < i && !coincident; ++j) coincident = pts[i] == pts[j];
+    if (coincident) return;
+    mfv::ParticleSet<Dim, S> backwards;
+    std::vector<S> backwards_field(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      backwards.add(pts[n - 1 - k], S(1));
+      backwards_field[k] = field[n - 1 - k];
+    }
+    const auto rev = mfv::evaluate_batch<Dim, S>("shepard", mfv::BatchGrid<Dim, S>(backwards, radius), backwards_field,
+                                                 kernel, h, cond_max, 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto &d = ev.diagnostics[i], &r = rev.diagnostics[n - 1 - i];
+      if (!same_bits(ev.value(i, 0), rev.value(n - 1 - i, 0)) || !same_bits(d.cond, r.cond) || d.status != r.status ||
+          d.n_neighbors != r.n_neighbors || d.n_same_side != r.n_same_side) {
+        std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: %.20Lg numbered backwards %.20Lg\n",
+                     sizeof(S) == sizeof(double) ? "double" : "long double", i, static_cast<long double>(ev.value(i, 0)),
+                     static_cast<long double>(rev.value(n - 1 - i, 0)));
         std::abort();
       }
     }
