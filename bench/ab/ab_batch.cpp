@@ -39,14 +39,18 @@ template <int Dim> void go(int rounds, int reps) {
   const Kernel kernel = Kernel::from_name("cubic");
   const double h = 1.3 * dx, radius = kernel.support() * h;
   va::BatchGrid<Dim, double> ga(p, radius); vb::BatchGrid<Dim, double> gb(p, radius);
-  Evaluation<Dim, double> ea, eb;
+  // The two outputs trade places every round (the versions' grids cannot: their types differ),
+  // so that neither version keeps the better-placed pages of the outputs for the whole run.
+  Evaluation<Dim, double> e0, e1;
+  Evaluation<Dim, double>*out_a = &e0, *out_b = &e1;
   const auto& fld = p.field("f");
-  auto eval_a = [&] { va::evaluate_batch<Dim, double>(scheme, ga, fld, kernel, h, 1e12, ea, 1); };
-  auto eval_b = [&] { vb::evaluate_batch<Dim, double>(scheme, gb, fld, kernel, h, 1e12, eb, 1); };
+  auto eval_a = [&] { va::evaluate_batch<Dim, double>(scheme, ga, fld, kernel, h, 1e12, *out_a, 1); };
+  auto eval_b = [&] { vb::evaluate_batch<Dim, double>(scheme, gb, fld, kernel, h, 1e12, *out_b, 1); };
   eval_a(); eval_b();
   std::vector<double> ra, rb;
   double tga = 1e9, tea = 1e9, tgb = 1e9, teb = 1e9;
   for (int r = 0; r < rounds; ++r) {
+    std::swap(out_a, out_b);
     double g1 = 1e9, e1 = 1e9, g2 = 1e9, e2 = 1e9;
     time_one<Dim>(ga, p, radius, eval_a, reps, g1, e1);
     time_one<Dim>(gb, p, radius, eval_b, reps, g2, e2);
@@ -58,7 +62,7 @@ template <int Dim> void go(int rounds, int reps) {
   const double np = double(p.size());
   std::printf("%dD %s n=%zu: A grid %.2f eval %.2f ns/p | B grid %.2f eval %.2f ns/p | B/A eval: median %.4f [q1 %.4f q3 %.4f] grid median %.4f | hash A %016llx B %016llx\n",
               Dim, scheme, p.size(), tga * 1e9 / np, tea * 1e9 / np, tgb * 1e9 / np, teb * 1e9 / np, ra[ra.size() / 2], ra[ra.size() / 4],
-              ra[3 * ra.size() / 4], rb[rb.size() / 2], hash(ea), hash(eb));
+              ra[3 * ra.size() / 4], rb[rb.size() / 2], hash(*out_a), hash(*out_b));
 }
 int main(int argc, char** argv) {
   omp_set_num_threads(1);

@@ -9,8 +9,8 @@
 #   bench/ab/ab_batch.sh A B [ROUNDS [REPEATS]]     A, B: a git revision, or WT (the working tree)
 #   env: BUILD (default build; its libraries and MFV_BATCH_LANES), N (particles per axis; default
 #        1000 in 2D, 100 in 3D), DIM (2), SCHEME (cspm), XMAJOR=1 (numbered y fastest, as PySPH's
-#        lattice), PERTURB=1 (0.1 dx)
-# Prints the minima of each (grid build and evaluation, ns per particle), the median and quartiles
+#        lattice), PERTURB=1 (0.1 dx), PROCS (processes, each timing all ROUNDS; default 2)
+# Prints, one line per process, the minima of each (grid build and evaluation, ns per particle), the median and quartiles
 # of B/A over the rounds (each round times A then B, REPEATS times each, minima), and a hash of
 # each version's values (equal hashes: the same bits).
 set -euo pipefail
@@ -61,4 +61,6 @@ done
 # shellcheck disable=SC2086
 g++ $flags -I"$work/a" -I"$work/b" "$root/bench/ab/ab_batch.cpp" "$work/a/batch.o" "$work/b/batch.o" "$work/a/cell_grid.o" "$work/b/cell_grid.o" -o "$work/ab" \
   -Wl,--start-group $libs -Wl,--end-group -lfmt
-"$work/ab" "${1:-20}" "${2:-3}"
+# PROCS processes, one line each: on 2026-12-22 one process timed a version 11 % slower than
+# itself (its pages, presumably), so a ratio is believed when the processes agree.
+for ((run = 0; run < ${PROCS:-2}; ++run)); do "$work/ab" "${1:-20}" "${2:-3}"; done
