@@ -10,9 +10,9 @@
 #   env: BUILD (default build; its libraries and MFV_BATCH_LANES), N (particles per axis; default
 #        1000 in 2D, 100 in 3D), DIM (2), SCHEME (cspm), XMAJOR=1 (numbered y fastest, as PySPH's
 #        lattice), PERTURB=1 (0.1 dx), PROCS (processes, each timing all ROUNDS; default 2)
-# Prints, one line per process, the minima of each (grid build and evaluation, ns per particle), the median and quartiles
-# of B/A over the rounds (each round times A then B, REPEATS times each, minima), and a hash of
-# each version's values (equal hashes: the same bits).
+# Prints, one line per process, the minima of each (grid build and evaluation, ns per particle),
+# the median and quartiles of B/A over the rounds (each round times A then B, REPEATS times each,
+# minima), and a hash of each version's values (equal hashes: the same bits).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${BUILD:-$root/build}" && pwd)

@@ -18,6 +18,8 @@
 
 namespace {
 
+/// A lattice of per_axis^Dim particles in the unit box, perturbed by `amplitude` dx (0: exact),
+/// with a smooth field f and sides (x > 0.5).
 template <int Dim, typename S>
 mfv::ParticleSet<Dim, S> perturbed(int per_axis, std::uint64_t seed, double amplitude = 0.2) {
   std::array<int, Dim> counts{};
@@ -417,6 +419,8 @@ BOOST_AUTO_TEST_CASE(the_numbering_does_not_change_the_bits) {
   check_numbering<2, double>(perturbed<2, double>(200, 11), 1.3 / 200, "2D double");
   check_numbering<2, long double>(perturbed<2, long double>(200, 12), 1.3L / 200, "2D long double");
   check_numbering<3, double>(perturbed<3, double>(30, 13), 1.3 / 30, "3D double");
+  // Exact lattices (amplitude 0). Before the grid broke ties in x by y and z (by index until
+  // 2026-12-22), the 2D long double and 3D double cases failed here.
   check_numbering<2, double>(perturbed<2, double>(200, 0, 0), 1.3 / 200, "2D double, exact lattice");
   check_numbering<2, long double>(perturbed<2, long double>(200, 0, 0), 1.3L / 200, "2D long double, exact lattice");
   check_numbering<3, double>(perturbed<3, double>(30, 0, 0), 1.3 / 30, "3D double, exact lattice");
