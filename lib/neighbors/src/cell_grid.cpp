@@ -200,9 +200,10 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
         // The points of the cell 8 ahead prefetched: the sort's loads are a gather in the
         // caller's numbering (y fastest: every cell's columns 8 KB apart), and the tie-break's
         // comparisons of y (equal x: every cell of an exact lattice) had made its misses cost
-        // more; grid build of a 1000 x 1000 lattice numbered y fastest 0.91 of its time without
-        // the prefetch (4 and 16 ahead: 0.92-0.94, 0.90-0.91), x fastest 0.99, perturbed 0.97,
-        // 3D 0.97 (bench/ab/ab_batch.sh; docs/performance.md, "2026-12-22, fourth session").
+        // more; grid build of a 1000 x 1000 exact lattice numbered y fastest 0.91 of its time
+        // without the prefetch (4 and 16 ahead: 0.92-0.94, 0.90-0.91), x fastest 0.99, 3D 0.97,
+        // but x fastest perturbed 1.02 (bench/ab/ab_batch.sh; docs/performance.md, "2026-12-22,
+        // fourth session").
         if (c + 8 < total)
           for (std::size_t k = start_[c + 8]; k < start_[c + 9]; ++k) __builtin_prefetch(&points[order_[k]]);
         for (std::size_t a2 = 1; a2 < m; ++a2) {
