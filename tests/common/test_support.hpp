@@ -1,11 +1,11 @@
 // Shared helpers of the test suites.
 #pragma once
 
+#include "same_bits.hpp"
+
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
-#include <cstring>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,15 +14,13 @@ namespace mfv::test {
 /// Path of a file in the source tree.
 inline std::string source_path(const std::string& relative) { return std::string(MFV_SOURCE_DIR) + "/" + relative; }
 
-/// Bitwise identity of two arrays of floating-point values, comparing only the bytes that hold
-/// the value (an x87 long double occupies 16 bytes of which 10 are significant; the padding is
-/// garbage). NaNs with the same bits compare equal.
+/// Bitwise identity of two arrays of floating-point values, element by element
+/// (same_value_bits()).
 template <typename S>
 bool same_bits(const std::vector<S>& a, const std::vector<S>& b) {
-  constexpr std::size_t n = std::numeric_limits<S>::digits == 64 ? 10 : sizeof(S);
   if (a.size() != b.size()) return false;
   for (std::size_t k = 0; k < a.size(); ++k)
-    if (std::memcmp(&a[k], &b[k], n) != 0) return false;
+    if (!same_value_bits(a[k], b[k])) return false;
   return true;
 }
 

@@ -18,6 +18,7 @@
 // The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
 // this target keeps it in the repository (docs/robustness.md, "Fuzzing").
 #include "fuzz_common.hpp"
+#include "../common/same_bits.hpp"
 
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
@@ -50,12 +51,6 @@ void fail(const char* what, std::size_t i, std::size_t got, std::size_t want) {
   std::fprintf(stderr, "fuzz_neighbors: %s (%s): particle %zu: %zu, brute force %zu\n", what,
                sizeof(S) == sizeof(double) ? "double" : "long double", i, got, want);
   std::abort();
-}
-
-/// The same bits (a signed zero is not the other; NaN is any NaN: a non-ok particle's outputs).
-template <typename S>
-bool same_bits(S a, S b) {
-  return (a == b && std::signbit(a) == std::signbit(b)) || (std::isnan(a) && std::isnan(b));
 }
 
 template <int Dim, typename S>
@@ -166,7 +161,8 @@ void run(Bytes& in) {
                                                  kernel, h, cond_max, 1);
     for (std::size_t i = 0; i < n; ++i) {
       const auto &d = ev.diagnostics[i], &r = rev.diagnostics[n - 1 - i];
-      if (!same_bits(ev.value(i, 0), rev.value(n - 1 - i, 0)) || !same_bits(d.cond, r.cond) || d.status != r.status ||
+      if (!mfv::test::same_value_bits(ev.value(i, 0), rev.value(n - 1 - i, 0)) ||
+          !mfv::test::same_value_bits(d.cond, r.cond) || d.status != r.status ||
           d.n_neighbors != r.n_neighbors || d.n_same_side != r.n_same_side) {
         std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: %.20Lg numbered backwards %.20Lg\n",
                      sizeof(S) == sizeof(double) ? "double" : "long double", i, static_cast<long double>(ev.value(i, 0)),
