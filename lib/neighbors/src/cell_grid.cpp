@@ -210,7 +210,12 @@ void CellGrid<Dim, Scalar>::rebuild(std::span<const Vec<Dim, Scalar>> points, Sc
           const Index v = first[a2];
           const Scalar xv = points[v][0];
           std::size_t b2 = a2;
-          for (; b2 > 0; --b2) {  // x_less(points, v, u), in two tests: x first
+          // x_less(points, v, u) spelled out in two tests, x first with v's x in a register: the
+          // plain call `b2 > 0 && x_less(points, v, first[b2 - 1])` against this, in one process
+          // (bench/ab/ab_batch.sh, two processes each): grid build 1.008-1.009 (y fastest, exact),
+          // 1.000-1.001 (perturbed), 0.999-1.012 / 1.015 (x fastest exact / perturbed), 1.019 (3D
+          // exact). Kept for those 1-2 %; both end in tie_less, so the orders cannot differ.
+          for (; b2 > 0; --b2) {
             const Index u = first[b2 - 1];
             const Scalar xu = points[u][0];
             if (!(xv <= xu)) break;
