@@ -1,8 +1,10 @@
 // What x87 long double memory traffic costs on this machine (docs/performance.md, "Why the long
 // double loops are slow"): the batch and packed long double cspm loops keep their seven sums in
 // memory (x87's eight registers hold no seven sums plus temporaries), so per neighbour they load
-// and store 80-bit values some 26 times. Each benchmark repeats a fixed instruction sequence in
-// inline assembly (x86-64 only); the time per iteration is the figure.
+// and store 80-bit values some 26 times. Since 2026-12-22 also what the arithmetic itself allows:
+// x87 multiplies in registers, loads beside them, square roots (the ceiling of the long double
+// cspm in docs/performance.md, "2026-12-22, fifth session"). Each benchmark repeats a fixed
+// instruction sequence in inline assembly (x86-64 only); the time per iteration is the figure.
 #include <benchmark/benchmark.h>
 
 #if defined(__x86_64__)
@@ -61,6 +63,53 @@ void four_sums_in_registers_16_steps(benchmark::State& state) {
             : "memory");
 }
 BENCHMARK(four_sums_in_registers_16_steps);
+
+/// Seven independent products in registers (x87's eight, the factor 1 in st(0)), 16 steps per
+/// iteration: the throughput of x87 arithmetic with every operand in a register, 112 multiplies
+/// per iteration (docs/performance.md, "2026-12-22, fifth session": one x87 multiply or add per
+/// cycle on Zen 5, so 0.27 ns each; adds alike).
+void seven_products_in_registers_16_steps(benchmark::State& state) {
+  for (auto _ : state)
+    asm volatile(
+        "fld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\t"
+        ".rept 16\n\tfmul %%st(0), %%st(1)\n\tfmul %%st(0), %%st(2)\n\tfmul %%st(0), %%st(3)\n\t"
+        "fmul %%st(0), %%st(4)\n\tfmul %%st(0), %%st(5)\n\tfmul %%st(0), %%st(6)\n\tfmul %%st(0), %%st(7)\n\t.endr\n\t"
+        "fstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\t"
+        "fstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\t" ::
+            : "memory");
+}
+BENCHMARK(seven_products_in_registers_16_steps);
+
+/// 16 steps of five products (80 multiplies) and, in each step, two 80-bit loads added into a
+/// sixth register (32 loads, 32 adds): whether loads and arithmetic overlap. Without overlap this
+/// would take the 112 operations' time (seven_products_in_registers_16_steps) plus 32 loads'
+/// (four_fldt: about 1.1 ns each); on Zen 5 it takes about the larger of the two.
+void five_products_two_fldt_16_steps(benchmark::State& state) {
+  for (auto _ : state)
+    asm volatile(
+        "fldz\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\tfld1\n\t"
+        ".rept 16\n\tfmul %%st(0), %%st(1)\n\tfmul %%st(0), %%st(2)\n\tfmul %%st(0), %%st(3)\n\t"
+        "fmul %%st(0), %%st(4)\n\tfmul %%st(0), %%st(5)\n\t"
+        "fldt %0\n\tfaddp %%st(0), %%st(7)\n\tfldt %1\n\tfaddp %%st(0), %%st(7)\n\t.endr\n\t"
+        "fstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\t"
+        "fstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\t"
+        :
+        : "m"(slot[10]), "m"(slot[11])
+        : "memory");
+}
+BENCHMARK(five_products_two_fldt_16_steps);
+
+/// Four independent square roots (fsqrt of a register copied from st(0), the copy popped after):
+/// the x87 square root's throughput, 64 per iteration.
+void four_fsqrt_16_steps(benchmark::State& state) {
+  for (auto _ : state)
+    asm volatile(
+        "fld1\n\tfld1\n\tfld1\n\tfld1\n\t"
+        ".rept 16\n\tfsqrt\n\tfxch %%st(1)\n\tfsqrt\n\tfxch %%st(2)\n\tfsqrt\n\tfxch %%st(3)\n\tfsqrt\n\t.endr\n\t"
+        "fstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\tfstp %%st(0)\n\t" ::
+            : "memory");
+}
+BENCHMARK(four_fsqrt_16_steps);
 
 }  // namespace
 
