@@ -99,8 +99,9 @@ void five_products_two_fldt_16_steps(benchmark::State& state) {
 }
 BENCHMARK(five_products_two_fldt_16_steps);
 
-/// Four independent square roots (fsqrt of a register copied from st(0), the copy popped after):
-/// the x87 square root's throughput, 64 per iteration.
+/// Four square roots per step on four independent registers (fsqrt works on st(0); fxch brings
+/// the next one there), 64 per iteration, of values equal to 1: the x87 square root's cost when
+/// four can be in flight (four chains cannot tell its latency from its throughput).
 void four_fsqrt_16_steps(benchmark::State& state) {
   for (auto _ : state)
     asm volatile(
