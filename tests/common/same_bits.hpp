@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstring>
+#include <cstddef>
 #include <limits>
 
 namespace mfv::test {

@@ -6,7 +6,6 @@
 #define BOOST_TEST_MODULE core
 #include "test_support.hpp"
 
-#include <cstring>
 #include <random>
 #include <vector>
 
@@ -19,7 +18,6 @@ void check_every_shape() {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   const auto value = [&] { return static_cast<S>(u(rng)) + static_cast<S>(u(rng)) * S(1e-9); };  // all 64 bits used
-  const std::size_t significant = sizeof(S) < 10 ? sizeof(S) : 10;  // long double on x87: 10 of its 16 bytes
   std::size_t mismatched = 0, written_twice = 0, missing = 0, out_of_range = 0;
   for (std::size_t n_p = 1; n_p <= 5; ++n_p)
     for (std::size_t n_m = 1; n_m <= 5; ++n_m)
@@ -43,7 +41,7 @@ void check_every_shape() {
             for (std::size_t k = 0; k < nu; ++k) want += p[t * nu + k] * m[a * nu + k];
             if (hits[t * n_m + a] == 0) ++missing;
             if (hits[t * n_m + a] > 1) ++written_twice;
-            if (std::memcmp(&want, &got[t * n_m + a], significant) != 0) {
+            if (!mfv::test::same_value_bits(want, got[t * n_m + a])) {
               ++mismatched;
               BOOST_TEST_MESSAGE("n_p " << n_p << " n_m " << n_m << " nu " << nu << " entry (" << t << ", " << a << ")");
             }

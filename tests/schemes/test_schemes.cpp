@@ -8,7 +8,6 @@
 #include "mfv/core/error.hpp"
 #include "mfv/schemes/scheme.hpp"
 
-#include <cstring>
 #include <memory>
 
 
@@ -351,13 +350,6 @@ class Forwarding final : public mfv::Scheme<Dim, LD> {
   std::unique_ptr<mfv::Scheme<Dim, LD>> s_;
 };
 
-/// The value bits of a and b (x87's 80 of the 16 bytes, whose padding is arbitrary; all bytes of
-/// other formats).
-bool same_bits(LD a, LD b) {
-  constexpr std::size_t bytes = std::numeric_limits<LD>::digits == 64 ? 10 : sizeof(LD);
-  return std::memcmp(&a, &b, bytes) == 0;
-}
-
 template <int Dim>
 void check_evaluate_fields(const std::string& kernel_name) {
   auto set = mfv::test::perturbed_case<Dim, LD>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
@@ -393,12 +385,12 @@ void check_evaluate_fields(const std::string& kernel_name) {
           const auto d = scheme->evaluate(in, want);
           BOOST_TEST_CONTEXT(name << (forwarded ? " (default)" : "") << " " << Dim << "D particle " << i << " field " << f) {
             BOOST_TEST(d.status == diag[f].status);
-            BOOST_TEST(same_bits(d.cond, diag[f].cond));
+            BOOST_TEST(mfv::test::same_value_bits(d.cond, diag[f].cond));
             BOOST_TEST(d.n_unknowns == diag[f].n_unknowns);
             if (d.status != mfv::SolveStatus::ok) continue;
             for (std::size_t o = 0; o < n_out; ++o) {
               ++n_compared;
-              if (!same_bits(want[o], got[f * n_out + o])) ++n_differing;
+              if (!mfv::test::same_value_bits(want[o], got[f * n_out + o])) ++n_differing;
             }
           }
         }
