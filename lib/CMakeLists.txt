@@ -12,4 +12,5 @@ endif()
 add_subdirectory(schemes)
 if(NOT MFV_LIBS_ONLY)
   add_subdirectory(quadrature)  # GSL
+  add_subdirectory(oracle)      # Boost.Multiprecision, header only
 endif()

@@ -7,7 +7,7 @@ add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp
             src/canaries.cpp src/interfaces.cpp src/decomposition.cpp src/kernel_checks.cpp src/convergence.cpp src/plots.cpp src/seed_report.cpp src/convergence_report.cpp src/registry.cpp src/external.cpp src/runner.cpp src/mutants.cpp src/random_configs.cpp src/references.cpp src/results.cpp src/oracle.cpp)
 add_library(MFVerify::verify ALIAS mfv_verify)
 target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_quadrature
+target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_quadrature mfv_oracle
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX mfv_warnings
                       ${CMAKE_DL_LIBS})
 target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")

@@ -12,14 +12,14 @@
 #include <filesystem>
 
 namespace {
-using LD = long double;
+using mfv::Real;
 using mfv::geometry::Interface;
-using V2 = mfv::Vec<2, LD>;
-using V3 = mfv::Vec<3, LD>;
+using V2 = mfv::Vec<2, Real>;
+using V3 = mfv::Vec<3, Real>;
 namespace fs = std::filesystem;
 
-LD below(LD x) { return std::nextafter(x, -std::numeric_limits<LD>::infinity()); }
-LD above(LD x) { return std::nextafter(x, std::numeric_limits<LD>::infinity()); }
+Real below(Real x) { return std::nextafter(x, -std::numeric_limits<Real>::infinity()); }
+Real above(Real x) { return std::nextafter(x, std::numeric_limits<Real>::infinity()); }
 
 template <typename F>
 void expect_input_error(F&& f, const std::string& what) {
@@ -55,9 +55,9 @@ BOOST_AUTO_TEST_CASE(halfspace_and_sphere_boundaries) {
   const auto disk = mfv::geometry::make_sphere<2>(V2(0, 0), 5);
   BOOST_TEST(disk->side(V2(3, 4)) == 1);  // exactly on the circle
   BOOST_TEST(disk->side(V2(3, above(4))) == 0);
-  const auto interval = mfv::geometry::make_sphere<1>(mfv::Vec<1, LD>(2), 0.5L);
-  BOOST_TEST(interval->side(mfv::Vec<1, LD>(2.5L)) == 1);
-  BOOST_TEST(interval->side(mfv::Vec<1, LD>(above(2.5L))) == 0);
+  const auto interval = mfv::geometry::make_sphere<1>(mfv::Vec<1, Real>(2), 0.5L);
+  BOOST_TEST(interval->side(mfv::Vec<1, Real>(2.5L)) == 1);
+  BOOST_TEST(interval->side(mfv::Vec<1, Real>(above(2.5L))) == 0);
   const auto ball = mfv::geometry::make_sphere<3>(V3(0, 0, 0), 3);
   BOOST_TEST(ball->side(V3(1, 2, 2)) == 1);
   BOOST_TEST(ball->side(V3(1, 2, above(2))) == 0);
@@ -100,13 +100,13 @@ BOOST_AUTO_TEST_CASE(polygon) {
   // Coordinates beyond double's range and below its normal range are still exact (long double
   // has both): a triangle with legs 1e777 (overflowed to inf and killed mfverify with SIGFPE,
   // found by fuzz_polygon_csv) and one with legs 1e-4000 (lost to underflow before).
-  for (const LD s : {1e777L, 1e-4000L}) {
+  for (const Real s : {1e777L, 1e-4000L}) {
     BOOST_TEST_CONTEXT("scale " << s) {
       const auto tri = mfv::geometry::make_polygon({{0, 0}, {s, 0}, {0, s}}, "tri");
       BOOST_TEST(tri->side(V2(s / 4, s / 4)) == 1);
       BOOST_TEST(tri->side(V2(s, s)) == 0);
       // Just inside and just outside the hypotenuse x + y = s, one ulp apart.
-      const LD x = s / 2, y_in = std::nextafter(s / 2, LD(0)), y_out = std::nextafter(s / 2, s);
+      const Real x = s / 2, y_in = std::nextafter(s / 2, Real(0)), y_out = std::nextafter(s / 2, s);
       BOOST_TEST(tri->side(V2(x, y_in)) == 1);
       BOOST_TEST(tri->side(V2(x, y_out)) == 0);
     }
@@ -144,11 +144,11 @@ BOOST_AUTO_TEST_CASE(crack_visibility) {
 // Neighbour lists with a crack: pairs across the faces disappear, pairs around the tip stay, the
 // lists stay symmetric, every particle keeps itself.
 BOOST_AUTO_TEST_CASE(visibility_filter) {
-  auto set = mfv::lattice<2, LD>({20, 20}, 0.1L, V2(-0.95L, -0.95L));
+  auto set = mfv::lattice<2, Real>({20, 20}, 0.1L, V2(-0.95L, -0.95L));
   const auto crack = mfv::geometry::make_crack({{-1, 0}, {0.3L, 0}}, "crack");
-  const auto nb = mfv::find_neighbors<2, LD>(set.positions, 0.3L);
+  const auto nb = mfv::find_neighbors<2, Real>(set.positions, 0.3L);
   std::vector<int> removed;
-  const auto vis = mfv::geometry::filter_by_visibility<2, LD>(nb, set.positions, *crack, &removed);
+  const auto vis = mfv::geometry::filter_by_visibility<2, Real>(nb, set.positions, *crack, &removed);
   const auto has = [&](const mfv::NeighborLists& l, std::size_t i, std::size_t j) {
     const auto r = l.of(i);
     return std::find(r.begin(), r.end(), static_cast<mfv::Index>(j)) != r.end();
@@ -230,7 +230,7 @@ BOOST_AUTO_TEST_CASE(mesh_classification_and_validation) {
     }
     return off;
   };
-  const LD s = 1e-4000L;
+  const Real s = 1e-4000L;
   const auto tiny = mfv::geometry::load_mesh(temp("tiny.off", scaled("1e-4000")));
   BOOST_TEST(tiny->side(V3(s / 2, s / 2, s / 2)) == 1);
   BOOST_TEST(tiny->side(V3(s, s / 2, s / 4)) == 1);  // on a face
@@ -267,11 +267,11 @@ BOOST_AUTO_TEST_CASE(support_region_intervals) {
 
 // Classification is exact, so it is identical on every run (and the same for double input).
 BOOST_AUTO_TEST_CASE(deterministic_classification) {
-  auto set = mfv::lattice<2, LD>({30, 30}, 0.1L, V2(-1.5L, -1.5L));
+  auto set = mfv::lattice<2, Real>({30, 30}, 0.1L, V2(-1.5L, -1.5L));
   mfv::perturb(set, 0.03L, 5);
   const auto disk = mfv::geometry::make_sphere<2>(V2(0.05L, -0.02L), 0.9L);
-  const auto a = mfv::geometry::classify_sides<2, LD>(set.positions, *disk);
-  const auto b = mfv::geometry::classify_sides<2, LD>(set.positions, *disk);
+  const auto a = mfv::geometry::classify_sides<2, Real>(set.positions, *disk);
+  const auto b = mfv::geometry::classify_sides<2, Real>(set.positions, *disk);
   BOOST_TEST(a == b, boost::test_tools::per_element());
   const auto n_inside = std::count(a.begin(), a.end(), 1);
   BOOST_TEST(n_inside > 200);

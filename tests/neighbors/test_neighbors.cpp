@@ -17,7 +17,7 @@
 #include <type_traits>
 
 namespace {
-using LD = long double;
+using mfv::Real;
 
 template <int Dim, typename S>
 void expect_same_as_brute_force(const std::vector<mfv::Vec<Dim, S>>& pts, S radius, const std::string& what) {
@@ -53,9 +53,9 @@ void run_all() {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(cell_list_equals_brute_force) {
-  run_all<1, LD>();
-  run_all<2, LD>();
-  run_all<3, LD>();
+  run_all<1, Real>();
+  run_all<2, Real>();
+  run_all<3, Real>();
   run_all<2, double>();
   run_all<3, double>();
 }
@@ -65,14 +65,14 @@ BOOST_AUTO_TEST_CASE(cell_list_equals_brute_force) {
 // apart, must come out as the exact test alone says; and scales double cannot hold (beyond
 // 2^450 or below 2^-450) must bypass the double filter.
 BOOST_AUTO_TEST_CASE(long_double_filter_at_the_radius_and_at_extreme_scales) {
-  const auto near_radius = [](LD scale, LD radius) {
-    std::vector<mfv::Vec<3, LD>> pts;
-    const mfv::Vec<3, LD> dir(1.0L / 3, 2.0L / 3, 2.0L / 3);
+  const auto near_radius = [](Real scale, Real radius) {
+    std::vector<mfv::Vec<3, Real>> pts;
+    const mfv::Vec<3, Real> dir(1.0L / 3, 2.0L / 3, 2.0L / 3);
     for (int c = 0; c < 6; ++c) {
-      const mfv::Vec<3, LD> origin = mfv::Vec<3, LD>::Constant(scale * LD(c) * 4 * radius);
+      const mfv::Vec<3, Real> origin = mfv::Vec<3, Real>::Constant(scale * Real(c) * 4 * radius);
       pts.push_back(origin);
       for (int k = -6; k <= 6; ++k) {
-        const LD t = radius * (1 + LD(k) * std::numeric_limits<LD>::epsilon());
+        const Real t = radius * (1 + Real(k) * std::numeric_limits<Real>::epsilon());
         pts.push_back(origin + t * dir);
         pts.push_back(origin - t * dir);
       }
@@ -80,18 +80,18 @@ BOOST_AUTO_TEST_CASE(long_double_filter_at_the_radius_and_at_extreme_scales) {
     return pts;
   };
   // A box much larger than the radius: the double margin (2^-40 of it) covers every case here.
-  expect_same_as_brute_force<3, LD>(near_radius(1, 0.3L), 0.3L, "pairs within ulps of the radius");
-  expect_same_as_brute_force<3, LD>(near_radius(1e3L, 0.3L), 0.3L, "pairs within ulps of the radius, wide box");
-  const auto nb = mfv::find_neighbors<3, LD>(near_radius(1, 0.3L), 0.3L);
+  expect_same_as_brute_force<3, Real>(near_radius(1, 0.3L), 0.3L, "pairs within ulps of the radius");
+  expect_same_as_brute_force<3, Real>(near_radius(1e3L, 0.3L), 0.3L, "pairs within ulps of the radius, wide box");
+  const auto nb = mfv::find_neighbors<3, Real>(near_radius(1, 0.3L), 0.3L);
   std::size_t inside = 0;
   for (const auto j : nb.of(0)) inside += j != 0;
   BOOST_TEST(inside > 0u);  // some of the near pairs are in, so the case tests the boundary
   BOOST_TEST(inside < 26u);  // and some are out
   // Beyond double's range, and below it: only the exact test can decide.
-  for (const LD scale : {1e2000L, 1e-2000L}) {  // squares still within long double
+  for (const Real scale : {1e2000L, 1e-2000L}) {  // squares still within long double
     const auto pts = near_radius(1, 0.3L * scale);
-    expect_same_as_brute_force<3, LD>(pts, 0.3L * scale, "scale beyond double");
-    const auto lists = mfv::find_neighbors<3, LD>(pts, 0.3L * scale);
+    expect_same_as_brute_force<3, Real>(pts, 0.3L * scale, "scale beyond double");
+    const auto lists = mfv::find_neighbors<3, Real>(pts, 0.3L * scale);
     BOOST_TEST(lists.of(0).size() > 1u);
   }
 }
@@ -124,15 +124,15 @@ BOOST_AUTO_TEST_CASE(pairs_near_the_radius_in_boxes_of_many_cells) {
     }
     return pts;
   };
-  check(std::vector<mfv::Vec<1, LD>>{mfv::Vec<1, LD>(0.0L), mfv::Vec<1, LD>(9.5e11L),
-                                     mfv::Vec<1, LD>(554856658434.039814174L), mfv::Vec<1, LD>(554856658435.339813888L)},
+  check(std::vector<mfv::Vec<1, Real>>{mfv::Vec<1, Real>(0.0L), mfv::Vec<1, Real>(9.5e11L),
+                                     mfv::Vec<1, Real>(554856658434.039814174L), mfv::Vec<1, Real>(554856658435.339813888L)},
         1.3L, "the fuzzing case");
   {
     // Each first particle just below a cell boundary of the plain layout (edge r (1 + 2^-20)),
     // its partner 2^-20 r inside the radius: the old double binning rounded about a fifth of the
     // partners into the next cell but one.
-    const LD r = 1.3L, edge = r * (1 + 0x1p-20L), box = 9e11L;
-    check(pairs(box, r, 0x1p-20L, [&](LD v) { return (std::floor(v * (box / edge - 4)) + 2) * edge - r * 0x1p-30L; }), r,
+    const Real r = 1.3L, edge = r * (1 + 0x1p-20L), box = 9e11L;
+    check(pairs(box, r, 0x1p-20L, [&](Real v) { return (std::floor(v * (box / edge - 4)) + 2) * edge - r * 0x1p-30L; }), r,
           "pairs across cell boundaries, 9e11 box");
   }
   const auto spread = [&](auto box, auto radius, auto gap) {
@@ -185,9 +185,9 @@ void random_scales(std::uint64_t seed, int trials) {
 }
 
 BOOST_AUTO_TEST_CASE(random_scales_against_brute_force) {
-  random_scales<1, LD>(1, 300);
-  random_scales<2, LD>(2, 300);
-  random_scales<3, LD>(3, 300);
+  random_scales<1, Real>(1, 300);
+  random_scales<2, Real>(2, 300);
+  random_scales<3, Real>(3, 300);
   random_scales<1, double>(4, 300);
   random_scales<2, double>(5, 300);
   random_scales<3, double>(6, 300);
@@ -195,29 +195,29 @@ BOOST_AUTO_TEST_CASE(random_scales_against_brute_force) {
 
 // Lists for chosen targets only: identical to the full lists there, empty elsewhere.
 BOOST_AUTO_TEST_CASE(targets_only) {
-  auto set = mfv::lattice<2, LD>({25, 25}, 0.1L, mfv::Vec<2, LD>::Zero());
+  auto set = mfv::lattice<2, Real>({25, 25}, 0.1L, mfv::Vec<2, Real>::Zero());
   mfv::perturb(set, 0.03L, 8);
   const std::vector<mfv::Index> targets{0, 312, 624, 100};
-  const auto all = mfv::find_neighbors<2, LD>(set.positions, 0.27L);
-  const auto some = mfv::find_neighbors_of<2, LD>(set.positions, 0.27L, targets);
+  const auto all = mfv::find_neighbors<2, Real>(set.positions, 0.27L);
+  const auto some = mfv::find_neighbors_of<2, Real>(set.positions, 0.27L, targets);
   for (std::size_t i = 0; i < set.size(); ++i) {
     const bool wanted = std::find(targets.begin(), targets.end(), static_cast<mfv::Index>(i)) != targets.end();
     const auto a = all.of(i), b = some.of(i);
     if (wanted) BOOST_TEST(std::vector<mfv::Index>(a.begin(), a.end()) == std::vector<mfv::Index>(b.begin(), b.end()), boost::test_tools::per_element());
     else BOOST_TEST(b.size() == 0u);
   }
-  BOOST_CHECK_THROW((mfv::find_neighbors_of<2, LD>(set.positions, 0.27L, std::vector<mfv::Index>{9999})), mfv::InputError);
+  BOOST_CHECK_THROW((mfv::find_neighbors_of<2, Real>(set.positions, 0.27L, std::vector<mfv::Index>{9999})), mfv::InputError);
 }
 
 // A particle at exactly the support radius is not a neighbour; just inside, it is; every
 // particle is its own neighbour; lists are ascending.
 BOOST_AUTO_TEST_CASE(support_radius_policy) {
-  std::vector<mfv::Vec<1, LD>> pts{mfv::Vec<1, LD>(0), mfv::Vec<1, LD>(3), mfv::Vec<1, LD>(-2.9999L)};
-  const auto nb = mfv::find_neighbors<1, LD>(pts, 3);
+  std::vector<mfv::Vec<1, Real>> pts{mfv::Vec<1, Real>(0), mfv::Vec<1, Real>(3), mfv::Vec<1, Real>(-2.9999L)};
+  const auto nb = mfv::find_neighbors<1, Real>(pts, 3);
   BOOST_TEST((std::vector<mfv::Index>(nb.of(0).begin(), nb.of(0).end()) == std::vector<mfv::Index>{0, 2}));
   BOOST_TEST((std::vector<mfv::Index>(nb.of(1).begin(), nb.of(1).end()) == std::vector<mfv::Index>{1}));
-  BOOST_CHECK_THROW((mfv::find_neighbors<1, LD>(pts, 0)), mfv::InputError);
-  BOOST_CHECK_THROW((mfv::find_neighbors<1, LD>(pts, std::numeric_limits<LD>::infinity())), mfv::InputError);
+  BOOST_CHECK_THROW((mfv::find_neighbors<1, Real>(pts, 0)), mfv::InputError);
+  BOOST_CHECK_THROW((mfv::find_neighbors<1, Real>(pts, std::numeric_limits<Real>::infinity())), mfv::InputError);
 }
 
 // Full tier: a larger random set.
@@ -257,7 +257,7 @@ BOOST_AUTO_TEST_CASE(cell_order_for_any_thread_count) {
   check(set2.positions, 0.026, "2D lattice");
   mfv::perturb(set2, 0.002, 5);
   check(set2.positions, 0.026, "2D perturbed");
-  auto set3 = mfv::lattice<3, LD>({30, 30, 30}, 0.1L, mfv::Vec<3, LD>::Zero());
+  auto set3 = mfv::lattice<3, Real>({30, 30, 30}, 0.1L, mfv::Vec<3, Real>::Zero());
   check(set3.positions, 0.26L, "3D lattice, long double");  // ties in x and y: z decides
   mfv::perturb(set3, 0.02L, 6);
   check(set3.positions, 0.26L, "3D perturbed, long double");
@@ -289,17 +289,17 @@ BOOST_AUTO_TEST_CASE(non_finite_coordinates_are_named) {
   check_non_finite_is_named<double>(3, 0, std::nan(""));
   check_non_finite_is_named<double>(9000, 1, std::numeric_limits<double>::infinity());
   check_non_finite_is_named<double>(42, 0, -std::numeric_limits<double>::infinity());
-  check_non_finite_is_named<LD>(3, 1, std::numeric_limits<LD>::quiet_NaN());
-  check_non_finite_is_named<LD>(9000, 1, std::numeric_limits<LD>::infinity());
-  check_non_finite_is_named<LD>(7, 0, -std::numeric_limits<LD>::infinity());
+  check_non_finite_is_named<Real>(3, 1, std::numeric_limits<Real>::quiet_NaN());
+  check_non_finite_is_named<Real>(9000, 1, std::numeric_limits<Real>::infinity());
+  check_non_finite_is_named<Real>(7, 0, -std::numeric_limits<Real>::infinity());
 }
 
 BOOST_AUTO_TEST_CASE(large_random_sets, *boost::unit_test::label("full")) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    std::vector<mfv::Vec<3, LD>> pts;
+    std::vector<mfv::Vec<3, Real>> pts;
     mfv::SplitMix64 rng(seed);
     for (int k = 0; k < 4000; ++k)
-      pts.emplace_back(rng.uniform<LD>() * 5, rng.uniform<LD>() * 2, rng.uniform<LD>());
-    expect_same_as_brute_force<3, LD>(pts, 0.3L, "uniform random");
+      pts.emplace_back(rng.uniform<Real>() * 5, rng.uniform<Real>() * 2, rng.uniform<Real>());
+    expect_same_as_brute_force<3, Real>(pts, 0.3L, "uniform random");
   }
 }

@@ -12,7 +12,7 @@
 #include <set>
 
 namespace {
-using LD = long double;
+using mfv::Real;
 using mfv::InputError;
 
 /// Expects parse_particle_csv<Dim> to throw an InputError whose message contains `what`.
@@ -21,7 +21,7 @@ void expect_error(const std::string& text, const std::string& what) {
   BOOST_TEST_CONTEXT("input:\n" << text) {
     bool thrown = false;
     try {
-      mfv::parse_particle_csv<Dim, LD>(text, "P.csv");
+      mfv::parse_particle_csv<Dim, Real>(text, "P.csv");
     } catch (const InputError& e) {
       thrown = true;
       BOOST_TEST_CONTEXT("message: " << e.what())
@@ -42,7 +42,7 @@ BOOST_AUTO_TEST_CASE(reads_the_contract) {
       "  # indented comment\n"
       "0.1,0.2,2,4,1,3.5,1,2\n"
       "-1e-3,+5,1,1,-2,0,0,0\n";
-  const auto set = mfv::parse_particle_csv<2, LD>(text, "P.csv");
+  const auto set = mfv::parse_particle_csv<2, Real>(text, "P.csv");
   BOOST_TEST(set.size() == 2u);
   BOOST_TEST(set.positions[0][0] == 0.1L);
   BOOST_TEST(set.positions[1][1] == 5.0L);
@@ -55,16 +55,16 @@ BOOST_AUTO_TEST_CASE(reads_the_contract) {
 
 // Numbers are read at full long double precision (not through double): 0.1L != 0.1.
 BOOST_AUTO_TEST_CASE(full_precision_and_round_trip) {
-  const auto set = mfv::parse_particle_csv<1, LD>("x,volume,f\n0.1,1,0.3333333333333333333333\n", "P.csv");
+  const auto set = mfv::parse_particle_csv<1, Real>("x,volume,f\n0.1,1,0.3333333333333333333333\n", "P.csv");
   BOOST_TEST(set.positions[0][0] == 0.1L);
-  BOOST_TEST(set.positions[0][0] != static_cast<LD>(0.1));
+  BOOST_TEST(set.positions[0][0] != static_cast<Real>(0.1));
   BOOST_TEST(set.field("f")[0] == 1.0L / 3);
   // Shortest round-trip formatting reads back to the same bits, for awkward values too.
-  auto perturbed = mfv::lattice<3, LD>({4, 3, 2}, 0.1L, mfv::Vec<3, LD>(-1, 0.5L, 2));
+  auto perturbed = mfv::lattice<3, Real>({4, 3, 2}, 0.1L, mfv::Vec<3, Real>(-1, 0.5L, 2));
   mfv::perturb(perturbed, 0.03L, 99);
   perturbed.set_field("f")[3] = 1.0L / 3;
   perturbed.sides[2] = 7;
-  const auto back = mfv::parse_particle_csv<3, LD>(mfv::format_particle_csv(perturbed), "round-trip");
+  const auto back = mfv::parse_particle_csv<3, Real>(mfv::format_particle_csv(perturbed), "round-trip");
   BOOST_TEST(back.size() == perturbed.size());
   for (std::size_t j = 0; j < back.size(); ++j) {
     BOOST_TEST((back.positions[j] == perturbed.positions[j]));
@@ -72,8 +72,8 @@ BOOST_AUTO_TEST_CASE(full_precision_and_round_trip) {
     BOOST_TEST(back.sides[j] == perturbed.sides[j]);
     BOOST_TEST(back.field("f")[j] == perturbed.field("f")[j]);
   }
-  for (const LD v : {0.1L, 1.0L / 3, 230.875L, 1e-300L, -7.25e300L, std::numeric_limits<LD>::min()})
-    BOOST_TEST(*mfv::parse_number<LD>(mfv::format_roundtrip(v)) == v);
+  for (const Real v : {0.1L, 1.0L / 3, 230.875L, 1e-300L, -7.25e300L, std::numeric_limits<Real>::min()})
+    BOOST_TEST(*mfv::parse_number<Real>(mfv::format_roundtrip(v)) == v);
   BOOST_TEST(mfv::format_roundtrip(231.0L) == "231");
   BOOST_TEST(mfv::format_roundtrip(0.1L) == "0.1");
   // Integers with trailing zeros in full, not "1e+02"; an exponent only beyond the scalar's digits.
@@ -82,8 +82,8 @@ BOOST_AUTO_TEST_CASE(full_precision_and_round_trip) {
   BOOST_TEST(mfv::format_roundtrip(1e20L) == "100000000000000000000");
   BOOST_TEST(mfv::format_roundtrip(1e21L) == "1e+21");
   BOOST_TEST(mfv::format_roundtrip(1e17) == "1e+17");
-  for (const LD v : {100.0L, 2500.0L, 1e20L, 1e21L, 120.5L})
-    BOOST_TEST(*mfv::parse_number<LD>(mfv::format_roundtrip(v)) == v);
+  for (const Real v : {100.0L, 2500.0L, 1e20L, 1e21L, 120.5L})
+    BOOST_TEST(*mfv::parse_number<Real>(mfv::format_roundtrip(v)) == v);
 }
 
 // Every malformed input names the file, the line and (where there is one) the column.
@@ -120,7 +120,7 @@ BOOST_AUTO_TEST_CASE(malformed_inputs) {
 }
 
 BOOST_AUTO_TEST_CASE(missing_file) {
-  BOOST_CHECK_EXCEPTION((mfv::read_particle_csv<1, LD>("/nonexistent/P.csv")), InputError, [](const InputError& e) {
+  BOOST_CHECK_EXCEPTION((mfv::read_particle_csv<1, Real>("/nonexistent/P.csv")), InputError, [](const InputError& e) {
     return std::string(e.what()).find("/nonexistent/P.csv: cannot read") == 0;
   });
 }
@@ -130,13 +130,13 @@ BOOST_AUTO_TEST_SUITE_END()
 BOOST_AUTO_TEST_SUITE(generators)
 
 BOOST_AUTO_TEST_CASE(lattice_layout) {
-  const auto set = mfv::lattice<2, LD>({3, 2}, 0.5L, mfv::Vec<2, LD>(1, 2));
+  const auto set = mfv::lattice<2, Real>({3, 2}, 0.5L, mfv::Vec<2, Real>(1, 2));
   BOOST_TEST(set.size() == 6u);
-  BOOST_TEST((set.positions[1] == mfv::Vec<2, LD>(1.5L, 2)));  // x fastest
-  BOOST_TEST((set.positions[3] == mfv::Vec<2, LD>(1, 2.5L)));
+  BOOST_TEST((set.positions[1] == mfv::Vec<2, Real>(1.5L, 2)));  // x fastest
+  BOOST_TEST((set.positions[3] == mfv::Vec<2, Real>(1, 2.5L)));
   BOOST_TEST(set.volumes[0] == 0.25L);
-  BOOST_CHECK_THROW((mfv::lattice<1, LD>({0}, 1, mfv::Vec<1, LD>::Zero())), InputError);
-  BOOST_CHECK_THROW((mfv::lattice<1, LD>({3}, -1, mfv::Vec<1, LD>::Zero())), InputError);
+  BOOST_CHECK_THROW((mfv::lattice<1, Real>({0}, 1, mfv::Vec<1, Real>::Zero())), InputError);
+  BOOST_CHECK_THROW((mfv::lattice<1, Real>({3}, -1, mfv::Vec<1, Real>::Zero())), InputError);
 }
 
 // Seeded: the same seed gives the same bits, another seed other positions; moves stay within
@@ -145,7 +145,7 @@ BOOST_AUTO_TEST_CASE(perturbation_is_seeded_and_bounded) {
   mfv::SplitMix64 reference(1234567);
   BOOST_TEST(reference.next() == 6457827717110365317ull);
   BOOST_TEST(reference.next() == 3203168211198807973ull);
-  const auto base = mfv::lattice<3, LD>({5, 5, 5}, 1, mfv::Vec<3, LD>::Zero());
+  const auto base = mfv::lattice<3, Real>({5, 5, 5}, 1, mfv::Vec<3, Real>::Zero());
   auto a = base, b = base, c = base;
   mfv::perturb(a, 0.3L, 5);
   mfv::perturb(b, 0.3L, 5);
@@ -164,19 +164,19 @@ namespace {
 
 /// A lattice whose every column tells its particles apart (volume j + 1, side j mod 3, f =
 /// 1 / (j + 2)), for checking that a renumbering moves all of them together.
-mfv::ParticleSet<2, LD> marked_lattice(const std::array<int, 2>& counts) {
-  auto set = mfv::lattice<2, LD>(counts, 1, mfv::Vec<2, LD>::Zero());
+mfv::ParticleSet<2, Real> marked_lattice(const std::array<int, 2>& counts) {
+  auto set = mfv::lattice<2, Real>(counts, 1, mfv::Vec<2, Real>::Zero());
   auto& f = set.set_field("f");
   for (std::size_t j = 0; j < set.size(); ++j) {
-    set.volumes[j] = LD(j + 1);
+    set.volumes[j] = Real(j + 1);
     set.sides[j] = static_cast<int>(j % 3);
-    f[j] = LD(1) / LD(j + 2);
+    f[j] = Real(1) / Real(j + 2);
   }
   return set;
 }
 
 /// Whether particle k of `after` is particle perm[k] of `before` in every column.
-void check_renumbered(const mfv::ParticleSet<2, LD>& after, const mfv::ParticleSet<2, LD>& before,
+void check_renumbered(const mfv::ParticleSet<2, Real>& after, const mfv::ParticleSet<2, Real>& before,
                       const std::vector<std::size_t>& perm) {
   BOOST_TEST_REQUIRE(after.size() == perm.size());
   for (std::size_t k = 0; k < perm.size(); ++k) {
@@ -229,26 +229,26 @@ BOOST_AUTO_TEST_CASE(renumber_moves_every_column_and_refuses_non_permutations) {
 }
 
 BOOST_AUTO_TEST_CASE(seed_layouts) {
-  const auto fig4 = mfv::seed::fig4<LD>();
+  const auto fig4 = mfv::seed::fig4<Real>();
   BOOST_TEST(fig4.size() == 20u);
   BOOST_TEST(fig4.positions[10][0] == 11);  // particle 11
   BOOST_TEST(fig4.sides[9] == 0);
   BOOST_TEST(fig4.sides[10] == 1);
-  const auto fig2 = mfv::seed::fig2<LD>(0.25L, -0.5L);
+  const auto fig2 = mfv::seed::fig2<Real>(0.25L, -0.5L);
   BOOST_TEST(fig2.positions[10][0] == 11.25L);
   BOOST_TEST(fig2.positions[11][0] == 11.5L);
   BOOST_TEST(fig2.sides[10] == 1);
-  BOOST_CHECK_THROW(mfv::seed::fig2<LD>(0.5L, 0), InputError);
-  const auto fig5 = mfv::seed::fig5<LD>();
+  BOOST_CHECK_THROW(mfv::seed::fig2<Real>(0.5L, 0), InputError);
+  const auto fig5 = mfv::seed::fig5<Real>();
   BOOST_TEST(fig5.size() == 8u);
   BOOST_TEST(fig5.positions[0][0] == 7);
-  const auto fig6 = mfv::seed::fig6<LD>(0.4L, 0.3L);
+  const auto fig6 = mfv::seed::fig6<Real>(0.4L, 0.3L);
   BOOST_TEST(fig6.positions[7][0] == 8.4L);
   BOOST_TEST(fig6.positions[9][0] == 10.3L);
   BOOST_TEST(fig6.sides[9] == 0);  // material label kept
-  BOOST_CHECK_THROW(mfv::seed::fig6<LD>(0, 0), InputError);  // n in (0, 0.5)
-  const auto fig8 = mfv::seed::fig8<LD>();
-  std::set<LD> xs, ys;
+  BOOST_CHECK_THROW(mfv::seed::fig6<Real>(0, 0), InputError);  // n in (0, 0.5)
+  const auto fig8 = mfv::seed::fig8<Real>();
+  std::set<Real> xs, ys;
   for (std::size_t j = 0; j < fig8.size(); ++j) {
     xs.insert(fig8.positions[j][0]);
     ys.insert(fig8.positions[j][1]);

@@ -7,7 +7,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/quadrature/continuous.hpp"
-#include "mfv/verify/twin.hpp"
+#include "mfv/oracle/twin.hpp"
 
 #include <numbers>
 
@@ -50,11 +50,11 @@ BOOST_AUTO_TEST_CASE(kernel_constants_and_moments) {
         BOOST_TEST(std::fabs(m.value[0] - 1) < 1e-13);
         // Per-axis second moment (x^2 is at canonical position 1 + Dim).
         const auto twin = mfv::oracle::twin_normalisation(name, Dim);
-        mfv::oracle::Real second = 0;
+        mfv::oracle::Float50 second = 0;
         const auto knots = mfv::oracle::twin_knots(name);
         for (std::size_t p = 0; p + 1 < knots.size(); ++p)
-          second += mfv::oracle::integrate([&](const mfv::oracle::Real& qq) {
-            mfv::oracle::Real v = mfv::oracle::twin_profile<mfv::oracle::Real>(name, Dim, qq, qq);
+          second += mfv::oracle::integrate([&](const mfv::oracle::Float50& qq) {
+            mfv::oracle::Float50 v = mfv::oracle::twin_profile<mfv::oracle::Float50>(name, Dim, qq, qq);
             for (int e = 0; e < Dim + 1; ++e) v *= qq;
             return v;
           }, knots[p], knots[p + 1]);
@@ -125,7 +125,7 @@ void reproduce(const std::string& kernel_name, int k, const std::vector<mfv::Vec
                q::Tolerance tol = {1e-11, 1e-13}, bool clean_report = true) {
   const auto kernel = Kernel::from_name(kernel_name);
   const double h = 0.1;
-  const auto iface = mfv::geometry::make_halfspace<Dim>(mfv::Vec<Dim, mfv::geometry::Real>::Unit(0), 0.5L);
+  const auto iface = mfv::geometry::make_halfspace<Dim>(mfv::Vec<Dim, mfv::Real>::Unit(0), 0.5L);
   const q::Domain<Dim> d{mfv::Vec<Dim, double>::Zero(), mfv::Vec<Dim, double>::Ones(), iface.get()};
   std::string left = "1", right = "2";
   const char* axes[3] = {"x", "y", "z"};

@@ -9,7 +9,7 @@
 // itself wherever |value| >= 0.1 S_a (at most one digit lost to cancellation). The worst
 // digits found are printed.
 #define BOOST_TEST_MODULE schemes_oracle
-#include "mfv/verify/twin.hpp"
+#include "mfv/oracle/twin.hpp"
 #include "scheme_cases.hpp"
 #include "test_support.hpp"
 
@@ -17,8 +17,8 @@
 
 namespace {
 
-using LD = long double;
-using mfv::oracle::Real;
+using mfv::Real;
+using mfv::oracle::Float50;
 
 struct Digits {
   double against_sum = 100, against_value = 100;
@@ -26,22 +26,22 @@ struct Digits {
 };
 
 template <int Dim>
-Digits compare(const std::string& kernel_name, int n, LD h_over_dx, std::size_t max_targets, std::uint64_t seed) {
+Digits compare(const std::string& kernel_name, int n, Real h_over_dx, std::size_t max_targets, std::uint64_t seed) {
   const auto kernel = mfv::Kernel::from_name(kernel_name);
-  const LD dx = 0.1L, h = h_over_dx * dx;
-  auto set = mfv::test::perturbed_case<Dim, LD>(n, dx, 0.25L, seed, LD(n / 4) * dx + 0.01L);
+  const Real dx = 0.1L, h = h_over_dx * dx;
+  auto set = mfv::test::perturbed_case<Dim, Real>(n, dx, 0.25L, seed, Real(n / 4) * dx + 0.01L);
   mfv::SplitMix64 rng(seed + 100);
-  const mfv::Vec<Dim, LD> centre = mfv::Vec<Dim, LD>::Constant(0.02L);
-  const auto field = mfv::PiecewisePolynomial<Dim, LD>()
-                         .on_side(0, mfv::test::random_polynomial<Dim, LD>(4, rng, centre))
-                         .on_side(1, mfv::test::random_polynomial<Dim, LD>(4, rng, centre));
+  const mfv::Vec<Dim, Real> centre = mfv::Vec<Dim, Real>::Constant(0.02L);
+  const auto field = mfv::PiecewisePolynomial<Dim, Real>()
+                         .on_side(0, mfv::test::random_polynomial<Dim, Real>(4, rng, centre))
+                         .on_side(1, mfv::test::random_polynomial<Dim, Real>(4, rng, centre));
   mfv::sample_field(set, "f", field, true);
   // Twin inputs: exact copies of the long double data.
   mfv::oracle::TwinParticles<Dim> twin;
   const auto& f = set.field("f");
   const auto prior_names = mfv::prior_gradient_columns<Dim>("f");
   for (std::size_t j = 0; j < set.size(); ++j) {
-    std::array<Real, Dim> x, g;
+    std::array<Float50, Dim> x, g;
     for (int a = 0; a < Dim; ++a) {
       x[a] = set.positions[j][a];
       g[a] = set.field(prior_names[a])[j];
@@ -57,14 +57,14 @@ Digits compare(const std::string& kernel_name, int n, LD h_over_dx, std::size_t 
   const std::size_t stride = std::max<std::size_t>(1, set.size() / max_targets);
   for (std::size_t i = stride / 2; i < set.size(); i += stride) targets.push_back(static_cast<mfv::Index>(i));
   std::vector<mfv::oracle::TwinStencil<Dim>> stencils;
-  for (const auto i : targets) stencils.push_back(mfv::oracle::twin_stencil<Dim>(kernel_name, twin, Real(h), i));
+  for (const auto i : targets) stencils.push_back(mfv::oracle::twin_stencil<Dim>(kernel_name, twin, Float50(h), i));
   Digits dig;
   for (const auto& name : mfv::scheme_names()) {
-    const auto scheme = mfv::make_scheme<Dim, LD>(name);
+    const auto scheme = mfv::make_scheme<Dim, Real>(name);
     if (scheme->kernel_order() > kernel.smoothness()) continue;
     mfv::EvaluationRequest req;
     req.targets = targets;
-    const auto ev = mfv::evaluate(*scheme, set, kernel, h, req, mfv::default_cond_max<LD>());
+    const auto ev = mfv::evaluate(*scheme, set, kernel, h, req, mfv::default_cond_max<Real>());
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const auto& d = ev.diagnostics[t];
       const auto tw = mfv::oracle::twin_evaluate<Dim>(name, stencils[t], twin);
@@ -79,15 +79,15 @@ Digits compare(const std::string& kernel_name, int n, LD h_over_dx, std::size_t 
         BOOST_TEST(d.n_neighbors == static_cast<int>(stencils[t].nb.size()));
         BOOST_TEST(tw.value.size() == ev.outputs.size());
         for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
-          const Real diff = boost::multiprecision::abs(Real(ev.value(t, c)) - tw.value[c]);
-          const Real value = boost::multiprecision::abs(tw.value[c]);
-          const Real sum = std::max(tw.scale[c], value);
+          const Float50 diff = boost::multiprecision::abs(Float50(ev.value(t, c)) - tw.value[c]);
+          const Float50 value = boost::multiprecision::abs(tw.value[c]);
+          const Float50 sum = std::max(tw.scale[c], value);
           const double by_sum = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / sum));
           dig.against_sum = std::min(dig.against_sum, by_sum);
           BOOST_TEST_CONTEXT(mfv::derivative_name<Dim>(ev.outputs[c]) << ": library " << ev.value(t, c) << ", twin "
                                                                        << tw.value[c].str(25) << ", cond " << d.cond)
           BOOST_TEST(by_sum >= 15.0);
-          if (value >= Real(0.1) * sum) {
+          if (value >= Float50(0.1) * sum) {
             const double by_value = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / value));
             dig.against_value = std::min(dig.against_value, by_value);
             BOOST_TEST(by_value >= 15.0);

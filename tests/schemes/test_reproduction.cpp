@@ -20,7 +20,7 @@
 
 namespace {
 
-using LD = long double;
+using mfv::Real;
 using mfv::test::Where;
 constexpr double kTolFactor = 64;
 constexpr double kFailFactor = 1e6;
@@ -126,16 +126,16 @@ void check_all(const std::vector<std::string>& kernels, int n) {
 
 BOOST_AUTO_TEST_SUITE(reproduction)
 
-BOOST_AUTO_TEST_CASE(one_d) { check_all<1, LD>({"cubic", "quintic", "wendland-c2", "wendland-c4"}, 40); }
-BOOST_AUTO_TEST_CASE(two_d) { check_all<2, LD>({"cubic", "wendland-c4"}, 14); }
-BOOST_AUTO_TEST_CASE(three_d) { check_all<3, LD>({"wendland-c4"}, 12); }
+BOOST_AUTO_TEST_CASE(one_d) { check_all<1, Real>({"cubic", "quintic", "wendland-c2", "wendland-c4"}, 40); }
+BOOST_AUTO_TEST_CASE(two_d) { check_all<2, Real>({"cubic", "wendland-c4"}, 14); }
+BOOST_AUTO_TEST_CASE(three_d) { check_all<3, Real>({"wendland-c4"}, 12); }
 BOOST_AUTO_TEST_CASE(double_precision) {
   check_all<1, double>({"cubic", "quintic"}, 40);
   check_all<2, double>({"wendland-c4"}, 14);
 }
 BOOST_AUTO_TEST_CASE(all_kernels_full, *boost::unit_test::label("full")) {
-  check_all<2, LD>({"quintic", "wendland-c2"}, 16);
-  check_all<3, LD>({"cubic", "quintic", "wendland-c2"}, 12);
+  check_all<2, Real>({"quintic", "wendland-c2"}, 16);
+  check_all<3, Real>({"cubic", "quintic", "wendland-c2"}, 12);
   check_all<3, double>({"cubic", "wendland-c4"}, 12);
 }
 

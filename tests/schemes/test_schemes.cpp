@@ -13,24 +13,24 @@
 
 
 namespace {
-using LD = long double;
+using mfv::Real;
 using mfv::test::Where;
-const LD kEps = std::numeric_limits<LD>::epsilon();
+const Real kEps = std::numeric_limits<Real>::epsilon();
 
 template <int Dim>
-mfv::Evaluation<Dim, LD> run(const std::string& scheme, const mfv::ParticleSet<Dim, LD>& set, const std::string& kernel,
-                             LD h, std::vector<mfv::Index> targets = {}) {
+mfv::Evaluation<Dim, Real> run(const std::string& scheme, const mfv::ParticleSet<Dim, Real>& set, const std::string& kernel,
+                             Real h, std::vector<mfv::Index> targets = {}) {
   mfv::EvaluationRequest req;
   req.targets = std::move(targets);
-  return mfv::evaluate(*mfv::make_scheme<Dim, LD>(scheme), set, mfv::Kernel::from_name(kernel), h, req,
-                       mfv::default_cond_max<LD>());
+  return mfv::evaluate(*mfv::make_scheme<Dim, Real>(scheme), set, mfv::Kernel::from_name(kernel), h, req,
+                       mfv::default_cond_max<Real>());
 }
 
 /// Largest |estimate - exact| of output c over the particles of class `w`.
 template <int Dim>
-LD max_error(const mfv::Evaluation<Dim, LD>& ev, const mfv::ParticleSet<Dim, LD>& set,
-             const mfv::PiecewisePolynomial<Dim, LD>& f, const std::vector<Where>& where, Where w) {
-  LD worst = 0;
+Real max_error(const mfv::Evaluation<Dim, Real>& ev, const mfv::ParticleSet<Dim, Real>& set,
+             const mfv::PiecewisePolynomial<Dim, Real>& f, const std::vector<Where>& where, Where w) {
+  Real worst = 0;
   for (std::size_t t = 0; t < ev.targets.size(); ++t) {
     const auto i = ev.targets[t];
     if (where[i] != w || ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
@@ -44,32 +44,32 @@ LD max_error(const mfv::Evaluation<Dim, LD>& ev, const mfv::ParticleSet<Dim, LD>
 // At interface particles a field that jumps (a different polynomial on each side) is reproduced
 // by rdsph-k and dsph but not by rsph-k, cspm or shepard: this is what the side labels buy.
 BOOST_AUTO_TEST_CASE(interface_schemes_separate_from_the_others) {
-  auto set = mfv::test::perturbed_case<2, LD>(14, 0.1L, 0.2L, 5, 0.03L);
-  const LD h = 0.16L;
-  const auto nb = mfv::find_neighbors<2, LD>(set.positions, 2 * h);
+  auto set = mfv::test::perturbed_case<2, Real>(14, 0.1L, 0.2L, 5, 0.03L);
+  const Real h = 0.16L;
+  const auto nb = mfv::find_neighbors<2, Real>(set.positions, 2 * h);
   std::vector<Where> where(set.size());
   for (std::size_t i = 0; i < set.size(); ++i) where[i] = mfv::test::classify_particle(set, nb, i, 2 * h);
   mfv::SplitMix64 rng(3);
-  const mfv::Vec<2, LD> centre = mfv::Vec<2, LD>::Zero();
+  const mfv::Vec<2, Real> centre = mfv::Vec<2, Real>::Zero();
   for (int k = 1; k <= 2; ++k) {
-    const auto jump = mfv::PiecewisePolynomial<2, LD>()
-                          .on_side(0, mfv::test::random_polynomial<2, LD>(k, rng, centre))
-                          .on_side(1, mfv::test::random_polynomial<2, LD>(k, rng, centre));
+    const auto jump = mfv::PiecewisePolynomial<2, Real>()
+                          .on_side(0, mfv::test::random_polynomial<2, Real>(k, rng, centre))
+                          .on_side(1, mfv::test::random_polynomial<2, Real>(k, rng, centre));
     mfv::sample_field(set, "f", jump, true);
     const std::string rd = "rdsph" + std::to_string(k), rs = "rsph" + std::to_string(k);
-    const LD scale = 1e-14L;  // far above round-off (cond <= 1e3 here), far below the jump errors
+    const Real scale = 1e-14L;  // far above round-off (cond <= 1e3 here), far below the jump errors
     BOOST_TEST(max_error(run<2>(rd, set, "cubic", h), set, jump, where, Where::interface) < scale);
     BOOST_TEST(max_error(run<2>(rs, set, "cubic", h), set, jump, where, Where::interface) > 1e-3L);
     BOOST_TEST(max_error(run<2>(rs, set, "cubic", h), set, jump, where, Where::interior) < scale);
   }
-  const auto linear_jump = mfv::PiecewisePolynomial<2, LD>()
-                               .on_side(0, mfv::Polynomial<2, LD>::parse("1 + 2*x - y"))
-                               .on_side(1, mfv::Polynomial<2, LD>::parse("-3 + 0.5*x + 4*y"));
+  const auto linear_jump = mfv::PiecewisePolynomial<2, Real>()
+                               .on_side(0, mfv::Polynomial<2, Real>::parse("1 + 2*x - y"))
+                               .on_side(1, mfv::Polynomial<2, Real>::parse("-3 + 0.5*x + 4*y"));
   mfv::sample_field(set, "f", linear_jump, true);
   // Gradient (output 1, 2) of dsph is exact with the exact prior; cspm's is not.
   const auto gradient_error = [&](const std::string& scheme) {
     const auto ev = run<2>(scheme, set, "cubic", h);
-    LD worst = 0;
+    Real worst = 0;
     for (std::size_t t = 0; t < ev.targets.size(); ++t)
       if (where[ev.targets[t]] == Where::interface)
         for (std::size_t c = 1; c < 3; ++c)
@@ -90,12 +90,12 @@ BOOST_AUTO_TEST_CASE(seed_dsph_sweep_is_exact) {
   int points = 0;
   for (int a = -5; a < 5; ++a)
     for (int b = -5; b < 10; ++b) {
-      auto set = mfv::seed::fig2<LD>(a / 10.0L, b / 10.0L);
-      mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq13"), true);
+      auto set = mfv::seed::fig2<Real>(a / 10.0L, b / 10.0L);
+      mfv::sample_field(set, "f", mfv::seed_function<1, Real>("eq13"), true);
       const auto v = run<1>("dsph", set, "cubic", 1.5L, {9});
       BOOST_TEST(std::fabs(v.value(0, 0) - 100) <= 16 * kEps * 100);
       BOOST_TEST(std::fabs(v.value(0, 1) - 0) <= 16 * kEps * 100);
-      mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq15"), true);
+      mfv::sample_field(set, "f", mfv::seed_function<1, Real>("eq15"), true);
       const auto d = run<1>("dsph", set, "cubic", 1.5L, {9});
       BOOST_TEST(std::fabs(d.value(0, 1) - 10) <= 16 * kEps * 100);
       ++points;
@@ -105,8 +105,8 @@ BOOST_AUTO_TEST_CASE(seed_dsph_sweep_is_exact) {
 
 // Second order with too few same-side neighbours is singular: reported per particle, no value.
 BOOST_AUTO_TEST_CASE(singular_configuration_is_reported) {
-  auto set = mfv::seed::fig4<LD>();
-  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), true);
+  auto set = mfv::seed::fig4<Real>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, Real>("eq30"), true);
   // h = 0.6: support 1.2, particle 11 sees 10, 11, 12 and only 11, 12 on its side.
   const auto ev = run<1>("rdsph2", set, "cubic", 0.6L, {10, 4});
   BOOST_TEST(ev.diagnostics[0].status == mfv::SolveStatus::singular);
@@ -123,7 +123,7 @@ BOOST_AUTO_TEST_CASE(singular_configuration_is_reported) {
   // A low threshold turns a well-posed particle into an ill-conditioned one, with no value.
   mfv::EvaluationRequest req;
   req.targets = {10};
-  const auto strict = mfv::evaluate(*mfv::make_scheme<1, LD>("rdsph2"), set, mfv::Kernel::from_name("cubic"), 1.5L, req, 10.0L);
+  const auto strict = mfv::evaluate(*mfv::make_scheme<1, Real>("rdsph2"), set, mfv::Kernel::from_name("cubic"), 1.5L, req, 10.0L);
   BOOST_TEST(strict.diagnostics[0].status == mfv::SolveStatus::ill_conditioned);
   BOOST_TEST(std::isnan(strict.value(0, 1)));
 }
@@ -132,15 +132,15 @@ BOOST_AUTO_TEST_CASE(singular_configuration_is_reported) {
 // the lower-order scheme run on its own (same bits), the higher derivatives stay NaN, what the
 // requested scheme reported is kept, and every fallback is counted.
 BOOST_AUTO_TEST_CASE(lower_order_fallback) {
-  auto set = mfv::seed::fig4<LD>();
-  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), true);
+  auto set = mfv::seed::fig4<Real>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, Real>("eq30"), true);
   const auto kernel = mfv::Kernel::from_name("cubic");
-  const auto eval = [&](const std::string& scheme, mfv::Fallback fb, LD cond_max) {
+  const auto eval = [&](const std::string& scheme, mfv::Fallback fb, Real cond_max) {
     mfv::EvaluationRequest req;
     req.fallback = fb;
-    return mfv::evaluate(*mfv::make_scheme<1, LD>(scheme), set, kernel, 0.6L, req, cond_max);
+    return mfv::evaluate(*mfv::make_scheme<1, Real>(scheme), set, kernel, 0.6L, req, cond_max);
   };
-  const LD cmax = mfv::default_cond_max<LD>();
+  const Real cmax = mfv::default_cond_max<Real>();
   const auto plain = eval("rdsph2", mfv::Fallback::none, cmax);
   const auto with = eval("rdsph2", mfv::Fallback::lower_order, cmax);
   const auto first = eval("rdsph1", mfv::Fallback::none, cmax);
@@ -182,18 +182,18 @@ BOOST_AUTO_TEST_CASE(lower_order_fallback) {
       BOOST_TEST(std::isnan(strict.value(t, 0)));
     }
   // rsph3 walks the whole chain; schemes without a lower order refuse the request.
-  const auto chain = mfv::lower_order_chain<1, LD>("rsph3");
+  const auto chain = mfv::lower_order_chain<1, Real>("rsph3");
   BOOST_TEST(chain.size() == 2u);
   BOOST_TEST(chain.back()->name() == "rsph1");
-  const auto chain_of = [](const std::string& s) { return mfv::lower_order_chain<1, LD>(s); };
+  const auto chain_of = [](const std::string& s) { return mfv::lower_order_chain<1, Real>(s); };
   for (const std::string s : {"cspm", "dsph", "shepard", "sph", "rsph1", "rdsph1", "rdsph9", "mls"})
     BOOST_CHECK_THROW(chain_of(s), mfv::InputError);
   BOOST_CHECK_THROW(eval("cspm", mfv::Fallback::lower_order, cmax), mfv::InputError);
 }
 
 BOOST_AUTO_TEST_CASE(refusals) {
-  auto set = mfv::seed::fig4<LD>();
-  mfv::sample_field(set, "f", mfv::seed_function<1, LD>("eq30"), false);
+  auto set = mfv::seed::fig4<Real>();
+  mfv::sample_field(set, "f", mfv::seed_function<1, Real>("eq30"), false);
   const auto refused = [&](const std::string& scheme, const std::string& kernel, const std::string& what) {
     try {
       run<1>(scheme, set, kernel, 1.5L);
@@ -214,36 +214,36 @@ BOOST_AUTO_TEST_CASE(refusals) {
 // A particle at exactly the support radius (W and every used derivative zero) changes no value:
 // lists that include it give bit-identical results.
 BOOST_AUTO_TEST_CASE(particle_at_support_radius_changes_nothing) {
-  auto set = mfv::lattice<2, LD>({9, 9}, 0.25L, mfv::Vec<2, LD>::Zero());
+  auto set = mfv::lattice<2, Real>({9, 9}, 0.25L, mfv::Vec<2, Real>::Zero());
   for (std::size_t j = 0; j < set.size(); ++j) set.sides[j] = set.positions[j][0] >= 1 ? 1 : 0;
-  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, LD>(mfv::Polynomial<2, LD>::parse("x^3 - 2*x*y + y^2 + 1")), true);
-  const LD h = 0.25L;  // support 2h = 0.5 = exactly two lattice spacings
+  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, Real>(mfv::Polynomial<2, Real>::parse("x^3 - 2*x*y + y^2 + 1")), true);
+  const Real h = 0.25L;  // support 2h = 0.5 = exactly two lattice spacings
   const auto kernel = mfv::Kernel::from_name("cubic");
-  const auto strict = mfv::find_neighbors<2, LD>(set.positions, 2 * h);
-  const auto inclusive = mfv::find_neighbors_brute_force<2, LD>(set.positions, std::nextafter(2 * h, 1.0L));
+  const auto strict = mfv::find_neighbors<2, Real>(set.positions, 2 * h);
+  const auto inclusive = mfv::find_neighbors_brute_force<2, Real>(set.positions, std::nextafter(2 * h, 1.0L));
   BOOST_TEST(inclusive.indices.size() > strict.indices.size());
   for (const auto& name : mfv::scheme_names()) {
-    const auto scheme = mfv::make_scheme<2, LD>(name);
+    const auto scheme = mfv::make_scheme<2, Real>(name);
     if (scheme->kernel_order() > kernel.smoothness()) continue;
-    const auto a = mfv::evaluate(*scheme, set, strict, kernel, h, {}, mfv::default_cond_max<LD>());
-    const auto b = mfv::evaluate(*scheme, set, inclusive, kernel, h, {}, mfv::default_cond_max<LD>());
+    const auto a = mfv::evaluate(*scheme, set, strict, kernel, h, {}, mfv::default_cond_max<Real>());
+    const auto b = mfv::evaluate(*scheme, set, inclusive, kernel, h, {}, mfv::default_cond_max<Real>());
     BOOST_TEST_CONTEXT(name) BOOST_TEST(mfv::test::same_bits(a.values, b.values));
   }
 }
 
 // Same input, same bits: repeated runs, and the cell list against the brute-force lists.
 BOOST_AUTO_TEST_CASE(deterministic) {
-  auto set = mfv::test::perturbed_case<3, LD>(7, 0.1L, 0.25L, 9, 0.0L);
-  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<3, LD>(mfv::Polynomial<3, LD>::parse("x*y*z + x^2 - z + 3")), true);
+  auto set = mfv::test::perturbed_case<3, Real>(7, 0.1L, 0.25L, 9, 0.0L);
+  mfv::sample_field(set, "f", mfv::PiecewisePolynomial<3, Real>(mfv::Polynomial<3, Real>::parse("x*y*z + x^2 - z + 3")), true);
   const auto kernel = mfv::Kernel::from_name("wendland-c4");
-  const LD h = 0.13L;
-  const auto fast = mfv::find_neighbors<3, LD>(set.positions, 2 * h);
-  const auto slow = mfv::find_neighbors_brute_force<3, LD>(set.positions, 2 * h);
+  const Real h = 0.13L;
+  const auto fast = mfv::find_neighbors<3, Real>(set.positions, 2 * h);
+  const auto slow = mfv::find_neighbors_brute_force<3, Real>(set.positions, 2 * h);
   for (const auto& name : {"cspm", "rdsph2", "rsph3"}) {
-    const auto scheme = mfv::make_scheme<3, LD>(name);
-    const auto a = mfv::evaluate(*scheme, set, fast, kernel, h, {}, mfv::default_cond_max<LD>());
-    const auto b = mfv::evaluate(*scheme, set, slow, kernel, h, {}, mfv::default_cond_max<LD>());
-    const auto c = mfv::evaluate(*scheme, set, kernel, h, {}, mfv::default_cond_max<LD>());
+    const auto scheme = mfv::make_scheme<3, Real>(name);
+    const auto a = mfv::evaluate(*scheme, set, fast, kernel, h, {}, mfv::default_cond_max<Real>());
+    const auto b = mfv::evaluate(*scheme, set, slow, kernel, h, {}, mfv::default_cond_max<Real>());
+    const auto c = mfv::evaluate(*scheme, set, kernel, h, {}, mfv::default_cond_max<Real>());
     BOOST_TEST(mfv::test::same_bits(a.values, b.values));
     BOOST_TEST(mfv::test::same_bits(a.values, c.values));
   }
@@ -252,12 +252,12 @@ BOOST_AUTO_TEST_CASE(deterministic) {
 // The scaled basis keeps the systems well conditioned: cond ~ 10 in the interior and at most
 // ~1e3 at boundaries for second order in 2D, independent of dx (DESIGN.md section 3).
 BOOST_AUTO_TEST_CASE(scaled_basis_conditioning) {
-  for (const LD dx : {0.1L, 0.001L}) {
-    auto set = mfv::test::perturbed_case<2, LD>(16, dx, 0.0L, 1, 100.0L);
-    mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, LD>(mfv::Polynomial<2, LD>::parse("x")), false);
+  for (const Real dx : {0.1L, 0.001L}) {
+    auto set = mfv::test::perturbed_case<2, Real>(16, dx, 0.0L, 1, 100.0L);
+    mfv::sample_field(set, "f", mfv::PiecewisePolynomial<2, Real>(mfv::Polynomial<2, Real>::parse("x")), false);
     const auto ev = run<2>("rsph2", set, "cubic", 1.5L * dx);
-    LD interior = 0, worst = 0;
-    const auto nb = mfv::find_neighbors<2, LD>(set.positions, 3 * dx);
+    Real interior = 0, worst = 0;
+    const auto nb = mfv::find_neighbors<2, Real>(set.positions, 3 * dx);
     for (std::size_t t = 0; t < ev.targets.size(); ++t) {
       worst = std::max(worst, ev.diagnostics[t].cond);
       if (mfv::test::classify_particle(set, nb, ev.targets[t], 3 * dx) == Where::interior)
@@ -273,24 +273,24 @@ BOOST_AUTO_TEST_CASE(scaled_basis_conditioning) {
 // prior weights too), in 1, 2, 3 D.
 template <int Dim>
 void check_weights_match_evaluate(const std::string& kernel_name) {
-  auto set = mfv::test::perturbed_case<Dim, LD>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
+  auto set = mfv::test::perturbed_case<Dim, Real>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
   mfv::SplitMix64 rng(5);
-  const auto field = mfv::PiecewisePolynomial<Dim, LD>()
-                         .on_side(0, mfv::test::random_polynomial<Dim, LD>(4, rng, mfv::Vec<Dim, LD>::Zero()))
-                         .on_side(1, mfv::test::random_polynomial<Dim, LD>(3, rng, mfv::Vec<Dim, LD>::Zero()));
+  const auto field = mfv::PiecewisePolynomial<Dim, Real>()
+                         .on_side(0, mfv::test::random_polynomial<Dim, Real>(4, rng, mfv::Vec<Dim, Real>::Zero()))
+                         .on_side(1, mfv::test::random_polynomial<Dim, Real>(3, rng, mfv::Vec<Dim, Real>::Zero()));
   mfv::sample_field(set, "f", field, true);
   const auto kernel = mfv::Kernel::from_name(kernel_name);
-  const LD h = 0.15L;
-  const auto nb = mfv::find_neighbors<Dim, LD>(set.positions, kernel.support() * h);
+  const Real h = 0.15L;
+  const auto nb = mfv::find_neighbors<Dim, Real>(set.positions, kernel.support() * h);
   const auto& f = set.field("f");
   const auto prior_names = mfv::prior_gradient_columns<Dim>("f");
   for (const auto& name : mfv::scheme_names()) {
-    const auto scheme = mfv::make_scheme<Dim, LD>(name);
+    const auto scheme = mfv::make_scheme<Dim, Real>(name);
     if (scheme->kernel_order() > kernel.smoothness()) continue;
-    const auto ev = mfv::evaluate(*scheme, set, nb, kernel, h, {}, mfv::default_cond_max<LD>());
-    mfv::Stencil<Dim, LD> st;
-    mfv::Weights<Dim, LD> w;
-    LD worst = 0;
+    const auto ev = mfv::evaluate(*scheme, set, nb, kernel, h, {}, mfv::default_cond_max<Real>());
+    mfv::Stencil<Dim, Real> st;
+    mfv::Weights<Dim, Real> w;
+    Real worst = 0;
     for (std::size_t t = 0; t < ev.targets.size(); ++t) {
       const auto i = ev.targets[t];
       mfv::build_stencil(set, nb, kernel, h, i, scheme->kernel_order(), st);
@@ -299,17 +299,17 @@ void check_weights_match_evaluate(const std::string& kernel_name) {
       if (ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
       BOOST_TEST(d.cond == ev.diagnostics[t].cond);
       for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
-        LD sum = 0, mag = 0;
+        Real sum = 0, mag = 0;
         for (std::size_t k = 0; k < st.size(); ++k) {
           sum += w.at(c, k) * f[st.j[k]];
           mag += std::fabs(w.at(c, k) * f[st.j[k]]);
         }
         for (int b = 0; b < Dim; ++b) {
-          const LD term = w.prior[c * Dim + static_cast<std::size_t>(b)] * set.field(prior_names[static_cast<std::size_t>(b)])[i];
+          const Real term = w.prior[c * Dim + static_cast<std::size_t>(b)] * set.field(prior_names[static_cast<std::size_t>(b)])[i];
           sum += term;
           mag += std::fabs(term);
         }
-        const LD ratio = std::fabs(sum - ev.value(t, c)) / (d.cond * kEps * std::max(mag, std::fabs(sum)));
+        const Real ratio = std::fabs(sum - ev.value(t, c)) / (d.cond * kEps * std::max(mag, std::fabs(sum)));
         worst = std::max(worst, ratio);
         BOOST_TEST_CONTEXT(name << " " << Dim << "D particle " << i << " " << mfv::derivative_name<Dim>(ev.outputs[c]))
         BOOST_TEST(ratio <= 64);
@@ -330,58 +330,58 @@ BOOST_AUTO_TEST_CASE(weights_match_evaluate) {
 // (one evaluate() per field), here through a scheme that forwards evaluate() and does not override it.
 namespace {
 template <int Dim>
-class Forwarding final : public mfv::Scheme<Dim, LD> {
+class Forwarding final : public mfv::Scheme<Dim, Real> {
  public:
-  explicit Forwarding(std::unique_ptr<mfv::Scheme<Dim, LD>> s) : s_(std::move(s)) {}
+  explicit Forwarding(std::unique_ptr<mfv::Scheme<Dim, Real>> s) : s_(std::move(s)) {}
   std::string name() const override { return s_->name(); }
   std::vector<mfv::MultiIndex<Dim>> outputs() const override { return s_->outputs(); }
   int claimed_degree(const mfv::MultiIndex<Dim>& a) const override { return s_->claimed_degree(a); }
   bool piecewise_by_side() const override { return s_->piecewise_by_side(); }
   int kernel_order() const override { return s_->kernel_order(); }
   bool needs_prior_gradient() const override { return s_->needs_prior_gradient(); }
-  mfv::Diagnostics<LD> evaluate(const mfv::SchemeInput<Dim, LD>& in, std::span<LD> out) const override {
+  mfv::Diagnostics<Real> evaluate(const mfv::SchemeInput<Dim, Real>& in, std::span<Real> out) const override {
     return s_->evaluate(in, out);
   }
-  mfv::Diagnostics<LD> weights(const mfv::Stencil<Dim, LD>& st, mfv::Weights<Dim, LD>& w) const override {
+  mfv::Diagnostics<Real> weights(const mfv::Stencil<Dim, Real>& st, mfv::Weights<Dim, Real>& w) const override {
     return s_->weights(st, w);
   }
 
  private:
-  std::unique_ptr<mfv::Scheme<Dim, LD>> s_;
+  std::unique_ptr<mfv::Scheme<Dim, Real>> s_;
 };
 
 template <int Dim>
 void check_evaluate_fields(const std::string& kernel_name) {
-  auto set = mfv::test::perturbed_case<Dim, LD>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
+  auto set = mfv::test::perturbed_case<Dim, Real>(Dim == 3 ? 6 : 10, 0.1L, 0.2L, 21, 0.05L);
   const auto kernel = mfv::Kernel::from_name(kernel_name);
-  const LD h = 0.15L;
-  const auto nb = mfv::find_neighbors<Dim, LD>(set.positions, kernel.support() * h);
+  const Real h = 0.15L;
+  const auto nb = mfv::find_neighbors<Dim, Real>(set.positions, kernel.support() * h);
   mfv::SplitMix64 rng(9);
   for (const auto& name : mfv::scheme_names()) {
     for (const bool forwarded : {false, true}) {
-      std::unique_ptr<mfv::Scheme<Dim, LD>> scheme = mfv::make_scheme<Dim, LD>(name);
+      std::unique_ptr<mfv::Scheme<Dim, Real>> scheme = mfv::make_scheme<Dim, Real>(name);
       if (forwarded) scheme = std::make_unique<Forwarding<Dim>>(std::move(scheme));
       if (scheme->kernel_order() > kernel.smoothness()) continue;
       const std::size_t n_out = scheme->outputs().size();
-      mfv::Stencil<Dim, LD> st;
+      mfv::Stencil<Dim, Real> st;
       std::size_t n_compared = 0, n_differing = 0;
       for (mfv::Index i = 0; i < static_cast<mfv::Index>(set.size()); i += 7) {
         mfv::build_stencil(set, nb, kernel, h, i, scheme->kernel_order(), st);
         const std::size_t m = st.size(), n_fields = 3;
-        std::vector<LD> values(n_fields * m);
-        for (auto& v : values) v = rng.uniform<LD>() - 0.5L;
-        std::vector<mfv::Vec<Dim, LD>> priors(n_fields);
+        std::vector<Real> values(n_fields * m);
+        for (auto& v : values) v = rng.uniform<Real>() - 0.5L;
+        std::vector<mfv::Vec<Dim, Real>> priors(n_fields);
         for (auto& g : priors)
-          for (int a = 0; a < Dim; ++a) g[a] = rng.uniform<LD>();
-        std::vector<LD> got(n_fields * n_out, -1);
-        std::vector<mfv::Diagnostics<LD>> diag(n_fields);
+          for (int a = 0; a < Dim; ++a) g[a] = rng.uniform<Real>();
+        std::vector<Real> got(n_fields * n_out, -1);
+        std::vector<mfv::Diagnostics<Real>> diag(n_fields);
         scheme->evaluate_fields(st, n_fields, values, priors, got, diag);
-        std::vector<LD> field(set.size(), 0.25L);  // off the stencil: never read
+        std::vector<Real> field(set.size(), 0.25L);  // off the stencil: never read
         for (std::size_t f = 0; f < n_fields; ++f) {
           for (std::size_t k = 0; k < m; ++k) field[st.j[k]] = values[f * m + k];
-          mfv::SchemeInput<Dim, LD> in{st, field, std::nullopt};
+          mfv::SchemeInput<Dim, Real> in{st, field, std::nullopt};
           if (scheme->needs_prior_gradient()) in.prior_gradient = priors[f];
-          std::vector<LD> want(n_out, -1);
+          std::vector<Real> want(n_out, -1);
           const auto d = scheme->evaluate(in, want);
           BOOST_TEST_CONTEXT(name << (forwarded ? " (default)" : "") << " " << Dim << "D particle " << i << " field " << f) {
             BOOST_TEST(d.status == diag[f].status);
@@ -399,9 +399,9 @@ void check_evaluate_fields(const std::string& kernel_name) {
         BOOST_TEST(n_compared > 0u);
         BOOST_TEST(n_differing == 0u);
         // Spans shorter than n_fields fields are refused, not read past.
-        std::vector<LD> short_values(st.size()), got(2 * n_out);
-        const std::vector<mfv::Vec<Dim, LD>> priors(2, mfv::Vec<Dim, LD>::Zero());
-        std::vector<mfv::Diagnostics<LD>> diag(2);
+        std::vector<Real> short_values(st.size()), got(2 * n_out);
+        const std::vector<mfv::Vec<Dim, Real>> priors(2, mfv::Vec<Dim, Real>::Zero());
+        std::vector<mfv::Diagnostics<Real>> diag(2);
         BOOST_CHECK_THROW(scheme->evaluate_fields(st, 2, short_values, priors, got, diag), std::invalid_argument);
       }
     }

@@ -3,7 +3,7 @@
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/quadrature/continuous.hpp"
 #include "mfv/verify/runner.hpp"
-#include "mfv/verify/twin.hpp"
+#include "mfv/oracle/twin.hpp"
 
 #include "runner_internal.hpp"
 
@@ -51,12 +51,12 @@ void check_kernel(const Kernel& k, std::vector<CheckResult>& out) {
   out.push_back(compare(base + "/normalisation", name, Dim, m.value[0], 1.0, "integral of W"));
   // Exact second moment: the twin's own profile, Gauss-Legendre in 50 digits (exact on the
   // polynomial pieces), times its own quadrature constant.
-  oracle::Real radial = 0;
+  oracle::Float50 radial = 0;
   const auto knots = oracle::twin_knots(name);
   for (std::size_t p = 0; p + 1 < knots.size(); ++p)
     radial += oracle::integrate(
-        [&](const oracle::Real& q) {
-          oracle::Real v = oracle::twin_profile<oracle::Real>(name, Dim, q, q);
+        [&](const oracle::Float50& q) {
+          oracle::Float50 v = oracle::twin_profile<oracle::Float50>(name, Dim, q, q);
           for (int e = 0; e < Dim + 1; ++e) v *= q;
           return v;
         },

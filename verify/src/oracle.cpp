@@ -2,7 +2,7 @@
 #include "mfv/core/format.hpp"
 #include "mfv/verify/references.hpp"
 #include "mfv/verify/runner.hpp"
-#include "mfv/verify/twin.hpp"
+#include "mfv/oracle/twin.hpp"
 
 #include "runner_internal.hpp"
 
@@ -30,7 +30,7 @@ void oracle_case(const Suite& suite, const CaseSpec& spec, const std::map<std::s
       oracle::TwinParticles<Dim> twin;
       const auto prior_names = prior_gradient_columns<Dim>("f");
       for (std::size_t j = 0; j < particles.size(); ++j) {
-        std::array<oracle::Real, Dim> x, g;
+        std::array<oracle::Float50, Dim> x, g;
         for (int a = 0; a < Dim; ++a) {
           x[static_cast<std::size_t>(a)] = particles.positions[j][a];
           g[static_cast<std::size_t>(a)] = particles.field(prior_names[static_cast<std::size_t>(a)])[j];
@@ -53,21 +53,21 @@ void oracle_case(const Suite& suite, const CaseSpec& spec, const std::map<std::s
         double unit_min = 100;
         std::size_t unit_n = 0;
         for (const Index i : targets) {
-          const auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Real(setup.h), i);
+          const auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
           const auto tw = oracle::twin_evaluate<Dim>(sc.name, st, twin);
           for (std::size_t o = 0; o < outputs.size(); ++o) {
             const std::string id = unit_id("reference", spec, kernel_name, sc.name) + "/particle-" + std::to_string(i) + "/" +
                                    derivative_name<Dim>(outputs[o]);
             const auto it = stored.find(id);
             if (it == stored.end() || it->second->status != "ok" || tw.singular) continue;
-            const oracle::Real diff = boost::multiprecision::abs(oracle::Real(it->second->value) - tw.value[o]);
-            const oracle::Real mag = std::max(boost::multiprecision::abs(tw.value[o]), tw.scale[o]);
+            const oracle::Float50 diff = boost::multiprecision::abs(oracle::Float50(it->second->value) - tw.value[o]);
+            const oracle::Float50 mag = std::max(boost::multiprecision::abs(tw.value[o]), tw.scale[o]);
             const double digits = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / mag));
             unit_min = std::min(unit_min, digits);
             min_digits = std::min(min_digits, digits);
             ++unit_n;
             ++n_compared;
-            if (diff > oracle::Real(it->second->tolerance)) {
+            if (diff > oracle::Float50(it->second->tolerance)) {
               ++n_outside;
               report += fmt::format("  OUTSIDE TOLERANCE {}: stored {}, 50-digit value {}, tolerance {}\n", id,
                                     format_roundtrip(it->second->value), tw.value[o].str(25), format_significant(it->second->tolerance, 3));

@@ -144,10 +144,10 @@ std::vector<double> angular_breaks(const Vec<2, double>& x, double radius, std::
     // Where the interface crosses the box edges (corners of the integration region).
     const double cx[4] = {d.lo[0], d.hi[0], d.hi[0], d.lo[0]}, cy[4] = {d.lo[1], d.lo[1], d.hi[1], d.hi[1]};
     for (int e = 0; e < 4; ++e) {
-      const Vec<2, geometry::Real> a(cx[e], cy[e]), b(cx[(e + 1) % 4], cy[(e + 1) % 4]);
+      const Vec<2, Real> a(cx[e], cy[e]), b(cx[(e + 1) % 4], cy[(e + 1) % 4]);
       for (const auto& [t0, t1] : d.interface->inside_intervals(a, b))
-        for (const geometry::Real t : {t0, t1}) {
-          const Vec<2, geometry::Real> p = a + t * (b - a);
+        for (const Real t : {t0, t1}) {
+          const Vec<2, Real> p = a + t * (b - a);
           const double vx = static_cast<double>(p[0]) - x[0], vy = static_cast<double>(p[1]) - x[1];
           if (std::hypot(vx, vy) < radius && (vx != 0 || vy != 0)) add(vx, vy);
         }
@@ -155,7 +155,7 @@ std::vector<double> angular_breaks(const Vec<2, double>& x, double radius, std::
   }
   if (d.interface)
     for (const double rho : radii)
-      for (const auto& v : d.interface->circle_crossings(x.cast<geometry::Real>(), rho)) {
+      for (const auto& v : d.interface->circle_crossings(x.cast<Real>(), rho)) {
         const double vx = static_cast<double>(v[0]) - x[0], vy = static_cast<double>(v[1]) - x[1];
         if (std::hypot(vx, vy) <= radius * (1 + 1e-12) && (vx != 0 || vy != 0)) add(vx, vy);
       }
@@ -182,8 +182,8 @@ void radial(const Vec<Dim, double>& x, const Vec<Dim, double>& e, double radius,
     if (k < rmax) breaks.push_back(k);
   std::vector<std::pair<double, double>> inside;  // radii inside the interface region
   if (d.interface) {
-    const Vec<Dim, geometry::Real> a = x.template cast<geometry::Real>();
-    const Vec<Dim, geometry::Real> b = (x + rmax * e).template cast<geometry::Real>();
+    const Vec<Dim, Real> a = x.template cast<Real>();
+    const Vec<Dim, Real> b = (x + rmax * e).template cast<Real>();
     for (const auto& [t0, t1] : d.interface->inside_intervals(a, b)) {
       inside.emplace_back(static_cast<double>(t0) * rmax, static_cast<double>(t1) * rmax);
       breaks.push_back(static_cast<double>(t0) * rmax);
@@ -227,7 +227,7 @@ void radial(const Vec<Dim, double>& x, const Vec<Dim, double>& e, double radius,
 
 template <int Dim>
 int Domain<Dim>::side(const Vec<Dim, double>& y) const {
-  return interface ? interface->side(y.template cast<geometry::Real>()) : 0;
+  return interface ? interface->side(y.template cast<Real>()) : 0;
 }
 
 template <int Dim>

@@ -13,6 +13,11 @@ namespace mfv {
 template <int Dim, typename Scalar>
 using Vec = Eigen::Matrix<Scalar, Dim, 1>;
 
+/// The reference scalar: the type in which the reference library computes and stores its
+/// results (stored references, `eval`'s default precision). Templates take any `Scalar`;
+/// `Real` is the one the harness judges against.
+using Real = long double;
+
 /// Particle index. 32 bits: particle sets beyond 4e9 particles are out of scope.
 using Index = std::uint32_t;
 

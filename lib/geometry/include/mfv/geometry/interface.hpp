@@ -20,8 +20,6 @@
 
 namespace mfv::geometry {
 
-using Real = long double;
-
 template <int Dim>
 class Interface {
  public:

@@ -26,7 +26,7 @@
 
 namespace mfv::oracle {
 
-using Real = boost::multiprecision::cpp_bin_float_50;
+using Float50 = boost::multiprecision::cpp_bin_float_50;
 
 /// Truncated Taylor polynomial of order 3 in Dim variables: f(x0 + d) = sum_a c[a] d^a
 /// (coefficients not divided by a!; D^a f(x0) = a! c[a]).
@@ -34,7 +34,7 @@ template <int Dim>
 struct Jet {
   static constexpr int order = 3;
   static constexpr int n = n_taylor_terms(Dim, order);
-  std::array<Real, n> c{};
+  std::array<Float50, n> c{};
 
   static const std::vector<MultiIndex<Dim>>& basis() {
     static const auto b = taylor_basis<Dim>(order);
@@ -55,12 +55,12 @@ struct Jet {
     }();
     return table;
   }
-  static Jet constant(const Real& v) {
+  static Jet constant(const Float50& v) {
     Jet j;
     j.c[0] = v;
     return j;
   }
-  static Jet variable(int axis, const Real& x0) {
+  static Jet variable(int axis, const Float50& x0) {
     Jet j;
     j.c[0] = x0;
     j.c[1 + axis] = 1;
@@ -83,7 +83,7 @@ struct Jet {
       for (const auto& [p, q] : t[a]) r.c[a] += c[p] * o.c[q];
     return r;
   }
-  Jet operator*(const Real& s) const {
+  Jet operator*(const Float50& s) const {
     Jet r;
     for (int a = 0; a < n; ++a) r.c[a] = c[a] * s;
     return r;
@@ -91,14 +91,14 @@ struct Jet {
   /// sqrt(u) = sqrt(u0) (1 + e/2 - e^2/8 + e^3/16), e = (u - u0)/u0; needs u0 > 0.
   Jet sqrt() const {
     if (!(c[0] > 0)) throw std::logic_error("jet sqrt at a non-positive point");
-    Jet e = *this * (Real(1) / c[0]);
+    Jet e = *this * (Float50(1) / c[0]);
     e.c[0] = 0;
     const Jet e2 = e * e, e3 = e2 * e;
-    Jet s = constant(1) + e * Real(0.5) - e2 * Real(0.125) + e3 * Real(0.0625);
+    Jet s = constant(1) + e * Float50(0.5) - e2 * Float50(0.125) + e3 * Float50(0.0625);
     return s * boost::multiprecision::sqrt(c[0]);
   }
   /// D^a f(x0) for the multi-index at canonical position a.
-  Real derivative(int a) const { return c[a] * Real(factorial<Dim>(basis()[a])); }
+  Float50 derivative(int a) const { return c[a] * Float50(factorial<Dim>(basis()[a])); }
 };
 
 /// A kernel profile written independently of the library: its pieces as functions of a jet q.
@@ -106,17 +106,17 @@ struct TwinKernel {
   std::string name;
   int support = 2;
   int smoothness = 2;
-  std::vector<Real> knots;  ///< piece boundaries, ascending, last = support
+  std::vector<Float50> knots;  ///< piece boundaries, ascending, last = support
   /// Profile on the piece containing q0, evaluated on a jet (any dimension via templates below).
-  std::function<Real(int, const Real&)> scalar_profile;  ///< (dim, q) -> w(q), for quadrature
+  std::function<Float50(int, const Float50&)> scalar_profile;  ///< (dim, q) -> w(q), for quadrature
 };
 
-/// w(q) for the named kernel, evaluated on any ring-like type T (Real or Jet<D>), on the piece
+/// w(q) for the named kernel, evaluated on any ring-like type T (Float50 or Jet<D>), on the piece
 /// selected by the numeric value q0. dim selects the Wendland form (1D differs).
 template <typename T>
-T twin_profile(const std::string& kernel, int dim, const T& q, const Real& q0) {
-  const auto one = [&](const Real& v) {
-    if constexpr (std::is_same_v<T, Real>) return v;
+T twin_profile(const std::string& kernel, int dim, const T& q, const Float50& q0) {
+  const auto one = [&](const Float50& v) {
+    if constexpr (std::is_same_v<T, Float50>) return v;
     else return T::constant(v);
   };
   const auto pow = [&](const T& x, int e) {
@@ -125,53 +125,53 @@ T twin_profile(const std::string& kernel, int dim, const T& q, const Real& q0) {
     return r;
   };
   if (kernel == "cubic") {
-    if (q0 < 1) return one(Real(2) / 3) - q * q + q * q * q * Real(0.5);
-    if (q0 < 2) return pow(one(2) - q, 3) * (Real(1) / 6);
+    if (q0 < 1) return one(Float50(2) / 3) - q * q + q * q * q * Float50(0.5);
+    if (q0 < 2) return pow(one(2) - q, 3) * (Float50(1) / 6);
     return one(0);
   }
   if (kernel == "quintic") {
     T r = one(0);
     if (q0 < 3) r = r + pow(one(3) - q, 5);
-    if (q0 < 2) r = r - pow(one(2) - q, 5) * Real(6);
-    if (q0 < 1) r = r + pow(one(1) - q, 5) * Real(15);
+    if (q0 < 2) r = r - pow(one(2) - q, 5) * Float50(6);
+    if (q0 < 1) r = r + pow(one(1) - q, 5) * Float50(15);
     return r;
   }
   if (q0 >= 2) return one(0);
-  const T s = q * Real(0.5), t = one(1) - s;
+  const T s = q * Float50(0.5), t = one(1) - s;
   if (kernel == "wendland-c2")
-    return dim == 1 ? pow(t, 3) * (one(1) + s * Real(3)) : pow(t, 4) * (one(1) + s * Real(4));
+    return dim == 1 ? pow(t, 3) * (one(1) + s * Float50(3)) : pow(t, 4) * (one(1) + s * Float50(4));
   if (kernel == "wendland-c4")
-    return dim == 1 ? pow(t, 5) * (one(1) + s * Real(5) + s * s * Real(8))
-                    : pow(t, 6) * (one(1) + s * Real(6) + s * s * (Real(35) / 3));
+    return dim == 1 ? pow(t, 5) * (one(1) + s * Float50(5) + s * s * Float50(8))
+                    : pow(t, 6) * (one(1) + s * Float50(6) + s * s * (Float50(35) / 3));
   throw std::logic_error("twin: unknown kernel " + kernel);
 }
 
 inline int twin_support(const std::string& kernel) { return kernel == "quintic" ? 3 : 2; }
-inline std::vector<Real> twin_knots(const std::string& kernel) {
+inline std::vector<Float50> twin_knots(const std::string& kernel) {
   if (kernel == "cubic") return {0, 1, 2};
   if (kernel == "quintic") return {0, 1, 2, 3};
   return {0, 2};
 }
 
-/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n), in Real.
-inline void gauss_legendre(int n, std::vector<Real>& x, std::vector<Real>& w) {
+/// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n), in Float50.
+inline void gauss_legendre(int n, std::vector<Float50>& x, std::vector<Float50>& w) {
   x.assign(n, 0);
   w.assign(n, 0);
-  const Real pi = boost::math::constants::pi<Real>();
+  const Float50 pi = boost::math::constants::pi<Float50>();
   for (int i = 0; i < n; ++i) {
-    Real z = boost::multiprecision::cos(pi * (Real(i) + Real(0.75)) / (Real(n) + Real(0.5)));
-    Real dp = 0;
+    Float50 z = boost::multiprecision::cos(pi * (Float50(i) + Float50(0.75)) / (Float50(n) + Float50(0.5)));
+    Float50 dp = 0;
     for (int it = 0; it < 100; ++it) {
-      Real p0 = 1, p1 = z;
+      Float50 p0 = 1, p1 = z;
       for (int k = 2; k <= n; ++k) {
-        const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+        const Float50 p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
         p0 = p1;
         p1 = p2;
       }
       dp = n * (z * p1 - p0) / (z * z - 1);
-      const Real dz = p1 / dp;
+      const Float50 dz = p1 / dp;
       z -= dz;
-      if (boost::multiprecision::abs(dz) < Real("1e-48")) break;
+      if (boost::multiprecision::abs(dz) < Float50("1e-48")) break;
     }
     x[i] = z;
     w[i] = 2 / ((1 - z * z) * dp * dp);
@@ -180,30 +180,30 @@ inline void gauss_legendre(int n, std::vector<Real>& x, std::vector<Real>& w) {
 
 /// Integral over [a, b] of g by n-point Gauss-Legendre.
 template <typename G>
-Real integrate(const G& g, const Real& a, const Real& b, int n = 12) {
-  std::vector<Real> x, w;
+Float50 integrate(const G& g, const Float50& a, const Float50& b, int n = 12) {
+  std::vector<Float50> x, w;
   gauss_legendre(n, x, w);
-  Real s = 0;
+  Float50 s = 0;
   for (int i = 0; i < n; ++i) s += w[i] * g((a + b) / 2 + (b - a) / 2 * x[i]);
   return s * (b - a) / 2;
 }
 
 /// alpha_d h^d by quadrature: 1 / (S_d int_0^kappa w(q) q^(d-1) dq), S = 2, 2 pi, 4 pi.
-inline Real twin_normalisation(const std::string& kernel, int dim) {
-  static std::map<std::pair<std::string, int>, Real> cache;
+inline Float50 twin_normalisation(const std::string& kernel, int dim) {
+  static std::map<std::pair<std::string, int>, Float50> cache;
   if (const auto it = cache.find({kernel, dim}); it != cache.end()) return it->second;
   const auto knots = twin_knots(kernel);
-  Real integral = 0;
+  Float50 integral = 0;
   for (std::size_t p = 0; p + 1 < knots.size(); ++p)
     integral += integrate(
-        [&](const Real& q) {
-          Real v = twin_profile<Real>(kernel, dim, q, q);
+        [&](const Float50& q) {
+          Float50 v = twin_profile<Float50>(kernel, dim, q, q);
           for (int k = 1; k < dim; ++k) v *= q;
           return v;
         },
         knots[p], knots[p + 1]);
-  const Real pi = boost::math::constants::pi<Real>();
-  const Real sphere = dim == 1 ? Real(2) : dim == 2 ? 2 * pi : 4 * pi;
+  const Float50 pi = boost::math::constants::pi<Float50>();
+  const Float50 sphere = dim == 1 ? Float50(2) : dim == 2 ? 2 * pi : 4 * pi;
   return cache[{kernel, dim}] = 1 / (sphere * integral);
 }
 
@@ -211,20 +211,20 @@ inline Real twin_normalisation(const std::string& kernel, int dim) {
 /// At r = 0: value, zero gradient, Hessian w''(0)/h^2 delta_ab (radial symmetry), zero third
 /// derivatives (the symmetric limit).
 template <int Dim>
-std::array<Real, Jet<Dim>::n> twin_kernel_derivatives(const std::string& kernel, const std::array<Real, Dim>& r,
-                                                      const Real& h, const Real& norm) {
-  std::array<Real, Jet<Dim>::n> out{};
-  Real r2 = 0;
+std::array<Float50, Jet<Dim>::n> twin_kernel_derivatives(const std::string& kernel, const std::array<Float50, Dim>& r,
+                                                      const Float50& h, const Float50& norm) {
+  std::array<Float50, Jet<Dim>::n> out{};
+  Float50 r2 = 0;
   for (int k = 0; k < Dim; ++k) r2 += r[k] * r[k];
-  const Real scale = norm / boost::multiprecision::pow(h, Dim);
+  const Float50 scale = norm / boost::multiprecision::pow(h, Dim);
   const int kappa = twin_support(kernel);
-  if (!(r2 < Real(kappa) * kappa * h * h)) return out;
+  if (!(r2 < Float50(kappa) * kappa * h * h)) return out;
   const auto& basis = Jet<Dim>::basis();
   if (r2 == 0) {
-    const Jet<1> q = Jet<1>::variable(0, Real(0));
-    const Jet<1> w = twin_profile<Jet<1>>(kernel, Dim, q, Real(0));
+    const Jet<1> q = Jet<1>::variable(0, Float50(0));
+    const Jet<1> w = twin_profile<Jet<1>>(kernel, Dim, q, Float50(0));
     out[0] = scale * w.derivative(0);
-    const Real w2 = w.derivative(2);  // d^2 w / dq^2 at 0+
+    const Float50 w2 = w.derivative(2);  // d^2 w / dq^2 at 0+
     for (int a = 0; a < Jet<Dim>::n; ++a) {
       const auto& m = basis[a];
       if (degree<Dim>(m) != 2) continue;
@@ -238,7 +238,7 @@ std::array<Real, Jet<Dim>::n> twin_kernel_derivatives(const std::string& kernel,
     const Jet<Dim> x = Jet<Dim>::variable(k, r[k]);
     s = s + x * x;
   }
-  const Jet<Dim> q = s.sqrt() * (Real(1) / h);
+  const Jet<Dim> q = s.sqrt() * (Float50(1) / h);
   const Jet<Dim> w = twin_profile<Jet<Dim>>(kernel, Dim, q, q.c[0]);
   for (int a = 0; a < Jet<Dim>::n; ++a) out[a] = scale * w.derivative(a);
   return out;
@@ -246,7 +246,7 @@ std::array<Real, Jet<Dim>::n> twin_kernel_derivatives(const std::string& kernel,
 
 /// Solves A x = b (n x n, row-major) by Gaussian elimination with partial pivoting; returns
 /// false if a pivot is exactly zero.
-inline bool gauss_solve(std::vector<Real> a, std::vector<Real> b, int n, int n_rhs, std::vector<Real>& x) {
+inline bool gauss_solve(std::vector<Float50> a, std::vector<Float50> b, int n, int n_rhs, std::vector<Float50>& x) {
   for (int col = 0; col < n; ++col) {
     int piv = col;
     for (int r = col + 1; r < n; ++r)
@@ -257,7 +257,7 @@ inline bool gauss_solve(std::vector<Real> a, std::vector<Real> b, int n, int n_r
       for (int k = 0; k < n_rhs; ++k) std::swap(b[col * n_rhs + k], b[piv * n_rhs + k]);
     }
     for (int r = col + 1; r < n; ++r) {
-      const Real f = a[r * n + col] / a[col * n + col];
+      const Float50 f = a[r * n + col] / a[col * n + col];
       if (f == 0) continue;
       for (int k = col; k < n; ++k) a[r * n + k] -= f * a[col * n + k];
       for (int k = 0; k < n_rhs; ++k) b[r * n_rhs + k] -= f * b[col * n_rhs + k];
@@ -266,7 +266,7 @@ inline bool gauss_solve(std::vector<Real> a, std::vector<Real> b, int n, int n_r
   x.assign(static_cast<std::size_t>(n) * n_rhs, 0);
   for (int r = n - 1; r >= 0; --r)
     for (int k = 0; k < n_rhs; ++k) {
-      Real s = b[r * n_rhs + k];
+      Float50 s = b[r * n_rhs + k];
       for (int c = r + 1; c < n; ++c) s -= a[r * n + c] * x[c * n_rhs + k];
       x[r * n_rhs + k] = s / a[r * n + r];
     }
@@ -276,19 +276,19 @@ inline bool gauss_solve(std::vector<Real> a, std::vector<Real> b, int n, int n_r
 /// The twin's particle set (exact copies of the library's long double inputs).
 template <int Dim>
 struct TwinParticles {
-  std::vector<std::array<Real, Dim>> x;
-  std::vector<Real> volume;
+  std::vector<std::array<Float50, Dim>> x;
+  std::vector<Float50> volume;
   std::vector<int> side;
-  std::vector<Real> f;
-  std::vector<std::array<Real, Dim>> prior;  ///< DSPH prior gradient
+  std::vector<Float50> f;
+  std::vector<std::array<Float50, Dim>> prior;  ///< DSPH prior gradient
 };
 
 /// One particle's twin result: estimates of the scheme's outputs and, per output, the scale
 /// sum_j |phi_j^a g_j| of the sum that produced it (the natural scale of round-off).
 struct TwinResult {
   bool singular = false;
-  std::vector<Real> value;
-  std::vector<Real> scale;
+  std::vector<Float50> value;
+  std::vector<Float50> scale;
 };
 
 /// The neighbourhood of particle i with its kernel derivatives (brute force, |r| < kappa h).
@@ -296,8 +296,8 @@ template <int Dim>
 struct TwinStencil {
   struct Entry {
     std::size_t j;
-    std::array<Real, Dim> r;
-    std::array<Real, Jet<Dim>::n> dw;
+    std::array<Float50, Dim> r;
+    std::array<Float50, Jet<Dim>::n> dw;
     bool same;
   };
   std::size_t i;
@@ -305,19 +305,19 @@ struct TwinStencil {
 };
 
 template <int Dim>
-TwinStencil<Dim> twin_stencil(const std::string& kernel, const TwinParticles<Dim>& p, const Real& h, std::size_t i) {
-  const Real norm = twin_normalisation(kernel, Dim);
+TwinStencil<Dim> twin_stencil(const std::string& kernel, const TwinParticles<Dim>& p, const Float50& h, std::size_t i) {
+  const Float50 norm = twin_normalisation(kernel, Dim);
   const int kappa = twin_support(kernel);
   TwinStencil<Dim> st;
   st.i = i;
   for (std::size_t j = 0; j < p.x.size(); ++j) {
-    std::array<Real, Dim> r;
-    Real r2 = 0;
+    std::array<Float50, Dim> r;
+    Float50 r2 = 0;
     for (int k = 0; k < Dim; ++k) {
       r[k] = p.x[j][k] - p.x[i][k];
       r2 += r[k] * r[k];
     }
-    if (!(r2 < Real(kappa) * kappa * h * h)) continue;
+    if (!(r2 < Float50(kappa) * kappa * h * h)) continue;
     st.nb.push_back({j, r, twin_kernel_derivatives<Dim>(kernel, r, h, norm), p.side[j] == p.side[i]});
   }
   return st;
@@ -329,8 +329,8 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
   const std::size_t i = st.i;
   const auto& nb = st.nb;
   const auto& basis = Jet<Dim>::basis();
-  const auto monomial = [&](int a, const std::array<Real, Dim>& r) {
-    Real v = 1;
+  const auto monomial = [&](int a, const std::array<Float50, Dim>& r) {
+    Float50 v = 1;
     for (int k = 0; k < Dim; ++k)
       for (int e = 0; e < basis[a][k]; ++e) v *= r[k];
     return v / factorial<Dim>(basis[a]);
@@ -338,20 +338,20 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
   TwinResult res;
   // Generic moment solve: tests t = test positions, unknowns = basis positions `unk`, values g,
   // over entries with use[k]; returns unknowns and scales.
-  const auto moment = [&](const std::vector<int>& tests, const std::vector<int>& unk, const std::vector<Real>& g,
-                          const std::vector<bool>& use, std::vector<Real>& val, std::vector<Real>& scl) {
+  const auto moment = [&](const std::vector<int>& tests, const std::vector<int>& unk, const std::vector<Float50>& g,
+                          const std::vector<bool>& use, std::vector<Float50>& val, std::vector<Float50>& scl) {
     const int n = static_cast<int>(unk.size());
     const int m = static_cast<int>(nb.size());
-    std::vector<Real> a(static_cast<std::size_t>(n) * n, 0), pm(static_cast<std::size_t>(n) * m, 0);
+    std::vector<Float50> a(static_cast<std::size_t>(n) * n, 0), pm(static_cast<std::size_t>(n) * m, 0);
     for (int k = 0; k < m; ++k) {
       if (!use[k]) continue;
       for (int t = 0; t < n; ++t) {
-        const Real pv = p.volume[nb[k].j] * nb[k].dw[tests[t]];
+        const Float50 pv = p.volume[nb[k].j] * nb[k].dw[tests[t]];
         pm[t * m + k] = pv;
         for (int c = 0; c < n; ++c) a[t * n + c] += pv * monomial(unk[c], nb[k].r);
       }
     }
-    std::vector<Real> phi;
+    std::vector<Float50> phi;
     if (!gauss_solve(a, pm, n, m, phi)) return false;
     val.assign(n, 0);
     scl.assign(n, 0);
@@ -363,20 +363,20 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
     return true;
   };
   const std::size_t m = nb.size();
-  std::vector<Real> g(m);
+  std::vector<Float50> g(m);
   std::vector<bool> all(m, true), same(m);
   for (std::size_t k = 0; k < m; ++k) {
     g[k] = p.f[nb[k].j];
     same[k] = nb[k].same;
   }
-  const Real fi = p.f[i];
+  const Float50 fi = p.f[i];
   std::vector<int> grad_tests, grad_unk;
   for (int a = 0; a < Dim; ++a) {
     grad_tests.push_back(1 + a);
     grad_unk.push_back(1 + a);
   }
-  std::vector<Real> v, s;
-  const auto shepard_then_cspm = [&](const std::vector<Real>& gv, const std::vector<Real>& gd, const std::vector<bool>& use) {
+  std::vector<Float50> v, s;
+  const auto shepard_then_cspm = [&](const std::vector<Float50>& gv, const std::vector<Float50>& gd, const std::vector<bool>& use) {
     if (!moment({0}, {0}, gv, use, v, s)) return false;
     res.value.push_back(v[0]);
     res.scale.push_back(s[0]);
@@ -387,17 +387,17 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
     }
     return true;
   };
-  std::vector<Real> diff(m);
+  std::vector<Float50> diff(m);
   for (std::size_t k = 0; k < m; ++k) diff[k] = g[k] - fi;
   if (scheme == "sph") {
-    Real val = 0, sc = 0;
-    std::array<Real, Dim> grad{}, gsc{};
+    Float50 val = 0, sc = 0;
+    std::array<Float50, Dim> grad{}, gsc{};
     for (std::size_t k = 0; k < m; ++k) {
-      const Real vw = p.volume[nb[k].j] * nb[k].dw[0] * g[k];
+      const Float50 vw = p.volume[nb[k].j] * nb[k].dw[0] * g[k];
       val += vw;
       sc += boost::multiprecision::abs(vw);
       for (int a = 0; a < Dim; ++a) {
-        const Real t = -p.volume[nb[k].j] * diff[k] * nb[k].dw[1 + a];
+        const Float50 t = -p.volume[nb[k].j] * diff[k] * nb[k].dw[1 + a];
         grad[a] += t;
         gsc[a] += boost::multiprecision::abs(t);
       }
@@ -419,10 +419,10 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
   } else if (scheme == "dsph-fixed") {
     res.singular = !shepard_then_cspm(g, diff, same);
   } else if (scheme == "dsph") {
-    std::vector<Real> gv(m), gd(m);
+    std::vector<Float50> gv(m), gd(m);
     for (std::size_t k = 0; k < m; ++k) {
       gv[k] = same[k] ? g[k] : fi;
-      Real dot = 0;
+      Float50 dot = 0;
       for (int a = 0; a < Dim; ++a) dot += nb[k].r[a] * p.prior[i][a];
       gd[k] = same[k] ? diff[k] : dot;
     }
