@@ -41,11 +41,9 @@ if(MFV_LIBS_ONLY)
   return()
 endif()
 add_subdirectory(verify)
-include(cmake/Install.cmake)
 option(MFV_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
-if(MFV_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(bench)  # `mfverify bench` always; the Google Benchmark programs with MFV_BUILD_BENCHMARKS
+include(cmake/Install.cmake)
 
 if(MFV_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,10 @@ endforeach()
 set_target_properties(mfv_plugin_abi PROPERTIES EXPORT_NAME plugin_abi)
 set_target_properties(mfv_warnings PROPERTIES EXPORT_NAME warnings)
 list(TRANSFORM mfv_libraries PREPEND mfv_ OUTPUT_VARIABLE mfv_targets)
+# The runner's modules (verify/CMakeLists.txt): MFVerify::verify_cases, ... (their EXPORT_NAME).
+foreach(module IN LISTS MFV_VERIFY_MODULES)
+  list(APPEND mfv_targets mfv_verify_${module})
+endforeach()
 
 install(TARGETS ${mfv_targets} mfv_plugin_abi mfv_warnings mfverify EXPORT MFVerifyTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -21,7 +25,9 @@ install(TARGETS mfv_mutants LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/mfverify
 foreach(dir core kernels particles neighbors fields geometry quadrature oracle schemes)
   install(DIRECTORY lib/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
-install(DIRECTORY verify/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(module IN LISTS MFV_VERIFY_MODULES)
+  install(DIRECTORY verify/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
 # Suites and references keep their relative layout (suites name ../../reference/...).
 install(DIRECTORY verify/suites DESTINATION ${MFV_INSTALL_DATADIR}/verify)
 install(DIRECTORY reference DESTINATION ${MFV_INSTALL_DATADIR})

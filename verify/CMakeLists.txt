@@ -1,22 +1,43 @@
-# The verification runner: library (suites, checks, references, outputs) and the mfverify CLI.
+# The verification runner: one target per module (each folder below), linked one way, so that an
+# include of a module that is not below fails to build. docs/contributing.md lists them:
+#   cases, schemes                  <- lib
+#   suite      -> cases, schemes
+#   references -> suite, cases      (and the 50-digit twin, lib/oracle)
+#   studies    -> cases, schemes
+#   seed       -> references
+#   checks     -> cases, suite, schemes, references, studies, seed
+#   runner     -> checks
+#   reports    -> runner, checks, studies, seed
+#   cli (the mfverify command) -> everything; nothing depends on it
+# MFVerify::verify is all of them, for programs that use the runner as a library.
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-add_library(mfv_verify src/published.cpp src/seed_tables.cpp src/eval_output.cpp src/classes.cpp src/suite.cpp
-            src/canaries.cpp src/interfaces.cpp src/decomposition.cpp src/kernel_checks.cpp src/convergence.cpp src/plots.cpp src/seed_report.cpp src/convergence_report.cpp src/registry.cpp src/external.cpp src/runner.cpp src/mutants.cpp src/random_configs.cpp src/references.cpp src/results.cpp src/oracle.cpp)
-add_library(MFVerify::verify ALIAS mfv_verify)
-target_include_directories(mfv_verify PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mfv_verify PUBLIC mfv_schemes mfv_fields mfv_geometry mfv_quadrature mfv_oracle
-                      PRIVATE fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX mfv_warnings
-                      ${CMAKE_DL_LIBS})
-target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
+# mfv_verify_module(<name> SOURCES ... [PUBLIC targets...] [PRIVATE targets...])
+function(mfv_verify_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(mfv_verify_${name} ${M_SOURCES})
+  add_library(MFVerify::verify_${name} ALIAS mfv_verify_${name})
+  target_include_directories(mfv_verify_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:include>)
+  target_link_libraries(mfv_verify_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE} mfv_warnings)
+  set_target_properties(mfv_verify_${name} PROPERTIES EXPORT_NAME verify_${name})
+endfunction()
 
-add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp
-               src/run_command.cpp src/continuous_command.cpp src/report_command.cpp
-               src/converge_command.cpp src/paths.cpp src/bench_command.cpp)
-target_link_libraries(mfverify PRIVATE mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
-target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(mfv_verify_modules cases schemes suite references studies seed checks runner reports)
+foreach(module IN LISTS mfv_verify_modules)
+  add_subdirectory(${module})
+endforeach()
+set(MFV_VERIFY_MODULES ${mfv_verify_modules} PARENT_SCOPE)
+
+add_library(mfv_verify INTERFACE)
+add_library(MFVerify::verify ALIAS mfv_verify)
+foreach(module IN LISTS mfv_verify_modules)
+  target_link_libraries(mfv_verify INTERFACE mfv_verify_${module})
+endforeach()
+
+add_subdirectory(cli)
 
 # The mutants: deliberately broken variants of the built-in schemes, as a plugin (C ABI only);
 # the default library of `mfverify mutants`.
@@ -24,6 +45,3 @@ add_library(mfv_mutants MODULE mutants/mutants.cpp)
 target_link_libraries(mfv_mutants PRIVATE mfv_plugin_abi mfv_warnings)
 set_target_properties(mfv_mutants PROPERTIES PREFIX lib)
 add_dependencies(mfverify mfv_mutants)
-target_compile_definitions(mfverify PRIVATE MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>"
-                           MFV_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/mfverify"
-                           MFV_INSTALL_PLUGINDIR="${CMAKE_INSTALL_LIBDIR}/mfverify")

@@ -9,10 +9,10 @@
 //   mls_scheme [SUITE]     exit 0 when every check passes
 #include "mfv/schemes/probe.hpp"
 #include "mfv/schemes/scheme.hpp"
-#include "mfv/verify/registry.hpp"
-#include "mfv/verify/results.hpp"
-#include "mfv/verify/runner.hpp"
-#include "mfv/verify/suite.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/reports/results.hpp"
+#include "mfv/verify/runner/runner.hpp"
+#include "mfv/verify/suite/suite.hpp"
 
 #include <Eigen/Dense>
 

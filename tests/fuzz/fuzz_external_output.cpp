@@ -4,7 +4,7 @@
 // rest is the output file.
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/external.hpp"
+#include "mfv/verify/schemes/external.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

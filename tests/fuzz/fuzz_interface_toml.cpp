@@ -5,8 +5,8 @@
 // accepted in an invalid state shows up.
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/interfaces.hpp"
-#include "mfv/verify/suite.hpp"
+#include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/verify/suite/suite.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // `mfverify report --seed --published FILE`; a path: the input is written to a scratch file).
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/published.hpp"
+#include "mfv/verify/references/published.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = mfv::fuzz::write_scratch("published.csv", mfv::fuzz::as_text(data, size));

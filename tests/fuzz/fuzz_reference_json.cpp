@@ -3,7 +3,7 @@
 // write (write_reference_file) and read back to the same entries.
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/references.hpp"
+#include "mfv/verify/references/reference_file.hpp"
 
 #include <optional>
 

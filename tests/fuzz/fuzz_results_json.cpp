@@ -2,7 +2,7 @@
 // (verify/src/results.cpp failed_ids_from_json; a path: the input is written to a scratch file).
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/results.hpp"
+#include "mfv/verify/reports/results.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = mfv::fuzz::write_scratch("results.json", mfv::fuzz::as_text(data, size));

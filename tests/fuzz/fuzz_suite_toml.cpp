@@ -3,7 +3,7 @@
 // that also holds a valid tolerance policy, tolerances.toml, for suites that name it.
 #include "fuzz_common.hpp"
 
-#include "mfv/verify/suite.hpp"
+#include "mfv/verify/suite/suite.hpp"
 
 namespace {
 

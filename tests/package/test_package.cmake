@@ -13,7 +13,7 @@ function(step what)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 step("install" ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
-foreach(f bin/mfverify include/mfv/schemes/plugin.h include/mfv/verify/registry.hpp lib/cmake/MFVerify/MFVerifyConfig.cmake
+foreach(f bin/mfverify include/mfv/schemes/plugin.h include/mfv/verify/schemes/registry.hpp lib/cmake/MFVerify/MFVerifyConfig.cmake
           share/mfverify/verify/suites/default.toml share/mfverify/reference/tolerances.toml share/mfverify/examples/CMakeLists.txt)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "the installation lacks ${f}")

@@ -3,7 +3,7 @@
 #define BOOST_TEST_MODULE convergence
 #include "test_support.hpp"
 
-#include "mfv/verify/convergence.hpp"
+#include "mfv/verify/studies/convergence.hpp"
 
 #include <cmath>
 

@@ -6,7 +6,7 @@
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/scheme.hpp"
-#include "mfv/verify/decomposition.hpp"
+#include "mfv/verify/studies/decomposition.hpp"
 
 namespace {
 mfv::verify::FieldSpec poly(const std::string& text) {

@@ -5,10 +5,10 @@
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"
-#include "mfv/verify/mutants.hpp"
-#include "mfv/verify/registry.hpp"
-#include "mfv/verify/runner.hpp"
-#include "mfv/verify/suite.hpp"
+#include "mfv/verify/runner/mutants.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/runner/runner.hpp"
+#include "mfv/verify/suite/suite.hpp"
 
 #include <algorithm>
 #include <cfloat>

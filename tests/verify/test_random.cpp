@@ -3,9 +3,9 @@
 #define BOOST_TEST_MODULE random_configs
 #include "test_support.hpp"
 
-#include "mfv/verify/random_configs.hpp"
+#include "mfv/verify/runner/random_configs.hpp"
 #include "mfv/schemes/scheme.hpp"
-#include "mfv/verify/runner.hpp"
+#include "mfv/verify/runner/runner.hpp"
 
 BOOST_TEST_DONT_PRINT_LOG_VALUE(mfv::verify::CheckStatus)
 

@@ -10,9 +10,9 @@
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/scheme.hpp"
-#include "mfv/verify/convergence_report.hpp"
-#include "mfv/verify/seed_report.hpp"
-#include "mfv/verify/seed_tables.hpp"
+#include "mfv/verify/reports/convergence_report.hpp"
+#include "mfv/verify/reports/seed_report.hpp"
+#include "mfv/verify/seed/seed_tables.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -7,9 +7,9 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/sha256.hpp"
-#include "mfv/verify/references.hpp"
-#include "mfv/verify/results.hpp"
-#include "mfv/verify/runner.hpp"
+#include "mfv/verify/references/reference_file.hpp"
+#include "mfv/verify/reports/results.hpp"
+#include "mfv/verify/runner/runner.hpp"
 
 #include <nlohmann/json.hpp>
 #include <omp.h>

@@ -6,7 +6,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
-#include "mfv/verify/seed_tables.hpp"
+#include "mfv/verify/seed/seed_tables.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -1,0 +1,65 @@
+// What a case is: how its particles are made (a generator or a file), its interface, the kernels
+// and smoothing length it is checked with, the classes judged on it; and the test fields that
+// reference values are computed for. Plain data: suites (mfv/verify/suite/suite.hpp) read them
+// from TOML, `mfverify converge` builds one from its options.
+#pragma once
+
+#include "mfv/verify/cases/classes.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+/// An interface (docs/suites.md, "Interfaces"): a half-space n.x >= offset, a sphere, a simple
+/// polygon, an open crack polyline or a closed triangle mesh. Regions are closed: inside or on
+/// the boundary is side 1, outside side 0.
+struct InterfaceSpec {
+  std::string type;  ///< halfspace, sphere, polygon, crack, mesh
+  std::vector<long double> normal;
+  long double offset = 0;
+  std::vector<long double> center;
+  long double radius = 0;
+  std::vector<std::vector<long double>> points;  ///< polygon vertices or crack points
+  std::string file;                              ///< mesh (OFF/STL) or polygon vertices (CSV), resolved
+  std::optional<bool> visibility;                ///< remove neighbours the interface blocks
+  std::string source;                            ///< where it was defined, for messages
+  /// The dimension the interface lives in (0: any, for half-spaces and spheres: their vectors').
+  int dimension() const;
+};
+
+/// A field for reference values: one polynomial everywhere, one per side, or a seed function.
+struct FieldSpec {
+  std::string everywhere;              ///< polynomial text (fields::Polynomial::parse)
+  std::map<int, std::string> by_side;  ///< side -> polynomial text
+  std::string seed_function;           ///< e.g. "eq30"
+  std::string describe() const;
+};
+
+struct CaseSpec {
+  std::string name;
+  long line = 0;
+  int dimension = 0;
+  std::string generator;  ///< lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
+  std::string file;       ///< particle CSV (resolved against the suite's directory)
+  std::vector<int> count;
+  long double dx = 0;
+  long double perturbation = 0;  ///< amplitude in units of dx
+  std::uint64_t seed = 1;
+  long double m = 0, n = 0;      ///< seed-fig2 / seed-fig6 moves
+  std::optional<InterfaceSpec> interface;
+  bool on_interface = false;     ///< add particles exactly on the interface (vertices, tips, edges)
+  long double grading = 1;       ///< lattice: each spacing is `grading` times the previous one
+  std::vector<std::string> kernels;
+  enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
+  long double h_value = 0;
+  std::vector<ParticleClass> classes;  ///< classes to check (default: all)
+
+  /// h for a kernel of the given support (kappa): h, h_over_dx * dx or support_over_dx * dx / kappa.
+  long double h_for(int support) const;
+};
+
+}  // namespace mfv::verify

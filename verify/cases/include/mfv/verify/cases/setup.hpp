@@ -1,0 +1,61 @@
+// How a case becomes what its checks run on: its particle set (generated or read, sides from
+// its interface), and per kernel the set-up every check of the case shares (h, neighbours,
+// classes), computed once per (case, kernel).
+#pragma once
+
+#include "mfv/core/types.hpp"
+#include "mfv/fields/polynomial.hpp"
+#include "mfv/geometry/interface.hpp"
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/neighbors/neighbor_lists.hpp"
+#include "mfv/particles/particle_set.hpp"
+#include "mfv/verify/cases/case_spec.hpp"
+#include "mfv/verify/cases/classes.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+/// The particles of a case: a lattice (graded, perturbed with the case's seed, with particles
+/// added on the interface when asked), a particle file, or one of the seed paper's layouts;
+/// sides from the interface at the final positions (regions closed: on the boundary is 1).
+/// InputError for a generator of another dimension or an unreadable file.
+template <int Dim>
+ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interface<Dim>* interface);
+
+/// The case's dimension: given, or read from its particle file's header.
+int case_dimension(const CaseSpec& c);
+
+/// Everything computed once per (case, kernel): particles, h, neighbours, classes, the centre of
+/// the bounding box (the origin of the test monomials), the sides present and, with visibility,
+/// the neighbours the interface blocked per particle.
+template <int Dim>
+struct Setup {
+  const CaseSpec& spec;
+  Kernel kernel;
+  ParticleSet<Dim, Real> particles;
+  Real h;
+  NeighborLists neighbors;
+  std::vector<ParticleClass> classes;
+  Vec<Dim, Real> centre;
+  std::vector<int> sides_present;
+  std::vector<int> blocked;  ///< neighbours removed by visibility, per particle
+};
+
+template <int Dim>
+Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,
+                      const geometry::Interface<Dim>* interface);
+
+/// Up to n of the members, evenly spaced (deterministic).
+std::vector<Index> sample_particles_of(const std::vector<Index>& members, std::size_t n);
+
+/// Up to n particles of each class the case judges, evenly spaced in index order, ascending.
+template <int Dim>
+std::vector<Index> sample_particles(const Setup<Dim>& s, int n);
+
+/// The field a FieldSpec names: a seed function, one polynomial, or one polynomial per side.
+template <int Dim>
+PiecewisePolynomial<Dim, Real> reference_field(const FieldSpec& f);
+
+}  // namespace mfv::verify

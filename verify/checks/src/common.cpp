@@ -1,0 +1,61 @@
+#include "common.hpp"
+
+#include "mfv/core/parallel.hpp"
+#include "mfv/schemes/stencil.hpp"
+
+namespace mfv::verify::detail {
+
+template <int Dim>
+AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme) {
+  AllWeights<Dim> out;
+  out.w.resize(s.particles.size());
+  out.d.resize(s.particles.size());
+  const Real cond_max = default_cond_max<Real>();
+  const auto n = static_cast<long>(s.particles.size());
+  ExceptionCollector errors;
+#pragma omp parallel
+  {
+    Stencil<Dim, Real> st;
+#pragma omp for schedule(dynamic, 16)
+    for (long ii = 0; ii < n; ++ii) {
+      errors.run(ii, [&] {
+        const auto i = static_cast<std::size_t>(ii);
+        build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+        auto d = scheme.weights(st, out.w[i]);
+        d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
+        d.n_neighbors = static_cast<int>(st.size());
+        d.n_same_side = st.n_same_side();
+        out.d[i] = d;
+      });
+    }
+  }
+  errors.rethrow();
+  return out;
+}
+
+
+template <int Dim>
+ParticleSet<Dim, Real> with_field(const Setup<Dim>& s, const std::vector<Real>& f, const std::vector<Vec<Dim, Real>>* prior) {
+  ParticleSet<Dim, Real> p = s.particles;
+  p.field_names.clear();
+  p.fields.clear();
+  p.set_field("f") = f;
+  if (prior) {
+    const auto names = prior_gradient_columns<Dim>("f");
+    for (int a = 0; a < Dim; ++a) {
+      auto& col = p.set_field(names[static_cast<std::size_t>(a)]);
+      for (std::size_t j = 0; j < f.size(); ++j) col[j] = (*prior)[j][a];
+    }
+  }
+  p.sides_given = true;
+  return p;
+}
+
+template AllWeights<1> all_weights<1>(const Setup<1>&, const Scheme<1, Real>&);
+template AllWeights<2> all_weights<2>(const Setup<2>&, const Scheme<2, Real>&);
+template AllWeights<3> all_weights<3>(const Setup<3>&, const Scheme<3, Real>&);
+template ParticleSet<1, Real> with_field<1>(const Setup<1>&, const std::vector<Real>&, const std::vector<Vec<1, Real>>*);
+template ParticleSet<2, Real> with_field<2>(const Setup<2>&, const std::vector<Real>&, const std::vector<Vec<2, Real>>*);
+template ParticleSet<3, Real> with_field<3>(const Setup<3>&, const std::vector<Real>&, const std::vector<Vec<3, Real>>*);
+
+}  // namespace mfv::verify::detail

@@ -1,0 +1,89 @@
+// Internal to the checks: what several check types share (effective weights at every particle,
+// the test monomials and their derivatives, the round-off tolerance, the particle set an
+// external scheme receives). Not installed.
+#pragma once
+
+#include "mfv/core/multi_index.hpp"
+#include "mfv/core/types.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/cases/setup.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace mfv::verify::detail {
+
+/// Weights and diagnostics of a scheme at every particle.
+template <int Dim>
+struct AllWeights {
+  std::vector<Weights<Dim, Real>> w;
+  std::vector<Diagnostics<Real>> d;
+};
+
+/// The scheme's effective weights at every particle of the set-up (threads over particles; the
+/// statuses classified against the default cond_max).
+template <int Dim>
+AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme);
+
+/// The Taylor monomials m_b(x - centre) = (x - centre)^b / b! at every particle, |b| <= degree.
+template <int Dim>
+std::vector<std::vector<Real>> monomial_table(const Setup<Dim>& s, int degree) {
+  const auto basis = taylor_basis<Dim>(degree);
+  std::vector<std::vector<Real>> t(basis.size(), std::vector<Real>(s.particles.size()));
+  for (std::size_t b = 0; b < basis.size(); ++b)
+    for (std::size_t j = 0; j < s.particles.size(); ++j)
+      t[b][j] = taylor_monomial<Dim, Real>(basis[b], Vec<Dim, Real>(s.particles.positions[j] - s.centre));
+  return t;
+}
+
+/// D^a m_b(r) for the scaled monomial m_b = r^b / b!: r^(b-a) / (b-a)! when b >= a, else 0.
+template <int Dim>
+Real monomial_derivative(const MultiIndex<Dim>& a, const MultiIndex<Dim>& b, const Vec<Dim, Real>& r) {
+  MultiIndex<Dim> d{};
+  for (int c = 0; c < Dim; ++c) {
+    if (b[static_cast<std::size_t>(c)] < a[static_cast<std::size_t>(c)]) return 0;
+    d[static_cast<std::size_t>(c)] = b[static_cast<std::size_t>(c)] - a[static_cast<std::size_t>(c)];
+  }
+  return taylor_monomial<Dim, Real>(d, r);
+}
+
+/// grad m_b(r): the first derivatives of the scaled monomial.
+template <int Dim>
+Vec<Dim, Real> monomial_gradient(const MultiIndex<Dim>& b, const Vec<Dim, Real>& r) {
+  Vec<Dim, Real> g;
+  for (int a = 0; a < Dim; ++a) {
+    MultiIndex<Dim> unit{};
+    unit[static_cast<std::size_t>(a)] = 1;
+    g[a] = monomial_derivative<Dim>(unit, b, r);
+  }
+  return g;
+}
+
+/// The name of the test field m_b in messages: "1", "m_x", "m_xy", ...
+template <int Dim>
+std::string monomial_label(const MultiIndex<Dim>& b) {
+  return degree<Dim>(b) == 0 ? "1" : "m_" + derivative_name<Dim>(b).substr(2);
+}
+
+/// The round-off tolerance of the policy (mfv/verify/suite/suite.hpp, Tolerance). eps: the unit
+/// round-off of the scheme's arithmetic (scheme_epsilon: long double's for the built-ins, the
+/// declared one for plugin schemes).
+inline Real tolerance(const Tolerance& t, Real eps, Real cond, Real exact, Real scale) {
+  return cond * eps * (Real(t.relative) * std::fabs(exact) + Real(t.absolute) * scale);
+}
+
+/// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an
+/// external scheme receives it.
+template <int Dim>
+ParticleSet<Dim, Real> with_field(const Setup<Dim>& s, const std::vector<Real>& f, const std::vector<Vec<Dim, Real>>* prior);
+
+template <int Dim>
+std::vector<std::string> output_names(const std::vector<MultiIndex<Dim>>& outputs) {
+  std::vector<std::string> names;
+  for (const auto& a : outputs) names.push_back(derivative_name<Dim>(a));
+  return names;
+}
+
+}  // namespace mfv::verify::detail

@@ -1,0 +1,162 @@
+#include "mfv/verify/checks/reference.hpp"
+
+#include "common.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/schemes/stencil.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+namespace mfv::verify {
+
+using namespace detail;
+
+template <int Dim>
+std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ReferenceCheck& check,
+                                              const Tolerance& tol) {
+  auto particles = s.particles;
+  sample_field(particles, "f", reference_field<Dim>(check.field), true);
+  const auto outputs = scheme.outputs();
+  const Real eps = static_cast<Real>(scheme_epsilon(scheme.name()));
+  EvaluationRequest req;
+  req.targets = sample_particles(s, check.sample);
+  for (const long p : check.particles) {
+    if (p >= static_cast<long>(particles.size()))
+      throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
+                       std::to_string(particles.size()) + " particles)");
+    if (std::find(req.targets.begin(), req.targets.end(), static_cast<Index>(p)) == req.targets.end())
+      req.targets.push_back(static_cast<Index>(p));
+  }
+  std::sort(req.targets.begin(), req.targets.end());
+  const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.h, req, default_cond_max<Real>());
+  std::vector<ReferenceEntry> out;
+  Stencil<Dim, Real> st;
+  Weights<Dim, Real> w;
+  const auto& f = particles.field("f");
+  const auto prior_names = prior_gradient_columns<Dim>("f");
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const Index i = ev.targets[t];
+    build_stencil(particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
+    scheme.weights(st, w);
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      ReferenceEntry e;
+      e.id = reference_entry_id(unit_id("reference", s.spec.name, s.kernel.name(), scheme.name()), static_cast<long>(i),
+                                derivative_name<Dim>(outputs[o]));
+      e.case_name = s.spec.name;
+      e.kernel = s.kernel.name();
+      e.scheme = scheme.name();
+      e.output = derivative_name<Dim>(outputs[o]);
+      e.particle = static_cast<long>(i);
+      e.h = s.h;
+      e.status = to_string(ev.diagnostics[t].status);
+      e.cond = ev.diagnostics[t].cond;
+      e.value = ev.value(t, o);
+      if (ev.diagnostics[t].status == SolveStatus::ok) {
+        // Round-off scale (sum_k |phi_k|) max_k |f_k| (+ the prior terms): see docs/tolerances.md.
+        Real weight_sum = 0, biggest = 0, mag = 0;
+        for (std::size_t k = 0; k < st.size(); ++k) {
+          weight_sum += std::fabs(w.at(o, k));
+          biggest = std::max(biggest, std::fabs(f[st.j[k]]));
+        }
+        mag = weight_sum * biggest;
+        for (int a = 0; a < Dim; ++a)
+          mag += std::fabs(w.prior[o * Dim + static_cast<std::size_t>(a)] * particles.field(prior_names[static_cast<std::size_t>(a)])[i]);
+        e.tolerance = tolerance(tol, eps, e.cond, e.value, mag);
+      }
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+std::vector<CheckResult> compare_references(const std::string& file, const std::vector<ReferenceEntry>& computed,
+                                            const std::function<bool(const std::string&)>& unit_selected,
+                                            const std::map<std::string, int>& dimension_of_case) {
+  ReferenceFile stored;
+  try {
+    stored = read_reference_file(file);
+  } catch (const InputError& e) {
+    return {error_result("reference/" + std::filesystem::path(file).stem().string(), "reference",
+                         std::string(e.what()) + " (write it with: mfverify bless)")};
+  }
+  {
+    std::map<std::string, const ReferenceEntry*> by_id;
+    for (const auto& e : stored.entries) by_id[e.id] = &e;
+    const Real eps_ratio = std::max(Real(1), std::numeric_limits<Real>::epsilon() / stored.epsilon);
+    // One check per (case, kernel, scheme) unit.
+    std::map<std::string, CheckResult> units;
+    for (const auto& e : computed) {
+      const std::string uid = reference_unit_of(e.id);
+      auto& r = units[uid];
+      if (r.id.empty()) {
+        r.id = uid;
+        r.type = "reference";
+      }
+      ++r.n_particles;
+      const auto found = by_id.find(e.id);
+      if (found == by_id.end()) {
+        r.status = CheckStatus::error;
+        if (r.message.empty()) r.message = "no stored reference for " + e.id + " in " + file + " (run mfverify bless)";
+        continue;
+      }
+      const ReferenceEntry& ref = *found->second;
+      if (ref.status != e.status) {
+        r.status = CheckStatus::fail;
+        if (r.message.empty()) r.message = e.id + ": stored status " + ref.status + ", computed " + e.status;
+        continue;
+      }
+      if (e.status != "ok") continue;
+      const Real allowed = ref.tolerance * eps_ratio;
+      const Real diff = std::fabs(e.value - ref.value);
+      r.worst_ratio = std::max(r.worst_ratio, static_cast<double>(allowed > 0 ? diff / allowed : (diff > 0 ? 1e300 : 0)));
+      if (diff > allowed) {
+        if (r.status == CheckStatus::pass) r.status = CheckStatus::fail;
+        if (r.message.empty())
+          r.message = fmt::format("{}: stored {}, computed {}, difference {}, tolerance {}", e.id, format_roundtrip(ref.value),
+                                  format_roundtrip(e.value), format_significant(diff, 3), format_significant(allowed, 3));
+      }
+    }
+    // Stored entries the suite no longer computes.
+    std::set<std::string> computed_ids;
+    for (const auto& e : computed) computed_ids.insert(e.id);
+    for (const auto& e : stored.entries) {
+      const std::string uid = reference_unit_of(e.id);
+      if (computed_ids.count(e.id) || !unit_selected(uid)) continue;
+      auto& r = units[uid];
+      if (r.id.empty()) {
+        r.id = uid;
+        r.type = "reference";
+      }
+      // The unit ran but no longer produces this value (a lost output): a failure, not bad input.
+      if (r.status == CheckStatus::pass) r.status = CheckStatus::fail;
+      if (r.message.empty()) r.message = "stored reference " + e.id + " is no longer computed (a changed scheme or suite; if intended, run mfverify bless)";
+    }
+    std::vector<CheckResult> out;
+    for (auto& [uid, r] : units) {
+      const auto parts = split_id(uid);  // reference/<case>/<kernel>/<scheme>
+      if (parts.size() == 4) {
+        const auto d = dimension_of_case.find(parts[1]);
+        r.dimension = d == dimension_of_case.end() ? 0 : d->second;
+        r.case_name = parts[1];
+        r.kernel = parts[2];
+        r.scheme = parts[3];
+      }
+      out.push_back(r);
+    }
+    return out;
+  }
+}
+
+template std::vector<ReferenceEntry> reference_entries<1>(const Setup<1>&, const Scheme<1, Real>&, const ReferenceCheck&, const Tolerance&);
+template std::vector<ReferenceEntry> reference_entries<2>(const Setup<2>&, const Scheme<2, Real>&, const ReferenceCheck&, const Tolerance&);
+template std::vector<ReferenceEntry> reference_entries<3>(const Setup<3>&, const Scheme<3, Real>&, const ReferenceCheck&, const Tolerance&);
+
+}  // namespace mfv::verify

@@ -1,0 +1,237 @@
+#include "mfv/verify/checks/reproduction.hpp"
+
+#include "common.hpp"
+#include "degree_tally.hpp"
+
+#include "mfv/core/blocked_product.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/core/parallel.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace mfv::verify {
+
+namespace {
+
+using namespace detail;
+
+/// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
+/// as its class's example (formatting every failing particle's message, four long double
+/// snprintf calls each, was about 4 % of the suite's samples in perf).
+struct ReproductionFailure {
+  std::size_t b = 0;
+  int side = 0;
+  Real estimate = 0, exact = 0, error = 0, allowed = 0;
+};
+
+/// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index,
+/// own, on_side, e) sets e[b * n_outputs + o] to the scheme's output o at particle i for the field
+/// m_b(x - centre) restricted to side s.sides_present[side_index] (and its exact gradient as the
+/// prior gradient there), for every b and o; own says whether particle i itself is on that side
+/// (the prior gradient is the field's there, zero elsewhere); on_side holds the positions k in
+/// s.neighbors.of(i), ascending, of the neighbours on that side (never empty: a side no
+/// neighbour is on is skipped); diag[i] the particle's diagnostics (cond, status); mono =
+
+template <int Dim, typename Estimate>
+void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
+                       bool prior_gradient, const Claims<Dim>& claims, int max_degree,
+                       const std::vector<std::vector<Real>>& mono, const std::vector<Diagnostics<Real>>& diag, const Estimate& est,
+                       const Tolerance& tol, std::vector<CheckResult>& out) {
+  const Real eps = static_cast<Real>(scheme_epsilon(scheme_name));
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto n_particles = s.particles.size();
+  const std::size_t n_out = outputs.size();
+  std::vector<Real> h_power(n_out), h_prior_power(n_out);  // h^|a| and h^(1 - |a|) of output a
+  for (std::size_t o = 0; o < n_out; ++o) {
+    h_power[o] = std::pow(s.h, degree<Dim>(outputs[o]));
+    h_prior_power[o] = std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+  }
+  std::vector<Outcome> outcomes(n_particles, Outcome(n_out));
+  std::vector<ReproductionFailure> failures(n_particles * n_out);
+#pragma omp parallel
+  {
+    std::vector<Real> e(basis.size() * n_out);
+    std::vector<std::size_t> on_side;
+#pragma omp for schedule(dynamic, 16)
+    for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Outcome& oc = outcomes[i];
+      const auto& d = diag[i];
+      if (d.status != SolveStatus::ok) continue;
+      oc.evaluated = true;
+      const auto nb = s.neighbors.of(i);
+      const Vec<Dim, Real> ri = s.particles.positions[i] - s.centre;
+      for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
+        const int side = s.sides_present[si];
+        on_side.clear();
+        for (std::size_t k = 0; k < nb.size(); ++k)
+          if (s.particles.sides[nb[k]] == side) on_side.push_back(k);
+        if (on_side.empty()) continue;  // the field is zero on the whole stencil: trivially reproduced
+        const bool own = s.particles.sides[i] == side;
+        est(i, si, own, on_side, e);
+        for (std::size_t b = 0; b < basis.size(); ++b) {
+          const int p = degree<Dim>(basis[b]);
+          // The largest |m_b| on the side, in two interleaved maxima (a shorter dependency chain;
+          // a maximum does not depend on the order).
+          Real big = 0, big_odd = 0;
+          const Real* mb = mono[b].data();
+          std::size_t u = 0;
+          for (; u + 1 < on_side.size(); u += 2) {
+            big = std::max(big, std::fabs(mb[nb[on_side[u]]]));
+            big_odd = std::max(big_odd, std::fabs(mb[nb[on_side[u + 1]]]));
+          }
+          if (u < on_side.size()) big = std::max(big, std::fabs(mb[nb[on_side[u]]]));
+          big = std::max(big, big_odd);
+          for (std::size_t o = 0; o < n_out; ++o) {
+            if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
+            const Real estimate = e[b * n_out + o];
+            const Real exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : Real(0);
+            Real scale = big / h_power[o];
+            if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
+              // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
+              scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * h_prior_power[o];
+            const Real allowed = tolerance(tol, eps, d.cond, exact, scale);
+            const Real err = std::fabs(estimate - exact);
+            if (err <= allowed) {
+              if (p <= claims.for_class(o, s.classes[i]))
+                oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
+              continue;
+            }
+            oc.first_failure[o] = p;
+            failures[i * n_out + o] = ReproductionFailure{b, side, estimate, exact, err, allowed};
+          }
+        }
+      }
+    }
+  }
+  std::vector<Index> all(n_particles);
+  for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
+  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
+  fold(outcomes, s.classes, all, tally, [&](std::size_t i, std::size_t o) {
+    const auto& f = failures[i * n_out + o];
+    return fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}", i,
+                       s.particles.sides[i], monomial_label<Dim>(basis[f.b]), f.side, format_significant(f.estimate, 10),
+                       format_significant(f.exact, 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
+  });
+  emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, out);
+}
+
+
+template <int Dim>
+int reproduction_degree(const Claims<Dim>& claims) {
+  int max_claim = -1;
+  for (const int d : claims.degree) max_claim = std::max(max_claim, d);
+  return std::min(max_claim + 1, 4);
+}
+
+
+}  // namespace
+
+template <int Dim>
+std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims,
+                                            const Tolerance& tol) {
+  std::vector<CheckResult> out;
+  const auto aw = all_weights(s, scheme);
+  const int max_degree = reproduction_degree(claims);
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto mono = monomial_table(s, max_degree);
+  const bool prior = scheme.needs_prior_gradient();
+  const std::size_t n_out = scheme.outputs().size();
+  // e[b][o] = sum over the neighbours k on the side (ascending) of w_ok m_b(x_k), then the prior
+  // gradient's terms: the neighbours on the side gathered once, the sums as blocked dot products.
+  // (The copies are of the values' bytes: an x87 load and store of a long double costs ten
+  // times a 16-byte move.)
+  const auto copy = [](Real& to, const Real& from) { std::memcpy(&to, &from, sizeof(Real)); };
+  const auto est = [&](std::size_t i, std::size_t, bool own, const std::vector<std::size_t>& on_side, std::vector<Real>& e) {
+    thread_local std::vector<Real> wk, mk;
+    const auto nb = s.neighbors.of(i);
+    const auto& w = aw.w[i];
+    const std::size_t nu = on_side.size();
+    // Every neighbour on the side (the usual case): the weights' rows are the operand as they are.
+    const bool all = nu == nb.size() && w.n_stencil == nb.size();
+    if (!all) wk.resize(n_out * nu);
+    mk.resize(basis.size() * nu);
+    for (std::size_t u = 0; u < nu; ++u) {
+      const std::size_t k = on_side[u];
+      if (!all)
+        for (std::size_t o = 0; o < n_out; ++o) copy(wk[o * nu + u], w.phi[o * w.n_stencil + k]);
+      for (std::size_t b = 0; b < basis.size(); ++b) copy(mk[b * nu + u], mono[b][nb[k]]);
+    }
+    blocked_product(mk.data(), all ? w.phi.data() : wk.data(), basis.size(), n_out, nu,
+                    [&](std::size_t b, std::size_t o, Real v) { e[b * n_out + o] = v; });
+    if (prior && own)
+      for (std::size_t b = 0; b < basis.size(); ++b) {
+        const Vec<Dim, Real> g = monomial_gradient<Dim>(basis[b], Vec<Dim, Real>(s.particles.positions[i] - s.centre));
+        for (std::size_t o = 0; o < n_out; ++o)
+          for (int a = 0; a < Dim; ++a) e[b * n_out + o] += w.prior[o * Dim + static_cast<std::size_t>(a)] * g[a];
+      }
+  };
+  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, mono, aw.d, est, tol, out);
+  return out;
+}
+
+/// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an
+
+template <int Dim>
+std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
+                                                     const Claims<Dim>& claims, const Tolerance& tol) {
+  std::vector<CheckResult> out;
+  const int max_degree = reproduction_degree(claims);
+  const auto basis = taylor_basis<Dim>(max_degree);
+  const auto mono = monomial_table(s, max_degree);
+  const auto outputs = scheme.outputs();
+  const auto names = output_names<Dim>(outputs);
+  const std::size_t n = s.particles.size();
+  // One call per (side, monomial), run concurrently (the calls are independent processes); the
+  // error reported is that of the first failing call in this order, whatever the thread count.
+  const std::size_t n_calls = s.sides_present.size() * basis.size();
+  std::vector<ExternalValues> calls(n_calls);
+  ExceptionCollector errors;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long cc = 0; cc < static_cast<long>(n_calls); ++cc)
+    errors.run(cc, [&] {
+      const auto c = static_cast<std::size_t>(cc);
+      const std::size_t si = c / basis.size(), b = c % basis.size();
+      const int side = s.sides_present[si];
+      std::vector<Real> f(n, Real(0));
+      std::vector<Vec<Dim, Real>> g(n, Vec<Dim, Real>::Zero());
+      for (std::size_t j = 0; j < n; ++j) {
+        if (s.particles.sides[j] != side) continue;
+        f[j] = mono[b][j];
+        g[j] = monomial_gradient<Dim>(basis[b], Vec<Dim, Real>(s.particles.positions[j] - s.centre));
+      }
+      const std::string what =
+          fmt::format("case {}, kernel {}, field {} on side {}", s.spec.name, s.kernel.name(), monomial_label<Dim>(basis[b]), side);
+      calls[c] = run_external<Dim>(ext, with_field(s, f, ext.needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h, names, what);
+    });
+  errors.rethrow();
+  std::vector<Diagnostics<Real>> diag(n);
+  for (const auto& v : calls)
+    for (std::size_t i = 0; i < n; ++i) {
+      diag[i].cond = std::max(diag[i].cond, v.cond[i]);
+      diag[i].status = std::max(diag[i].status, v.status[i]);
+    }
+  const auto est = [&](std::size_t i, std::size_t si, bool, const std::vector<std::size_t>&, std::vector<Real>& e) {
+    for (std::size_t b = 0; b < basis.size(); ++b)
+      for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
+  };
+  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, mono, diag, est, tol, out);
+  return out;
+}
+
+template std::vector<CheckResult> reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const Claims<1>&, const Tolerance&);
+template std::vector<CheckResult> reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const Claims<2>&, const Tolerance&);
+template std::vector<CheckResult> reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const Claims<3>&, const Tolerance&);
+template std::vector<CheckResult> external_reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const ExternalSpec&,
+                                                                 const Claims<1>&, const Tolerance&);
+template std::vector<CheckResult> external_reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const ExternalSpec&,
+                                                                 const Claims<2>&, const Tolerance&);
+template std::vector<CheckResult> external_reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const ExternalSpec&,
+                                                                 const Claims<3>&, const Tolerance&);
+
+}  // namespace mfv::verify

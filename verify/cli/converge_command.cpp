@@ -1,0 +1,119 @@
+#include "commands.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/kernels/kernel.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/reports/convergence_report.hpp"
+
+#include <cstdio>
+
+namespace mfv::cli {
+
+void register_converge(CLI::App& app, ConvergeArgs& o) {
+  auto* cmd = app.add_subcommand("converge", "A refinement study of one scheme on perturbed lattices: norms, observed orders, verdict");
+  cmd->footer(
+      "Level l is a lattice of (count - 1) 2^l + 1 particles per axis and spacing dx / 2^l on\n"
+      "[0, (count - 1) dx]^d, perturbed by a fraction of its own spacing (seed + l), with h following\n"
+      "dx (h = support_over_dx dx / kappa) or, with --fixed-h, the h of level 0. Every particle is\n"
+      "evaluated; per particle class and derivative the Linf, L1 and L2 norms (volume-weighted) of the\n"
+      "error against the exact field, the pairwise and least-squares orders (L2, asymptotic range),\n"
+      "and the verdict against claim + 1 - |a| (band two-sided in the interior). Prints Markdown\n"
+      "tables; --out DIR also draws the plots (mfverify report). Exit 1 if an order is outside its\n"
+      "band. For a suite of studies: a \"convergence\" check (docs/suites.md).\n\n"
+      "Example (2D, up to 1025 x 1025 = 1,050,625 particles, ~25 s):\n"
+      "  mfverify converge --dim 2 --scheme rsph2 --kernel cubic --count 33 --levels 6 \\\n"
+      "    --field \"sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y\"");
+  cmd->add_option("--dim", o.dim, "dimension (1, 2, 3)")->required();
+  cmd->add_option("--scheme", o.scheme, "built-in scheme")->required();
+  cmd->add_option("--kernel", o.kernel, "kernel")->required();
+  cmd->add_option("--field", o.field, "field: polynomial terms with sin/cos/exp factors");
+  cmd->add_option("--side-field", o.side_field, "S=EXPR: the field on side S (with --split-x; repeatable)");
+  cmd->add_option("--split-x", o.split_x, "a planar interface x = X (sides 0 below, 1 above)");
+  cmd->add_option("--count", o.count, "particles per axis at level 0")->capture_default_str();
+  cmd->add_option("--dx", o.dx, "spacing at level 0 (default 1 / (count - 1))");
+  cmd->add_option("--levels", o.levels, "refinement levels (2..12)")->capture_default_str();
+  cmd->add_option("--perturb", o.perturb, "perturbation amplitude as a fraction of dx")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "perturbation seed (level l uses seed + l)")->capture_default_str();
+  cmd->add_option("--support-over-dx", o.support_over_dx, "kernel support radius in spacings")->capture_default_str();
+  cmd->add_flag("--fixed-h", o.fixed_h, "dx -> 0 at the h of level 0 (expected order 0)");
+  cmd->add_option("--band", o.band, "allowed |observed - expected order|")->capture_default_str();
+  cmd->add_option("--out", o.out, "also write the report (Markdown, HTML, SVG plots) to DIR");
+  cmd->add_flag("--quiet", o.quiet, "no progress bar");
+}
+
+int converge_command(const ConvergeArgs& o) {
+  if (o.dim < 1 || o.dim > 3) throw InputError("--dim: expected 1, 2 or 3");
+  if (o.count < 3) throw InputError("--count: expected at least 3 particles per axis");
+  if (o.levels < 2 || o.levels > 12) throw InputError("--levels: expected 2..12");
+  if (!(o.perturb >= 0 && o.perturb < 0.5)) throw InputError("--perturb: expected a fraction of dx in [0, 0.5)");
+  if (!(o.support_over_dx > 0)) throw InputError("--support-over-dx: expected a positive number");
+  if (!(o.band > 0)) throw InputError("--band: expected a positive width");
+  (void)Kernel::from_name(o.kernel);  // InputError for an unknown kernel
+  verify::Suite suite;
+  suite.name = "converge";
+  suite.path = "mfverify converge";
+  verify::CaseSpec c;
+  c.name = std::to_string(o.dim) + "d-lattice";
+  c.generator = "lattice";
+  c.dimension = o.dim;
+  c.count.assign(static_cast<std::size_t>(o.dim), o.count);
+  c.dx = o.dx.empty() ? 1.0L / (o.count - 1) : parse_option_number("--dx", o.dx);
+  if (!(c.dx > 0)) throw InputError("--dx: expected a positive spacing");
+  c.perturbation = o.perturb;
+  c.seed = o.seed;
+  c.kernels = {o.kernel};
+  c.h_rule = verify::CaseSpec::HRule::support_over_dx;
+  c.h_value = o.support_over_dx;
+  c.classes = verify::all_particle_classes();
+  verify::ConvergenceCheck check;
+  check.levels = o.levels;
+  check.fixed_h = o.fixed_h;
+  check.band = o.band;
+  verify::FieldSpec field;
+  if (!o.split_x.empty()) {
+    verify::InterfaceSpec i;
+    i.type = "halfspace";
+    i.normal.assign(static_cast<std::size_t>(o.dim), 0);
+    i.normal[0] = 1;
+    i.offset = parse_option_number("--split-x", o.split_x);
+    i.source = "--split-x";
+    c.interface = i;
+    if (o.side_field.empty()) throw InputError("--split-x: give the field per side with --side-field 0=EXPR --side-field 1=EXPR");
+    for (const auto& sf : o.side_field) {
+      const auto eq = sf.find('=');
+      if (eq == std::string::npos || (sf.substr(0, eq) != "0" && sf.substr(0, eq) != "1"))
+        throw InputError("--side-field '" + sf + "': expected S=EXPR with S 0 or 1");
+      field.by_side[std::stoi(sf.substr(0, eq))] = sf.substr(eq + 1);
+    }
+  } else {
+    if (o.field.empty()) throw InputError("give the field with --field EXPR (or --split-x with --side-field)");
+    if (!o.side_field.empty()) throw InputError("--side-field needs --split-x");
+    field.everywhere = o.field;
+  }
+  check.field = field;
+  suite.cases.push_back(c);
+  verify::SchemeSpec s;
+  s.name = o.scheme;
+  suite.schemes.push_back(s);
+  suite.checks.push_back(check);
+
+  const auto studies = verify::convergence_studies(suite);
+  if (studies.empty())
+    throw InputError("scheme '" + o.scheme + "' needs a smoother kernel than '" + o.kernel + "' (not applicable)");
+  if (!o.out.empty()) {
+    const auto summary = verify::write_convergence_report(suite, o.out, !o.quiet);
+    std::fputs(summary.text.c_str(), stdout);
+    std::printf("report: %s/index.html\n", o.out.c_str());
+    return summary.all_within_band ? exit_code::ok : exit_code::check_failed;
+  }
+  const auto r = verify::run_study(studies.front(), o.quiet ? verify::Progress{} : verify::progress_bar());
+  std::fputs(verify::study_markdown(r).c_str(), stdout);
+  bool ok = true;
+  for (const auto& chk : verify::convergence_checks(r)) {
+    ok = ok && chk.status == verify::CheckStatus::pass;
+    std::printf("%s %s\n", chk.status == verify::CheckStatus::pass ? "PASS" : "FAIL", chk.message.c_str());
+  }
+  return ok ? exit_code::ok : exit_code::check_failed;
+}
+
+}  // namespace mfv::cli

@@ -1,0 +1,179 @@
+#include "commands.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/particles/csv.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/geometry/classify.hpp"
+#include "mfv/verify/reports/eval_output.hpp"
+#include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <type_traits>
+
+namespace mfv::cli {
+
+void register_eval(CLI::App& app, EvalArgs& o) {
+  auto* cmd = app.add_subcommand("eval", "Evaluate one scheme on a particle file: value, derivatives and diagnostics per particle");
+  cmd->footer(
+      "Evaluate one scheme on a particle file and print value, derivatives and diagnostics per "
+      "particle.\n\n"
+      "Output CSV: index (0-based input row), value and the derivative columns the scheme\n"
+      "provides in canonical order (d_x, d_y, d_xx, d_xy, d_yy, ...), each printed with enough\n"
+      "digits to round-trip the scalar, then n_neighbors (|N(i)|, i included), n_same_side\n"
+      "(|S(i)|), cond (1-norm condition number of the scaled system; 1 when nothing is solved)\n"
+      "and status (ok, ill-conditioned, singular). A particle that is not ok gets empty value\n"
+      "cells and the command exits with 3.\n\n"
+      "--fallback lower-order (rsph2/3, rdsph2/3 only; never the default): where the scheme is\n"
+      "singular or ill-conditioned, the same family one order lower is tried, down to order 1. The\n"
+      "output then has a last column 'fallback' (the scheme that gave the particle's values, empty\n"
+      "for the scheme's own); such a particle's derivatives above the fallback's order are empty,\n"
+      "its n_neighbors..status are the fallback's, and standard error counts and lists them. The\n"
+      "exit code is 3 only if a particle is left without values.\n\n"
+      "Schemes: sph, shepard, cspm, dsph (needs the prior gradient columns f_x[,f_y[,f_z]]),\n"
+      "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work).\n"
+      "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
+      "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5");
+  cmd->add_option("--particles", o.particles, "particle CSV file (DESIGN.md section 7; docs/formats.md)")->required();
+  cmd->add_option("--scheme", o.scheme, "scheme name")->required();
+  cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
+  cmd->add_option("--kernel", o.kernel, "kernel name")->required();
+  cmd->add_option("--h", o.h, "smoothing length h (> 0); the support radius is kappa h")->required();
+  cmd->add_option("--field", o.field, "field column to differentiate")->capture_default_str();
+  cmd->add_option("--targets", o.targets, "'all' or comma-separated 0-based particle indices")->capture_default_str();
+  cmd->add_option("--out", o.out, "write the CSV to FILE (atomically) instead of standard output");
+  cmd->add_option("--precision", o.precision, "scalar type: long-double (reference) or double")
+      ->capture_default_str();
+  cmd->add_option("--digits", o.digits, "significant digits of the values (default: shortest round-trip)");
+  cmd->add_option("--interface", o.interface,
+                  "interface file (TOML: type = halfspace | sphere | polygon | crack | mesh; docs/suites.md): the\n"
+                  "sides come from it (checked against a 'side' column if the file has one) and, for a\n"
+                  "crack (or visibility = true), neighbours it blocks are removed");
+  cmd->add_flag("--override-sides", o.override_sides, "with --interface: replace the file's side column instead of checking it");
+  cmd->add_option("--cond-max", o.cond_max,
+                  "condition-number threshold above which a particle is ill-conditioned "
+                  "(default 1/sqrt(eps): 3.0e9 in long double, 6.7e7 in double)");
+  cmd->add_option("--fallback", o.fallback,
+                  "none, or lower-order: where the scheme is singular or ill-conditioned, use the same family one\n"
+                  "order lower (counted in the 'fallback' column and on standard error)")
+      ->capture_default_str();
+}
+
+namespace {
+
+std::vector<Index> parse_targets(const std::string& text) {
+  if (trim(text) == "all") return {};
+  std::vector<Index> out;
+  for (const auto& token : split_commas(text)) {
+    const auto v = parse_integer(token);
+    if (!v || *v < 0 || *v >= static_cast<long>(std::numeric_limits<Index>::max()))
+      throw InputError("option --targets: expected 'all' or 0-based particle indices, got '" + token + "'");
+    for (const Index seen : out)
+      if (seen == static_cast<Index>(*v)) throw InputError("option --targets: particle " + token + " given twice");
+    out.push_back(static_cast<Index>(*v));
+  }
+  return out;
+}
+
+std::string scheme_name(const EvalArgs& o) {
+  if (o.order == 0) return o.scheme;
+  const std::string k = std::to_string(o.order);
+  for (const std::string family : {"rsph", "rdsph"}) {
+    if (o.scheme == family) return family + k;
+    if (o.scheme == family + k) return o.scheme;
+  }
+  throw InputError("option --order " + k + " does not apply to scheme '" + o.scheme +
+                   "' (use it with rsph or rdsph)");
+}
+
+template <int Dim, typename Scalar>
+int run(const EvalArgs& o, const std::string& text) {
+  auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
+  const auto kernel = Kernel::from_name(o.kernel);
+  const auto scheme = make_scheme<Dim, Scalar>(scheme_name(o));
+  const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
+  if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
+  {
+    // The kernel's derivatives scale like h^-(Dim+3) and the search compares (kappa h)^2: outside
+    // the range where these are normal numbers of the scalar every particle would be alone or
+    // every value zero (found by the bad-input corpus: h = 1e-4900 left particles without themselves).
+    const Scalar r = Scalar(kernel.support()) * h, p = std::pow(h, Dim + 3);
+    if (!std::isnormal(r * r) || !std::isnormal(p) || !std::isnormal(Scalar(1) / p))
+      throw InputError("option --h: h = " + o.h + " is outside the range " + std::string(std::is_same_v<Scalar, double> ? "double" : "long double") +
+                       " can evaluate the kernel in (h^" + std::to_string(Dim + 3) + " and (support radius)^2 must be normal numbers)");
+  }
+  Scalar cond_max = default_cond_max<Scalar>();
+  if (!o.cond_max.empty()) {
+    cond_max = static_cast<Scalar>(parse_option_number("--cond-max", o.cond_max));
+    if (!(cond_max >= Scalar(1))) throw InputError("option --cond-max: must be at least 1");
+  }
+  if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
+  EvaluationRequest req;
+  req.field = o.field;
+  if (o.fallback == "lower-order") req.fallback = Fallback::lower_order;
+  else if (o.fallback != "none") throw InputError("option --fallback: expected none or lower-order, got '" + o.fallback + "'");
+  if (req.fallback == Fallback::lower_order) {
+    try {
+      (void)lower_order_chain<Dim, Scalar>(scheme->name());
+    } catch (const InputError& e) {
+      throw InputError(std::string("option --fallback: ") + e.what());
+    }
+  }
+  try {
+    particles.field(o.field);
+  } catch (const InputError& e) {
+    throw InputError(o.particles + ": " + e.what() + "; choose one with --field NAME");
+  }
+  req.targets = parse_targets(o.targets);
+  auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
+  if (!o.interface.empty()) {
+    const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
+    const auto sides = geometry::classify_sides<Dim, Scalar>(particles.positions, *iface);
+    if (particles.sides_given && !o.override_sides) {
+      std::size_t bad = 0, first = 0;
+      for (std::size_t j = 0; j < sides.size(); ++j)
+        if (sides[j] != particles.sides[j] && bad++ == 0) first = j;
+      if (bad > 0)
+        throw InputError(o.particles + ": the side column disagrees with " + o.interface + " at " + std::to_string(bad) +
+                         " particles (first: row " + std::to_string(first) + ", side " + std::to_string(particles.sides[first]) +
+                         ", the interface says " + std::to_string(sides[first]) +
+                         "); drop the column or pass --override-sides");
+    }
+    particles.sides = sides;
+    if (iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Scalar>(neighbors, particles.positions, *iface);
+  }
+  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
+  write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
+  if (ev.n_fallback() > 0)
+    std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",
+                 ev.n_fallback(), ev.targets.size(), scheme->name().c_str(), verify::describe_fallbacks(ev, 10).c_str());
+  if (ev.n_not_ok() == 0) return exit_code::ok;
+  std::fprintf(stderr, "mfverify: %zu of %zu particles not evaluated (no value printed):\n%s", ev.n_not_ok(),
+               ev.targets.size(), verify::describe_failures(ev, 10).c_str());
+  return exit_code::numerical_failure;
+}
+
+template <typename Scalar>
+int run_scalar(const EvalArgs& o, const std::string& text) {
+  switch (particle_csv_dimension(text, o.particles)) {
+    case 1: return run<1, Scalar>(o, text);
+    case 2: return run<2, Scalar>(o, text);
+    default: return run<3, Scalar>(o, text);
+  }
+}
+
+}  // namespace
+
+int eval_command(const EvalArgs& o) {
+  if (o.precision != "long-double" && o.precision != "double")
+    throw InputError("option --precision: expected long-double or double, got '" + o.precision + "'");
+  // Check names before reading a possibly large file.
+  Kernel::from_name(o.kernel);
+  const std::string text = read_file(o.particles);
+  return o.precision == "double" ? run_scalar<double>(o, text) : run_scalar<long double>(o, text);
+}
+
+}  // namespace mfv::cli

@@ -1,0 +1,105 @@
+// mfverify: the command line of MFVerify.
+//
+// Exit codes (every command): 0 all checks passed, 1 a check failed, 2 bad usage or bad input,
+// 3 a numerical failure reported per particle.
+#include "commands.hpp"
+
+#include "mfv/bench/bench_command.hpp"
+
+#include "mfv/core/error.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+int main(int argc, char** argv) {
+  using namespace mfv::cli;
+#ifdef __GLIBC__
+  // Keep freed memory in the process for the next allocation (up to glibc's largest threshold,
+  // 32 MiB per block): the commands allocate and free the same large buffers over and over
+  // (neighbour lists, evaluations), and a first-touched page is expensive - about 10 us on the
+  // VM of docs/performance.md, where fresh pages were most of the generic search's time.
+  // Memory only: no result depends on it.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+  CLI::App app{
+      "MFVerify: verification and regression harness for the consistency of meshfree (SPH-family)\n"
+      "operators. The reference library computes the operators in long double.\n\n"
+      "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage or bad input,\n"
+      "3 a numerical failure (e.g. a singular system) reported per particle.",
+      "mfverify"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("mfverify ") + MFV_VERSION);
+
+  EvalArgs eval;
+  register_eval(app, eval);
+  GenerateArgs generate;
+  register_generate(app, generate);
+  SeedTablesArgs seed_tables;
+  register_seed_tables(app, seed_tables);
+  RunArgs run;
+  register_run(app, run);
+  BlessArgs bless;
+  register_bless(app, bless);
+  OracleArgs oracle;
+  register_oracle(app, oracle);
+  MutantsArgs mutants;
+  register_mutants(app, mutants);
+  RandomArgs random;
+  register_random(app, random);
+  ContinuousArgs continuous;
+  register_continuous(app, continuous);
+  ReportArgs report;
+  register_report(app, report);
+  ConvergeArgs converge;
+  register_converge(app, converge);
+  BenchArgs bench;
+  register_bench(app, bench);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\nRun 'mfverify --help' or 'mfverify <command> --help'.\n", e.what());
+    return exit_code::bad_input;
+  }
+  try {
+    for (const auto* sub : app.get_subcommands()) {
+      const std::string name = sub->get_name();
+      if (name == "eval") return eval_command(eval);
+      if (name == "generate") return generate_command(generate);
+      if (name == "seed-tables") return seed_tables_command(seed_tables);
+      if (name == "run") return run_command(run);
+      if (name == "bless") return bless_command(bless);
+      if (name == "oracle") return oracle_command(oracle);
+      if (name == "mutants") return mutants_command(mutants);
+      if (name == "random") return random_command(random);
+      if (name == "continuous") return continuous_command(continuous);
+      if (name == "report") return report_command(report);
+      if (name == "converge") return converge_command(converge);
+      if (name == "bench") return bench_command(bench);
+    }
+  } catch (const mfv::InputError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
+    return exit_code::bad_input;
+  } catch (const mfv::UnsupportedError& e) {
+    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
+    return exit_code::bad_input;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mfverify: internal error: %s\n", e.what());
+    return 4;
+  }
+  return exit_code::bad_input;
+}

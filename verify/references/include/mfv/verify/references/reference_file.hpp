@@ -1,0 +1,53 @@
+// Stored computed references (JSON): values as decimal strings at long double precision, each
+// with its tolerance and where it comes from, and the provenance of the file. Written only by
+// `mfverify bless`. Format documented in docs/formats.md.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+struct Suite;
+
+struct ReferenceEntry {
+  std::string id;  ///< reference/<case>/<kernel>/<scheme>/particle-<i>/<output>
+  std::string case_name, kernel, scheme, output;
+  long particle = 0;
+  long double h = 0;
+  long double value = 0;
+  long double tolerance = 0;  ///< absolute, computed by the tolerance policy when blessed
+  long double cond = 0;
+  std::string status = "ok";  ///< a non-ok status is stored too: it must stay non-ok
+};
+
+struct ReferenceFile {
+  std::string suite;
+  std::string precision = "long double";
+  int long_double_digits = 0;             ///< mantissa bits of long double where blessed
+  bool long_double_wider_than_double = false;
+  long double epsilon = 0;                ///< epsilon of the scalar where blessed
+  std::string mfverify_version, compiler, date, tolerance_policy;
+  std::vector<ReferenceEntry> entries;
+};
+
+/// The id of an entry: "<unit>/particle-<i>/<output>", unit = "reference/<case>/<kernel>/<scheme>".
+std::string reference_entry_id(const std::string& unit, long particle, const std::string& output);
+
+/// The unit an entry id belongs to: the id up to "/particle-".
+std::string reference_unit_of(const std::string& entry_id);
+
+/// A file for fresh entries, with this build's provenance and the current date (UTC).
+ReferenceFile make_reference_file(std::vector<ReferenceEntry> entries, const Suite& suite);
+
+/// Reads a reference file; InputError (file, what) when missing, unreadable or malformed.
+ReferenceFile read_reference_file(const std::string& path);
+
+/// Writes atomically.
+void write_reference_file(const std::string& path, const ReferenceFile& file);
+
+/// "PATH: N added, N removed, N changed, N unchanged" and one line per change.
+std::string diff_reference_files(const std::optional<ReferenceFile>& old, const ReferenceFile& fresh, const std::string& path);
+
+}  // namespace mfv::verify

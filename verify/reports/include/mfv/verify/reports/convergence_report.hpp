@@ -1,0 +1,24 @@
+// Convergence reports: the suite's convergence checks as studies, plotted and tabulated.
+#pragma once
+
+#include "mfv/verify/checks/convergence.hpp"
+#include "mfv/verify/studies/convergence.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+struct ConvergenceSummary {
+  std::string text;            ///< what was written, one line per study
+  bool all_within_band = true;
+  std::vector<std::string> files;
+};
+
+/// Runs the studies and writes out_dir/index.md, index.html (SVGs inlined) and per study the
+/// log-log plots (one per class: L2 error against h per output with the expected slope), their
+/// data and the tables.
+ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress);
+
+}  // namespace mfv::verify

@@ -1,0 +1,281 @@
+#include "mfv/verify/reports/results.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/verify/cases/classes.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+
+#include <cfloat>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace mfv::verify {
+
+namespace {
+
+/// Order of a derivative name: value 0, d_x 1, d_xy 2, ...
+int derivative_order(const std::string& name) { return name == "value" ? 0 : static_cast<int>(name.size()) - 2; }
+
+std::string degree_text(int d) { return d < 0 ? "-" : std::to_string(d); }
+
+struct Cell {
+  std::map<int, int> min_achieved, claim;  // per derivative order
+  std::map<int, bool> failed, better_all;
+  bool present = false;
+};
+
+/// A path relative to the working directory when it lies below it (reports stay machine-neutral).
+std::string display_path(const std::string& p) {
+  std::error_code ec;
+  const auto rel = std::filesystem::path(p).lexically_relative(std::filesystem::current_path(ec));
+  const std::string r = rel.string();
+  return ec || r.empty() || r.rfind("..", 0) == 0 ? p : r;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
+        else out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string console_summary(const RunResult& r) {
+  std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, display_path(r.suite_path),
+                                display_path(r.tolerance_source));
+  // Reproduction matrix.
+  std::map<std::pair<std::string, int>, std::map<std::string, Cell>> matrix;
+  std::vector<std::pair<std::string, int>> order;
+  for (const auto& c : r.checks) {
+    if (c.type != "reproduction") continue;
+    const auto key = std::make_pair(c.scheme, c.dimension);
+    if (!matrix.count(key)) order.push_back(key);
+    Cell& cell = matrix[key][c.particle_class];
+    cell.present = true;
+    const int o = derivative_order(c.derivative);
+    if (!cell.min_achieved.count(o)) {
+      cell.min_achieved[o] = c.achieved;
+      cell.claim[o] = c.claimed;
+      cell.better_all[o] = true;
+    }
+    cell.min_achieved[o] = std::min(cell.min_achieved[o], c.achieved);
+    cell.claim[o] = std::min(cell.claim[o], c.claimed);
+    cell.failed[o] = cell.failed[o] || c.status != CheckStatus::pass;
+    cell.better_all[o] = cell.better_all[o] && c.better;
+  }
+  if (!order.empty()) {
+    out += "\nreproduction: achieved polynomial degree per derivative order (value/first/second/...), lowest over\n"
+           "kernels and derivatives; '+' better than claimed, '!' below the claim (fails), '-' none, '.' class absent\n";
+    const auto classes = all_particle_classes();
+    out += fmt::format("{:<24} {:>3}", "scheme", "dim");
+    for (const auto cls : classes) out += fmt::format(" {:>19}", to_string(cls));
+    out += "\n";
+    for (const auto& key : order) {
+      out += fmt::format("{:<24} {:>2}D", key.first, key.second);
+      for (const auto cls : classes) {
+        const auto it = matrix[key].find(to_string(cls));
+        std::string text = ".";
+        if (it != matrix[key].end()) {
+          text.clear();
+          for (const auto& [o, a] : it->second.min_achieved) {
+            if (!text.empty()) text += "/";
+            text += degree_text(a);
+            if (it->second.failed[o]) text += "!";
+            else if (it->second.better_all[o]) text += "+";
+          }
+        }
+        out += fmt::format(" {:>19}", text);
+      }
+      out += "\n";
+    }
+  }
+  // Other check types.
+  std::map<std::string, std::array<std::size_t, 3>> counts;
+  for (const auto& c : r.checks) ++counts[c.type][static_cast<std::size_t>(c.status)];
+  out += "\n";
+  for (const auto& [type, n] : counts)
+    out += fmt::format("{:<13} {:>6} checks: {} pass, {} fail, {} error\n", type, n[0] + n[1] + n[2], n[0], n[1], n[2]);
+  for (const auto& c : r.checks)
+    if (c.type == "canary") out += fmt::format("canary {}: {}\n", c.scheme, c.status == CheckStatus::pass ? "caught" : c.message);
+  {
+    // Singular and ill-conditioned particles never get a value and are left out of the check
+    // that meets them; the report says how many, so that a check passing on few particles shows.
+    std::size_t evaluations = 0, missing = 0, checks_with = 0;
+    const CheckResult* worst = nullptr;
+    for (const auto& c : r.checks) {
+      if (c.type != "reproduction" && c.type != "moments" && c.type != "same-as") continue;
+      evaluations += c.n_particles;
+      if (c.n_not_evaluated == 0) continue;
+      missing += c.n_not_evaluated;
+      ++checks_with;
+      if (!worst || c.n_not_evaluated * worst->n_particles > worst->n_not_evaluated * c.n_particles) worst = &c;
+    }
+    if (evaluations > 0 && missing == 0)
+      out += fmt::format("not evaluated: none of {} particle evaluations (singular or ill-conditioned systems; no fallbacks in runs)\n",
+                         evaluations);
+    else if (missing > 0)
+      out += fmt::format("not evaluated: {} of {} particle evaluations in {} checks were singular or ill-conditioned (no value, "
+                         "left out of their check; no fallbacks in runs); largest share: {} ({} of {})\n",
+                         missing, evaluations, checks_with, worst->id, worst->n_not_evaluated, worst->n_particles);
+  }
+  if (!r.seeds.empty()) {
+    // Random particle sets are reproducible from these (convergence levels use seed + level).
+    std::string list;
+    for (const auto& s : r.seeds) list += fmt::format("{}{} {}", list.empty() ? "" : ", ", s.case_name, s.seed);
+    out += fmt::format("seeds (SplitMix64) of the perturbed cases: {}\n", list);
+  }
+  if (!LDBL_MANT_DIG || LDBL_MANT_DIG <= DBL_MANT_DIG)
+    out += "note: long double is no wider than double on this platform; reference tolerances are scaled accordingly\n";
+  const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
+  if (n_fail + n_error > 0) {
+    // Grouped first (what broke, where), then the individual checks, errors before failures.
+    std::map<std::string, std::pair<std::set<std::string>, std::size_t>> groups;
+    for (const auto& c : r.checks) {
+      if (c.status == CheckStatus::pass) continue;
+      std::string key = c.type;
+      if (!c.scheme.empty()) key += " " + c.scheme;
+      if (c.dimension) key += " " + std::to_string(c.dimension) + "D";
+      auto& g = groups[key];
+      if (!c.particle_class.empty()) g.first.insert(c.particle_class);
+      ++g.second;
+    }
+    out += fmt::format("\nFAILURES ({} failed, {} errors), by check type, scheme and dimension:\n", n_fail, n_error);
+    for (const auto& [key, g] : groups) {
+      std::string classes;
+      for (const auto& cls : g.first) classes += (classes.empty() ? "" : ", ") + cls;
+      out += fmt::format("  {:<36} {:>5} checks{}\n", key, g.second, classes.empty() ? "" : " (" + classes + ")");
+    }
+    out += "\n";
+    std::size_t shown = 0;
+    for (const CheckStatus want : {CheckStatus::error, CheckStatus::fail})
+      for (const auto& c : r.checks) {
+        if (c.status != want) continue;
+        if (++shown > 40) break;
+        out += fmt::format("  {} {}: {}\n", c.status == CheckStatus::error ? "ERROR" : "FAIL", c.id, c.message);
+      }
+    if (shown > 40) out += fmt::format("  ... and {} more (see --json)\n", n_fail + n_error - 40);
+  }
+  const int code = exit_code(r);
+  out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error) in {:.2f} s\n",
+                     code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR", r.checks.size(), r.count(CheckStatus::pass), n_fail,
+                     n_error, r.seconds);
+  return out;
+}
+
+std::string results_json(const RunResult& r) {
+  nlohmann::ordered_json j;
+  j["format"] = "mfverify-results-1";
+  j["suite"] = r.suite_name;
+  j["suite_path"] = display_path(r.suite_path);
+  j["tolerances"] = display_path(r.tolerance_source);
+  j["mfverify_version"] = MFV_VERSION;
+  j["long_double_digits"] = LDBL_MANT_DIG;
+  j["seconds"] = r.seconds;
+  j["exit_code"] = exit_code(r);
+  j["counts"] = {{"pass", r.count(CheckStatus::pass)}, {"fail", r.count(CheckStatus::fail)}, {"error", r.count(CheckStatus::error)}};
+  auto& seeds = j["seeds"] = nlohmann::ordered_json::array();
+  for (const auto& s : r.seeds)
+    seeds.push_back({{"case", s.case_name}, {"generator", "SplitMix64"}, {"seed", s.seed},
+                     {"perturbation_over_dx", static_cast<double>(s.perturbation)}});
+  auto& checks = j["checks"] = nlohmann::ordered_json::array();
+  for (const auto& c : r.checks) {
+    nlohmann::ordered_json e{{"id", c.id}, {"type", c.type}, {"status", to_string(c.status)}};
+    if (!c.case_name.empty()) e["case"] = c.case_name;
+    if (!c.kernel.empty()) e["kernel"] = c.kernel;
+    if (!c.scheme.empty()) e["scheme"] = c.scheme;
+    if (c.dimension) e["dimension"] = c.dimension;
+    if (!c.particle_class.empty()) e["class"] = c.particle_class;
+    if (!c.derivative.empty()) e["derivative"] = c.derivative;
+    if (c.type == "reproduction" || c.type == "moments") {
+      e["claimed"] = c.claimed;
+      e["achieved"] = c.achieved;
+      e["achieved_is_lower_bound"] = c.achieved_is_lower_bound;
+      e["better_than_claimed"] = c.better;
+    }
+    if (c.type == "reproduction" || c.type == "moments" || c.type == "same-as") {
+      e["particles"] = c.n_particles;
+      e["not_evaluated"] = c.n_not_evaluated;
+    }
+    e["worst_error_over_tolerance"] = c.worst_ratio;
+    if (!c.message.empty()) e["message"] = c.message;
+    checks.push_back(e);
+  }
+  return j.dump(1) + "\n";
+}
+
+std::string results_junit(const RunResult& r) {
+  std::map<std::string, std::vector<const CheckResult*>> by_type;
+  for (const auto& c : r.checks) by_type[c.type].push_back(&c);
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += fmt::format("<testsuites name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" time=\"{:.3f}\">\n",
+                     xml_escape(r.suite_name), r.checks.size(), r.count(CheckStatus::fail), r.count(CheckStatus::error), r.seconds);
+  for (const auto& [type, list] : by_type) {
+    std::size_t f = 0, e = 0;
+    for (const auto* c : list) {
+      f += c->status == CheckStatus::fail;
+      e += c->status == CheckStatus::error;
+    }
+    out += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\">\n", xml_escape(type), list.size(), f, e);
+    for (const auto* c : list) {
+      const auto slash = c->id.rfind('/');
+      const std::string classname = c->id.substr(0, slash == std::string::npos ? 0 : slash);
+      const std::string name = slash == std::string::npos ? c->id : c->id.substr(slash + 1);
+      out += fmt::format("    <testcase classname=\"{}\" name=\"{}\"", xml_escape(classname), xml_escape(name));
+      if (c->status == CheckStatus::pass) {
+        out += "/>\n";
+        continue;
+      }
+      const char* tag = c->status == CheckStatus::fail ? "failure" : "error";
+      out += fmt::format(">\n      <{} message=\"{}\">{}</{}>\n    </testcase>\n", tag, xml_escape(c->message), xml_escape(c->id + ": " + c->message), tag);
+    }
+    out += "  </testsuite>\n";
+  }
+  out += "</testsuites>\n";
+  return out;
+}
+
+std::vector<std::string> failed_ids_from_json(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not a results file: " + e.what());
+  }
+  // Every member type-checked: nlohmann's value() and iteration throw type errors (an internal
+  // error, exit 4) on a "format" that is not a string or "checks" that are not objects.
+  const auto string_member = [](const nlohmann::json& o, const char* key) -> std::optional<std::string> {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
+    return o[key].get<std::string>();
+  };
+  if (string_member(j, "format") != "mfverify-results-1" || !j.contains("checks"))
+    throw InputError(path + ": not a results file (written by mfverify run --json)");
+  if (!j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
+  std::vector<std::string> ids;
+  std::size_t k = 0;
+  for (const auto& c : j["checks"]) {
+    ++k;
+    const auto id = string_member(c, "id");
+    const auto status = string_member(c, "status");
+    if (!id || !status)
+      throw InputError(path + ": check " + std::to_string(k) + ": expected an object with string members 'id' and 'status'");
+    if (*status != "pass") ids.push_back(*id);
+  }
+  return ids;
+}
+
+}  // namespace mfv::verify

@@ -1,0 +1,47 @@
+// The verification runner: runs a suite's checks and collects one result per check; writes the
+// suite's stored references (bless).
+#pragma once
+
+#include "mfv/verify/checks/result.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+/// Which checks of a suite run, and whether long studies show progress.
+struct RunOptions {
+  std::vector<std::string> filters;  ///< glob patterns on check ids (any may match); empty: all
+  std::vector<std::string> only;     ///< exact ids to run (rerun of failed checks); empty: all
+  bool progress = false;             ///< a progress bar on standard error for convergence studies
+};
+
+/// A case whose particles are drawn at random: its generator's seed, recorded in every output.
+struct SeedRecord {
+  std::string case_name;
+  std::uint64_t seed = 0;
+  long double perturbation = 0;  ///< amplitude in units of dx
+};
+
+struct RunResult {
+  std::string suite_name, suite_path, tolerance_source;
+  std::vector<SeedRecord> seeds;  ///< the suite's perturbed cases (SplitMix64 seeds), in suite order
+  std::vector<CheckResult> checks;
+  double seconds = 0;
+  std::size_t count(CheckStatus s) const;
+};
+
+/// Runs every selected check of the suite. Bad input met while running (an unreadable particle
+/// file, a missing reference) becomes a check with status error, not an exception.
+RunResult run_suite(const Suite& suite, const RunOptions& options);
+
+/// Recomputes the values of the suite's reference checks and writes them (atomically) to their
+/// files; returns a human-readable diff against the previous files.
+std::string bless_references(const Suite& suite, const RunOptions& options, bool dry_run);
+
+/// Exit code for a run: 0 all pass, 1 a check failed, 2 a check could not run (error).
+int exit_code(const RunResult& r);
+
+}  // namespace mfv::verify

@@ -1,0 +1,75 @@
+// Error decomposition (Quinlan, Basa & Lastiwka 2006): at a particle, the total error of a
+// scheme, discrete - exact, is the smoothing error of the kernel approximation, continuous -
+// exact, plus the discretisation error of the particle sum, discrete - continuous. The continuous
+// form is the scheme with sums replaced by integrals over the support within the domain box
+// (mfv/quadrature/continuous.hpp).
+#pragma once
+
+#include "mfv/geometry/interface.hpp"
+#include "mfv/particles/particle_set.hpp"
+#include "mfv/quadrature/integrate.hpp"
+#include "mfv/verify/cases/classes.hpp"
+#include "mfv/verify/cases/case_spec.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mfv::verify {
+
+/// One (particle, output) of a decomposition.
+struct DecompositionRow {
+  Index particle = 0;
+  ParticleClass particle_class = ParticleClass::interior_perturbed;
+  std::string output;
+  long double exact = 0, discrete = 0;
+  double continuous = 0;
+  double smoothing = 0, discretisation = 0, total = 0;  ///< continuous - exact, discrete - continuous, discrete - exact
+  double quadrature_error = 0;                          ///< estimated error of the continuous value
+  /// 1-norm condition numbers of the particle's discrete system and of the continuous form's
+  /// (scaled) system; inf when singular. Either above 1/sqrt(eps) of its scalar fails the row.
+  double discrete_cond = 1, continuous_cond = 1;
+  std::string status;                                   ///< discrete status, or the quadrature's failure
+  std::size_t quadrature_fallbacks = 0;                 ///< angular integrals that needed GSL's CQUAD
+  std::size_t quadrature_rounding = 0;                  ///< integrals accepted at the rounding floor
+};
+
+/// Decomposes the error of a built-in scheme at the target particles (all if empty). The field is
+/// given by its polynomial text(s) (FieldSpec: one polynomial, or one per side); the particles'
+/// field values are sampled from it. The domain box is [lo, hi]; sides come from the interface when
+/// given, else from the particles.
+template <int Dim>
+std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& particles, const std::string& scheme,
+                                        const std::string& kernel, long double h, const Vec<Dim, double>& lo,
+                                        const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
+                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol);
+
+/// The cell box of a particle set: its bounding box widened by half the typical spacing
+/// (mean volume ^ (1/d)) on every side, the domain the particles discretise.
+template <int Dim>
+std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, long double>& particles);
+
+/// Convergence of the discrete operator to its continuous limit at fixed h as dx -> 0: lattices of
+/// spacing h / ratio, h / (2 ratio), ... (levels of them) filling [0, length]^d, evaluated at a
+/// particle in the interior and one at the free boundary x = 0 (both lattice points at every
+/// level). Per level: dx, max |discrete - continuous| over the outputs at each point; fitted
+/// orders by least squares on log error vs log dx.
+struct ConvergenceLevel {
+  double dx = 0;
+  double interior = 0, boundary = 0;  ///< max over outputs of |discrete - continuous|
+  /// Per output (ConvergenceStudy::outputs): |continuous - exact| and |discrete - continuous|.
+  std::vector<double> smoothing_interior, discretisation_interior, smoothing_boundary, discretisation_boundary;
+};
+struct ConvergenceStudy {
+  std::vector<std::string> outputs;
+  std::vector<ConvergenceLevel> levels;
+  double interior_order = 0, boundary_order = 0;
+  std::string report;  ///< a printable table
+};
+template <int Dim>
+ConvergenceStudy discretisation_convergence(const std::string& scheme, const std::string& kernel, double h, double length,
+                                            double ratio, int levels, const FieldSpec& field, const quadrature::Tolerance& tol);
+
+/// Least-squares slope of log(e) against log(dx) over the levels with e above the floor.
+double fitted_order(const std::vector<double>& dx, const std::vector<double>& e, double floor);
+
+}  // namespace mfv::verify

@@ -1,0 +1,300 @@
+#include "mfv/verify/studies/convergence.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/core/parallel.hpp"
+#include "mfv/verify/cases/interfaces.hpp"
+
+#include "mfv/verify/cases/setup.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+#include "mfv/geometry/classify.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace mfv::verify {
+
+namespace {
+
+using S = Real;
+
+template <int Dim>
+StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
+  StudyResult res;
+  res.spec = spec;
+  res.dimension = Dim;
+  const auto kernel = Kernel::from_name(spec.kernel);
+  const auto scheme = find_scheme<Dim>(spec.scheme);
+  check_kernel_supports(kernel, scheme->kernel_order(), scheme->name());
+  const auto outputs = scheme->outputs();
+  for (const auto& a : outputs) {
+    res.outputs.push_back(derivative_name<Dim>(a));
+    res.output_degree.push_back(degree<Dim>(a));
+  }
+  for (const auto& [name, v] : spec.expected)
+    if (std::find(res.outputs.begin(), res.outputs.end(), name) == res.outputs.end())
+      throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme);
+  const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
+  const auto field = reference_field<Dim>(spec.field);
+  const S h0 = spec.base.h_for(kernel.support());
+  const S eps = std::numeric_limits<S>::epsilon();
+  for (int level = 0; level < spec.levels; ++level) {
+    const auto t0 = std::chrono::steady_clock::now();
+    CaseSpec c = spec.base;
+    for (auto& n : c.count) n = (n - 1) * (1 << level) + 1;
+    c.dx = spec.base.dx / static_cast<S>(1 << level);
+    c.seed = spec.base.seed + static_cast<std::uint64_t>(level);
+    auto particles = case_particles<Dim>(c, iface.get());
+    const S h = spec.fixed_h ? h0 : c.h_for(kernel.support());
+    sample_field(particles, "f", field, true);
+    const S radius = S(kernel.support()) * h;
+    auto neighbors = find_neighbors<Dim, S>(particles.positions, radius);
+    std::vector<int> blocked;
+    if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, S>(neighbors, particles.positions, *iface, &blocked);
+    const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
+    // Evaluate in chunks (threads over chunks, results in particle order: deterministic).
+    const std::size_t n = particles.size(), n_out = outputs.size();
+    std::vector<S> values(n * n_out, std::numeric_limits<S>::quiet_NaN());
+    std::vector<Diagnostics<S>> diags(n);
+    const std::size_t chunk = std::max<std::size_t>(256, n / 64);
+    const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
+    std::atomic<long> done{0};
+    ExceptionCollector errors;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long ch = 0; ch < n_chunks; ++ch) {
+      errors.run(ch, [&] {
+        EvaluationRequest req;
+        for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
+          req.targets.push_back(static_cast<Index>(i));
+        const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<S>());
+        for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+          diags[ev.targets[t]] = ev.diagnostics[t];
+          for (std::size_t o = 0; o < n_out; ++o) values[ev.targets[t] * n_out + o] = ev.value(t, o);
+        }
+        const long k = ++done;
+        if (progress) {
+#pragma omp critical(mfv_progress)
+          progress(level, spec.levels, static_cast<double>(k) / static_cast<double>(n_chunks));
+        }
+      });
+    }
+    errors.rethrow();
+    // Norms per class and output.
+    StudyLevel lv;
+    lv.dx = static_cast<double>(c.dx);
+    lv.h = static_cast<double>(h);
+    lv.n_particles = n;
+    struct Acc {
+      S linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
+      std::size_t particles = 0, not_evaluated = 0;
+    };
+    std::map<ParticleClass, std::vector<Acc>> acc;
+    const auto& f = particles.field("f");
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& a = acc[classes[i]];
+      if (a.empty()) a.resize(n_out);
+      if (diags[i].status != SolveStatus::ok) {
+        for (auto& x : a) ++x.not_evaluated;
+        continue;
+      }
+      S big = 0;
+      for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
+      for (std::size_t o = 0; o < n_out; ++o) {
+        const S exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
+        const S e = std::fabs(values[i * n_out + o] - exact);
+        auto& x = a[o];
+        ++x.particles;
+        x.linf = std::max(x.linf, e);
+        x.l1 += particles.volumes[i] * e;
+        x.l2 += particles.volumes[i] * e * e;
+        x.vol += particles.volumes[i];
+        x.floor = std::max(x.floor, 64 * diags[i].cond * eps * big / std::pow(h, degree<Dim>(outputs[o])));
+      }
+    }
+    for (auto& [cls, a] : acc) {
+      auto& out = lv.norms[cls];
+      for (const auto& x : a) {
+        Norms nm;
+        nm.particles = x.particles;
+        nm.not_evaluated = x.not_evaluated;
+        nm.linf = static_cast<double>(x.linf);
+        nm.l1 = x.vol > 0 ? static_cast<double>(x.l1 / x.vol) : 0;
+        nm.l2 = x.vol > 0 ? static_cast<double>(std::sqrt(x.l2 / x.vol)) : 0;
+        nm.floor = static_cast<double>(x.floor);
+        out.push_back(nm);
+      }
+    }
+    lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.levels.push_back(std::move(lv));
+  }
+  // Orders per class and output over the levels where the class occurs at every level.
+  const auto claims_piecewise = scheme->piecewise_by_side();
+  for (const auto cls : spec.base.classes) {
+    bool everywhere = true;
+    for (const auto& lv : res.levels) everywhere = everywhere && lv.norms.count(cls) && lv.norms.at(cls)[0].particles > 0;
+    if (!everywhere) continue;
+    auto& fits = res.orders[cls];
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      std::vector<double> hs, e2, einf, fl;
+      for (const auto& lv : res.levels) {
+        hs.push_back(spec.fixed_h ? lv.dx : lv.h);
+        e2.push_back(lv.norms.at(cls)[o].l2);
+        einf.push_back(lv.norms.at(cls)[o].linf);
+        fl.push_back(lv.norms.at(cls)[o].floor);
+      }
+      OrderFit fit = fit_orders(hs, e2, fl);
+      fit.least_squares_linf = fit_orders(hs, einf, fl).least_squares;
+      const auto it = spec.expected.find(res.outputs[o]);
+      if (it != spec.expected.end()) {
+        fit.expected = it->second;
+      } else if (spec.fixed_h) {
+        fit.expected = 0;  // dx -> 0 at fixed h: the error tends to the smoothing error
+      } else {
+        const int claim = cls == ParticleClass::interface && !claims_piecewise ? -1 : scheme->claimed_degree(outputs[o]);
+        fit.expected = claim + 1 - res.output_degree[o];
+      }
+      fit.two_sided = std::find(spec.two_sided.begin(), spec.two_sided.end(), to_string(cls)) != spec.two_sided.end();
+      fit.within_band = fit.n_used >= 2 && (fit.two_sided ? std::fabs(fit.least_squares - fit.expected) <= spec.band
+                                                          : fit.least_squares >= fit.expected - spec.band);
+      // Exact to round-off at every level (reproduced field): no order to measure; passes if
+      // the scheme claims the field.
+      if (fit.n_used < 2 && fit.why.find("round-off") != std::string::npos) fit.within_band = true;
+      fits.push_back(fit);
+    }
+  }
+  return res;
+}
+
+}  // namespace
+
+OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& floor) {
+  OrderFit fit;
+  const std::size_t n = h.size();
+  fit.pairwise.assign(n > 0 ? n - 1 : 0, std::nan(""));
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    if (e[k] > 0 && e[k + 1] > 0) fit.pairwise[k] = std::log(e[k] / e[k + 1]) / std::log(h[k] / h[k + 1]);
+  // Usable levels: above 100x their round-off floor.
+  std::vector<std::size_t> usable;
+  std::string at_floor;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::isfinite(e[k]) && e[k] > 100 * floor[k]) usable.push_back(k);
+    else at_floor += (at_floor.empty() ? "" : ", ") + std::to_string(k);
+  }
+  if (!at_floor.empty()) fit.why = "level(s) " + at_floor + " at the round-off floor; ";
+  if (usable.size() < 2) {
+    fit.why += "fewer than two levels above the round-off floor";
+    fit.least_squares = std::nan("");
+    return fit;
+  }
+  // The asymptotic range: from the finest usable level towards coarser ones while each new
+  // level's pairwise order stays within 0.5 of the fit so far.
+  const auto lsq = [&](std::size_t from) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    double m = 0;
+    for (std::size_t u = from; u < usable.size(); ++u) {
+      const double x = std::log(h[usable[u]]), y = std::log(e[usable[u]]);
+      sx += x, sy += y, sxx += x * x, sxy += x * y, m += 1;
+    }
+    return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  };
+  std::size_t from = usable.size() - 2;
+  double slope = lsq(from);
+  while (from > 0) {
+    const std::size_t a = usable[from - 1], b = usable[from];
+    const double pair = std::log(e[a] / e[b]) / std::log(h[a] / h[b]);
+    if (std::fabs(pair - slope) > 0.5) break;
+    --from;
+    slope = lsq(from);
+  }
+  fit.least_squares = slope;
+  fit.first_level = static_cast<int>(usable[from]);
+  fit.n_used = static_cast<int>(usable.size() - from);
+  if (from > 0) fit.why += "level(s) before " + std::to_string(usable[from]) + " pre-asymptotic (pairwise order off by > 0.5)";
+  return fit;
+}
+
+StudyResult run_study(const StudySpec& spec, const Progress& progress) {
+  if (spec.base.generator != "lattice") throw InputError("convergence study: case '" + spec.base.name + "' is not a lattice");
+  if (spec.levels < 2 || spec.levels > 12) throw InputError("convergence study: levels must be 2..12");
+  switch (spec.base.dimension) {
+    case 1: return run_study_dim<1>(spec, progress);
+    case 2: return run_study_dim<2>(spec, progress);
+    default: return run_study_dim<3>(spec, progress);
+  }
+}
+
+Gci grid_convergence_index(double h1, double h2, double h3, double phi1, double phi2, double phi3) {
+  Gci g;
+  g.r21 = h2 / h1;
+  g.r32 = h3 / h2;
+  const double e21 = phi2 - phi1, e32 = phi3 - phi2;
+  const double s = e32 / e21 >= 0 ? 1 : -1;
+  g.oscillatory = s < 0;
+  double p = std::fabs(std::log(std::fabs(e32 / e21))) / std::log(g.r21);
+  for (int it = 0; it < 200; ++it) {
+    const double q = std::log((std::pow(g.r21, p) - s) / (std::pow(g.r32, p) - s));
+    const double next = std::fabs(std::log(std::fabs(e32 / e21)) + q) / std::log(g.r21);
+    if (std::fabs(next - p) < 1e-12) {
+      p = next;
+      g.converged = true;
+      break;
+    }
+    p = next;
+  }
+  g.p = p;
+  const double rp = std::pow(g.r21, p);
+  g.phi_ext = (rp * phi1 - phi2) / (rp - 1);
+  g.e_a = std::fabs((phi1 - phi2) / phi1);
+  g.e_ext = std::fabs((g.phi_ext - phi1) / g.phi_ext);
+  g.gci_fine = 1.25 * g.e_a / (rp - 1);
+  return g;
+}
+
+std::string study_markdown(const StudyResult& r) {
+  std::string md = fmt::format("### {} with {} on case '{}' ({}D, {})\n\n", r.spec.scheme, r.spec.kernel, r.spec.base.name,
+                               r.dimension, r.spec.fixed_h ? "dx -> 0 at fixed h" : "dx/h fixed");
+  // The perturbation of level l is drawn from SplitMix64(seed + l) (run_study): recorded here so
+  // that every level can be regenerated (`mfverify generate lattice ... --perturb --seed`).
+  md += "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated | seconds |\n|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t l = 0; l < r.levels.size(); ++l) {
+    std::size_t missing = 0;  // particles without a value (singular or ill-conditioned), output 0 of every class
+    for (const auto& [cls, norms] : r.levels[l].norms)
+      if (!norms.empty()) missing += norms.front().not_evaluated;
+    const bool random = r.spec.base.perturbation > 0;
+    md += fmt::format("| {} | {} | {:.4g} | {:.4g} | {} | {} | {} | {:.2f} |\n", l, r.levels[l].n_particles, r.levels[l].dx,
+                      r.levels[l].h, random ? format_significant(static_cast<double>(r.spec.base.perturbation), 6) : std::string("0"),
+                      random ? std::to_string(r.spec.base.seed + l) : std::string("-"), missing, r.levels[l].seconds);
+  }
+  md += "\n";
+  for (const auto& [cls, fits] : r.orders) {
+    md += fmt::format("**{}** — L2 per level, pairwise orders, least-squares order over the asymptotic range (of L2; "
+                      "of Linf for information), expected order (claim + 1 - |a|), verdict:\n\n",
+                      to_string(cls));
+    md += "| output | L2 per level | Linf (finest) | L1 (finest) | pairwise (L2) | least squares (L2) | (Linf) | expected | band | levels fitted (left out: why) |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t o = 0; o < fits.size(); ++o) {
+      std::string linf, pair;
+      for (const auto& lv : r.levels) linf += (linf.empty() ? "" : ", ") + format_significant(lv.norms.at(cls)[o].l2, 3);
+      for (const double p : fits[o].pairwise) pair += (pair.empty() ? "" : ", ") + (std::isnan(p) ? std::string("-") : format_significant(p, 3));
+      const auto& fin = r.levels.back().norms.at(cls)[o];
+      const auto num = [](double v) { return std::isnan(v) ? std::string("-") : format_significant(v, 3); };
+      const std::string used = fits[o].n_used >= 2 ? fmt::format("{}..{}", fits[o].first_level, r.levels.size() - 1) : "none";
+      std::string why = fits[o].why;
+      for (auto& ch : why)
+        if (ch == '|') ch = '/';
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:g} | {} | {}{} |\n", r.outputs[o], linf, format_significant(fin.linf, 3),
+                        format_significant(fin.l1, 3), pair, num(fits[o].least_squares), num(fits[o].least_squares_linf),
+                        fits[o].expected, fits[o].within_band ? (fits[o].two_sided ? "within" : "at least") : "**OUTSIDE**", used,
+                        why.empty() ? "" : " (" + why + ")");
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace mfv::verify

@@ -1,0 +1,213 @@
+#include "mfv/verify/studies/decomposition.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/fields/polynomial.hpp"
+#include "mfv/geometry/classify.hpp"
+#include "mfv/particles/generators.hpp"
+#include "mfv/quadrature/continuous.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mfv::verify {
+
+namespace {
+
+template <int Dim, typename S>
+PiecewisePolynomial<Dim, S> polynomial_field(const FieldSpec& f) {
+  if (!f.seed_function.empty()) return seed_function<Dim, S>(f.seed_function);
+  if (!f.everywhere.empty()) return PiecewisePolynomial<Dim, S>(Polynomial<Dim, S>::parse(f.everywhere));
+  PiecewisePolynomial<Dim, S> p;
+  for (const auto& [side, text] : f.by_side) p.on_side(side, Polynomial<Dim, S>::parse(text));
+  return p;
+}
+
+template <int Dim>
+quadrature::Field<Dim> continuous_field(const PiecewisePolynomial<Dim, double>& p) {
+  return {[p](const Vec<Dim, double>& y, int side) { return p.derivative(MultiIndex<Dim>{}, y, side); },
+          [p](const Vec<Dim, double>& y, int side) {
+            Vec<Dim, double> g;
+            for (int a = 0; a < Dim; ++a) {
+              MultiIndex<Dim> e{};
+              e[static_cast<std::size_t>(a)] = 1;
+              g[a] = p.derivative(e, y, side);
+            }
+            return g;
+          }};
+}
+
+}  // namespace
+
+template <int Dim>
+std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, long double>& particles) {
+  Vec<Dim, long double> lo = particles.positions[0], hi = lo;
+  long double volume = 0;
+  for (std::size_t j = 0; j < particles.size(); ++j) {
+    lo = lo.cwiseMin(particles.positions[j]);
+    hi = hi.cwiseMax(particles.positions[j]);
+    volume += particles.volumes[j];
+  }
+  const long double spacing = std::pow(volume / static_cast<long double>(particles.size()), 1.0L / Dim);
+  return {(lo.array() - spacing / 2).matrix().template cast<double>(), (hi.array() + spacing / 2).matrix().template cast<double>()};
+}
+
+template <int Dim>
+std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& input, const std::string& scheme_name,
+                                        const std::string& kernel_name, long double h, const Vec<Dim, double>& lo,
+                                        const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
+                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol) {
+  auto particles = input;
+  if (interface) particles.sides = geometry::classify_sides<Dim, long double>(particles.positions, *interface);
+  const auto f_ld = polynomial_field<Dim, long double>(field);
+  const auto f_d = polynomial_field<Dim, double>(field);
+  sample_field(particles, "f", f_ld, true);
+  const auto kernel = Kernel::from_name(kernel_name);
+  const auto scheme = make_scheme<Dim, long double>(scheme_name);
+  const auto neighbors = targets.empty() ? find_neighbors<Dim, long double>(particles.positions, kernel.support() * h)
+                                         : find_neighbors_of<Dim, long double>(particles.positions, kernel.support() * h, targets);
+  const auto classes = classify_particles(particles, neighbors, static_cast<long double>(kernel.support()) * h);
+  EvaluationRequest req;
+  req.targets = targets;
+  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<long double>());
+  const quadrature::Domain<Dim> domain{lo, hi, interface};
+  const auto cf = continuous_field<Dim>(f_d);
+  std::vector<DecompositionRow> rows;
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const Index i = ev.targets[t];
+    const Vec<Dim, double> x = particles.positions[i].template cast<double>();
+    // Continuous form at the particle; a particle outside the box cannot be evaluated.
+    quadrature::ContinuousResult<Dim> cont;
+    std::string failure;
+    try {
+      cont = quadrature::continuous_evaluate<Dim>(scheme_name, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
+      if (!cont.report.ok()) failure = "quadrature: " + cont.report.message;
+      if (cont.singular) failure = "continuous system singular";
+      else if (cont.cond > default_cond_max<double>())
+        failure = "continuous system ill-conditioned (cond " + format_significant(cont.cond, 3) + " above 1/sqrt(eps) of double)";
+    } catch (const InputError& e) {
+      failure = e.what();
+    }
+    for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
+      DecompositionRow r;
+      r.particle = i;
+      r.particle_class = classes[i];
+      r.output = derivative_name<Dim>(ev.outputs[c]);
+      r.exact = f_ld.derivative(ev.outputs[c], particles.positions[i], particles.sides[i]);
+      r.discrete = ev.value(t, c);
+      r.status = ev.diagnostics[t].status == SolveStatus::ok ? (failure.empty() ? "ok" : failure) : to_string(ev.diagnostics[t].status);
+      r.discrete_cond = static_cast<double>(ev.diagnostics[t].cond);
+      r.continuous_cond = cont.cond;
+      r.quadrature_fallbacks = cont.report.fallbacks;
+      r.quadrature_rounding = cont.report.rounding_limited;
+      if (failure.empty() && c < cont.values.size()) {
+        r.continuous = cont.values[c];
+        r.quadrature_error = cont.errors[c];
+      } else {
+        r.continuous = std::nan("");
+      }
+      r.smoothing = r.continuous - static_cast<double>(r.exact);
+      r.discretisation = static_cast<double>(r.discrete - static_cast<long double>(r.continuous));
+      r.total = static_cast<double>(r.discrete - r.exact);
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+double fitted_order(const std::vector<double>& dx, const std::vector<double>& e, double floor) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < dx.size(); ++k) {
+    if (!(e[k] > floor)) continue;
+    const double x = std::log(dx[k]), y = std::log(e[k]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
+  }
+  if (n < 2) return std::nan("");
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+template <int Dim>
+ConvergenceStudy discretisation_convergence(const std::string& scheme, const std::string& kernel, double h, double length,
+                                            double ratio, int levels, const FieldSpec& field, const quadrature::Tolerance& tol) {
+  ConvergenceStudy study;
+  study.report = fmt::format("{} {} {}D, h = {}, domain [0, {}]^{}: |discrete - continuous| (max over outputs)\n", scheme, kernel,
+                             Dim, h, length, Dim);
+  study.report += fmt::format("{:>12} {:>10} {:>14} {:>14}\n", "dx", "h/dx", "interior", "boundary");
+  for (int level = 0; level < levels; ++level) {
+    const long double dx = static_cast<long double>(h) / (static_cast<long double>(ratio) * std::ldexp(1.0L, level));
+    const int n = static_cast<int>(std::lround(static_cast<long double>(length) / dx)) + 1;
+    std::array<int, Dim> counts;
+    counts.fill(n);
+    auto set = lattice<Dim, long double>(counts, dx, Vec<Dim, long double>::Zero());
+    // The lattice discretises [-dx/2, length + dx/2]^d (its cells).
+    const Vec<Dim, double> box_lo = Vec<Dim, double>::Constant(-static_cast<double>(dx) / 2);
+    const Vec<Dim, double> box_hi = Vec<Dim, double>::Constant(length + static_cast<double>(dx) / 2);
+    // Evaluation particles: the lattice point nearest the centre, and the one at x = 0 on the
+    // centre line (a free boundary), the same points at every level.
+    const auto index_of = [&](const std::array<int, Dim>& idx) {
+      std::size_t k = 0, stride = 1;
+      for (int a = 0; a < Dim; ++a) {
+        k += static_cast<std::size_t>(idx[static_cast<std::size_t>(a)]) * stride;
+        stride *= static_cast<std::size_t>(n);
+      }
+      return static_cast<Index>(k);
+    };
+    std::array<int, Dim> centre, edge;
+    centre.fill((n - 1) / 2);
+    edge = centre;
+    edge[0] = 0;
+    const auto rows = decompose<Dim>(set, scheme, kernel, h, box_lo, box_hi, nullptr, field, {index_of(centre), index_of(edge)}, tol);
+    ConvergenceLevel lv;
+    lv.dx = static_cast<double>(dx);
+    for (const auto& r : rows) {
+      const double scaled = std::fabs(r.discretisation);
+      const bool inner = r.particle == index_of(centre);
+      if (inner) lv.interior = std::max(lv.interior, scaled);
+      else lv.boundary = std::max(lv.boundary, scaled);
+      auto at = std::find(study.outputs.begin(), study.outputs.end(), r.output);
+      if (at == study.outputs.end()) {
+        study.outputs.push_back(r.output);
+        at = study.outputs.end() - 1;
+      }
+      const auto o = static_cast<std::size_t>(at - study.outputs.begin());
+      for (auto* v : {&lv.smoothing_interior, &lv.discretisation_interior, &lv.smoothing_boundary, &lv.discretisation_boundary})
+        if (v->size() <= o) v->resize(o + 1, 0.0);
+      (inner ? lv.smoothing_interior : lv.smoothing_boundary)[o] = std::fabs(r.smoothing);
+      (inner ? lv.discretisation_interior : lv.discretisation_boundary)[o] = scaled;
+    }
+    study.levels.push_back(lv);
+    study.report += fmt::format("{:>12.6g} {:>10.4g} {:>14.6g} {:>14.6g}\n", lv.dx, h / lv.dx, lv.interior, lv.boundary);
+  }
+  std::vector<double> dxs, ei, eb;
+  for (const auto& l : study.levels) {
+    dxs.push_back(l.dx);
+    ei.push_back(l.interior);
+    eb.push_back(l.boundary);
+  }
+  // Levels below 1e-11 are at the quadrature / round-off floor and left out of the fit.
+  study.interior_order = fitted_order(dxs, ei, 1e-11);
+  study.boundary_order = fitted_order(dxs, eb, 1e-11);
+  study.report += fmt::format("fitted order (least squares, levels above 1e-11): interior {:.3g}, boundary {:.3g}\n",
+                              study.interior_order, study.boundary_order);
+  return study;
+}
+
+template std::pair<Vec<1, double>, Vec<1, double>> cell_box<1>(const ParticleSet<1, long double>&);
+template std::pair<Vec<2, double>, Vec<2, double>> cell_box<2>(const ParticleSet<2, long double>&);
+template std::pair<Vec<3, double>, Vec<3, double>> cell_box<3>(const ParticleSet<3, long double>&);
+template std::vector<DecompositionRow> decompose<1>(const ParticleSet<1, long double>&, const std::string&, const std::string&, long double, const Vec<1, double>&, const Vec<1, double>&, const geometry::Interface<1>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::vector<DecompositionRow> decompose<2>(const ParticleSet<2, long double>&, const std::string&, const std::string&, long double, const Vec<2, double>&, const Vec<2, double>&, const geometry::Interface<2>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::vector<DecompositionRow> decompose<3>(const ParticleSet<3, long double>&, const std::string&, const std::string&, long double, const Vec<3, double>&, const Vec<3, double>&, const geometry::Interface<3>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template ConvergenceStudy discretisation_convergence<1>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
+template ConvergenceStudy discretisation_convergence<2>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
+template ConvergenceStudy discretisation_convergence<3>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
+
+}  // namespace mfv::verify

@@ -1,0 +1,2 @@
+# Suites: the TOML format (cases, schemes and their claims, typed checks, tolerance policy).
+mfv_verify_module(suite SOURCES src/suite.cpp PUBLIC mfv_verify_cases PRIVATE mfv_verify_schemes mfv_kernels tomlplusplus::tomlplusplus)

@@ -1,0 +1,96 @@
+// The checks a suite asks for, one type per kind of check (docs/suites.md, "Checks"). A check
+// names the cases, schemes and kernels it applies to by glob patterns (CheckScope); what else it
+// needs depends on its kind. The runner dispatches on the type (std::visit), never on a string.
+#pragma once
+
+#include "mfv/verify/cases/case_spec.hpp"
+
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace mfv::verify {
+
+/// What every check has: where it was defined and the globs selecting its cases, schemes and
+/// kernels (a kernels check's globs select the kernels it checks).
+struct CheckScope {
+  long line = 0;
+  std::vector<std::string> cases{"*"}, schemes{"*"}, kernels{"*"};
+};
+
+/// Polynomial reproduction of every claimed degree, per particle class and side (test fields
+/// m_b(x - centre) restricted to one side).
+struct ReproductionCheck : CheckScope {
+  static constexpr const char* type = "reproduction";
+};
+
+/// The moment conditions of the effective weights, probed through evaluate() at `sample`
+/// particles per class and case.
+struct MomentsCheck : CheckScope {
+  static constexpr const char* type = "moments";
+  int sample = 4;
+};
+
+/// Values at `sample` particles per class (and the listed rows) against a stored reference file.
+struct ReferenceCheck : CheckScope {
+  static constexpr const char* type = "reference";
+  int sample = 4;
+  std::vector<long> particles;  ///< particles always included (0-based rows)
+  std::string file;             ///< the reference file (resolved)
+  FieldSpec field;
+};
+
+/// The values printed in a paper (a published-values CSV), recomputed at the printed precision.
+struct PublishedCheck : CheckScope {
+  static constexpr const char* type = "published";
+  std::string file;  ///< resolved
+};
+
+/// A deliberately broken scheme that the reproduction check must catch.
+struct CanaryCheck : CheckScope {
+  static constexpr const char* type = "canary";
+  std::string canary;
+};
+
+/// Kernel normalisations and moments by quadrature, for the kernels matching `kernels`.
+struct KernelsCheck : CheckScope {
+  static constexpr const char* type = "kernels";
+};
+
+/// The smoothing / discretisation split of the error at `sample` particles per class.
+struct DecompositionCheck : CheckScope {
+  static constexpr const char* type = "decomposition";
+  int sample = 4;
+  FieldSpec field;
+};
+
+/// A refinement study per (case, kernel, scheme): observed orders against the expected ones.
+struct ConvergenceCheck : CheckScope {
+  static constexpr const char* type = "convergence";
+  FieldSpec field;
+  int levels = 4;          ///< refinement levels (dx halves each time)
+  bool fixed_h = false;    ///< dx -> 0 at fixed h instead of dx/h fixed
+  bool decompose = false;  ///< report: smoothing and discretisation errors at fixed h, plotted
+  double band = 0.3;       ///< |observed - expected order| allowed
+  std::vector<std::string> two_sided{"interior-uniform", "interior-perturbed"};  ///< classes judged two-sided
+  std::map<std::string, double> expected;  ///< per output: expected order (default claim + 1 - |a|)
+};
+
+using CheckSpec = std::variant<ReproductionCheck, MomentsCheck, ReferenceCheck, PublishedCheck, CanaryCheck, KernelsCheck,
+                               DecompositionCheck, ConvergenceCheck>;
+
+/// The check's kind as suites spell it ("reproduction", ...).
+inline const char* check_type(const CheckSpec& check) {
+  return std::visit([](const auto& c) { return std::decay_t<decltype(c)>::type; }, check);
+}
+
+inline const CheckScope& check_scope(const CheckSpec& check) {
+  return std::visit([](const auto& c) -> const CheckScope& { return c; }, check);
+}
+
+/// Whether a text matches a glob pattern (fnmatch, no flags), or any of several.
+bool glob_matches(const std::string& pattern, const std::string& text);
+bool any_glob(const std::vector<std::string>& patterns, const std::string& text);
+
+}  // namespace mfv::verify
