@@ -3,7 +3,7 @@
 # paths; also used by `mfverify bench`, bench/command). Nothing in the library depends on it.
 add_library(mfv_cli_options STATIC options.cpp paths.cpp)
 target_include_directories(mfv_cli_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mfv_cli_options PRIVATE mfv_core mfv_warnings)
+target_link_libraries(mfv_cli_options PUBLIC mfv_core PRIVATE mfv_warnings)
 target_compile_definitions(mfv_cli_options PRIVATE MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>"
                            MFV_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}/mfverify"

@@ -66,7 +66,7 @@ verify::FieldSpec field_of(const ContinuousArgs& o) {
 
 template <int Dim>
 int run_decomposition(const ContinuousArgs& o, const std::string& text) {
-  const auto particles = parse_particle_csv<Dim, long double>(text, o.particles);
+  const auto particles = parse_particle_csv<Dim, Real>(text, o.particles);
   auto [lo, hi] = verify::cell_box<Dim>(particles);
   if (!o.domain.empty()) {
     const auto colon = o.domain.find(':');
@@ -106,7 +106,7 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
   // A value that could not be computed (a singular or ill-conditioned system, a failed
   // quadrature) is an empty cell, never a number (DESIGN.md section 8); the status says why.
   const auto cell = [](auto v, int digits) {
-    if (!std::isfinite(static_cast<long double>(v))) return std::string();
+    if (!std::isfinite(static_cast<Real>(v))) return std::string();
     return digits == 0 ? format_roundtrip(v) : format_significant(v, digits);
   };
   for (const auto& r : rows) {

@@ -173,7 +173,7 @@ int eval_command(const EvalArgs& o) {
   // Check names before reading a possibly large file.
   Kernel::from_name(o.kernel);
   const std::string text = read_file(o.particles);
-  return o.precision == "double" ? run_scalar<double>(o, text) : run_scalar<long double>(o, text);
+  return o.precision == "double" ? run_scalar<double>(o, text) : run_scalar<Real>(o, text);
 }
 
 }  // namespace mfv::cli

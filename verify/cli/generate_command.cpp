@@ -48,58 +48,57 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
 
 namespace {
 
-std::vector<long double> parse_list(const std::string& option, const std::string& text) {
-  std::vector<long double> out;
+std::vector<Real> parse_list(const std::string& option, const std::string& text) {
+  std::vector<Real> out;
   for (const auto& item : split_commas(text)) out.push_back(parse_option_number(option, item));
   return out;
 }
 
 template <int Dim>
-ParticleSet<Dim, long double> make_lattice(const GenerateArgs& o) {
-  using S = long double;
+ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
   if (o.count.empty() || o.dx.empty()) throw InputError("generate lattice: --count and --dx are required");
   const auto counts_raw = parse_list("--count", o.count);
   if (counts_raw.size() != 1 && counts_raw.size() != static_cast<std::size_t>(Dim))
     throw InputError("option --count: expected 1 or " + std::to_string(Dim) + " counts");
   std::array<int, Dim> counts{};
   for (int a = 0; a < Dim; ++a) {
-    const S c = counts_raw[counts_raw.size() == 1 ? 0 : static_cast<std::size_t>(a)];
+    const Real c = counts_raw[counts_raw.size() == 1 ? 0 : static_cast<std::size_t>(a)];
     if (c != std::floor(c) || c < 1 || c > 1e8) throw InputError("option --count: expected positive integers");
     counts[static_cast<std::size_t>(a)] = static_cast<int>(c);
   }
-  Vec<Dim, S> origin = Vec<Dim, S>::Zero();
+  Vec<Dim, Real> origin = Vec<Dim, Real>::Zero();
   if (!o.origin.empty()) {
     const auto v = parse_list("--origin", o.origin);
     if (v.size() != static_cast<std::size_t>(Dim)) throw InputError("option --origin: expected " + std::to_string(Dim) + " coordinates");
     for (int a = 0; a < Dim; ++a) origin[a] = v[static_cast<std::size_t>(a)];
   }
-  const S dx = parse_option_number("--dx", o.dx);
-  auto set = graded_lattice<Dim, S>(counts, dx, parse_option_number("--grading", o.grading), origin);
+  const Real dx = parse_option_number("--dx", o.dx);
+  auto set = graded_lattice<Dim, Real>(counts, dx, parse_option_number("--grading", o.grading), origin);
   if (!o.split_x.empty() && !o.interface.empty()) throw InputError("give --split-x or --interface, not both");
   if (o.on_interface && o.interface.empty()) throw InputError("--on-interface needs --interface FILE");
   if (!o.split_x.empty()) {
-    const S c = parse_option_number("--split-x", o.split_x);
+    const Real c = parse_option_number("--split-x", o.split_x);
     for (std::size_t j = 0; j < set.size(); ++j) set.sides[j] = set.positions[j][0] >= c ? 1 : 0;
     set.provenance.push_back("sides: 1 where x >= " + format_roundtrip(c) + ", else 0");
   }
-  const S amplitude = parse_option_number("--perturb", o.perturb);
-  if (amplitude != S(0)) perturb(set, amplitude, o.seed);
+  const Real amplitude = parse_option_number("--perturb", o.perturb);
+  if (amplitude != Real(0)) perturb(set, amplitude, o.seed);
   if (!o.interface.empty()) {
     const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
     if (o.on_interface) verify::add_interface_particles<Dim>(set, *iface, dx);
-    set.sides = geometry::classify_sides<Dim, S>(set.positions, *iface);
+    set.sides = geometry::classify_sides<Dim, Real>(set.positions, *iface);
     set.provenance.push_back("sides from the interface " + o.interface + " (" + iface->describe() + "; closed: on it is side 1)");
   }
   if (o.field.empty() && o.side_field.empty())
     throw InputError("generate lattice: give the field with --field EXPR (and/or --side-field S=EXPR)");
-  PiecewisePolynomial<Dim, S> f = o.field.empty() ? PiecewisePolynomial<Dim, S>()
-                                                  : PiecewisePolynomial<Dim, S>(Polynomial<Dim, S>::parse(o.field));
+  PiecewisePolynomial<Dim, Real> f = o.field.empty() ? PiecewisePolynomial<Dim, Real>()
+                                                  : PiecewisePolynomial<Dim, Real>(Polynomial<Dim, Real>::parse(o.field));
   std::string description = o.field.empty() ? "" : "f = " + o.field;
   for (const auto& spec : o.side_field) {
     const auto eq = spec.find('=');
     const auto side = eq == std::string::npos ? std::nullopt : parse_integer(trim(spec.substr(0, eq)));
     if (!side) throw InputError("option --side-field: expected S=EXPR, got '" + spec + "'");
-    f.on_side(static_cast<int>(*side), Polynomial<Dim, S>::parse(spec.substr(eq + 1)));
+    f.on_side(static_cast<int>(*side), Polynomial<Dim, Real>::parse(spec.substr(eq + 1)));
     description += (description.empty() ? "" : "; ") + ("on side " + std::to_string(*side) + ": " + spec.substr(eq + 1));
   }
   sample_field(set, o.field_name, f, true);
@@ -108,9 +107,9 @@ ParticleSet<Dim, long double> make_lattice(const GenerateArgs& o) {
 }
 
 template <int Dim>
-std::string seed_layout(const GenerateArgs& o, ParticleSet<Dim, long double> set, const std::string& default_eq) {
+std::string seed_layout(const GenerateArgs& o, ParticleSet<Dim, Real> set, const std::string& default_eq) {
   const std::string eq = o.function.empty() ? default_eq : o.function;
-  sample_field(set, o.field_name, seed_function<Dim, long double>(eq), true);
+  sample_field(set, o.field_name, seed_function<Dim, Real>(eq), true);
   set.provenance.push_back("field " + o.field_name + ": Yan & Xu (2015) " + eq + " (with exact gradient columns)");
   return format_particle_csv(set);
 }
@@ -118,27 +117,26 @@ std::string seed_layout(const GenerateArgs& o, ParticleSet<Dim, long double> set
 }  // namespace
 
 int generate_command(const GenerateArgs& o) {
-  using S = long double;
   std::string text;
   const auto moves = [&](bool required) {
     if (required && (o.m.empty() || o.n.empty()))
       throw InputError("generate " + o.layout + ": give the moves with --m and --n");
-    return std::pair<S, S>(o.m.empty() ? S(0) : parse_option_number("--m", o.m),
-                           o.n.empty() ? S(0) : parse_option_number("--n", o.n));
+    return std::pair<Real, Real>(o.m.empty() ? Real(0) : parse_option_number("--m", o.m),
+                           o.n.empty() ? Real(0) : parse_option_number("--n", o.n));
   };
   if (o.layout != "seed-fig2" && o.layout != "seed-fig6" && (!o.m.empty() || !o.n.empty()))
     throw InputError("options --m and --n apply to seed-fig2 and seed-fig6 only");
   if (o.layout == "seed-fig2") {
     const auto [m, n] = moves(false);
-    text = seed_layout<1>(o, seed::fig2<S>(m, n), "eq13");
+    text = seed_layout<1>(o, seed::fig2<Real>(m, n), "eq13");
   }
-  else if (o.layout == "seed-fig4") text = seed_layout<1>(o, seed::fig4<S>(), "eq30");
-  else if (o.layout == "seed-fig5") text = seed_layout<1>(o, seed::fig5<S>(), "eq32");
+  else if (o.layout == "seed-fig4") text = seed_layout<1>(o, seed::fig4<Real>(), "eq30");
+  else if (o.layout == "seed-fig5") text = seed_layout<1>(o, seed::fig5<Real>(), "eq32");
   else if (o.layout == "seed-fig6") {
     const auto [m, n] = moves(true);
-    text = seed_layout<1>(o, seed::fig6<S>(m, n), "eq30");
+    text = seed_layout<1>(o, seed::fig6<Real>(m, n), "eq30");
   }
-  else if (o.layout == "seed-fig8") text = seed_layout<2>(o, seed::fig8<S>(), "eq33");
+  else if (o.layout == "seed-fig8") text = seed_layout<2>(o, seed::fig8<Real>(), "eq33");
   else if (o.layout == "lattice") {
     if (o.dim == 1) text = format_particle_csv(make_lattice<1>(o));
     else if (o.dim == 2) text = format_particle_csv(make_lattice<2>(o));

@@ -9,8 +9,8 @@
 
 namespace mfv::cli {
 
-long double parse_option_number(const std::string& option, const std::string& text) {
-  const auto v = parse_number<long double>(trim(text));
+Real parse_option_number(const std::string& option, const std::string& text) {
+  const auto v = parse_number<Real>(trim(text));
   if (!v) throw InputError("option " + option + ": expected a finite number, got '" + text + "'");
   return *v;
 }

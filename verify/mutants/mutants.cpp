@@ -21,7 +21,7 @@
 
 namespace {
 
-using real = long double;
+using Real = long double;  // the reference scalar (mfv::Real; this plugin sees only the C ABI)
 
 enum class Base { shepard, cspm, dsph, rsph, rdsph };
 
@@ -69,12 +69,12 @@ std::vector<std::array<int, 3>> basis(int dim, int k) {
 
 int degree(const std::array<int, 3>& a) { return a[0] + a[1] + a[2]; }
 
-real factorial(int n) { return n <= 1 ? 1 : n * factorial(n - 1); }
+Real factorial(int n) { return n <= 1 ? 1 : n * factorial(n - 1); }
 
 // Gauss-Jordan with partial pivoting on an n x n system (row-major a), several right-hand sides
 // are not needed: one rhs, and the inverse for the 1-norm condition number.
 template <typename T>
-bool solve(int n, std::vector<T> a, std::vector<T>& x, real& cond) {
+bool solve(int n, std::vector<T> a, std::vector<T>& x, Real& cond) {
   std::vector<T> inv(static_cast<std::size_t>(n * n), T(0));
   for (int r = 0; r < n; ++r) inv[static_cast<std::size_t>(r * n + r)] = 1;
   const auto at = [n](std::vector<T>& m, int r, int c) -> T& { return m[static_cast<std::size_t>(r * n + c)]; };
@@ -105,10 +105,10 @@ bool solve(int n, std::vector<T> a, std::vector<T>& x, real& cond) {
     for (int k = 0; k < n; ++k) at(inv, r, k) /= at(a, r, r);
   }
   const auto norm1 = [&](std::vector<T>& m) {
-    real best = 0;
+    Real best = 0;
     for (int c = 0; c < n; ++c) {
-      real s = 0;
-      for (int r = 0; r < n; ++r) s += std::fabs(static_cast<real>(at(m, r, c)));
+      Real s = 0;
+      for (int r = 0; r < n; ++r) s += std::fabs(static_cast<Real>(at(m, r, c)));
       best = std::max(best, s);
     }
     return best;
@@ -122,22 +122,22 @@ int evaluate_as(const Mutant& m, const mfv_stencil_v1* s, long double* out, long
   const int d = s->dim;
   const int nt = s->n_kernel_terms;
   const unsigned f = m.faults;
-  const real h = s->h;
+  const Real h = s->h;
   const int side_i = s->side[s->self];
 
   // The neighbour subset and per-neighbour data.
-  real r_max = 0;
+  Real r_max = 0;
   for (long j = 0; j < s->n; ++j) {
-    real r2 = 0;
+    Real r2 = 0;
     for (int a = 0; a < d; ++a) r2 += s->r[j * d + a] * s->r[j * d + a];
     r_max = std::max(r_max, std::sqrt(r2));
   }
   const auto in_subset = [&](long j, bool same_side_only) {
     if ((f & self_excluded) && j == s->self) return false;
     if (f & last_shell_dropped) {
-      real r2 = 0;
+      Real r2 = 0;
       for (int a = 0; a < d; ++a) r2 += s->r[j * d + a] * s->r[j * d + a];
-      if (std::sqrt(r2) > real(0.8) * r_max) return false;
+      if (std::sqrt(r2) > Real(0.8) * r_max) return false;
     }
     if (!same_side_only || (f & all_neighbours)) return true;
     if (f & other_side) return j == s->self || s->side[j] != side_i;
@@ -148,7 +148,7 @@ int evaluate_as(const Mutant& m, const mfv_stencil_v1* s, long double* out, long
   };
   // D^t W with respect to x_j (t in canonical order, index into the stencil's kernel array)
   const auto kernel = [&](long j, int t, bool in_matrix) -> T {
-    real v = s->kernel[j * nt + t];
+    Real v = s->kernel[j * nt + t];
     if (t >= 1 && t <= d) {  // first derivatives
       if (f & wrt_xi) v = -v;
       if ((f & mixed_convention) && in_matrix) v = -v;
@@ -158,7 +158,7 @@ int evaluate_as(const Mutant& m, const mfv_stencil_v1* s, long double* out, long
   };
   const long fi_index = (f & stale_self) ? (s->self + 1) % s->n : s->self;
   const T fi = T(s->f[fi_index]);
-  real cond = 1;
+  Real cond = 1;
 
   // Shepard value (shepard, cspm, dsph): dsph replaces the other side's values by f_i.
   const auto shepard = [&](bool dsph) -> T {
@@ -216,7 +216,7 @@ int evaluate_as(const Mutant& m, const mfv_stencil_v1* s, long double* out, long
     if (!in_subset(j, m.base == Base::rdsph)) continue;
     std::vector<T> mono(static_cast<std::size_t>(n));
     for (int b = 0; b < n; ++b) {
-      real v = 1;
+      Real v = 1;
       for (int a = 0; a < d; ++a) v *= std::pow(s->r[j * d + a] / h, bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
       if (!(f & no_factorial))
         for (int a = 0; a < d; ++a) v /= factorial(bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
@@ -250,7 +250,7 @@ int evaluate(void* user, const mfv_stencil_v1* s, long double* out, long double*
     std::snprintf(message, size, "empty stencil");
     return MFV_STATUS_ERROR;
   }
-  return (m.faults & float_arithmetic) ? evaluate_as<float>(m, s, out, cond) : evaluate_as<real>(m, s, out, cond);
+  return (m.faults & float_arithmetic) ? evaluate_as<float>(m, s, out, cond) : evaluate_as<Real>(m, s, out, cond);
 }
 
 // name, base scheme (same_as), derivative order, claims per |a|, piecewise, kernel order, prior

@@ -18,11 +18,11 @@ int InterfaceSpec::dimension() const {
   return 0;
 }
 
-long double CaseSpec::h_for(int support) const {
+Real CaseSpec::h_for(int support) const {
   switch (h_rule) {
     case HRule::absolute: return h_value;
     case HRule::over_dx: return h_value * dx;
-    case HRule::support_over_dx: return h_value * dx / static_cast<long double>(support);
+    case HRule::support_over_dx: return h_value * dx / static_cast<Real>(support);
   }
   return h_value;
 }

@@ -41,7 +41,7 @@ bool symmetric_stencil(const ParticleSet<Dim, Scalar>& p, std::span<const Index>
   for (const Index j : nb) {
     Key k{0, 0, 0};
     for (int a = 0; a < Dim; ++a)
-      k[static_cast<std::size_t>(a)] = std::llround(static_cast<long double>((p.positions[j][a] - p.positions[i][a]) / quantum));
+      k[static_cast<std::size_t>(a)] = std::llround(static_cast<Real>((p.positions[j][a] - p.positions[i][a]) / quantum));
     keys.emplace_back(k, j);
   }
   std::sort(keys.begin(), keys.end());
@@ -84,9 +84,9 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
   return out;
 }
 
-template std::vector<ParticleClass> classify_particles<1, long double>(const ParticleSet<1, long double>&, const NeighborLists&, long double, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<2, long double>(const ParticleSet<2, long double>&, const NeighborLists&, long double, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<3, long double>(const ParticleSet<3, long double>&, const NeighborLists&, long double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, Real, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, Real, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, Real, const std::vector<int>*);
 template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, const std::vector<int>*);
 template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, const std::vector<int>*);
 template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*);

@@ -13,8 +13,8 @@ std::unique_ptr<geometry::Interface<Dim>> make_interface(const InterfaceSpec& sp
     throw InputError(spec.source + ": a " + std::to_string(d) + "D " + spec.type + " interface used with " + std::to_string(Dim) +
                      "D particles");
   std::unique_ptr<geometry::Interface<Dim>> out;
-  const auto vec = [&](const std::vector<long double>& v) {
-    Vec<Dim, long double> x;
+  const auto vec = [&](const std::vector<Real>& v) {
+    Vec<Dim, Real> x;
     for (int a = 0; a < Dim; ++a) x[a] = v[static_cast<std::size_t>(a)];
     return x;
   };
@@ -27,7 +27,7 @@ std::unique_ptr<geometry::Interface<Dim>> make_interface(const InterfaceSpec& sp
     }
   } else if constexpr (Dim == 2) {
     // The geometry module names the source in its own messages.
-    std::vector<Vec<2, long double>> pts;
+    std::vector<Vec<2, Real>> pts;
     if (spec.type == "polygon" && !spec.file.empty()) pts = geometry::read_vertices_csv(spec.file);
     for (const auto& p : spec.points) pts.emplace_back(p[0], p[1]);
     if (spec.type == "polygon") out = geometry::make_polygon(pts, spec.file.empty() ? spec.source : spec.file);
@@ -43,28 +43,27 @@ std::unique_ptr<geometry::Interface<Dim>> make_interface(const InterfaceSpec& sp
 /// Lattice particles closer than 0.3 dx to an added interface particle are dropped, so that no
 /// two particles nearly coincide.
 template <int Dim>
-void add_interface_particles(ParticleSet<Dim, long double>& set, const geometry::Interface<Dim>& interface, long double dx) {
-  using S = long double;
-  Vec<Dim, S> lo = set.positions[0], hi = lo;
+void add_interface_particles(ParticleSet<Dim, Real>& set, const geometry::Interface<Dim>& interface, Real dx) {
+  Vec<Dim, Real> lo = set.positions[0], hi = lo;
   for (const auto& x : set.positions) {
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
-  std::vector<Vec<Dim, S>> added;
+  std::vector<Vec<Dim, Real>> added;
   for (const auto& p : interface.points_on(dx, lo, hi)) {
     bool inside_box = true;
     for (int a = 0; a < Dim; ++a) inside_box = inside_box && p[a] >= lo[a] && p[a] <= hi[a];
     bool duplicate = false;
-    for (const auto& q : added) duplicate = duplicate || (q - p).squaredNorm() < S(0.01) * dx * dx;
+    for (const auto& q : added) duplicate = duplicate || (q - p).squaredNorm() < Real(0.01) * dx * dx;
     if (inside_box && !duplicate) added.push_back(p);
   }
-  ParticleSet<Dim, S> kept;
+  ParticleSet<Dim, Real> kept;
   kept.provenance = set.provenance;
   kept.field_names = set.field_names;
   kept.fields.assign(set.fields.size(), {});
   for (std::size_t j = 0; j < set.size(); ++j) {
     bool close = false;
-    for (const auto& q : added) close = close || (set.positions[j] - q).squaredNorm() < S(0.09) * dx * dx;
+    for (const auto& q : added) close = close || (set.positions[j] - q).squaredNorm() < Real(0.09) * dx * dx;
     if (!close) kept.add(set.positions[j], set.volumes[j], set.sides[j]);
   }
   for (const auto& q : added) kept.add(q, std::pow(dx, Dim), 0);
@@ -76,8 +75,8 @@ void add_interface_particles(ParticleSet<Dim, long double>& set, const geometry:
 template std::unique_ptr<geometry::Interface<1>> make_interface<1>(const InterfaceSpec&);
 template std::unique_ptr<geometry::Interface<2>> make_interface<2>(const InterfaceSpec&);
 template std::unique_ptr<geometry::Interface<3>> make_interface<3>(const InterfaceSpec&);
-template void add_interface_particles<1>(ParticleSet<1, long double>&, const geometry::Interface<1>&, long double);
-template void add_interface_particles<2>(ParticleSet<2, long double>&, const geometry::Interface<2>&, long double);
-template void add_interface_particles<3>(ParticleSet<3, long double>&, const geometry::Interface<3>&, long double);
+template void add_interface_particles<1>(ParticleSet<1, Real>&, const geometry::Interface<1>&, Real);
+template void add_interface_particles<2>(ParticleSet<2, Real>&, const geometry::Interface<2>&, Real);
+template void add_interface_particles<3>(ParticleSet<3, Real>&, const geometry::Interface<3>&, Real);
 
 }  // namespace mfv::verify

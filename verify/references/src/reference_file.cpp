@@ -36,13 +36,13 @@ std::string utc_now() {
   return buf;
 }
 
-long double number_field(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
+Real number_field(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
   if (!j.contains(key) || !j[key].is_string())
     throw InputError(path + ": " + where + ": '" + key + "' must be a decimal string");
   const auto s = j[key].get<std::string>();
-  if (s == "nan") return std::numeric_limits<long double>::quiet_NaN();
-  if (s == "inf") return std::numeric_limits<long double>::infinity();
-  const auto v = parse_number<long double>(s);
+  if (s == "nan") return std::numeric_limits<Real>::quiet_NaN();
+  if (s == "inf") return std::numeric_limits<Real>::infinity();
+  const auto v = parse_number<Real>(s);
   if (!v) throw InputError(path + ": " + where + ": '" + key + "' is not a finite long double: '" + s + "'");
   return *v;
 }
@@ -117,7 +117,7 @@ ReferenceFile make_reference_file(std::vector<ReferenceEntry> entries, const Sui
   f.suite = suite.name;
   f.long_double_digits = LDBL_MANT_DIG;
   f.long_double_wider_than_double = LDBL_MANT_DIG > DBL_MANT_DIG;
-  f.epsilon = std::numeric_limits<long double>::epsilon();
+  f.epsilon = std::numeric_limits<Real>::epsilon();
   f.mfverify_version = MFV_VERSION;
   f.compiler = std::string("GCC ") + __VERSION__;
   f.date = utc_now();
@@ -278,7 +278,7 @@ std::string diff_reference_files(const std::optional<ReferenceFile>& old, const 
       continue;
     }
     ++changed;
-    const long double diff = std::fabs(e->value - o.value);
+    const Real diff = std::fabs(e->value - o.value);
     lines += fmt::format("  ~ {}: {} -> {} (difference {}, {} tolerance {}{})\n", id, format_roundtrip(o.value),
                          format_roundtrip(e->value), format_significant(diff, 3),
                          diff > o.tolerance ? "ABOVE" : "within", format_significant(o.tolerance, 3),

@@ -88,20 +88,20 @@ std::string describe_fallbacks(const Evaluation<Dim, Scalar>& ev, std::size_t ma
 template std::string format_evaluation_csv<1, double>(const Evaluation<1, double>&, int);
 template std::string format_evaluation_csv<2, double>(const Evaluation<2, double>&, int);
 template std::string format_evaluation_csv<3, double>(const Evaluation<3, double>&, int);
-template std::string format_evaluation_csv<1, long double>(const Evaluation<1, long double>&, int);
-template std::string format_evaluation_csv<2, long double>(const Evaluation<2, long double>&, int);
-template std::string format_evaluation_csv<3, long double>(const Evaluation<3, long double>&, int);
+template std::string format_evaluation_csv<1, Real>(const Evaluation<1, Real>&, int);
+template std::string format_evaluation_csv<2, Real>(const Evaluation<2, Real>&, int);
+template std::string format_evaluation_csv<3, Real>(const Evaluation<3, Real>&, int);
 template std::string describe_failures<1, double>(const Evaluation<1, double>&, std::size_t);
 template std::string describe_fallbacks<1, double>(const Evaluation<1, double>&, std::size_t);
 template std::string describe_failures<2, double>(const Evaluation<2, double>&, std::size_t);
 template std::string describe_fallbacks<2, double>(const Evaluation<2, double>&, std::size_t);
 template std::string describe_failures<3, double>(const Evaluation<3, double>&, std::size_t);
 template std::string describe_fallbacks<3, double>(const Evaluation<3, double>&, std::size_t);
-template std::string describe_failures<1, long double>(const Evaluation<1, long double>&, std::size_t);
-template std::string describe_fallbacks<1, long double>(const Evaluation<1, long double>&, std::size_t);
-template std::string describe_failures<2, long double>(const Evaluation<2, long double>&, std::size_t);
-template std::string describe_fallbacks<2, long double>(const Evaluation<2, long double>&, std::size_t);
-template std::string describe_failures<3, long double>(const Evaluation<3, long double>&, std::size_t);
-template std::string describe_fallbacks<3, long double>(const Evaluation<3, long double>&, std::size_t);
+template std::string describe_failures<1, Real>(const Evaluation<1, Real>&, std::size_t);
+template std::string describe_fallbacks<1, Real>(const Evaluation<1, Real>&, std::size_t);
+template std::string describe_failures<2, Real>(const Evaluation<2, Real>&, std::size_t);
+template std::string describe_fallbacks<2, Real>(const Evaluation<2, Real>&, std::size_t);
+template std::string describe_failures<3, Real>(const Evaluation<3, Real>&, std::size_t);
+template std::string describe_fallbacks<3, Real>(const Evaluation<3, Real>&, std::size_t);
 
 }  // namespace mfv::verify

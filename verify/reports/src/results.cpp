@@ -140,7 +140,7 @@ std::string console_summary(const RunResult& r) {
     out += fmt::format("seeds (SplitMix64) of the perturbed cases: {}\n", list);
   }
   if (!LDBL_MANT_DIG || LDBL_MANT_DIG <= DBL_MANT_DIG)
-    out += "note: long double is no wider than double on this platform; reference tolerances are scaled accordingly\n";
+    out += "note: Real is no wider than double on this platform; reference tolerances are scaled accordingly\n";
   const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
   if (n_fail + n_error > 0) {
     // Grouped first (what broke, where), then the individual checks, errors before failures.

@@ -19,15 +19,14 @@ namespace mfv::verify {
 
 namespace {
 
-using S = long double;
 namespace fs = std::filesystem;
 
 /// Value and first derivative of a 1D scheme at one particle.
-std::pair<S, S> eval1(const std::string& scheme, ParticleSet<1, S> set, const std::string& eq, Index particle) {
-  sample_field(set, "f", seed_function<1, S>(eq), true);
+std::pair<Real, Real> eval1(const std::string& scheme, ParticleSet<1, Real> set, const std::string& eq, Index particle) {
+  sample_field(set, "f", seed_function<1, Real>(eq), true);
   EvaluationRequest req;
   req.targets = {particle};
-  const auto ev = evaluate(*make_scheme<1, S>(scheme), set, Kernel::from_name("cubic"), S(1.5), req, default_cond_max<S>());
+  const auto ev = evaluate(*make_scheme<1, Real>(scheme), set, Kernel::from_name("cubic"), Real(1.5), req, default_cond_max<Real>());
   return {ev.value(0, 0), ev.value(0, 1)};
 }
 
@@ -131,8 +130,8 @@ ReportFigures write_seed_report(const std::string& out_dir, const std::string& p
     double worst_v = 0, worst_d = 0;
     for (const double n : ns)
       for (const double m : ms) {
-        const auto v = eval1("dsph", seed::fig2<S>(S(m), S(n)), "eq13", 9);
-        const auto d = eval1("dsph", seed::fig2<S>(S(m), S(n)), "eq15", 9);
+        const auto v = eval1("dsph", seed::fig2<Real>(Real(m), Real(n)), "eq13", 9);
+        const auto d = eval1("dsph", seed::fig2<Real>(Real(m), Real(n)), "eq15", 9);
         ev.push_back(static_cast<double>(std::fabs(v.first - 100)));
         ed.push_back(static_cast<double>(std::fabs(d.second - 10)));
         worst_v = std::max(worst_v, ev.back());
@@ -161,7 +160,7 @@ ReportFigures write_seed_report(const std::string& out_dir, const std::string& p
     double vmin = 1e300, vmax = -1e300, dmin = 1e300, dmax = -1e300;
     for (const double n : ns)
       for (const double m : ms) {
-        const auto r = eval1("dsph", seed::fig6<S>(S(m), S(n)), "eq30", 10);
+        const auto r = eval1("dsph", seed::fig6<Real>(Real(m), Real(n)), "eq30", 10);
         ev.push_back(static_cast<double>(r.first - 231));
         ed.push_back(static_cast<double>(r.second - 32));
         vmin = std::min(vmin, ev.back()), vmax = std::max(vmax, ev.back());
@@ -188,12 +187,12 @@ ReportFigures write_seed_report(const std::string& out_dir, const std::string& p
 
   // --- Figs. 9 and 10: the 2D model.
   {
-    auto set = seed::fig8<S>();
-    const auto field = seed_function<2, S>("eq33");
+    auto set = seed::fig8<Real>();
+    const auto field = seed_function<2, Real>("eq33");
     sample_field(set, "f", field, true);
-    const S h = S(1.5) * S(0.375);
+    const Real h = Real(1.5) * Real(0.375);
     const auto kernel = Kernel::from_name("cubic");
-    const auto nb = find_neighbors<2, S>(set.positions, 2 * h);
+    const auto nb = find_neighbors<2, Real>(set.positions, 2 * h);
     std::vector<double> px, py, side;
     for (std::size_t j = 0; j < set.size(); ++j) {
       px.push_back(static_cast<double>(set.positions[j][0]));
@@ -210,7 +209,7 @@ ReportFigures write_seed_report(const std::string& out_dir, const std::string& p
     std::vector<std::vector<std::string>> summary;
     std::vector<double> conds, counts;
     for (const auto& c : claims) {
-      const auto ev = evaluate(*make_scheme<2, S>(c.scheme), set, nb, kernel, h, {}, default_cond_max<S>());
+      const auto ev = evaluate(*make_scheme<2, Real>(c.scheme), set, nb, kernel, h, {}, default_cond_max<Real>());
       std::vector<double> ef, ex, ey;
       double mf = 0, mx = 0, my = 0;
       for (std::size_t t = 0; t < ev.targets.size(); ++t) {
@@ -247,8 +246,8 @@ ReportFigures write_seed_report(const std::string& out_dir, const std::string& p
                summary);
     // Alternatives for the reading of h, to see whether one matches the paper's DSPH 5.25.
     std::vector<std::vector<std::string>> alt;
-    for (const S hh : {S(1.5) * S(0.25), S(1.5) * S(0.375), S(1.5) * S(0.5), S(1.5)}) {
-      const auto ev = evaluate(*make_scheme<2, S>("dsph"), set, kernel, hh, {}, default_cond_max<S>());
+    for (const Real hh : {Real(1.5) * Real(0.25), Real(1.5) * Real(0.375), Real(1.5) * Real(0.5), Real(1.5)}) {
+      const auto ev = evaluate(*make_scheme<2, Real>("dsph"), set, kernel, hh, {}, default_cond_max<Real>());
       double mf = 0;
       std::size_t bad = 0;
       for (std::size_t t = 0; t < ev.targets.size(); ++t) {

@@ -14,14 +14,13 @@ namespace mfv::verify {
 
 namespace {
 
-using S = long double;
 
 struct Draw {
   SplitMix64 rng;
   explicit Draw(std::uint64_t seed) : rng(seed) {}
-  S uniform(S lo, S hi) { return lo + (hi - lo) * rng.uniform<S>(); }
+  Real uniform(Real lo, Real hi) { return lo + (hi - lo) * rng.uniform<Real>(); }
   int integer(int lo, int hi) { return lo + static_cast<int>(rng.next() % static_cast<std::uint64_t>(hi - lo + 1)); }
-  bool chance(S p) { return rng.uniform<S>() < p; }
+  bool chance(Real p) { return rng.uniform<Real>() < p; }
 };
 
 const char* const kernels[] = {"cubic", "quintic", "wendland-c2", "wendland-c4"};
@@ -34,9 +33,9 @@ std::string describe_case(const CaseSpec& c) {
   std::string iface = "none";
   if (c.interface) {
     const auto& i = *c.interface;
-    const auto vec = [](const std::vector<S>& v) {
+    const auto vec = [](const std::vector<Real>& v) {
       std::string s;
-      for (const S x : v) s += (s.empty() ? "" : ", ") + fmt::format("{:.6g}", static_cast<double>(x));
+      for (const Real x : v) s += (s.empty() ? "" : ", ") + fmt::format("{:.6g}", static_cast<double>(x));
       return "[" + s + "]";
     };
     iface = i.type == "halfspace" ? fmt::format("halfspace n {} offset {:.6g}", vec(i.normal), static_cast<double>(i.offset))
@@ -60,56 +59,56 @@ Suite random_suite(std::size_t count, std::uint64_t seed, const std::vector<std:
     c.dimension = d.integer(1, 3);
     const int lo = c.dimension == 1 ? 10 : (c.dimension == 2 ? 6 : 5), hi = c.dimension == 1 ? 30 : (c.dimension == 2 ? 11 : 7);
     for (int a = 0; a < c.dimension; ++a) c.count.push_back(d.integer(lo, hi));
-    c.dx = std::pow(S(10), d.uniform(-2, 0));  // results must not depend on the scale
-    c.perturbation = d.chance(S(0.2)) ? S(0) : d.uniform(0, S(0.3));
+    c.dx = std::pow(Real(10), d.uniform(-2, 0));  // results must not depend on the scale
+    c.perturbation = d.chance(Real(0.2)) ? Real(0) : d.uniform(0, Real(0.3));
     c.seed = d.rng.next();
     // Graded: the largest spacing at most 1.3 dx, and the support measured against it, so that
     // every particle keeps the neighbours its schemes need (a class of particles that cannot be
     // evaluated at all fails by the runner's policy, docs/suites.md).
     const int longest = *std::max_element(c.count.begin(), c.count.end());
-    c.grading = d.chance(S(0.7)) ? S(1) : d.uniform(1, std::min(S(1.05), std::pow(S(1.3), S(1) / S(longest - 1))));
+    c.grading = d.chance(Real(0.7)) ? Real(1) : d.uniform(1, std::min(Real(1.05), std::pow(Real(1.3), Real(1) / Real(longest - 1))));
     const std::string kernel = kernels[d.integer(0, 3)];
     c.kernels = {kernel};
     // support / spacing: 3-4 in 2D and 3D; 4.2-5 in 1D, where rdsph3 at an interface needs four
     // particles on one side of it within the support.
-    const S support_over_dx = c.dimension == 1 ? d.uniform(S(4.2), 5) : d.uniform(3, 4);
-    const S largest_spacing = c.dx * std::pow(c.grading, S(longest - 2 > 0 ? longest - 2 : 0));
+    const Real support_over_dx = c.dimension == 1 ? d.uniform(Real(4.2), 5) : d.uniform(3, 4);
+    const Real largest_spacing = c.dx * std::pow(c.grading, Real(longest - 2 > 0 ? longest - 2 : 0));
     c.h_rule = CaseSpec::HRule::absolute;
-    c.h_value = support_over_dx * largest_spacing / S(Kernel::from_name(kernel).support());
+    c.h_value = support_over_dx * largest_spacing / Real(Kernel::from_name(kernel).support());
     // The extent of the (graded) lattice along each axis, for placing an interface inside it.
-    std::vector<S> extent;
+    std::vector<Real> extent;
     for (const int n : c.count) {
-      S e = 0, step = c.dx;
+      Real e = 0, step = c.dx;
       for (int i = 1; i < n; ++i, step *= c.grading) e += step;
       extent.push_back(e);
     }
-    const S u = d.uniform(0, 1);
-    if (u < S(0.45)) {
+    const Real u = d.uniform(0, 1);
+    if (u < Real(0.45)) {
       InterfaceSpec i;
       i.type = "halfspace";
-      S norm = 0;
+      Real norm = 0;
       for (int a = 0; a < c.dimension; ++a) {
         i.normal.push_back(d.uniform(-1, 1));
         norm += i.normal.back() * i.normal.back();
       }
       norm = std::sqrt(norm);
-      if (norm < S(1e-3)) i.normal.assign(static_cast<std::size_t>(c.dimension), S(1)), norm = std::sqrt(S(c.dimension));
+      if (norm < Real(1e-3)) i.normal.assign(static_cast<std::size_t>(c.dimension), Real(1)), norm = std::sqrt(Real(c.dimension));
       i.offset = 0;
       for (int a = 0; a < c.dimension; ++a) {
         i.normal[static_cast<std::size_t>(a)] /= norm;
-        i.offset += i.normal[static_cast<std::size_t>(a)] * extent[static_cast<std::size_t>(a)] * d.uniform(S(0.3), S(0.7));
+        i.offset += i.normal[static_cast<std::size_t>(a)] * extent[static_cast<std::size_t>(a)] * d.uniform(Real(0.3), Real(0.7));
       }
       i.source = c.name;
       c.interface = i;
-    } else if (u < S(0.65) && c.dimension >= 2) {
+    } else if (u < Real(0.65) && c.dimension >= 2) {
       InterfaceSpec i;
       i.type = "sphere";
-      S smallest = extent[0];
+      Real smallest = extent[0];
       for (int a = 0; a < c.dimension; ++a) {
-        i.center.push_back(extent[static_cast<std::size_t>(a)] * d.uniform(S(0.35), S(0.65)));
+        i.center.push_back(extent[static_cast<std::size_t>(a)] * d.uniform(Real(0.35), Real(0.65)));
         smallest = std::min(smallest, extent[static_cast<std::size_t>(a)]);
       }
-      i.radius = smallest * d.uniform(S(0.2), S(0.35));
+      i.radius = smallest * d.uniform(Real(0.2), Real(0.35));
       i.source = c.name;
       c.interface = i;
     }

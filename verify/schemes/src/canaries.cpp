@@ -120,8 +120,8 @@ std::unique_ptr<Scheme<Dim, Scalar>> make_canary(const std::string& name) {
   return nullptr;
 }
 
-template std::unique_ptr<Scheme<1, long double>> make_canary<1, long double>(const std::string&);
-template std::unique_ptr<Scheme<2, long double>> make_canary<2, long double>(const std::string&);
-template std::unique_ptr<Scheme<3, long double>> make_canary<3, long double>(const std::string&);
+template std::unique_ptr<Scheme<1, Real>> make_canary<1, Real>(const std::string&);
+template std::unique_ptr<Scheme<2, Real>> make_canary<2, Real>(const std::string&);
+template std::unique_ptr<Scheme<3, Real>> make_canary<3, Real>(const std::string&);
 
 }  // namespace mfv::verify

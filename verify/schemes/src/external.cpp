@@ -142,10 +142,9 @@ std::optional<SolveStatus> status_from(std::string_view s) {
 
 ExternalValues parse_external_output(const std::string& text, const std::string& source, std::size_t n_particles,
                                      const std::vector<std::string>& outputs) {
-  using S = long double;
   ExternalValues ev;
-  ev.values.assign(n_particles, std::vector<S>(outputs.size(), std::numeric_limits<S>::quiet_NaN()));
-  ev.cond.assign(n_particles, S(1));
+  ev.values.assign(n_particles, std::vector<Real>(outputs.size(), std::numeric_limits<Real>::quiet_NaN()));
+  ev.cond.assign(n_particles, Real(1));
   ev.status.assign(n_particles, SolveStatus::ok);
   std::vector<bool> seen(n_particles, false);
   std::map<std::string, std::size_t> column;
@@ -195,15 +194,15 @@ ExternalValues parse_external_output(const std::string& text, const std::string&
     if (column.count("cond") && cell("cond") == "inf") {
       // `mfverify eval` writes cond inf for a singular particle: its own format must read back.
       if (*st == SolveStatus::ok) fail("column 'cond': 'inf' with status ok (an infinite condition number is not ok)");
-      ev.cond[i] = std::numeric_limits<S>::infinity();
+      ev.cond[i] = std::numeric_limits<Real>::infinity();
     } else if (column.count("cond") && !cell("cond").empty()) {
-      const auto c = parse_number<S>(cell("cond"));
+      const auto c = parse_number<Real>(cell("cond"));
       if (!c || std::isnan(*c) || *c < 0) fail(fmt::format("column 'cond': '{}' is not a condition number", cell("cond")));
-      ev.cond[i] = std::max(*c, S(1));
+      ev.cond[i] = std::max(*c, Real(1));
     }
     if (*st != SolveStatus::ok) continue;
     for (std::size_t o = 0; o < outputs.size(); ++o) {
-      const auto v = parse_number<S>(cell(outputs[o]));
+      const auto v = parse_number<Real>(cell(outputs[o]));
       if (!v || !std::isfinite(*v))
         fail(fmt::format("column '{}': '{}' is not a finite number (status ok)", outputs[o], cell(outputs[o])));
       ev.values[i][o] = *v;
@@ -222,8 +221,8 @@ ExternalValues parse_external_output(const std::string& text, const std::string&
 }
 
 template <int Dim>
-ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, long double>& particles,
-                            const std::string& kernel, long double h, const std::vector<std::string>& outputs,
+ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
+                            const std::string& kernel, Real h, const std::vector<std::string>& outputs,
                             const std::string& what) {
   const TempDir dir;
   const fs::path in = dir.path / "particles.csv", out = dir.path / "values.csv", so = dir.path / "stdout.txt",
@@ -266,11 +265,11 @@ ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, lon
   }
 }
 
-template ExternalValues run_external<1>(const ExternalSpec&, const ParticleSet<1, long double>&, const std::string&, long double,
+template ExternalValues run_external<1>(const ExternalSpec&, const ParticleSet<1, Real>&, const std::string&, Real,
                                         const std::vector<std::string>&, const std::string&);
-template ExternalValues run_external<2>(const ExternalSpec&, const ParticleSet<2, long double>&, const std::string&, long double,
+template ExternalValues run_external<2>(const ExternalSpec&, const ParticleSet<2, Real>&, const std::string&, Real,
                                         const std::vector<std::string>&, const std::string&);
-template ExternalValues run_external<3>(const ExternalSpec&, const ParticleSet<3, long double>&, const std::string&, long double,
+template ExternalValues run_external<3>(const ExternalSpec&, const ParticleSet<3, Real>&, const std::string&, Real,
                                         const std::vector<std::string>&, const std::string&);
 
 }  // namespace mfv::verify

@@ -18,7 +18,6 @@ namespace mfv::verify {
 
 namespace {
 
-using S = long double;
 
 struct Registered {
   mfv_scheme_v1 scheme;  ///< copied from the plugin's table (its strings stay in the library)
@@ -77,7 +76,7 @@ bool builtin_or_canary(const std::string& name) {
 /// field e_k per stencil entry; the prior gradient e_b for schemes that read one): a plugin
 /// scheme must be linear in the field, which the reproduction check then tests like any other.
 template <int Dim>
-class PluginScheme final : public Scheme<Dim, S> {
+class PluginScheme final : public Scheme<Dim, Real> {
  public:
   explicit PluginScheme(const Registered& r) : r_(r) {}
   std::string name() const override { return r_.name; }
@@ -87,21 +86,21 @@ class PluginScheme final : public Scheme<Dim, S> {
   int kernel_order() const override { return r_.scheme.kernel_order; }
   bool needs_prior_gradient() const override { return r_.scheme.needs_prior_gradient != 0; }
 
-  Diagnostics<S> evaluate(const SchemeInput<Dim, S>& in, std::span<S> out) const override {
-    std::vector<S> f(in.stencil.size());
+  Diagnostics<Real> evaluate(const SchemeInput<Dim, Real>& in, std::span<Real> out) const override {
+    std::vector<Real> f(in.stencil.size());
     for (std::size_t k = 0; k < f.size(); ++k) f[k] = in.field[in.stencil.j[k]];
     Converted c(in.stencil);
     return call(c, f, in.prior_gradient ? in.prior_gradient->data() : nullptr, out);
   }
 
-  Diagnostics<S> weights(const Stencil<Dim, S>& st, Weights<Dim, S>& w) const override {
+  Diagnostics<Real> weights(const Stencil<Dim, Real>& st, Weights<Dim, Real>& w) const override {
     const auto n_out = outputs().size();
     w.reset(n_out, st.size());
     Converted c(st);  // once: the probes differ only in the field
-    std::vector<S> f(st.size(), S(0)), values(n_out);
-    Vec<Dim, S> zero = Vec<Dim, S>::Zero();
-    const S* prior = needs_prior_gradient() ? zero.data() : nullptr;
-    Diagnostics<S> worst;
+    std::vector<Real> f(st.size(), Real(0)), values(n_out);
+    Vec<Dim, Real> zero = Vec<Dim, Real>::Zero();
+    const Real* prior = needs_prior_gradient() ? zero.data() : nullptr;
+    Diagnostics<Real> worst;
     for (std::size_t k = 0; k < st.size(); ++k) {
       f[k] = 1;
       const auto d = call(c, f, prior, values);
@@ -113,7 +112,7 @@ class PluginScheme final : public Scheme<Dim, S> {
     }
     if (needs_prior_gradient())
       for (int b = 0; b < Dim; ++b) {
-        Vec<Dim, S> g = Vec<Dim, S>::Zero();
+        Vec<Dim, Real> g = Vec<Dim, Real>::Zero();
         g[b] = 1;
         const auto d = call(c, f, g.data(), values);
         worst.status = std::max(worst.status, d.status);
@@ -125,17 +124,17 @@ class PluginScheme final : public Scheme<Dim, S> {
  private:
   /// The stencil in the ABI's terms: physical offsets, sides, kernel derivatives in physical units.
   struct Converted {
-    const Stencil<Dim, S>& st;
-    std::vector<S> r, kernel;
+    const Stencil<Dim, Real>& st;
+    std::vector<Real> r, kernel;
     std::vector<int> side;
-    explicit Converted(const Stencil<Dim, S>& s) : st(s) {
+    explicit Converted(const Stencil<Dim, Real>& s) : st(s) {
       const std::size_t n = s.size();
       const auto n_terms = static_cast<std::size_t>(s.n_terms);
       r.resize(n * Dim);
       kernel.resize(n * n_terms);
       side.resize(n);
       const auto tb = taylor_basis<Dim>(s.max_order);
-      std::vector<S> unit(n_terms);
+      std::vector<Real> unit(n_terms);
       for (std::size_t t = 0; t < n_terms; ++t) unit[t] = s.normalisation / std::pow(s.h, Dim + degree<Dim>(tb[t]));
       for (std::size_t k = 0; k < n; ++k) {
         for (int a = 0; a < Dim; ++a) r[k * Dim + static_cast<std::size_t>(a)] = s.rho[k][a] * s.h;
@@ -145,7 +144,7 @@ class PluginScheme final : public Scheme<Dim, S> {
     }
   };
 
-  Diagnostics<S> call(const Converted& c, const std::vector<S>& f, const S* prior, std::span<S> out) const {
+  Diagnostics<Real> call(const Converted& c, const std::vector<Real>& f, const Real* prior, std::span<Real> out) const {
     const auto& st = c.st;
     mfv_stencil_v1 in{};
     in.dim = Dim;
@@ -163,12 +162,12 @@ class PluginScheme final : public Scheme<Dim, S> {
     in.kernel = c.kernel.data();
     in.prior_gradient = prior;
     std::array<char, 512> message{};
-    S cond = 1;
-    std::fill(out.begin(), out.end(), std::numeric_limits<S>::quiet_NaN());
+    Real cond = 1;
+    std::fill(out.begin(), out.end(), std::numeric_limits<Real>::quiet_NaN());
     const int status = r_.scheme.evaluate(r_.scheme.user, &in, out.data(), &cond, message.data(), message.size());
     message.back() = '\0';
-    Diagnostics<S> d;
-    d.cond = std::isfinite(cond) && cond >= 1 ? cond : (std::isnan(cond) ? std::numeric_limits<S>::infinity() : std::max(cond, S(1)));
+    Diagnostics<Real> d;
+    d.cond = std::isfinite(cond) && cond >= 1 ? cond : (std::isnan(cond) ? std::numeric_limits<Real>::infinity() : std::max(cond, Real(1)));
     switch (status) {
       case MFV_STATUS_OK: d.status = SolveStatus::ok; break;
       case MFV_STATUS_SINGULAR: d.status = SolveStatus::singular; break;
@@ -181,7 +180,7 @@ class PluginScheme final : public Scheme<Dim, S> {
                                      status, st.i));
     }
     if (d.status == SolveStatus::ok)
-      for (const S v : out)
+      for (const Real v : out)
         if (!std::isfinite(v))
           throw InputError(fmt::format("plugin scheme '{}' ({}) returned a non-finite value with status ok at particle {}", r_.name,
                                        r_.origin, st.i));
@@ -193,7 +192,7 @@ class PluginScheme final : public Scheme<Dim, S> {
 
 /// An external scheme seen through the C++ interface: outputs and claims only.
 template <int Dim>
-class ExternalScheme final : public Scheme<Dim, S> {
+class ExternalScheme final : public Scheme<Dim, Real> {
  public:
   explicit ExternalScheme(const ExternalSpec& e) : e_(e) {}
   std::string name() const override { return e_.name; }
@@ -204,8 +203,8 @@ class ExternalScheme final : public Scheme<Dim, S> {
   bool piecewise_by_side() const override { return e_.piecewise; }
   int kernel_order() const override { return 0; }
   bool needs_prior_gradient() const override { return e_.needs_prior_gradient; }
-  Diagnostics<S> evaluate(const SchemeInput<Dim, S>&, std::span<S>) const override { throw refused(); }
-  Diagnostics<S> weights(const Stencil<Dim, S>&, Weights<Dim, S>&) const override { throw refused(); }
+  Diagnostics<Real> evaluate(const SchemeInput<Dim, Real>&, std::span<Real>) const override { throw refused(); }
+  Diagnostics<Real> weights(const Stencil<Dim, Real>&, Weights<Dim, Real>&) const override { throw refused(); }
 
  private:
   InputError refused() const {
@@ -338,8 +337,8 @@ bool known_scheme(const std::string& name) {
 }
 
 template <int Dim>
-std::unique_ptr<Scheme<Dim, long double>> find_scheme(const std::string& name) {
-  if (auto c = make_canary<Dim, S>(name)) return c;
+std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name) {
+  if (auto c = make_canary<Dim, Real>(name)) return c;
   if (const auto* r = find_registered(name)) {
     if ((r->scheme.dimensions & (1u << (Dim - 1))) == 0) return nullptr;
     return std::make_unique<PluginScheme<Dim>>(*r);
@@ -360,7 +359,7 @@ std::unique_ptr<Scheme<Dim, long double>> find_scheme(const std::string& name) {
       throw InputError("C++ scheme '" + name + "': its factory made " + (s ? "a scheme named '" + s->name() + "'" : "no scheme"));
     return s;
   }
-  return make_scheme<Dim, S>(name);
+  return make_scheme<Dim, Real>(name);
 }
 
 std::optional<int> kernel_order_of(const std::string& name, int dim) {
@@ -377,11 +376,11 @@ double scheme_epsilon(const std::string& name) {
   if (const auto* r = find_registered(name)) return r->scheme.epsilon;
   if (const auto* e = find_external(name)) return e->epsilon;
   if (const auto* c = find_cpp(name)) return c->factory.epsilon;
-  return static_cast<double>(std::numeric_limits<long double>::epsilon());
+  return static_cast<double>(std::numeric_limits<Real>::epsilon());
 }
 
-template std::unique_ptr<Scheme<1, long double>> find_scheme<1>(const std::string&);
-template std::unique_ptr<Scheme<2, long double>> find_scheme<2>(const std::string&);
-template std::unique_ptr<Scheme<3, long double>> find_scheme<3>(const std::string&);
+template std::unique_ptr<Scheme<1, Real>> find_scheme<1>(const std::string&);
+template std::unique_ptr<Scheme<2, Real>> find_scheme<2>(const std::string&);
+template std::unique_ptr<Scheme<3, Real>> find_scheme<3>(const std::string&);
 
 }  // namespace mfv::verify

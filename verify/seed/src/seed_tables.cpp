@@ -15,14 +15,13 @@ namespace mfv::verify {
 
 namespace {
 
-using S = long double;
 
 /// The (m, n) sweep of Table 4: m in (-0.5, 0.5) for particle 8, n in (0, 0.5) for particle
 /// 10 (or 12 in the literal reading): 9 x 5 interior points.
-std::vector<std::pair<S, S>> table4_sweep() {
-  std::vector<std::pair<S, S>> pts;
+std::vector<std::pair<Real, Real>> table4_sweep() {
+  std::vector<std::pair<Real, Real>> pts;
   for (int a = -4; a <= 4; ++a)
-    for (int b = 1; b <= 5; ++b) pts.emplace_back(S(a) / S(10), S(b) / S(12));
+    for (int b = 1; b <= 5; ++b) pts.emplace_back(Real(a) / Real(10), Real(b) / Real(12));
   return pts;
 }
 
@@ -34,19 +33,19 @@ std::string function_of_row(const PublishedValue& p) {
 }
 
 /// Value (quantity "function") or first derivative of one scheme column at one particle.
-S compute(ParticleSet<1, S> set, const std::string& equation, S h, Index particle, const PublishedValue& p) {
-  const auto field = seed_function<1, S>(equation);
+Real compute(ParticleSet<1, Real> set, const std::string& equation, Real h, Index particle, const PublishedValue& p) {
+  const auto field = seed_function<1, Real>(equation);
   sample_field(set, "f", field, true);
   const bool derivative = p.quantity == "derivative";
   if (p.column == "exact")
     return field.derivative(MultiIndex<1>{derivative ? 1 : 0}, set.positions[particle], set.sides[particle]);
   if (p.column != "dsph" && p.column != "rdsph1" && p.column != "rdsph2")
     throw InputError::at(p.source, p.line, "column", "unknown column '" + p.column + "'");
-  const auto scheme = make_scheme<1, S>(p.column);
+  const auto scheme = make_scheme<1, Real>(p.column);
   const auto kernel = Kernel::from_name("cubic");
   EvaluationRequest req;
   req.targets = {particle};
-  const auto ev = evaluate(*scheme, set, kernel, h, req, default_cond_max<S>());
+  const auto ev = evaluate(*scheme, set, kernel, h, req, default_cond_max<Real>());
   if (ev.diagnostics[0].status != SolveStatus::ok)
     throw InputError::at(p.source, p.line, "", "the recomputation is " + std::string(to_string(ev.diagnostics[0].status)));
   return ev.value(0, derivative ? 1 : 0);
@@ -60,24 +59,24 @@ std::vector<SeedCell> reproduce_seed_tables(const std::vector<PublishedValue>& p
     SeedCell c;
     c.published = p;
     if (p.table == 1 || p.table == 2) {
-      const S h = p.table == 1 ? S(1.5) : S(1.2);
-      c.computed = compute(seed::fig4<S>(), function_of_row(p), h, 10, p);
+      const Real h = p.table == 1 ? Real(1.5) : Real(1.2);
+      c.computed = compute(seed::fig4<Real>(), function_of_row(p), h, 10, p);
       c.sweep_min = c.sweep_max = c.computed;
       c.setup = fmt::format("Fig. 4, particle 11, h = {}, {}", p.table == 1 ? "1.5" : "1.2", function_of_row(p));
     } else if (p.table == 3) {
       const auto particle = parse_integer(p.row);
       if (!particle || *particle < 7 || *particle > 14)
         throw InputError::at(p.source, p.line, "row", "table 3 rows are particles 7..14, got '" + p.row + "'");
-      c.computed = compute(seed::fig5<S>(), "eq32", S(1.5), static_cast<Index>(*particle - 7), p);
+      c.computed = compute(seed::fig5<Real>(), "eq32", Real(1.5), static_cast<Index>(*particle - 7), p);
       c.sweep_min = c.sweep_max = c.computed;
       c.setup = "Fig. 5, particle " + p.row + ", h = 1.5, eq32";
     } else if (p.table == 4) {
       const std::string eq = function_of_row(p);
       bool first = true;
-      S worst = 0;
+      Real worst = 0;
       c.sweep_points = 0;
       for (const auto& [m, n] : table4_sweep()) {
-        const S v = compute(seed::fig6<S>(m, n), eq, S(1.5), 10, p);
+        const Real v = compute(seed::fig6<Real>(m, n), eq, Real(1.5), 10, p);
         if (first) c.sweep_min = c.sweep_max = v;
         c.sweep_min = std::min(c.sweep_min, v);
         c.sweep_max = std::max(c.sweep_max, v);
@@ -103,17 +102,17 @@ std::vector<SeedCell> reproduce_seed_tables(const std::vector<PublishedValue>& p
 LiteralReading table4_literal_reading() {
   LiteralReading r{0, 0, 0, 0, 0};
   const auto kernel = Kernel::from_name("cubic");
-  const auto scheme = make_scheme<1, S>("rdsph1");
+  const auto scheme = make_scheme<1, Real>("rdsph1");
   bool first = true;
   for (const auto& [m, n] : table4_sweep()) {
-    auto set = seed::fig4<S>();
+    auto set = seed::fig4<Real>();
     set.positions[7][0] += m;
     set.positions[11][0] += n;
-    sample_field(set, "f", seed_function<1, S>("eq30"), true);
+    sample_field(set, "f", seed_function<1, Real>("eq30"), true);
     EvaluationRequest req;
     req.targets = {10};
-    const auto ev = evaluate(*scheme, set, kernel, S(1.5), req, default_cond_max<S>());
-    const S v = ev.value(0, 0), d = ev.value(0, 1);
+    const auto ev = evaluate(*scheme, set, kernel, Real(1.5), req, default_cond_max<Real>());
+    const Real v = ev.value(0, 0), d = ev.value(0, 1);
     if (first) r = {v, v, d, d, 0};
     r.value_min = std::min(r.value_min, v);
     r.value_max = std::max(r.value_max, v);

@@ -21,7 +21,6 @@ namespace mfv::verify {
 
 namespace {
 
-using S = Real;
 
 template <int Dim>
 StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
@@ -41,26 +40,26 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
       throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme);
   const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
   const auto field = reference_field<Dim>(spec.field);
-  const S h0 = spec.base.h_for(kernel.support());
-  const S eps = std::numeric_limits<S>::epsilon();
+  const Real h0 = spec.base.h_for(kernel.support());
+  const Real eps = std::numeric_limits<Real>::epsilon();
   for (int level = 0; level < spec.levels; ++level) {
     const auto t0 = std::chrono::steady_clock::now();
     CaseSpec c = spec.base;
     for (auto& n : c.count) n = (n - 1) * (1 << level) + 1;
-    c.dx = spec.base.dx / static_cast<S>(1 << level);
+    c.dx = spec.base.dx / static_cast<Real>(1 << level);
     c.seed = spec.base.seed + static_cast<std::uint64_t>(level);
     auto particles = case_particles<Dim>(c, iface.get());
-    const S h = spec.fixed_h ? h0 : c.h_for(kernel.support());
+    const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
     sample_field(particles, "f", field, true);
-    const S radius = S(kernel.support()) * h;
-    auto neighbors = find_neighbors<Dim, S>(particles.positions, radius);
+    const Real radius = Real(kernel.support()) * h;
+    auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
     std::vector<int> blocked;
-    if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, S>(neighbors, particles.positions, *iface, &blocked);
+    if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
     const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
     // Evaluate in chunks (threads over chunks, results in particle order: deterministic).
     const std::size_t n = particles.size(), n_out = outputs.size();
-    std::vector<S> values(n * n_out, std::numeric_limits<S>::quiet_NaN());
-    std::vector<Diagnostics<S>> diags(n);
+    std::vector<Real> values(n * n_out, std::numeric_limits<Real>::quiet_NaN());
+    std::vector<Diagnostics<Real>> diags(n);
     const std::size_t chunk = std::max<std::size_t>(256, n / 64);
     const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
     std::atomic<long> done{0};
@@ -71,7 +70,7 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
         EvaluationRequest req;
         for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
           req.targets.push_back(static_cast<Index>(i));
-        const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<S>());
+        const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
         for (std::size_t t = 0; t < ev.targets.size(); ++t) {
           diags[ev.targets[t]] = ev.diagnostics[t];
           for (std::size_t o = 0; o < n_out; ++o) values[ev.targets[t] * n_out + o] = ev.value(t, o);
@@ -90,7 +89,7 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
     lv.h = static_cast<double>(h);
     lv.n_particles = n;
     struct Acc {
-      S linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
+      Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
       std::size_t particles = 0, not_evaluated = 0;
     };
     std::map<ParticleClass, std::vector<Acc>> acc;
@@ -102,11 +101,11 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
         for (auto& x : a) ++x.not_evaluated;
         continue;
       }
-      S big = 0;
+      Real big = 0;
       for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
       for (std::size_t o = 0; o < n_out; ++o) {
-        const S exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
-        const S e = std::fabs(values[i * n_out + o] - exact);
+        const Real exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
+        const Real e = std::fabs(values[i * n_out + o] - exact);
         auto& x = a[o];
         ++x.particles;
         x.linf = std::max(x.linf, e);

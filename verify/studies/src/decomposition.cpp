@@ -43,36 +43,36 @@ quadrature::Field<Dim> continuous_field(const PiecewisePolynomial<Dim, double>& 
 }  // namespace
 
 template <int Dim>
-std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, long double>& particles) {
-  Vec<Dim, long double> lo = particles.positions[0], hi = lo;
-  long double volume = 0;
+std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, Real>& particles) {
+  Vec<Dim, Real> lo = particles.positions[0], hi = lo;
+  Real volume = 0;
   for (std::size_t j = 0; j < particles.size(); ++j) {
     lo = lo.cwiseMin(particles.positions[j]);
     hi = hi.cwiseMax(particles.positions[j]);
     volume += particles.volumes[j];
   }
-  const long double spacing = std::pow(volume / static_cast<long double>(particles.size()), 1.0L / Dim);
+  const Real spacing = std::pow(volume / static_cast<Real>(particles.size()), 1.0L / Dim);
   return {(lo.array() - spacing / 2).matrix().template cast<double>(), (hi.array() + spacing / 2).matrix().template cast<double>()};
 }
 
 template <int Dim>
-std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& input, const std::string& scheme_name,
-                                        const std::string& kernel_name, long double h, const Vec<Dim, double>& lo,
+std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, const std::string& scheme_name,
+                                        const std::string& kernel_name, Real h, const Vec<Dim, double>& lo,
                                         const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
                                         const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol) {
   auto particles = input;
-  if (interface) particles.sides = geometry::classify_sides<Dim, long double>(particles.positions, *interface);
-  const auto f_ld = polynomial_field<Dim, long double>(field);
+  if (interface) particles.sides = geometry::classify_sides<Dim, Real>(particles.positions, *interface);
+  const auto f_ld = polynomial_field<Dim, Real>(field);
   const auto f_d = polynomial_field<Dim, double>(field);
   sample_field(particles, "f", f_ld, true);
   const auto kernel = Kernel::from_name(kernel_name);
-  const auto scheme = make_scheme<Dim, long double>(scheme_name);
-  const auto neighbors = targets.empty() ? find_neighbors<Dim, long double>(particles.positions, kernel.support() * h)
-                                         : find_neighbors_of<Dim, long double>(particles.positions, kernel.support() * h, targets);
-  const auto classes = classify_particles(particles, neighbors, static_cast<long double>(kernel.support()) * h);
+  const auto scheme = make_scheme<Dim, Real>(scheme_name);
+  const auto neighbors = targets.empty() ? find_neighbors<Dim, Real>(particles.positions, kernel.support() * h)
+                                         : find_neighbors_of<Dim, Real>(particles.positions, kernel.support() * h, targets);
+  const auto classes = classify_particles(particles, neighbors, static_cast<Real>(kernel.support()) * h);
   EvaluationRequest req;
   req.targets = targets;
-  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<long double>());
+  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
   const quadrature::Domain<Dim> domain{lo, hi, interface};
   const auto cf = continuous_field<Dim>(f_d);
   std::vector<DecompositionRow> rows;
@@ -110,7 +110,7 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& inp
         r.continuous = std::nan("");
       }
       r.smoothing = r.continuous - static_cast<double>(r.exact);
-      r.discretisation = static_cast<double>(r.discrete - static_cast<long double>(r.continuous));
+      r.discretisation = static_cast<double>(r.discrete - static_cast<Real>(r.continuous));
       r.total = static_cast<double>(r.discrete - r.exact);
       rows.push_back(r);
     }
@@ -142,11 +142,11 @@ ConvergenceStudy discretisation_convergence(const std::string& scheme, const std
                              Dim, h, length, Dim);
   study.report += fmt::format("{:>12} {:>10} {:>14} {:>14}\n", "dx", "h/dx", "interior", "boundary");
   for (int level = 0; level < levels; ++level) {
-    const long double dx = static_cast<long double>(h) / (static_cast<long double>(ratio) * std::ldexp(1.0L, level));
-    const int n = static_cast<int>(std::lround(static_cast<long double>(length) / dx)) + 1;
+    const Real dx = static_cast<Real>(h) / (static_cast<Real>(ratio) * std::ldexp(1.0L, level));
+    const int n = static_cast<int>(std::lround(static_cast<Real>(length) / dx)) + 1;
     std::array<int, Dim> counts;
     counts.fill(n);
-    auto set = lattice<Dim, long double>(counts, dx, Vec<Dim, long double>::Zero());
+    auto set = lattice<Dim, Real>(counts, dx, Vec<Dim, Real>::Zero());
     // The lattice discretises [-dx/2, length + dx/2]^d (its cells).
     const Vec<Dim, double> box_lo = Vec<Dim, double>::Constant(-static_cast<double>(dx) / 2);
     const Vec<Dim, double> box_hi = Vec<Dim, double>::Constant(length + static_cast<double>(dx) / 2);
@@ -200,12 +200,12 @@ ConvergenceStudy discretisation_convergence(const std::string& scheme, const std
   return study;
 }
 
-template std::pair<Vec<1, double>, Vec<1, double>> cell_box<1>(const ParticleSet<1, long double>&);
-template std::pair<Vec<2, double>, Vec<2, double>> cell_box<2>(const ParticleSet<2, long double>&);
-template std::pair<Vec<3, double>, Vec<3, double>> cell_box<3>(const ParticleSet<3, long double>&);
-template std::vector<DecompositionRow> decompose<1>(const ParticleSet<1, long double>&, const std::string&, const std::string&, long double, const Vec<1, double>&, const Vec<1, double>&, const geometry::Interface<1>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
-template std::vector<DecompositionRow> decompose<2>(const ParticleSet<2, long double>&, const std::string&, const std::string&, long double, const Vec<2, double>&, const Vec<2, double>&, const geometry::Interface<2>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
-template std::vector<DecompositionRow> decompose<3>(const ParticleSet<3, long double>&, const std::string&, const std::string&, long double, const Vec<3, double>&, const Vec<3, double>&, const geometry::Interface<3>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::pair<Vec<1, double>, Vec<1, double>> cell_box<1>(const ParticleSet<1, Real>&);
+template std::pair<Vec<2, double>, Vec<2, double>> cell_box<2>(const ParticleSet<2, Real>&);
+template std::pair<Vec<3, double>, Vec<3, double>> cell_box<3>(const ParticleSet<3, Real>&);
+template std::vector<DecompositionRow> decompose<1>(const ParticleSet<1, Real>&, const std::string&, const std::string&, Real, const Vec<1, double>&, const Vec<1, double>&, const geometry::Interface<1>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::vector<DecompositionRow> decompose<2>(const ParticleSet<2, Real>&, const std::string&, const std::string&, Real, const Vec<2, double>&, const Vec<2, double>&, const geometry::Interface<2>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::vector<DecompositionRow> decompose<3>(const ParticleSet<3, Real>&, const std::string&, const std::string&, Real, const Vec<3, double>&, const Vec<3, double>&, const geometry::Interface<3>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
 template ConvergenceStudy discretisation_convergence<1>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
 template ConvergenceStudy discretisation_convergence<2>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
 template ConvergenceStudy discretisation_convergence<3>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);

@@ -69,7 +69,7 @@ class Reader {
   }
   /// A number at full long double precision: re-read from the file's text (toml++ stores floats
   /// as double, which would turn 0.1 into 0.1000000000000000055511).
-  long double number_of(const toml::node& n, const std::string& key) const {
+  Real number_of(const toml::node& n, const std::string& key) const {
     if (!n.is_number()) fail(key, "expected a number");
     const auto& src = n.source();
     if (src.begin.line == src.end.line && src.begin.line >= 1 && src.begin.line <= lines_.size()) {
@@ -79,14 +79,14 @@ class Reader {
         std::string token;
         for (const char c : text.substr(b, e - b))
           if (c != '_') token += c;
-        if (const auto v = parse_number<long double>(trim(token))) return *v;
+        if (const auto v = parse_number<Real>(trim(token))) return *v;
       }
     }
     const double v = n.is_integer() ? static_cast<double>(*n.value<std::int64_t>()) : *n.value<double>();
     if (!std::isfinite(v)) fail(key, "expected a finite number");
     return v;
   }
-  std::optional<long double> number(const std::string& key) {
+  std::optional<Real> number(const std::string& key) {
     const auto* n = node(key);
     if (!n) return std::nullopt;
     return number_of(*n, key);
@@ -103,12 +103,12 @@ class Reader {
     }
     return out;
   }
-  std::vector<long double> numbers(const std::string& key) {
+  std::vector<Real> numbers(const std::string& key) {
     const auto* n = node(key);
     if (!n) return {};
     if (n->is_number()) return {number_of(*n, key)};
     if (!n->is_array()) fail(key, "expected a number or an array of numbers");
-    std::vector<long double> out;
+    std::vector<Real> out;
     for (const auto& e : *n->as_array()) out.push_back(number_of(e, key));
     return out;
   }
@@ -220,10 +220,10 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
   const auto point_list = [&](const std::string& key, std::size_t dim) {
     const auto* n = r.node(key);
     if (!n || !n->is_array()) r.fail(key, "expected an array of points, e.g. [[0, 0], [1, 0]]");
-    std::vector<std::vector<long double>> out;
+    std::vector<std::vector<Real>> out;
     for (const auto& e : *n->as_array()) {
       if (!e.is_array() || e.as_array()->size() != dim) r.fail(key, "every point needs " + std::to_string(dim) + " coordinates");
-      std::vector<long double> p;
+      std::vector<Real> p;
       for (const auto& c : *e.as_array()) p.push_back(r.number_of(c, key));
       out.push_back(p);
     }
@@ -232,7 +232,7 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
   if (f.type == "halfspace") {
     f.normal = r.numbers("normal");
     if (f.normal.empty() || f.normal.size() > 3) r.fail("normal", "expected 1 to 3 components");
-    if (std::all_of(f.normal.begin(), f.normal.end(), [](long double v) { return v == 0; }))
+    if (std::all_of(f.normal.begin(), f.normal.end(), [](Real v) { return v == 0; }))
       r.fail("normal", "the normal is zero (it must be non-zero)");
     f.offset = r.number("offset").value_or(0);
     allowed.insert(allowed.end(), {"normal", "offset"});
@@ -294,7 +294,7 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     if (counts.size() != 1 && counts.size() != static_cast<std::size_t>(c.dimension))
       r.fail("count", "expected 1 or " + std::to_string(c.dimension) + " particle counts");
     for (int a = 0; a < c.dimension; ++a) {
-      const long double v = counts[counts.size() == 1 ? 0 : static_cast<std::size_t>(a)];
+      const Real v = counts[counts.size() == 1 ? 0 : static_cast<std::size_t>(a)];
       if (v != std::floor(v) || v < 2 || v > 1000)
         r.fail("count", "expected integers between 2 and 1000, got " + format_roundtrip(v));
       c.count.push_back(static_cast<int>(v));
@@ -376,7 +376,7 @@ SchemeSpec read_scheme(Reader& r) {
   s.name = r.required_string("name");
   if (!known_scheme(s.name)) {
     try {
-      make_scheme<1, long double>(s.name);  // its message names the known schemes
+      make_scheme<1, Real>(s.name);  // its message names the known schemes
     } catch (const InputError& e) {
       r.fail("name", std::string(e.what()) + (plugin_scheme_names().empty() ? "" : "; plugin schemes: " + [] {
                        std::string l;
@@ -490,7 +490,7 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
   } else if (type == "reference") {
     auto c = with_scope<ReferenceCheck>(scope);
     c.sample = read_sample(r);
-    for (const long double v : r.numbers("particles")) {
+    for (const Real v : r.numbers("particles")) {
       if (v != std::floor(v) || v < 0) r.fail("particles", "expected 0-based particle indices");
       c.particles.push_back(static_cast<long>(v));
     }

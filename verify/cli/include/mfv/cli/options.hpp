@@ -2,6 +2,8 @@
 // writes, and where it finds MFVerify's data files.
 #pragma once
 
+#include "mfv/core/types.hpp"
+
 #include <string>
 #include <vector>
 
@@ -17,7 +19,7 @@ inline constexpr int numerical_failure = 3;  ///< a numerical failure (e.g. a si
 
 /// Parses a number given on the command line at long double precision; InputError naming the
 /// option otherwise.
-long double parse_option_number(const std::string& option, const std::string& text);
+Real parse_option_number(const std::string& option, const std::string& text);
 
 /// The comma-separated items of an option value, each trimmed ("1, 2,3" -> "1", "2", "3").
 std::vector<std::string> split_commas(const std::string& text);

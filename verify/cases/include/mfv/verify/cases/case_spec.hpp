@@ -4,6 +4,7 @@
 // from TOML, `mfverify converge` builds one from its options.
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
 #include <cstdint>
@@ -19,11 +20,11 @@ namespace mfv::verify {
 /// the boundary is side 1, outside side 0.
 struct InterfaceSpec {
   std::string type;  ///< halfspace, sphere, polygon, crack, mesh
-  std::vector<long double> normal;
-  long double offset = 0;
-  std::vector<long double> center;
-  long double radius = 0;
-  std::vector<std::vector<long double>> points;  ///< polygon vertices or crack points
+  std::vector<Real> normal;
+  Real offset = 0;
+  std::vector<Real> center;
+  Real radius = 0;
+  std::vector<std::vector<Real>> points;  ///< polygon vertices or crack points
   std::string file;                              ///< mesh (OFF/STL) or polygon vertices (CSV), resolved
   std::optional<bool> visibility;                ///< remove neighbours the interface blocks
   std::string source;                            ///< where it was defined, for messages
@@ -46,20 +47,20 @@ struct CaseSpec {
   std::string generator;  ///< lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
   std::string file;       ///< particle CSV (resolved against the suite's directory)
   std::vector<int> count;
-  long double dx = 0;
-  long double perturbation = 0;  ///< amplitude in units of dx
+  Real dx = 0;
+  Real perturbation = 0;  ///< amplitude in units of dx
   std::uint64_t seed = 1;
-  long double m = 0, n = 0;      ///< seed-fig2 / seed-fig6 moves
+  Real m = 0, n = 0;      ///< seed-fig2 / seed-fig6 moves
   std::optional<InterfaceSpec> interface;
   bool on_interface = false;     ///< add particles exactly on the interface (vertices, tips, edges)
-  long double grading = 1;       ///< lattice: each spacing is `grading` times the previous one
+  Real grading = 1;       ///< lattice: each spacing is `grading` times the previous one
   std::vector<std::string> kernels;
   enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
-  long double h_value = 0;
+  Real h_value = 0;
   std::vector<ParticleClass> classes;  ///< classes to check (default: all)
 
   /// h for a kernel of the given support (kappa): h, h_over_dx * dx or support_over_dx * dx / kappa.
-  long double h_for(int support) const;
+  Real h_for(int support) const;
 };
 
 }  // namespace mfv::verify

@@ -2,6 +2,7 @@
 // geometry module's shapes.
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/geometry/interface.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
@@ -19,6 +20,6 @@ std::unique_ptr<geometry::Interface<Dim>> make_interface(const InterfaceSpec& sp
 /// particles' bounding box), with volume dx^Dim and side 0 (callers classify afterwards); lattice
 /// particles closer than 0.3 dx to an added one are dropped, so that no two nearly coincide.
 template <int Dim>
-void add_interface_particles(ParticleSet<Dim, long double>& set, const geometry::Interface<Dim>& interface, long double dx);
+void add_interface_particles(ParticleSet<Dim, Real>& set, const geometry::Interface<Dim>& interface, Real dx);
 
 }  // namespace mfv::verify

@@ -2,6 +2,8 @@
 // precision (DESIGN.md section 5).
 #pragma once
 
+#include "mfv/core/types.hpp"
+
 #include <string>
 #include <vector>
 
@@ -18,7 +20,7 @@ struct PublishedValue {
   int decimals = 0;      ///< digits printed after the decimal point
   std::string text;      ///< the cell as printed
   std::string note;      ///< how the cell was read (OCR repairs)
-  long double value = 0; ///< text parsed
+  Real value = 0; ///< text parsed
 };
 
 /// Reads a CSV with columns table,row,quantity,column,decimals,text,note ('#' comments). The
@@ -27,15 +29,15 @@ struct PublishedValue {
 std::vector<PublishedValue> load_published(const std::string& path);
 
 /// Half a unit in the last printed digit: 0.5 * 10^-decimals.
-long double half_unit(const PublishedValue& p);
+Real half_unit(const PublishedValue& p);
 
 /// Whether a computed value agrees with the printed one at the printed precision:
 /// |computed - printed| <= half_unit + 64 eps |printed|. The round-off margin lets an exact
 /// rounding tie (e.g. 2535.25 printed as 2535.3) match whichever side of the tie the floating-
 /// point result lands on.
-bool matches_printed(long double computed, const PublishedValue& p);
+bool matches_printed(Real computed, const PublishedValue& p);
 
 /// True when the computed value sits on a rounding tie of the printed precision.
-bool is_rounding_tie(long double computed, const PublishedValue& p);
+bool is_rounding_tie(Real computed, const PublishedValue& p);
 
 }  // namespace mfv::verify

@@ -3,6 +3,8 @@
 // `mfverify bless`. Format documented in docs/formats.md.
 #pragma once
 
+#include "mfv/core/types.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,10 +17,10 @@ struct ReferenceEntry {
   std::string id;  ///< reference/<case>/<kernel>/<scheme>/particle-<i>/<output>
   std::string case_name, kernel, scheme, output;
   long particle = 0;
-  long double h = 0;
-  long double value = 0;
-  long double tolerance = 0;  ///< absolute, computed by the tolerance policy when blessed
-  long double cond = 0;
+  Real h = 0;
+  Real value = 0;
+  Real tolerance = 0;  ///< absolute, computed by the tolerance policy when blessed
+  Real cond = 0;
   std::string status = "ok";  ///< a non-ok status is stored too: it must stay non-ok
 };
 
@@ -27,7 +29,7 @@ struct ReferenceFile {
   std::string precision = "long double";
   int long_double_digits = 0;             ///< mantissa bits of long double where blessed
   bool long_double_wider_than_double = false;
-  long double epsilon = 0;                ///< epsilon of the scalar where blessed
+  Real epsilon = 0;                ///< epsilon of the scalar where blessed
   std::string mfverify_version, compiler, date, tolerance_policy;
   std::vector<ReferenceEntry> entries;
 };

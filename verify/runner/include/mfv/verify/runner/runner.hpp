@@ -2,6 +2,7 @@
 // suite's stored references (bless).
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/verify/checks/result.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
@@ -22,7 +23,7 @@ struct RunOptions {
 struct SeedRecord {
   std::string case_name;
   std::uint64_t seed = 0;
-  long double perturbation = 0;  ///< amplitude in units of dx
+  Real perturbation = 0;  ///< amplitude in units of dx
 };
 
 struct RunResult {

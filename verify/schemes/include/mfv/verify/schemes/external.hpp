@@ -34,8 +34,8 @@ struct ExternalSpec {
 
 /// What one call returned, per particle of the case.
 struct ExternalValues {
-  std::vector<std::vector<long double>> values;  ///< [particle][output]
-  std::vector<long double> cond;
+  std::vector<std::vector<Real>> values;  ///< [particle][output]
+  std::vector<Real> cond;
   std::vector<SolveStatus> status;
 };
 
@@ -45,8 +45,8 @@ struct ExternalValues {
 /// exits non-zero (with the tail of its stderr), writes no output, or writes output that is
 /// malformed (file, line and column named), lacks a particle or a column, or repeats one.
 template <int Dim>
-ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, long double>& particles,
-                            const std::string& kernel, long double h, const std::vector<std::string>& outputs,
+ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
+                            const std::string& kernel, Real h, const std::vector<std::string>& outputs,
                             const std::string& what);
 
 /// Parses an output CSV of the protocol (the `eval` format): one row per particle 0..n-1,

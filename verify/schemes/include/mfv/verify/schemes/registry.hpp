@@ -2,6 +2,7 @@
 // of loaded plugins (shared libraries speaking the C ABI of mfv/schemes/plugin.h).
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/schemes/plugin.h"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/schemes/external.hpp"
@@ -44,10 +45,10 @@ std::string same_as_of(const std::string& name);
 /// A scheme written in C++ against mfv/schemes/scheme.hpp (the C++ route; plugins are the C
 /// route): one factory per dimension it supports (leave the others empty).
 struct SchemeFactory {
-  std::function<std::unique_ptr<Scheme<1, long double>>()> d1;
-  std::function<std::unique_ptr<Scheme<2, long double>>()> d2;
-  std::function<std::unique_ptr<Scheme<3, long double>>()> d3;
-  double epsilon = static_cast<double>(std::numeric_limits<long double>::epsilon());  ///< of its arithmetic
+  std::function<std::unique_ptr<Scheme<1, Real>>()> d1;
+  std::function<std::unique_ptr<Scheme<2, Real>>()> d2;
+  std::function<std::unique_ptr<Scheme<3, Real>>()> d3;
+  double epsilon = static_cast<double>(std::numeric_limits<Real>::epsilon());  ///< of its arithmetic
   std::string same_as;  ///< a built-in scheme it claims to equal (may be empty)
 };
 
@@ -68,7 +69,7 @@ bool known_scheme(const std::string& name);
 /// (evaluate and weights throw InputError): the runner evaluates it per case, through the
 /// subprocess protocol.
 template <int Dim>
-std::unique_ptr<Scheme<Dim, long double>> find_scheme(const std::string& name);
+std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name);
 
 /// The kernel derivative order a scheme needs in this dimension; nullopt if it does not support
 /// the dimension. InputError for an unknown name.

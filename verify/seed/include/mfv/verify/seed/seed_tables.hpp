@@ -1,6 +1,7 @@
 // Recomputing Tables 1-4 of Yan & Xu (2015) with the reading of DESIGN.md section 5.
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/verify/references/published.hpp"
 
 #include <string>
@@ -12,9 +13,9 @@ namespace mfv::verify {
 struct SeedCell {
   PublishedValue published;
   /// The computed value (for table 4, the one farthest from the printed value over the sweep).
-  long double computed = 0;
+  Real computed = 0;
   /// Table 4: the range of computed values over the (m, n) sweep of particles 8 and 10.
-  long double sweep_min = 0, sweep_max = 0;
+  Real sweep_min = 0, sweep_max = 0;
   int sweep_points = 1;
   bool match = false;
   bool tie = false;        ///< the computed value is an exact rounding tie at the printed precision
@@ -29,7 +30,7 @@ std::vector<SeedCell> reproduce_seed_tables(const std::vector<PublishedValue>& p
 /// RDSPH value and derivative of particle 11 over the same sweep. Shows why Table 4 can only
 /// be the other reading (particle 12 is on particle 11's side).
 struct LiteralReading {
-  long double value_min, value_max, derivative_min, derivative_max;
+  Real value_min, value_max, derivative_min, derivative_max;
   int sweep_points;
 };
 LiteralReading table4_literal_reading();

@@ -5,6 +5,7 @@
 // (mfv/quadrature/continuous.hpp).
 #pragma once
 
+#include "mfv/core/types.hpp"
 #include "mfv/geometry/interface.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/quadrature/integrate.hpp"
@@ -21,7 +22,7 @@ struct DecompositionRow {
   Index particle = 0;
   ParticleClass particle_class = ParticleClass::interior_perturbed;
   std::string output;
-  long double exact = 0, discrete = 0;
+  Real exact = 0, discrete = 0;
   double continuous = 0;
   double smoothing = 0, discretisation = 0, total = 0;  ///< continuous - exact, discrete - continuous, discrete - exact
   double quadrature_error = 0;                          ///< estimated error of the continuous value
@@ -38,15 +39,15 @@ struct DecompositionRow {
 /// field values are sampled from it. The domain box is [lo, hi]; sides come from the interface when
 /// given, else from the particles.
 template <int Dim>
-std::vector<DecompositionRow> decompose(const ParticleSet<Dim, long double>& particles, const std::string& scheme,
-                                        const std::string& kernel, long double h, const Vec<Dim, double>& lo,
+std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& particles, const std::string& scheme,
+                                        const std::string& kernel, Real h, const Vec<Dim, double>& lo,
                                         const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
                                         const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol);
 
 /// The cell box of a particle set: its bounding box widened by half the typical spacing
 /// (mean volume ^ (1/d)) on every side, the domain the particles discretise.
 template <int Dim>
-std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, long double>& particles);
+std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, Real>& particles);
 
 /// Convergence of the discrete operator to its continuous limit at fixed h as dx -> 0: lattices of
 /// spacing h / ratio, h / (2 ratio), ... (levels of them) filling [0, length]^d, evaluated at a
