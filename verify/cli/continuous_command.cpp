@@ -104,7 +104,7 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
       "quadrature_rounding,discrete_cond,continuous_cond,status\n";
   std::size_t failed = 0;
   // A value that could not be computed (a singular or ill-conditioned system, a failed
-  // quadrature) is an empty cell, never a number (DESIGN.md section 8); the status says why.
+  // quadrature) is an empty cell, never a number (docs/design.md, "Contracts"); the status says why.
   const auto cell = [](auto v, int digits) {
     if (!std::isfinite(static_cast<Real>(v))) return std::string();
     return digits == 0 ? format_roundtrip(v) : format_significant(v, digits);

@@ -37,7 +37,7 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work).\n"
       "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5");
-  cmd->add_option("--particles", o.particles, "particle CSV file (DESIGN.md section 7; docs/formats.md)")->required();
+  cmd->add_option("--particles", o.particles, "particle CSV file (docs/formats.md)")->required();
   cmd->add_option("--scheme", o.scheme, "scheme name")->required();
   cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();

@@ -7,7 +7,7 @@
 // (`ok-*`, the same code with no fault switched on) must pass everything: they show that the
 // faults, not the re-implementation, are what gets caught.
 //
-// The schemes are written afresh from DESIGN.md section 3 (not copied from lib/schemes): Shepard,
+// The schemes are written afresh from their definitions (docs/mathematics.md, "Schemes"; not copied from lib/schemes): Shepard,
 // CSPM, DSPH with a prior gradient, and moment matching rsph-k / rdsph-k assembled in the scaled
 // basis r/h with test functions h^|t| D^t W, solved by Gauss-Jordan with partial pivoting.
 #include "mfv/schemes/plugin.h"
@@ -117,132 +117,151 @@ bool solve(int n, std::vector<T> a, std::vector<T>& x, Real& cond) {
   return std::isfinite(cond);
 }
 
+/// One evaluation of a mutant at a stencil, in arithmetic T: the pieces of the schemes, each with
+/// the faults that apply to it.
 template <typename T>
-int evaluate_as(const Mutant& m, const mfv_stencil_v1* s, long double* out, long double* cond_out) {
-  const int d = s->dim;
-  const int nt = s->n_kernel_terms;
-  const unsigned f = m.faults;
-  const Real h = s->h;
-  const int side_i = s->side[s->self];
-
-  // The neighbour subset and per-neighbour data.
-  Real r_max = 0;
-  for (long j = 0; j < s->n; ++j) {
-    Real r2 = 0;
-    for (int a = 0; a < d; ++a) r2 += s->r[j * d + a] * s->r[j * d + a];
-    r_max = std::max(r_max, std::sqrt(r2));
+class Evaluation {
+ public:
+  Evaluation(const Mutant& m, const mfv_stencil_v1* s)
+      : m_(m), s_(s), d_(s->dim), nt_(s->n_kernel_terms), f_(m.faults), h_(s->h), side_i_(s->side[s->self]) {
+    for (long j = 0; j < s->n; ++j) r_max_ = std::max(r_max_, std::sqrt(r2(j)));
+    const long fi_index = (f_ & stale_self) ? (s->self + 1) % s->n : s->self;
+    fi_ = T(s->f[fi_index]);
   }
-  const auto in_subset = [&](long j, bool same_side_only) {
-    if ((f & self_excluded) && j == s->self) return false;
-    if (f & last_shell_dropped) {
-      Real r2 = 0;
-      for (int a = 0; a < d; ++a) r2 += s->r[j * d + a] * s->r[j * d + a];
-      if (std::sqrt(r2) > Real(0.8) * r_max) return false;
+
+  int run(long double* out, long double* cond_out) const {
+    if (m_.base == Base::shepard) {
+      out[0] = static_cast<long double>(shepard(false));
+      *cond_out = 1;
+      return MFV_STATUS_OK;
     }
-    if (!same_side_only || (f & all_neighbours)) return true;
-    if (f & other_side) return j == s->self || s->side[j] != side_i;
-    return s->side[j] == side_i;
-  };
-  const auto volume = [&](long j) -> T {
-    return (f & volume_inverted) ? T(1 / s->volume[j]) : T(s->volume[j]);
-  };
-  // D^t W with respect to x_j (t in canonical order, index into the stencil's kernel array)
-  const auto kernel = [&](long j, int t, bool in_matrix) -> T {
-    Real v = s->kernel[j * nt + t];
-    if (t >= 1 && t <= d) {  // first derivatives
-      if (f & wrt_xi) v = -v;
-      if ((f & mixed_convention) && in_matrix) v = -v;
-      if (f & kernel_h_power) v *= h;
+    if (m_.base == Base::cspm || m_.base == Base::dsph) return pairwise_gradient(out, cond_out);
+    return moment_matching(out, cond_out);
+  }
+
+ private:
+  Real r2(long j) const {
+    Real v = 0;
+    for (int a = 0; a < d_; ++a) v += s_->r[j * d_ + a] * s_->r[j * d_ + a];
+    return v;
+  }
+
+  /// The neighbour subset: all of N(i), or the same side only (with the faults that change it).
+  bool in_subset(long j, bool same_side_only) const {
+    if ((f_ & self_excluded) && j == s_->self) return false;
+    if ((f_ & last_shell_dropped) && std::sqrt(r2(j)) > Real(0.8) * r_max_) return false;
+    if (!same_side_only || (f_ & all_neighbours)) return true;
+    if (f_ & other_side) return j == s_->self || s_->side[j] != side_i_;
+    return s_->side[j] == side_i_;
+  }
+
+  T volume(long j) const { return (f_ & volume_inverted) ? T(1 / s_->volume[j]) : T(s_->volume[j]); }
+
+  /// D^t W with respect to x_j (t in canonical order, index into the stencil's kernel array).
+  T kernel(long j, int t, bool in_matrix) const {
+    Real v = s_->kernel[j * nt_ + t];
+    if (t >= 1 && t <= d_) {  // first derivatives
+      if (f_ & wrt_xi) v = -v;
+      if ((f_ & mixed_convention) && in_matrix) v = -v;
+      if (f_ & kernel_h_power) v *= h_;
     }
     return T(v);
-  };
-  const long fi_index = (f & stale_self) ? (s->self + 1) % s->n : s->self;
-  const T fi = T(s->f[fi_index]);
-  Real cond = 1;
-
-  // Shepard value (shepard, cspm, dsph): dsph replaces the other side's values by f_i.
-  const auto shepard = [&](bool dsph) -> T {
-    T num = 0, den = 0;
-    for (long j = 0; j < s->n; ++j) {
-      if (!in_subset(j, false)) continue;
-      const T w = volume(j) * kernel(j, 0, false);
-      const T fj = dsph && s->side[j] != side_i ? fi : T(s->f[j]);
-      if (!((f & numerator_without_self) && j == s->self)) num += w * fj;
-      den += w;
-    }
-    if (f & shepard_unnormalised) return num;
-    return num / den;
-  };
-
-  if (m.base == Base::shepard) {
-    out[0] = static_cast<long double>(shepard(false));
-    *cond_out = 1;
-    return MFV_STATUS_OK;
   }
 
-  if (m.base == Base::cspm || m.base == Base::dsph) {
-    if (s->kernel_order < 1) return MFV_STATUS_ERROR;
-    out[0] = static_cast<long double>(shepard(m.base == Base::dsph));
+  /// Shepard value (shepard, cspm, dsph): dsph replaces the other side's values by f_i.
+  T shepard(bool dsph) const {
+    T num = 0, den = 0;
+    for (long j = 0; j < s_->n; ++j) {
+      if (!in_subset(j, false)) continue;
+      const T w = volume(j) * kernel(j, 0, false);
+      const T fj = dsph && s_->side[j] != side_i_ ? fi_ : T(s_->f[j]);
+      if (!((f_ & numerator_without_self) && j == s_->self)) num += w * fj;
+      den += w;
+    }
+    if (f_ & shepard_unnormalised) return num;
+    return num / den;
+  }
+
+  /// cspm and dsph: the Shepard value and the gradient of B g = sum V (f_j - f_i) grad W.
+  int pairwise_gradient(long double* out, long double* cond_out) const {
+    if (s_->kernel_order < 1) return MFV_STATUS_ERROR;
+    const int d = d_;
+    out[0] = static_cast<long double>(shepard(m_.base == Base::dsph));
     std::vector<T> b(static_cast<std::size_t>(d * d), T(0)), rhs(static_cast<std::size_t>(d), T(0));
-    for (long j = 0; j < s->n; ++j) {
+    for (long j = 0; j < s_->n; ++j) {
       if (!in_subset(j, false)) continue;
       T diff;
-      if (m.base == Base::dsph && s->side[j] != side_i) {
+      if (m_.base == Base::dsph && s_->side[j] != side_i_) {
         diff = 0;
-        for (int a = 0; a < d; ++a) diff += T(s->r[j * d + a]) * T((f & prior_sign) ? -s->prior_gradient[a] : s->prior_gradient[a]);
+        for (int a = 0; a < d; ++a)
+          diff += T(s_->r[j * d + a]) * T((f_ & prior_sign) ? -s_->prior_gradient[a] : s_->prior_gradient[a]);
       } else {
-        diff = (f & no_difference) ? T(s->f[j]) : T(s->f[j]) - fi;
-        if (f & gradient_sign) diff = -diff;
+        diff = (f_ & no_difference) ? T(s_->f[j]) : T(s_->f[j]) - fi_;
+        if (f_ & gradient_sign) diff = -diff;
       }
       for (int bb = 0; bb < d; ++bb) {
         rhs[static_cast<std::size_t>(bb)] += volume(j) * diff * kernel(j, 1 + bb, false);
         for (int a = 0; a < d; ++a) {
-          const int row = (f & b_transposed) ? a : bb, col = (f & b_transposed) ? bb : a;
-          b[static_cast<std::size_t>(row * d + col)] += volume(j) * kernel(j, 1 + bb, true) * T(s->r[j * d + a]);
+          const int row = (f_ & b_transposed) ? a : bb, col = (f_ & b_transposed) ? bb : a;
+          b[static_cast<std::size_t>(row * d + col)] += volume(j) * kernel(j, 1 + bb, true) * T(s_->r[j * d + a]);
         }
       }
     }
+    Real cond = 1;
     if (!solve<T>(d, b, rhs, cond)) return MFV_STATUS_SINGULAR;
     for (int a = 0; a < d; ++a) out[1 + a] = static_cast<long double>(rhs[static_cast<std::size_t>(a)]);
     *cond_out = cond;
     return MFV_STATUS_OK;
   }
 
-  // Moment matching: sum_j V_j h^|t| D^t W_j f_j = sum_b (h^|b| D^b f_i) sum_j V_j h^|t| D^t W_j m_b(r_j / h)
-  const auto bs = basis(d, m.order);
-  const int n = static_cast<int>(bs.size());
-  std::vector<T> mat(static_cast<std::size_t>(n * n), T(0)), rhs(static_cast<std::size_t>(n), T(0));
-  for (long j = 0; j < s->n; ++j) {
-    if (!in_subset(j, m.base == Base::rdsph)) continue;
-    std::vector<T> mono(static_cast<std::size_t>(n));
-    for (int b = 0; b < n; ++b) {
-      Real v = 1;
-      for (int a = 0; a < d; ++a) v *= std::pow(s->r[j * d + a] / h, bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
-      if (!(f & no_factorial))
-        for (int a = 0; a < d; ++a) v /= factorial(bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
-      mono[static_cast<std::size_t>(b)] = T(v);
-    }
-    for (int t = 0; t < n; ++t) {
-      const T psi = volume(j) * kernel(j, t, true) * T(std::pow(h, degree(bs[static_cast<std::size_t>(t)])));
-      rhs[static_cast<std::size_t>(t)] += psi * T(s->f[j]);
+  /// Moment matching: sum_j V_j h^|t| D^t W_j f_j = sum_b (h^|b| D^b f_i) sum_j V_j h^|t| D^t W_j m_b(r_j / h).
+  int moment_matching(long double* out, long double* cond_out) const {
+    const int d = d_;
+    const auto bs = basis(d, m_.order);
+    const int n = static_cast<int>(bs.size());
+    std::vector<T> mat(static_cast<std::size_t>(n * n), T(0)), rhs(static_cast<std::size_t>(n), T(0));
+    for (long j = 0; j < s_->n; ++j) {
+      if (!in_subset(j, m_.base == Base::rdsph)) continue;
+      std::vector<T> mono(static_cast<std::size_t>(n));
       for (int b = 0; b < n; ++b) {
-        const auto& bb = bs[static_cast<std::size_t>(b)];
-        const bool cross = degree(bb) == 2 && (bb[0] == 1 || bb[1] == 1) && bb[0] < 2 && bb[1] < 2 && bb[2] < 2;
-        if ((f & dropped_cross_term) && cross && degree(bs[static_cast<std::size_t>(t)]) < 2) continue;
-        const int row = (f & b_transposed) ? b : t, col = (f & b_transposed) ? t : b;
-        mat[static_cast<std::size_t>(row * n + col)] += psi * mono[static_cast<std::size_t>(b)];
+        Real v = 1;
+        for (int a = 0; a < d; ++a) v *= std::pow(s_->r[j * d + a] / h_, bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
+        if (!(f_ & no_factorial))
+          for (int a = 0; a < d; ++a) v /= factorial(bs[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)]);
+        mono[static_cast<std::size_t>(b)] = T(v);
+      }
+      for (int t = 0; t < n; ++t) {
+        const T psi = volume(j) * kernel(j, t, true) * T(std::pow(h_, degree(bs[static_cast<std::size_t>(t)])));
+        rhs[static_cast<std::size_t>(t)] += psi * T(s_->f[j]);
+        for (int b = 0; b < n; ++b) {
+          const auto& bb = bs[static_cast<std::size_t>(b)];
+          const bool cross = degree(bb) == 2 && (bb[0] == 1 || bb[1] == 1) && bb[0] < 2 && bb[1] < 2 && bb[2] < 2;
+          if ((f_ & dropped_cross_term) && cross && degree(bs[static_cast<std::size_t>(t)]) < 2) continue;
+          const int row = (f_ & b_transposed) ? b : t, col = (f_ & b_transposed) ? t : b;
+          mat[static_cast<std::size_t>(row * n + col)] += psi * mono[static_cast<std::size_t>(b)];
+        }
       }
     }
+    Real cond = 1;
+    if (!solve<T>(n, mat, rhs, cond)) return MFV_STATUS_SINGULAR;
+    for (int b = 0; b < n; ++b) {
+      const int p = degree(bs[static_cast<std::size_t>(b)]);
+      const int unscale = (f_ & h_power) && p == 2 ? 1 : p;
+      out[b] = static_cast<long double>(rhs[static_cast<std::size_t>(b)]) / std::pow(h_, unscale);
+    }
+    *cond_out = cond;
+    return MFV_STATUS_OK;
   }
-  if (!solve<T>(n, mat, rhs, cond)) return MFV_STATUS_SINGULAR;
-  for (int b = 0; b < n; ++b) {
-    const int p = degree(bs[static_cast<std::size_t>(b)]);
-    const int unscale = (f & h_power) && p == 2 ? 1 : p;
-    out[b] = static_cast<long double>(rhs[static_cast<std::size_t>(b)]) / std::pow(h, unscale);
-  }
-  *cond_out = cond;
-  return MFV_STATUS_OK;
-}
+
+  const Mutant& m_;
+  const mfv_stencil_v1* s_;
+  int d_, nt_;
+  unsigned f_;
+  Real h_;
+  int side_i_;
+  Real r_max_ = 0;
+  T fi_ = 0;
+};
 
 int evaluate(void* user, const mfv_stencil_v1* s, long double* out, long double* cond, char* message, size_t size) {
   const auto& m = *static_cast<const Mutant*>(user);
@@ -250,7 +269,7 @@ int evaluate(void* user, const mfv_stencil_v1* s, long double* out, long double*
     std::snprintf(message, size, "empty stencil");
     return MFV_STATUS_ERROR;
   }
-  return (m.faults & float_arithmetic) ? evaluate_as<float>(m, s, out, cond) : evaluate_as<Real>(m, s, out, cond);
+  return (m.faults & float_arithmetic) ? Evaluation<float>(m, s).run(out, cond) : Evaluation<Real>(m, s).run(out, cond);
 }
 
 // name, base scheme (same_as), derivative order, claims per |a|, piecewise, kernel order, prior

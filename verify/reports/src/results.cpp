@@ -53,12 +53,10 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
-std::string console_summary(const RunResult& r) {
-  std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, display_path(r.suite_path),
-                                display_path(r.tolerance_source));
-  // Reproduction matrix.
+/// The reproduction matrix: per (scheme, dimension) and class, the lowest achieved degree per
+/// derivative order over kernels and derivatives, marked '+' (better than claimed) or '!' (fails).
+std::string reproduction_matrix(const RunResult& r) {
+  std::string out;
   std::map<std::pair<std::string, int>, std::map<std::string, Cell>> matrix;
   std::vector<std::pair<std::string, int>> order;
   for (const auto& c : r.checks) {
@@ -104,7 +102,12 @@ std::string console_summary(const RunResult& r) {
       out += "\n";
     }
   }
-  // Other check types.
+  return out;
+}
+
+/// One line per check type (counts by status), and the canaries' verdicts.
+std::string type_counts(const RunResult& r) {
+  std::string out;
   std::map<std::string, std::array<std::size_t, 3>> counts;
   for (const auto& c : r.checks) ++counts[c.type][static_cast<std::size_t>(c.status)];
   out += "\n";
@@ -112,27 +115,76 @@ std::string console_summary(const RunResult& r) {
     out += fmt::format("{:<13} {:>6} checks: {} pass, {} fail, {} error\n", type, n[0] + n[1] + n[2], n[0], n[1], n[2]);
   for (const auto& c : r.checks)
     if (c.type == "canary") out += fmt::format("canary {}: {}\n", c.scheme, c.status == CheckStatus::pass ? "caught" : c.message);
-  {
-    // Singular and ill-conditioned particles never get a value and are left out of the check
-    // that meets them; the report says how many, so that a check passing on few particles shows.
-    std::size_t evaluations = 0, missing = 0, checks_with = 0;
-    const CheckResult* worst = nullptr;
-    for (const auto& c : r.checks) {
-      if (c.type != "reproduction" && c.type != "moments" && c.type != "same-as") continue;
-      evaluations += c.n_particles;
-      if (c.n_not_evaluated == 0) continue;
-      missing += c.n_not_evaluated;
-      ++checks_with;
-      if (!worst || c.n_not_evaluated * worst->n_particles > worst->n_not_evaluated * c.n_particles) worst = &c;
-    }
-    if (evaluations > 0 && missing == 0)
-      out += fmt::format("not evaluated: none of {} particle evaluations (singular or ill-conditioned systems; no fallbacks in runs)\n",
-                         evaluations);
-    else if (missing > 0)
-      out += fmt::format("not evaluated: {} of {} particle evaluations in {} checks were singular or ill-conditioned (no value, "
-                         "left out of their check; no fallbacks in runs); largest share: {} ({} of {})\n",
-                         missing, evaluations, checks_with, worst->id, worst->n_not_evaluated, worst->n_particles);
+  return out;
+}
+
+/// Singular and ill-conditioned particles never get a value and are left out of the check that
+/// meets them; the report says how many, so that a check passing on few particles shows.
+std::string not_evaluated_line(const RunResult& r) {
+  std::string out;
+  std::size_t evaluations = 0, missing = 0, checks_with = 0;
+  const CheckResult* worst = nullptr;
+  for (const auto& c : r.checks) {
+    if (c.type != "reproduction" && c.type != "moments" && c.type != "same-as") continue;
+    evaluations += c.n_particles;
+    if (c.n_not_evaluated == 0) continue;
+    missing += c.n_not_evaluated;
+    ++checks_with;
+    if (!worst || c.n_not_evaluated * worst->n_particles > worst->n_not_evaluated * c.n_particles) worst = &c;
   }
+  if (evaluations > 0 && missing == 0)
+    out += fmt::format("not evaluated: none of {} particle evaluations (singular or ill-conditioned systems; no fallbacks in runs)\n",
+                       evaluations);
+  else if (missing > 0)
+    out += fmt::format("not evaluated: {} of {} particle evaluations in {} checks were singular or ill-conditioned (no value, "
+                       "left out of their check; no fallbacks in runs); largest share: {} ({} of {})\n",
+                       missing, evaluations, checks_with, worst->id, worst->n_not_evaluated, worst->n_particles);
+  return out;
+}
+
+/// The failures and errors: grouped first (what broke, where), then the individual checks,
+/// errors before failures (at most 40).
+std::string failures_section(const RunResult& r) {
+  const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
+  if (n_fail + n_error == 0) return {};
+  std::string out;
+  // Grouped first (what broke, where), then the individual checks, errors before failures.
+  std::map<std::string, std::pair<std::set<std::string>, std::size_t>> groups;
+  for (const auto& c : r.checks) {
+    if (c.status == CheckStatus::pass) continue;
+    std::string key = c.type;
+    if (!c.scheme.empty()) key += " " + c.scheme;
+    if (c.dimension) key += " " + std::to_string(c.dimension) + "D";
+    auto& g = groups[key];
+    if (!c.particle_class.empty()) g.first.insert(c.particle_class);
+    ++g.second;
+  }
+  out += fmt::format("\nFAILURES ({} failed, {} errors), by check type, scheme and dimension:\n", n_fail, n_error);
+  for (const auto& [key, g] : groups) {
+    std::string classes;
+    for (const auto& cls : g.first) classes += (classes.empty() ? "" : ", ") + cls;
+    out += fmt::format("  {:<36} {:>5} checks{}\n", key, g.second, classes.empty() ? "" : " (" + classes + ")");
+  }
+  out += "\n";
+  std::size_t shown = 0;
+  for (const CheckStatus want : {CheckStatus::error, CheckStatus::fail})
+    for (const auto& c : r.checks) {
+      if (c.status != want) continue;
+      if (++shown > 40) break;
+      out += fmt::format("  {} {}: {}\n", c.status == CheckStatus::error ? "ERROR" : "FAIL", c.id, c.message);
+    }
+  if (shown > 40) out += fmt::format("  ... and {} more (see --json)\n", n_fail + n_error - 40);
+  return out;
+}
+
+}  // namespace
+
+std::string console_summary(const RunResult& r) {
+  std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, display_path(r.suite_path),
+                                display_path(r.tolerance_source));
+  out += reproduction_matrix(r);
+  out += type_counts(r);
+  out += not_evaluated_line(r);
   if (!r.seeds.empty()) {
     // Random particle sets are reproducible from these (convergence levels use seed + level).
     std::string list;
@@ -140,36 +192,9 @@ std::string console_summary(const RunResult& r) {
     out += fmt::format("seeds (SplitMix64) of the perturbed cases: {}\n", list);
   }
   if (!LDBL_MANT_DIG || LDBL_MANT_DIG <= DBL_MANT_DIG)
-    out += "note: Real is no wider than double on this platform; reference tolerances are scaled accordingly\n";
+    out += "note: long double is no wider than double on this platform; reference tolerances are scaled accordingly\n";
+  out += failures_section(r);
   const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
-  if (n_fail + n_error > 0) {
-    // Grouped first (what broke, where), then the individual checks, errors before failures.
-    std::map<std::string, std::pair<std::set<std::string>, std::size_t>> groups;
-    for (const auto& c : r.checks) {
-      if (c.status == CheckStatus::pass) continue;
-      std::string key = c.type;
-      if (!c.scheme.empty()) key += " " + c.scheme;
-      if (c.dimension) key += " " + std::to_string(c.dimension) + "D";
-      auto& g = groups[key];
-      if (!c.particle_class.empty()) g.first.insert(c.particle_class);
-      ++g.second;
-    }
-    out += fmt::format("\nFAILURES ({} failed, {} errors), by check type, scheme and dimension:\n", n_fail, n_error);
-    for (const auto& [key, g] : groups) {
-      std::string classes;
-      for (const auto& cls : g.first) classes += (classes.empty() ? "" : ", ") + cls;
-      out += fmt::format("  {:<36} {:>5} checks{}\n", key, g.second, classes.empty() ? "" : " (" + classes + ")");
-    }
-    out += "\n";
-    std::size_t shown = 0;
-    for (const CheckStatus want : {CheckStatus::error, CheckStatus::fail})
-      for (const auto& c : r.checks) {
-        if (c.status != want) continue;
-        if (++shown > 40) break;
-        out += fmt::format("  {} {}: {}\n", c.status == CheckStatus::error ? "ERROR" : "FAIL", c.id, c.message);
-      }
-    if (shown > 40) out += fmt::format("  ... and {} more (see --json)\n", n_fail + n_error - 40);
-  }
   const int code = exit_code(r);
   out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error) in {:.2f} s\n",
                      code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR", r.checks.size(), r.count(CheckStatus::pass), n_fail,

@@ -133,7 +133,7 @@ std::string seed_tables_markdown(const std::vector<SeedCell>& cells) {
   }
   md += "# Yan & Xu (2015), Tables 1-4, recomputed\n\n";
   md += fmt::format("{} of {} printed cells reproduced at the printed precision.\n\n", n_match, cells.size());
-  md += "Reading of the paper: DESIGN.md section 5 (particles at x = 1..20, V = 1, cubic spline, "
+  md += "Reading of the paper: docs/seed.md (particles at x = 1..20, V = 1, cubic spline, "
         "side = (x > 10), left-hand forms x, x, x^3, DSPH prior = exact value and gradient; "
         "Table 4: particles 8 and 10 move and keep their side labels). A cell matches when "
         "|computed - printed| <= 0.5 * 10^-decimals (+ 64 eps |printed| so that exact rounding "

@@ -22,117 +22,136 @@ namespace mfv::verify {
 namespace {
 
 
+/// The scheme's values and diagnostics at every particle of one level: threads over chunks of
+/// particles, results in particle order (deterministic).
 template <int Dim>
-StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
-  StudyResult res;
-  res.spec = spec;
-  res.dimension = Dim;
-  const auto kernel = Kernel::from_name(spec.kernel);
-  const auto scheme = find_scheme<Dim>(spec.scheme);
-  check_kernel_supports(kernel, scheme->kernel_order(), scheme->name());
-  const auto outputs = scheme->outputs();
-  for (const auto& a : outputs) {
-    res.outputs.push_back(derivative_name<Dim>(a));
-    res.output_degree.push_back(degree<Dim>(a));
-  }
-  for (const auto& [name, v] : spec.expected)
-    if (std::find(res.outputs.begin(), res.outputs.end(), name) == res.outputs.end())
-      throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme);
-  const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
-  const auto field = reference_field<Dim>(spec.field);
-  const Real h0 = spec.base.h_for(kernel.support());
-  const Real eps = std::numeric_limits<Real>::epsilon();
-  for (int level = 0; level < spec.levels; ++level) {
-    const auto t0 = std::chrono::steady_clock::now();
-    CaseSpec c = spec.base;
-    for (auto& n : c.count) n = (n - 1) * (1 << level) + 1;
-    c.dx = spec.base.dx / static_cast<Real>(1 << level);
-    c.seed = spec.base.seed + static_cast<std::uint64_t>(level);
-    auto particles = case_particles<Dim>(c, iface.get());
-    const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
-    sample_field(particles, "f", field, true);
-    const Real radius = Real(kernel.support()) * h;
-    auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
-    std::vector<int> blocked;
-    if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
-    const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
-    // Evaluate in chunks (threads over chunks, results in particle order: deterministic).
-    const std::size_t n = particles.size(), n_out = outputs.size();
-    std::vector<Real> values(n * n_out, std::numeric_limits<Real>::quiet_NaN());
-    std::vector<Diagnostics<Real>> diags(n);
-    const std::size_t chunk = std::max<std::size_t>(256, n / 64);
-    const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
-    std::atomic<long> done{0};
-    ExceptionCollector errors;
+struct LevelValues {
+  std::vector<Real> values;  ///< [particle * n_outputs + output]; NaN where not evaluated
+  std::vector<Diagnostics<Real>> diagnostics;
+};
+
+template <int Dim>
+LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleSet<Dim, Real>& particles,
+                                const NeighborLists& neighbors, const Kernel& kernel, Real h, int level, int levels,
+                                const Progress& progress) {
+  const std::size_t n = particles.size(), n_out = scheme.outputs().size();
+  LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
+  const std::size_t chunk = std::max<std::size_t>(256, n / 64);
+  const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
+  std::atomic<long> done{0};
+  ExceptionCollector errors;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long ch = 0; ch < n_chunks; ++ch) {
-      errors.run(ch, [&] {
-        EvaluationRequest req;
-        for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
-          req.targets.push_back(static_cast<Index>(i));
-        const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
-        for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-          diags[ev.targets[t]] = ev.diagnostics[t];
-          for (std::size_t o = 0; o < n_out; ++o) values[ev.targets[t] * n_out + o] = ev.value(t, o);
-        }
-        const long k = ++done;
-        if (progress) {
+  for (long ch = 0; ch < n_chunks; ++ch) {
+    errors.run(ch, [&] {
+      EvaluationRequest req;
+      for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
+        req.targets.push_back(static_cast<Index>(i));
+      const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
+      for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+        lv.diagnostics[ev.targets[t]] = ev.diagnostics[t];
+        for (std::size_t o = 0; o < n_out; ++o) lv.values[ev.targets[t] * n_out + o] = ev.value(t, o);
+      }
+      const long k = ++done;
+      if (progress) {
 #pragma omp critical(mfv_progress)
-          progress(level, spec.levels, static_cast<double>(k) / static_cast<double>(n_chunks));
-        }
-      });
-    }
-    errors.rethrow();
-    // Norms per class and output.
-    StudyLevel lv;
-    lv.dx = static_cast<double>(c.dx);
-    lv.h = static_cast<double>(h);
-    lv.n_particles = n;
-    struct Acc {
-      Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
-      std::size_t particles = 0, not_evaluated = 0;
-    };
-    std::map<ParticleClass, std::vector<Acc>> acc;
-    const auto& f = particles.field("f");
-    for (std::size_t i = 0; i < n; ++i) {
-      auto& a = acc[classes[i]];
-      if (a.empty()) a.resize(n_out);
-      if (diags[i].status != SolveStatus::ok) {
-        for (auto& x : a) ++x.not_evaluated;
-        continue;
+        progress(level, levels, static_cast<double>(k) / static_cast<double>(n_chunks));
       }
-      Real big = 0;
-      for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
-      for (std::size_t o = 0; o < n_out; ++o) {
-        const Real exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
-        const Real e = std::fabs(values[i * n_out + o] - exact);
-        auto& x = a[o];
-        ++x.particles;
-        x.linf = std::max(x.linf, e);
-        x.l1 += particles.volumes[i] * e;
-        x.l2 += particles.volumes[i] * e * e;
-        x.vol += particles.volumes[i];
-        x.floor = std::max(x.floor, 64 * diags[i].cond * eps * big / std::pow(h, degree<Dim>(outputs[o])));
-      }
-    }
-    for (auto& [cls, a] : acc) {
-      auto& out = lv.norms[cls];
-      for (const auto& x : a) {
-        Norms nm;
-        nm.particles = x.particles;
-        nm.not_evaluated = x.not_evaluated;
-        nm.linf = static_cast<double>(x.linf);
-        nm.l1 = x.vol > 0 ? static_cast<double>(x.l1 / x.vol) : 0;
-        nm.l2 = x.vol > 0 ? static_cast<double>(std::sqrt(x.l2 / x.vol)) : 0;
-        nm.floor = static_cast<double>(x.floor);
-        out.push_back(nm);
-      }
-    }
-    lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    res.levels.push_back(std::move(lv));
+    });
   }
-  // Orders per class and output over the levels where the class occurs at every level.
-  const auto claims_piecewise = scheme->piecewise_by_side();
+  errors.rethrow();
+  return lv;
+}
+
+/// The error norms per class and output of one level (convergence.hpp: Linf, L1, L2 weighted by
+/// volume) and their round-off floors, 64 cond eps max_j |f_j| / h^|a| over the particles.
+template <int Dim>
+std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, const NeighborLists& neighbors,
+                                                         const std::vector<ParticleClass>& classes,
+                                                         const std::vector<MultiIndex<Dim>>& outputs,
+                                                         const PiecewisePolynomial<Dim, Real>& field, const LevelValues<Dim>& lv,
+                                                         Real h) {
+  const Real eps = std::numeric_limits<Real>::epsilon();
+  const std::size_t n = particles.size(), n_out = outputs.size();
+  struct Acc {
+    Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
+    std::size_t particles = 0, not_evaluated = 0;
+  };
+  std::map<ParticleClass, std::vector<Acc>> acc;
+  const auto& f = particles.field("f");
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& a = acc[classes[i]];
+    if (a.empty()) a.resize(n_out);
+    if (lv.diagnostics[i].status != SolveStatus::ok) {
+      for (auto& x : a) ++x.not_evaluated;
+      continue;
+    }
+    Real big = 0;
+    for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
+    for (std::size_t o = 0; o < n_out; ++o) {
+      const Real exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
+      const Real e = std::fabs(lv.values[i * n_out + o] - exact);
+      auto& x = a[o];
+      ++x.particles;
+      x.linf = std::max(x.linf, e);
+      x.l1 += particles.volumes[i] * e;
+      x.l2 += particles.volumes[i] * e * e;
+      x.vol += particles.volumes[i];
+      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, degree<Dim>(outputs[o])));
+    }
+  }
+  std::map<ParticleClass, std::vector<Norms>> norms;
+  for (auto& [cls, a] : acc) {
+    auto& out = norms[cls];
+    for (const auto& x : a) {
+      Norms nm;
+      nm.particles = x.particles;
+      nm.not_evaluated = x.not_evaluated;
+      nm.linf = static_cast<double>(x.linf);
+      nm.l1 = x.vol > 0 ? static_cast<double>(x.l1 / x.vol) : 0;
+      nm.l2 = x.vol > 0 ? static_cast<double>(std::sqrt(x.l2 / x.vol)) : 0;
+      nm.floor = static_cast<double>(x.floor);
+      out.push_back(nm);
+    }
+  }
+  return norms;
+}
+
+/// Level `level` of the study: its lattice (counts and dx refined, seed + level), h, and the norms.
+template <int Dim>
+StudyLevel run_level(const StudySpec& spec, const Scheme<Dim, Real>& scheme, const Kernel& kernel,
+                     const geometry::Interface<Dim>* iface, const PiecewisePolynomial<Dim, Real>& field, int level,
+                     const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseSpec c = spec.base;
+  for (auto& n : c.count) n = (n - 1) * (1 << level) + 1;
+  c.dx = spec.base.dx / static_cast<Real>(1 << level);
+  c.seed = spec.base.seed + static_cast<std::uint64_t>(level);
+  auto particles = case_particles<Dim>(c, iface);
+  const Real h0 = spec.base.h_for(kernel.support());
+  const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
+  sample_field(particles, "f", field, true);
+  const Real radius = Real(kernel.support()) * h;
+  auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
+  std::vector<int> blocked;
+  if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
+  const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
+  const auto values = evaluate_level<Dim>(scheme, particles, neighbors, kernel, h, level, spec.levels, progress);
+  StudyLevel lv;
+  lv.dx = static_cast<double>(c.dx);
+  lv.h = static_cast<double>(h);
+  lv.n_particles = particles.size();
+  lv.norms = level_norms<Dim>(particles, neighbors, classes, scheme.outputs(), field, values, h);
+  lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return lv;
+}
+
+/// Orders per class and output, over the levels where the class occurs at every level, judged
+/// against the expected order (claim + 1 - |a|, 0 at fixed h, or the study's override).
+template <int Dim>
+void fit_study_orders(const Scheme<Dim, Real>& scheme, StudyResult& res) {
+  const auto& spec = res.spec;
+  const auto outputs = scheme.outputs();
+  const auto claims_piecewise = scheme.piecewise_by_side();
   for (const auto cls : spec.base.classes) {
     bool everywhere = true;
     for (const auto& lv : res.levels) everywhere = everywhere && lv.norms.count(cls) && lv.norms.at(cls)[0].particles > 0;
@@ -154,7 +173,7 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
       } else if (spec.fixed_h) {
         fit.expected = 0;  // dx -> 0 at fixed h: the error tends to the smoothing error
       } else {
-        const int claim = cls == ParticleClass::interface && !claims_piecewise ? -1 : scheme->claimed_degree(outputs[o]);
+        const int claim = cls == ParticleClass::interface && !claims_piecewise ? -1 : scheme.claimed_degree(outputs[o]);
         fit.expected = claim + 1 - res.output_degree[o];
       }
       fit.two_sided = std::find(spec.two_sided.begin(), spec.two_sided.end(), to_string(cls)) != spec.two_sided.end();
@@ -166,6 +185,28 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
       fits.push_back(fit);
     }
   }
+}
+
+template <int Dim>
+StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
+  StudyResult res;
+  res.spec = spec;
+  res.dimension = Dim;
+  const auto kernel = Kernel::from_name(spec.kernel);
+  const auto scheme = find_scheme<Dim>(spec.scheme);
+  check_kernel_supports(kernel, scheme->kernel_order(), scheme->name());
+  for (const auto& a : scheme->outputs()) {
+    res.outputs.push_back(derivative_name<Dim>(a));
+    res.output_degree.push_back(degree<Dim>(a));
+  }
+  for (const auto& [name, v] : spec.expected)
+    if (std::find(res.outputs.begin(), res.outputs.end(), name) == res.outputs.end())
+      throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme);
+  const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
+  const auto field = reference_field<Dim>(spec.field);
+  for (int level = 0; level < spec.levels; ++level)
+    res.levels.push_back(run_level<Dim>(spec, *scheme, kernel, iface.get(), field, level, progress));
+  fit_study_orders<Dim>(*scheme, res);
   return res;
 }
 

@@ -1,5 +1,5 @@
 // Published values (numbers printed in papers), stored as printed and compared at the printed
-// precision (DESIGN.md section 5).
+// precision (docs/seed.md).
 #pragma once
 
 #include "mfv/core/types.hpp"

@@ -1,4 +1,4 @@
-// The output of `mfverify eval` (DESIGN.md section 7).
+// The output of `mfverify eval` (docs/formats.md).
 #pragma once
 
 #include "mfv/schemes/scheme.hpp"

@@ -1,6 +1,6 @@
 // External schemes: a scheme in any language, run as a subprocess per field (docs/external.md).
 //
-// mfverify writes the case as a particle CSV (DESIGN.md section 7: x[,y,z],volume,side,f and, for
+// mfverify writes the case as a particle CSV (docs/formats.md: x[,y,z],volume,side,f and, for
 // schemes that read a prior gradient, f_x[,f_y,f_z]), runs
 //
 //     /bin/sh -c 'COMMAND "$@"' mfverify-external --particles IN.csv --out OUT.csv

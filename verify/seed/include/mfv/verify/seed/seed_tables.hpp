@@ -1,4 +1,4 @@
-// Recomputing Tables 1-4 of Yan & Xu (2015) with the reading of DESIGN.md section 5.
+// Recomputing Tables 1-4 of Yan & Xu (2015) with the reading of docs/seed.md.
 #pragma once
 
 #include "mfv/core/types.hpp"
