@@ -471,14 +471,38 @@ ConvergenceCheck read_convergence(Reader& r, const CheckScope& scope) {
   return c;
 }
 
-CheckSpec read_check(Reader& r, const std::string& dir) {
+/// The keys each check type reads (every one has type, cases, schemes, kernels).
+const std::map<std::string, std::vector<std::string>> kCheckTypeKeys{
+    {"reproduction", {}},
+    {"moments", {"sample"}},
+    {"reference", {"sample", "particles", "file", "field"}},
+    {"published", {"file"}},
+    {"canary", {"canary"}},
+    {"kernels", {}},
+    {"decomposition", {"sample", "field"}},
+    {"convergence", {"field", "levels", "fixed_h", "band", "expected", "two_sided", "decompose"}}};
+
+/// Refuses a key of another check type (a misspelt key is refused before, as unknown).
+void reject_inapplicable(Reader& r, const toml::table& t, const std::string& type) {
+  std::vector<std::string> keys{"type", "cases", "schemes", "kernels"};
+  const auto& own = kCheckTypeKeys.at(type);
+  keys.insert(keys.end(), own.begin(), own.end());
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+    std::string list;
+    for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
+    r.fail(key, "does not apply to a " + type + " check (its keys: " + list + ")");
+  }
+}
+
+CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
   r.reject_unknown(kCheckKeys);
   const std::string type = r.required_string("type");
-  static const std::set<std::string> types{"reproduction", "moments", "reference",     "published",
-                                           "canary",       "kernels", "decomposition", "convergence"};
-  if (!types.count(type))
+  if (!kCheckTypeKeys.count(type))
     r.fail("type", "unknown check type '" + type +
                        "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence)");
+  reject_inapplicable(r, t, type);
   CheckScope scope = read_scope(r);
   CheckSpec out;
   if (type == "reproduction") {
@@ -518,7 +542,6 @@ CheckSpec read_check(Reader& r, const std::string& dir) {
   } else {
     out = read_convergence(r, scope);
   }
-  for (const auto& key : kCheckKeys) r.node(key);  // keys of other check types: accepted and ignored
   r.finish(kCheckKeys);
   return out;
 }
@@ -616,7 +639,7 @@ Suite load_suite(const std::string& path) {
   });
   for_each_table(top, "check", "check", [&](const toml::table& tab, const std::string& what) {
     Reader r(tab, path, lines, what);
-    s.checks.push_back(read_check(r, dir));
+    s.checks.push_back(read_check(r, tab, dir));
   });
   top.finish({"name", "description", "tolerances", "case", "scheme", "check"});
   if (s.cases.empty()) top.fail("case", "the suite has no [[case]]");
