@@ -1,7 +1,7 @@
 // mfverify: the command line of MFVerify.
 //
-// Exit codes (every command): 0 all checks passed, 1 a check failed, 2 bad usage or bad input,
-// 3 a numerical failure reported per particle.
+// Exit codes (every command, and no others: mfv/cli/options.hpp): 0 all checks passed, 1 a check
+// failed, 2 bad usage or bad input (or an internal error), 3 a numerical failure reported per particle.
 #include "commands.hpp"
 
 #include "mfv/bench/bench_command.hpp"
@@ -32,8 +32,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "MFVerify: verification and regression harness for the consistency of meshfree (SPH-family)\n"
       "operators. The reference library computes the operators in long double.\n\n"
-      "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage or bad input,\n"
-      "3 a numerical failure (e.g. a singular system) reported per particle.",
+      "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage or bad input (or an\n"
+      "internal error, reported as such), 3 a numerical failure (e.g. a singular system) reported\n"
+      "per particle.",
       "mfverify"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("mfverify ") + MFV_VERSION);
@@ -98,8 +99,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mfverify: error: %s\n", e.what());
     return exit_code::bad_input;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "mfverify: internal error: %s\n", e.what());
-    return 4;
+    // Not one of the failures the commands anticipate: a defect of mfverify (or memory exhausted).
+    // Reported as such, with the exit code of a command that could not run.
+    std::fprintf(stderr, "mfverify: internal error (please report it): %s\n", e.what());
+    return exit_code::bad_input;
   }
   return exit_code::bad_input;
 }
