@@ -104,9 +104,10 @@ int run_command(const RunArgs& o) {
   const auto result = verify::run_suite(suite, options);
   if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filters");
   std::string summary = verify::console_summary(result);
-  if (!o.report.empty())
-    write_output(o.report, "# Suite '" + suite.name + "'\n\nWritten by `mfverify run --report`; regenerate with `./scripts/main-job.sh`.\n\n```\n" +
-                               summary + "```\n");
+  if (!o.report.empty())  // without the wall time: the same bytes on every run of the same suite
+    write_output(o.report, "# Suite '" + suite.name + "'\n\nWritten by `mfverify run " + verify::display_path(o.suite) +
+                               " --report " + verify::display_path(o.report) + "` (regenerate it with that command).\n\n```\n" +
+                               verify::console_summary(result, false) + "```\n");
   if (o.quiet) {
     const auto pos = summary.find("\nFAILURES");
     summary = pos == std::string::npos ? summary.substr(summary.rfind("\nRESULT")) : summary.substr(pos);

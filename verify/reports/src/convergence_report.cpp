@@ -102,7 +102,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
     for (const auto& c : checks) failed += c.status != CheckStatus::pass;
     sum.all_within_band = sum.all_within_band && failed == 0;
     const std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
-    const std::string table = study_markdown(r);
+    const std::string table = study_markdown(r, false);
     md += table;
     html += "<div class=\"md\"><pre>" + table + "</pre></div>\n";
     for (const auto& [cls, fits] : r.orders) {
@@ -157,9 +157,11 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
       const std::string section = decomposition_section(r, out_dir, stem, html, sum.files);
       md += section;
     }
-    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band\n", spec.scheme,
+    double seconds = 0;
+    for (const auto& lv : r.levels) seconds += lv.seconds;
+    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band ({:.2f} s)\n", spec.scheme,
                             spec.kernel, r.dimension, spec.base.name, r.levels.size(), r.levels.back().n_particles,
-                            checks.size() - failed, checks.size());
+                            checks.size() - failed, checks.size(), seconds);
   }
   write_file_atomically(out_dir + "/index.md", md);
   write_file_atomically(out_dir + "/index.html",

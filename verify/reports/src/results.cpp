@@ -29,13 +29,6 @@ struct Cell {
   bool present = false;
 };
 
-/// A path relative to the working directory when it lies below it (reports stay machine-neutral).
-std::string display_path(const std::string& p) {
-  std::error_code ec;
-  const auto rel = std::filesystem::path(p).lexically_relative(std::filesystem::current_path(ec));
-  const std::string r = rel.string();
-  return ec || r.empty() || r.rfind("..", 0) == 0 ? p : r;
-}
 
 std::string xml_escape(const std::string& s) {
   std::string out;
@@ -179,7 +172,14 @@ std::string failures_section(const RunResult& r) {
 
 }  // namespace
 
-std::string console_summary(const RunResult& r) {
+std::string display_path(const std::string& p) {
+  std::error_code ec;
+  const auto rel = std::filesystem::path(p).lexically_relative(std::filesystem::current_path(ec));
+  const std::string r = rel.string();
+  return ec || r.empty() || r.rfind("..", 0) == 0 ? p : r;
+}
+
+std::string console_summary(const RunResult& r, bool with_time) {
   std::string out = fmt::format("mfverify run: suite '{}' ({}), tolerances {}\n", r.suite_name, display_path(r.suite_path),
                                 display_path(r.tolerance_source));
   out += reproduction_matrix(r);
@@ -196,9 +196,9 @@ std::string console_summary(const RunResult& r) {
   out += failures_section(r);
   const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
   const int code = exit_code(r);
-  out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error) in {:.2f} s\n",
-                     code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR", r.checks.size(), r.count(CheckStatus::pass), n_fail,
-                     n_error, r.seconds);
+  out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error){}\n", code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR",
+                     r.checks.size(), r.count(CheckStatus::pass), n_fail, n_error,
+                     with_time ? fmt::format(" in {:.2f} s", r.seconds) : std::string());
   return out;
 }
 

@@ -295,20 +295,22 @@ Gci grid_convergence_index(double h1, double h2, double h3, double phi1, double 
   return g;
 }
 
-std::string study_markdown(const StudyResult& r) {
+std::string study_markdown(const StudyResult& r, bool with_time) {
   std::string md = fmt::format("### {} with {} on case '{}' ({}D, {})\n\n", r.spec.scheme, r.spec.kernel, r.spec.base.name,
                                r.dimension, r.spec.fixed_h ? "dx -> 0 at fixed h" : "dx/h fixed");
   // The perturbation of level l is drawn from SplitMix64(seed + l) (run_study): recorded here so
   // that every level can be regenerated (`mfverify generate lattice ... --perturb --seed`).
-  md += "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated | seconds |\n|---|---|---|---|---|---|---|---|\n";
+  md += with_time ? "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated | seconds |\n|---|---|---|---|---|---|---|---|\n"
+                  : "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated |\n|---|---|---|---|---|---|---|\n";
   for (std::size_t l = 0; l < r.levels.size(); ++l) {
     std::size_t missing = 0;  // particles without a value (singular or ill-conditioned), output 0 of every class
     for (const auto& [cls, norms] : r.levels[l].norms)
       if (!norms.empty()) missing += norms.front().not_evaluated;
     const bool random = r.spec.base.perturbation > 0;
-    md += fmt::format("| {} | {} | {:.4g} | {:.4g} | {} | {} | {} | {:.2f} |\n", l, r.levels[l].n_particles, r.levels[l].dx,
-                      r.levels[l].h, random ? format_significant(static_cast<double>(r.spec.base.perturbation), 6) : std::string("0"),
-                      random ? std::to_string(r.spec.base.seed + l) : std::string("-"), missing, r.levels[l].seconds);
+    md += fmt::format("| {} | {} | {:.4g} | {:.4g} | {} | {} | {} |{}\n", l, r.levels[l].n_particles, r.levels[l].dx, r.levels[l].h,
+                      random ? format_significant(static_cast<double>(r.spec.base.perturbation), 6) : std::string("0"),
+                      random ? std::to_string(r.spec.base.seed + l) : std::string("-"), missing,
+                      with_time ? fmt::format(" {:.2f} |", r.levels[l].seconds) : std::string());
   }
   md += "\n";
   for (const auto& [cls, fits] : r.orders) {

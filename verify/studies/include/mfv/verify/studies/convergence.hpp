@@ -98,7 +98,8 @@ struct Gci {
 };
 Gci grid_convergence_index(double h1, double h2, double h3, double phi1, double phi2, double phi3);
 
-/// A Markdown table of the study: norms per level, orders per class and output.
-std::string study_markdown(const StudyResult& r);
+/// A Markdown table of the study: norms per level, orders per class and output; with_time adds
+/// each level's wall time (left out of committed reports, which must reproduce byte for byte).
+std::string study_markdown(const StudyResult& r, bool with_time = true);
 
 }  // namespace mfv::verify
