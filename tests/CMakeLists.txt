@@ -47,6 +47,7 @@ set_tests_properties(fuzz_neighbors_replay PROPERTIES LABELS quick ENVIRONMENT O
 mfv_add_test(schemes_oracle SOURCES schemes/test_oracle.cpp LIBS mfv_schemes mfv_fields mfv_oracle FULL)
 mfv_add_test(seed_tables SOURCES verify/test_seed_tables.cpp LIBS mfv_verify)
 add_subdirectory(cli)
+add_subdirectory(architecture)
 add_subdirectory(corpus)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
