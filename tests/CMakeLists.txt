@@ -71,3 +71,12 @@ add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_muta
 add_test(NAME package_examples COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
          -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
 set_tests_properties(package_examples PROPERTIES LABELS quick)
+
+# The docs are executed: the README's and the tutorial's console samples run and print what the
+# pages say (tests/docs/check_samples.py), and docs/cli.md is the program's own help.
+find_program(MFV_PYTHON3 python3 REQUIRED)
+add_test(NAME docs_samples COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_samples.py --build ${PROJECT_BINARY_DIR}
+         --source ${PROJECT_SOURCE_DIR} README.md)
+add_test(NAME docs_cli_reference COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/cli_reference.py --build ${PROJECT_BINARY_DIR}
+         --source ${PROJECT_SOURCE_DIR} --check)
+set_tests_properties(docs_samples docs_cli_reference PROPERTIES LABELS "quick;docs")

@@ -49,12 +49,12 @@ int main(int argc, char** argv) {
   register_run(app, run);
   BlessArgs bless;
   register_bless(app, bless);
-  OracleArgs oracle;
-  register_oracle(app, oracle);
   MutantsArgs mutants;
   register_mutants(app, mutants);
   RandomArgs random;
   register_random(app, random);
+  OracleArgs oracle;
+  register_oracle(app, oracle);
   ContinuousArgs continuous;
   register_continuous(app, continuous);
   ReportArgs report;
