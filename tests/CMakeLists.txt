@@ -76,7 +76,7 @@ set_tests_properties(package_examples PROPERTIES LABELS quick)
 # pages say (tests/docs/check_samples.py), and docs/cli.md is the program's own help.
 find_program(MFV_PYTHON3 python3 REQUIRED)
 add_test(NAME docs_samples COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_samples.py --build ${PROJECT_BINARY_DIR}
-         --source ${PROJECT_SOURCE_DIR} README.md)
+         --source ${PROJECT_SOURCE_DIR} README.md docs/tutorial.md)
 add_test(NAME docs_cli_reference COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/cli_reference.py --build ${PROJECT_BINARY_DIR}
          --source ${PROJECT_SOURCE_DIR} --check)
 set_tests_properties(docs_samples docs_cli_reference PROPERTIES LABELS "quick;docs")

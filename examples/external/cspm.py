@@ -14,7 +14,8 @@ IN.csv is a particle file (x[,y,z],volume,side,f); OUT.csv must be in the format
             B_ba = sum_j V_j dW_ij/dx_b (x_j - x_i)_a,  W_ij = W(x_j - x_i, h)
 
 Standard library only. The kernel's normalisation cancels in both formulas, so only the shape
-w(q) and its derivative are needed; they follow MFVerify's kernels (lib/kernels/profiles.hpp).
+w(q) and its derivative are needed; they follow MFVerify's kernels (docs/mathematics.md,
+lib/kernels/include/mfv/kernels/profiles.hpp).
 Exit status 2 with a message on stderr for anything it cannot do.
 """
 import argparse

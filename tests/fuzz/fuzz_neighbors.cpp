@@ -13,7 +13,7 @@
 //   evaluate() (values to round-off);
 // - the batch's bits do not depend on the numbering: the set numbered backwards gives every
 //   particle the same value, condition number and diagnostics, bit for bit, unless two points
-//   coincide (the one case the grid orders by index; docs/decisions.md). Points placed along an
+//   coincide (the one case the grid orders by index; docs/design.md, "Performance"). Points placed along an
 //   axis from an earlier one share its other coordinates: the ties the grid breaks by position.
 // The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
 // this target keeps it in the repository (docs/robustness.md, "Fuzzing").
