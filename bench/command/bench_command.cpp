@@ -405,8 +405,7 @@ double long_double_madd_rate_l1() {
 /// The machine's long double rate with every operand in a register: per step one multiply
 /// (t = p a, the only dependency chain) and four multiply-adds into independent sums, 5
 /// operations counted as in the operation count (a lone multiply counts as one). Seven values,
-/// within x87's eight registers; the multiplies (one per cycle on the x86-64 machines measured) bound it, not a
-/// latency. The upper bound of the arithmetic section: no evaluation can do its counted
+/// within x87's eight registers; the multiplies (one per cycle) bound it, not a latency. The upper bound of the arithmetic section: no evaluation can do its counted
 /// operations faster than the machine does them with no memory operand at all.
 double long_double_madd_rate_registers() {
   const long steps = 20'000'000;

@@ -23,9 +23,8 @@ int main(int argc, char** argv) {
 #ifdef __GLIBC__
   // Keep freed memory in the process for the next allocation (up to glibc's largest threshold,
   // 32 MiB per block): the commands allocate and free the same large buffers over and over
-  // (neighbour lists, evaluations), and a first-touched page is expensive - about 10 us on the
-  // VM of docs/performance.md, where fresh pages were most of the generic search's time.
-  // Memory only: no result depends on it.
+  // (neighbour lists, evaluations), and a first-touched page is expensive (docs/design.md,
+  // "Performance"). Memory only: no result depends on it.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif

@@ -21,8 +21,8 @@ namespace {
 using namespace detail;
 
 /// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
-/// as its class's example (formatting every failing particle's message, four long double
-/// snprintf calls each, was about 4 % of the suite's samples in perf).
+/// as its class's example (a message per failing particle would cost four long double
+/// conversions each, most of them never shown).
 struct ReproductionFailure {
   std::size_t b = 0;
   int side = 0;
