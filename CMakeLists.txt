@@ -5,7 +5,7 @@ option(MFV_BUILD_TESTS "Build the Boost.Test suites" ${PROJECT_IS_TOP_LEVEL})
 option(MFV_FULL_TESTS "Also register the full (slow) test tier" OFF)
 option(MFV_WERROR "Treat warnings as errors" OFF)
 # Only the libraries without external dependencies but Eigen and OpenMP (core, kernels,
-# particles, neighbors, fields, schemes) and the tests of the batch loops on them (test_batch
+# particles, neighbors, fields, schemes, batch) and the tests of the batch loops on them (test_batch
 # with Boost.Test header-only, the fuzz_neighbors replay): what a cross build for another
 # processor can compile and run without that processor's Boost, GSL, CGAL or fmt libraries
 # (scripts/cross-aarch64.sh, with cmake/aarch64-linux-gnu.cmake), or a quick build of them for

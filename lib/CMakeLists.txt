@@ -1,6 +1,7 @@
-# The reference library: one target per module, linked one way (DESIGN.md section 6).
+# The reference library: one target per module, linked one way (docs/design.md, "Modules").
 #   core <- kernels, particles, neighbors;  particles <- fields;  neighbors <- geometry;
-#   kernels, neighbors, particles <- schemes;  kernels, geometry <- quadrature
+#   kernels, neighbors, particles <- schemes;  schemes, neighbors, kernels, particles <- batch;
+#   kernels, geometry <- quadrature
 add_subdirectory(core)
 add_subdirectory(kernels)
 add_subdirectory(particles)
@@ -10,6 +11,7 @@ if(NOT MFV_LIBS_ONLY)
   add_subdirectory(geometry)  # CGAL
 endif()
 add_subdirectory(schemes)
+add_subdirectory(batch)     # the batch loops, with their own compile flags
 if(NOT MFV_LIBS_ONLY)
   add_subdirectory(quadrature)  # GSL
   add_subdirectory(oracle)      # Boost.Multiprecision, header only

@@ -22,7 +22,7 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-aarch64}
 jobs=${JOBS:-$(nproc)}
 # Release at -O2 (without RelWithDebInfo's -g, which only slows the build): the optimisation of
-# test.sh's build; batch.cpp gets its own -O3 from lib/schemes/CMakeLists.txt.
+# test.sh's build; batch.cpp gets its own -O3 from lib/batch/CMakeLists.txt.
 configure=(--toolchain cmake/aarch64-linux-gnu.cmake -DMFV_LIBS_ONLY=ON -DMFV_NATIVE=OFF -DMFV_WERROR=ON
   -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG")
 

@@ -23,9 +23,9 @@ jobs=${JOBS:-$(nproc)}
 n=${NICE:-0}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # The batch loops' other vector width: the normal build (test.sh) takes this machine's (8 double
-# lanes where -march=native has AVX-512, else 4; lib/schemes/CMakeLists.txt), this one the
+# lanes where -march=native has AVX-512, else 4; lib/batch/CMakeLists.txt), this one the
 # other, so that each CI run tests both widths (LANES=4 or 8 overrides).
-# The same question as lib/schemes/CMakeLists.txt asks: does -march=native define __AVX512F__?
+# The same question as lib/batch/CMakeLists.txt asks: does -march=native define __AVX512F__?
 # (The macros captured first: piped into grep -q, which stops reading at the match, the
 # compiler could die of SIGPIPE and pipefail then made the test false: g++ and clang alike got
 # 8 lanes on an AVX-512 machine in 3 of 5 tries each.)

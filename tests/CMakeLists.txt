@@ -34,11 +34,11 @@ mfv_add_test(core SOURCES core/test_blocked_product.cpp LIBS mfv_core)
 mfv_add_test(fields SOURCES fields/test_fields.cpp LIBS mfv_fields)
 mfv_add_test(schemes_reproduction SOURCES schemes/test_reproduction.cpp LIBS mfv_schemes mfv_fields FULL)
 mfv_add_test(schemes SOURCES schemes/test_schemes.cpp LIBS mfv_schemes mfv_fields)
-mfv_add_test(batch SOURCES schemes/test_batch.cpp LIBS mfv_schemes OpenMP::OpenMP_CXX)
+mfv_add_test(batch SOURCES batch/test_batch.cpp LIBS mfv_batch OpenMP::OpenMP_CXX)
 # The neighbour-search fuzz target's properties (tests/fuzz/fuzz_neighbors.cpp) as a regression
 # test without libFuzzer: its seeds and 20,000 pseudo-random inputs (tests/fuzz/replay_main.cpp).
 add_executable(test_fuzz_neighbors_replay fuzz/fuzz_neighbors.cpp fuzz/replay_main.cpp)
-target_link_libraries(test_fuzz_neighbors_replay PRIVATE mfv_schemes mfv_warnings)
+target_link_libraries(test_fuzz_neighbors_replay PRIVATE mfv_batch mfv_warnings)
 file(GLOB mfv_neighbor_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/neighbors/*.bin)
 add_test(NAME fuzz_neighbors_replay COMMAND test_fuzz_neighbors_replay --random 20000 1 400 ${mfv_neighbor_seeds})
 # One OpenMP thread: the sets are of at most 48 particles, and with the other tests on the cores

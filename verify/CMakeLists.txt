@@ -15,7 +15,7 @@ target_compile_definitions(mfv_verify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 add_executable(mfverify src/main.cpp src/eval_command.cpp src/generate_command.cpp src/seed_tables_command.cpp
                src/run_command.cpp src/continuous_command.cpp src/report_command.cpp
                src/converge_command.cpp src/paths.cpp src/bench_command.cpp)
-target_link_libraries(mfverify PRIVATE mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
+target_link_libraries(mfverify PRIVATE mfv_verify mfv_batch fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The mutants: deliberately broken variants of the built-in schemes, as a plugin (C ABI only);

@@ -23,7 +23,7 @@
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <cmath>

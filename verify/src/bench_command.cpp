@@ -24,7 +24,7 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>

@@ -25,7 +25,7 @@ namespace mfv {
 /// The squared distance of the neighbour test: the squares of x_j - x_i rounded one by one and
 /// summed over the axes in order, (d_0^2 + d_1^2) + d_2^2. Every search compares this with
 /// radius^2 (find_neighbors, find_neighbors_of, the brute-force twin, and the batch loops of
-/// mfv/schemes/batch.hpp, which sum the same way), so they agree at the radius to the last bit.
+/// mfv/batch/batch.hpp, which sum the same way), so they agree at the radius to the last bit.
 /// (Eigen's squaredNorm adds d_0^2 + (d_1^2 + d_2^2) in 3D, which can differ by an ulp: the
 /// batch, summing in axis order, lost pairs at the radius that the lists had; found by
 /// tests/fuzz/fuzz_neighbors.cpp.) Compiled without FMA contraction: lib/neighbors with
@@ -41,7 +41,7 @@ inline Scalar squared_distance(const Vec<Dim, Scalar>& xj, const Vec<Dim, Scalar
 }
 
 /// The scale of a wider scalar's double prefilter (the generic search's, neighbor_lists.cpp, and
-/// the batch loops', mfv/schemes/batch.hpp): the copies are (x - lo) 2^-k in double, 2^k the
+/// the batch loops', mfv/batch/batch.hpp): the copies are (x - lo) 2^-k in double, 2^k the
 /// radius's binade. The power of two is exact, so a copy's rounding is that of (x - lo) alone,
 /// and any radius of the scalar's range fits double's (at 1e-3000 unscaled copies were 0, at
 /// 1e3000 inf: tests/fuzz/fuzz_neighbors.cpp). Returns 0 where the prefilter must be bypassed

@@ -16,7 +16,7 @@
 //
 // The operators are the ones of mfv/schemes/scheme.hpp (same outputs, same diagnostics); only
 // the order of the sums differs, so the values agree with evaluate() to round-off (tested in
-// tests/schemes/test_batch.cpp). Singular: fewer neighbours than unknowns, a zero Shepard sum,
+// tests/batch/test_batch.cpp). Singular: fewer neighbours than unknowns, a zero Shepard sum,
 // or a gradient system whose 1-norm condition number exceeds 1 / (eps Dim) (the rank test of a
 // pivoted LU at working precision); statuses are then classified against cond_max as in
 // evaluate(). Not for interfaces: every neighbour is used (the schemes' N(i)); n_same_side is
@@ -41,7 +41,7 @@ namespace mfv {
 bool batch_supports(std::string_view scheme);
 
 #ifndef MFV_BATCH_LANES
-#error "MFV_BATCH_LANES (4 or 8) is a compile definition of the MFVerify::schemes target (lib/schemes/CMakeLists.txt)"
+#error "MFV_BATCH_LANES (4 or 8) is a compile definition of the MFVerify::batch target (lib/batch/CMakeLists.txt): link it"
 #endif
 
 /// Lanes of the batch loops: MFV_BATCH_LANES doubles (explicit std::experimental::simd vectors),

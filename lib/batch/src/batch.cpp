@@ -15,7 +15,7 @@
 #if defined(__clang__) && defined(__x86_64__)
 #include <immintrin.h>
 #endif
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 
 #include "mfv/core/error.hpp"
 
@@ -74,7 +74,7 @@ S vmax(S a, S b) {
 // 35 lines without simd, right with -fno-ipa-modref, with -O2 and with clang: docs/robustness.md,
 // "Other architectures"). Native ABIs (x86-64 with AVX or AVX-512) keep stdx::max: the same
 // object code as before, byte for byte. (GCC moved this code's 64-bit halves through MMX
-// registers on generic x86-64, without emms: hence -mno-mmx, lib/schemes/CMakeLists.txt.)
+// registers on generic x86-64, without emms: hence -mno-mmx, lib/batch/CMakeLists.txt.)
 inline VD vmax(VD a, VD b) {
   if constexpr (std::is_same_v<VD::abi_type, stdx::simd_abi::fixed_size<vector_lanes>>) {
     return VD([&](auto i) {
@@ -127,7 +127,7 @@ inline VD pick(const VD::mask_type& m, VD a, VD b) {
 #endif
 
 // Profiles w(q) and w'(q)/q without branches (selects), the same closed forms as
-// mfv/kernels/profiles.hpp; tests/schemes/test_batch.cpp compares them at many q. S: a scalar
+// mfv/kernels/profiles.hpp; tests/batch/test_batch.cpp compares them at many q. S: a scalar
 // (one lane) or, for Scalar = double, VD (vector_lanes); the constants are computed in the
 // element type at compile time.
 template <typename Profile, int Dim, typename Scalar>
@@ -664,7 +664,7 @@ class FinishQueue {
   /// with a non-finite output, decided for all lanes at once as selects and stored once per
   /// vector (cspm 2D double, 1e6 particles, one thread, 8 lanes: 69 -> 65 ms against deciding
   /// lane by lane, alternated 8 times); with one lane (long double) S is the scalar.
-  /// tests/schemes/test_batch.cpp checks every status and value against evaluate().
+  /// tests/batch/test_batch.cpp checks every status and value against evaluate().
   void conclude(const Solved<Dim, S>& r) {
     using M = Mask<S>;
     constexpr E nan = std::numeric_limits<E>::quiet_NaN();

@@ -1,4 +1,4 @@
-// The batch evaluators (mfv/schemes/batch.hpp) against the generic evaluate(): the same
+// The batch evaluators (mfv/batch/batch.hpp) against the generic evaluate(): the same
 // operators, so the same diagnostics and values equal to round-off; bit-identical results for
 // any thread count, for both engines.
 #define BOOST_TEST_MODULE batch
@@ -7,7 +7,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <omp.h>
