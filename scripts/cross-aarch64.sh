@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Cross-builds the batch loops' tests for aarch64 with Debian's GCC 12 cross compiler and runs
 # them under qemu-aarch64 (user-mode emulation), at 4 double lanes (LANES below). What it checks that no
-# x86-64 build can: batch.cpp's non-x86 code (rounded_square's square through memory on a target
+# x86-64 build can: the batch loops' non-x86 code (rounded_square's square through memory on a target
 # whose base instruction set has FMA, std::experimental::simd without AVX), the neighbour
 # library's -ffp-contract=off policy there, and the long double paths with a long double that
 # is IEEE binary128 (software arithmetic) instead of x87's 80 bits (docs/robustness.md, "Other
@@ -22,7 +22,7 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-aarch64}
 jobs=${JOBS:-$(nproc)}
 # Release at -O2 (without RelWithDebInfo's -g, which only slows the build): the optimisation of
-# test.sh's build; batch.cpp gets its own -O3 from lib/batch/CMakeLists.txt.
+# test.sh's build; the batch module gets its own -O3 from lib/batch/CMakeLists.txt.
 configure=(--toolchain cmake/aarch64-linux-gnu.cmake -DMFV_LIBS_ONLY=ON -DMFV_NATIVE=OFF -DMFV_WERROR=ON
   -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG")
 

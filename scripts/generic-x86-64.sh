@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The batch loops' tests built for generic x86-64 (MFV_NATIVE=OFF: SSE2, no AVX) at 4 double
-# lanes (what MFV_NATIVE=OFF chooses) and 8, where batch.cpp's vectors are
+# lanes (what MFV_NATIVE=OFF chooses) and 8, where the batch loops' vectors are
 # std::experimental::simd's fixed_size ABI (two or four SSE registers) instead of one native
 # register: the ABI in which GCC 12 -O3 miscompiled stdx::max and then used MMX registers
-# without emms, at 8 lanes (batch.cpp, vmax(); lib/batch/CMakeLists.txt, -mno-mmx;
+# without emms, at 8 lanes (lib/batch/src/simd.hpp, vmax(); lib/batch/CMakeLists.txt, -mno-mmx;
 # docs/robustness.md, "Other architectures"), and which no -march=native build on an AVX-512 or
 # AVX2 machine compiles. The same CMake build as scripts/cross-aarch64.sh
 # (MFV_LIBS_ONLY=ON: the dependency-free libraries, test_batch and the fuzz_neighbors replay), run

@@ -1,7 +1,8 @@
 # The batch evaluators (mfv/batch/batch.hpp): sph, shepard and cspm over a whole particle set,
 # the fast path beside the generic engine of mfv_schemes. Depends on schemes (the operators'
 # outputs and diagnostics), neighbors (the cell grid), kernels, particles and core; nothing in
-# the library depends on it.
+# the library depends on it. One translation unit (src/batch.cpp says why), its parts by concern
+# in the internal headers beside it.
 set(mfv_batch_sources src/batch.cpp)
 add_library(mfv_batch ${mfv_batch_sources})
 add_library(MFVerify::batch ALIAS mfv_batch)
@@ -9,8 +10,8 @@ target_include_directories(mfv_batch PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(mfv_batch PUBLIC mfv_schemes mfv_kernels mfv_neighbors mfv_particles mfv_core
                       PRIVATE OpenMP::OpenMP_CXX mfv_warnings)
-# The flags of the batch loops, on this module's translation units only (never directory-wide:
-# -march=native must not reach a library whose objects are shared with other translation units).
+# The flags of the batch loops, on this module's sources only (never directory-wide: -march=native
+# must not reach code that runs on other machines or shares types with other translation units).
 # The candidate loop vectorises only without errno and trap semantics (neither changes a result:
 # no errno is read, no floating-point trap is enabled). MFV_NATIVE adds -march=native (wider
 # vectors, FMA): built and run on the same machine. EIGEN_MAX_STATIC_ALIGN_BYTES=16 keeps Eigen's

@@ -130,7 +130,7 @@ void run(Bytes& in) {
       if (got != brute.of(i).size()) fail<S>("evaluate_batch", i, got, brute.of(i).size());
       // Status and value against the generic engine's (Shepard: a weighted mean of f in [1, 2], two
       // sums of positive terms, so within 8 (n + 1) eps of max |f| = 2). The clang build's batch
-      // differed here (libstdc++'s where() under clang with AVX-512; batch.cpp, pick()).
+      // differed here (libstdc++'s where() under clang with AVX-512; lib/batch/src/simd.hpp, pick()).
       const auto& dg = generic.diagnostics[i];
       if (ev.diagnostics[i].status != dg.status) {
         std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: status %s, generic %s\n",
