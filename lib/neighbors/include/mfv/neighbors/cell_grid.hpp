@@ -97,6 +97,35 @@ class CellGrid {
   }
 
  private:
+  /// The steps of rebuild(), in order, for a non-empty set and a valid radius.
+  /// The binning's arithmetic: the cell edge (at least the radius, with the margin that keeps
+  /// every neighbour in an adjacent cell despite the binning's rounding), the number of cells of
+  /// the box at that edge, and whether the quotients are taken in long double (wide) or double.
+  struct Binning {
+    Scalar edge;
+    long double n_cells;
+    bool wide;
+  };
+  /// 1. lo_, hi_: the bounding box. Throws InputError naming the first particle with a
+  ///    non-finite coordinate.
+  void find_bounding_box(std::span<const Vec<Dim, Scalar>> points);
+  /// 2. The edge and the arithmetic of the binning, extent_ and dense_ (at most about 4 cells
+  ///    per particle: dense). Needs the box.
+  Binning choose_cells(Scalar radius, std::size_t n);
+  /// extent_ for a cell edge; returns the number of cells and the most on one axis.
+  std::pair<long double, long double> cells_on_axes(Scalar edge);
+  /// 3. Every particle's cell: linear_ (dense) or cells_ (sparse), by the binning.
+  void bin(std::span<const Vec<Dim, Scalar>> points, const Binning& binning);
+  /// bin()'s loop over the particles, with quotients(i, c) writing particle i's cell along
+  /// every axis into c.
+  template <typename Quotients>
+  void bin_by(std::size_t n, Quotients quotients);
+  /// 4. Dense: order_ and start_ by a counting sort on linear_ (total cells), then each cell by
+  ///    x_less(); the same order at any thread count.
+  void sort_dense(std::span<const Vec<Dim, Scalar>> points, std::size_t total);
+  /// 4. Sparse: order_ by cell, then x_less(); keys_ and start_ for the occupied cells.
+  void sort_sparse(std::span<const Vec<Dim, Scalar>> points);
+
   /// The order inside a cell: by x, ties by y, then z, then index. Ties in x are the rule on a
   /// lattice; broken by index, they made the batch's sums (and bits) depend on the numbering
   /// there. Only coincident particles (equal in every coordinate) are left to the index.
