@@ -58,6 +58,197 @@ Solve solve(const Mat& a, const Mat& da, const VecX& b, const VecX& db) {
   return s;
 }
 
+/// The integrals a continuous scheme is formed from, at x: for part P (0: S, the evaluation
+/// point's side; 1: O, the rest), M_P[t][a] = int psi_t m_a and J_P[t] = int psi_t f in the
+/// scaled variable rho = (y - x) / h (psi_t the kernel's derivative table, m_a the Taylor
+/// monomials of the basis, t, a < nb), each with its estimated absolute error; part 2 is
+/// N = S + O, the two parts added. Values and errors are in rho (the integrals over y times
+/// h^-d).
+struct PartIntegrals {
+  VectorIntegral integral;  ///< per part, nb * nb moments then nb right-hand sides, in y
+  std::size_t nb = 0, block = 0;
+  double jac = 1;           ///< h^-d: dy = h^d d rho
+
+  double M(int part, std::size_t t, std::size_t a) const { return integral.value[at(part) + t * nb + a] * jac; }
+  double dM(int part, std::size_t t, std::size_t a) const { return integral.error[at(part) + t * nb + a] * jac; }
+  double J(int part, std::size_t t) const { return integral.value[at(part) + nb * nb + t] * jac; }
+  double dJ(int part, std::size_t t) const { return integral.error[at(part) + nb * nb + t] * jac; }
+  // part: 0 S, 1 O, 2 N = S + O
+  double Mp(int part, std::size_t t, std::size_t a) const { return part == 2 ? M(0, t, a) + M(1, t, a) : M(part, t, a); }
+  double dMp(int part, std::size_t t, std::size_t a) const { return part == 2 ? dM(0, t, a) + dM(1, t, a) : dM(part, t, a); }
+  double Jp(int part, std::size_t t) const { return part == 2 ? J(0, t) + J(1, t) : J(part, t); }
+  double dJp(int part, std::size_t t) const { return part == 2 ? dJ(0, t) + dJ(1, t) : dJ(part, t); }
+
+ private:
+  std::size_t at(int part) const { return static_cast<std::size_t>(part) * block; }
+};
+
+/// Integrates the moments and right-hand sides of the Taylor basis of `order` over the support
+/// ball within the domain, split by side against side_x (PartIntegrals). The absolute tolerance
+/// is meant for the dimensionless moments, so it is scaled by h^d (the integrals are in y).
+template <int Dim>
+PartIntegrals integrate_parts(const Kernel& kernel, double h, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+                              const Field<Dim>& field, const Tolerance& tol, int order, int side_x) {
+  const auto basis = taylor_basis<Dim>(order);
+  PartIntegrals parts;
+  parts.nb = basis.size();
+  parts.block = parts.nb * parts.nb + parts.nb;
+  const std::size_t nb = parts.nb, block = parts.block, n = 2 * block;
+  const TableFn<Dim> table = table_of<Dim>(kernel);
+  std::vector<double> knots;
+  for (const int q : kernel.knots()) knots.push_back(q * h);
+  const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
+    const Vec<Dim, double> rho = r / h;
+    double psi[20], mono[20];  // at most C(3 + 3, 3) = 20 terms
+    table(rho, order, std::span<double>(psi, nb));
+    for (std::size_t a = 0; a < nb; ++a) mono[a] = taylor_monomial<Dim, double>(basis[a], rho);
+    const double f = field.value(Vec<Dim, double>(x + r), side);
+    const std::size_t off = side == side_x ? 0 : block;
+    for (std::size_t t = 0; t < nb; ++t) {
+      if (psi[t] == 0) continue;
+      for (std::size_t a = 0; a < nb; ++a) out[off + t * nb + a] += psi[t] * mono[a];
+      out[off + nb * nb + t] += psi[t] * f;
+    }
+  };
+  const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
+  parts.integral = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, n, integrand, scaled);
+  parts.jac = std::pow(h, -Dim);
+  return parts;
+}
+
+/// A solved system's condition number and singularity into the result (the largest, and any).
+template <int Dim>
+void record(const Solve& s, ContinuousResult<Dim>& res) {
+  res.cond = std::max(res.cond, s.cond);
+  res.singular = res.singular || s.singular;
+}
+
+/// Shepard over `part`: value int f W / int W and its error from the integrals' errors;
+/// singular unless int W > 0.
+template <int Dim>
+void shepard_part(const PartIntegrals& m, int part, double& value, double& err, ContinuousResult<Dim>& res) {
+  const double m0 = m.Mp(part, 0, 0), j0 = m.Jp(part, 0);
+  value = j0 / m0;
+  err = (m.dJp(part, 0) + std::fabs(value) * m.dMp(part, 0, 0)) / std::fabs(m0);
+  if (!(m0 > 0)) res.singular = true;
+}
+
+/// The value output (outputs: the value and the gradient, in canonical order) and its error.
+template <int Dim>
+void set_value(double v, double dv, ContinuousResult<Dim>& res) {
+  res.outputs = taylor_basis<Dim>(1);
+  res.values.push_back(v);
+  res.errors.push_back(dv);
+}
+
+/// The gradient system B y = rhs, B[b][a] = M[1+b][1+a] over `part`: y / h appended to the
+/// values (NaN where singular), its propagated error to the errors.
+template <int Dim>
+void gradient_system(const PartIntegrals& m, int part, double h, const VecX& rhs, const VecX& drhs, ContinuousResult<Dim>& res) {
+  Mat b(Dim, Dim), db(Dim, Dim);
+  for (int r = 0; r < Dim; ++r)
+    for (int c = 0; c < Dim; ++c) {
+      b(r, c) = m.Mp(part, 1 + static_cast<std::size_t>(r), 1 + static_cast<std::size_t>(c));
+      db(r, c) = m.dMp(part, 1 + static_cast<std::size_t>(r), 1 + static_cast<std::size_t>(c));
+    }
+  const Solve s = solve(b, db, rhs, drhs);
+  record(s, res);
+  for (int a = 0; a < Dim; ++a) {
+    res.values.push_back(s.singular ? std::nan("") : s.y[a] / h);
+    res.errors.push_back(s.singular ? std::nan("") : s.err[a] / h);
+  }
+}
+
+/// cspm's right-hand side over `part`: int (f - f(x)) psi_b, and its error.
+template <int Dim>
+void cspm_rhs(const PartIntegrals& m, int part, double fi, VecX& rhs, VecX& drhs) {
+  rhs.resize(Dim);
+  drhs.resize(Dim);
+  for (int b = 0; b < Dim; ++b) {
+    const auto t = 1 + static_cast<std::size_t>(b);
+    rhs[b] = m.Jp(part, t) - fi * m.Mp(part, t, 0);
+    drhs[b] = m.dJp(part, t) + std::fabs(fi) * m.dMp(part, t, 0);
+  }
+}
+
+/// sph over N: value norm int f W, gradient -norm / h int (f - f(x)) psi.
+template <int Dim>
+void sph_form(const PartIntegrals& m, const Kernel& kernel, double h, double fi, ContinuousResult<Dim>& res) {
+  const double norm = kernel.normalisation<Dim, double>();
+  set_value(norm * m.Jp(2, 0), norm * m.dJp(2, 0), res);
+  for (int b = 0; b < Dim; ++b) {
+    const auto t = 1 + static_cast<std::size_t>(b);
+    res.values.push_back(-norm / h * (m.Jp(2, t) - fi * m.Mp(2, t, 0)));
+    res.errors.push_back(norm / h * (m.dJp(2, t) + std::fabs(fi) * m.dMp(2, t, 0)));
+  }
+}
+
+/// shepard over N: the value only.
+template <int Dim>
+void shepard_form(const PartIntegrals& m, ContinuousResult<Dim>& res) {
+  double v, dv;
+  shepard_part(m, 2, v, dv, res);
+  res.outputs = {MultiIndex<Dim>{}};
+  res.values = {v};
+  res.errors = {dv};
+}
+
+/// cspm over `part` (N for cspm, S for dsph-fixed): shepard's value, then the gradient system.
+template <int Dim>
+void cspm_form(const PartIntegrals& m, int part, double h, double fi, ContinuousResult<Dim>& res) {
+  double v, dv;
+  shepard_part(m, part, v, dv, res);
+  set_value(v, dv, res);
+  VecX rhs, drhs;
+  cspm_rhs<Dim>(m, part, fi, rhs, drhs);
+  gradient_system(m, part, h, rhs, drhs, res);
+}
+
+/// dsph: [int_S f W + f(x) int_O W] / int_N W; B over N, right-hand side int_S (f - f(x)) psi
+/// + int_O ((y - x).g) psi with g the prior gradient at x.
+template <int Dim>
+void dsph_form(const PartIntegrals& m, double h, double fi, const Vec<Dim, double>& gi, ContinuousResult<Dim>& res) {
+  const double m0 = m.Mp(2, 0, 0);
+  const double v = (m.J(0, 0) + fi * m.M(1, 0, 0)) / m0;
+  set_value(v, (m.dJ(0, 0) + std::fabs(fi) * m.dM(1, 0, 0) + std::fabs(v) * m.dMp(2, 0, 0)) / std::fabs(m0), res);
+  VecX rhs(Dim), drhs(Dim);
+  for (int b = 0; b < Dim; ++b) {
+    const auto t = 1 + static_cast<std::size_t>(b);
+    rhs[b] = m.J(0, t) - fi * m.M(0, t, 0);
+    drhs[b] = m.dJ(0, t) + std::fabs(fi) * m.dM(0, t, 0);
+    for (int a = 0; a < Dim; ++a) {
+      rhs[b] += h * gi[a] * m.M(1, t, 1 + static_cast<std::size_t>(a));
+      drhs[b] += h * std::fabs(gi[a]) * m.dM(1, t, 1 + static_cast<std::size_t>(a));
+    }
+  }
+  gradient_system(m, 2, h, rhs, drhs, res);
+}
+
+/// rsphK (part N) and rdsphK (part S): the full moment system of order K, its solution
+/// unscaled by h^-|a| for each output a (NaN where singular).
+template <int Dim>
+void moment_form(const PartIntegrals& m, int part, int order, double h, ContinuousResult<Dim>& res) {
+  const auto nk = static_cast<std::size_t>(n_taylor_terms(Dim, order));
+  Mat a(nk, nk), da(nk, nk);
+  VecX b(nk), db(nk);
+  for (std::size_t t = 0; t < nk; ++t) {
+    for (std::size_t c = 0; c < nk; ++c) {
+      a(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) = m.Mp(part, t, c);
+      da(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) = m.dMp(part, t, c);
+    }
+    b[static_cast<Eigen::Index>(t)] = m.Jp(part, t);
+    db[static_cast<Eigen::Index>(t)] = m.dJp(part, t);
+  }
+  const Solve s = solve(a, da, b, db);
+  record(s, res);
+  res.outputs = taylor_basis<Dim>(order);
+  for (std::size_t c = 0; c < nk; ++c) {
+    const double unscale = std::pow(h, degree<Dim>(res.outputs[c]));
+    res.values.push_back(s.singular ? std::nan("") : s.y[static_cast<Eigen::Index>(c)] / unscale);
+    res.errors.push_back(s.singular ? std::nan("") : s.err[static_cast<Eigen::Index>(c)] / unscale);
+  }
+}
+
 }  // namespace
 
 template <int Dim>
@@ -72,143 +263,22 @@ ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kerne
                            "; kernel " + kernel.name() + " is only C" + std::to_string(kernel.smoothness()));
   if (!(h > 0)) throw InputError("continuous form: h must be positive");
   const int order = std::max(1, moment_family ? name.order : 1);
-  const auto basis = taylor_basis<Dim>(order);
-  const std::size_t nb = basis.size(), block = nb * nb + nb, n = 2 * block;
   const int side_x = side_of_x ? *side_of_x : domain.side(x);
-  const TableFn<Dim> table = table_of<Dim>(kernel);
-  std::vector<double> knots;
-  for (const int q : kernel.knots()) knots.push_back(q * h);
-  // Components: for part P (0: S, the evaluation point's side; 1: O), M_P[t][a] = int psi_t m_a
-  // and J_P[t] = int psi_t f, in the scaled variable rho = (y - x) / h.
-  const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
-    const Vec<Dim, double> rho = r / h;
-    double psi[20], mono[20];  // at most C(3 + 3, 3) = 20 terms
-    table(rho, order, std::span<double>(psi, nb));
-    for (std::size_t a = 0; a < nb; ++a) mono[a] = taylor_monomial<Dim, double>(basis[a], rho);
-    const double f = field.value(Vec<Dim, double>(x + r), side);
-    const std::size_t off = side == side_x ? 0 : block;
-    for (std::size_t t = 0; t < nb; ++t) {
-      if (psi[t] == 0) continue;
-      for (std::size_t a = 0; a < nb; ++a) out[off + t * nb + a] += psi[t] * mono[a];
-      out[off + nb * nb + t] += psi[t] * f;
-    }
-  };
-  // The integrals are formed in y (dy = h^d d rho); the absolute tolerance is meant for the
-  // dimensionless moments, so it is scaled by h^d.
-  const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
-  const auto integral = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, n, integrand, scaled);
-  const double jac = std::pow(h, -Dim);  // dy = h^d d rho
-  const auto M = [&](int part, std::size_t t, std::size_t a) { return integral.value[static_cast<std::size_t>(part) * block + t * nb + a] * jac; };
-  const auto dM = [&](int part, std::size_t t, std::size_t a) { return integral.error[static_cast<std::size_t>(part) * block + t * nb + a] * jac; };
-  const auto J = [&](int part, std::size_t t) { return integral.value[static_cast<std::size_t>(part) * block + nb * nb + t] * jac; };
-  const auto dJ = [&](int part, std::size_t t) { return integral.error[static_cast<std::size_t>(part) * block + nb * nb + t] * jac; };
-  // part: 0 S, 1 O, 2 N = S + O
-  const auto Mp = [&](int part, std::size_t t, std::size_t a) { return part == 2 ? M(0, t, a) + M(1, t, a) : M(part, t, a); };
-  const auto dMp = [&](int part, std::size_t t, std::size_t a) { return part == 2 ? dM(0, t, a) + dM(1, t, a) : dM(part, t, a); };
-  const auto Jp = [&](int part, std::size_t t) { return part == 2 ? J(0, t) + J(1, t) : J(part, t); };
-  const auto dJp = [&](int part, std::size_t t) { return part == 2 ? dJ(0, t) + dJ(1, t) : dJ(part, t); };
-
+  const PartIntegrals parts = integrate_parts<Dim>(kernel, h, domain, x, field, tol, order, side_x);
   ContinuousResult<Dim> res;
-  res.report = integral.report;
+  res.report = parts.integral.report;
   const double fi = field.value(x, side_x);
   const Vec<Dim, double> gi = field.gradient(x, side_x);
-  const auto record = [&](const Solve& s) {
-    res.cond = std::max(res.cond, s.cond);
-    res.singular = res.singular || s.singular;
-  };
-  const auto shepard = [&](int part, double& value, double& err) {
-    const double m0 = Mp(part, 0, 0), j0 = Jp(part, 0);
-    value = j0 / m0;
-    err = (dJp(part, 0) + std::fabs(value) * dMp(part, 0, 0)) / std::fabs(m0);
-    if (!(m0 > 0)) res.singular = true;
-  };
-  // The gradient system: B[b][a] = M[1+b][1+a] over `part`, rhs given.
-  const auto gradient = [&](int part, const VecX& rhs, const VecX& drhs, std::vector<double>& out, std::vector<double>& err) {
-    Mat b(Dim, Dim), db(Dim, Dim);
-    for (int r = 0; r < Dim; ++r)
-      for (int c = 0; c < Dim; ++c) {
-        b(r, c) = Mp(part, 1 + static_cast<std::size_t>(r), 1 + static_cast<std::size_t>(c));
-        db(r, c) = dMp(part, 1 + static_cast<std::size_t>(r), 1 + static_cast<std::size_t>(c));
-      }
-    const Solve s = solve(b, db, rhs, drhs);
-    record(s);
-    for (int a = 0; a < Dim; ++a) {
-      out.push_back(s.singular ? std::nan("") : s.y[a] / h);
-      err.push_back(s.singular ? std::nan("") : s.err[a] / h);
-    }
-  };
-  const auto cspm_rhs = [&](int part, VecX& rhs, VecX& drhs) {
-    rhs.resize(Dim);
-    drhs.resize(Dim);
-    for (int b = 0; b < Dim; ++b) {
-      const auto t = 1 + static_cast<std::size_t>(b);
-      rhs[b] = Jp(part, t) - fi * Mp(part, t, 0);
-      drhs[b] = dJp(part, t) + std::fabs(fi) * dMp(part, t, 0);
-    }
-  };
-  const auto value_and_gradient = [&](double v, double dv) {
-    res.outputs = taylor_basis<Dim>(1);
-    res.values.push_back(v);
-    res.errors.push_back(dv);
-  };
   if (name.family == "sph") {
-    const double norm = kernel.normalisation<Dim, double>();
-    value_and_gradient(norm * Jp(2, 0), norm * dJp(2, 0));
-    for (int b = 0; b < Dim; ++b) {
-      const auto t = 1 + static_cast<std::size_t>(b);
-      res.values.push_back(-norm / h * (Jp(2, t) - fi * Mp(2, t, 0)));
-      res.errors.push_back(norm / h * (dJp(2, t) + std::fabs(fi) * dMp(2, t, 0)));
-    }
+    sph_form(parts, kernel, h, fi, res);
   } else if (name.family == "shepard") {
-    double v, dv;
-    shepard(2, v, dv);
-    res.outputs = {MultiIndex<Dim>{}};
-    res.values = {v};
-    res.errors = {dv};
+    shepard_form(parts, res);
   } else if (name.family == "cspm" || name.family == "dsph-fixed") {
-    const int part = name.family == "cspm" ? 2 : 0;
-    double v, dv;
-    shepard(part, v, dv);
-    value_and_gradient(v, dv);
-    VecX rhs, drhs;
-    cspm_rhs(part, rhs, drhs);
-    gradient(part, rhs, drhs, res.values, res.errors);
+    cspm_form(parts, name.family == "cspm" ? 2 : 0, h, fi, res);
   } else if (name.family == "dsph") {
-    const double m0 = Mp(2, 0, 0);
-    const double v = (J(0, 0) + fi * M(1, 0, 0)) / m0;
-    value_and_gradient(v, (dJ(0, 0) + std::fabs(fi) * dM(1, 0, 0) + std::fabs(v) * dMp(2, 0, 0)) / std::fabs(m0));
-    VecX rhs(Dim), drhs(Dim);
-    for (int b = 0; b < Dim; ++b) {
-      const auto t = 1 + static_cast<std::size_t>(b);
-      rhs[b] = J(0, t) - fi * M(0, t, 0);
-      drhs[b] = dJ(0, t) + std::fabs(fi) * dM(0, t, 0);
-      for (int a = 0; a < Dim; ++a) {
-        rhs[b] += h * gi[a] * M(1, t, 1 + static_cast<std::size_t>(a));
-        drhs[b] += h * std::fabs(gi[a]) * dM(1, t, 1 + static_cast<std::size_t>(a));
-      }
-    }
-    gradient(2, rhs, drhs, res.values, res.errors);
+    dsph_form(parts, h, fi, gi, res);
   } else {
-    const int part = name.family == "rsph" ? 2 : 0;
-    const auto nk = static_cast<std::size_t>(n_taylor_terms(Dim, name.order));
-    Mat a(nk, nk), da(nk, nk);
-    VecX b(nk), db(nk);
-    for (std::size_t t = 0; t < nk; ++t) {
-      for (std::size_t c = 0; c < nk; ++c) {
-        a(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) = Mp(part, t, c);
-        da(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(c)) = dMp(part, t, c);
-      }
-      b[static_cast<Eigen::Index>(t)] = Jp(part, t);
-      db[static_cast<Eigen::Index>(t)] = dJp(part, t);
-    }
-    const Solve s = solve(a, da, b, db);
-    record(s);
-    res.outputs = taylor_basis<Dim>(name.order);
-    for (std::size_t c = 0; c < nk; ++c) {
-      const double unscale = std::pow(h, degree<Dim>(res.outputs[c]));
-      res.values.push_back(s.singular ? std::nan("") : s.y[static_cast<Eigen::Index>(c)] / unscale);
-      res.errors.push_back(s.singular ? std::nan("") : s.err[static_cast<Eigen::Index>(c)] / unscale);
-    }
+    moment_form(parts, name.family == "rsph" ? 2 : 0, name.order, h, res);
   }
   return res;
 }
