@@ -163,6 +163,91 @@ std::vector<double> angular_breaks(const Vec<2, double>& x, double radius, std::
   return out;
 }
 
+/// 3D: the box faces within reach of x, as (axis, signed distance face - x), nonzero and below
+/// the radius, in axis order, lower face first.
+std::vector<std::pair<int, double>> faces_within(const Vec<3, double>& x, double radius, const Domain<3>& domain) {
+  std::vector<std::pair<int, double>> faces;
+  for (int a = 0; a < 3; ++a)
+    for (const double face : {domain.lo[a], domain.hi[a]})
+      if (const double dist = face - x[a]; dist != 0 && std::fabs(dist) < radius) faces.emplace_back(a, dist);
+  return faces;
+}
+
+/// 3D: the breakpoints in u = cos(polar angle) of the outer integral, where the box faces make
+/// kinks: the face z = c (distance dz from x) is reached by rays with |u| > dz / rho, for rho
+/// the support radius or a knot; the faces x = c, y = c (distances dx, dy) at azimuths with
+/// sqrt(1 - u^2) |cos| or |sin| = d / rho, which exist for |u| < sqrt(1 - (d / rho)^2). At box
+/// edges a ray switches from hitting face a (signed distance D_a) to face b where
+/// e_a D_b = e_b D_a; in u, the x-z and y-z switches exist for |u| < |D_z| / hypot(D_a, D_z).
+std::vector<double> polar_breaks(const Vec<3, double>& x, const std::vector<double>& radii,
+                                 const std::vector<std::pair<int, double>>& faces, const Domain<3>& domain) {
+  std::vector<double> polar{-1, 0, 1};
+  for (const double rho : radii)
+    for (int a = 0; a < 3; ++a)
+      for (const double face : {domain.lo[a], domain.hi[a]}) {
+        const double dist = std::fabs(face - x[a]);
+        if (dist >= rho) continue;
+        if (a == 2) {
+          polar.push_back(dist / rho);
+          polar.push_back(-dist / rho);
+        } else {
+          const double u = std::sqrt(1 - (dist / rho) * (dist / rho));
+          polar.push_back(u);
+          polar.push_back(-u);
+        }
+      }
+  for (const auto& [a, da] : faces)
+    for (const auto& [b, db] : faces)
+      if (a < 2 && b == 2) {
+        const double u = std::fabs(db) / std::hypot(da, db);
+        polar.push_back(u);
+        polar.push_back(-u);
+      }
+  return polar;
+}
+
+/// 3D: the breakpoints in the azimuth phi in [0, 2 pi] of the inner integral at u (s =
+/// sqrt(1 - u^2)): the quadrants, the x-y box edges, the switches between the side faces and
+/// the z faces, and the circles of the radii on the side faces.
+std::vector<double> azimuthal_breaks(const Vec<3, double>& x, double u, double s, const std::vector<double>& radii,
+                                     const std::vector<std::pair<int, double>>& faces, const Domain<3>& domain) {
+  const double two_pi = 2 * std::numbers::pi;
+  std::vector<double> azimuth{0, std::numbers::pi / 2, std::numbers::pi, 3 * std::numbers::pi / 2, two_pi};
+  const auto add_angle = [&](double phi) {
+    while (phi < 0) phi += two_pi;
+    while (phi > two_pi) phi -= two_pi;
+    azimuth.push_back(phi);
+  };
+  for (const auto& [a, da] : faces)
+    for (const auto& [b, db] : faces) {
+      if (a == 0 && b == 1) {
+        add_angle(std::atan2(db, da));
+        add_angle(std::atan2(db, da) + std::numbers::pi);
+      } else if (a < 2 && b == 2 && s > 0) {
+        const double c = u * da / (s * db);  // cos(phi) (a = x) or sin(phi) (a = y)
+        if (std::fabs(c) > 1) continue;
+        if (a == 0) {
+          add_angle(std::acos(c));
+          add_angle(-std::acos(c));
+        } else {
+          add_angle(std::asin(c));
+          add_angle(std::numbers::pi - std::asin(c));
+        }
+      }
+    }
+  for (const double rho : radii)
+    for (int a = 0; a < 2; ++a)
+      for (const double face : {domain.lo[a], domain.hi[a]}) {
+        const double c = (face - x[a]) / (rho * s);
+        if (!(std::fabs(c) < 1)) continue;
+        const double base = a == 0 ? std::acos(c) : std::asin(c);
+        for (const double phi : a == 0 ? std::vector<double>{base, two_pi - base}
+                                       : std::vector<double>{base < 0 ? base + two_pi : base, std::numbers::pi - base})
+          azimuth.push_back(std::clamp(phi, 0.0, two_pi));
+      }
+  return azimuth;
+}
+
 /// The radial integral along direction e: pieces split at knots, at the box exit and at
 /// interface crossings; Gauss-Legendre 10 and 20 on each piece.
 template <int Dim>
@@ -261,82 +346,20 @@ VectorIntegral integrate_ball(const Vec<Dim, double>& x, double radius, std::spa
     integrate_components(g, n, angular_breaks(x, radius, knots, domain), tol, "angular integral", result.value, result.error,
                          result.report);
   } else {
-    // u = cos(polar angle) in [-1, 1] outside, azimuth in [0, 2 pi] inside. The box faces make
-    // kinks: the face z = c (distance dz from x) is reached by rays with |u| > dz / rho, for rho
-    // the support radius or a knot; the faces x = c, y = c (distances dx, dy) at azimuths with
-    // sqrt(1 - u^2) |cos| or |sin| = d / rho, which exist for |u| < sqrt(1 - (d / rho)^2).
-    const double two_pi = 2 * std::numbers::pi;
+    // u = cos(polar angle) in [-1, 1] outside, azimuth in [0, 2 pi] inside.
     std::vector<double> radii(knots.begin(), knots.end());
     radii.push_back(radius);
-    std::vector<double> polar{-1, 0, 1};
-    for (const double rho : radii)
-      for (int a = 0; a < 3; ++a)
-        for (const double face : {domain.lo[a], domain.hi[a]}) {
-          const double dist = std::fabs(face - x[a]);
-          if (dist >= rho) continue;
-          if (a == 2) {
-            polar.push_back(dist / rho);
-            polar.push_back(-dist / rho);
-          } else {
-            const double u = std::sqrt(1 - (dist / rho) * (dist / rho));
-            polar.push_back(u);
-            polar.push_back(-u);
-          }
-        }
-    // Box edges: a ray switches from hitting face a (signed distance D_a) to face b where
-    // e_a D_b = e_b D_a; in u, the x-z and y-z switches exist for |u| < |D_z| / hypot(D_a, D_z).
-    std::vector<std::pair<int, double>> faces;  // (axis, signed distance) within reach
-    for (int a = 0; a < 3; ++a)
-      for (const double face : {domain.lo[a], domain.hi[a]})
-        if (const double dist = face - x[a]; dist != 0 && std::fabs(dist) < radius) faces.emplace_back(a, dist);
-    for (const auto& [a, da] : faces)
-      for (const auto& [b, db] : faces)
-        if (a < 2 && b == 2) {
-          const double u = std::fabs(db) / std::hypot(da, db);
-          polar.push_back(u);
-          polar.push_back(-u);
-        }
+    const auto faces = faces_within(x, radius, domain);
     const auto middle = [&](double u) {
       const double s = std::sqrt(std::max(0.0, 1 - u * u));
-      std::vector<double> azimuth{0, std::numbers::pi / 2, std::numbers::pi, 3 * std::numbers::pi / 2, two_pi};
-      const auto add_angle = [&](double phi) {
-        while (phi < 0) phi += two_pi;
-        while (phi > two_pi) phi -= two_pi;
-        azimuth.push_back(phi);
-      };
-      for (const auto& [a, da] : faces)
-        for (const auto& [b, db] : faces) {
-          if (a == 0 && b == 1) {
-            add_angle(std::atan2(db, da));
-            add_angle(std::atan2(db, da) + std::numbers::pi);
-          } else if (a < 2 && b == 2 && s > 0) {
-            const double c = u * da / (s * db);  // cos(phi) (a = x) or sin(phi) (a = y)
-            if (std::fabs(c) > 1) continue;
-            if (a == 0) {
-              add_angle(std::acos(c));
-              add_angle(-std::acos(c));
-            } else {
-              add_angle(std::asin(c));
-              add_angle(std::numbers::pi - std::asin(c));
-            }
-          }
-        }
-      for (const double rho : radii)
-        for (int a = 0; a < 2; ++a)
-          for (const double face : {domain.lo[a], domain.hi[a]}) {
-            const double c = (face - x[a]) / (rho * s);
-            if (!(std::fabs(c) < 1)) continue;
-            const double base = a == 0 ? std::acos(c) : std::asin(c);
-            for (const double phi : a == 0 ? std::vector<double>{base, two_pi - base}
-                                           : std::vector<double>{base < 0 ? base + two_pi : base, std::numbers::pi - base})
-              azimuth.push_back(std::clamp(phi, 0.0, two_pi));
-          }
       const auto g = [&](double phi) { return ray(Vec<3, double>(s * std::cos(phi), s * std::sin(phi), u)); };
       std::vector<double> v, e;
-      integrate_components(g, n, azimuth, tol, "azimuthal integral", v, e, result.report);
+      integrate_components(g, n, azimuthal_breaks(x, u, s, radii, faces, domain), tol, "azimuthal integral", v, e,
+                           result.report);
       return v;
     };
-    integrate_components(middle, n, polar, tol, "polar integral", result.value, result.error, result.report);
+    integrate_components(middle, n, polar_breaks(x, radii, faces, domain), tol, "polar integral", result.value,
+                         result.error, result.report);
   }
   // The radial rules' own error, integrated over the directions (bounded by the sphere's measure).
   const double measure = Dim == 1 ? 2 : Dim == 2 ? 2 * std::numbers::pi : 4 * std::numbers::pi;
