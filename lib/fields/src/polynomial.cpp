@@ -115,125 +115,177 @@ std::string Polynomial<Dim, Scalar>::to_string() const {
   return out;
 }
 
+namespace {
+
+/// The reader behind Polynomial::parse(): the text and a position in it. Each read step consumes
+/// what it reads (and the blanks after it where it says so) and throws InputError naming the
+/// text and the 1-based position at which it failed.
 template <int Dim, typename Scalar>
-Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::parse(std::string_view text) {
-  std::size_t pos = 0;
-  const auto fail = [&](const std::string& what) -> InputError {
-    return InputError("polynomial '" + std::string(text) + "': " + what + " at character " +
-                      std::to_string(pos + 1));
-  };
-  const auto skip = [&] {
-    while (pos < text.size() && (text[pos] == ' ' || text[pos] == '\t')) ++pos;
-  };
-  const auto is_number_char = [](char c) {
+class PolynomialReader {
+ public:
+  using Term = typename Polynomial<Dim, Scalar>::Term;
+  using Factor = typename Polynomial<Dim, Scalar>::Factor;
+
+  explicit PolynomialReader(std::string_view text) : text_(text) {}
+
+  /// The whole text: [sign] term, then (+|-) term, ... to the end; at least one term.
+  std::vector<Term> read_terms() {
+    std::vector<Term> terms;
+    skip();
+    if (pos_ == text_.size()) throw fail("empty expression");
+    bool first = true;
+    while (true) {
+      terms.push_back(read_term(first));
+      first = false;
+      skip();
+      if (pos_ == text_.size()) break;
+    }
+    return terms;
+  }
+
+ private:
+  InputError fail(const std::string& what) const {
+    return InputError("polynomial '" + std::string(text_) + "': " + what + " at character " + std::to_string(pos_ + 1));
+  }
+  void skip() {
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\t')) ++pos_;
+  }
+  static bool is_number_char(char c) {
     return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E';
-  };
-  std::vector<Term> terms;
-  skip();
-  if (pos == text.size()) throw fail("empty expression");
-  bool first = true;
-  while (true) {
+  }
+  bool at_digit() const {
+    return pos_ < text_.size() && (std::isdigit(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '.');
+  }
+
+  /// One term: its sign (optional on the first term, required on the others), then factors
+  /// joined by '*'.
+  Term read_term(bool first) {
     skip();
     Scalar sign = 1;
-    if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
-      if (text[pos] == '-') sign = -1;
-      ++pos;
+    if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) {
+      if (text_[pos_] == '-') sign = -1;
+      ++pos_;
       skip();
     } else if (!first) {
       throw fail("expected '+' or '-'");
     }
-    first = false;
     Term term{MultiIndex<Dim>{}, sign};
     bool need_factor = true;
     while (need_factor) {
+      read_factor(term);
       skip();
-      if (pos >= text.size()) throw fail("expected a number or a variable");
-      const char c = text[pos];
-      if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-        std::size_t end = pos;
-        while (end < text.size() &&
-               (is_number_char(text[end]) ||
-                ((text[end] == '+' || text[end] == '-') && (text[end - 1] == 'e' || text[end - 1] == 'E'))))
-          ++end;
-        const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
-        if (!v) throw fail("invalid number '" + std::string(text.substr(pos, end - pos)) + "'");
-        term.coefficient *= *v;
-        pos = end;
-      } else if (text.substr(pos, 4) == "sin(" || text.substr(pos, 4) == "cos(" || text.substr(pos, 4) == "exp(") {
-        Factor f;
-        f.kind = text.substr(pos, 3) == "sin" ? Factor::Kind::sin : text.substr(pos, 3) == "cos" ? Factor::Kind::cos : Factor::Kind::exp;
-        pos += 4;
-        // Inside: [sign][number [*]] variable [(+|-) number]
-        skip();
-        Scalar ksign = 1;
-        if (pos < text.size() && (text[pos] == '-' || text[pos] == '+')) {
-          if (text[pos] == '-') ksign = -1;
-          ++pos;
-          skip();
-        }
-        Scalar k = 1;
-        if (pos < text.size() && (std::isdigit(static_cast<unsigned char>(text[pos])) || text[pos] == '.')) {
-          std::size_t end = pos;
-          while (end < text.size() && is_number_char(text[end])) ++end;
-          const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
-          if (!v) throw fail("invalid number '" + std::string(text.substr(pos, end - pos)) + "'");
-          k = *v;
-          pos = end;
-          skip();
-          if (pos < text.size() && text[pos] == '*') ++pos;
-          skip();
-        }
-        if (pos >= text.size() || text[pos] < 'x' || text[pos] > 'z') throw fail("expected k*x + c inside the function");
-        f.axis = text[pos] - 'x';
-        if (f.axis >= Dim) throw fail(std::string("variable '") + text[pos] + "' in a " + std::to_string(Dim) + "D field");
-        f.k = ksign * k;
-        ++pos;
-        skip();
-        if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
-          const Scalar psign = text[pos] == '-' ? -1 : 1;
-          ++pos;
-          skip();
-          std::size_t end = pos;
-          while (end < text.size() && is_number_char(text[end])) ++end;
-          const auto v = parse_number<Scalar>(text.substr(pos, end - pos));
-          if (!v) throw fail("expected a number after '+' or '-' inside the function");
-          f.phase = psign * *v;
-          pos = end;
-          skip();
-        }
-        if (pos >= text.size() || text[pos] != ')') throw fail("expected ')'");
-        ++pos;
-        term.factors.push_back(f);
-      } else if (c == 'x' || c == 'y' || c == 'z') {
-        const int axis = c - 'x';
-        if (axis >= Dim)
-          throw fail(std::string("variable '") + c + "' in a " + std::to_string(Dim) + "D field");
-        ++pos;
-        int e = 1;
-        skip();
-        if (pos < text.size() && text[pos] == '^') {
-          ++pos;
-          skip();
-          std::size_t end = pos;
-          while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
-          const auto v = parse_integer(text.substr(pos, end - pos));
-          if (!v || *v > 64) throw fail("expected an exponent between 0 and 64");
-          e = static_cast<int>(*v);
-          pos = end;
-        }
-        term.exponent[static_cast<std::size_t>(axis)] += e;
-      } else {
-        throw fail(std::string("unexpected '") + c + "'");
-      }
-      skip();
-      need_factor = pos < text.size() && text[pos] == '*';
-      if (need_factor) ++pos;
+      need_factor = pos_ < text_.size() && text_[pos_] == '*';
+      if (need_factor) ++pos_;
     }
-    terms.push_back(term);
-    skip();
-    if (pos == text.size()) break;
+    return term;
   }
-  return Polynomial(std::move(terms));
+
+  /// One factor into the term: a number (multiplies the coefficient), sin/cos/exp(...) (a
+  /// factor) or a variable with an optional power (adds to its exponent).
+  void read_factor(Term& term) {
+    skip();
+    if (pos_ >= text_.size()) throw fail("expected a number or a variable");
+    const char c = text_[pos_];
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+      term.coefficient *= read_coefficient();
+    } else if (text_.substr(pos_, 4) == "sin(" || text_.substr(pos_, 4) == "cos(" || text_.substr(pos_, 4) == "exp(") {
+      term.factors.push_back(read_function());
+    } else if (c == 'x' || c == 'y' || c == 'z') {
+      const int axis = c - 'x';
+      if (axis >= Dim) throw fail(std::string("variable '") + c + "' in a " + std::to_string(Dim) + "D field");
+      ++pos_;
+      term.exponent[static_cast<std::size_t>(axis)] += read_power();
+    } else {
+      throw fail(std::string("unexpected '") + c + "'");
+    }
+  }
+
+  /// A number, with a signed exponent part (1e-3, 2.5E+4), at full precision.
+  Scalar read_coefficient() {
+    std::size_t end = pos_;
+    while (end < text_.size() &&
+           (is_number_char(text_[end]) ||
+            ((text_[end] == '+' || text_[end] == '-') && (text_[end - 1] == 'e' || text_[end - 1] == 'E'))))
+      ++end;
+    const auto v = parse_number<Scalar>(text_.substr(pos_, end - pos_));
+    if (!v) throw fail("invalid number '" + std::string(text_.substr(pos_, end - pos_)) + "'");
+    pos_ = end;
+    return *v;
+  }
+
+  /// sin(, cos( or exp( then, inside, [sign][number [*]] variable [(+|-) number] and ')'.
+  Factor read_function() {
+    Factor f;
+    f.kind = text_.substr(pos_, 3) == "sin" ? Factor::Kind::sin : text_.substr(pos_, 3) == "cos" ? Factor::Kind::cos : Factor::Kind::exp;
+    pos_ += 4;
+    skip();
+    Scalar ksign = 1;
+    if (pos_ < text_.size() && (text_[pos_] == '-' || text_[pos_] == '+')) {
+      if (text_[pos_] == '-') ksign = -1;
+      ++pos_;
+      skip();
+    }
+    Scalar k = 1;
+    if (at_digit()) {
+      std::size_t end = pos_;
+      while (end < text_.size() && is_number_char(text_[end])) ++end;
+      const auto v = parse_number<Scalar>(text_.substr(pos_, end - pos_));
+      if (!v) throw fail("invalid number '" + std::string(text_.substr(pos_, end - pos_)) + "'");
+      k = *v;
+      pos_ = end;
+      skip();
+      if (pos_ < text_.size() && text_[pos_] == '*') ++pos_;
+      skip();
+    }
+    if (pos_ >= text_.size() || text_[pos_] < 'x' || text_[pos_] > 'z') throw fail("expected k*x + c inside the function");
+    f.axis = text_[pos_] - 'x';
+    if (f.axis >= Dim) throw fail(std::string("variable '") + text_[pos_] + "' in a " + std::to_string(Dim) + "D field");
+    f.k = ksign * k;
+    ++pos_;
+    skip();
+    if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) {
+      const Scalar psign = text_[pos_] == '-' ? -1 : 1;
+      ++pos_;
+      skip();
+      std::size_t end = pos_;
+      while (end < text_.size() && is_number_char(text_[end])) ++end;
+      const auto v = parse_number<Scalar>(text_.substr(pos_, end - pos_));
+      if (!v) throw fail("expected a number after '+' or '-' inside the function");
+      f.phase = psign * *v;
+      pos_ = end;
+      skip();
+    }
+    if (pos_ >= text_.size() || text_[pos_] != ')') throw fail("expected ')'");
+    ++pos_;
+    return f;
+  }
+
+  /// After a variable: '^' and an exponent in 0..64, or 1 without '^'.
+  int read_power() {
+    int e = 1;
+    skip();
+    if (pos_ < text_.size() && text_[pos_] == '^') {
+      ++pos_;
+      skip();
+      std::size_t end = pos_;
+      while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
+      const auto v = parse_integer(text_.substr(pos_, end - pos_));
+      if (!v || *v > 64) throw fail("expected an exponent between 0 and 64");
+      e = static_cast<int>(*v);
+      pos_ = end;
+    }
+    return e;
+  }
+
+  std::string_view text_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+template <int Dim, typename Scalar>
+Polynomial<Dim, Scalar> Polynomial<Dim, Scalar>::parse(std::string_view text) {
+  return Polynomial(PolynomialReader<Dim, Scalar>(text).read_terms());
 }
 
 template <int Dim, typename Scalar>
