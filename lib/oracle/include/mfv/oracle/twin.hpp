@@ -323,45 +323,103 @@ TwinStencil<Dim> twin_stencil(const std::string& kernel, const TwinParticles<Dim
   return st;
 }
 
-/// Evaluates a built-in scheme by its definition (DESIGN.md section 3) at the stencil's particle.
+/// The monomial (r)^a / a! of basis position a.
+template <int Dim>
+Float50 twin_monomial(int a, const std::array<Float50, Dim>& r) {
+  const auto& basis = Jet<Dim>::basis();
+  Float50 v = 1;
+  for (int k = 0; k < Dim; ++k)
+    for (int e = 0; e < basis[a][k]; ++e) v *= r[k];
+  return v / factorial<Dim>(basis[a]);
+}
+
+/// The generic moment solve over the stencil's entries k with use[k]: the weights phi of the
+/// tests (derivative-table positions `tests`) that reproduce the unknowns (basis positions
+/// `unk`), sum_k phi_c,k V_k dW_t(r_k) m_unk(r_k) = delta; val[c] = sum_k phi_c,k g[k] and its scale
+/// scl[c] = sum_k |phi_c,k g[k]|. False when the system is singular (val and scl untouched).
+template <int Dim>
+bool twin_moment_solve(const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, const std::vector<int>& tests,
+                       const std::vector<int>& unk, const std::vector<Float50>& g, const std::vector<bool>& use,
+                       std::vector<Float50>& val, std::vector<Float50>& scl) {
+  const auto& nb = st.nb;
+  const int n = static_cast<int>(unk.size());
+  const int m = static_cast<int>(nb.size());
+  std::vector<Float50> a(static_cast<std::size_t>(n) * n, 0), pm(static_cast<std::size_t>(n) * m, 0);
+  for (int k = 0; k < m; ++k) {
+    if (!use[k]) continue;
+    for (int t = 0; t < n; ++t) {
+      const Float50 pv = p.volume[nb[k].j] * nb[k].dw[tests[t]];
+      pm[t * m + k] = pv;
+      for (int c = 0; c < n; ++c) a[t * n + c] += pv * twin_monomial<Dim>(unk[c], nb[k].r);
+    }
+  }
+  std::vector<Float50> phi;
+  if (!gauss_solve(a, pm, n, m, phi)) return false;
+  val.assign(n, 0);
+  scl.assign(n, 0);
+  for (int c = 0; c < n; ++c)
+    for (int k = 0; k < m; ++k) {
+      val[c] += phi[c * m + k] * g[k];
+      scl[c] += boost::multiprecision::abs(phi[c * m + k] * g[k]);
+    }
+  return true;
+}
+
+/// sph by its definition: value sum V W f, gradient -sum V (f_j - f_i) grad W, each with its
+/// scale (the sum of the absolute terms). diff[k] = f_j - f_i, g[k] = f_j.
+template <int Dim>
+void twin_sph(const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, const std::vector<Float50>& g,
+              const std::vector<Float50>& diff, TwinResult& res) {
+  const auto& nb = st.nb;
+  Float50 val = 0, sc = 0;
+  std::array<Float50, Dim> grad{}, gsc{};
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    const Float50 vw = p.volume[nb[k].j] * nb[k].dw[0] * g[k];
+    val += vw;
+    sc += boost::multiprecision::abs(vw);
+    for (int a = 0; a < Dim; ++a) {
+      const Float50 t = -p.volume[nb[k].j] * diff[k] * nb[k].dw[1 + a];
+      grad[a] += t;
+      gsc[a] += boost::multiprecision::abs(t);
+    }
+  }
+  res.value.push_back(val);
+  res.scale.push_back(sc);
+  for (int a = 0; a < Dim; ++a) {
+    res.value.push_back(grad[a]);
+    res.scale.push_back(gsc[a]);
+  }
+}
+
+/// Shepard's value from the values gv, then cspm's gradient from the differences gd, over the
+/// entries with use[k]; appended to res. False when either system is singular.
+template <int Dim>
+bool twin_shepard_then_cspm(const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, const std::vector<Float50>& gv,
+                            const std::vector<Float50>& gd, const std::vector<bool>& use, TwinResult& res) {
+  std::vector<int> grad_tests, grad_unk;
+  for (int a = 0; a < Dim; ++a) {
+    grad_tests.push_back(1 + a);
+    grad_unk.push_back(1 + a);
+  }
+  std::vector<Float50> v, s;
+  if (!twin_moment_solve(st, p, {0}, {0}, gv, use, v, s)) return false;
+  res.value.push_back(v[0]);
+  res.scale.push_back(s[0]);
+  if (!twin_moment_solve(st, p, grad_tests, grad_unk, gd, use, v, s)) return false;
+  for (int a = 0; a < Dim; ++a) {
+    res.value.push_back(v[a]);
+    res.scale.push_back(s[a]);
+  }
+  return true;
+}
+
+/// Evaluates a built-in scheme by its definition (docs/mathematics.md, "Schemes") at the
+/// stencil's particle.
 template <int Dim>
 TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, const TwinParticles<Dim>& p) {
   const std::size_t i = st.i;
   const auto& nb = st.nb;
-  const auto& basis = Jet<Dim>::basis();
-  const auto monomial = [&](int a, const std::array<Float50, Dim>& r) {
-    Float50 v = 1;
-    for (int k = 0; k < Dim; ++k)
-      for (int e = 0; e < basis[a][k]; ++e) v *= r[k];
-    return v / factorial<Dim>(basis[a]);
-  };
   TwinResult res;
-  // Generic moment solve: tests t = test positions, unknowns = basis positions `unk`, values g,
-  // over entries with use[k]; returns unknowns and scales.
-  const auto moment = [&](const std::vector<int>& tests, const std::vector<int>& unk, const std::vector<Float50>& g,
-                          const std::vector<bool>& use, std::vector<Float50>& val, std::vector<Float50>& scl) {
-    const int n = static_cast<int>(unk.size());
-    const int m = static_cast<int>(nb.size());
-    std::vector<Float50> a(static_cast<std::size_t>(n) * n, 0), pm(static_cast<std::size_t>(n) * m, 0);
-    for (int k = 0; k < m; ++k) {
-      if (!use[k]) continue;
-      for (int t = 0; t < n; ++t) {
-        const Float50 pv = p.volume[nb[k].j] * nb[k].dw[tests[t]];
-        pm[t * m + k] = pv;
-        for (int c = 0; c < n; ++c) a[t * n + c] += pv * monomial(unk[c], nb[k].r);
-      }
-    }
-    std::vector<Float50> phi;
-    if (!gauss_solve(a, pm, n, m, phi)) return false;
-    val.assign(n, 0);
-    scl.assign(n, 0);
-    for (int c = 0; c < n; ++c)
-      for (int k = 0; k < m; ++k) {
-        val[c] += phi[c * m + k] * g[k];
-        scl[c] += boost::multiprecision::abs(phi[c * m + k] * g[k]);
-      }
-    return true;
-  };
   const std::size_t m = nb.size();
   std::vector<Float50> g(m);
   std::vector<bool> all(m, true), same(m);
@@ -370,54 +428,21 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
     same[k] = nb[k].same;
   }
   const Float50 fi = p.f[i];
-  std::vector<int> grad_tests, grad_unk;
-  for (int a = 0; a < Dim; ++a) {
-    grad_tests.push_back(1 + a);
-    grad_unk.push_back(1 + a);
-  }
-  std::vector<Float50> v, s;
-  const auto shepard_then_cspm = [&](const std::vector<Float50>& gv, const std::vector<Float50>& gd, const std::vector<bool>& use) {
-    if (!moment({0}, {0}, gv, use, v, s)) return false;
-    res.value.push_back(v[0]);
-    res.scale.push_back(s[0]);
-    if (!moment(grad_tests, grad_unk, gd, use, v, s)) return false;
-    for (int a = 0; a < Dim; ++a) {
-      res.value.push_back(v[a]);
-      res.scale.push_back(s[a]);
-    }
-    return true;
-  };
   std::vector<Float50> diff(m);
   for (std::size_t k = 0; k < m; ++k) diff[k] = g[k] - fi;
   if (scheme == "sph") {
-    Float50 val = 0, sc = 0;
-    std::array<Float50, Dim> grad{}, gsc{};
-    for (std::size_t k = 0; k < m; ++k) {
-      const Float50 vw = p.volume[nb[k].j] * nb[k].dw[0] * g[k];
-      val += vw;
-      sc += boost::multiprecision::abs(vw);
-      for (int a = 0; a < Dim; ++a) {
-        const Float50 t = -p.volume[nb[k].j] * diff[k] * nb[k].dw[1 + a];
-        grad[a] += t;
-        gsc[a] += boost::multiprecision::abs(t);
-      }
-    }
-    res.value.push_back(val);
-    res.scale.push_back(sc);
-    for (int a = 0; a < Dim; ++a) {
-      res.value.push_back(grad[a]);
-      res.scale.push_back(gsc[a]);
-    }
+    twin_sph(st, p, g, diff, res);
   } else if (scheme == "shepard") {
-    res.singular = !moment({0}, {0}, g, all, v, s);
+    std::vector<Float50> v, s;
+    res.singular = !twin_moment_solve(st, p, {0}, {0}, g, all, v, s);
     if (!res.singular) {
       res.value.push_back(v[0]);
       res.scale.push_back(s[0]);
     }
   } else if (scheme == "cspm") {
-    res.singular = !shepard_then_cspm(g, diff, all);
+    res.singular = !twin_shepard_then_cspm(st, p, g, diff, all, res);
   } else if (scheme == "dsph-fixed") {
-    res.singular = !shepard_then_cspm(g, diff, same);
+    res.singular = !twin_shepard_then_cspm(st, p, g, diff, same, res);
   } else if (scheme == "dsph") {
     std::vector<Float50> gv(m), gd(m);
     for (std::size_t k = 0; k < m; ++k) {
@@ -426,13 +451,14 @@ TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, 
       for (int a = 0; a < Dim; ++a) dot += nb[k].r[a] * p.prior[i][a];
       gd[k] = same[k] ? diff[k] : dot;
     }
-    res.singular = !shepard_then_cspm(gv, gd, all);
+    res.singular = !twin_shepard_then_cspm(st, p, gv, gd, all, res);
   } else {
     const bool rd = scheme.rfind("rdsph", 0) == 0;
     const int order = scheme.back() - '0';
     std::vector<int> idx;
     for (int a = 0; a < n_taylor_terms(Dim, order); ++a) idx.push_back(a);
-    res.singular = !moment(idx, idx, g, rd ? same : all, v, s);
+    std::vector<Float50> v, s;
+    res.singular = !twin_moment_solve(st, p, idx, idx, g, rd ? same : all, v, s);
     if (!res.singular) {
       res.value = v;
       res.scale = s;
