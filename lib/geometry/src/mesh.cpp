@@ -92,43 +92,44 @@ std::string vertex_text(const P3& p) {
   return "(" + format_roundtrip(v[0]) + ", " + format_roundtrip(v[1]) + ", " + format_roundtrip(v[2]) + ")";
 }
 
-/// OFF: reads and validates the whole file (header counts against the lines it has, every vertex
-/// a finite decimal, every face's indices in range). STL: checks a binary STL's triangle count
-/// against its size and its floats for NaN/infinity before CGAL reads it (and reserves memory).
-/// Returns true when it has read the file itself (OFF: points and faces filled in); false for an
-/// STL, which it only prechecks and leaves to CGAL.
-bool read_or_precheck(const std::string& path, const std::string& ext, std::vector<P3>& points,
-                      std::vector<std::vector<std::size_t>>& faces) {
-  const std::string text = read_file(path);
-  if (ext == ".stl" || ext == ".STL") {
-    const bool ascii = text.compare(0, 5, "solid") == 0 && text.find('\0') == std::string::npos;
-    if (ascii) return false;
-    if (text.size() < 84)
-      throw InputError(path + ": mesh: binary STL of " + std::to_string(text.size()) + " bytes, shorter than its 84-byte header");
-    std::uint32_t n = 0;
-    for (int b = 3; b >= 0; --b) n = (n << 8) | static_cast<unsigned char>(text[80 + static_cast<std::size_t>(b)]);
-    const std::uint64_t need = 84 + 50 * static_cast<std::uint64_t>(n);
-    if (need != text.size())
-      throw InputError(path + ": mesh: binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(need) +
-                       " bytes), the file has " + std::to_string(text.size()) + " bytes");
-    // Each triangle: a normal and 3 vertices (12 little-endian floats), 2 attribute bytes. CGAL
-    // converts the vertices exactly to GMP rationals, and GMP raises SIGFPE on NaN or infinity
-    // (found by tests/fuzz/fuzz_mesh: mfverify died by a signal): refuse them here.
-    for (std::uint32_t t = 0; t < n; ++t)
-      for (int c = 3; c < 12; ++c) {
-        std::uint32_t bits = 0;
-        const std::size_t at = 84 + 50 * static_cast<std::size_t>(t) + 4 * static_cast<std::size_t>(c);
-        for (int b = 3; b >= 0; --b) bits = (bits << 8) | static_cast<unsigned char>(text[at + static_cast<std::size_t>(b)]);
-        if ((bits & 0x7f800000u) == 0x7f800000u)  // exponent all ones: infinity or NaN
-          throw InputError(path + ": mesh: binary STL triangle " + std::to_string(t) + " (0-based), vertex " + std::to_string(c / 3 - 1) +
-                           " (0-based): a coordinate is " + ((bits & 0x007fffffu) ? "NaN" : "infinite") + " (vertices must be finite)");
-      }
-    return false;
-  }
-  // OFF: "OFF", then "V F E", V vertex lines, F face lines "k i1 .. ik"; '#' comments.
-  std::istringstream in(text);
-  std::vector<std::vector<std::string>> lines;  // tokens of the non-comment lines
+/// A binary STL's precheck: its triangle count against its size, and every vertex coordinate
+/// finite (CGAL converts the vertices exactly to GMP rationals, and GMP raises SIGFPE on NaN or
+/// infinity: found by tests/fuzz/fuzz_mesh, where mfverify died by a signal). Throws InputError.
+void precheck_binary_stl(const std::string& path, const std::string& text) {
+  if (text.size() < 84)
+    throw InputError(path + ": mesh: binary STL of " + std::to_string(text.size()) + " bytes, shorter than its 84-byte header");
+  std::uint32_t n = 0;
+  for (int b = 3; b >= 0; --b) n = (n << 8) | static_cast<unsigned char>(text[80 + static_cast<std::size_t>(b)]);
+  const std::uint64_t need = 84 + 50 * static_cast<std::uint64_t>(n);
+  if (need != text.size())
+    throw InputError(path + ": mesh: binary STL header declares " + std::to_string(n) + " triangles (" + std::to_string(need) +
+                     " bytes), the file has " + std::to_string(text.size()) + " bytes");
+  // Each triangle: a normal and 3 vertices (12 little-endian floats), 2 attribute bytes.
+  for (std::uint32_t t = 0; t < n; ++t)
+    for (int c = 3; c < 12; ++c) {
+      std::uint32_t bits = 0;
+      const std::size_t at = 84 + 50 * static_cast<std::size_t>(t) + 4 * static_cast<std::size_t>(c);
+      for (int b = 3; b >= 0; --b) bits = (bits << 8) | static_cast<unsigned char>(text[at + static_cast<std::size_t>(b)]);
+      if ((bits & 0x7f800000u) == 0x7f800000u)  // exponent all ones: infinity or NaN
+        throw InputError(path + ": mesh: binary STL triangle " + std::to_string(t) + " (0-based), vertex " + std::to_string(c / 3 - 1) +
+                         " (0-based): a coordinate is " + ((bits & 0x007fffffu) ? "NaN" : "infinite") + " (vertices must be finite)");
+    }
+}
+
+/// An OFF file as tokens: the non-comment, non-blank lines ('#' starts a comment), each with
+/// its 1-based line number; where(k) prefixes a message with the file and line of tokens k.
+struct OffLines {
+  std::string path;
+  std::vector<std::vector<std::string>> lines;
   std::vector<long> line_no;
+  std::string where(std::size_t line) const {
+    return path + ":" + std::to_string(line_no[std::min(line, lines.size() - 1)]) + ": mesh: ";
+  }
+};
+
+OffLines off_tokens(const std::string& path, const std::string& text) {
+  OffLines off{path, {}, {}};
+  std::istringstream in(text);
   std::string l;
   long number = 0;
   while (std::getline(in, l)) {
@@ -138,10 +139,18 @@ bool read_or_precheck(const std::string& path, const std::string& ext, std::vect
     std::vector<std::string> tokens;
     for (std::string t; ls >> t;) tokens.push_back(t);
     if (tokens.empty()) continue;
-    lines.push_back(std::move(tokens));
-    line_no.push_back(number);
+    off.lines.push_back(std::move(tokens));
+    off.line_no.push_back(number);
   }
-  if (lines.empty()) throw InputError(path + ": mesh: empty file (expected an OFF header)");
+  if (off.lines.empty()) throw InputError(path + ": mesh: empty file (expected an OFF header)");
+  return off;
+}
+
+/// The OFF header: "OFF" as the first word (plain OFF only), then the counts "V F E" on the
+/// same line or the next. Returns the index of the counts' line; counts[0..2] = V, F, E, with
+/// V + F lines after it. Throws InputError.
+std::size_t read_off_header(const OffLines& off, long (&counts)[3]) {
+  const auto& lines = off.lines;
   std::size_t first = 0, pos = 0;
   // Only plain OFF: CGAL also reads COFF, NOFF, nOFF, ... and even "OFF" glued to other bytes,
   // with counts this check would not see (tests/fuzz/fuzz_mesh: "OFF\xfc 0 2000000000 0" made
@@ -153,64 +162,96 @@ bool read_or_precheck(const std::string& path, const std::string& ext, std::vect
       if (u >= 0x20 && u < 0x7f) shown += c;
       else shown += "\\x" + std::string(1, "0123456789abcdef"[u >> 4]) + "0123456789abcdef"[u & 15];
     }
-    throw InputError(path + ":" + std::to_string(line_no[0]) + ": mesh: expected 'OFF' as the first word, got '" + shown +
+    throw InputError(off.path + ":" + std::to_string(off.line_no[0]) + ": mesh: expected 'OFF' as the first word, got '" + shown +
                      "' (COFF, NOFF and the other OFF variants are not supported)");
   }
   if (lines[0].size() == 1) first = 1;
   else pos = 1;
-  const auto where = [&](std::size_t line) { return path + ":" + std::to_string(line_no[std::min(line, lines.size() - 1)]) + ": mesh: "; };
   if (first >= lines.size() || lines[first].size() < pos + 3)
-    throw InputError(where(first) + "expected the counts 'vertices faces edges' after OFF");
-  long counts[3];
+    throw InputError(off.where(first) + "expected the counts 'vertices faces edges' after OFF");
   for (int k = 0; k < 3; ++k) {
     const auto v = parse_integer(lines[first][pos + static_cast<std::size_t>(k)]);
     if (!v || *v < 0)
-      throw InputError(where(first) + "expected non-negative counts 'vertices faces edges' after OFF, got '" +
+      throw InputError(off.where(first) + "expected non-negative counts 'vertices faces edges' after OFF, got '" +
                        lines[first][pos + static_cast<std::size_t>(k)] + "'");
     counts[k] = *v;
   }
   const std::size_t rest = lines.size() - first - 1;
   if (static_cast<std::uint64_t>(counts[0]) + static_cast<std::uint64_t>(counts[1]) > rest)
-    throw InputError(where(first) + "the header declares " + std::to_string(counts[0]) + " vertices and " + std::to_string(counts[1]) +
+    throw InputError(off.where(first) + "the header declares " + std::to_string(counts[0]) + " vertices and " + std::to_string(counts[1]) +
                      " faces, the file has " + std::to_string(rest) + " lines after it (truncated?)");
-  for (long v = 0; v < counts[0]; ++v) {
+  return first;
+}
+
+/// The n_vertices vertex lines after the header line `first`: three finite decimals each,
+/// within double's range; appended to points as exact points. Throws InputError.
+void read_off_vertices(const OffLines& off, std::size_t first, long n_vertices, std::vector<P3>& points) {
+  for (long v = 0; v < n_vertices; ++v) {
     const std::size_t li = first + 1 + static_cast<std::size_t>(v);
-    if (lines[li].size() < 3)
-      throw InputError(where(li) + "vertex " + std::to_string(v) + " has " + std::to_string(lines[li].size()) + " coordinates, expected 3");
+    const auto& line = off.lines[li];
+    if (line.size() < 3)
+      throw InputError(off.where(li) + "vertex " + std::to_string(v) + " has " + std::to_string(line.size()) + " coordinates, expected 3");
     Real x[3];
     for (std::size_t a = 0; a < 3; ++a) {
-      const auto c = parse_number<long double>(lines[li][a]);
+      const auto c = parse_number<long double>(line[a]);
       if (!c)
-        throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
+        throw InputError(off.where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + line[a].substr(0, 40) +
                          "' is not a finite decimal number");
       // CGAL's bounding boxes (the AABB tree, Side_of_triangle_mesh) are doubles: a coordinate
       // beyond double's range would be an infinite bound, which GMP refuses with SIGFPE when the
       // exact query compares against it (found by tests/geometry at 1e777 after fuzz_mesh's
       // finding). Below double's range is fine: the boxes round outwards.
       if (std::fabs(*c) > static_cast<long double>(std::numeric_limits<double>::max()))
-        throw InputError(where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + lines[li][a].substr(0, 40) +
+        throw InputError(off.where(li) + "vertex " + std::to_string(v) + " (0-based): coordinate '" + line[a].substr(0, 40) +
                          "' is beyond double's range (|x| <= " +
                          format_roundtrip(std::numeric_limits<double>::max()) + "), which CGAL's bounding boxes need");
       x[a] = *c;
     }
     points.emplace_back(detail::exact(x[0]), detail::exact(x[1]), detail::exact(x[2]));
   }
+}
+
+/// The counts[1] face lines after the vertices: "k i1 .. ik", k >= 1, every index a vertex
+/// (0-based); appended to faces. Throws InputError.
+void read_off_faces(const OffLines& off, std::size_t first, const long (&counts)[3], std::vector<std::vector<std::size_t>>& faces) {
   for (long f = 0; f < counts[1]; ++f) {
     const std::size_t li = first + 1 + static_cast<std::size_t>(counts[0] + f);
-    const auto k = parse_integer(lines[li][0]);
-    if (!k || *k < 1 || static_cast<std::uint64_t>(*k) + 1 > lines[li].size())
-      throw InputError(where(li) + "face " + std::to_string(f + 1) + " declares '" + lines[li][0] + "' vertices and lists " +
-                       std::to_string(lines[li].size() - 1) + " numbers");
+    const auto& line = off.lines[li];
+    const auto k = parse_integer(line[0]);
+    if (!k || *k < 1 || static_cast<std::uint64_t>(*k) + 1 > line.size())
+      throw InputError(off.where(li) + "face " + std::to_string(f + 1) + " declares '" + line[0] + "' vertices and lists " +
+                       std::to_string(line.size() - 1) + " numbers");
     std::vector<std::size_t> face;
     for (std::size_t c = 1; c <= static_cast<std::size_t>(*k); ++c) {
-      const auto index = parse_integer(lines[li][c]);
+      const auto index = parse_integer(line[c]);
       if (!index || *index < 0 || *index >= counts[0])
-        throw InputError(where(li) + "face " + std::to_string(f + 1) + " refers to vertex '" + lines[li][c].substr(0, 40) +
+        throw InputError(off.where(li) + "face " + std::to_string(f + 1) + " refers to vertex '" + line[c].substr(0, 40) +
                          "', the file has " + std::to_string(counts[0]) + " vertices (0-based indices)");
       face.push_back(static_cast<std::size_t>(*index));
     }
     faces.push_back(std::move(face));
   }
+}
+
+/// OFF: reads and validates the whole file (header counts against the lines it has, every vertex
+/// a finite decimal, every face's indices in range). STL: checks a binary STL's triangle count
+/// against its size and its floats for NaN/infinity before CGAL reads it (and reserves memory).
+/// Returns true when it has read the file itself (OFF: points and faces filled in); false for an
+/// STL, which it only prechecks and leaves to CGAL.
+bool read_or_precheck(const std::string& path, const std::string& ext, std::vector<P3>& points,
+                      std::vector<std::vector<std::size_t>>& faces) {
+  const std::string text = read_file(path);
+  if (ext == ".stl" || ext == ".STL") {
+    const bool ascii = text.compare(0, 5, "solid") == 0 && text.find('\0') == std::string::npos;
+    if (!ascii) precheck_binary_stl(path, text);
+    return false;
+  }
+  // OFF: "OFF", then "V F E", V vertex lines, F face lines "k i1 .. ik"; '#' comments.
+  const OffLines off = off_tokens(path, text);
+  long counts[3];
+  const std::size_t first = read_off_header(off, counts);
+  read_off_vertices(off, first, counts[0], points);
+  read_off_faces(off, first, counts, faces);
   return true;
 }
 
