@@ -22,10 +22,8 @@
 
 namespace {
 
-using S = long double;
-
 template <int Dim>
-class Mls final : public mfv::Scheme<Dim, S> {
+class Mls final : public mfv::Scheme<Dim, mfv::Real> {
  public:
   std::string name() const override { return "mls1"; }
   // value and gradient, canonical order (value, d_x, d_y, d_z)
@@ -34,21 +32,22 @@ class Mls final : public mfv::Scheme<Dim, S> {
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 0; }  // uses W only
 
-  mfv::Diagnostics<S> evaluate(const mfv::SchemeInput<Dim, S>& in, std::span<S> out) const override {
+  mfv::Diagnostics<mfv::Real> evaluate(const mfv::SchemeInput<Dim, mfv::Real>& in,
+                                       std::span<mfv::Real> out) const override {
     const auto& st = in.stencil;
-    using Mat = Eigen::Matrix<S, Dim + 1, Dim + 1>;
-    using V = Eigen::Matrix<S, Dim + 1, 1>;
+    using Mat = Eigen::Matrix<mfv::Real, Dim + 1, Dim + 1>;
+    using V = Eigen::Matrix<mfv::Real, Dim + 1, 1>;
     Mat m = Mat::Zero();
     V rhs = V::Zero();
     for (std::size_t k = 0; k < st.size(); ++k) {
       V p;
       p[0] = 1;
       for (int a = 0; a < Dim; ++a) p[1 + a] = st.rho[k][a];  // r / h: the scaled basis
-      const S w = st.volume[k] * st.psi(k, 0);
+      const mfv::Real w = st.volume[k] * st.psi(k, 0);
       m += w * p * p.transpose();
       rhs += w * in.field[st.j[k]] * p;
     }
-    mfv::Diagnostics<S> d;
+    mfv::Diagnostics<mfv::Real> d;
     const Eigen::FullPivLU<Mat> lu(m);
     if (!lu.isInvertible()) {
       d.status = mfv::SolveStatus::singular;
@@ -61,7 +60,8 @@ class Mls final : public mfv::Scheme<Dim, S> {
     for (int a = 0; a < Dim; ++a) out[static_cast<std::size_t>(1 + a)] = c[1 + a] / st.h;  // unscale
     return d;
   }
-  mfv::Diagnostics<S> weights(const mfv::Stencil<Dim, S>& st, mfv::Weights<Dim, S>& w) const override {
+  mfv::Diagnostics<mfv::Real> weights(const mfv::Stencil<Dim, mfv::Real>& st,
+                                      mfv::Weights<Dim, mfv::Real>& w) const override {
     return mfv::probe_weights(*this, st, w);
   }
 };

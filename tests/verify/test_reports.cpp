@@ -105,14 +105,13 @@ BOOST_AUTO_TEST_CASE(seed_report_has_every_figure_and_the_runs_numbers) {
   }
 
   // Fig. 9: the maximum errors of f, recomputed here on the Fig. 8 layout, are the report's.
-  using S = long double;
-  auto set = mfv::seed::fig8<S>();
-  const auto field = mfv::seed_function<2, S>("eq33");
+  auto set = mfv::seed::fig8<mfv::Real>();
+  const auto field = mfv::seed_function<2, mfv::Real>("eq33");
   mfv::sample_field(set, "f", field, true);
-  const S h = S(0.5625);
+  const mfv::Real h = mfv::Real(0.5625);
   for (const std::string scheme : {"dsph", "rdsph1", "rdsph2"}) {
-    const auto ev = mfv::evaluate(*mfv::make_scheme<2, S>(scheme), set, mfv::Kernel::from_name("cubic"), h, {},
-                                  mfv::default_cond_max<S>());
+    const auto ev = mfv::evaluate(*mfv::make_scheme<2, mfv::Real>(scheme), set, mfv::Kernel::from_name("cubic"), h, {},
+                                  mfv::default_cond_max<mfv::Real>());
     double worst = 0;
     for (std::size_t t = 0; t < ev.targets.size(); ++t) {
       const auto i = ev.targets[t];
