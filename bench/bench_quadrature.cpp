@@ -1,6 +1,6 @@
 // Cost of one point's full moment set by adaptive quadrature: the continuous rsph2 (second
 // order, 2D: the 6 x 6 moment matrix over each side plus the right-hand sides) at a point near a
-// free boundary, requested 1e-12 relative. Goal (issue 5): under 10 ms.
+// free boundary, requested 1e-12 relative. Goal: under 10 ms.
 #include "mfv/quadrature/continuous.hpp"
 
 #include <benchmark/benchmark.h>

@@ -1,9 +1,9 @@
 // What x87 long double memory traffic costs on this machine (docs/performance.md, "Why the long
 // double loops are slow"): the batch and packed long double cspm loops keep their seven sums in
 // memory (x87's eight registers hold no seven sums plus temporaries), so per neighbour they load
-// and store 80-bit values some 26 times. Since 2026-12-22 also what the arithmetic itself allows:
-// x87 multiplies in registers, loads beside them, square roots (the ceiling of the long double
-// cspm in docs/performance.md, "2026-12-22, fifth session"). Each benchmark repeats a fixed
+// and store 80-bit values some 26 times. Also what the arithmetic itself allows: x87 multiplies
+// in registers, loads beside them, square roots (the ceiling of the long double cspm in
+// docs/performance.md). Each benchmark repeats a fixed
 // instruction sequence in inline assembly (x86-64 only); the time per iteration is the figure.
 #include <benchmark/benchmark.h>
 
@@ -66,8 +66,7 @@ BENCHMARK(four_sums_in_registers_16_steps);
 
 /// Seven independent products in registers (x87's eight, the factor 1 in st(0)), 16 steps per
 /// iteration: the throughput of x87 arithmetic with every operand in a register, 112 multiplies
-/// per iteration (docs/performance.md, "2026-12-22, fifth session": one x87 multiply or add per
-/// cycle on Zen 5, so 0.27 ns each; adds alike).
+/// per iteration (docs/performance.md has the figures).
 void seven_products_in_registers_16_steps(benchmark::State& state) {
   for (auto _ : state)
     asm volatile(
@@ -83,7 +82,7 @@ BENCHMARK(seven_products_in_registers_16_steps);
 /// 16 steps of five products (80 multiplies) and, in each step, two 80-bit loads added into a
 /// sixth register (32 loads, 32 adds): whether loads and arithmetic overlap. Without overlap this
 /// would take the 112 operations' time (seven_products_in_registers_16_steps) plus 32 loads'
-/// (four_fldt: about 1.1 ns each); on Zen 5 it takes about the larger of the two.
+/// (four_fldt); where they overlap it takes about the larger of the two.
 void five_products_two_fldt_16_steps(benchmark::State& state) {
   for (auto _ : state)
     asm volatile(

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""PySPH's CSPM-type gradient and MFVerify's cspm side by side, in one run (issue 8).
+"""PySPH's CSPM-type gradient and MFVerify's cspm side by side, in one run.
 
 On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x + 0.3) cos(1.5y)):
   1. PySPH's GradientCorrection (Bonet & Lok 1999) with its `tol` threshold disabled (tol = 1e300),
@@ -8,7 +8,8 @@ On an N x N lattice (unit square, dx = 1/N, h = 1.3 dx, cubic spline, f = sin(2x
   2. `mfverify bench --particles` on the same particles (PySPH is timed before and after it) (written as CSV with 17 digits): the batch
      cspm in double and in long double, one thread, median of 3, with the search and cached;
   3. the agreement: max |PySPH - mfverify (double)| / max |grad f| over every particle;
-  4. the speed ratios with the goals of issue 8 (double >= 20x, long double >= 5x, search included);
+  4. the speed ratios with the performance goals (double >= 20x, long double >= 5x, search
+     included; docs/performance.md);
   5. the bound: the ratio mfverify's packed cspm (its arithmetic on each particle's neighbours
      only, no candidate selection; `mfverify bench --bound`) would reach with the same search;
   6. the numbering: mfverify's double rate on the same particles numbered x fastest (PySPH's

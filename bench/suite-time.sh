@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Wall time of the default suite (mfverify run), median over N runs (default 5), with the
-# machine described. Usage: bench/suite-time.sh [N] [BUILD_DIR]. Goal (issue 3): under 5 s.
+# machine described. Usage: bench/suite-time.sh [N] [BUILD_DIR]. Goal: under 5 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 n=${1:-5}

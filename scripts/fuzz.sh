@@ -13,9 +13,9 @@
 # also stop a target after that long when RUNS are given, e.g. MAX_TIME=600 scripts/fuzz.sh),
 # FUZZ_NO_BUILD=1 (run the targets already built), PARALLEL (targets run at once, default 1;
 # each is still one single-threaded libFuzzer process), MAX_LEN (largest input, default 4096:
-# libFuzzer's own default; longer inputs slow every target down 2-3x and add little for these
+# libFuzzer's own default; longer inputs slow every target down and add little for these
 # line- and token-structured formats), FUZZ_TMPDIR (scratch files of the targets that read a path,
-# default /dev/shm: on ext4 the per-input write and fsync cost 3-4x the parse itself).
+# default /dev/shm: on a disk file system the per-input write and fsync cost more than the parse).
 # Corpora: the seeds (tests/corpus, tests/cli/data, reference/, verify/suites) are copied into
 # BUILD_DIR/corpus/TARGET, which keeps what libFuzzer adds between runs; crash inputs go to
 # BUILD_DIR/crashes/TARGET/. Exit code 1 when any target found a crash, leak or timeout.

@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
 # Builds MFVerify and its tests with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
-# quick test tier (ctest -LE full) under them; meant for .ci/run after ./scripts/test.sh, once its
-# wall time is measured
+# quick test tier (ctest -LE full) under them; .ci/run runs it after ./scripts/test.sh
 # (docs/robustness.md, "Sanitizers"). Any sanitizer report fails the test that produced it:
 # every error is fatal (-fno-sanitize-recover=all) and leaks are detected (LeakSanitizer).
 # The compiler is clang (14, Debian 12's), so that CI builds and tests with a second compiler:

@@ -42,7 +42,7 @@ target_link_libraries(test_fuzz_neighbors_replay PRIVATE mfv_batch mfv_warnings)
 file(GLOB mfv_neighbor_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/neighbors/*.bin)
 add_test(NAME fuzz_neighbors_replay COMMAND test_fuzz_neighbors_replay --random 20000 1 400 ${mfv_neighbor_seeds})
 # One OpenMP thread: the sets are of at most 48 particles, and with the other tests on the cores
-# (ctest -j) two threads' barriers on 20,000 tiny searches took 11.4 s instead of 1.4 s.
+# (ctest -j) two threads' barriers on 20,000 tiny searches cost far more than the searches.
 set_tests_properties(fuzz_neighbors_replay PROPERTIES LABELS quick ENVIRONMENT OMP_NUM_THREADS=1)
 mfv_add_test(schemes_oracle SOURCES schemes/test_oracle.cpp LIBS mfv_schemes mfv_fields mfv_oracle FULL)
 mfv_add_test(seed_tables SOURCES verify/test_seed_tables.cpp LIBS mfv_verify)

@@ -419,8 +419,8 @@ BOOST_AUTO_TEST_CASE(the_numbering_does_not_change_the_bits) {
   check_numbering<2, double>(perturbed<2, double>(200, 11), 1.3 / 200, "2D double");
   check_numbering<2, long double>(perturbed<2, long double>(200, 12), 1.3L / 200, "2D long double");
   check_numbering<3, double>(perturbed<3, double>(30, 13), 1.3 / 30, "3D double");
-  // Exact lattices (amplitude 0). Before the grid broke ties in x by y and z (by index until
-  // 2026-12-22), all three cases failed here (40-60 % of the values differed).
+  // Exact lattices (amplitude 0): every cell has ties in x, which the grid breaks by y and z
+  // (broken by index, they made the values depend on the numbering).
   check_numbering<2, double>(perturbed<2, double>(200, 0, 0), 1.3 / 200, "2D double, exact lattice");
   check_numbering<2, long double>(perturbed<2, long double>(200, 0, 0), 1.3L / 200, "2D long double, exact lattice");
   check_numbering<3, double>(perturbed<3, double>(30, 0, 0), 1.3 / 30, "3D double, exact lattice");

@@ -1,4 +1,4 @@
-# Command-line tests: exit codes, messages and files of mfverify (DESIGN.md section 7).
+# Command-line tests: exit codes, messages and files of mfverify (docs/design.md, "Contracts").
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${work})
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,4 +1,4 @@
-# Determinism (issue 9, item 5): the same command with OMP_NUM_THREADS = 1 and 2, and run twice
+# Determinism: the same command with OMP_NUM_THREADS = 1 and 2, and run twice
 # with 2, must write byte-identical output (after dropping the lines that carry wall times).
 # Arguments (-D): MFVERIFY, ARGS ('|'-separated, may contain @OUT@ for the output file), WORKDIR,
 # NAME, DROP (a regular expression: lines matching it are removed before the comparison), SETUP

@@ -15,8 +15,8 @@
 //   particle the same value, condition number and diagnostics, bit for bit, unless two points
 //   coincide (the one case the grid orders by index; docs/decisions.md). Points placed along an
 //   axis from an earlier one share its other coordinates: the ties the grid breaks by position.
-// The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
-// this target keeps it in the repository (docs/robustness.md, "Fuzzing").
+// A fuzzer of this kind found the grid's binning bug (fixed in fa27b10); this target keeps it in
+// the repository (docs/robustness.md, "Fuzzing").
 #include "fuzz_common.hpp"
 #include "../common/same_bits.hpp"
 

@@ -2,7 +2,7 @@
 // perturbed 1D/2D/3D particle sets with an interface and free boundaries, every scheme and
 // kernel, a field that no scheme reproduces (a different random quartic on each side).
 //
-// Criterion (issue 2): where the system is well conditioned (reported cond < 1e6 in the scaled
+// Criterion: where the system is well conditioned (reported cond < 1e6 in the scaled
 // basis) every output agrees with the twin to at least 15 significant digits, measured against
 // the magnitude of the sum that produced it, S_a = sum_j |phi_j^a g_j| (a value that cancels to
 // nearly zero cannot carry more digits than its terms); and to 15 digits relative to the value

@@ -250,7 +250,7 @@ BOOST_AUTO_TEST_CASE(deterministic) {
 }
 
 // The scaled basis keeps the systems well conditioned: cond ~ 10 in the interior and at most
-// ~1e3 at boundaries for second order in 2D, independent of dx (DESIGN.md section 3).
+// ~1e3 at boundaries for second order in 2D, independent of dx (docs/mathematics.md, "Schemes").
 BOOST_AUTO_TEST_CASE(scaled_basis_conditioning) {
   for (const Real dx : {0.1L, 0.001L}) {
     auto set = mfv::test::perturbed_case<2, Real>(16, dx, 0.0L, 1, 100.0L);

@@ -102,8 +102,8 @@ BOOST_AUTO_TEST_CASE(sph_gradient_does_not_converge) {
   BOOST_TEST(!w[1].within_band);  // observed ~1, claimed 0.5: too fast
 }
 
-// The regression data of Celik et al. (2008), Table 1 (DESIGN.md section 4): N = 18000, 8000, 4500
-// cells in 2D (h ~ N^-1/2), phi = 6.063, 5.972, 5.863 -> p = 1.534, phi_ext = 6.1685,
+// The regression data of Celik et al. (2008), Table 1 (docs/mathematics.md, "Consistency"):
+// N = 18000, 8000, 4500 cells in 2D (h ~ N^-1/2), phi = 6.063, 5.972, 5.863 -> p = 1.534, phi_ext = 6.1685,
 // e_a = 1.50 %, GCI_fine = 2.17 %: compared at the printed precision.
 BOOST_AUTO_TEST_CASE(gci_celik_table_1) {
   const auto g = mfv::verify::grid_convergence_index(1 / std::sqrt(18000.0), 1 / std::sqrt(8000.0), 1 / std::sqrt(4500.0), 6.063,

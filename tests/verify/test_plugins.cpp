@@ -210,10 +210,10 @@ std::string external_error(const std::string& name, const std::string& command, 
 
 }  // namespace
 
-// The acceptance test: CSPM in Python with only the standard library, through the
-// subprocess protocol, gets the verdicts of the built-in cspm (and its values, to round-off).
-// Quick tier: the 1D and 2D cases with the cubic kernel (31 calls; a Python start-up costs about
-// 0.4 s on the reference machine). Full tier: every case and kernel of the default suite.
+// The subprocess protocol's acceptance test: CSPM in Python with only the standard library, through
+// the subprocess protocol, gets the verdicts of the built-in cspm (and its values, to round-off).
+// Quick tier: the 1D and 2D cases with the cubic kernel (31 calls: each one starts Python).
+// Full tier: every case and kernel of the default suite.
 BOOST_AUTO_TEST_CASE(python_external_gets_the_builtin_verdicts) {
   mfv::verify::register_external(cspm_external("py-cspm", "python3 " + mfv::test::source_path("examples/external/cspm.py")));
   same_verdicts_as_builtin("py-cspm", "1d-*", "cubic");

@@ -74,7 +74,7 @@ BOOST_AUTO_TEST_CASE(seed_report_has_every_figure_and_the_runs_numbers) {
       }
     }
   }
-  // The figures the issue lists: Figs. 3 and 7 (value and derivative), Figs. 9 and 10 per scheme,
+  // The figures of the seed's report: Figs. 3 and 7 (value and derivative), Figs. 9 and 10 per scheme,
   // the conditioning and neighbour histograms, and the VTK file.
   for (const std::string name : {"fig3-value.svg", "fig3-derivative.svg", "fig7-value.svg", "fig7-derivative.svg", "fig9-dsph.svg",
                                  "fig9-rdsph1.svg", "fig9-rdsph2.svg", "fig10-dsph-x.svg", "fig10-dsph-y.svg", "fig10-rdsph1-x.svg",

@@ -96,8 +96,7 @@ template <Kind K, typename Radial, int Dim, typename S>
 void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normalisation, S h, S cond_max, int threads,
          Evaluation<Dim, S>& ev) {
   constexpr int L = batch_lanes<S>;
-  // (a constant: the copy of each particle's outputs from the buffer below is then a few moves;
-  // with the count at run time the shuffled 2D double evaluation took 1.5-2 % longer)
+  // (a constant: the copy of each particle's outputs from the buffer below is then a few moves)
   constexpr std::size_t n_out = n_outputs<K, Dim>;
   if (ev.outputs.size() != n_out) throw std::logic_error("batch evaluation: the outputs are not batch_outputs()");
   const S inv_h = S(1) / h, r2_max = grid.radius() * grid.radius();
@@ -123,14 +122,13 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
   const auto n_rows = static_cast<long>(rows.size());
   // Each row is finished block by block. Where the caller's numbering puts a block's targets
   // far apart in ev (a lattice numbered x-major, as bench/pysph_compare.py numbers it, or
-  // shuffled particles), finishing straight into ev scattered the stores through the evaluation
-  // loop and cost the 2D double evaluation 22 % (x-major) and 43 % (shuffled): such a block is
-  // finished into a buffer of the thread (it stays in L2) and copied to ev in a loop of its own.
-  // Where the targets' places lie within direct_span of each other (a few sequential streams,
-  // as for a lattice numbered along x in rows of up to a few thousand), the block is finished
-  // straight into ev: through the buffer it cost 3 % more there (the copy's writes no longer
-  // overlap the arithmetic). docs/performance.md, "2026-12-21, third session". The same bits
-  // either way. block: a multiple of the lanes, so that the queue is empty after a full block.
+  // shuffled particles), finishing straight into ev would scatter the stores through the
+  // evaluation loop: such a block is finished into a buffer of the thread (it stays in L2) and
+  // copied to ev in a loop of its own. Where the targets' places lie within direct_span of each
+  // other (a few sequential streams, as for a lattice numbered along x in rows of up to a few
+  // thousand), the block is finished straight into ev, where the writes overlap the arithmetic
+  // (docs/performance.md has the figures). The same bits either way. block: a multiple of the
+  // lanes, so that the queue is empty after a full block.
   constexpr std::size_t block = 2048, direct_span = 8 * block;
   static_assert(block % static_cast<std::size_t>(L) == 0);
   std::size_t longest = 0;
@@ -194,10 +192,8 @@ void run(const BatchGrid<Dim, S>& grid, const std::vector<S>& f_sorted, S normal
         if (direct) continue;
         // The places 32 targets ahead prefetched for writing: the x-major lattice's copy touches
         // a new cache line of ev for every second or third target, and without the prefetch
-        // those misses were taken one after the other (2D double x-major 57.2-57.3 -> 54.7-55.4
-        // ms; 16 and 64 ahead measured the same, shuffled within the noise; docs/performance.md,
-        // "2026-12-21, fourth session"). A prefetch inside the evaluation loop instead was slower
-        // (shuffled 68 -> 104 ms: it competes with the candidates' loads).
+        // those misses are taken one after the other. Here, not in the evaluation loop, where a
+        // prefetch competes with the candidates' loads (docs/performance.md has the figures).
         constexpr std::size_t ahead = 32;
         for (std::size_t p = first; p < last; ++p) {
           if (p + ahead < last) {

@@ -44,8 +44,8 @@ class FinishQueue {
   }
 
  private:
-  // Out of line: inlined into the row loop it made GCC compile the candidate loop worse (the
-  // batch cspm 2D double at 3.4 instead of 6.1 M/s once the residual test was added).
+  // Out of line: inlined into the row loop, it makes GCC compile the candidate loop worse
+  // (docs/performance.md).
   [[gnu::noinline]] void run() {
     Moments<Dim, S> m;
     S count;
@@ -74,8 +74,7 @@ class FinishQueue {
   /// Each queued particle's status, outputs (NaN unless ok) and diagnostics: the statuses of
   /// classify() (singular, ill-conditioned above cond_max, ok), then singular for an ok particle
   /// with a non-finite output, decided for all lanes at once as selects and stored once per
-  /// vector (cspm 2D double, 1e6 particles, one thread, 8 lanes: 69 -> 65 ms against deciding
-  /// lane by lane, alternated 8 times); with one lane (long double) S is the scalar.
+  /// vector (faster than deciding lane by lane); with one lane (long double) S is the scalar.
   /// tests/batch/test_batch.cpp checks every status and value against evaluate().
   void conclude(const Solved<Dim, S>& r) {
     using M = Mask<S>;

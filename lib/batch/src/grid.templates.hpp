@@ -50,9 +50,7 @@ void BatchGrid<Dim, Scalar>::copy(const ParticleSet<Dim, Scalar>& particles) {
   for (std::size_t p = 0; p < n; ++p) {
     // The particles `ahead` places ahead prefetched: in a numbering far from cell order (x-major,
     // as PySPH's lattice) every gather is a cache and TLB miss, taken one after the other
-    // without it. 2D double grid build at 1e6, one thread, A/B in one process: 9.80 -> 8.16 ns
-    // per particle x-major (16 / 32 / 64 / 256 ahead: 0.97 / 0.89 / 0.86 / 0.88 of the time,
-    // 128: 0.84), 0.94 on the lattice's own numbering, 0.97 perturbed, 0.88 in 3D.
+    // without it (the distance: docs/performance.md).
     constexpr std::size_t ahead = 128;
     if (p + ahead < n) {
       const Index ia = order[p + ahead];

@@ -37,7 +37,7 @@ namespace stdx = std::experimental;
 
 /// Lanes of the double loops: batch_lanes<double> doubles in explicit vectors
 /// (std::experimental::simd with vector masks): 8 (one AVX-512 register) where the batch module is
-/// compiled for AVX-512, else 4 (one AVX register; measured the fastest width on AVX2). Long
+/// compiled for AVX-512, else 4 (one AVX register; the faster width on AVX2). Long
 /// double: one lane (x87 has no vectors; a branch skips the non-neighbours).
 constexpr int vector_lanes = batch_lanes<double>;
 using VD = stdx::simd<double, stdx::simd_abi::deduce_t<double, vector_lanes>>;
@@ -59,15 +59,13 @@ S vmax(S a, S b) {
 }
 // stdx::max for VD, lane by lane where VD is a fixed_size simd (no native vector of vector_lanes
 // doubles: aarch64; x86-64 without AVX-512 at 8 lanes or without AVX at 4), with libstdc++'s own
-// definition a > b ? a : b (so NaNs and signed zeros go the same way). There GCC 12 at -O3
-// miscompiled stdx::max: libstdc++ takes the max per chunk through a lambda, and where that
-// lambda is not inlined, ipa-modref summarised it as never reading its first operand, so the
-// callers' stores of that operand were deleted (the cubic spline's outer branch added nothing:
-// test_batch failed 22,513 checks on aarch64 and 31,274 on generic x86-64 at 8 lanes; reduced to
-// 35 lines without simd, right with -fno-ipa-modref, with -O2 and with clang: docs/robustness.md,
-// "Other architectures"). Native ABIs (x86-64 with AVX or AVX-512) keep stdx::max: the same
-// object code as before, byte for byte. (GCC moved this code's 64-bit halves through MMX
-// registers on generic x86-64, without emms: hence -mno-mmx, lib/batch/CMakeLists.txt.)
+// definition a > b ? a : b (so NaNs and signed zeros go the same way). GCC 12 at -O3 miscompiles
+// stdx::max there (ipa-modref summarises libstdc++'s per-chunk lambda as never reading its first
+// operand, and the callers' stores of it are deleted): guarded by tests/batch/test_batch.cpp at
+// 8 lanes in scripts/generic-x86-64.sh and scripts/cross-aarch64.sh; docs/robustness.md, "Other
+// architectures". Native ABIs (x86-64 with AVX or AVX-512) keep stdx::max. (GCC moves this code's
+// 64-bit halves through MMX registers on generic x86-64, without emms: hence -mno-mmx,
+// lib/batch/CMakeLists.txt.)
 inline VD vmax(VD a, VD b) {
   if constexpr (std::is_same_v<VD::abi_type, stdx::simd_abi::fixed_size<vector_lanes>>) {
     return VD([&](auto i) {
@@ -84,15 +82,12 @@ S pick(bool m, S a, S b) {
 }
 #if defined(__clang__) && defined(__AVX512F__)
 // Clang with AVX-512: a select of our own, because libstdc++ 12's masked assignment there does
-// not blend: its _S_blend_avx512 (bits/simd_x86.h) reads "#ifdef __clang__ // FIXME: this does
-// a boolean choice, not a blend", and every where() assignment left its target unchanged (the
-// clang build's batch gave NaN for every double value: the kernel's selects took the outer
-// branch at q = 0, and the lanes past the last candidate were not zeroed; test_batch, 85,629
-// failures). Here the blend is the intrinsic, on the mask's bits (a one-byte bitmask in this
-// ABI; the layout is checked by test_batch and fuzz_neighbors in the clang builds of CI and
-// scripts/fuzz.sh); where the types do not fit that, lane by lane (2.8x slower than the
-// intrinsic in cspm 2D). GCC keeps libstdc++'s where() (the same text as before, so the same
-// code).
+// not blend (its _S_blend_avx512, bits/simd_x86.h: "#ifdef __clang__ // FIXME: this does a
+// boolean choice, not a blend"), so every where() assignment leaves its target unchanged:
+// guarded by tests/batch/test_batch.cpp and tests/fuzz/fuzz_neighbors.cpp in the clang builds of
+// CI (scripts/sanitize.sh) and scripts/fuzz.sh. Here the blend is the intrinsic, on the mask's
+// bits (a one-byte bitmask in this ABI); where the types do not fit that, lane by lane (slower).
+// GCC keeps libstdc++'s where().
 #define MFV_SIMD_WHERE_IS_BROKEN 1
 // (A template, V = VD, so that the branches not taken are discarded unchecked.)
 template <typename V>
@@ -212,8 +207,8 @@ inline VD reduce_lanes(int n, Get get) {
   }
   V4 r[Lanes / 4];
   for (int g = 0; g < Lanes / 4; ++g) reduce4(h[4 * g], h[4 * g + 1], h[4 * g + 2], h[4 * g + 3], r[g]);
-  // Joined in registers: storing the two halves and loading them as one 64-byte vector measured
-  // 2-3 % slower (presumably a failed store forwarding).
+  // Joined in registers: storing the two halves and loading them as one 64-byte vector is
+  // slower (presumably a failed store forwarding).
   VN out;
   if constexpr (Lanes == 4)
     out = r[0];

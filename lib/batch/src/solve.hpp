@@ -48,7 +48,7 @@ S invert_gradient_matrix(const S (&b)[n_sym<Dim>], S (&inv)[Dim][Dim], S& det) {
   S m[Dim][Dim];
   expand_symmetric<Dim>(b, m);
   // One division, by det, then products: the divider is the slowest unit in the finish (2D
-  // double: 4 divisions by det -> 1; with Shepard's and the 1/h below, 8 -> 2 per particle).
+  // double: one division by det where there would be four).
   if constexpr (Dim == 1) {
     det = m[0][0];
     inv[0][0] = S(1) / det;

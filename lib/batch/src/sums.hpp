@@ -44,8 +44,8 @@ constexpr bool sym_index_is_row_order() {
 static_assert(sym_index_is_row_order<1>() && sym_index_is_row_order<2>() && sym_index_is_row_order<3>());
 
 /// Partial sums of one particle: S = long double (one lane), or S = VD (vector_lanes lanes). The
-/// neighbour counts are integers in both. (Not derived from Moments: that cost the packed loop
-/// 6-15 % on GCC 12, for the same source in the loops.)
+/// neighbour counts are integers in both. (Not derived from Moments: with GCC 12 that slows the
+/// packed loop, for the same source in the loops.)
 template <int Dim, typename S>
 struct Sums {
   S s0{}, s1{};
@@ -65,10 +65,9 @@ struct Moments {
 /// the sums, in x - x_i (the totals are scaled by powers of h afterwards). A lane with v = 0
 /// adds nothing (no neighbour in it). Flattened: GCC does not inline the simd operators by itself.
 /// The sums' arrays are indexed by compile-time constants (static_for): with run-time loop
-/// indices GCC 12 kept every partial sum of the candidate loop in memory (a load, a multiply-add
-/// and a store per sum and chunk); with constants they stay in registers, the same operations
-/// in the same order (the same bits): cspm 2D double 58.5 -> 55.2 ms, 3D 317-321 -> 302-303 ms
-/// (1e6 particles, one thread, alternated; docs/performance.md, "2026-12-21, fourth session").
+/// indices GCC 12 keeps every partial sum of the candidate loop in memory (a load, a
+/// multiply-add and a store per sum and chunk); with constants they stay in registers, the same
+/// operations in the same order (the same bits).
 template <typename Radial, int Dim>
 [[gnu::always_inline, gnu::flatten]] inline void add_lanes(Sums<Dim, VD>& acc, const VD (&d)[Dim], VD r2, double inv_h2,
                                                            VD v, VD fj, double fi) {

@@ -56,9 +56,7 @@ void CellGrid<Dim, Scalar>::find_bounding_box(std::span<const Vec<Dim, Scalar>> 
 #pragma omp parallel
   {
     // Finiteness without a branch per coordinate: p * 0 is a zero for a finite p and NaN for
-    // an infinite or NaN one, and a NaN stays in the sum (a test per coordinate was 0.5-0.8 ms
-    // of the 11 ms 2D grid build at 1e6 particles; docs/performance.md, "2026-12-21, fourth
-    // session").
+    // an infinite or NaN one, and a NaN stays in the sum.
     Vec<Dim, Scalar> tlo = points[0], thi = points[0], zeros = Vec<Dim, Scalar>::Zero();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
@@ -114,8 +112,7 @@ typename CellGrid<Dim, Scalar>::Binning CellGrid<Dim, Scalar>::choose_cells(Scal
   std::tie(b.n_cells, widest) = cells_on_axes(b.edge);
   // Double binning also needs double to hold the scales: a long double edge below 2^-450 or a
   // box above 2^450 (a wider scalar's range) would round to 0 or overflow to inf in double, and
-  // 0 / 0 or inf / inf then converts to an integer (undefined behaviour; before this check such
-  // sets were all binned to one cell, correct by accident).
+  // 0 / 0 or inf / inf would then convert to an integer (undefined behaviour).
   bool double_holds = true;
   if constexpr (!std::is_same_v<Scalar, double>) {
     double_holds = b.edge >= Scalar(0x1p-450L) && b.edge <= Scalar(0x1p450L);
@@ -156,11 +153,9 @@ void CellGrid<Dim, Scalar>::bin(std::span<const Vec<Dim, Scalar>> points, const 
     });
   } else {
     // In double whatever the scalar: monotone in the coordinate (so a consistent binning), its
-    // rounding inside the margin (above), and no x87 control-word switches. The axes scaled as
-    // one vector, by the reciprocal of the edge: a multiply where a division (divpd, the
-    // binning's bottleneck) was; 2D double grid build at 1e6, one thread, in one process
-    // alternated with the division (bench/ab/ab_batch.sh): 0.979 of its time (x-major
-    // numbering), 0.963 (the lattice's own). docs/performance.md, "2026-12-22, second session".
+    // rounding inside the margin (choose_cells()), and no x87 control-word switches. The axes
+    // scaled as one vector, by the reciprocal of the edge: a multiply instead of a division
+    // (divpd, the binning's bottleneck).
     const Vec<Dim, double> inv_edges = Vec<Dim, double>::Constant(1.0 / static_cast<double>(binning.edge));
     bin_by(n, [&](std::size_t i, long long* c) {
       const Vec<Dim, double> q = (points[i] - lo).template cast<double>().cwiseProduct(inv_edges);
@@ -231,22 +226,17 @@ void CellGrid<Dim, Scalar>::sort_dense(std::span<const Vec<Dim, Scalar>> points,
       const std::size_t m = start_[c + 1] - start_[c];
       // The points of the cell 8 ahead prefetched: the sort's loads are a gather in the
       // caller's numbering (y fastest: every cell's columns 8 KB apart), and the tie-break's
-      // comparisons of y (equal x: every cell of an exact lattice) had made its misses cost
-      // more; grid build of a 1000 x 1000 exact lattice numbered y fastest 0.91 of its time
-      // without the prefetch (4 and 16 ahead: 0.92-0.94, 0.90-0.91), x fastest 0.99, 3D 0.97,
-      // but x fastest perturbed 1.02 (bench/ab/ab_batch.sh; docs/performance.md, "2026-12-22,
-      // fourth session").
+      // comparisons of y (equal x: every cell of an exact lattice) make its misses cost more
+      // (the distance and the figures: docs/performance.md).
       if (c + 8 < total)
         for (std::size_t k = start_[c + 8]; k < start_[c + 9]; ++k) __builtin_prefetch(&points[order_[k]]);
       for (std::size_t a2 = 1; a2 < m; ++a2) {
         const Index v = first[a2];
         const Scalar xv = points[v][0];
         std::size_t b2 = a2;
-        // x_less(points, v, u) spelled out in two tests, x first with v's x in a register: the
-        // plain call `b2 > 0 && x_less(points, v, first[b2 - 1])` against this, in one process
-        // (bench/ab/ab_batch.sh, two processes each): grid build 1.008-1.009 (y fastest, exact),
-        // 1.000-1.001 (perturbed), 0.999-1.012 / 1.015 (x fastest exact / perturbed), 1.019 (3D
-        // exact). Kept for those 1-2 %; both end in tie_less, so the orders cannot differ.
+        // x_less(points, v, u) spelled out in two tests, x first with v's x in a register (a
+        // little faster than the plain call `b2 > 0 && x_less(points, v, first[b2 - 1])`); both
+        // end in tie_less, so the orders cannot differ.
         for (; b2 > 0; --b2) {
           const Index u = first[b2 - 1];
           const Scalar xu = points[u][0];

@@ -58,7 +58,8 @@ NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> point
 }
 
 /// Sorts a short, nearly sorted list (candidates arrive cell by cell): by insertion up to 128
-/// entries (at 75, the 3D lists of h = 1.3 dx, 20-25 % faster than std::sort), std::sort above.
+/// entries (the 3D lists of h = 1.3 dx have about 75, where insertion beats std::sort),
+/// std::sort above.
 void sort_small(Index* first, Index* last) {
   if (last - first > 128) {
     std::sort(first, last);
@@ -139,11 +140,10 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   // the candidates it keeps (in 3D about a fifth). The lists are those of the exact test alone.
   const Prefilter<Dim, Scalar> pre(points, order, radius, grid.lower(), grid.upper());
   // The exact test in double reads the candidates' positions in cell order, from a copy: read
-  // at the particles' own numbers they were scattered wherever the numbering is unlike the cell
-  // order (docs/performance.md, "2026-12-21, third session": a shuffled set's search 4x slower).
-  // The same values, so the same lists. Not for a subset of targets (find_neighbors_of): there
-  // the copy of every position cost more than the scattered reads it saves (100 targets of 1e6
-  // particles: 12.4 -> 15.2 ms with it).
+  // at the particles' own numbers they are scattered wherever the numbering is unlike the cell
+  // order (docs/performance.md has the figures). The same values, so the same lists. Not for a
+  // subset of targets (find_neighbors_of): there the copy of every position costs more than the
+  // scattered reads it saves.
   std::vector<Vec<Dim, Scalar>> sorted;
   if (!pre.active && !wanted) {
     sorted.resize(n);
@@ -207,8 +207,7 @@ NeighborLists cell_search(std::span<const Vec<Dim, Scalar>> points, Scalar radiu
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.indices.resize(out.offsets[n]);
-  // Each target's list to its place, block by block in parallel (serial, the copy was about 1 %
-  // of the one-thread search).
+  // Each target's list to its place, block by block in parallel.
   const auto n_copy = static_cast<long>(n_blocks);
 #pragma omp parallel for schedule(static)
   for (long bb = 0; bb < n_copy; ++bb) {

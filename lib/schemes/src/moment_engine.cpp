@@ -169,8 +169,8 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> MomentSystem<Dim, Scalar>:
   const auto un = static_cast<std::size_t>(n);
   // Phi = M^-1 P as the product of the inverse (computed for cond) with P: the same round-off
   // bound, cond eps, as the LU solve it replaces, at a fraction of its cost for these small
-  // systems (Eigen's blocked triangular solves and its long double GEMM kernel were a third of
-  // the default suite's 3D reproduction checks' time).
+  // systems (where Eigen's blocked triangular solves and its long double GEMM kernel dominate
+  // the cost).
   auto& inv = work_->inverse;
   auto& pt = work_->p_transposed;
   inv.resize(un * un);

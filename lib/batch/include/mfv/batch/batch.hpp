@@ -1,4 +1,4 @@
-// Batch evaluation of the pairwise-sum schemes over a whole particle set (issue 8).
+// Batch evaluation of the pairwise-sum schemes over a whole particle set.
 //
 // sph, shepard and cspm need, per particle, only sums over its neighbours:
 //   s0 = sum V w,  s1 = sum V w f,  g_b = sum V w'/q rho_b (f_j - f_i),
@@ -9,8 +9,8 @@
 // candidates are, in each of the 3^(Dim-1) adjacent rows of cells (sorted by x), the window
 // |x_j - x_i| < radius + slack, filtered by the same strict
 // test as find_neighbors (|x_j - x_i|^2 < radius^2). In double the candidate loop runs in
-// explicit vectors of batch_lanes (4 or 8, see below) doubles (std::experimental::simd: the vectorisation does not
-// depend on the compiler's heuristics); each lane keeps its own partial sums, added in a fixed
+// explicit vectors of batch_lanes<double> (4 or 8, mfv/batch/lanes.hpp) doubles
+// (std::experimental::simd: the vectorisation does not depend on the compiler's heuristics); each lane keeps its own partial sums, added in a fixed
 // order at the end, so a particle's result depends only on the input, never on the thread
 // count or the schedule (OpenMP over rows of cells).
 //

@@ -1,4 +1,4 @@
-// Multi-indices of the Taylor basis and their canonical order (DESIGN.md section 1).
+// Multi-indices of the Taylor basis and their canonical order (docs/mathematics.md, "Notation").
 #pragma once
 
 #include "mfv/core/types.hpp"

@@ -9,7 +9,8 @@
 //  - kernel normalisation by Gauss-Legendre quadrature of the profile, not the printed constants;
 //  - neighbours by brute force; the moment systems assembled in the unscaled physical basis and
 //    solved by Gaussian elimination with partial pivoting, not the scaled full-pivot LU.
-// What it shares with the library is only the definition of the schemes (DESIGN.md section 3).
+// What it shares with the library is only the definition of the schemes (docs/mathematics.md,
+// "Schemes").
 #pragma once
 
 #include "mfv/core/multi_index.hpp"

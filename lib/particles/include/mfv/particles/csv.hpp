@@ -1,4 +1,4 @@
-// The particle file contract (DESIGN.md section 7).
+// The particle file contract (docs/design.md, "Contracts").
 //
 // A header row of column names, then one row per particle; lines whose first non-blank
 // character is '#' are comments, blank lines are ignored, CRLF line ends and a UTF-8 byte order

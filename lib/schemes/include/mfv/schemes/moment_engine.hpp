@@ -9,7 +9,7 @@
 // |a| <= k this is RSPH-k (subset N) or RDSPH-k (subset S), and y_a = h^|a| D^a f(x_i) is exact
 // for every polynomial of degree <= k on the subset: for f = sum_b c_b m_b(r), b = M c exactly.
 // Everything is assembled in the dimensionless frame rho = r / h (the scaled basis of
-// DESIGN.md section 3); callers unscale y_a by h^-|a|.
+// docs/mathematics.md, "Schemes"); callers unscale y_a by h^-|a|.
 #pragma once
 
 #include "mfv/core/multi_index.hpp"

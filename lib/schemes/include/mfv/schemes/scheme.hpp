@@ -1,4 +1,4 @@
-// The scheme interface and the built-in schemes (DESIGN.md section 3).
+// The scheme interface and the built-in schemes (docs/mathematics.md, "Schemes").
 //
 // Every scheme is linear in the field values: D^a f(x_i) ~ sum_j phi_j^a(i) f_j. What each one
 // reproduces exactly (polynomial degree p: exact for every polynomial of total degree <= p), on
@@ -178,8 +178,8 @@ struct Evaluation {
   std::size_t n_fallback() const;  ///< particles whose values come from a fallback
 };
 
-/// What to do at a particle whose scheme is singular or ill-conditioned (DESIGN.md section 8:
-/// only when asked for, always counted).
+/// What to do at a particle whose scheme is singular or ill-conditioned (docs/design.md,
+/// "Policies": only when asked for, always counted).
 enum class Fallback {
   none,         ///< report it (no value)
   lower_order,  ///< try the same family one order lower, down to order 1 (lower_order_chain)
