@@ -4,7 +4,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(mfv_bench_command STATIC command/bench_command.cpp)
 target_include_directories(mfv_bench_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/command/include)
 target_link_libraries(mfv_bench_command PUBLIC CLI11::CLI11
-                      PRIVATE mfv_cli_options mfv_schemes mfv_neighbors mfv_particles fmt::fmt OpenMP::OpenMP_CXX mfv_warnings)
+                      PRIVATE mfv_cli_options mfv_batch mfv_schemes mfv_neighbors mfv_particles fmt::fmt OpenMP::OpenMP_CXX mfv_warnings)
 
 if(NOT MFV_BUILD_BENCHMARKS)
   return()

@@ -26,7 +26,7 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>
@@ -476,7 +476,7 @@ std::string self_path() {
   return buffer;
 }
 
-/// The batch cspm's arithmetic on neighbours only (PackedNeighbors, mfv/schemes/batch.hpp): a
+/// The batch cspm's arithmetic on neighbours only (PackedNeighbors, mfv/batch/packed.hpp): a
 /// block of targets spread over the set, as many as fit in about 192 KiB
 /// (the data stay in L2 while the block is evaluated again and again, as the batch loop's
 /// candidates stay in L1 and L2), evaluated n / block times per repeat. `batch` is the batch

@@ -15,15 +15,15 @@
 //   particle the same value, condition number and diagnostics, bit for bit, unless two points
 //   coincide (the one case the grid orders by index; docs/design.md, "Performance"). Points placed along an
 //   axis from an earlier one share its other coordinates: the ties the grid breaks by position.
-// The review fuzzer of 2026-12-18 that found the grid's binning bug (fa27b10) was of this kind;
-// this target keeps it in the repository (docs/robustness.md, "Fuzzing").
+// A fuzzer of this kind found the grid's binning bug (fixed in fa27b10); this target keeps it in
+// the repository (docs/robustness.md, "Fuzzing").
 #include "fuzz_common.hpp"
 #include "../common/same_bits.hpp"
 
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <cmath>
@@ -130,7 +130,7 @@ void run(Bytes& in) {
       if (got != brute.of(i).size()) fail<S>("evaluate_batch", i, got, brute.of(i).size());
       // Status and value against the generic engine's (Shepard: a weighted mean of f in [1, 2], two
       // sums of positive terms, so within 8 (n + 1) eps of max |f| = 2). The clang build's batch
-      // differed here (libstdc++'s where() under clang with AVX-512; batch.cpp, pick()).
+      // differed here (libstdc++'s where() under clang with AVX-512; lib/batch/src/simd.hpp, pick()).
       const auto& dg = generic.diagnostics[i];
       if (ev.diagnostics[i].status != dg.status) {
         std::fprintf(stderr, "fuzz_neighbors: evaluate_batch (%s): particle %zu: status %s, generic %s\n",

@@ -1,4 +1,4 @@
-// The batch evaluators (mfv/schemes/batch.hpp) against the generic evaluate(): the same
+// The batch evaluators (mfv/batch/batch.hpp) against the generic evaluate(): the same
 // operators, so the same diagnostics and values equal to round-off; bit-identical results for
 // any thread count, for both engines.
 #define BOOST_TEST_MODULE batch
@@ -7,7 +7,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
-#include "mfv/schemes/batch.hpp"
+#include "mfv/batch/batch.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <omp.h>
@@ -419,8 +419,8 @@ BOOST_AUTO_TEST_CASE(the_numbering_does_not_change_the_bits) {
   check_numbering<2, double>(perturbed<2, double>(200, 11), 1.3 / 200, "2D double");
   check_numbering<2, long double>(perturbed<2, long double>(200, 12), 1.3L / 200, "2D long double");
   check_numbering<3, double>(perturbed<3, double>(30, 13), 1.3 / 30, "3D double");
-  // Exact lattices (amplitude 0). Before the grid broke ties in x by y and z (by index until
-  // 2026-12-22), all three cases failed here (40-60 % of the values differed).
+  // Exact lattices (amplitude 0): every cell has ties in x, which the grid breaks by y and z
+  // (broken by index, they made the values depend on the numbering).
   check_numbering<2, double>(perturbed<2, double>(200, 0, 0), 1.3 / 200, "2D double, exact lattice");
   check_numbering<2, long double>(perturbed<2, long double>(200, 0, 0), 1.3L / 200, "2D long double, exact lattice");
   check_numbering<3, double>(perturbed<3, double>(30, 0, 0), 1.3 / 30, "3D double, exact lattice");
