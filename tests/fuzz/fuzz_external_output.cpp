@@ -1,5 +1,5 @@
 // libFuzzer target: the parser of an external (subprocess) scheme's output CSV
-// (verify/src/external.cpp parse_external_output). The first byte chooses the particle count
+// (verify/schemes/src/external.cpp parse_external_output). The first byte chooses the particle count
 // (0..15) and the declared outputs (value; value, d_x; value, d_x, d_y, d_xx, d_xy, d_yy); the
 // rest is the output file.
 #include "fuzz_common.hpp"

@@ -1,5 +1,5 @@
-// libFuzzer target: interface files (verify/src/suite.cpp load_interface_file) and the shapes
-// they name (verify/src/interfaces.cpp make_interface -> lib/geometry make_halfspace,
+// libFuzzer target: interface files (verify/suite/src/suite.cpp load_interface_file) and the shapes
+// they name (verify/cases/src/interfaces.cpp make_interface -> lib/geometry make_halfspace,
 // make_sphere, make_polygon, make_crack, read_vertices_csv, load_mesh). The input is written to
 // a scratch directory; an interface built from it is queried once (side, blocks) so that a shape
 // accepted in an invalid state shows up.

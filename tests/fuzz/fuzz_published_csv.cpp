@@ -1,4 +1,4 @@
-// libFuzzer target: published-value tables (verify/src/published.cpp load_published, read by
+// libFuzzer target: published-value tables (verify/references/src/published.cpp load_published, read by
 // `mfverify report --seed --published FILE`; a path: the input is written to a scratch file).
 #include "fuzz_common.hpp"
 

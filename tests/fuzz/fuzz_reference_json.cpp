@@ -1,4 +1,4 @@
-// libFuzzer target: the stored-reference reader (verify/src/references.cpp read_reference_file,
+// libFuzzer target: the stored-reference reader (verify/references/src/reference_file.cpp read_reference_file,
 // which takes a path: the input is written to a scratch file first). A file it accepts must
 // write (write_reference_file) and read back to the same entries.
 #include "fuzz_common.hpp"

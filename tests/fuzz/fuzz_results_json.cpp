@@ -1,5 +1,5 @@
 // libFuzzer target: the results-file reader of `mfverify run --rerun-failed FILE`
-// (verify/src/results.cpp failed_ids_from_json; a path: the input is written to a scratch file).
+// (verify/reports/src/results.cpp failed_ids_from_json; a path: the input is written to a scratch file).
 #include "fuzz_common.hpp"
 
 #include "mfv/verify/reports/results.hpp"

@@ -1,4 +1,4 @@
-// libFuzzer target: the suite reader (verify/src/suite.cpp load_suite) and the tolerance-policy
+// libFuzzer target: the suite reader (verify/suite/src/suite.cpp load_suite) and the tolerance-policy
 // reader (load_tolerances); both take a path, so the input is written to a scratch directory
 // that also holds a valid tolerance policy, tolerances.toml, for suites that name it.
 #include "fuzz_common.hpp"

@@ -194,7 +194,7 @@ BOOST_AUTO_TEST_CASE(constants_by_quadrature) {
   BOOST_TEST(std::fabs(radial_moment<3>(q, 0) * wrong / q.normalisation<3, Real>() - 1) > 1e-3L);
 }
 
-// Closed forms (docs/mathematics.md, "Consistency") for the cubic spline (h = 1): half-line moments
+// Closed forms (docs/mathematics.md, "Error decomposition") for the cubic spline (h = 1): half-line moments
 // int_0^2 q^n W dq = 1/2, 7/30, 1/6, 31/210, 3/20 (n = 0..4) and the per-axis second moment
 // int x^2 W dV = 1/3, 31/98, 3/10 in 1, 2, 3 D.
 BOOST_AUTO_TEST_CASE(cubic_closed_form_moments) {

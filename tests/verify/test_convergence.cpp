@@ -102,7 +102,7 @@ BOOST_AUTO_TEST_CASE(sph_gradient_does_not_converge) {
   BOOST_TEST(!w[1].within_band);  // observed ~1, claimed 0.5: too fast
 }
 
-// The regression data of Celik et al. (2008), Table 1 (docs/mathematics.md, "Consistency"):
+// The regression data of Celik et al. (2008), Table 1 (docs/mathematics.md, "Grid Convergence Index"):
 // N = 18000, 8000, 4500 cells in 2D (h ~ N^-1/2), phi = 6.063, 5.972, 5.863 -> p = 1.534, phi_ext = 6.1685,
 // e_a = 1.50 %, GCI_fine = 2.17 %: compared at the printed precision.
 BOOST_AUTO_TEST_CASE(gci_celik_table_1) {

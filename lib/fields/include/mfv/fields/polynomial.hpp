@@ -86,7 +86,7 @@ void sample_field(ParticleSet<Dim, Scalar>& particles, const std::string& name,
 /// The test functions of Yan & Xu (2015), by equation number: "eq13", "eq15", "eq29" (linear),
 /// "eq30" (quadratic), "eq31" (cubic), "eq32" (x^2), all 1D, side 0 = left of the interface,
 /// side 1 = right; "eq33" (2D, side 1 = x >= 0). The left-hand forms of eq. 29-31 are x, x, x^3
-/// (docs/mathematics.md, "Reproducing the seed").
+/// (docs/seed.md).
 template <int Dim, typename Scalar>
 PiecewisePolynomial<Dim, Scalar> seed_function(std::string_view equation);
 

@@ -75,7 +75,7 @@ ParticleSet<1, Scalar> fig4();
 template <typename Scalar>
 ParticleSet<1, Scalar> fig5();
 
-/// Fig. 6 as read in docs/mathematics.md, "Reproducing the seed": Fig. 4 with particle 8 moved by m in (-0.5, 0.5) and
+/// Fig. 6 as read in docs/seed.md: Fig. 4 with particle 8 moved by m in (-0.5, 0.5) and
 /// particle 10 by n in (0, 0.5); the sides are the material labels of Fig. 4 (particle 10
 /// stays on side 0 wherever it moves).
 template <typename Scalar>

@@ -179,7 +179,7 @@ struct Evaluation {
 };
 
 /// What to do at a particle whose scheme is singular or ill-conditioned (docs/design.md,
-/// "Policies": only when asked for, always counted).
+/// "Contracts": only when asked for, always counted).
 enum class Fallback {
   none,         ///< report it (no value)
   lower_order,  ///< try the same family one order lower, down to order 1 (lower_order_chain)
