@@ -64,6 +64,9 @@ target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:e
                            MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>"
                            MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
 add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)
+mfv_add_test(user_schemes SOURCES verify/test_user_schemes.cpp LIBS mfv_verify nlohmann_json::nlohmann_json)
+target_compile_definitions(test_user_schemes PRIVATE MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>")
+add_dependencies(test_user_schemes example_cspm_external)
 
 # The CMake package: install to a temporary prefix, build examples/ against it, run its tests.
 # The examples are built with this build's compiler and flags: an instrumented build
@@ -80,3 +83,8 @@ add_test(NAME docs_samples COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/do
 add_test(NAME docs_cli_reference COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/cli_reference.py --build ${PROJECT_BINARY_DIR}
          --source ${PROJECT_SOURCE_DIR} --check)
 set_tests_properties(docs_samples docs_cli_reference PROPERTIES LABELS "quick;docs")
+if(MFV_FULL_TESTS)
+  add_test(NAME docs_samples_full COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_samples.py --build ${PROJECT_BINARY_DIR}
+           --source ${PROJECT_SOURCE_DIR} --full docs/tutorial.md)
+  set_tests_properties(docs_samples_full PROPERTIES LABELS "full;docs")
+endif()

@@ -46,7 +46,7 @@ set format x '%g'
 set format y '10^{%L}'
 set key outside right top width -4
 set grid
-set title 'rsph1 quintic 1D, interior-perturbed: L2 error (dashed grey: expected slope; dotted black: least-squares fit)' noenhanced
+set title 'rsph1 quintic 1D, interior-perturbed: L2 error' noenhanced
 set xlabel 'h' noenhanced
 set ylabel 'L2 error' noenhanced
 plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'value (fit 2.03, expected 2)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d3 using 1:2 with linespoints pt 7 ps 0.6 title 'd_x (fit 1.07, expected 1)' noenhanced, $d4 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d5 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle

@@ -88,7 +88,7 @@ set format x '%g'
 set format y '10^{%L}'
 set key outside right top width -4
 set grid
-set title 'rsph3 quintic 1D, interior-perturbed: L2 error (dashed grey: expected slope; dotted black: least-squares fit)' noenhanced
+set title 'rsph3 quintic 1D, interior-perturbed: L2 error' noenhanced
 set xlabel 'h' noenhanced
 set ylabel 'L2 error' noenhanced
 plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'value (fit 4.02, expected 4)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d3 using 1:2 with linespoints pt 7 ps 0.6 title 'd_x (fit 3.15, expected 3)' noenhanced, $d4 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d5 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d6 using 1:2 with linespoints pt 7 ps 0.6 title 'd_xx (fit 2.04, expected 2)' noenhanced, $d7 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d8 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d9 using 1:2 with linespoints pt 7 ps 0.6 title 'd_xxx (fit 1.05, expected 1)' noenhanced, $d10 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d11 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle

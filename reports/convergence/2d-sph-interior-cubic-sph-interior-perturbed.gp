@@ -68,7 +68,7 @@ set format x '%g'
 set format y '10^{%L}'
 set key outside right top width -4
 set grid
-set title 'sph cubic 2D, interior-perturbed: L2 error (dashed grey: expected slope; dotted black: least-squares fit)' noenhanced
+set title 'sph cubic 2D, interior-perturbed: L2 error' noenhanced
 set xlabel 'h' noenhanced
 set ylabel 'L2 error' noenhanced
 plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'value (fit -0.0053, expected 0)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d3 using 1:2 with linespoints pt 7 ps 0.6 title 'd_x (fit -0.028, expected 0)' noenhanced, $d4 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d5 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle, $d6 using 1:2 with linespoints pt 7 ps 0.6 title 'd_y (fit -0.0711, expected 0)' noenhanced, $d7 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d8 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle

@@ -47,7 +47,7 @@ set format x '%g'
 set format y '10^{%L}'
 set key outside right top width -4
 set grid
-set title 'rsph1 cubic 2D at fixed h = 0.1, boundary particle: smoothing (dashed) and discretisation (solid)' noenhanced
+set title 'rsph1 cubic 2D at fixed h = 0.1, boundary particle' noenhanced
 set xlabel 'dx' noenhanced
 set ylabel '|error|' noenhanced
 plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'discretisation value' noenhanced, $d1 using 1:2 with linespoints dashtype 2 pt 6 ps 0.6 title 'smoothing value' noenhanced, $d2 using 1:2 with linespoints pt 7 ps 0.6 title 'discretisation d_x' noenhanced, $d3 using 1:2 with linespoints dashtype 2 pt 6 ps 0.6 title 'smoothing d_x' noenhanced, $d4 using 1:2 with linespoints pt 7 ps 0.6 title 'discretisation d_y' noenhanced, $d5 using 1:2 with linespoints dashtype 2 pt 6 ps 0.6 title 'smoothing d_y' noenhanced

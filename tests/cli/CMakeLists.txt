@@ -210,7 +210,7 @@ mfv_cli_case(converge_1d EXIT 0 ARGS converge --dim 1 --scheme rsph2 --kernel cu
 mfv_cli_case(converge_sph_does_not_converge EXIT 1 ARGS converge --dim 1 --scheme sph --kernel cubic --count 33 --field "sin(3*x + 0.2)" --quiet
              STDOUT "PASS sph 1D interior-perturbed d_x: order -?0\\.[0-9]+ .*expected 0 \\+- 0\\.3")
 mfv_cli_case(converge_not_applicable EXIT 2 ARGS converge --dim 2 --scheme rsph3 --kernel cubic --field x
-             STDERR "scheme 'rsph3' needs a smoother kernel than 'cubic'")
+             STDERR "scheme 'rsph3': not applicable: rsph3 needs a kernel with 3 continuous derivatives; cubic has 2")
 mfv_cli_case(converge_bad_field EXIT 2 ARGS converge --dim 1 --scheme rsph1 --kernel cubic --field "x^2+" STDERR "polynomial 'x\\^2\\+'")
 mfv_cli_case(converge_side_fields EXIT 2 ARGS converge --dim 2 --scheme rdsph1 --kernel cubic --split-x 0.53
              STDERR "give the field per side with --side-field")
@@ -242,7 +242,7 @@ mfv_cli_case(random_100 EXIT 0 ARGS random --count 100
 mfv_cli_case(random_catches_a_broken_scheme EXIT 1 ARGS random --count 20 --scheme cspm-sign-flip
              STDOUT "fail reproduction/random-[0-9]+/.*/cspm-sign-flip/.*RESULT: FAIL")
 mfv_cli_case(random_zero EXIT 2 ARGS random --count 0 STDERR "--count must be at least 1")
-mfv_cli_case(run_claims_without_external EXIT 2 ARGS run --claims 0,1 STDERR "describe an --external scheme; give --external CMD")
+mfv_cli_case(run_claims_without_external EXIT 2 ARGS run --claims 0,1 STDERR "--claims requires --external")
 mfv_cli_case(bench_small EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm,rdsph2 --dims 2 --precision double,long-double
              STDOUT "machine: .*generic +cspm +2 +double +1 +400 .*batch +cspm +2 +double +1 +400 .*generic +rdsph2 +2 +long double +1 +400 ")
 mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, bound, suite")

@@ -7,35 +7,39 @@ a backslash continues on the next), the lines after a command up to the next one
 any number of lines. Before comparing, times ("1.90 s") are masked on both sides, and the
 absolute paths of the source tree and of the working directory are removed from the output.
 
-The samples of one page run in order, in one fresh working directory that holds links to the
+A block preceded by the line "<!-- sample: full -->" is slow: it runs only with --full (the full
+test tier). The samples of one page run in order, in one fresh working directory that holds links to the
 source tree's folders (so that examples/, verify/suites/ and the like are found) and `build`,
 a link to the build directory; files they write stay there. `echo $?` gives the exit code of
 the command before it.
 
-usage: check_samples.py --build BUILD --source SOURCE PAGE.md...   (exit 1 on a mismatch)
+usage: check_samples.py --build BUILD --source SOURCE [--full] PAGE.md...   (exit 1 on a mismatch)
 """
 import argparse
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
 
-TIME = re.compile(r"\b\d+(\.\d+)? s\b")
+TIME = re.compile(r"\b\d+(\.\d+)? (s|sec)\b")
 
 
-def samples(text):
+def samples(text, full):
     """The console blocks of a page: lists of (command, expected lines, line number)."""
-    blocks, block, in_block, cmd = [], None, False, None
+    blocks, block, in_block, cmd, slow = [], None, False, None, False
     lines = text.split("\n")
     k = 0
     while k < len(lines):
         line = lines[k]
         if not in_block and line.strip() == "```console":
             in_block, block, cmd = True, [], None
+            slow = k > 0 and lines[k - 1].strip() == "<!-- sample: full -->"
         elif in_block and line.strip() == "```":
             in_block = False
-            blocks.append(block)
+            if full or not slow:
+                blocks.append(block)
         elif in_block and line.startswith("$ "):
             command, start = line[2:], k + 1
             while command.endswith("\\") and k + 1 < len(lines):
@@ -104,6 +108,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", required=True)
     ap.add_argument("--source", required=True)
+    ap.add_argument("--full", action="store_true", help="also the blocks marked slow")
     ap.add_argument("pages", nargs="+")
     a = ap.parse_args()
     source, build = os.path.realpath(a.source), os.path.realpath(a.build)
@@ -111,7 +116,8 @@ def main():
     for page in a.pages:
         path = os.path.join(source, page)
         cwd = workdir(source, build)
-        for block in samples(open(path, encoding="utf-8").read()):
+        before = failures
+        for block in samples(open(path, encoding="utf-8").read(), a.full):
             outputs = run_block(block, cwd, source)
             for (command, expected, line), actual in zip(block, outputs):
                 n += 1
@@ -119,6 +125,10 @@ def main():
                     continue
                 failures += 1
                 print(f"{page}:{line}: $ {command}\n--- expected\n" + "\n".join(expected) + "\n--- printed\n" + "\n".join(actual) + "\n")
+        if failures == before:
+            shutil.rmtree(cwd)
+        else:
+            print(f"{page}: its working directory is kept: {cwd}")
     print(f"{n} sample commands, {failures} mismatched")
     return 1 if failures or n == 0 else 0
 

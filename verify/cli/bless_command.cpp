@@ -13,14 +13,18 @@ void register_bless(CLI::App& app, BlessArgs& o) {
       "The only way reference files are written: recomputes every value of the suite's reference\n"
       "checks, prints what changed against the previous file (added, removed, changed values with\n"
       "their difference and tolerance), and writes the file atomically. A changed reference is a\n"
-      "reviewed change: commit it with the diff in the message.");
+      "reviewed change: commit it with the diff in the message. Your own schemes (--plugin,\n"
+      "--external) get their references written when the suite names them in [[scheme]].");
   bless->add_option("suite", o.suite, "suite file (TOML)")->capture_default_str();
   bless->add_option("--filter", o.filters, "re-bless only the references whose id matches GLOB");
   bless->add_flag("--dry-run", o.dry_run, "print the diff, write nothing");
+  add_scheme_options(bless, o.schemes);
 }
 
 int bless_command(const BlessArgs& o) {
-  const auto suite = verify::load_suite(o.suite);
+  const auto added = load_schemes(o.schemes);
+  auto suite = verify::load_suite(o.suite);
+  if (!added.empty()) verify::adopt_schemes(suite, added, true);
   verify::RunOptions options;
   options.filters = o.filters;
   std::fputs(verify::bless_references(suite, options, o.dry_run).c_str(), stdout);

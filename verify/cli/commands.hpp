@@ -12,8 +12,34 @@
 
 namespace mfv::cli {
 
+/// An external (subprocess) scheme described on the command line (docs/external.md).
+struct ExternalArgs {
+  std::string command, name = "external", claims, dimensions = "1,2,3", same_as;
+  double epsilon = 2.220446049250313e-16, timeout = 60;
+  bool piecewise = false, prior_gradient = false;
+};
+
+/// The user's schemes a command takes: plugins, and one external scheme with its claims. Every
+/// command that takes a scheme takes these, with the same meaning.
+struct SchemeArgs {
+  std::vector<std::string> plugins;
+  ExternalArgs external;
+};
+/// Registers --plugin, --external and the external scheme's options (which need --external).
+void add_scheme_options(CLI::App* cmd, SchemeArgs& a);
+/// Loads the plugins and registers the external scheme; returns the names of the schemes they
+/// bring, in order. InputError for a plugin that does not load or an external scheme described
+/// wrongly.
+std::vector<std::string> load_schemes(const SchemeArgs& a);
+/// The options as a command line would give them (" --plugin P --external 'CMD' --name N ..."),
+/// for the reports that name the command that regenerates them; empty without user schemes.
+std::string scheme_options_text(const SchemeArgs& a);
+/// The scheme a one-scheme command uses: --scheme, else the --external scheme's name.
+std::string scheme_to_use(const std::string& scheme, const SchemeArgs& a);
+
 struct EvalArgs {
   std::string particles, scheme, kernel, h, field = "f", targets = "all", out, precision = "long-double", interface;
+  SchemeArgs schemes;
   bool override_sides = false;
   std::string cond_max;
   std::string fallback = "none";
@@ -42,20 +68,12 @@ struct SeedTablesArgs {
 void register_seed_tables(CLI::App& app, SeedTablesArgs& a);
 int seed_tables_command(const SeedTablesArgs& a);
 
-/// An external (subprocess) scheme described on the command line (docs/external.md).
-struct ExternalArgs {
-  std::string command, name = "external", claims, dimensions = "1,2,3", same_as;
-  double epsilon = 2.220446049250313e-16, timeout = 60;
-  bool piecewise = false, prior_gradient = false;
-};
-
 struct RunArgs {
-  std::string suite, json, junit, rerun, report;
+  std::string suite, json, junit, rerun, report, skipped = "fail";
   std::vector<std::string> filters;
   bool quiet = false, progress = false;
-  std::vector<std::string> plugins;
   bool with_builtins = false;
-  ExternalArgs external;
+  SchemeArgs schemes;
 };
 void register_run(CLI::App& app, RunArgs& a);
 int run_command(const RunArgs& a);
@@ -64,19 +82,22 @@ struct BlessArgs {
   std::string suite;
   std::vector<std::string> filters;
   bool dry_run = false;
+  SchemeArgs schemes;
 };
 void register_bless(CLI::App& app, BlessArgs& a);
 int bless_command(const BlessArgs& a);
 
 struct OracleArgs {
   std::string suite;
+  SchemeArgs schemes;
 };
 void register_oracle(CLI::App& app, OracleArgs& a);
 int oracle_command(const OracleArgs& a);
 
 struct MutantsArgs {
   std::string suite, twins = "ok-*";
-  std::vector<std::string> plugins, filters;
+  std::vector<std::string> filters;
+  SchemeArgs schemes;  ///< the broken schemes: by default the plugin of built-in mutants
 };
 void register_mutants(CLI::App& app, MutantsArgs& a);
 int mutants_command(const MutantsArgs& a);
@@ -84,7 +105,8 @@ int mutants_command(const MutantsArgs& a);
 struct RandomArgs {
   std::size_t count = 1000;
   std::uint64_t seed = 20261215;
-  std::vector<std::string> schemes, plugins;
+  std::vector<std::string> scheme_names;
+  SchemeArgs schemes;
   bool progress = false;
   long only_case = -1;
 };
@@ -93,6 +115,7 @@ int random_command(const RandomArgs& a);
 
 struct ContinuousArgs {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;
+  SchemeArgs schemes;
   std::vector<std::string> side_function;
   bool convergence = false;
   int dim = 0, levels = 5;
@@ -104,6 +127,7 @@ int continuous_command(const ContinuousArgs& a);
 struct ReportArgs {
   bool seed = false, quiet = false;
   std::string suite, out, published;
+  SchemeArgs schemes;
 };
 void register_report(CLI::App& app, ReportArgs& a);
 int report_command(const ReportArgs& a);
@@ -115,8 +139,17 @@ struct ConvergeArgs {
   double perturb = 0.2, support_over_dx = 3.2, band = 0.3;
   unsigned long long seed = 17;
   bool fixed_h = false, quiet = false;
+  SchemeArgs schemes;
 };
 void register_converge(CLI::App& app, ConvergeArgs& a);
 int converge_command(const ConvergeArgs& a);
+
+struct KernelsArgs {
+  bool table = false;
+  std::vector<std::string> kernels;
+  std::vector<int> dims;
+};
+void register_kernels(CLI::App& app, KernelsArgs& a);
+int kernels_command(const KernelsArgs& a);
 
 }  // namespace mfv::cli

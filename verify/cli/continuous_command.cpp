@@ -31,7 +31,10 @@ void register_continuous(CLI::App& app, ContinuousArgs& o) {
       "[0, length]^dim at fixed h; prints |discrete - continuous| at an interior particle and at one on\n"
       "the free boundary x = 0, with the fitted orders.");
   cmd->add_option("--particles", o.particles, "particle CSV file");
-  cmd->add_option("--scheme", o.scheme, "scheme name")->required();
+  cmd->add_option("--scheme", o.scheme,
+                  "scheme: a built-in, or one of --plugin or --external (split against the continuous form of the built-in "
+                  "it claims to equal)");
+  add_scheme_options(cmd, o.schemes);
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
   cmd->add_option("--h", o.h, "smoothing length")->required();
   cmd->add_option("--function", o.function, "the field: a polynomial on every side, e.g. '1 + x*y'");
@@ -145,7 +148,11 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
 
 }  // namespace
 
-int continuous_command(const ContinuousArgs& o) {
+int continuous_command(const ContinuousArgs& args) {
+  (void)load_schemes(args.schemes);
+  ContinuousArgs o = args;
+  o.scheme = scheme_to_use(args.scheme, args.schemes);
+  (void)verify::continuous_form_of(o.scheme);  // InputError for a scheme of one's own that claims no built-in
   Kernel::from_name(o.kernel);
   if (o.convergence) {
     if (!o.particles.empty()) throw InputError("--convergence builds its own lattices: drop --particles");

@@ -5,6 +5,8 @@
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/reports/convergence_report.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 
 namespace mfv::cli {
@@ -20,11 +22,12 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
       "and the verdict against claim + 1 - |a| (band two-sided in the interior). Prints Markdown\n"
       "tables; --out DIR also draws the plots (mfverify report). Exit 1 if an order is outside its\n"
       "band. For a suite of studies: a \"convergence\" check (docs/suites.md).\n\n"
-      "Example (2D, up to 1025 x 1025 = 1,050,625 particles, ~25 s):\n"
+      "Example (2D, up to 1025 x 1025 = 1,050,625 particles):\n"
       "  mfverify converge --dim 2 --scheme rsph2 --kernel cubic --count 33 --levels 6 \\\n"
       "    --field \"sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y\"");
   cmd->add_option("--dim", o.dim, "dimension (1, 2, 3)")->required();
-  cmd->add_option("--scheme", o.scheme, "built-in scheme")->required();
+  cmd->add_option("--scheme", o.scheme, "scheme: a built-in, or one of --plugin or --external (its --name by default)");
+  add_scheme_options(cmd, o.schemes);
   cmd->add_option("--kernel", o.kernel, "kernel")->required();
   cmd->add_option("--field", o.field, "field: polynomial terms with sin/cos/exp factors");
   cmd->add_option("--side-field", o.side_field, "S=EXPR: the field on side S (with --split-x; repeatable)");
@@ -42,6 +45,8 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
 }
 
 int converge_command(const ConvergeArgs& o) {
+  (void)load_schemes(o.schemes);
+  const std::string scheme = scheme_to_use(o.scheme, o.schemes);
   if (o.dim < 1 || o.dim > 3) throw InputError("--dim: expected 1, 2 or 3");
   if (o.count < 3) throw InputError("--count: expected at least 3 particles per axis");
   if (o.levels < 2 || o.levels > 12) throw InputError("--levels: expected 2..12");
@@ -93,15 +98,26 @@ int converge_command(const ConvergeArgs& o) {
   check.field = field;
   suite.cases.push_back(c);
   verify::SchemeSpec s;
-  s.name = o.scheme;
+  s.name = scheme;
   suite.schemes.push_back(s);
   suite.checks.push_back(check);
 
-  const auto studies = verify::convergence_studies(suite);
+  std::vector<verify::CheckResult> not_applicable;
+  const auto studies = verify::convergence_studies(suite, &not_applicable);
   if (studies.empty())
-    throw InputError("scheme '" + o.scheme + "' needs a smoother kernel than '" + o.kernel + "' (not applicable)");
+    throw InputError("scheme '" + scheme + "': not applicable: " +
+                     (not_applicable.empty() ? std::string("no study") : not_applicable.front().message));
   if (!o.out.empty()) {
-    const auto summary = verify::write_convergence_report(suite, o.out, !o.quiet);
+    std::string command = fmt::format("mfverify converge --dim {} --scheme {} --kernel {} --count {} --levels {} --perturb {:g} "
+                                      "--seed {} --support-over-dx {:g} --band {:g}",
+                                      o.dim, scheme, o.kernel, o.count, o.levels, o.perturb, o.seed, o.support_over_dx, o.band);
+    if (!o.dx.empty()) command += " --dx " + o.dx;
+    if (o.fixed_h) command += " --fixed-h";
+    if (!o.field.empty()) command += " --field '" + o.field + "'";
+    if (!o.split_x.empty()) command += " --split-x " + o.split_x;
+    for (const auto& sf : o.side_field) command += " --side-field '" + sf + "'";
+    command += " --out " + o.out + scheme_options_text(o.schemes);
+    const auto summary = verify::write_convergence_report(suite, o.out, !o.quiet, command);
     std::fputs(summary.text.c_str(), stdout);
     std::printf("report: %s/index.html\n", o.out.c_str());
     return summary.all_within_band ? exit_code::ok : exit_code::check_failed;

@@ -8,6 +8,8 @@
 #include "mfv/geometry/classify.hpp"
 #include "mfv/verify/reports/eval_output.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/verify/schemes/evaluate.hpp"
+#include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
 #include <cmath>
@@ -34,11 +36,14 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "its n_neighbors..status are the fallback's, and standard error counts and lists them. The\n"
       "exit code is 3 only if a particle is left without values.\n\n"
       "Schemes: sph, shepard, cspm, dsph (needs the prior gradient columns f_x[,f_y[,f_z]]),\n"
-      "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work).\n"
+      "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work), and your own: a\n"
+      "scheme of --plugin, or --external with its claims (--scheme defaults to its --name); these\n"
+      "compute in their own arithmetic (--precision applies to the built-ins).\n"
       "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5");
   cmd->add_option("--particles", o.particles, "particle CSV file (docs/formats.md)")->required();
-  cmd->add_option("--scheme", o.scheme, "scheme name")->required();
+  add_scheme_options(cmd, o.schemes);
+  cmd->add_option("--scheme", o.scheme, "scheme name (a built-in, or one of --plugin or --external)");
   cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
   cmd->add_option("--h", o.h, "smoothing length h (> 0); the support radius is kappa h")->required();
@@ -79,7 +84,7 @@ std::vector<Index> parse_targets(const std::string& text) {
 }
 
 std::string scheme_name(const EvalArgs& o) {
-  if (o.order == 0) return o.scheme;
+  if (o.order == 0) return scheme_to_use(o.scheme, o.schemes);
   const std::string k = std::to_string(o.order);
   for (const std::string family : {"rsph", "rdsph"}) {
     if (o.scheme == family) return family + k;
@@ -93,7 +98,12 @@ template <int Dim, typename Scalar>
 int run(const EvalArgs& o, const std::string& text) {
   auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
   const auto kernel = Kernel::from_name(o.kernel);
-  const auto scheme = make_scheme<Dim, Scalar>(scheme_name(o));
+  const std::string name = scheme_name(o);
+  const bool user = verify::user_scheme(name);
+  if (user && std::is_same_v<Scalar, double>)
+    throw InputError("option --precision double: scheme '" + name + "' is your own and computes in its own arithmetic "
+                     "(--precision chooses the built-ins' instantiation)");
+  const auto scheme = user ? nullptr : make_scheme<Dim, Scalar>(name);
   const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
   if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
   {
@@ -117,7 +127,7 @@ int run(const EvalArgs& o, const std::string& text) {
   else if (o.fallback != "none") throw InputError("option --fallback: expected none or lower-order, got '" + o.fallback + "'");
   if (req.fallback == Fallback::lower_order) {
     try {
-      (void)lower_order_chain<Dim, Scalar>(scheme->name());
+      (void)lower_order_chain<Dim, Scalar>(name);
     } catch (const InputError& e) {
       throw InputError(std::string("option --fallback: ") + e.what());
     }
@@ -145,11 +155,17 @@ int run(const EvalArgs& o, const std::string& text) {
     particles.sides = sides;
     if (iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Scalar>(neighbors, particles.positions, *iface);
   }
-  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
+  Evaluation<Dim, Scalar> ev;
+  if constexpr (std::is_same_v<Scalar, Real>) {
+    ev = user ? verify::evaluate_scheme<Dim>(name, particles, neighbors, kernel, h, req, cond_max, o.particles)
+              : evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
+  } else {
+    ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
+  }
   write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
   if (ev.n_fallback() > 0)
     std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",
-                 ev.n_fallback(), ev.targets.size(), scheme->name().c_str(), verify::describe_fallbacks(ev, 10).c_str());
+                 ev.n_fallback(), ev.targets.size(), name.c_str(), verify::describe_fallbacks(ev, 10).c_str());
   if (ev.n_not_ok() == 0) return exit_code::ok;
   std::fprintf(stderr, "mfverify: %zu of %zu particles not evaluated (no value printed):\n%s", ev.n_not_ok(),
                ev.targets.size(), verify::describe_failures(ev, 10).c_str());
@@ -168,6 +184,7 @@ int run_scalar(const EvalArgs& o, const std::string& text) {
 }  // namespace
 
 int eval_command(const EvalArgs& o) {
+  (void)load_schemes(o.schemes);
   if (o.precision != "long-double" && o.precision != "double")
     throw InputError("option --precision: expected long-double or double, got '" + o.precision + "'");
   // Check names before reading a possibly large file.

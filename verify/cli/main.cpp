@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   register_report(app, report);
   ConvergeArgs converge;
   register_converge(app, converge);
+  KernelsArgs kernels;
+  register_kernels(app, kernels);
   BenchArgs bench;
   register_bench(app, bench);
 
@@ -89,6 +91,7 @@ int main(int argc, char** argv) {
       if (name == "continuous") return continuous_command(continuous);
       if (name == "report") return report_command(report);
       if (name == "converge") return converge_command(converge);
+      if (name == "kernels") return kernels_command(kernels);
       if (name == "bench") return bench_command(bench);
     }
   } catch (const mfv::InputError& e) {

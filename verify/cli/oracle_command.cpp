@@ -12,11 +12,15 @@ void register_oracle(CLI::App& app, OracleArgs& o) {
   oracle->footer(
       "Every stored long double reference value is recomputed by the independent 50-digit twin\n"
       "(automatic differentiation of the kernels, unscaled Gaussian elimination); prints how many\n"
-      "significant digits each stored value holds. Exit 1 if a value is outside its own tolerance.");
+      "significant digits each stored value holds. Exit 1 if a value is outside its own tolerance.\n"
+      "The stored values of your own schemes (--plugin, --external) are compared with the twin of\n"
+      "the built-in each claims to equal; one that claims none is reported as skipped.");
   oracle->add_option("suite", o.suite, "suite file (TOML)")->capture_default_str();
+  add_scheme_options(oracle, o.schemes);
 }
 
 int oracle_command(const OracleArgs& o) {
+  (void)load_schemes(o.schemes);
   const auto suite = verify::load_suite(o.suite);
   double min_digits = 0;
   const std::string report = verify::oracle_report(suite, min_digits);

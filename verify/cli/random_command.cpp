@@ -20,23 +20,20 @@ void register_random(CLI::App& app, RandomArgs& o) {
       "10^U(-2,0), perturbation 0-0.3 dx, grading 1-1.05, one of the four kernels, support 3-4 times the\n"
       "largest spacing (4.2-5 in 1D), and a half-space or sphere interface in about two cases of three\n"
       "(docs/suites.md). Runs the reproduction and moment\n"
-      "checks of every built-in scheme (or --scheme, or the schemes of --plugin) with the default\n"
+      "checks of every built-in scheme (or --scheme, or the schemes of --plugin and --external) with the default\n"
       "tolerances; a correct scheme must pass them all. Prints the failures with their configuration.\n"
       "Exit 0 when every check passes, 1 otherwise.");
   random->add_option("--count", o.count, "number of configurations")->capture_default_str();
   random->add_option("--seed", o.seed, "seed of the configuration generator")->capture_default_str();
-  random->add_option("--scheme", o.schemes, "scheme to check (repeatable; default: every built-in)");
-  random->add_option("--plugin", o.plugins, "check the schemes of a plugin instead (repeatable)");
+  random->add_option("--scheme", o.scheme_names, "scheme to check (repeatable; default: every built-in)");
+  add_scheme_options(random, o.schemes);
   random->add_flag("--progress", o.progress, "print a line per 100 configurations on standard error");
   random->add_option("--case", o.only_case, "run only configuration K (0-based) of the draw and print its full summary");
 }
 
 int random_command(const RandomArgs& o) {
-  std::vector<std::string> schemes = o.schemes;
-  for (const auto& path : o.plugins) {
-    const auto p = verify::load_plugin(path);
-    schemes.insert(schemes.end(), p.schemes.begin(), p.schemes.end());
-  }
+  std::vector<std::string> schemes = o.scheme_names;
+  for (const auto& name : load_schemes(o.schemes)) schemes.push_back(name);
   if (o.count == 0) throw InputError("--count must be at least 1");
   const auto base = verify::load_suite(data_path("verify/suites/default.toml"));
   auto suite = verify::random_suite(o.count, o.seed, schemes, base.tolerances);
@@ -53,7 +50,7 @@ int random_command(const RandomArgs& o) {
   std::printf("mfverify random: %zu configurations from seed %llu, %zu schemes, tolerances %s\n", suite.cases.size(),
               static_cast<unsigned long long>(o.seed), suite.schemes.size(), base.tolerances.source.c_str());
   // In batches of 100 cases, so that progress can be shown and memory stays flat.
-  std::size_t checks = 0, failed = 0, errors = 0;
+  std::size_t checks = 0, failed = 0, errors = 0, skipped = 0;
   std::map<int, std::size_t> per_dim;
   std::vector<std::string> lines;
   double seconds = 0;
@@ -67,6 +64,10 @@ int random_command(const RandomArgs& o) {
     for (const auto& c : r.checks) {
       ++checks;
       if (c.status == verify::CheckStatus::pass) continue;
+      if (c.status == verify::CheckStatus::skipped) {  // a kernel too rough for the scheme, ...: not a verdict
+        ++skipped;
+        continue;
+      }
       (c.status == verify::CheckStatus::fail ? failed : errors) += 1;
       if (lines.size() < 200) {
         std::string config;
@@ -79,8 +80,8 @@ int random_command(const RandomArgs& o) {
                                  suite.cases.size(), checks, failed + errors);
   }
   for (const auto& l : lines) std::printf("%s\n", l.c_str());
-  std::printf("configurations: %zu (1D %zu, 2D %zu, 3D %zu); checks: %zu; failed: %zu; errors: %zu; %.1f s\n", suite.cases.size(),
-              per_dim[1], per_dim[2], per_dim[3], checks, failed, errors, seconds);
+  std::printf("configurations: %zu (1D %zu, 2D %zu, 3D %zu); checks: %zu; failed: %zu; errors: %zu; skipped: %zu; %.1f s\n",
+              suite.cases.size(), per_dim[1], per_dim[2], per_dim[3], checks, failed, errors, skipped, seconds);
   std::printf("RESULT: %s\n", failed + errors == 0 ? "PASS (no false alarm)" : "FAIL");
   return failed + errors == 0 ? exit_code::ok : exit_code::check_failed;
 }

@@ -2,6 +2,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/verify/reports/convergence_report.hpp"
+#include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/reports/seed_report.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
@@ -24,6 +25,7 @@ void register_report(CLI::App& app, ReportArgs& o) {
   cmd->add_option("--out", o.out, "output directory");
   cmd->add_option("--published", o.published, "published values of the seed (CSV)")->capture_default_str();
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
+  add_scheme_options(cmd, o.schemes);
 }
 
 int report_command(const ReportArgs& o) {
@@ -35,8 +37,12 @@ int report_command(const ReportArgs& o) {
     return exit_code::ok;
   }
   if (o.out.empty()) throw InputError("give --out DIR for the report");
-  const auto suite = verify::load_suite(o.suite);
-  const auto summary = verify::write_convergence_report(suite, o.out, !o.quiet);
+  const auto added = load_schemes(o.schemes);
+  auto suite = verify::load_suite(o.suite);
+  if (!added.empty()) verify::adopt_schemes(suite, added, false);
+  const auto summary = verify::write_convergence_report(suite, o.out, !o.quiet,
+                                                        "mfverify report " + verify::display_path(o.suite) + " --out " +
+                                                            verify::display_path(o.out) + scheme_options_text(o.schemes));
   std::fputs(summary.text.c_str(), stdout);
   return summary.all_within_band ? exit_code::ok : exit_code::check_failed;
 }

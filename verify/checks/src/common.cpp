@@ -2,6 +2,7 @@
 
 #include "mfv/core/parallel.hpp"
 #include "mfv/schemes/stencil.hpp"
+#include "mfv/verify/schemes/external.hpp"
 
 namespace mfv::verify::detail {
 
@@ -36,19 +37,7 @@ AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme
 
 template <int Dim>
 ParticleSet<Dim, Real> with_field(const Setup<Dim>& s, const std::vector<Real>& f, const std::vector<Vec<Dim, Real>>* prior) {
-  ParticleSet<Dim, Real> p = s.particles;
-  p.field_names.clear();
-  p.fields.clear();
-  p.set_field("f") = f;
-  if (prior) {
-    const auto names = prior_gradient_columns<Dim>("f");
-    for (int a = 0; a < Dim; ++a) {
-      auto& col = p.set_field(names[static_cast<std::size_t>(a)]);
-      for (std::size_t j = 0; j < f.size(); ++j) col[j] = (*prior)[j][a];
-    }
-  }
-  p.sides_given = true;
-  return p;
+  return protocol_particles<Dim>(s.particles, f, prior);
 }
 
 template AllWeights<1> all_weights<1>(const Setup<1>&, const Scheme<1, Real>&);

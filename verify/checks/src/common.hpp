@@ -10,6 +10,7 @@
 #include "mfv/verify/suite/suite.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ std::string monomial_label(const MultiIndex<Dim>& b) {
 /// declared one for plugin schemes).
 inline Real tolerance(const Tolerance& t, Real eps, Real cond, Real exact, Real scale) {
   return cond * eps * (Real(t.relative) * std::fabs(exact) + Real(t.absolute) * scale);
+}
+
+/// error / tolerance: 0 for an exact result, infinite for an error where nothing is allowed.
+inline double ratio_of(Real err, Real allowed) {
+  if (allowed > 0) return static_cast<double>(err / allowed);
+  return err > 0 ? std::numeric_limits<double>::infinity() : 0;
 }
 
 /// The particle set of a case with field f (and its prior gradient f_x, ... when asked for), as an

@@ -11,7 +11,7 @@
 
 namespace mfv::verify {
 
-std::vector<StudySpec> convergence_studies(const Suite& suite) {
+std::vector<StudySpec> convergence_studies(const Suite& suite, std::vector<CheckResult>* not_applicable) {
   std::vector<StudySpec> out;
   for (const auto& spec : suite.checks) {
     const auto* check = std::get_if<ConvergenceCheck>(&spec);
@@ -25,7 +25,21 @@ std::vector<StudySpec> convergence_studies(const Suite& suite) {
           if (!any_glob(check->schemes, sc.name)) continue;
           const auto k = Kernel::from_name(kernel);
           const auto order = kernel_order_of(sc.name, c.dimension);
-          if (!order || *order > k.smoothness()) continue;  // dimension not supported, or not applicable
+          if (!order || *order > k.smoothness()) {
+            if (not_applicable) {
+              auto r = skipped_result(unit_id("convergence", c.name, kernel, sc.name), "convergence", Skip::not_applicable,
+                                      !order ? fmt::format("{} has no {}D", sc.name, c.dimension)
+                                             : fmt::format("{} needs a kernel with {} continuous derivatives; {} has {}", sc.name,
+                                                           *order, kernel, k.smoothness()));
+              r.case_name = c.name;
+              r.kernel = kernel;
+              r.scheme = sc.name;
+              r.dimension = c.dimension;
+              r.scheme_named_by_suite = !sc.added;
+              not_applicable->push_back(std::move(r));
+            }
+            continue;
+          }
           StudySpec s;
           s.base = c;
           s.scheme = sc.name;
@@ -60,7 +74,11 @@ std::vector<CheckResult> convergence_checks(const StudyResult& r) {
       c.id = fmt::format("convergence/{}/{}/{}/{}/{}", c.case_name, c.kernel, c.scheme, c.particle_class, c.derivative);
       const auto& f = fits[o];
       c.status = f.within_band ? CheckStatus::pass : CheckStatus::fail;
-      c.worst_ratio = std::isnan(f.least_squares) ? 0 : std::fabs(f.least_squares - f.expected) / r.spec.band;
+      // |observed - expected| / band, or its shortfall only where the band is one-sided: > 1 exactly
+      // when the order is outside its band.
+      c.worst_ratio = std::isnan(f.least_squares) ? 0
+                      : f.two_sided          ? std::fabs(f.least_squares - f.expected) / r.spec.band
+                                             : std::max(0.0, f.expected - f.least_squares) / r.spec.band;
       c.message = fmt::format("{} {}D {} {}: order {} (L2, levels {}; Linf {}), expected {}{}", c.scheme, c.dimension,
                               c.particle_class, c.derivative,
                               std::isnan(f.least_squares) ? std::string("-") : format_significant(f.least_squares, 3),

@@ -58,11 +58,12 @@ std::vector<CheckResult> decomposition_check(const Setup<Dim>& s, const Scheme<D
     std::size_t o = 0;
     while (o < outputs.size() && derivative_name<Dim>(outputs[o]) != r.output) ++o;
     const double scale = std::pow(static_cast<double>(s.h), degree<Dim>(outputs[o]));
-    c.worst_ratio = std::max(c.worst_ratio, std::fabs(r.total) * scale);
     // Where the claim covers the field, both errors must vanish: the continuous form to the
     // quadrature's tolerance, the discrete one to round-off (1e-8 on h^|a| D^a f covers both).
+    // Only there is there a tolerance, and a worst error / tolerance.
     if (degree_of_field <= claims.for_class(o, r.particle_class)) {
       const double allowed = 1e-8 * (1 + std::fabs(static_cast<double>(r.exact)) * scale);
+      c.worst_ratio = std::max(c.worst_ratio, std::max(std::fabs(r.smoothing), std::fabs(r.discretisation)) * scale / allowed);
       if ((std::fabs(r.smoothing) * scale > allowed || std::fabs(r.discretisation) * scale > allowed) && c.status == CheckStatus::pass) {
         c.status = CheckStatus::fail;
         c.message = fmt::format("particle {} {}: the scheme claims degree {} but the smoothing error is {} and the "

@@ -3,6 +3,7 @@
 // particle order, and each tally becomes one result per (class, output). Not installed.
 #pragma once
 
+#include "mfv/core/format.hpp"
 #include "mfv/core/multi_index.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/verify/cases/setup.hpp"
@@ -65,9 +66,10 @@ void emit_degree_results(const std::string& type, const Setup<Dim>& s, const std
       r.achieved_is_lower_bound = t.first_failure == std::numeric_limits<int>::max();
       if (r.achieved < r.claimed) {
         r.status = CheckStatus::fail;
-        r.message = fmt::format("{} {}D {} {}: reproduces degree {}, claims {}: {}", scheme_name, Dim, r.particle_class,
-                                r.derivative, r.achieved < 0 ? std::string("none") : std::to_string(r.achieved),
-                                r.claimed, t.example);
+        r.message = fmt::format("{} {}D {} {}: reproduces degree {}, claims {}: {} (worst error / tolerance of the class {})",
+                                scheme_name, Dim, r.particle_class, r.derivative,
+                                r.achieved < 0 ? std::string("none") : std::to_string(r.achieved), r.claimed, t.example,
+                                format_significant(t.worst_ratio, 3));
       } else {
         r.better = r.achieved > r.claimed;
       }

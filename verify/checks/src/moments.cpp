@@ -141,10 +141,8 @@ void check_moment_conditions(const Setup<Dim>& s, const Scheme<Dim, Real>& schem
         const Real expected = own && basis[b] == outputs[o] ? Real(1) : Real(0);
         const Real allowed = tolerance(tol, eps, pw.cond, expected, mag);
         const Real err = std::fabs(sum - expected);
-        if (err <= allowed) {
-          if (p <= claims.degree[o]) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
-          continue;
-        }
+        if (p <= claims.degree[o]) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], ratio_of(err, allowed));
+        if (err <= allowed) continue;
         oc.first_failure[o] = p;
         oc.example[o] = fmt::format("particle {}: sum_j phi_j^{} m_{}(r_ij){} = {}, expected {} (tolerance {})", i,
                                     derivative_name<Dim>(outputs[o]), derivative_name<Dim>(basis[b]),

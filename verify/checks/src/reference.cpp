@@ -5,6 +5,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/schemes/stencil.hpp"
+#include "mfv/verify/schemes/external.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
 #include <fmt/format.h>
@@ -19,6 +20,79 @@ namespace mfv::verify {
 
 using namespace detail;
 
+namespace {
+
+/// The particles whose values a reference check stores: `sample` per class and the listed ones,
+/// ascending. InputError for a listed particle that does not exist.
+template <int Dim>
+std::vector<Index> reference_targets(const Setup<Dim>& s, const ReferenceCheck& check) {
+  auto targets = sample_particles(s, check.sample);
+  for (const long p : check.particles) {
+    if (p >= static_cast<long>(s.particles.size()))
+      throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
+                       std::to_string(s.particles.size()) + " particles)");
+    if (std::find(targets.begin(), targets.end(), static_cast<Index>(p)) == targets.end()) targets.push_back(static_cast<Index>(p));
+  }
+  std::sort(targets.begin(), targets.end());
+  return targets;
+}
+
+/// An entry without its value's tolerance.
+template <int Dim>
+ReferenceEntry entry_of(const Setup<Dim>& s, const std::string& scheme, Index i, const MultiIndex<Dim>& output) {
+  ReferenceEntry e;
+  e.id = reference_entry_id(unit_id("reference", s.spec.name, s.kernel.name(), scheme), static_cast<long>(i), derivative_name<Dim>(output));
+  e.case_name = s.spec.name;
+  e.kernel = s.kernel.name();
+  e.scheme = scheme;
+  e.output = derivative_name<Dim>(output);
+  e.particle = static_cast<long>(i);
+  e.h = s.h;
+  return e;
+}
+
+}  // namespace
+
+template <int Dim>
+std::vector<ReferenceEntry> external_reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
+                                                       const ReferenceCheck& check, const Tolerance& tol) {
+  auto particles = s.particles;
+  sample_field(particles, "f", reference_field<Dim>(check.field), true);
+  const auto targets = reference_targets(s, check);
+  const auto& f = particles.field("f");
+  const auto prior_names = prior_gradient_columns<Dim>("f");
+  std::vector<Vec<Dim, Real>> prior(particles.size(), Vec<Dim, Real>::Zero());
+  for (std::size_t j = 0; j < particles.size(); ++j)
+    for (int a = 0; a < Dim; ++a) prior[j][a] = particles.field(prior_names[static_cast<std::size_t>(a)])[j];
+  const auto outputs = scheme.outputs();
+  const auto v = run_external<Dim>(ext, protocol_particles<Dim>(particles, f, ext.needs_prior_gradient ? &prior : nullptr),
+                                   s.kernel.name(), s.h, output_names<Dim>(outputs),
+                                   "case " + s.spec.name + ", kernel " + s.kernel.name() + ", reference field " + check.field.describe());
+  const Real eps = static_cast<Real>(ext.epsilon);
+  std::vector<ReferenceEntry> out;
+  for (const Index i : targets) {
+    // The weights of a subprocess scheme are not known: the round-off scale is that of the
+    // reproduction check, max_j |f_j| / h^|a| over the neighbours (+ the prior gradient's term).
+    Real big = 0;
+    for (const Index j : s.neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
+    for (std::size_t o = 0; o < outputs.size(); ++o) {
+      ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
+      e.status = to_string(v.status[i]);
+      e.cond = v.cond[i];
+      e.value = v.values[i][o];
+      if (v.status[i] == SolveStatus::ok) {
+        Real scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
+        if (ext.needs_prior_gradient) scale += prior[i].cwiseAbs().maxCoeff() * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+        e.tolerance = tolerance(tol, eps, e.cond, e.value, scale);
+      } else {
+        e.value = 0;
+      }
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
 template <int Dim>
 std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ReferenceCheck& check,
                                               const Tolerance& tol) {
@@ -27,15 +101,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   const auto outputs = scheme.outputs();
   const Real eps = static_cast<Real>(scheme_epsilon(scheme.name()));
   EvaluationRequest req;
-  req.targets = sample_particles(s, check.sample);
-  for (const long p : check.particles) {
-    if (p >= static_cast<long>(particles.size()))
-      throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
-                       std::to_string(particles.size()) + " particles)");
-    if (std::find(req.targets.begin(), req.targets.end(), static_cast<Index>(p)) == req.targets.end())
-      req.targets.push_back(static_cast<Index>(p));
-  }
-  std::sort(req.targets.begin(), req.targets.end());
+  req.targets = reference_targets(s, check);
   const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.h, req, default_cond_max<Real>());
   std::vector<ReferenceEntry> out;
   Stencil<Dim, Real> st;
@@ -47,15 +113,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
     build_stencil(particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
     scheme.weights(st, w);
     for (std::size_t o = 0; o < outputs.size(); ++o) {
-      ReferenceEntry e;
-      e.id = reference_entry_id(unit_id("reference", s.spec.name, s.kernel.name(), scheme.name()), static_cast<long>(i),
-                                derivative_name<Dim>(outputs[o]));
-      e.case_name = s.spec.name;
-      e.kernel = s.kernel.name();
-      e.scheme = scheme.name();
-      e.output = derivative_name<Dim>(outputs[o]);
-      e.particle = static_cast<long>(i);
-      e.h = s.h;
+      ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
       e.status = to_string(ev.diagnostics[t].status);
       e.cond = ev.diagnostics[t].cond;
       e.value = ev.value(t, o);
@@ -155,6 +213,12 @@ std::vector<CheckResult> compare_references(const std::string& file, const std::
   }
 }
 
+template std::vector<ReferenceEntry> external_reference_entries<1>(const Setup<1>&, const Scheme<1, Real>&, const ExternalSpec&,
+                                                                    const ReferenceCheck&, const Tolerance&);
+template std::vector<ReferenceEntry> external_reference_entries<2>(const Setup<2>&, const Scheme<2, Real>&, const ExternalSpec&,
+                                                                    const ReferenceCheck&, const Tolerance&);
+template std::vector<ReferenceEntry> external_reference_entries<3>(const Setup<3>&, const Scheme<3, Real>&, const ExternalSpec&,
+                                                                    const ReferenceCheck&, const Tolerance&);
 template std::vector<ReferenceEntry> reference_entries<1>(const Setup<1>&, const Scheme<1, Real>&, const ReferenceCheck&, const Tolerance&);
 template std::vector<ReferenceEntry> reference_entries<2>(const Setup<2>&, const Scheme<2, Real>&, const ReferenceCheck&, const Tolerance&);
 template std::vector<ReferenceEntry> reference_entries<3>(const Setup<3>&, const Scheme<3, Real>&, const ReferenceCheck&, const Tolerance&);

@@ -97,11 +97,10 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
               scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * h_prior_power[o];
             const Real allowed = tolerance(tol, eps, d.cond, exact, scale);
             const Real err = std::fabs(estimate - exact);
-            if (err <= allowed) {
-              if (p <= claims.for_class(o, s.classes[i]))
-                oc.worst_ratio[o] = std::max(oc.worst_ratio[o], static_cast<double>(allowed > 0 ? err / allowed : 0));
-              continue;
-            }
+            // The worst ratio is over the claimed degrees, failures included: > 1 exactly when
+            // the check fails on its claims (docs/formats.md, worst_error_over_tolerance).
+            if (p <= claims.for_class(o, s.classes[i])) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], ratio_of(err, allowed));
+            if (err <= allowed) continue;
             oc.first_failure[o] = p;
             failures[i * n_out + o] = ReproductionFailure{b, side, estimate, exact, err, allowed};
           }

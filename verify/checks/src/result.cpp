@@ -7,6 +7,16 @@ const char* to_string(CheckStatus s) {
     case CheckStatus::pass: return "pass";
     case CheckStatus::fail: return "fail";
     case CheckStatus::error: return "error";
+    case CheckStatus::skipped: return "skipped";
+  }
+  return "?";
+}
+
+const char* to_string(Skip s) {
+  switch (s) {
+    case Skip::none: return "none";
+    case Skip::not_applicable: return "not-applicable";
+    case Skip::cannot_run: return "cannot-run";
   }
   return "?";
 }
@@ -17,6 +27,16 @@ CheckResult error_result(const std::string& id, const std::string& type, const s
   r.type = type;
   r.status = CheckStatus::error;
   r.message = message;
+  return r;
+}
+
+CheckResult skipped_result(const std::string& id, const std::string& type, Skip why, const std::string& reason) {
+  CheckResult r;
+  r.id = id;
+  r.type = type;
+  r.status = CheckStatus::skipped;
+  r.skip = why;
+  r.message = reason;
   return r;
 }
 

@@ -200,8 +200,9 @@ std::vector<CheckResult> same_as_check(const Setup<Dim>& s, const Scheme<Dim, Re
       r.worst_ratio = u.worst;
       if (u.worst > 1) {
         r.status = CheckStatus::fail;
-        r.message = fmt::format("{} {}D {} {}: differs from {} (which it claims to equal): {}", scheme.name(), Dim, r.particle_class,
-                                names[o], builtin_name, u.example);
+        r.message = fmt::format("{} {}D {} {}: differs from {} (which it claims to equal): {} (worst error / tolerance of the "
+                                "class {})",
+                                scheme.name(), Dim, r.particle_class, names[o], builtin_name, u.example, format_significant(u.worst, 3));
       } else {
         r.message = fmt::format("equals {} to {:.3g} of the round-off tolerance", builtin_name, u.worst);
       }

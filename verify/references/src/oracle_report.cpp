@@ -7,6 +7,7 @@
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/references/reference_file.hpp"
+#include "mfv/verify/schemes/registry.hpp"
 
 #include <fmt/format.h>
 
@@ -47,15 +48,22 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
         targets.push_back(static_cast<Index>(p));
     for (const auto& sc : suite.schemes) {
       if (!any_glob(check.schemes, sc.name)) continue;
-      const auto scheme = make_scheme<Dim, Real>(sc.name);
-      if (scheme->kernel_order() > setup.kernel.smoothness()) continue;
-      const auto outputs = scheme->outputs();
       const std::string unit = "reference/" + spec.name + "/" + kernel_name + "/" + sc.name;
+      // The twin knows the built-ins; a scheme of one's own is compared with the twin of the
+      // built-in it claims to equal, and skipped (said so) when it claims none.
+      const std::string twin_of = user_scheme(sc.name) ? same_as_of(sc.name) : sc.name;
+      if (twin_of.empty()) {
+        report += fmt::format("{}: skipped: no 50-digit twin of a scheme of your own that claims to equal no built-in\n", unit);
+        continue;
+      }
+      const auto scheme = find_scheme<Dim>(sc.name);
+      if (!scheme || scheme->kernel_order() > setup.kernel.smoothness()) continue;
+      const auto outputs = scheme->outputs();
       double unit_min = 100;
       std::size_t unit_n = 0;
       for (const Index i : targets) {
         const auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
-        const auto tw = oracle::twin_evaluate<Dim>(sc.name, st, twin);
+        const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin);
         for (std::size_t o = 0; o < outputs.size(); ++o) {
           const std::string id = reference_entry_id(unit, static_cast<long>(i), derivative_name<Dim>(outputs[o]));
           const auto it = stored.find(id);
@@ -75,8 +83,8 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
         }
       }
       if (unit_n > 0)
-        report += fmt::format("{}: {} values, at least {:.1f} correct significant digits\n",
-                              unit, unit_n, unit_min);
+        report += fmt::format("{}: {} values, at least {:.1f} correct significant digits{}\n", unit, unit_n, unit_min,
+                              twin_of == sc.name ? std::string() : " (against the twin of " + twin_of + ", which it claims to equal)");
     }
   }
 }

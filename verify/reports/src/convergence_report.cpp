@@ -4,6 +4,7 @@
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/verify/studies/decomposition.hpp"
+#include "mfv/verify/reports/markdown_html.hpp"
 #include "mfv/verify/reports/plots.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
@@ -45,6 +46,7 @@ std::string decomposition_section(const StudyResult& r, const std::string& out_d
                                "through that domain: constant at the interior particle, changing at the boundary particle as the "
                                "box edge closes in on x = 0; the discretisation error |discrete - continuous| vanishes as dx -> 0.\n\n```\n{}```\n\n",
                                spec.scheme, h0, length, r.dimension, dx0, d.report);
+  html += markdown_to_html(md);
   for (const bool interior : {true, false}) {
     std::vector<Series> series;
     for (std::size_t o = 0; o < d.outputs.size(); ++o) {
@@ -63,12 +65,11 @@ std::string decomposition_section(const StudyResult& r, const std::string& out_d
     }
     const std::string where = interior ? "interior" : "boundary";
     const std::string file = stem + "-decomposition-" + where + ".svg";
-    plot_loglog(out_dir + "/" + file,
-                fmt::format("{} {} {}D at fixed h = {:.4g}, {} particle: smoothing (dashed) and discretisation (solid)", spec.scheme,
-                            spec.kernel, r.dimension, h0, where),
-                "dx", "|error|", series);
-    md += "![" + file + "](" + file + ")\n\n";
-    html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + file + "</figcaption></figure>\n";
+    const std::string title = fmt::format("{} {} {}D at fixed h = {:.4g}, {} particle", spec.scheme, spec.kernel, r.dimension, h0, where);
+    plot_loglog(out_dir + "/" + file, title, "dx", "|error|", series);
+    md += "![" + title + "](" + file + ")\n\n";
+    html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + title +
+            ": smoothing (dashed) and discretisation (solid) errors</figcaption></figure>\n";
     files.push_back(out_dir + "/" + file);
   }
   return md;
@@ -76,18 +77,22 @@ std::string decomposition_section(const StudyResult& r, const std::string& out_d
 
 }  // namespace
 
-ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress) {
+ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress,
+                                            const std::string& command) {
   if (!gnuplot_available()) throw InputError("gnuplot is not installed (apt-get install gnuplot-nox): cannot draw the report");
   std::filesystem::create_directories(out_dir);
   ConvergenceSummary sum;
   std::string md = "# Convergence studies of suite '" + suite.name + "'\n\n";
   std::string html;
+  if (!command.empty()) md += "Written by `" + command + "` (regenerate it with that command).\n\n";
   md += "Errors of every derivative against the exact field, per particle class, on lattices refined by halving dx (seeded "
         "perturbations scaled with dx). Norms: Linf = max |e|, L1 = sum V|e| / sum V, L2 = sqrt(sum V e^2 / sum V). Orders: "
         "least squares of log L2 against log h over the asymptotic range (levels above 100 x their round-off floor, extended "
         "from the finest level while the pairwise orders agree within 0.5); expected order = claim + 1 - |a|; the band is "
-        "two-sided in the interior (too fast fails too) and one-sided elsewhere (at least the expected order; see "
-        "docs/tolerances.md).\n\n";
+        "two-sided in the classes the check names (by default the interior ones: too fast fails too) and one-sided elsewhere "
+        "(at least the expected order; see docs/tolerances.md). In the plots: the L2 error per level (points), the expected slope through the finest level "
+        "(dashed grey) and the least-squares fit over the levels it used (dotted black).\n\n";
+  html += markdown_to_html(md.substr(md.find("\n\n") + 2));
   const auto studies = convergence_studies(suite);
   if (studies.empty()) throw InputError(suite.path + ": the suite has no convergence check");
   int index = 0;
@@ -104,7 +109,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
     const std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
     const std::string table = study_markdown(r, false);
     md += table;
-    html += "<div class=\"md\"><pre>" + table + "</pre></div>\n";
+    html += markdown_to_html(table);
     for (const auto& [cls, fits] : r.orders) {
       std::vector<Series> series;
       for (std::size_t o = 0; o < fits.size(); ++o) {
@@ -146,11 +151,11 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
         }
       }
       const std::string file = stem + "-" + to_string(cls) + ".svg";
-      plot_loglog(out_dir + "/" + file, fmt::format("{} {} {}D, {}: L2 error (dashed grey: expected slope; dotted black: least-squares fit)", spec.scheme, spec.kernel,
-                                                     r.dimension, to_string(cls)),
-                  spec.fixed_h ? "dx" : "h", "L2 error", series);
-      md += "![" + file + "](" + file + ")\n\n";
-      html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + file + "</figcaption></figure>\n";
+      const std::string title = fmt::format("{} {} {}D, {}: L2 error", spec.scheme, spec.kernel, r.dimension, to_string(cls));
+      plot_loglog(out_dir + "/" + file, title, spec.fixed_h ? "dx" : "h", "L2 error", series);
+      md += "![" + title + "](" + file + ")\n\n";
+      html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + title +
+              " (dashed grey: expected slope; dotted black: least-squares fit)</figcaption></figure>\n";
       sum.files.push_back(out_dir + "/" + file);
     }
     if (spec.decompose) {
@@ -166,7 +171,9 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
   write_file_atomically(out_dir + "/index.md", md);
   write_file_atomically(out_dir + "/index.html",
                         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Convergence</title><style>body{font-family:"
-                        "sans-serif;max-width:1000px;margin:2em auto}pre{white-space:pre-wrap}svg{max-width:100%;height:auto}</style>"
+                        "sans-serif;max-width:1000px;margin:2em auto}pre{white-space:pre-wrap}svg{max-width:100%;height:auto}"
+                        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #aaa;padding:2px 6px;font-size:90%}"
+                        "figcaption{font-style:italic}</style>"
                         "</head><body><h1>Convergence studies of suite '" + suite.name + "'</h1>\n" + html + "</body></html>\n");
   sum.files.push_back(out_dir + "/index.md");
   sum.files.push_back(out_dir + "/index.html");

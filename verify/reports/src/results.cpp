@@ -2,6 +2,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace mfv::verify {
 
@@ -53,7 +55,7 @@ std::string reproduction_matrix(const RunResult& r) {
   std::map<std::pair<std::string, int>, std::map<std::string, Cell>> matrix;
   std::vector<std::pair<std::string, int>> order;
   for (const auto& c : r.checks) {
-    if (c.type != "reproduction") continue;
+    if (c.type != "reproduction" || c.status == CheckStatus::skipped) continue;
     const auto key = std::make_pair(c.scheme, c.dimension);
     if (!matrix.count(key)) order.push_back(key);
     Cell& cell = matrix[key][c.particle_class];
@@ -98,16 +100,72 @@ std::string reproduction_matrix(const RunResult& r) {
   return out;
 }
 
-/// One line per check type (counts by status), and the canaries' verdicts.
+/// "N checks: p pass, f fail, e error[, s skipped]" of a list of checks.
+std::string count_text(const std::vector<const CheckResult*>& checks) {
+  std::array<std::size_t, 4> n{};
+  for (const auto* c : checks) ++n[static_cast<std::size_t>(c->status)];
+  return fmt::format("{:>6} {}: {} pass, {} fail, {} error{}", checks.size(), checks.size() == 1 ? "check" : "checks", n[0], n[1], n[2],
+                     n[3] ? fmt::format(", {} skipped", n[3]) : std::string());
+}
+
+/// One line per check type (counts by status); with a user's scheme in the run, the counts of
+/// the user's schemes and of the library's self-checks apart; the canaries' verdicts.
 std::string type_counts(const RunResult& r) {
   std::string out;
-  std::map<std::string, std::array<std::size_t, 3>> counts;
-  for (const auto& c : r.checks) ++counts[c.type][static_cast<std::size_t>(c.status)];
+  std::map<std::string, std::vector<const CheckResult*>> by_type;
+  std::vector<const CheckResult*> user, library;
+  std::set<std::string> user_schemes;
+  for (const auto& c : r.checks) {
+    by_type[c.type].push_back(&c);
+    (c.user ? user : library).push_back(&c);
+    if (c.user) user_schemes.insert(c.scheme);
+  }
   out += "\n";
-  for (const auto& [type, n] : counts)
-    out += fmt::format("{:<13} {:>6} checks: {} pass, {} fail, {} error\n", type, n[0] + n[1] + n[2], n[0], n[1], n[2]);
+  for (const auto& [type, list] : by_type) out += fmt::format("{:<13} {}\n", type, count_text(list));
+  if (!user.empty()) {
+    std::string names;
+    for (const auto& n : user_schemes) names += (names.empty() ? "" : ", ") + n;
+    out += fmt::format("your schemes ({}): {}\n", names, trim(count_text(user)));
+    if (!library.empty())
+      out += fmt::format("library self-checks (built-in schemes, kernels, published values, canaries): {}\n", trim(count_text(library)));
+  }
   for (const auto& c : r.checks)
     if (c.type == "canary") out += fmt::format("canary {}: {}\n", c.scheme, c.status == CheckStatus::pass ? "caught" : c.message);
+  return out;
+}
+
+/// The skipped checks, grouped by reason (which names the scheme) with the check types it
+/// concerns; which of them fail the run.
+std::string skipped_section(const RunResult& r) {
+  struct Group {
+    std::map<std::string, std::size_t> types;
+    std::size_t n = 0;
+    bool fails = false;
+  };
+  std::map<std::pair<std::string, std::string>, Group> groups;  // (kind, reason)
+  std::size_t n = 0, failing = 0;
+  for (const auto& c : r.checks) {
+    if (c.status != CheckStatus::skipped) continue;
+    ++n;
+    const bool fails = r.fails_the_run(c);
+    failing += fails;
+    auto& g = groups[{to_string(c.skip), c.message}];
+    ++g.types[c.type];
+    ++g.n;
+    g.fails = g.fails || fails;
+  }
+  if (n == 0) return {};
+  std::string out = fmt::format("\nSKIPPED ({} {} not run{}):\n", n, n == 1 ? "check" : "checks",
+                                failing ? fmt::format("; {} of them fail the run: the suite names their schemes and "
+                                                      "--skipped fail is the policy",
+                                                      failing)
+                                        : std::string());
+  for (const auto& [key, g] : groups) {
+    std::string types;
+    for (const auto& [type, count] : g.types) types += fmt::format("{}{} {}", types.empty() ? "" : ", ", type, count);
+    out += fmt::format("  {}{} {} ({}), {}: {}\n", g.fails ? "FAIL " : "", g.n, g.n == 1 ? "check" : "checks", types, key.first,
+                       key.second);
+  }
   return out;
 }
 
@@ -144,7 +202,7 @@ std::string failures_section(const RunResult& r) {
   // Grouped first (what broke, where), then the individual checks, errors before failures.
   std::map<std::string, std::pair<std::set<std::string>, std::size_t>> groups;
   for (const auto& c : r.checks) {
-    if (c.status == CheckStatus::pass) continue;
+    if (c.status != CheckStatus::fail && c.status != CheckStatus::error) continue;
     std::string key = c.type;
     if (!c.scheme.empty()) key += " " + c.scheme;
     if (c.dimension) key += " " + std::to_string(c.dimension) + "D";
@@ -193,18 +251,20 @@ std::string console_summary(const RunResult& r, bool with_time) {
   }
   if (!LDBL_MANT_DIG || LDBL_MANT_DIG <= DBL_MANT_DIG)
     out += "note: long double is no wider than double on this platform; reference tolerances are scaled accordingly\n";
+  out += skipped_section(r);
   out += failures_section(r);
-  const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error);
+  const std::size_t n_fail = r.count(CheckStatus::fail), n_error = r.count(CheckStatus::error), n_skipped = r.count(CheckStatus::skipped);
   const int code = exit_code(r);
-  out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error){}\n", code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR",
+  out += fmt::format("\nRESULT: {} ({} checks: {} pass, {} fail, {} error{}){}\n", code == 0 ? "PASS" : code == 1 ? "FAIL" : "ERROR",
                      r.checks.size(), r.count(CheckStatus::pass), n_fail, n_error,
+                     n_skipped ? fmt::format(", {} skipped", n_skipped) : std::string(),
                      with_time ? fmt::format(" in {:.2f} s", r.seconds) : std::string());
   return out;
 }
 
 std::string results_json(const RunResult& r) {
   nlohmann::ordered_json j;
-  j["format"] = "mfverify-results-1";
+  j["format"] = "mfverify-results-2";
   j["suite"] = r.suite_name;
   j["suite_path"] = display_path(r.suite_path);
   j["tolerances"] = display_path(r.tolerance_source);
@@ -212,14 +272,26 @@ std::string results_json(const RunResult& r) {
   j["long_double_digits"] = LDBL_MANT_DIG;
   j["seconds"] = r.seconds;
   j["exit_code"] = exit_code(r);
-  j["counts"] = {{"pass", r.count(CheckStatus::pass)}, {"fail", r.count(CheckStatus::fail)}, {"error", r.count(CheckStatus::error)}};
+  j["skip_policy"] = r.skip_policy == SkipPolicy::fail ? "fail" : "warn";
+  const auto counts = [&](int origin) {  // -1 all, 0 library, 1 user
+    std::array<std::size_t, 4> n{};
+    for (const auto& c : r.checks)
+      if (origin < 0 || c.user == (origin == 1)) ++n[static_cast<std::size_t>(c.status)];
+    return nlohmann::ordered_json{{"pass", n[0]}, {"fail", n[1]}, {"error", n[2]}, {"skipped", n[3]}};
+  };
+  j["counts"] = counts(-1);
+  j["counts_by_origin"] = {{"user", counts(1)}, {"library", counts(0)}};
   auto& seeds = j["seeds"] = nlohmann::ordered_json::array();
   for (const auto& s : r.seeds)
     seeds.push_back({{"case", s.case_name}, {"generator", "SplitMix64"}, {"seed", s.seed},
                      {"perturbation_over_dx", static_cast<double>(s.perturbation)}});
   auto& checks = j["checks"] = nlohmann::ordered_json::array();
   for (const auto& c : r.checks) {
-    nlohmann::ordered_json e{{"id", c.id}, {"type", c.type}, {"status", to_string(c.status)}};
+    nlohmann::ordered_json e{{"id", c.id}, {"type", c.type}, {"status", to_string(c.status)}, {"origin", c.user ? "user" : "library"}};
+    if (c.status == CheckStatus::skipped) {
+      e["skip"] = to_string(c.skip);
+      e["fails_the_run"] = r.fails_the_run(c);
+    }
     if (!c.case_name.empty()) e["case"] = c.case_name;
     if (!c.kernel.empty()) e["kernel"] = c.kernel;
     if (!c.scheme.empty()) e["scheme"] = c.scheme;
@@ -247,15 +319,18 @@ std::string results_junit(const RunResult& r) {
   std::map<std::string, std::vector<const CheckResult*>> by_type;
   for (const auto& c : r.checks) by_type[c.type].push_back(&c);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += fmt::format("<testsuites name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" time=\"{:.3f}\">\n",
-                     xml_escape(r.suite_name), r.checks.size(), r.count(CheckStatus::fail), r.count(CheckStatus::error), r.seconds);
+  out += fmt::format("<testsuites name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" time=\"{:.3f}\">\n",
+                     xml_escape(r.suite_name), r.checks.size(), r.count(CheckStatus::fail), r.count(CheckStatus::error),
+                     r.count(CheckStatus::skipped), r.seconds);
   for (const auto& [type, list] : by_type) {
-    std::size_t f = 0, e = 0;
+    std::size_t f = 0, e = 0, sk = 0;
     for (const auto* c : list) {
-      f += c->status == CheckStatus::fail;
+      f += c->status == CheckStatus::fail || r.fails_the_run(*c);
       e += c->status == CheckStatus::error;
+      sk += c->status == CheckStatus::skipped && !r.fails_the_run(*c);
     }
-    out += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\">\n", xml_escape(type), list.size(), f, e);
+    out += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\">\n", xml_escape(type),
+                       list.size(), f, e, sk);
     for (const auto* c : list) {
       const auto slash = c->id.rfind('/');
       const std::string classname = c->id.substr(0, slash == std::string::npos ? 0 : slash);
@@ -265,7 +340,11 @@ std::string results_junit(const RunResult& r) {
         out += "/>\n";
         continue;
       }
-      const char* tag = c->status == CheckStatus::fail ? "failure" : "error";
+      if (c->status == CheckStatus::skipped && !r.fails_the_run(*c)) {
+        out += fmt::format(">\n      <skipped message=\"{}\"/>\n    </testcase>\n", xml_escape(to_string(c->skip) + std::string(": ") + c->message));
+        continue;
+      }
+      const char* tag = c->status == CheckStatus::error ? "error" : "failure";
       out += fmt::format(">\n      <{} message=\"{}\">{}</{}>\n    </testcase>\n", tag, xml_escape(c->message), xml_escape(c->id + ": " + c->message), tag);
     }
     out += "  </testsuite>\n";
@@ -287,7 +366,8 @@ std::vector<std::string> failed_ids_from_json(const std::string& path) {
     if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
     return o[key].get<std::string>();
   };
-  if (string_member(j, "format") != "mfverify-results-1" || !j.contains("checks"))
+  const auto format = string_member(j, "format");
+  if ((format != "mfverify-results-1" && format != "mfverify-results-2") || !j.contains("checks"))
     throw InputError(path + ": not a results file (written by mfverify run --json)");
   if (!j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
   std::vector<std::string> ids;
@@ -298,7 +378,9 @@ std::vector<std::string> failed_ids_from_json(const std::string& path) {
     const auto status = string_member(c, "status");
     if (!id || !status)
       throw InputError(path + ": check " + std::to_string(k) + ": expected an object with string members 'id' and 'status'");
-    if (*status != "pass") ids.push_back(*id);
+    const bool failing_skip = *status == "skipped" && c.contains("fails_the_run") && c["fails_the_run"].is_boolean() &&
+                              c["fails_the_run"].get<bool>();
+    if (*status == "fail" || *status == "error" || failing_skip) ids.push_back(*id);
   }
   return ids;
 }

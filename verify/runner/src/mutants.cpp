@@ -26,7 +26,7 @@ MutantSummary run_mutants(const Suite& suite, const std::vector<std::string>& sc
     o.n_checks = r.checks.size();
     for (const auto& c : r.checks) {
       if (c.type == "same-as") o.same_as_worst = std::max(o.same_as_worst, c.worst_ratio);
-      if (c.status == CheckStatus::pass) continue;
+      if (c.status == CheckStatus::pass || c.status == CheckStatus::skipped) continue;  // a skip flags nothing
       o.flagged = true;
       ++o.failing_by_type[c.status == CheckStatus::error ? "error" : c.type];
       if (o.first_failure.empty()) o.first_failure = c.id + ": " + c.message;

@@ -11,6 +11,8 @@
 #include "mfv/verify/checks/same_as.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <optional>
 #include <type_traits>
@@ -30,24 +32,32 @@ constexpr bool runs_per_case = std::is_same_v<C, ReproductionCheck> || std::is_s
                                std::is_same_v<C, ReferenceCheck> || std::is_same_v<C, CanaryCheck> ||
                                std::is_same_v<C, DecompositionCheck>;
 
-/// The check types whose expectations come from the claims alone: the only ones a scheme added
-/// to the suite from outside (a plugin, an external command) gets.
-template <typename C>
-constexpr bool from_claims = std::is_same_v<C, ReproductionCheck> || std::is_same_v<C, MomentsCheck>;
-
 /// One (case, kernel, scheme) unit that passed selection and applicability.
 template <int Dim>
 struct Unit {
   const Setup<Dim>& setup;
   const Scheme<Dim, Real>& scheme;
   const Claims<Dim>& claims;
-  const ExternalSpec* ext;  ///< the scheme runs as a subprocess: only its reproduction check runs
+  const ExternalSpec* ext;  ///< the scheme runs as a subprocess
   const std::string& name;
+  bool added;               ///< added to the suite from outside (not one of its [[scheme]] entries)
 };
 
 template <int Dim>
 std::string id_of(const char* type, const Unit<Dim>& u) {
   return unit_id(type, u.setup.spec.name, u.setup.kernel.name(), u.name);
+}
+
+/// Records that a check of the unit did not run, and why.
+template <int Dim>
+void skip(const char* type, const Unit<Dim>& u, Skip why, const std::string& reason, Context& ctx) {
+  auto r = skipped_result(id_of(type, u), type, why, reason);
+  r.case_name = u.setup.spec.name;
+  r.kernel = u.setup.kernel.name();
+  r.scheme = u.name;
+  r.dimension = Dim;
+  r.scheme_named_by_suite = !u.added;
+  ctx.result.checks.push_back(std::move(r));
 }
 
 template <int Dim>
@@ -60,7 +70,6 @@ void run_unit(const ReproductionCheck&, const Unit<Dim>& u, Context& ctx) {
 
 template <int Dim>
 void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext) return;
   ++ctx.canary_runs[u.name];
   for (const auto& r : reproduction_check(u.setup, u.scheme, u.claims, ctx.suite.tolerances.reproduction))
     if (r.status == CheckStatus::fail) ctx.canary_failures[u.name].push_back(r.message);
@@ -68,20 +77,35 @@ void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
 
 template <int Dim>
 void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext) return;
+  if (u.ext)
+    return skip("moments", u, Skip::cannot_run,
+                "a subprocess scheme's weights would take one call per neighbour of every sampled particle; plugins and C++ "
+                "schemes get this check (docs/external.md)",
+                ctx);
   ctx.add(moments_check(u.setup, u.scheme, u.claims, check.sample, ctx.suite.tolerances.moments), id_of("moments", u));
 }
 
 template <int Dim>
 void run_unit(const DecompositionCheck& check, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext) return;
+  if (user_scheme(u.name) && same_as_of(u.name).empty())
+    return skip("decomposition", u, Skip::cannot_run,
+                "the continuous form (by quadrature) is the built-ins': a scheme of your own is split against the built-in it "
+                "claims to equal, and this one claims none",
+                ctx);
   ctx.add(decomposition_check(u.setup, u.scheme, u.claims, check), id_of("decomposition", u));
 }
 
 template <int Dim>
 void run_unit(const ReferenceCheck& check, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext || !ctx.sel.result(id_of("reference", u))) return;
-  auto entries = reference_entries(u.setup, u.scheme, check, ctx.suite.tolerances.reference);
+  if (!ctx.sel.result(id_of("reference", u))) return;
+  if (u.added)
+    return skip("reference", u, Skip::cannot_run,
+                "the suite's stored references hold no values of a scheme added from outside: name it in a suite of your own "
+                "and bless that suite's references (docs/tutorial.md)",
+                ctx);
+  const auto& tol = ctx.suite.tolerances.reference;
+  auto entries = u.ext ? external_reference_entries(u.setup, u.scheme, *u.ext, check, tol)
+                       : reference_entries(u.setup, u.scheme, check, tol);
   auto& bucket = ctx.computed_refs[check.file];
   bucket.insert(bucket.end(), entries.begin(), entries.end());
 }
@@ -105,33 +129,62 @@ struct CaseState {
   std::optional<Setup<Dim>> setup;
 };
 
+/// A check that does not apply to a scheme, before its set-up is built.
+void skip_unit(const char* type, const CaseSpec& spec, const std::string& kernel, const std::string& scheme, int dim, bool added,
+               const std::string& reason, Context& ctx) {
+  auto r = skipped_result(unit_id(type, spec.name, kernel, scheme), type, Skip::not_applicable, reason);
+  r.case_name = spec.name;
+  r.kernel = kernel;
+  r.scheme = scheme;
+  r.dimension = dim;
+  r.scheme_named_by_suite = !added;
+  ctx.result.checks.push_back(std::move(r));
+}
+
 /// One per-case check on one (case, kernel): every scheme it names that is selected (or whose
-/// same-as check is), that supports the dimension and whose kernel is smooth enough.
+/// same-as check is). A scheme without the case's dimension, or that needs a smoother kernel,
+/// gets the check skipped as not applicable; what cannot run for a kind of scheme is skipped
+/// with its reason by run_unit.
 template <int Dim, typename C>
 void run_check_on_case(const C& check, const CheckSpec& spec_of_check, CaseState<Dim>& cs, Context& ctx) {
   const auto& spec = cs.spec;
   const auto& kernel_name = cs.kernel_name;
   if (!any_glob(check.cases, spec.name) || !any_glob(check.kernels, kernel_name)) return;
   constexpr bool canary = std::is_same_v<C, CanaryCheck>;
+  const char* type = canary ? "reproduction" : C::type;
   for (const auto& name : scheme_names(spec_of_check, ctx.suite)) {
     const SchemeSpec* sspec = find_scheme_spec(ctx.suite, name);
-    // A loaded scheme that claims to equal a built-in gets a same-as check with its reproduction check.
-    const std::string same =
-        sspec && sspec->added && std::is_same_v<C, ReproductionCheck> ? same_as_of(name) : std::string();
+    const bool added = sspec && sspec->added;
+    // A user's scheme that claims to equal a built-in gets a same-as check with its reproduction check.
+    const std::string same = user_scheme(name) && std::is_same_v<C, ReproductionCheck> ? same_as_of(name) : std::string();
     const bool same_selected = !same.empty() && ctx.sel.unit({"same-as", spec.name, kernel_name, name});
-    const bool selected = ctx.sel.unit({canary ? "reproduction" : C::type, spec.name, kernel_name, name}) ||
-                          (canary && ctx.sel.unit({"canary", name}));
+    const bool selected = ctx.sel.unit({type, spec.name, kernel_name, name}) || (canary && ctx.sel.unit({"canary", name}));
     if (!selected && !same_selected) continue;
-    if (sspec && sspec->added && !from_claims<C>) continue;
     const auto scheme = find_scheme<Dim>(name);
-    if (!scheme) continue;  // a plugin scheme without this dimension
+    if (!scheme) {
+      if (selected) skip_unit(type, spec, kernel_name, name, Dim, added, fmt::format("{} has no {}D", name, Dim), ctx);
+      continue;
+    }
     const auto kernel = Kernel::from_name(kernel_name);
-    if (scheme->kernel_order() > kernel.smoothness()) continue;  // not applicable (refused)
+    if (scheme->kernel_order() > kernel.smoothness()) {
+      if (selected)
+        skip_unit(type, spec, kernel_name, name, Dim, added,
+                  fmt::format("{} needs a kernel with {} continuous derivatives; {} has {}", name, scheme->kernel_order(), kernel_name,
+                              kernel.smoothness()),
+                  ctx);
+      continue;
+    }
     if (!cs.setup) cs.setup.emplace(make_setup<Dim>(spec, cs.particles, kernel_name, cs.interface));
     const Claims<Dim> claims = claims_of<Dim>(*scheme, sspec);
     const ExternalSpec* ext = find_external(name);
-    if (ext && !cs.setup->blocked.empty()) continue;  // visibility-filtered neighbours: not expressible in the protocol
-    const Unit<Dim> u{*cs.setup, *scheme, claims, ext, name};
+    const Unit<Dim> u{*cs.setup, *scheme, claims, ext, name, added};
+    if (ext && !cs.setup->blocked.empty()) {  // visibility-filtered neighbours: not expressible in the protocol
+      const std::string why = "the case's neighbour lists are filtered by visibility (a crack), which the subprocess protocol "
+                              "cannot pass on";
+      if (selected) skip(type, u, Skip::cannot_run, why, ctx);
+      if (same_selected) skip("same-as", u, Skip::cannot_run, why, ctx);
+      continue;
+    }
     if (same_selected)
       ctx.add(same_as_check(*cs.setup, *scheme, ext, same, ctx.suite.tolerances.same_as), id_of("same-as", u));
     if (selected) run_unit(check, u, ctx);
@@ -156,7 +209,9 @@ void run_case(const CaseSpec& spec, Context& ctx) {
 }  // namespace
 
 void run_cases(Context& ctx) {
+  std::size_t done = 0;
   for (const auto& spec : ctx.suite.cases) {
+    if (ctx.sel.options.on_case) ctx.sel.options.on_case(done++, ctx.suite.cases.size(), spec.name);
     try {
       const int dim = case_dimension(spec);
       ctx.dimension_of_case[spec.name] = dim;

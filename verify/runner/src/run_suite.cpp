@@ -6,6 +6,7 @@
 #include "mfv/verify/checks/kernels.hpp"
 #include "mfv/verify/checks/published.hpp"
 #include "mfv/verify/checks/reference.hpp"
+#include "mfv/verify/schemes/registry.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -18,9 +19,14 @@ std::size_t RunResult::count(CheckStatus s) const {
   return static_cast<std::size_t>(std::count_if(checks.begin(), checks.end(), [&](const CheckResult& c) { return c.status == s; }));
 }
 
+bool RunResult::fails_the_run(const CheckResult& c) const {
+  return c.status == CheckStatus::skipped && skip_policy == SkipPolicy::fail && c.skip == Skip::cannot_run && c.scheme_named_by_suite;
+}
+
 int exit_code(const RunResult& r) {
   if (r.count(CheckStatus::error) > 0) return 2;
-  return r.count(CheckStatus::fail) > 0 ? 1 : 0;
+  if (r.count(CheckStatus::fail) > 0) return 1;
+  return std::any_of(r.checks.begin(), r.checks.end(), [&](const CheckResult& c) { return r.fails_the_run(c); }) ? 1 : 0;
 }
 
 namespace {
@@ -56,11 +62,16 @@ void run_kernels(Context& ctx, const KernelsCheck& check) {
 /// per (class, output) of each study.
 void run_convergence(Context& ctx) {
   std::vector<StudySpec> studies;
+  std::vector<CheckResult> not_applicable;
   try {
-    studies = convergence_studies(ctx.suite);
+    studies = convergence_studies(ctx.suite, &not_applicable);
   } catch (const InputError& e) {
     ctx.result.checks.push_back(error_result("convergence", "convergence", e.what()));
     return;
+  }
+  for (auto& r : not_applicable) {
+    const auto parts = split_id(r.id);  // convergence/<case>/<kernel>/<scheme>
+    if (ctx.sel.unit({parts.begin(), parts.end()})) ctx.result.checks.push_back(std::move(r));
   }
   std::size_t index = 0;
   for (const auto& spec : studies) {
@@ -92,6 +103,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   result.suite_name = suite.name;
   result.suite_path = suite.path;
   result.tolerance_source = suite.tolerances.source;
+  result.skip_policy = options.skipped;
   for (const auto& c : suite.cases)
     if (c.perturbation > 0) result.seeds.push_back({c.name, c.seed, c.perturbation});
   const Selection sel{options};
@@ -105,6 +117,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   run_convergence(ctx);
   for (const auto& check : suite.checks)
     if (const auto* c = std::get_if<CanaryCheck>(&check)) finish_canary(ctx, *c);
+  for (auto& c : result.checks) c.user = !c.scheme.empty() && user_scheme(c.scheme);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

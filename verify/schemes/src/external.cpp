@@ -221,6 +221,24 @@ ExternalValues parse_external_output(const std::string& text, const std::string&
 }
 
 template <int Dim>
+ParticleSet<Dim, Real> protocol_particles(const ParticleSet<Dim, Real>& particles, const std::vector<Real>& f,
+                                          const std::vector<Vec<Dim, Real>>* prior) {
+  ParticleSet<Dim, Real> p = particles;
+  p.field_names.clear();
+  p.fields.clear();
+  p.set_field("f") = f;
+  if (prior) {
+    const auto names = prior_gradient_columns<Dim>("f");
+    for (int a = 0; a < Dim; ++a) {
+      auto& col = p.set_field(names[static_cast<std::size_t>(a)]);
+      for (std::size_t j = 0; j < f.size(); ++j) col[j] = (*prior)[j][a];
+    }
+  }
+  p.sides_given = true;
+  return p;
+}
+
+template <int Dim>
 ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
                             const std::string& kernel, Real h, const std::vector<std::string>& outputs,
                             const std::string& what) {
@@ -265,6 +283,12 @@ ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Rea
   }
 }
 
+template ParticleSet<1, Real> protocol_particles<1>(const ParticleSet<1, Real>&, const std::vector<Real>&,
+                                                   const std::vector<Vec<1, Real>>*);
+template ParticleSet<2, Real> protocol_particles<2>(const ParticleSet<2, Real>&, const std::vector<Real>&,
+                                                   const std::vector<Vec<2, Real>>*);
+template ParticleSet<3, Real> protocol_particles<3>(const ParticleSet<3, Real>&, const std::vector<Real>&,
+                                                   const std::vector<Vec<3, Real>>*);
 template ExternalValues run_external<1>(const ExternalSpec&, const ParticleSet<1, Real>&, const std::string&, Real,
                                         const std::vector<std::string>&, const std::string&);
 template ExternalValues run_external<2>(const ExternalSpec&, const ParticleSet<2, Real>&, const std::string&, Real,

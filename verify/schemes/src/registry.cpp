@@ -336,6 +336,10 @@ bool known_scheme(const std::string& name) {
   return builtin_or_canary(name) || find_registered(name) != nullptr || find_external(name) != nullptr || find_cpp(name) != nullptr;
 }
 
+bool user_scheme(const std::string& name) {
+  return find_registered(name) != nullptr || find_external(name) != nullptr || find_cpp(name) != nullptr;
+}
+
 template <int Dim>
 std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name) {
   if (auto c = make_canary<Dim, Real>(name)) return c;

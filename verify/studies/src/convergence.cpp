@@ -6,6 +6,7 @@
 #include "mfv/verify/cases/interfaces.hpp"
 
 #include "mfv/verify/cases/setup.hpp"
+#include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/geometry/classify.hpp"
 #include "mfv/schemes/scheme.hpp"
@@ -36,6 +37,16 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
                                 const Progress& progress) {
   const std::size_t n = particles.size(), n_out = scheme.outputs().size();
   LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
+  if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
+    const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, {}, default_cond_max<Real>(),
+                                         fmt::format("convergence level {}, {} particles", level, n));
+    for (std::size_t i = 0; i < n; ++i) {
+      lv.diagnostics[i] = ev.diagnostics[i];
+      for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(i, o);
+    }
+    if (progress) progress(level, levels, 1.0);
+    return lv;
+  }
   const std::size_t chunk = std::max<std::size_t>(256, n / 64);
   const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
   std::atomic<long> done{0};
@@ -133,7 +144,12 @@ StudyLevel run_level(const StudySpec& spec, const Scheme<Dim, Real>& scheme, con
   const Real radius = Real(kernel.support()) * h;
   auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
   std::vector<int> blocked;
-  if (iface && iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
+  if (iface && iface->visibility) {
+    if (find_external(scheme.name()))
+      throw InputError("convergence study of '" + scheme.name() + "' on case '" + spec.base.name +
+                       "': its neighbour lists are filtered by visibility (a crack), which the subprocess protocol cannot pass on");
+    neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
+  }
   const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
   const auto values = evaluate_level<Dim>(scheme, particles, neighbors, kernel, h, level, spec.levels, progress);
   StudyLevel lv;

@@ -7,6 +7,8 @@
 #include "mfv/particles/generators.hpp"
 #include "mfv/quadrature/continuous.hpp"
 #include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/schemes/evaluate.hpp"
+#include "mfv/verify/schemes/registry.hpp"
 
 #include <fmt/format.h>
 
@@ -55,6 +57,15 @@ std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, Re
   return {(lo.array() - spacing / 2).matrix().template cast<double>(), (hi.array() + spacing / 2).matrix().template cast<double>()};
 }
 
+std::string continuous_form_of(const std::string& scheme) {
+  if (!user_scheme(scheme)) return scheme;
+  const std::string same = same_as_of(scheme);
+  if (same.empty())
+    throw InputError("scheme '" + scheme + "' has no continuous form: a scheme of your own is split against the continuous form "
+                     "of the built-in it claims to equal (--same-as, or same_as in its plugin table)");
+  return same;
+}
+
 template <int Dim>
 std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, const std::string& scheme_name,
                                         const std::string& kernel_name, Real h, const Vec<Dim, double>& lo,
@@ -66,13 +77,17 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, con
   const auto f_d = polynomial_field<Dim, double>(field);
   sample_field(particles, "f", f_ld, true);
   const auto kernel = Kernel::from_name(kernel_name);
-  const auto scheme = make_scheme<Dim, Real>(scheme_name);
+  const std::string continuous_scheme = continuous_form_of(scheme_name);
   const auto neighbors = targets.empty() ? find_neighbors<Dim, Real>(particles.positions, kernel.support() * h)
                                          : find_neighbors_of<Dim, Real>(particles.positions, kernel.support() * h, targets);
   const auto classes = classify_particles(particles, neighbors, static_cast<Real>(kernel.support()) * h);
   EvaluationRequest req;
   req.targets = targets;
-  const auto ev = evaluate(*scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
+  const auto ev = evaluate_scheme<Dim>(scheme_name, particles, neighbors, kernel, h, req, default_cond_max<Real>(),
+                                       "decomposition of " + field.describe());
+  if (ev.outputs != make_scheme<Dim, Real>(continuous_scheme)->outputs())
+    throw InputError("scheme '" + scheme_name + "' claims to equal '" + continuous_scheme + "' but has other outputs in " +
+                     std::to_string(Dim) + "D");
   const quadrature::Domain<Dim> domain{lo, hi, interface};
   const auto cf = continuous_field<Dim>(f_d);
   std::vector<DecompositionRow> rows;
@@ -83,7 +98,7 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, con
     quadrature::ContinuousResult<Dim> cont;
     std::string failure;
     try {
-      cont = quadrature::continuous_evaluate<Dim>(scheme_name, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
+      cont = quadrature::continuous_evaluate<Dim>(continuous_scheme, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
       if (!cont.report.ok()) failure = "quadrature: " + cont.report.message;
       if (cont.singular) failure = "continuous system singular";
       else if (cont.cond > default_cond_max<double>())

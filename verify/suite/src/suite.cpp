@@ -599,7 +599,11 @@ const SchemeSpec* find_scheme_spec(const Suite& suite, const std::string& name) 
 }
 
 void adopt_schemes(Suite& suite, const std::vector<std::string>& names, bool keep_builtins) {
-  if (!keep_builtins) {
+  // A suite that names one of the schemes is the user's own: it runs as it is.
+  const bool own = std::any_of(suite.schemes.begin(), suite.schemes.end(), [&](const SchemeSpec& s) {
+    return std::find(names.begin(), names.end(), s.name) != names.end();
+  });
+  if (!keep_builtins && !own) {
     std::erase_if(suite.schemes, [&](const SchemeSpec& s) { return std::find(names.begin(), names.end(), s.name) == names.end(); });
     std::erase_if(suite.checks, [](const CheckSpec& c) { return std::holds_alternative<CanaryCheck>(c); });
   }

@@ -12,9 +12,10 @@
 namespace mfv::verify {
 
 /// The studies of a suite's convergence checks: one per (case, kernel, scheme) they select,
-/// leaving out schemes that lack the case's dimension or need a smoother kernel. InputError for
-/// a selected case that is not a lattice.
-std::vector<StudySpec> convergence_studies(const Suite& suite);
+/// leaving out schemes that lack the case's dimension or need a smoother kernel (added to
+/// not_applicable as skipped results, when given). InputError for a selected case that is not a
+/// lattice.
+std::vector<StudySpec> convergence_studies(const Suite& suite, std::vector<CheckResult>* not_applicable = nullptr);
 
 /// One check per (case, kernel, scheme, class, output) of a study: pass when the least-squares
 /// order is within the band of the expected order.

@@ -7,6 +7,7 @@
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/result.hpp"
 #include "mfv/verify/references/reference_file.hpp"
+#include "mfv/verify/schemes/external.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
 #include <functional>
@@ -23,6 +24,13 @@ namespace mfv::verify {
 template <int Dim>
 std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ReferenceCheck& check,
                                               const Tolerance& tol);
+
+/// The same for a subprocess scheme: one call on the case with the check's field. Its weights are
+/// not known, so the round-off scale of a value is that of the reproduction check,
+/// max_j |f_j| / h^|a| over the particle's neighbours (docs/tolerances.md, "reference").
+template <int Dim>
+std::vector<ReferenceEntry> external_reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
+                                                       const ReferenceCheck& check, const Tolerance& tol);
 
 /// The computed entries of one reference file against the stored ones: one result per
 /// (case, kernel, scheme) unit ("reference/<case>/<kernel>/<scheme>"). A missing stored entry is

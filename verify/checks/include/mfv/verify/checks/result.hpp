@@ -7,8 +7,19 @@
 
 namespace mfv::verify {
 
-enum class CheckStatus { pass, fail, error };
+/// pass and fail are verdicts; error: the check could not run because of bad input met while
+/// running it; skipped: the check was not run, for the reason its message gives (Skip says which
+/// kind of reason).
+enum class CheckStatus { pass, fail, error, skipped };
 const char* to_string(CheckStatus s);
+
+/// Why a check was skipped. not_applicable: it does not apply (the scheme has no such dimension,
+/// or needs a smoother kernel than the case's): never a failure. cannot_run: it applies, but the
+/// harness cannot run it for this kind of scheme (a subprocess scheme's moment check, a crack's
+/// neighbour lists in the subprocess protocol, ...): a failure under the default skip policy
+/// when the suite itself names the scheme (mfv/verify/runner/runner.hpp, SkipPolicy).
+enum class Skip { none, not_applicable, cannot_run };
+const char* to_string(Skip s);
 
 /// One check. Ids are paths: "reproduction/<case>/<kernel>/<scheme>/<class>/<derivative>",
 /// "moments/...", "same-as/...", "reference/<case>/<kernel>/<scheme>",
@@ -24,11 +35,17 @@ struct CheckResult {
   CheckStatus status = CheckStatus::pass;
   double worst_ratio = 0;  ///< largest error / tolerance among the claimed degrees
   std::size_t n_particles = 0, n_not_evaluated = 0;
-  std::string message;
+  std::string message;  ///< the failure, or for a passing check what was measured, or why it was skipped
+  Skip skip = Skip::none;            ///< with status skipped
+  bool scheme_named_by_suite = false;  ///< the scheme is one of the suite's own (not added from outside)
+  bool user = false;                 ///< a check of a user's scheme (plugin, C++, external), not a library self-check
 };
 
 /// A check that could not run (bad input met while running it).
 CheckResult error_result(const std::string& id, const std::string& type, const std::string& message);
+
+/// A check that was not run, and why.
+CheckResult skipped_result(const std::string& id, const std::string& type, Skip why, const std::string& reason);
 
 /// The id of a (case, kernel, scheme) unit of a check type: "<type>/<case>/<kernel>/<scheme>".
 std::string unit_id(const std::string& type, const std::string& case_name, const std::string& kernel, const std::string& scheme);

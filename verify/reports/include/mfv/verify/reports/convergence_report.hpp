@@ -18,7 +18,9 @@ struct ConvergenceSummary {
 
 /// Runs the studies and writes out_dir/index.md, index.html (SVGs inlined) and per study the
 /// log-log plots (one per class: L2 error against h per output with the expected slope), their
-/// data and the tables.
-ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress);
+/// data and the tables (Markdown, and HTML tables in the page). `command`, when given, is the
+/// command that regenerates the report, named in it.
+ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress,
+                                            const std::string& command = "");
 
 }  // namespace mfv::verify

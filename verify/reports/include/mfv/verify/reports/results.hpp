@@ -24,7 +24,8 @@ std::string results_junit(const RunResult& r);
 /// print, so that they do not name the machine's directories).
 std::string display_path(const std::string& path);
 
-/// The ids of the failed and errored checks of a previous results JSON (for --rerun-failed).
+/// The ids of the failed and errored checks of a previous results JSON (for --rerun-failed), and
+/// of the skipped ones that failed the run; formats mfverify-results-1 and -2.
 std::vector<std::string> failed_ids_from_json(const std::string& path);
 
 }  // namespace mfv::verify

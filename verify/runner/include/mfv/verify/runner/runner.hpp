@@ -7,16 +7,26 @@
 #include "mfv/verify/suite/suite.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace mfv::verify {
+
+/// What a skipped check means for the verdict. fail: a check that cannot run for a scheme the
+/// suite itself names (one of its [[scheme]] entries, not one added from outside) fails the run;
+/// warn: skipped checks are reported and counted, never failed. A check that does not apply
+/// (Skip::not_applicable) never fails.
+enum class SkipPolicy { fail, warn };
 
 /// Which checks of a suite run, and whether long studies show progress.
 struct RunOptions {
   std::vector<std::string> filters;  ///< glob patterns on check ids (any may match); empty: all
   std::vector<std::string> only;     ///< exact ids to run (rerun of failed checks); empty: all
   bool progress = false;             ///< a progress bar on standard error for convergence studies
+  SkipPolicy skipped = SkipPolicy::fail;
+  /// Called before each case with (cases done, cases in all, the case's name): a progress line.
+  std::function<void(std::size_t, std::size_t, const std::string&)> on_case;
 };
 
 /// A case whose particles are drawn at random: its generator's seed, recorded in every output.
@@ -30,8 +40,11 @@ struct RunResult {
   std::string suite_name, suite_path, tolerance_source;
   std::vector<SeedRecord> seeds;  ///< the suite's perturbed cases (SplitMix64 seeds), in suite order
   std::vector<CheckResult> checks;
+  SkipPolicy skip_policy = SkipPolicy::fail;
   double seconds = 0;
   std::size_t count(CheckStatus s) const;
+  /// Whether the skip policy makes this skipped check a failure of the run.
+  bool fails_the_run(const CheckResult& c) const;
 };
 
 /// Runs every selected check of the suite. Bad input met while running (an unreadable particle
@@ -42,7 +55,8 @@ RunResult run_suite(const Suite& suite, const RunOptions& options);
 /// files; returns a human-readable diff against the previous files.
 std::string bless_references(const Suite& suite, const RunOptions& options, bool dry_run);
 
-/// Exit code for a run: 0 all pass, 1 a check failed, 2 a check could not run (error).
+/// Exit code for a run: 0 all pass, 1 a check failed (or a skip the policy counts as a failure),
+/// 2 a check could not run (error).
 int exit_code(const RunResult& r);
 
 }  // namespace mfv::verify

@@ -49,6 +49,12 @@ ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Rea
                             const std::string& kernel, Real h, const std::vector<std::string>& outputs,
                             const std::string& what);
 
+/// The particle set an external scheme receives: the given set's positions, volumes and sides with
+/// one field, "f", and when `prior` is given its prior gradient as f_x[, f_y, f_z]; no other column.
+template <int Dim>
+ParticleSet<Dim, Real> protocol_particles(const ParticleSet<Dim, Real>& particles, const std::vector<Real>& f,
+                                          const std::vector<Vec<Dim, Real>>* prior);
+
 /// Parses an output CSV of the protocol (the `eval` format): one row per particle 0..n-1,
 /// columns index, the outputs, ..., cond, status. `source` names it in messages.
 ExternalValues parse_external_output(const std::string& text, const std::string& source, std::size_t n_particles,

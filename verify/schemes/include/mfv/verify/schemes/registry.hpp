@@ -63,6 +63,10 @@ std::vector<std::string> plugin_scheme_names();
 /// Whether a name is known: built-in, canary or plugin scheme.
 bool known_scheme(const std::string& name);
 
+/// Whether a name is a user's scheme: loaded from a plugin, registered in C++ or external (not a
+/// built-in, not a canary).
+bool user_scheme(const std::string& name);
+
 /// A scheme by name for this dimension: built-in, canary or plugin. nullptr for a plugin scheme
 /// that does not support the dimension; InputError for an unknown name. An external scheme is
 /// returned as a Scheme that declares its outputs and claims but cannot be evaluated per particle

@@ -34,7 +34,13 @@ struct DecompositionRow {
   std::size_t quadrature_rounding = 0;                  ///< integrals accepted at the rounding floor
 };
 
-/// Decomposes the error of a built-in scheme at the target particles (all if empty). The field is
+/// The scheme whose continuous form splits a scheme's error: itself for a built-in, the built-in
+/// a user's scheme claims to equal (same_as) otherwise; InputError when it claims none.
+std::string continuous_form_of(const std::string& scheme);
+
+/// Decomposes the error of a scheme at the target particles (all if empty): the discrete values
+/// are the scheme's own (any kind: mfv/verify/schemes/evaluate.hpp), the continuous form that of
+/// continuous_form_of(scheme). The field is
 /// given by its polynomial text(s) (FieldSpec: one polynomial, or one per side); the particles'
 /// field values are sampled from it. The domain box is [lo, hi]; sides come from the interface when
 /// given, else from the particles.

@@ -57,9 +57,10 @@ struct Suite {
 /// The suite's scheme of that name, or nullptr.
 const SchemeSpec* find_scheme_spec(const Suite& suite, const std::string& name);
 
-/// The suite's checks applied to the given (plugin) schemes: they are added to the suite's
-/// schemes (marked `added`); unless keep_builtins, the suite's own schemes and its canaries are
-/// dropped so that the run is about the given schemes.
+/// The suite's checks applied to the given (user's) schemes. A suite that names one of them in a
+/// [[scheme]] is the user's own and keeps its schemes and checks; the others are added (marked
+/// `added`). A suite that names none of them (the default suite) gets them all added and, unless
+/// keep_builtins, loses its own schemes and canaries, so that the run is about the given schemes.
 void adopt_schemes(Suite& suite, const std::vector<std::string>& names, bool keep_builtins);
 
 /// Reads and validates a suite. Every defect is an InputError "FILE:LINE: WHERE: key 'K': WHAT"

@@ -1,0 +1,247 @@
+// A user's scheme is first-class: every check a suite asks of it runs or is reported as skipped
+// with its reason; a check the suite asks of one of its own schemes that cannot run fails the
+// run (unless the policy is warn); a missing reference file is an error for every kind of
+// scheme; stored references of a user's scheme are written by bless and catch a changed value;
+// the worst error / tolerance of a failing check is in its message and is > 1.
+#define BOOST_TEST_MODULE user_schemes
+#include "test_support.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/core/format.hpp"
+#include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/reports/results.hpp"
+#include "mfv/verify/runner/runner.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+BOOST_TEST_DONT_PRINT_LOG_VALUE(mfv::verify::CheckStatus)
+BOOST_TEST_DONT_PRINT_LOG_VALUE(mfv::verify::Skip)
+
+namespace fs = std::filesystem;
+using mfv::verify::CheckStatus;
+using mfv::Real;
+
+namespace {
+
+/// A scratch directory, removed at the end.
+struct Scratch {
+  fs::path path;
+  Scratch() {
+    path = fs::temp_directory_path() / ("mfv-user-schemes-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    fs::create_directories(path);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  static std::atomic<int>& counter() {
+    static std::atomic<int> c{0};
+    return c;
+  }
+};
+
+/// A user suite: one small perturbed 2D case, the scheme, and the given checks (TOML text).
+std::string write_suite(const Scratch& dir, const std::string& scheme, const std::string& checks) {
+  const std::string path = (dir.path / "suite.toml").string();
+  std::ofstream(path) << "name = \"mine\"\ntolerances = \"" << mfv::test::source_path("reference/tolerances.toml") << "\"\n"
+                      << "[[case]]\nname = \"2d\"\ngenerator = \"lattice\"\ndimension = 2\ncount = 9\ndx = 0.1\n"
+                         "perturbation = 0.2\nseed = 5\nkernels = [\"cubic\"]\nsupport_over_dx = 3.2\n"
+                      << "[[scheme]]\nname = \"" << scheme << "\"\n"
+                      << checks;
+  return path;
+}
+
+/// cspm under another name, as a C++ scheme; `scale` multiplies its gradient (1: cspm itself).
+template <int Dim>
+class ScaledCspm final : public mfv::Scheme<Dim, Real> {
+ public:
+  ScaledCspm(std::string name, const Real* scale) : name_(std::move(name)), scale_(scale), inner_(mfv::make_scheme<Dim, Real>("cspm")) {}
+  std::string name() const override { return name_; }
+  std::vector<mfv::MultiIndex<Dim>> outputs() const override { return inner_->outputs(); }
+  int claimed_degree(const mfv::MultiIndex<Dim>& a) const override { return inner_->claimed_degree(a); }
+  bool piecewise_by_side() const override { return inner_->piecewise_by_side(); }
+  int kernel_order() const override { return inner_->kernel_order(); }
+  mfv::Diagnostics<Real> evaluate(const mfv::SchemeInput<Dim, Real>& in, std::span<Real> out) const override {
+    const auto d = inner_->evaluate(in, out);
+    for (std::size_t c = 1; c < out.size(); ++c) out[c] *= *scale_;
+    return d;
+  }
+  mfv::Diagnostics<Real> weights(const mfv::Stencil<Dim, Real>& st, mfv::Weights<Dim, Real>& w) const override {
+    const auto d = inner_->weights(st, w);
+    for (std::size_t c = 1; c < w.n_outputs; ++c)
+      for (std::size_t k = 0; k < w.n_stencil; ++k) w.at(c, k) *= *scale_;
+    return d;
+  }
+
+ private:
+  std::string name_;
+  const Real* scale_;
+  std::unique_ptr<mfv::Scheme<Dim, Real>> inner_;
+};
+
+Real& scale_of_mine() {
+  static Real s = 1;
+  return s;
+}
+
+/// Registers "mine-cspm" (C++, claims cspm's, same_as cspm) once.
+void register_mine() {
+  if (mfv::verify::known_scheme("mine-cspm")) return;
+  mfv::verify::SchemeFactory f;
+  f.d1 = [] { return std::make_unique<ScaledCspm<1>>("mine-cspm", &scale_of_mine()); };
+  f.d2 = [] { return std::make_unique<ScaledCspm<2>>("mine-cspm", &scale_of_mine()); };
+  f.d3 = [] { return std::make_unique<ScaledCspm<3>>("mine-cspm", &scale_of_mine()); };
+  f.same_as = "cspm";
+  mfv::verify::register_scheme("mine-cspm", f);
+}
+
+void register_external(const std::string& name) {
+  if (mfv::verify::known_scheme(name)) return;
+  mfv::verify::ExternalSpec e;
+  e.name = name;
+  e.command = MFV_CSPM_EXTERNAL;
+  e.claimed_degree = {0, 1};
+  e.same_as = "cspm";
+  mfv::verify::register_external(e);
+}
+
+mfv::verify::RunResult run(const std::string& suite_path, mfv::verify::SkipPolicy policy = mfv::verify::SkipPolicy::fail) {
+  const auto suite = mfv::verify::load_suite(suite_path);
+  mfv::verify::RunOptions o;
+  o.skipped = policy;
+  return mfv::verify::run_suite(suite, o);
+}
+
+}  // namespace
+
+// An external scheme named by the suite: its moment check cannot run (one call per neighbour);
+// it is reported as skipped with the reason, and fails the run under the default policy.
+BOOST_AUTO_TEST_CASE(a_check_an_external_cannot_run_fails_the_suite_that_names_it) {
+  register_external("ext-cspm");
+  const Scratch dir;
+  const auto path = write_suite(dir, "ext-cspm", "[[check]]\ntype = \"reproduction\"\n[[check]]\ntype = \"moments\"\n");
+  const auto r = run(path);
+  std::size_t skipped = 0;
+  for (const auto& c : r.checks) {
+    if (c.status != CheckStatus::skipped) {
+      BOOST_TEST(c.status == CheckStatus::pass, c.id << ": " << c.message);
+      continue;
+    }
+    ++skipped;
+    BOOST_TEST(c.type == "moments");
+    BOOST_TEST(c.skip == mfv::verify::Skip::cannot_run);
+    BOOST_TEST(c.scheme_named_by_suite);
+    BOOST_TEST(r.fails_the_run(c));
+    BOOST_TEST(c.message.find("one call per neighbour") != std::string::npos, c.message);
+  }
+  BOOST_TEST(skipped == 1u);
+  BOOST_TEST(mfv::verify::exit_code(r) == 1);
+  const auto summary = mfv::verify::console_summary(r);
+  BOOST_TEST(summary.find("RESULT: FAIL") != std::string::npos, summary);
+  BOOST_TEST(summary.find("RESULT: PASS") == std::string::npos);
+  const auto j = nlohmann::json::parse(mfv::verify::results_json(r));
+  BOOST_TEST(j["counts"]["skipped"].get<int>() == 1);
+  BOOST_TEST(j["exit_code"].get<int>() == 1);
+  BOOST_TEST(mfv::verify::results_junit(r).find("<failure") != std::string::npos);
+  // warn: reported, counted, not failed.
+  const auto w = run(path, mfv::verify::SkipPolicy::warn);
+  BOOST_TEST(mfv::verify::exit_code(w) == 0);
+  BOOST_TEST(w.count(CheckStatus::skipped) == 1u);
+  const auto junit = mfv::verify::results_junit(w);
+  BOOST_TEST(junit.find("<skipped message=\"cannot-run: ") != std::string::npos, junit);
+  BOOST_TEST(mfv::verify::console_summary(w).find("SKIPPED (1 check not run)") != std::string::npos);
+}
+
+// The same check for a scheme added from outside (the default suite does not name it): reported
+// as skipped, not a failure.
+BOOST_AUTO_TEST_CASE(a_skip_of_an_added_scheme_is_reported_not_failed) {
+  register_external("ext-cspm-added");
+  auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
+  mfv::verify::adopt_schemes(suite, {"ext-cspm-added"}, false);
+  mfv::verify::RunOptions o;
+  o.filters = {"*/2d-perturbed/cubic/*"};
+  const auto r = mfv::verify::run_suite(suite, o);
+  BOOST_TEST(r.count(CheckStatus::skipped) == 1u);
+  BOOST_TEST(r.count(CheckStatus::pass) == 24u);
+  BOOST_TEST(mfv::verify::exit_code(r) == 0);
+  for (const auto& c : r.checks)
+    if (c.status == CheckStatus::skipped) {
+      BOOST_TEST(!c.scheme_named_by_suite);
+      BOOST_TEST(!r.fails_the_run(c));
+    }
+}
+
+// A missing reference file is an error (exit 2), never a pass, for every kind of scheme.
+BOOST_AUTO_TEST_CASE(a_missing_reference_file_is_an_error_for_every_kind) {
+  register_mine();
+  register_external("ext-cspm-refs");
+  for (const std::string scheme : {"cspm", "mine-cspm", "ext-cspm-refs"}) {
+    BOOST_TEST_CONTEXT(scheme) {
+      const Scratch dir;
+      const auto path = write_suite(dir, scheme, "[[check]]\ntype = \"reference\"\nfile = \"missing.json\"\nfield = \"1 + x*y\"\n");
+      const auto r = run(path);
+      BOOST_TEST(mfv::verify::exit_code(r) == 2);
+      BOOST_TEST(r.count(CheckStatus::error) == 1u);
+      BOOST_TEST(mfv::verify::console_summary(r).find("RESULT: ERROR") != std::string::npos);
+    }
+  }
+}
+
+// bless writes the references of a user's scheme named by a suite; a run then passes; a changed
+// value (the gradient scaled by 1 + 1e-9) fails the reference check, with both numbers.
+BOOST_AUTO_TEST_CASE(bless_then_break_a_user_schemes_references) {
+  register_mine();
+  const Scratch dir;
+  const auto path = write_suite(dir, "mine-cspm", "[[check]]\ntype = \"reference\"\nfile = \"refs.json\"\nfield = \"1 + x*y + sin(y)\"\n");
+  scale_of_mine() = 1;
+  const auto suite = mfv::verify::load_suite(path);
+  const auto diff = mfv::verify::bless_references(suite, {}, false);
+  BOOST_TEST(diff.find("new file") != std::string::npos, diff);
+  BOOST_TEST(fs::exists(dir.path / "refs.json"));
+  BOOST_TEST(mfv::verify::exit_code(run(path)) == 0);
+  scale_of_mine() = 1 + 1e-9L;
+  const auto broken = run(path);
+  scale_of_mine() = 1;
+  BOOST_TEST(mfv::verify::exit_code(broken) == 1);
+  bool found = false;
+  for (const auto& c : broken.checks)
+    if (c.type == "reference" && c.status == CheckStatus::fail && c.message.find("stored") != std::string::npos) found = true;
+  BOOST_TEST(found);
+}
+
+// A failing check's worst error / tolerance is over its claimed degrees, failures included: > 1,
+// and the number the message prints is the JSON's.
+BOOST_AUTO_TEST_CASE(a_failing_checks_worst_ratio_agrees_with_its_message) {
+  register_mine();
+  const Scratch dir;
+  const auto path = write_suite(dir, "mine-cspm", "[[check]]\ntype = \"reproduction\"\n[[check]]\ntype = \"moments\"\n");
+  scale_of_mine() = 1.001L;  // the gradient no longer reproduces linear fields
+  const auto r = run(path);
+  scale_of_mine() = 1;
+  const auto j = nlohmann::json::parse(mfv::verify::results_json(r));
+  std::size_t failed = 0;
+  for (std::size_t k = 0; k < r.checks.size(); ++k) {
+    const auto& c = r.checks[k];
+    BOOST_TEST_CONTEXT(c.id) {
+      BOOST_TEST(j["checks"][k]["worst_error_over_tolerance"].get<double>() == c.worst_ratio);
+      if (c.status != CheckStatus::fail) {
+        BOOST_TEST(c.worst_ratio <= 1.0);
+        continue;
+      }
+      ++failed;
+      BOOST_TEST(c.worst_ratio > 1.0);
+      BOOST_TEST(c.message.find("(worst error / tolerance of the class " + mfv::format_significant(c.worst_ratio, 3) + ")") !=
+                     std::string::npos,
+                 c.message);
+    }
+  }
+  BOOST_TEST(failed > 0u);
+}

@@ -1,0 +1,14 @@
+// The HTML of the Markdown the reports write: headings, paragraphs with **bold** and `code`,
+// tables, fenced code blocks; image links are left out (the HTML pages inline their SVGs).
+#pragma once
+
+#include <string>
+
+namespace mfv::verify {
+
+/// HTML text (special characters escaped) of Markdown made of "#"-headings, paragraphs, tables
+/// whose rows start with '|' (the first row the header, the second the separator), fenced ```
+/// blocks and ![...](...) image lines.
+std::string markdown_to_html(const std::string& markdown);
+
+}  // namespace mfv::verify

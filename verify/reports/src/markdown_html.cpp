@@ -1,0 +1,110 @@
+#include "mfv/verify/reports/markdown_html.hpp"
+
+#include <sstream>
+#include <vector>
+
+namespace mfv::verify {
+
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// **bold** and `code` inside escaped text.
+std::string inline_markup(const std::string& text) {
+  std::string s = escape(text), out;
+  bool bold = false, code = false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!code && s.compare(i, 2, "**") == 0) {
+      out += bold ? "</b>" : "<b>";
+      bold = !bold;
+      ++i;
+    } else if (s[i] == '`') {
+      out += code ? "</code>" : "<code>";
+      code = !code;
+    } else {
+      out += s[i];
+    }
+  }
+  if (bold) out += "</b>";
+  if (code) out += "</code>";
+  return out;
+}
+
+/// The cells of a table row "| a | b |" (an escaped '\|' stays in its cell).
+std::vector<std::string> cells(const std::string& row) {
+  std::vector<std::string> out;
+  std::string cell;
+  for (std::size_t i = 1; i < row.size(); ++i) {
+    if (row[i] == '\\' && i + 1 < row.size() && row[i + 1] == '|') {
+      cell += '|';
+      ++i;
+    } else if (row[i] == '|') {
+      const auto b = cell.find_first_not_of(' '), e = cell.find_last_not_of(' ');
+      out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+      cell.clear();
+    } else {
+      cell += row[i];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string markdown_to_html(const std::string& markdown) {
+  std::istringstream in(markdown);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  std::string out, paragraph;
+  const auto flush = [&] {
+    if (!paragraph.empty()) out += "<p>" + inline_markup(paragraph) + "</p>\n";
+    paragraph.clear();
+  };
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const std::string& l = lines[k];
+    if (l.rfind("```", 0) == 0) {
+      flush();
+      out += "<pre>";
+      for (++k; k < lines.size() && lines[k].rfind("```", 0) != 0; ++k) out += escape(lines[k]) + "\n";
+      out += "</pre>\n";
+    } else if (l.rfind('#', 0) == 0) {
+      flush();
+      const auto level = l.find_first_not_of('#');
+      out += "<h" + std::to_string(level) + ">" + inline_markup(l.substr(level + 1)) + "</h" + std::to_string(level) + ">\n";
+    } else if (l.rfind('|', 0) == 0) {
+      flush();
+      out += "<table>\n";
+      bool header = true;
+      for (; k < lines.size() && lines[k].rfind('|', 0) == 0; ++k) {
+        if (lines[k].rfind("|---", 0) == 0) continue;
+        const char* tag = header ? "th" : "td";
+        out += "<tr>";
+        for (const auto& c : cells(lines[k])) out += std::string("<") + tag + ">" + inline_markup(c) + "</" + tag + ">";
+        out += "</tr>\n";
+        header = false;
+      }
+      --k;
+      out += "</table>\n";
+    } else if (l.empty() || l.rfind("![", 0) == 0) {
+      flush();
+    } else {
+      paragraph += (paragraph.empty() ? "" : " ") + l;
+    }
+  }
+  flush();
+  return out;
+}
+
+}  // namespace mfv::verify
