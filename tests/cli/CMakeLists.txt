@@ -21,6 +21,12 @@ function(mfv_cli_case name)
   endif()
 endfunction()
 
+# --- the kernels for outside authors
+mfv_cli_case(kernels EXIT 0 ARGS kernels STDOUT "wendland-c4 +2h +C4 +0.75 ")
+mfv_cli_case(kernels_table EXIT 0 ARGS kernels --table --kernel cubic --dim 1 STDOUT "cubic 1D: alpha_d = 1 \\(W\\(0\\) = 0.6666666666666666667\\)\n +q +W +dW/dr\n +0 +0.6666666666666666667 +0\n")
+mfv_cli_case(kernels_unknown EXIT 2 ARGS kernels --kernel gauss STDERR "unknown kernel 'gauss'")
+mfv_cli_case(kernels_bad_dim EXIT 2 ARGS kernels --table --dim 4 STDERR "option --dim: expected 1, 2 or 3, got 4")
+
 # --- help and version
 mfv_cli_case(help EXIT 0 ARGS --help STDOUT "Exit codes: 0 all checks passed, 1 a check failed, 2 bad usage")
 mfv_cli_case(eval_help EXIT 0 ARGS eval --help STDOUT "Output CSV: index \\(0-based input row\\)")

@@ -245,3 +245,33 @@ BOOST_AUTO_TEST_CASE(a_failing_checks_worst_ratio_agrees_with_its_message) {
   }
   BOOST_TEST(failed > 0u);
 }
+
+// An in-process scheme of one's own (C++ here; plugins take the same path) that claims to equal
+// no built-in has no continuous form: a decomposition check the suite asks of it is skipped and
+// fails the run; with a claimed built-in it runs.
+BOOST_AUTO_TEST_CASE(a_decomposition_of_a_scheme_without_a_builtin_is_skipped_and_fails) {
+  if (!mfv::verify::known_scheme("mine-unclaimed")) {
+    mfv::verify::SchemeFactory f;
+    f.d2 = [] { return std::make_unique<ScaledCspm<2>>("mine-unclaimed", &scale_of_mine()); };
+    mfv::verify::register_scheme("mine-unclaimed", f);
+  }
+  register_mine();
+  const std::string check = "[[check]]\ntype = \"decomposition\"\nfield = \"1 + x + y\"\nsample = 1\n";
+  {
+    const Scratch dir;
+    const auto r = run(write_suite(dir, "mine-unclaimed", check));
+    BOOST_REQUIRE(r.checks.size() == 1u);
+    BOOST_TEST(r.checks[0].status == CheckStatus::skipped);
+    BOOST_TEST(r.checks[0].skip == mfv::verify::Skip::cannot_run);
+    BOOST_TEST(r.checks[0].message.find("claims none") != std::string::npos, r.checks[0].message);
+    BOOST_TEST(mfv::verify::exit_code(r) == 1);
+  }
+  {
+    const Scratch dir;
+    const auto r = run(write_suite(dir, "mine-cspm", check));
+    BOOST_TEST(r.count(CheckStatus::skipped) == 0u);
+    BOOST_TEST(r.count(CheckStatus::pass) > 0u);
+    for (const auto& c : r.checks) BOOST_TEST(c.status == CheckStatus::pass, c.id << ": " << c.message);
+    BOOST_TEST(mfv::verify::exit_code(r) == 0);
+  }
+}

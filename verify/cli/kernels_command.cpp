@@ -36,7 +36,8 @@ void table_rows(const Kernel& k, std::string& out) {
     Vec<Dim, Real> r = Vec<Dim, Real>::Zero();
     r[0] = q;
     const auto d = k.derivatives<Dim, Real>(r, Real(1), 1);  // value, then d/dx_a with r along x: dW/dr
-    out += fmt::format("  {:>5}  {:>28}  {:>28}\n", format_roundtrip(q), format_roundtrip(d[0]), format_roundtrip(d[1]));
+    const Real slope = d[1] == 0 ? Real(0) : d[1];  // 0, not -0, at the origin and beyond the support
+    out += fmt::format("  {:>5}  {:>28}  {:>28}\n", format_roundtrip(q), format_roundtrip(d[0]), format_roundtrip(slope));
   }
 }
 
