@@ -5,9 +5,7 @@
 
 namespace mfv::verify {
 
-namespace {
-
-std::string escape(const std::string& s) {
+std::string xml_escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
@@ -15,11 +13,17 @@ std::string escape(const std::string& s) {
       case '<': out += "&lt;"; break;
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
-      default: out += c;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
+        else out += c;
     }
   }
   return out;
 }
+
+namespace {
+
+std::string escape(const std::string& s) { return xml_escape(s); }
 
 /// **bold** and `code` inside escaped text.
 std::string inline_markup(const std::string& text) {

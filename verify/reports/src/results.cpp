@@ -1,5 +1,7 @@
 #include "mfv/verify/reports/results.hpp"
 
+#include "mfv/verify/reports/markdown_html.hpp"
+
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
@@ -31,22 +33,6 @@ struct Cell {
   bool present = false;
 };
 
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
-        else out += c;
-    }
-  }
-  return out;
-}
 
 /// The reproduction matrix: per (scheme, dimension) and class, the lowest achieved degree per
 /// derivative order over kernels and derivatives, marked '+' (better than claimed) or '!' (fails).

@@ -6,6 +6,10 @@
 
 namespace mfv::verify {
 
+/// Text for HTML or XML: & < > " escaped, control characters other than newline and tab replaced
+/// by spaces.
+std::string xml_escape(const std::string& s);
+
 /// HTML text (special characters escaped) of Markdown made of "#"-headings, paragraphs, tables
 /// whose rows start with '|' (the first row the header, the second the separator), fenced ```
 /// blocks and ![...](...) image lines.
