@@ -161,7 +161,8 @@ BOOST_AUTO_TEST_CASE(a_check_an_external_cannot_run_fails_the_suite_that_names_i
 }
 
 // The same check for a scheme added from outside (the default suite does not name it): reported
-// as skipped, not a failure.
+// as skipped, not a failure. Its precision check is skipped too, as not applicable (a scheme of
+// one's own computes in its own arithmetic).
 BOOST_AUTO_TEST_CASE(a_skip_of_an_added_scheme_is_reported_not_failed) {
   register_external("ext-cspm-added");
   auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
@@ -169,11 +170,12 @@ BOOST_AUTO_TEST_CASE(a_skip_of_an_added_scheme_is_reported_not_failed) {
   mfv::verify::RunOptions o;
   o.filters = {"*/2d-perturbed/cubic/*"};
   const auto r = mfv::verify::run_suite(suite, o);
-  BOOST_TEST(r.count(CheckStatus::skipped) == 1u);
-  BOOST_TEST(r.count(CheckStatus::pass) == 24u);
+  BOOST_TEST(r.count(CheckStatus::skipped) == 2u);
+  BOOST_TEST(r.count(CheckStatus::pass) == 25u);  // its reproduction checks and the case's sides check
   BOOST_TEST(mfv::verify::exit_code(r) == 0);
   for (const auto& c : r.checks)
     if (c.status == CheckStatus::skipped) {
+      BOOST_TEST((c.type == "moments" ? c.skip == mfv::verify::Skip::cannot_run : c.skip == mfv::verify::Skip::not_applicable));
       BOOST_TEST(!c.scheme_named_by_suite);
       BOOST_TEST(!r.fails_the_run(c));
     }

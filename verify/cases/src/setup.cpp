@@ -24,17 +24,19 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
   } else if (c.generator.empty()) {
     set = read_particle_csv<Dim, Real>(c.file);
   } else {
+    bool made = false;
     if constexpr (Dim == 1) {
-      if (c.generator == "seed-fig2") return seed::fig2<Real>(c.m, c.n);
-      if (c.generator == "seed-fig4") return seed::fig4<Real>();
-      if (c.generator == "seed-fig5") return seed::fig5<Real>();
-      if (c.generator == "seed-fig6") return seed::fig6<Real>(c.m, c.n);
+      made = true;
+      if (c.generator == "seed-fig2") set = seed::fig2<Real>(c.m, c.n);
+      else if (c.generator == "seed-fig4") set = seed::fig4<Real>();
+      else if (c.generator == "seed-fig5") set = seed::fig5<Real>();
+      else if (c.generator == "seed-fig6") set = seed::fig6<Real>(c.m, c.n);
+      else made = false;
     }
-    if constexpr (Dim == 2) {
-      if (c.generator == "seed-fig8") return seed::fig8<Real>();
-    }
-    throw InputError("case '" + c.name + "': generator " + c.generator + " is not " + std::to_string(Dim) + "D");
+    if constexpr (Dim == 2) made = c.generator == "seed-fig8" && (set = seed::fig8<Real>(), true);
+    if (!made) throw InputError("case '" + c.name + "': generator " + c.generator + " is not " + std::to_string(Dim) + "D");
   }
+  if (c.shuffle) shuffle(set, *c.shuffle);
   if (interface) set.sides = geometry::classify_sides<Dim, Real>(set.positions, *interface);
   return set;
 }

@@ -23,10 +23,11 @@ struct AllWeights {
   std::vector<Diagnostics<Real>> d;
 };
 
-/// The scheme's effective weights at every particle of the set-up (threads over particles; the
-/// statuses classified against the default cond_max).
+/// The scheme's effective weights at every particle of the set-up, or only at `targets` (the
+/// other entries stay empty); threads over particles, the statuses classified against the
+/// default cond_max.
 template <int Dim>
-AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme);
+AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const std::vector<Index>* targets = nullptr);
 
 /// The Taylor monomials m_b(x - centre) = (x - centre)^b / b! at every particle, |b| <= degree.
 template <int Dim>

@@ -1,13 +1,17 @@
 #include "run_cases.hpp"
 
+#include "mfv/core/error.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/claims.hpp"
 #include "mfv/verify/checks/decomposition.hpp"
 #include "mfv/verify/checks/moments.hpp"
+#include "mfv/verify/checks/neighbors.hpp"
+#include "mfv/verify/checks/precision.hpp"
 #include "mfv/verify/checks/reference.hpp"
 #include "mfv/verify/checks/reproduction.hpp"
+#include "mfv/verify/checks/sides.hpp"
 #include "mfv/verify/checks/same_as.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
@@ -30,7 +34,7 @@ namespace {
 template <typename C>
 constexpr bool runs_per_case = std::is_same_v<C, ReproductionCheck> || std::is_same_v<C, MomentsCheck> ||
                                std::is_same_v<C, ReferenceCheck> || std::is_same_v<C, CanaryCheck> ||
-                               std::is_same_v<C, DecompositionCheck>;
+                               std::is_same_v<C, DecompositionCheck> || std::is_same_v<C, PrecisionCheck>;
 
 /// One (case, kernel, scheme) unit that passed selection and applicability.
 template <int Dim>
@@ -39,6 +43,7 @@ struct Unit {
   const Scheme<Dim, Real>& scheme;
   const Claims<Dim>& claims;
   const ExternalSpec* ext;  ///< the scheme runs as a subprocess
+  const geometry::Interface<Dim>* interface;  ///< the case's, or null
   const std::string& name;
   bool added;               ///< added to the suite from outside (not one of its [[scheme]] entries)
 };
@@ -110,6 +115,16 @@ void run_unit(const ReferenceCheck& check, const Unit<Dim>& u, Context& ctx) {
   bucket.insert(bucket.end(), entries.begin(), entries.end());
 }
 
+template <int Dim>
+void run_unit(const PrecisionCheck& check, const Unit<Dim>& u, Context& ctx) {
+  if (user_scheme(u.name))
+    return skip("precision", u, Skip::not_applicable,
+                "a scheme of your own computes in its own arithmetic; its same-as check compares it with the long double "
+                "built-in it claims to equal",
+                ctx);
+  ctx.add(precision_check(u.setup, u.scheme, u.interface, check.sample, ctx.suite.tolerances.precision), id_of("precision", u));
+}
+
 /// The schemes a check runs on: its canary, or the suite's schemes its globs select.
 std::vector<std::string> scheme_names(const CheckSpec& check, const Suite& suite) {
   if (const auto* canary = std::get_if<CanaryCheck>(&check)) return {canary->canary};
@@ -177,7 +192,7 @@ void run_check_on_case(const C& check, const CheckSpec& spec_of_check, CaseState
     if (!cs.setup) cs.setup.emplace(make_setup<Dim>(spec, cs.particles, kernel_name, cs.interface));
     const Claims<Dim> claims = claims_of<Dim>(*scheme, sspec);
     const ExternalSpec* ext = find_external(name);
-    const Unit<Dim> u{*cs.setup, *scheme, claims, ext, name, added};
+    const Unit<Dim> u{*cs.setup, *scheme, claims, ext, cs.interface, name, added};
     if (ext && !cs.setup->blocked.empty()) {  // visibility-filtered neighbours: not expressible in the protocol
       const std::string why = "the case's neighbour lists are filtered by visibility (a crack), which the subprocess protocol "
                               "cannot pass on";
@@ -191,16 +206,37 @@ void run_check_on_case(const C& check, const CheckSpec& spec_of_check, CaseState
   }
 }
 
+/// The neighbour self-check of one (case, kernel): no scheme involved.
+template <int Dim>
+void run_neighbors(const NeighborsCheck& check, const CaseState<Dim>& cs, Context& ctx) {
+  if (!any_glob(check.cases, cs.spec.name) || !any_glob(check.kernels, cs.kernel_name)) return;
+  if (!ctx.sel.unit({"neighbors", cs.spec.name, cs.kernel_name})) return;
+  const auto kernel = Kernel::from_name(cs.kernel_name);
+  const Real radius = Real(kernel.support()) * cs.spec.h_for(kernel.support());
+  ctx.add(neighbors_check<Dim>(cs.spec.name, cs.kernel_name, cs.particles, radius), "neighbors/" + cs.spec.name + "/" + cs.kernel_name);
+}
+
 template <int Dim>
 void run_case(const CaseSpec& spec, Context& ctx) {
   const auto interface = spec.interface ? make_interface<Dim>(*spec.interface) : nullptr;
   const auto particles = case_particles<Dim>(spec, interface.get());
+  for (const auto& check : ctx.suite.checks)
+    if (const auto* sides = std::get_if<SidesCheck>(&check))
+      if (any_glob(sides->cases, spec.name) && ctx.sel.unit({"sides", spec.name})) {
+        try {
+          ctx.add({sides_check<Dim>(spec, particles, sides->ties)}, "sides/" + spec.name);
+        } catch (const InputError& e) {
+          ctx.result.checks.push_back(error_result("sides/" + spec.name, "sides", e.what()));
+        }
+      }
   for (const auto& kernel_name : spec.kernels) {
     CaseState<Dim> cs{spec, particles, interface.get(), kernel_name, std::nullopt};
     for (const auto& check : ctx.suite.checks)
       std::visit(
           [&](const auto& c) {
-            if constexpr (runs_per_case<std::decay_t<decltype(c)>>) run_check_on_case<Dim>(c, check, cs, ctx);
+            using C = std::decay_t<decltype(c)>;
+            if constexpr (runs_per_case<C>) run_check_on_case<Dim>(c, check, cs, ctx);
+            if constexpr (std::is_same_v<C, NeighborsCheck>) run_neighbors<Dim>(c, cs, ctx);
           },
           check);
   }

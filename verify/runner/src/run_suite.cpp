@@ -2,6 +2,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/verify/checks/canary.hpp"
+#include "mfv/verify/checks/conditioning.hpp"
 #include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/checks/kernels.hpp"
 #include "mfv/verify/checks/published.hpp"
@@ -52,6 +53,10 @@ void run_published(Context& ctx, const PublishedCheck& check) {
   } catch (const InputError& e) {
     ctx.result.checks.push_back(error_result("published/" + stem, "published", e.what()));
   }
+}
+
+void run_conditioning(Context& ctx) {
+  if (ctx.sel.unit({"conditioning"})) ctx.add(conditioning_checks(ctx.suite.tolerances.conditioning), "conditioning");
 }
 
 void run_kernels(Context& ctx, const KernelsCheck& check) {
@@ -114,6 +119,8 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
     if (const auto* p = std::get_if<PublishedCheck>(&check)) run_published(ctx, *p);
   for (const auto& check : suite.checks)
     if (const auto* k = std::get_if<KernelsCheck>(&check)) run_kernels(ctx, *k);
+  if (std::any_of(suite.checks.begin(), suite.checks.end(), [](const CheckSpec& c) { return std::holds_alternative<ConditioningCheck>(c); }))
+    run_conditioning(ctx);
   run_convergence(ctx);
   for (const auto& check : suite.checks)
     if (const auto* c = std::get_if<CanaryCheck>(&check)) finish_canary(ctx, *c);

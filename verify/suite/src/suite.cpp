@@ -266,7 +266,7 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
 
 const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
                                          "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
-                                         "support_over_dx", "classes"};
+                                         "support_over_dx", "classes", "shuffle"};
 
 CaseSpec read_case(Reader& r, const std::string& dir) {
   r.reject_unknown(kCaseKeys);
@@ -328,6 +328,7 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
       r.fail("interface", "a " + std::to_string(d) + "D interface (" + c.interface->type + ") in a " + std::to_string(c.dimension) + "D case");
   }
   c.on_interface = r.boolean("on_interface").value_or(false);
+  if (r.has("shuffle")) c.shuffle = static_cast<std::uint64_t>(*r.integer("shuffle", 0, std::numeric_limits<long>::max()));
   if (c.on_interface && !c.interface) r.fail("on_interface", "needs an interface");
   if (c.on_interface && c.generator != "lattice") r.fail("on_interface", "needs a lattice (dx sets the spacing of the added particles)");
   c.kernels = r.strings("kernels");
@@ -416,7 +417,7 @@ FieldSpec read_field(Reader& r) {
 }
 
 const std::vector<std::string> kCheckKeys{"type",  "cases",   "schemes", "kernels", "sample",   "particles", "file",     "field",
-                                          "canary", "levels", "fixed_h", "band",    "expected", "two_sided", "decompose"};
+                                          "canary", "levels", "fixed_h", "band",    "expected", "two_sided", "decompose", "ties"};
 
 /// The keys every check has: its type and the globs of its scope.
 CheckScope read_scope(Reader& r) {
@@ -480,11 +481,22 @@ const std::map<std::string, std::vector<std::string>> kCheckTypeKeys{
     {"canary", {"canary"}},
     {"kernels", {}},
     {"decomposition", {"sample", "field"}},
-    {"convergence", {"field", "levels", "fixed_h", "band", "expected", "two_sided", "decompose"}}};
+    {"convergence", {"field", "levels", "fixed_h", "band", "expected", "two_sided", "decompose"}},
+    {"precision", {"sample"}},
+    {"neighbors", {}},
+    {"conditioning", {}},
+    {"sides", {"ties"}}};
+
+/// The scope keys of the check types that do not take all of cases, schemes and kernels.
+const std::map<std::string, std::vector<std::string>> kScopeKeys{
+    {"conditioning", {}}, {"sides", {"cases"}}, {"neighbors", {"cases", "kernels"}}};
 
 /// Refuses a key of another check type (a misspelt key is refused before, as unknown).
 void reject_inapplicable(Reader& r, const toml::table& t, const std::string& type) {
-  std::vector<std::string> keys{"type", "cases", "schemes", "kernels"};
+  std::vector<std::string> keys{"type"};
+  const auto scope = kScopeKeys.find(type);
+  if (scope == kScopeKeys.end()) keys.insert(keys.end(), {"cases", "schemes", "kernels"});
+  else keys.insert(keys.end(), scope->second.begin(), scope->second.end());
   const auto& own = kCheckTypeKeys.at(type);
   keys.insert(keys.end(), own.begin(), own.end());
   for (const auto& [k, v] : t) {
@@ -501,7 +513,9 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
   const std::string type = r.required_string("type");
   if (!kCheckTypeKeys.count(type))
     r.fail("type", "unknown check type '" + type +
-                       "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence)");
+                       "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence, "
+                       "precision, neighbors, "
+                       "conditioning, sides)");
   reject_inapplicable(r, t, type);
   CheckScope scope = read_scope(r);
   CheckSpec out;
@@ -538,6 +552,18 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
     auto c = with_scope<DecompositionCheck>(scope);
     c.sample = read_sample(r);
     c.field = read_check_field(r, type);
+    out = c;
+  } else if (type == "sides") {
+    auto c = with_scope<SidesCheck>(scope);
+    c.ties = r.integer("ties", 0, 1000000000).value_or(0);
+    out = c;
+  } else if (type == "conditioning") {
+    out = with_scope<ConditioningCheck>(scope);
+  } else if (type == "neighbors") {
+    out = with_scope<NeighborsCheck>(scope);
+  } else if (type == "precision") {
+    auto c = with_scope<PrecisionCheck>(scope);
+    c.sample = read_sample(r);
     out = c;
   } else {
     out = read_convergence(r, scope);
@@ -582,7 +608,9 @@ TolerancePolicy load_tolerances(const std::string& path) {
   quantity("moments", p.moments);
   quantity("reference", p.reference);
   quantity("same_as", p.same_as);
-  r.finish({"reproduction", "moments", "reference", "same_as"});
+  quantity("precision", p.precision);
+  quantity("conditioning", p.conditioning);
+  r.finish({"reproduction", "moments", "reference", "same_as", "precision", "conditioning"});
   return p;
 }
 

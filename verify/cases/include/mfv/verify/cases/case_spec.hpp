@@ -54,6 +54,9 @@ struct CaseSpec {
   std::optional<InterfaceSpec> interface;
   bool on_interface = false;     ///< add particles exactly on the interface (vertices, tips, edges)
   Real grading = 1;       ///< lattice: each spacing is `grading` times the previous one
+  /// The particles renumbered by a random permutation with this seed (mfv::shuffle), after they
+  /// are made and before their sides are classified; particle indices then refer to the new numbers.
+  std::optional<std::uint64_t> shuffle;
   std::vector<std::string> kernels;
   enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
   Real h_value = 0;

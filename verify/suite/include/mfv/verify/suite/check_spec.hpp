@@ -77,8 +77,34 @@ struct ConvergenceCheck : CheckScope {
   std::map<std::string, double> expected;  ///< per output: expected order (default claim + 1 - |a|)
 };
 
+/// The double paths of the built-ins (generic and batch engine) against long double, at
+/// `sample` particles per class (mfv/verify/checks/precision.hpp).
+struct PrecisionCheck : CheckScope {
+  static constexpr const char* type = "precision";
+  int sample = 4;
+};
+
+/// The neighbour searches against the brute-force twin, per (case, kernel), in long double and
+/// double (mfv/verify/checks/neighbors.hpp).
+struct NeighborsCheck : CheckScope {
+  static constexpr const char* type = "neighbors";
+};
+
+/// Layouts of known condition number on either side of each threshold, and the status each
+/// path must report (mfv/verify/checks/conditioning.hpp). No cases, schemes or kernels.
+struct ConditioningCheck : CheckScope {
+  static constexpr const char* type = "conditioning";
+};
+
+/// Every particle's side against an exact predicate independent of the geometry module, per case
+/// (mfv/verify/checks/sides.hpp); at least `ties` particles must lie exactly on the interface.
+struct SidesCheck : CheckScope {
+  static constexpr const char* type = "sides";
+  long ties = 0;
+};
+
 using CheckSpec = std::variant<ReproductionCheck, MomentsCheck, ReferenceCheck, PublishedCheck, CanaryCheck, KernelsCheck,
-                               DecompositionCheck, ConvergenceCheck>;
+                               DecompositionCheck, ConvergenceCheck, PrecisionCheck, NeighborsCheck, ConditioningCheck, SidesCheck>;
 
 /// The check's kind as suites spell it ("reproduction", ...).
 inline const char* check_type(const CheckSpec& check) {

@@ -25,7 +25,7 @@ struct Tolerance {
 struct TolerancePolicy {
   std::string source;  ///< file it was read from (resolved path)
   std::string name;    ///< as the suite names it (relative), for provenance
-  Tolerance reproduction, moments, reference, same_as;
+  Tolerance reproduction, moments, reference, same_as, precision, conditioning;
 };
 
 /// Reads a tolerance policy file (reference/tolerances.toml); InputError on any defect.
