@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Wall time of the default suite (mfverify run), median over N runs (default 5), with the
-# machine described. Usage: bench/suite-time.sh [N] [BUILD_DIR]. Goal: under 5 s.
+# machine described. Usage: bench/suite-time.sh [N] [BUILD_DIR]. Goal: under 3 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 n=${1:-5}
@@ -18,4 +18,4 @@ for i in $(seq "$n"); do
   printf 'run %d: %.2f s\n' "$i" "$t"
 done
 median=$(printf '%s\n' "${times[@]}" | sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}')
-printf 'default suite wall time: median %.2f s over %d runs (goal: < 5 s)\n' "$median" "$n"
+printf 'default suite wall time: median %.2f s over %d runs (goal: < 3 s)\n' "$median" "$n"

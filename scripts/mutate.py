@@ -60,7 +60,8 @@ def sync_tree(scratch):
 
 
 def build(scratch, bdir, log):
-    r = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", "mfverify"], capture_output=True, text=True)
+    env = dict(os.environ, CCACHE_DIR=os.path.join(os.path.dirname(bdir), "ccache"))
+    r = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", "mfverify"], capture_output=True, text=True, env=env)
     with open(log, "a") as f:
         f.write(r.stdout + r.stderr)
     return r.returncode == 0
@@ -93,10 +94,13 @@ def main():
     log = os.path.join(os.path.abspath(a.build), "build.log")
     sync_tree(scratch)
     if not os.path.exists(os.path.join(bdir, "CMakeCache.txt")):
-        # -O2 as the default build, without debug information (the rebuilds' largest cost).
+        # -O2 as the default build, without debug information (the rebuilds' largest cost); with
+        # ccache when installed (scripts/install-deps.sh ccache), so that restoring a file after
+        # its mutation recompiles nothing.
+        launcher = ["-DCMAKE_CXX_COMPILER_LAUNCHER=ccache", "-DCMAKE_C_COMPILER_LAUNCHER=ccache"] if shutil.which("ccache") else []
         subprocess.run(["cmake", "-S", scratch, "-B", bdir, "-DCMAKE_BUILD_TYPE=RelWithDebInfo",
-                        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG", "-DMFV_BUILD_TESTS=OFF", "-DMFV_BUILD_BENCHMARKS=OFF"],
-                       check=True, capture_output=True)
+                        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG", "-DMFV_BUILD_TESTS=OFF", "-DMFV_BUILD_BENCHMARKS=OFF"]
+                       + launcher, check=True, capture_output=True)
     if not build(scratch, bdir, log):
         raise SystemExit(f"the unmutated tree does not build (see {log})")
     code, failed = run_suite(scratch, bdir, os.path.join(a.build, "clean.json"))

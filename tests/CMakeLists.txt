@@ -64,6 +64,7 @@ target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:e
                            MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>"
                            MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
 add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)
+mfv_add_test(library_checks SOURCES verify/test_library_checks.cpp LIBS mfv_verify)
 mfv_add_test(user_schemes SOURCES verify/test_user_schemes.cpp LIBS mfv_verify nlohmann_json::nlohmann_json)
 target_compile_definitions(test_user_schemes PRIVATE MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>")
 add_dependencies(test_user_schemes example_cspm_external)
@@ -87,4 +88,11 @@ if(MFV_FULL_TESTS)
   add_test(NAME docs_samples_full COMMAND ${MFV_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_samples.py --build ${PROJECT_BINARY_DIR}
            --source ${PROJECT_SOURCE_DIR} --full docs/tutorial.md)
   set_tests_properties(docs_samples_full PROPERTIES LABELS "full;docs")
+  # The default suite against one-token mutations of lib/ (scripts/mutate.py): ours and an
+  # independent set, each at least 90 % killed. About a minute per mutation; one scratch tree.
+  foreach(set mutations mutations-independent)
+    add_test(NAME ${set} COMMAND ${MFV_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/mutate.py --build ${PROJECT_BINARY_DIR}/mutants
+             --set ${PROJECT_SOURCE_DIR}/scripts/${set}.toml)
+    set_tests_properties(${set} PROPERTIES LABELS "full;mutations" RESOURCE_LOCK mutants TIMEOUT 14400)
+  endforeach()
 endif()

@@ -585,7 +585,7 @@ void section_suite(const BenchArgs& o) {
     std::printf("run %d: %.2f s\n", k + 1, times.back());
     std::fflush(stdout);
   }
-  std::printf("default suite: median %.2f s over %d runs (goal < 5 s)\n", median(times), o.suite_repeats);
+  std::printf("default suite: median %.2f s over %d runs (goal < 3 s)\n", median(times), o.suite_repeats);
 }
 
 template <typename S>

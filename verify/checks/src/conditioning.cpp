@@ -1,5 +1,7 @@
 #include "mfv/verify/checks/conditioning.hpp"
 
+#include "common.hpp"
+
 #include "mfv/batch/batch.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/kernels/kernel.hpp"
@@ -69,9 +71,8 @@ CheckResult judge(const std::string& path, const char* target, const Diagnostics
   const Real eps = std::numeric_limits<Scalar>::epsilon();
   const Real cond = static_cast<Real>(d.cond);
   const std::string known_text = known ? format_significant(*known, 6) : std::string("infinite");
-  const double ratio = known && d.status != SolveStatus::singular
-                           ? static_cast<double>(std::fabs(cond / *known - 1) / (Real(tol.relative) * eps))
-                           : 0;
+  const double ratio =
+      known && d.status != SolveStatus::singular ? detail::ratio_of(std::fabs(cond / *known - 1), Real(tol.relative) * eps) : 0;
   r.worst_ratio = ratio;
   const bool status_ok = d.status == expect;
   r.status = status_ok && ratio <= 1 ? CheckStatus::pass : CheckStatus::fail;

@@ -24,7 +24,9 @@ const char* to_string(Skip s);
 /// One check. Ids are paths: "reproduction/<case>/<kernel>/<scheme>/<class>/<derivative>",
 /// "moments/...", "same-as/...", "reference/<case>/<kernel>/<scheme>",
 /// "published/<file>/<table>/<row>/<quantity>/<column>", "canary/<scheme>", "kernels/<kernel>/<d>D/...",
-/// "decomposition/<case>/<kernel>/<scheme>/<class>", "convergence/<case>/<kernel>/<scheme>/<class>/<derivative>".
+/// "decomposition/<case>/<kernel>/<scheme>/<class>", "convergence/<case>/<kernel>/<scheme>/<class>/<derivative>",
+/// "precision/<case>/<kernel>/<scheme>/<path>/<class>/<derivative>", "neighbors/<case>/<kernel>/<precision>",
+/// "conditioning/<engine>/<target>", "sides/<case>".
 struct CheckResult {
   std::string id, type, case_name, kernel, scheme, particle_class, derivative;
   int dimension = 0;
