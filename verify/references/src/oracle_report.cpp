@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <map>
 
 namespace mfv::verify {
@@ -62,7 +64,13 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
       double unit_min = 100;
       std::size_t unit_n = 0;
       for (const Index i : targets) {
-        const auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
+        auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
+        // Neighbours the interface blocks (visibility) are geometry, decided exactly: the twin
+        // drops those the case's lists dropped.
+        if (!setup.blocked.empty()) {
+          const auto kept = setup.neighbors.of(i);
+          std::erase_if(st.nb, [&](const auto& e) { return !std::binary_search(kept.begin(), kept.end(), static_cast<Index>(e.j)); });
+        }
         const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin);
         for (std::size_t o = 0; o < outputs.size(); ++o) {
           const std::string id = reference_entry_id(unit, static_cast<long>(i), derivative_name<Dim>(outputs[o]));

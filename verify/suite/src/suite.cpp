@@ -514,8 +514,7 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
   if (!kCheckTypeKeys.count(type))
     r.fail("type", "unknown check type '" + type +
                        "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence, "
-                       "precision, neighbors, "
-                       "conditioning, sides)");
+                       "precision, neighbors, conditioning, sides)");
   reject_inapplicable(r, t, type);
   CheckScope scope = read_scope(r);
   CheckSpec out;
