@@ -69,9 +69,15 @@ def build(scratch, bdir, log):
 
 def run_suite(scratch, bdir, out_json):
     exe = os.path.join(bdir, "verify", "mfverify")
+    if os.path.exists(out_json):
+        os.remove(out_json)
     r = subprocess.run([exe, "run", os.path.join(scratch, "verify/suites/default.toml"), "--quiet", "--json", out_json],
                        cwd=scratch, capture_output=True, text=True, timeout=900)
     failed = {}
+    if r.returncode < 0:
+        failed[f"crashed (signal {-r.returncode})"] = 1
+    elif r.returncode not in (0, 1, 2):
+        failed[f"exit code {r.returncode}"] = 1
     if os.path.exists(out_json):
         for c in json.load(open(out_json))["checks"]:
             if c["status"] in ("fail", "error") or c.get("fails_the_run"):
