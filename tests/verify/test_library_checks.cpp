@@ -55,20 +55,20 @@ BOOST_AUTO_TEST_CASE(sides_check_counts_ties_and_catches_a_wrong_side) {
   const auto spec = tie_case();
   const auto interface = mfv::verify::make_interface<2>(*spec.interface);
   auto particles = mfv::verify::case_particles<2>(spec, interface.get());
-  const auto ok = mfv::verify::sides_check<2>(spec, particles, 9);
+  const auto ok = mfv::verify::sides_check<2>(spec, interface.get(), particles, 9);
   BOOST_TEST(ok.status == CheckStatus::pass, ok.message);
   BOOST_TEST(ok.message.find("81 particles, 9 on the interface") != std::string::npos, ok.message);
   // Ten ties asked for, nine present.
-  BOOST_TEST(mfv::verify::sides_check<2>(spec, particles, 10).status == CheckStatus::fail);
+  BOOST_TEST(mfv::verify::sides_check<2>(spec, interface.get(), particles, 10).status == CheckStatus::fail);
   // The tie at (0.5, 0.5) (row 4 * 9 + 4) labelled as the geometry module would with n.x > offset.
   particles.sides[40] = 0;
-  const auto wrong = mfv::verify::sides_check<2>(spec, particles, 9);
+  const auto wrong = mfv::verify::sides_check<2>(spec, interface.get(), particles, 9);
   BOOST_TEST(wrong.status == CheckStatus::fail);
   BOOST_TEST(wrong.message.find("particle 40 at (0.5, 0.5), on the interface, has side 0, the predicate gives 1") != std::string::npos,
              wrong.message);
   auto no_interface = spec;
   no_interface.interface.reset();
-  BOOST_CHECK_THROW(mfv::verify::sides_check<2>(no_interface, particles, 0), mfv::InputError);
+  BOOST_CHECK_THROW(mfv::verify::sides_check<2>(no_interface, nullptr, particles, 0), mfv::InputError);
 }
 
 BOOST_AUTO_TEST_CASE(neighbour_check_counts_the_pairs_of_a_lattice) {

@@ -36,6 +36,7 @@ class TriangleMesh final : public Interface<3> {
   TriangleMesh(const std::string& path, std::vector<P3> points, std::vector<std::vector<std::size_t>> faces)
       : path_(path), n_faces_(faces.size()) {
     for (const auto& p : points) vertices_.push_back(detail::vec(p));
+    for (const auto& f : faces) triangles_.push_back({vertices_[f[0]], vertices_[f[1]], vertices_[f[2]]});
     CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, mesh_);
     tree_ = std::make_unique<Tree>(mesh_.faces_begin(), mesh_.faces_end(), mesh_);
     inside_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, EK>>(*tree_);
@@ -77,11 +78,13 @@ class TriangleMesh final : public Interface<3> {
     return detail::intervals_from_breaks(breaks, [&](const Q& t) { return (*inside_)(pa + t * d) != CGAL::ON_UNBOUNDED_SIDE; });
   }
   std::vector<Vec<3, Real>> points_on(Real, const Vec<3, Real>&, const Vec<3, Real>&) const override { return vertices_; }
+  std::vector<std::array<Vec<3, Real>, 3>> triangles() const override { return triangles_; }
 
  private:
   std::string path_;
   std::size_t n_faces_;
   std::vector<Vec<3, Real>> vertices_;
+  std::vector<std::array<Vec<3, Real>, 3>> triangles_;
   Mesh mesh_;
   std::unique_ptr<Tree> tree_;
   std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, EK>> inside_;

@@ -1,7 +1,6 @@
 #include "mfv/verify/checks/sides.hpp"
 
 #include "mfv/core/error.hpp"
-#include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/geometry/interface.hpp"
 
@@ -10,7 +9,6 @@
 
 #include <array>
 #include <cmath>
-#include <sstream>
 
 namespace mfv::verify {
 
@@ -103,36 +101,23 @@ Verdict crack_side(const std::vector<QPoint<2>>& v, const QPoint<2>& x) {
   return {side, on, ambiguous};
 }
 
-/// A closed triangle mesh from an OFF file: vertices and triangles (indices).
+/// A closed triangle mesh: vertices and triangles (indices).
 struct Mesh {
   std::vector<QPoint<3>> v;
   std::vector<std::array<std::size_t, 3>> t;
 };
 
-Mesh read_off(const std::string& path) {
-  if (path.size() < 4 || path.substr(path.size() - 4) != ".off")
-    throw InputError(path + ": the sides check reads meshes in OFF only");
-  std::stringstream in;
-  std::istringstream raw(read_file(path));
-  for (std::string line; std::getline(raw, line);) in << line.substr(0, line.find('#')) << '\n';
-  std::string magic;
-  std::size_t nv = 0, nf = 0, ne = 0;
-  in >> magic >> nv >> nf >> ne;
-  if (magic != "OFF" || !in) throw InputError(path + ": not an OFF file");
+/// The mesh interface's triangles (its own data: the vertices as read from the file), exactly.
+Mesh mesh_of(const geometry::Interface<3>& interface) {
   Mesh m;
-  for (std::size_t k = 0; k < nv; ++k) {
-    std::vector<Real> x(3);
-    in >> x[0] >> x[1] >> x[2];
-    m.v.push_back(rational_point<3>(x));
-  }
-  for (std::size_t k = 0; k < nf; ++k) {
-    std::size_t n = 0;
+  for (const auto& tri : interface.triangles()) {
     std::array<std::size_t, 3> f{};
-    in >> n >> f[0] >> f[1] >> f[2];
-    if (n != 3 || f[0] >= nv || f[1] >= nv || f[2] >= nv) throw InputError(path + ": face " + std::to_string(k) + " is not a triangle");
+    for (std::size_t k = 0; k < 3; ++k) {
+      f[k] = m.v.size();
+      m.v.push_back({rational(tri[k][0]), rational(tri[k][1]), rational(tri[k][2])});
+    }
     m.t.push_back(f);
   }
-  if (!in) throw InputError(path + ": truncated");
   return m;
 }
 
@@ -185,8 +170,9 @@ Verdict mesh_side(const Mesh& m, const QPoint<3>& x) {
 }  // namespace
 
 template <int Dim>
-CheckResult sides_check(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, long ties) {
-  if (!spec.interface) throw InputError("case '" + spec.name + "': the sides check needs a case with an interface");
+CheckResult sides_check(const CaseSpec& spec, const geometry::Interface<Dim>* interface, const ParticleSet<Dim, Real>& particles,
+                        long ties) {
+  if (!spec.interface || !interface) throw InputError("case '" + spec.name + "': the sides check needs a case with an interface");
   const InterfaceSpec& f = *spec.interface;
   std::vector<QPoint<2>> polyline;
   Mesh mesh;
@@ -195,7 +181,9 @@ CheckResult sides_check(const CaseSpec& spec, const ParticleSet<Dim, Real>& part
       for (const auto& p : geometry::read_vertices_csv(f.file)) polyline.push_back({rational(p[0]), rational(p[1])});
     for (const auto& p : f.points) polyline.push_back(rational_point<2>(p));
   }
-  if (f.type == "mesh") mesh = read_off(f.file);
+  if constexpr (Dim == 3) {
+    if (f.type == "mesh") mesh = mesh_of(*interface);
+  }
   const auto verdict = [&](const Vec<Dim, Real>& xr) -> Verdict {
     QPoint<Dim> x;
     for (int a = 0; a < Dim; ++a) x[static_cast<std::size_t>(a)] = rational(xr[a]);
@@ -252,8 +240,8 @@ CheckResult sides_check(const CaseSpec& spec, const ParticleSet<Dim, Real>& part
   return r;
 }
 
-template CheckResult sides_check<1>(const CaseSpec&, const ParticleSet<1, Real>&, long);
-template CheckResult sides_check<2>(const CaseSpec&, const ParticleSet<2, Real>&, long);
-template CheckResult sides_check<3>(const CaseSpec&, const ParticleSet<3, Real>&, long);
+template CheckResult sides_check<1>(const CaseSpec&, const geometry::Interface<1>*, const ParticleSet<1, Real>&, long);
+template CheckResult sides_check<2>(const CaseSpec&, const geometry::Interface<2>*, const ParticleSet<2, Real>&, long);
+template CheckResult sides_check<3>(const CaseSpec&, const geometry::Interface<3>*, const ParticleSet<3, Real>&, long);
 
 }  // namespace mfv::verify

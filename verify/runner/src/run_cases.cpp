@@ -224,7 +224,7 @@ void run_case(const CaseSpec& spec, Context& ctx) {
     if (const auto* sides = std::get_if<SidesCheck>(&check))
       if (any_glob(sides->cases, spec.name) && ctx.sel.unit({"sides", spec.name})) {
         try {
-          ctx.add({sides_check<Dim>(spec, particles, sides->ties)}, "sides/" + spec.name);
+          ctx.add({sides_check<Dim>(spec, interface.get(), particles, sides->ties)}, "sides/" + spec.name);
         } catch (const InputError& e) {
           ctx.result.checks.push_back(error_result("sides/" + spec.name, "sides", e.what()));
         }

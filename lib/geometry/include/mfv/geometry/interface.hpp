@@ -13,6 +13,7 @@
 
 #include "mfv/core/types.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -49,6 +50,9 @@ class Interface {
   /// |y - c| = r, and (curved boundaries) the points where a ray from c is tangent to it.
   /// Default: none (the adaptive rule then finds the kinks itself).
   virtual std::vector<Vec<Dim, Real>> circle_crossings(const Vec<Dim, Real>&, Real) const { return {}; }
+  /// The triangles of a closed mesh (its vertices as read from the file, each face oriented as
+  /// there), for checks that classify points by a predicate of their own; empty otherwise.
+  virtual std::vector<std::array<Vec<Dim, Real>, 3>> triangles() const { return {}; }
 };
 
 /// n . x >= offset (side 1). Throws InputError for a zero or non-finite normal.

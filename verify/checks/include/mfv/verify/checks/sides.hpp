@@ -4,12 +4,14 @@
 // n.x >= offset, a sphere |x - c| <= r, a simple polygon with its boundary (crossing number,
 // the boundary tested first), a crack (the side of the nearest segment: left or on the line 1,
 // right 0; where two segments are equally near and disagree, either side is accepted and the
-// particle counted as ambiguous) and a closed triangle mesh read from OFF (on a face: 1; else the
-// parity of a ray's crossings, the ray turned until it meets no edge or vertex). Particles
+// particle counted as ambiguous) and a closed triangle mesh, its triangles taken from the
+// interface (on a face: 1; else the parity of a ray's crossings, the ray turned until it meets no
+// edge or vertex). Particles
 // exactly on the interface (ties) are counted; the check fails when there are fewer than `ties`.
 #pragma once
 
 #include "mfv/core/types.hpp"
+#include "mfv/geometry/interface.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
 #include "mfv/verify/checks/result.hpp"
@@ -18,8 +20,10 @@
 
 namespace mfv::verify {
 
-/// Id "sides/<case>". InputError for a case without an interface or a mesh that is not OFF.
+/// Id "sides/<case>"; interface: the case's, made from spec.interface. InputError for a case
+/// without an interface.
 template <int Dim>
-CheckResult sides_check(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, long ties);
+CheckResult sides_check(const CaseSpec& spec, const geometry::Interface<Dim>* interface, const ParticleSet<Dim, Real>& particles,
+                        long ties);
 
 }  // namespace mfv::verify
