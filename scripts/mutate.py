@@ -59,7 +59,7 @@ def sync_tree(scratch):
             shutil.copy2(src, dst)
 
 
-def build(scratch, bdir, log):
+def build(bdir, log):
     env = dict(os.environ, CCACHE_DIR=os.path.join(os.path.dirname(bdir), "ccache"))
     r = subprocess.run(["cmake", "--build", bdir, "-j2", "--target", "mfverify"], capture_output=True, text=True, env=env)
     with open(log, "a") as f:
@@ -107,7 +107,7 @@ def main():
         subprocess.run(["cmake", "-S", scratch, "-B", bdir, "-DCMAKE_BUILD_TYPE=RelWithDebInfo",
                         "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG", "-DMFV_BUILD_TESTS=OFF", "-DMFV_BUILD_BENCHMARKS=OFF"]
                        + launcher, check=True, capture_output=True)
-    if not build(scratch, bdir, log):
+    if not build(bdir, log):
         raise SystemExit(f"the unmutated tree does not build (see {log})")
     code, failed = run_suite(scratch, bdir, os.path.join(a.build, "clean.json"))
     if code != 0:
@@ -121,7 +121,7 @@ def main():
         start = time.time()
         try:
             open(path, "w").write(text.replace(m["find"], m["replace"]))
-            if not build(scratch, bdir, log):
+            if not build(bdir, log):
                 verdict, detail = "stillborn", "does not compile"
             else:
                 code, failed = run_suite(scratch, bdir, os.path.join(a.build, m["id"] + ".json"))
@@ -136,7 +136,7 @@ def main():
             killed += verdict == "killed"
         rows.append((m, verdict, detail, seconds))
         print(f"{m['id']:<34} {m['kind']:<22} {verdict:<9} {detail} ({seconds:.0f} s)", flush=True)
-    build(scratch, bdir, log)  # the clean tree again
+    build(bdir, log)  # the clean tree again
     rate = 100.0 * killed / counted if counted else 100.0
     print(f"\nkill rate: {killed} of {counted} non-equivalent mutations killed ({rate:.1f} %); "
           f"{len(rows) - counted} argued equivalent")

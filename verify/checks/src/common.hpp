@@ -7,6 +7,7 @@
 #include "mfv/core/types.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/cases/setup.hpp"
+#include "mfv/verify/checks/result.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
 #include <cmath>
@@ -67,6 +68,23 @@ Vec<Dim, Real> monomial_gradient(const MultiIndex<Dim>& b, const Vec<Dim, Real>&
 template <int Dim>
 std::string monomial_label(const MultiIndex<Dim>& b) {
   return degree<Dim>(b) == 0 ? "1" : "m_" + derivative_name<Dim>(b).substr(2);
+}
+
+/// A result of one (class, output) of a (case, kernel, scheme) unit, its identity filled in:
+/// id "<id_prefix>/<class>/<output>".
+template <int Dim>
+CheckResult class_result(const Setup<Dim>& s, const std::string& type, const std::string& id_prefix, const std::string& scheme,
+                         ParticleClass cls, const std::string& output) {
+  CheckResult r;
+  r.type = type;
+  r.case_name = s.spec.name;
+  r.kernel = s.kernel.name();
+  r.scheme = scheme;
+  r.particle_class = to_string(cls);
+  r.derivative = output;
+  r.dimension = Dim;
+  r.id = id_prefix + "/" + r.particle_class + "/" + r.derivative;
+  return r;
 }
 
 /// The round-off tolerance of the policy (mfv/verify/suite/suite.hpp, Tolerance). eps: the unit

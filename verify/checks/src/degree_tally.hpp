@@ -41,15 +41,8 @@ void emit_degree_results(const std::string& type, const Setup<Dim>& s, const std
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       const Tally& t = tally[ci][o];
       if (t.particles == 0) continue;  // the class does not occur in this case
-      CheckResult r;
-      r.type = type;
-      r.case_name = s.spec.name;
-      r.kernel = s.kernel.name();
-      r.scheme = scheme_name;
-      r.particle_class = to_string(cls);
-      r.derivative = derivative_name<Dim>(outputs[o]);
-      r.dimension = Dim;
-      r.id = unit_id(type, s.spec.name, r.kernel, scheme_name) + "/" + r.particle_class + "/" + r.derivative;
+      CheckResult r = class_result<Dim>(s, type, unit_id(type, s.spec.name, s.kernel.name(), scheme_name), scheme_name, cls,
+                                        derivative_name<Dim>(outputs[o]));
       r.claimed = class_claims ? claims.for_class(o, cls) : claims.degree[o];
       r.n_particles = t.particles;
       r.n_not_evaluated = t.not_evaluated;

@@ -101,22 +101,14 @@ Verdict crack_side(const std::vector<QPoint<2>>& v, const QPoint<2>& x) {
   return {side, on, ambiguous};
 }
 
-/// A closed triangle mesh: vertices and triangles (indices).
-struct Mesh {
-  std::vector<QPoint<3>> v;
-  std::vector<std::array<std::size_t, 3>> t;
-};
+/// A closed mesh's triangles, exactly (the interface's own data: its vertices as read from the file).
+using Mesh = std::vector<std::array<QPoint<3>, 3>>;
 
-/// The mesh interface's triangles (its own data: the vertices as read from the file), exactly.
 Mesh mesh_of(const geometry::Interface<3>& interface) {
   Mesh m;
   for (const auto& tri : interface.triangles()) {
-    std::array<std::size_t, 3> f{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      f[k] = m.v.size();
-      m.v.push_back({rational(tri[k][0]), rational(tri[k][1]), rational(tri[k][2])});
-    }
-    m.t.push_back(f);
+    auto& t = m.emplace_back();
+    for (std::size_t k = 0; k < 3; ++k) t[k] = {rational(tri[k][0]), rational(tri[k][1]), rational(tri[k][2])};
   }
   return m;
 }
@@ -136,16 +128,16 @@ bool on_triangle(const QPoint<3>& a, const QPoint<3>& b, const QPoint<3>& c, con
 }
 
 Verdict mesh_side(const Mesh& m, const QPoint<3>& x) {
-  for (const auto& f : m.t)
-    if (on_triangle(m.v[f[0]], m.v[f[1]], m.v[f[2]], x)) return {1, true, false};
+  for (const auto& t : m)
+    if (on_triangle(t[0], t[1], t[2], x)) return {1, true, false};
   // Rays x + t d, t > 0, in directions with no simple relation to lattices, until one crosses
   // every triangle it meets in its interior.
   for (int k = 1; k < 64; ++k) {
     const QPoint<3> d{Q(1), Q(Z(7 * k + 3), Z(97)), Q(Z(13 * k + 5), Z(89))};
     bool degenerate = false, inside = false;
-    for (const auto& f : m.t) {
-      const auto& a = m.v[f[0]];
-      const auto e1 = sub(m.v[f[1]], a), e2 = sub(m.v[f[2]], a), s = sub(x, a);
+    for (const auto& tri : m) {
+      const auto& a = tri[0];
+      const auto e1 = sub(tri[1], a), e2 = sub(tri[2], a), s = sub(x, a);
       const auto p = cross(d, e2);
       const Q det = dot(e1, p);
       if (det == 0) {  // the ray parallel to the triangle's plane: degenerate when in it

@@ -139,15 +139,7 @@ std::vector<CheckResult> unit_results(const Setup<Dim>& s, const std::string& ty
     for (std::size_t o = 0; o < names.size(); ++o) {
       const Unit& u = units[static_cast<std::size_t>(cls)][o];
       if (u.particles == 0) continue;
-      CheckResult r;
-      r.type = type;
-      r.case_name = s.spec.name;
-      r.kernel = s.kernel.name();
-      r.scheme = scheme;
-      r.particle_class = to_string(cls);
-      r.derivative = names[o];
-      r.dimension = Dim;
-      r.id = id_prefix + "/" + r.particle_class + "/" + r.derivative;
+      CheckResult r = class_result<Dim>(s, type, id_prefix, scheme, cls, names[o]);
       r.n_particles = u.particles;
       r.n_not_evaluated = u.not_evaluated;
       r.worst_ratio = u.worst;
