@@ -27,8 +27,8 @@ class Mls final : public mfv::Scheme<Dim, mfv::Real> {
  public:
   std::string name() const override { return "mls1"; }
   // value and gradient, canonical order (value, d_x, d_y, d_z)
-  std::vector<mfv::MultiIndex<Dim>> outputs() const override { return mfv::taylor_basis<Dim>(1); }
-  int claimed_degree(const mfv::MultiIndex<Dim>&) const override { return 1; }
+  std::vector<mfv::Output<Dim>> outputs() const override { return mfv::derivative_outputs<Dim>(mfv::taylor_basis<Dim>(1)); }
+  int claimed_degree(const mfv::Output<Dim>&) const override { return 1; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 0; }  // uses W only
 

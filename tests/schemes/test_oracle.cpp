@@ -84,7 +84,7 @@ Digits compare(const std::string& kernel_name, int n, Real h_over_dx, std::size_
           const Float50 sum = std::max(tw.scale[c], value);
           const double by_sum = diff == 0 ? 40.0 : static_cast<double>(-boost::multiprecision::log10(diff / sum));
           dig.against_sum = std::min(dig.against_sum, by_sum);
-          BOOST_TEST_CONTEXT(mfv::derivative_name<Dim>(ev.outputs[c]) << ": library " << ev.value(t, c) << ", twin "
+          BOOST_TEST_CONTEXT(ev.outputs[c].name << ": library " << ev.value(t, c) << ", twin "
                                                                        << tw.value[c].str(25) << ", cond " << d.cond)
           BOOST_TEST(by_sum >= 15.0);
           if (value >= Float50(0.1) * sum) {

@@ -73,15 +73,15 @@ Summary check_scheme(const std::string& name, const std::string& kernel_name, in
       for (const mfv::Index j : nb.of(i)) big = std::max(big, std::fabs(f[j]));
       for (std::size_t c = 0; c < outputs.size(); ++c) {
         const int claim = scheme->claimed_degree(outputs[c]);
-        const S exact = field.derivative(outputs[c], set.positions[i], set.sides[i]);
+        const S exact = field.exact(outputs[c], set.positions[i], set.sides[i]);
         const S err = std::fabs(ev.value(t, c) - exact);
-        const S scale = d.cond * eps * std::max(big, S(1e-300)) / std::pow(h, mfv::degree<Dim>(outputs[c]));
+        const S scale = d.cond * eps * std::max(big, S(1e-300)) / std::pow(h, outputs[c].order());
         const double ratio = static_cast<double>(err / scale);
         if (deg <= claim) {
           sum.worst_exact_ratio = std::max(sum.worst_exact_ratio, ratio);
           ++sum.checked[where[i]];
           BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D particle " << i << " ("
-                                  << mfv::test::to_string(where[i]) << ") " << mfv::derivative_name<Dim>(outputs[c])
+                                  << mfv::test::to_string(where[i]) << ") " << outputs[c].name
                                   << " degree " << deg << ": estimate " << ev.value(t, c) << " exact " << exact)
           BOOST_TEST(ratio <= kTolFactor);
         } else if (deg == claim + 1 && where[i] == Where::interior) {
@@ -92,7 +92,7 @@ Summary check_scheme(const std::string& name, const std::string& kernel_name, in
     for (std::size_t c = 0; c < outputs.size(); ++c)
       if (deg == scheme->claimed_degree(outputs[c]) + 1) {
         sum.min_fail_ratio = std::min(sum.min_fail_ratio, fail_ratio[c]);
-        BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D " << mfv::derivative_name<Dim>(outputs[c])
+        BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D " << outputs[c].name
                                 << " degree " << deg << " (one above the claim) at interior particles")
         BOOST_TEST(fail_ratio[c] > kTolFactor * kFailFactor);
       }

@@ -35,7 +35,7 @@ Real max_error(const mfv::Evaluation<Dim, Real>& ev, const mfv::ParticleSet<Dim,
     const auto i = ev.targets[t];
     if (where[i] != w || ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
     for (std::size_t c = 0; c < ev.outputs.size(); ++c)
-      worst = std::max(worst, std::fabs(ev.value(t, c) - f.derivative(ev.outputs[c], set.positions[i], set.sides[i])));
+      worst = std::max(worst, std::fabs(ev.value(t, c) - f.exact(ev.outputs[c], set.positions[i], set.sides[i])));
   }
   return worst;
 }
@@ -73,7 +73,7 @@ BOOST_AUTO_TEST_CASE(interface_schemes_separate_from_the_others) {
     for (std::size_t t = 0; t < ev.targets.size(); ++t)
       if (where[ev.targets[t]] == Where::interface)
         for (std::size_t c = 1; c < 3; ++c)
-          worst = std::max(worst, std::fabs(ev.value(t, c) - linear_jump.derivative(ev.outputs[c], set.positions[ev.targets[t]],
+          worst = std::max(worst, std::fabs(ev.value(t, c) - linear_jump.exact(ev.outputs[c], set.positions[ev.targets[t]],
                                                                                      set.sides[ev.targets[t]])));
     return worst;
   };
@@ -311,7 +311,7 @@ void check_weights_match_evaluate(const std::string& kernel_name) {
         }
         const Real ratio = std::fabs(sum - ev.value(t, c)) / (d.cond * kEps * std::max(mag, std::fabs(sum)));
         worst = std::max(worst, ratio);
-        BOOST_TEST_CONTEXT(name << " " << Dim << "D particle " << i << " " << mfv::derivative_name<Dim>(ev.outputs[c]))
+        BOOST_TEST_CONTEXT(name << " " << Dim << "D particle " << i << " " << ev.outputs[c].name)
         BOOST_TEST(ratio <= 64);
       }
     }
@@ -334,8 +334,8 @@ class Forwarding final : public mfv::Scheme<Dim, Real> {
  public:
   explicit Forwarding(std::unique_ptr<mfv::Scheme<Dim, Real>> s) : s_(std::move(s)) {}
   std::string name() const override { return s_->name(); }
-  std::vector<mfv::MultiIndex<Dim>> outputs() const override { return s_->outputs(); }
-  int claimed_degree(const mfv::MultiIndex<Dim>& a) const override { return s_->claimed_degree(a); }
+  std::vector<mfv::Output<Dim>> outputs() const override { return s_->outputs(); }
+  int claimed_degree(const mfv::Output<Dim>& a) const override { return s_->claimed_degree(a); }
   bool piecewise_by_side() const override { return s_->piecewise_by_side(); }
   int kernel_order() const override { return s_->kernel_order(); }
   bool needs_prior_gradient() const override { return s_->needs_prior_gradient(); }

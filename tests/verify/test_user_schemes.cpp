@@ -65,8 +65,8 @@ class ScaledCspm final : public mfv::Scheme<Dim, Real> {
  public:
   ScaledCspm(std::string name, const Real* scale) : name_(std::move(name)), scale_(scale), inner_(mfv::make_scheme<Dim, Real>("cspm")) {}
   std::string name() const override { return name_; }
-  std::vector<mfv::MultiIndex<Dim>> outputs() const override { return inner_->outputs(); }
-  int claimed_degree(const mfv::MultiIndex<Dim>& a) const override { return inner_->claimed_degree(a); }
+  std::vector<mfv::Output<Dim>> outputs() const override { return inner_->outputs(); }
+  int claimed_degree(const mfv::Output<Dim>& a) const override { return inner_->claimed_degree(a); }
   bool piecewise_by_side() const override { return inner_->piecewise_by_side(); }
   int kernel_order() const override { return inner_->kernel_order(); }
   mfv::Diagnostics<Real> evaluate(const mfv::SchemeInput<Dim, Real>& in, std::span<Real> out) const override {

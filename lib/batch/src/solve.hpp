@@ -10,6 +10,7 @@
 #include "sums.hpp"
 
 #include "mfv/core/multi_index.hpp"
+#include "mfv/core/output.hpp"
 
 #include <cstddef>
 #include <limits>
@@ -26,10 +27,10 @@ template <Kind K, int Dim>
 constexpr std::size_t n_outputs = K == Kind::shepard ? 1 : 1 + Dim;
 
 template <int Dim>
-std::vector<MultiIndex<Dim>> batch_outputs(Kind k) {
+std::vector<Output<Dim>> batch_outputs(Kind k) {
   auto b = taylor_basis<Dim>(1);
   if (k == Kind::shepard) b.resize(n_outputs<Kind::shepard, Dim>);
-  return b;
+  return derivative_outputs<Dim>(b);
 }
 
 /// The full Dim x Dim matrix of the symmetric B from its n_sym entries b (row by row, upper part).

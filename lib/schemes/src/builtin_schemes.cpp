@@ -10,8 +10,8 @@ namespace mfv {
 namespace {
 
 template <int Dim>
-std::vector<MultiIndex<Dim>> value_and_gradient() {
-  return taylor_basis<Dim>(1);
+std::vector<Output<Dim>> value_and_gradient() {
+  return derivative_outputs<Dim>(taylor_basis<Dim>(1));
 }
 
 template <int Dim>
@@ -183,8 +183,8 @@ template <int Dim, typename Scalar>
 class Sph final : public Scheme<Dim, Scalar> {
  public:
   std::string name() const override { return "sph"; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? -1 : 0; }
+  std::vector<Output<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const Output<Dim>& o) const override { return o.order() == 0 ? -1 : 0; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
@@ -221,8 +221,8 @@ class Shepard final : public SystemScheme<Dim, Scalar, ShepardOnly<Dim, Scalar>>
 
  public:
   std::string name() const override { return "shepard"; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return {MultiIndex<Dim>{}}; }
-  int claimed_degree(const MultiIndex<Dim>&) const override { return 0; }
+  std::vector<Output<Dim>> outputs() const override { return {MultiIndex<Dim>{}}; }
+  int claimed_degree(const Output<Dim>&) const override { return 0; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 0; }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
@@ -248,8 +248,8 @@ class Cspm final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scal
 
  public:
   std::string name() const override { return "cspm"; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? 0 : 1; }
+  std::vector<Output<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const Output<Dim>& o) const override { return o.order() == 0 ? 0 : 1; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
@@ -276,8 +276,8 @@ class Dsph final : public SystemScheme<Dim, Scalar, ShepardAndGradient<Dim, Scal
  public:
   explicit Dsph(bool fixed_point) : fixed_(fixed_point) {}
   std::string name() const override { return fixed_ ? "dsph-fixed" : "dsph"; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override { return degree<Dim>(a) == 0 ? 0 : 1; }
+  std::vector<Output<Dim>> outputs() const override { return value_and_gradient<Dim>(); }
+  int claimed_degree(const Output<Dim>& o) const override { return o.order() == 0 ? 0 : 1; }
   bool piecewise_by_side() const override { return true; }
   int kernel_order() const override { return 1; }
   bool needs_prior_gradient() const override { return !fixed_; }
@@ -341,8 +341,8 @@ class MomentMatching final : public SystemScheme<Dim, Scalar, MomentSystem<Dim, 
   std::string name() const override {
     return (subset_ == Subset::all ? "rsph" : "rdsph") + std::to_string(order_);
   }
-  std::vector<MultiIndex<Dim>> outputs() const override { return basis_; }
-  int claimed_degree(const MultiIndex<Dim>&) const override { return order_; }
+  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(basis_); }
+  int claimed_degree(const Output<Dim>&) const override { return order_; }
   bool piecewise_by_side() const override { return subset_ == Subset::same_side; }
   int kernel_order() const override { return order_; }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {

@@ -14,7 +14,7 @@ Claims<Dim> claims_of(const Scheme<Dim, Real>& scheme, const SchemeSpec* spec) {
   for (const auto& [name, degree] : spec->claims) {
     bool found = false;
     for (std::size_t o = 0; o < outputs.size(); ++o)
-      if (derivative_name<Dim>(outputs[o]) == name) {
+      if (outputs[o].name == name) {
         c.degree[o] = degree;
         found = true;
       }

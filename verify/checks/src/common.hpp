@@ -52,6 +52,12 @@ Real monomial_derivative(const MultiIndex<Dim>& a, const MultiIndex<Dim>& b, con
   return taylor_monomial<Dim, Real>(d, r);
 }
 
+/// An output applied to the scaled monomial m_b at r: sum_t c_t D^{a_t} m_b(r).
+template <int Dim>
+Real monomial_output(const Output<Dim>& o, const MultiIndex<Dim>& b, const Vec<Dim, Real>& r) {
+  return o.exact([&](const MultiIndex<Dim>& a) { return monomial_derivative<Dim>(a, b, r); });
+}
+
 /// grad m_b(r): the first derivatives of the scaled monomial.
 template <int Dim>
 Vec<Dim, Real> monomial_gradient(const MultiIndex<Dim>& b, const Vec<Dim, Real>& r) {
@@ -119,11 +125,5 @@ inline double ratio_of(Real err, Real allowed) {
 template <int Dim>
 ParticleSet<Dim, Real> with_field(const Setup<Dim>& s, const std::vector<Real>& f, const std::vector<Vec<Dim, Real>>* prior);
 
-template <int Dim>
-std::vector<std::string> output_names(const std::vector<MultiIndex<Dim>>& outputs) {
-  std::vector<std::string> names;
-  for (const auto& a : outputs) names.push_back(derivative_name<Dim>(a));
-  return names;
-}
 
 }  // namespace mfv::verify::detail

@@ -56,8 +56,8 @@ std::vector<CheckResult> decomposition_check(const Setup<Dim>& s, const Scheme<D
       continue;
     }
     std::size_t o = 0;
-    while (o < outputs.size() && derivative_name<Dim>(outputs[o]) != r.output) ++o;
-    const double scale = std::pow(static_cast<double>(s.h), degree<Dim>(outputs[o]));
+    while (o < outputs.size() && outputs[o].name != r.output) ++o;
+    const double scale = std::pow(static_cast<double>(s.h), outputs[o].order());
     // Where the claim covers the field, both errors must vanish: the continuous form to the
     // quadrature's tolerance, the discrete one to round-off (1e-8 on h^|a| D^a f covers both).
     // Only there is there a tolerance, and a worst error / tolerance.

@@ -33,7 +33,7 @@ struct Tally {
 /// particle of the class could be evaluated.
 template <int Dim>
 void emit_degree_results(const std::string& type, const Setup<Dim>& s, const std::string& scheme_name,
-                         const std::vector<MultiIndex<Dim>>& outputs, const Claims<Dim>& claims,
+                         const std::vector<Output<Dim>>& outputs, const Claims<Dim>& claims,
                          const std::vector<std::vector<Tally>>& tally, int max_tested, bool class_claims,
                          std::vector<CheckResult>& out) {
   for (const auto cls : s.spec.classes) {
@@ -42,7 +42,7 @@ void emit_degree_results(const std::string& type, const Setup<Dim>& s, const std
       const Tally& t = tally[ci][o];
       if (t.particles == 0) continue;  // the class does not occur in this case
       CheckResult r = class_result<Dim>(s, type, unit_id(type, s.spec.name, s.kernel.name(), scheme_name), scheme_name, cls,
-                                        derivative_name<Dim>(outputs[o]));
+                                        outputs[o].name);
       r.claimed = class_claims ? claims.for_class(o, cls) : claims.degree[o];
       r.n_particles = t.particles;
       r.n_not_evaluated = t.not_evaluated;

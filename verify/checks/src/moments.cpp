@@ -138,14 +138,14 @@ void check_moment_conditions(const Setup<Dim>& s, const Scheme<Dim, Real>& schem
           for (int a = 0; a < Dim; ++a) row = std::max(row, std::fabs(pw.prior[o][static_cast<std::size_t>(a)]));
           mag += row;
         }
-        const Real expected = own && basis[b] == outputs[o] ? Real(1) : Real(0);
+        const Real expected = own ? monomial_output<Dim>(outputs[o], basis[b], Vec<Dim, Real>::Zero()) : Real(0);
         const Real allowed = tolerance(tol, eps, pw.cond, expected, mag);
         const Real err = std::fabs(sum - expected);
         if (p <= claims.degree[o]) oc.worst_ratio[o] = std::max(oc.worst_ratio[o], ratio_of(err, allowed));
         if (err <= allowed) continue;
         oc.first_failure[o] = p;
         oc.example[o] = fmt::format("particle {}: sum_j phi_j^{} m_{}(r_ij){} = {}, expected {} (tolerance {})", i,
-                                    derivative_name<Dim>(outputs[o]), derivative_name<Dim>(basis[b]),
+                                    outputs[o].name, derivative_name<Dim>(basis[b]),
                                     side == everywhere ? "" : " over side " + std::to_string(side), format_significant(sum, 10),
                                     format_significant(expected, 3), format_significant(allowed, 3));
       }

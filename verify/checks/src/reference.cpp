@@ -40,13 +40,13 @@ std::vector<Index> reference_targets(const Setup<Dim>& s, const ReferenceCheck& 
 
 /// An entry without its value's tolerance.
 template <int Dim>
-ReferenceEntry entry_of(const Setup<Dim>& s, const std::string& scheme, Index i, const MultiIndex<Dim>& output) {
+ReferenceEntry entry_of(const Setup<Dim>& s, const std::string& scheme, Index i, const Output<Dim>& output) {
   ReferenceEntry e;
-  e.id = reference_entry_id(unit_id("reference", s.spec.name, s.kernel.name(), scheme), static_cast<long>(i), derivative_name<Dim>(output));
+  e.id = reference_entry_id(unit_id("reference", s.spec.name, s.kernel.name(), scheme), static_cast<long>(i), output.name);
   e.case_name = s.spec.name;
   e.kernel = s.kernel.name();
   e.scheme = scheme;
-  e.output = derivative_name<Dim>(output);
+  e.output = output.name;
   e.particle = static_cast<long>(i);
   e.h = s.h;
   return e;
@@ -82,8 +82,8 @@ std::vector<ReferenceEntry> external_reference_entries(const Setup<Dim>& s, cons
       e.cond = v.cond[i];
       e.value = v.values[i][o];
       if (v.status[i] == SolveStatus::ok) {
-        Real scale = big / std::pow(s.h, degree<Dim>(outputs[o]));
-        if (ext.needs_prior_gradient) scale += prior[i].cwiseAbs().maxCoeff() * std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+        Real scale = big / std::pow(s.h, outputs[o].order());
+        if (ext.needs_prior_gradient) scale += prior[i].cwiseAbs().maxCoeff() * std::pow(s.h, 1 - outputs[o].order());
         e.tolerance = tolerance(tol, eps, e.cond, e.value, scale);
         e.cond_tolerance = tolerance(tol, eps, e.cond, e.cond, 0);
       } else {
@@ -158,7 +158,7 @@ std::vector<ReferenceEntry> continuous_reference_entries(const Setup<Dim>& s, co
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
       e.id = reference_entry_id(unit_id("reference-continuous", s.spec.name, s.kernel.name(), scheme.name()), static_cast<long>(i),
-                                derivative_name<Dim>(outputs[o]));
+                                outputs[o].name);
       e.cond = at.result.cond;
       if (at.result.singular) {
         e.status = "singular";

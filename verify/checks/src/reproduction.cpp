@@ -38,7 +38,7 @@ struct ReproductionFailure {
 /// neighbour is on is skipped); diag[i] the particle's diagnostics (cond, status); mono =
 
 template <int Dim, typename Estimate>
-void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<MultiIndex<Dim>>& outputs,
+void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<Output<Dim>>& outputs,
                        bool prior_gradient, const Claims<Dim>& claims, int max_degree,
                        const std::vector<std::vector<Real>>& mono, const std::vector<Diagnostics<Real>>& diag, const Estimate& est,
                        const Tolerance& tol, std::vector<CheckResult>& out) {
@@ -48,8 +48,8 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
   const std::size_t n_out = outputs.size();
   std::vector<Real> h_power(n_out), h_prior_power(n_out);  // h^|a| and h^(1 - |a|) of output a
   for (std::size_t o = 0; o < n_out; ++o) {
-    h_power[o] = std::pow(s.h, degree<Dim>(outputs[o]));
-    h_prior_power[o] = std::pow(s.h, 1 - degree<Dim>(outputs[o]));
+    h_power[o] = std::pow(s.h, outputs[o].order());
+    h_prior_power[o] = std::pow(s.h, 1 - outputs[o].order());
   }
   std::vector<Outcome> outcomes(n_particles, Outcome(n_out));
   std::vector<ReproductionFailure> failures(n_particles * n_out);
@@ -90,7 +90,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           for (std::size_t o = 0; o < n_out; ++o) {
             if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
             const Real estimate = e[b * n_out + o];
-            const Real exact = own ? monomial_derivative<Dim>(outputs[o], basis[b], ri) : Real(0);
+            const Real exact = own ? monomial_output<Dim>(outputs[o], basis[b], ri) : Real(0);
             Real scale = big / h_power[o];
             if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
               // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).

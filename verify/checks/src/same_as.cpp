@@ -29,7 +29,7 @@ std::vector<std::size_t> matching_outputs(const Scheme<Dim, Real>& scheme, const
     const auto it = std::find(ref_outputs.begin(), ref_outputs.end(), a);
     if (it == ref_outputs.end())
       throw InputError(fmt::format("scheme '{}' claims to equal '{}', which has no output {} in {}D", scheme.name(), builtin.name(),
-                                   derivative_name<Dim>(a), Dim));
+                                   a.name, Dim));
     ref_index.push_back(static_cast<std::size_t>(it - ref_outputs.begin()));
   }
   return ref_index;

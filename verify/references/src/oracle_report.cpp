@@ -74,7 +74,7 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
         }
         const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin);
         for (std::size_t o = 0; o < outputs.size(); ++o) {
-          const std::string id = reference_entry_id(unit, static_cast<long>(i), derivative_name<Dim>(outputs[o]));
+          const std::string id = reference_entry_id(unit, static_cast<long>(i), outputs[o].name);
           const auto it = stored.find(id);
           if (it == stored.end() || it->second->status != "ok" || tw.singular) continue;
           const oracle::Float50 diff = boost::multiprecision::abs(oracle::Float50(it->second->value) - tw.value[o]);

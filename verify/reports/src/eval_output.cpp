@@ -11,7 +11,7 @@ namespace mfv::verify {
 template <int Dim, typename Scalar>
 std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits) {
   std::string out = "index";
-  for (const auto& a : ev.outputs) out += "," + derivative_name<Dim>(a);
+  for (const auto& o : ev.outputs) out += "," + o.name;
   const bool chain = !ev.fallback_schemes.empty();
   out += chain ? ",n_neighbors,n_same_side,cond,status,fallback\n" : ",n_neighbors,n_same_side,cond,status\n";
   for (std::size_t t = 0; t < ev.targets.size(); ++t) {

@@ -10,8 +10,8 @@ class Wrapped : public Scheme<Dim, Scalar> {
  public:
   Wrapped(std::string name, std::unique_ptr<Scheme<Dim, Scalar>> inner) : name_(std::move(name)), inner_(std::move(inner)) {}
   std::string name() const override { return name_; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return inner_->outputs(); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override { return inner_->claimed_degree(a); }
+  std::vector<Output<Dim>> outputs() const override { return inner_->outputs(); }
+  int claimed_degree(const Output<Dim>& a) const override { return inner_->claimed_degree(a); }
   bool piecewise_by_side() const override { return inner_->piecewise_by_side(); }
   int kernel_order() const override { return inner_->kernel_order(); }
   bool needs_prior_gradient() const override { return inner_->needs_prior_gradient(); }
@@ -69,8 +69,8 @@ class NoCrossTerm final : public Scheme<Dim, Scalar> {
     for (const auto& a : kept_) tests_.push_back(canonical_position<Dim>(a));
   }
   std::string name() const override { return "rsph2-no-cross-term"; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return taylor_basis<Dim>(2); }
-  int claimed_degree(const MultiIndex<Dim>&) const override { return 2; }
+  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(taylor_basis<Dim>(2)); }
+  int claimed_degree(const Output<Dim>&) const override { return 2; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 2; }
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {

@@ -31,7 +31,7 @@ Evaluation<Dim, Real> evaluate_external(const ExternalSpec& ext, const Scheme<Di
   std::vector<std::string> names;
   Evaluation<Dim, Real> ev;
   ev.outputs = scheme.outputs();
-  for (const auto& a : ev.outputs) names.push_back(derivative_name<Dim>(a));
+  for (const auto& o : ev.outputs) names.push_back(o.name);
   const auto v = run_external<Dim>(ext, protocol_particles<Dim>(particles, f, ext.needs_prior_gradient ? &prior : nullptr),
                                    kernel.name(), h, names, what);
   ev.targets = request.targets;

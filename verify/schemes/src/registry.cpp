@@ -80,8 +80,8 @@ class PluginScheme final : public Scheme<Dim, Real> {
  public:
   explicit PluginScheme(const Registered& r) : r_(r) {}
   std::string name() const override { return r_.name; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return taylor_basis<Dim>(r_.scheme.derivative_order); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override { return r_.scheme.claimed_degree[degree<Dim>(a)]; }
+  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(taylor_basis<Dim>(r_.scheme.derivative_order)); }
+  int claimed_degree(const Output<Dim>& a) const override { return r_.scheme.claimed_degree[a.order()]; }
   bool piecewise_by_side() const override { return r_.scheme.piecewise != 0; }
   int kernel_order() const override { return r_.scheme.kernel_order; }
   bool needs_prior_gradient() const override { return r_.scheme.needs_prior_gradient != 0; }
@@ -196,9 +196,9 @@ class ExternalScheme final : public Scheme<Dim, Real> {
  public:
   explicit ExternalScheme(const ExternalSpec& e) : e_(e) {}
   std::string name() const override { return e_.name; }
-  std::vector<MultiIndex<Dim>> outputs() const override { return taylor_basis<Dim>(e_.derivative_order()); }
-  int claimed_degree(const MultiIndex<Dim>& a) const override {
-    return e_.claimed_degree[static_cast<std::size_t>(degree<Dim>(a))];
+  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(taylor_basis<Dim>(e_.derivative_order())); }
+  int claimed_degree(const Output<Dim>& a) const override {
+    return e_.claimed_degree[static_cast<std::size_t>(a.order())];
   }
   bool piecewise_by_side() const override { return e_.piecewise; }
   int kernel_order() const override { return 0; }

@@ -78,7 +78,7 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
 template <int Dim>
 std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, const NeighborLists& neighbors,
                                                          const std::vector<ParticleClass>& classes,
-                                                         const std::vector<MultiIndex<Dim>>& outputs,
+                                                         const std::vector<Output<Dim>>& outputs,
                                                          const PiecewisePolynomial<Dim, Real>& field, const LevelValues<Dim>& lv,
                                                          Real h) {
   const Real eps = std::numeric_limits<Real>::epsilon();
@@ -99,7 +99,7 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
     Real big = 0;
     for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
     for (std::size_t o = 0; o < n_out; ++o) {
-      const Real exact = field.derivative(outputs[o], particles.positions[i], particles.sides[i]);
+      const Real exact = field.exact(outputs[o], particles.positions[i], particles.sides[i]);
       const Real e = std::fabs(lv.values[i * n_out + o] - exact);
       auto& x = a[o];
       ++x.particles;
@@ -107,7 +107,7 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
       x.l1 += particles.volumes[i] * e;
       x.l2 += particles.volumes[i] * e * e;
       x.vol += particles.volumes[i];
-      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, degree<Dim>(outputs[o])));
+      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, outputs[o].order()));
     }
   }
   std::map<ParticleClass, std::vector<Norms>> norms;
@@ -212,8 +212,8 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
   const auto scheme = find_scheme<Dim>(spec.scheme);
   check_kernel_supports(kernel, scheme->kernel_order(), scheme->name());
   for (const auto& a : scheme->outputs()) {
-    res.outputs.push_back(derivative_name<Dim>(a));
-    res.output_degree.push_back(degree<Dim>(a));
+    res.outputs.push_back(a.name);
+    res.output_degree.push_back(a.order());
   }
   for (const auto& [name, v] : spec.expected)
     if (std::find(res.outputs.begin(), res.outputs.end(), name) == res.outputs.end())

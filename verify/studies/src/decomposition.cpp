@@ -118,8 +118,8 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, con
       DecompositionRow r;
       r.particle = i;
       r.particle_class = classes[i];
-      r.output = derivative_name<Dim>(ev.outputs[c]);
-      r.exact = f_ld.derivative(ev.outputs[c], particles.positions[i], particles.sides[i]);
+      r.output = ev.outputs[c].name;
+      r.exact = f_ld.exact(ev.outputs[c], particles.positions[i], particles.sides[i]);
       r.discrete = ev.value(t, c);
       r.status = ev.diagnostics[t].status == SolveStatus::ok ? (failure.empty() ? "ok" : failure) : to_string(ev.diagnostics[t].status);
       r.discrete_cond = static_cast<double>(ev.diagnostics[t].cond);

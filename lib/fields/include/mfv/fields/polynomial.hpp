@@ -4,6 +4,7 @@
 #pragma once
 
 #include "mfv/core/multi_index.hpp"
+#include "mfv/core/output.hpp"
 #include "mfv/particles/particle_set.hpp"
 
 #include <map>
@@ -68,6 +69,10 @@ class PiecewisePolynomial {
 
   /// D^a f at x for a particle on side s. Throws InputError if no polynomial covers side s.
   Scalar derivative(const MultiIndex<Dim>& a, const Vec<Dim, Scalar>& x, int s) const;
+  /// The exact counterpart of an output (sum_t c_t D^{a_t} f) at x on side s.
+  Scalar exact(const Output<Dim>& o, const Vec<Dim, Scalar>& x, int s) const {
+    return o.exact([&](const MultiIndex<Dim>& a) { return derivative(a, x, s); });
+  }
   const Polynomial<Dim, Scalar>& on(int s) const;
   int degree() const;
 

@@ -24,6 +24,7 @@
 #pragma once
 
 #include "mfv/core/multi_index.hpp"
+#include "mfv/core/output.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
@@ -91,10 +92,11 @@ class Scheme {
  public:
   virtual ~Scheme() = default;
   virtual std::string name() const = 0;
-  /// The derivatives estimated, canonical order, value first.
-  virtual std::vector<MultiIndex<Dim>> outputs() const = 0;
-  /// Polynomial degree reproduced exactly for output a (-1: not even constants).
-  virtual int claimed_degree(const MultiIndex<Dim>& a) const = 0;
+  /// What it estimates: derivatives D^a in canonical order, value first (an Output converts
+  /// from a MultiIndex), and operator outputs such as "lap" (mfv/core/output.hpp).
+  virtual std::vector<Output<Dim>> outputs() const = 0;
+  /// Polynomial degree reproduced exactly for output o (-1: not even constants).
+  virtual int claimed_degree(const Output<Dim>& o) const = 0;
   /// Whether claimed_degree holds for fields that are a different polynomial on each side
   /// (true) or only for one polynomial across the whole support (false).
   virtual bool piecewise_by_side() const = 0;
@@ -162,7 +164,7 @@ Scalar default_cond_max();
 /// Results of a scheme at a list of target particles.
 template <int Dim, typename Scalar>
 struct Evaluation {
-  std::vector<MultiIndex<Dim>> outputs;
+  std::vector<Output<Dim>> outputs;
   std::vector<Index> targets;
   std::vector<Scalar> values;  ///< values[t * outputs.size() + c]
   std::vector<Diagnostics<Scalar>> diagnostics;
