@@ -1,4 +1,5 @@
-add_library(mfv_schemes src/stencil.cpp src/moment_engine.cpp src/builtin_schemes.cpp src/evaluate.cpp)
+add_library(mfv_schemes src/stencil.cpp src/moment_engine.cpp src/builtin_schemes.cpp src/pair_schemes.cpp src/operator.cpp
+            src/evaluate.cpp)
 add_library(MFVerify::schemes ALIAS mfv_schemes)
 target_include_directories(mfv_schemes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

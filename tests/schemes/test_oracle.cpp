@@ -13,6 +13,7 @@
 #include "scheme_cases.hpp"
 #include "test_support.hpp"
 
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 namespace {
@@ -59,15 +60,19 @@ Digits compare(const std::string& kernel_name, int n, Real h_over_dx, std::size_
   std::vector<mfv::oracle::TwinStencil<Dim>> stencils;
   for (const auto i : targets) stencils.push_back(mfv::oracle::twin_stencil<Dim>(kernel_name, twin, Float50(h), i));
   Digits dig;
-  for (const auto& name : mfv::scheme_names()) {
-    const auto scheme = mfv::make_scheme<Dim, Real>(name);
+  // Every built-in scheme, and sph's Laplacian (the twin's "sph-laplacian").
+  auto names = mfv::scheme_names();
+  names.push_back("sph-laplacian");
+  for (const auto& name : names) {
+    const auto scheme = name == "sph-laplacian" ? mfv::make_operator_scheme<Dim, Real>("sph", mfv::Operator::laplacian)
+                                                : mfv::make_scheme<Dim, Real>(name);
     if (scheme->kernel_order() > kernel.smoothness()) continue;
     mfv::EvaluationRequest req;
     req.targets = targets;
     const auto ev = mfv::evaluate(*scheme, set, kernel, h, req, mfv::default_cond_max<Real>());
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const auto& d = ev.diagnostics[t];
-      const auto tw = mfv::oracle::twin_evaluate<Dim>(name, stencils[t], twin);
+      const auto tw = mfv::oracle::twin_evaluate<Dim>(name, stencils[t], twin, Float50(h));
       BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D particle " << targets[t]) {
         // The library never reports a number where the twin finds the system singular.
         if (tw.singular) BOOST_TEST(d.status != mfv::SolveStatus::ok);

@@ -14,6 +14,7 @@
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <map>
@@ -32,6 +33,12 @@ struct Summary {
   std::size_t not_ok = 0, total = 0;
 };
 
+/// A built-in scheme, or sph's Laplacian for "sph-laplacian".
+template <int Dim, typename S>
+std::unique_ptr<mfv::Scheme<Dim, S>> make(const std::string& name) {
+  return name == "sph-laplacian" ? mfv::make_operator_scheme<Dim, S>("sph", mfv::Operator::laplacian) : mfv::make_scheme<Dim, S>(name);
+}
+
 template <int Dim, typename S>
 Summary check_scheme(const std::string& name, const std::string& kernel_name, int n, std::uint64_t seed) {
   const auto kernel = mfv::Kernel::from_name(kernel_name);
@@ -41,7 +48,7 @@ Summary check_scheme(const std::string& name, const std::string& kernel_name, in
   auto set = mfv::test::perturbed_case<Dim, S>(n, dx, S(0.2), seed, S(n / 4) * dx + S(0.3) * dx);
   const S radius = S(kernel.support()) * h;
   const auto nb = mfv::find_neighbors<Dim, S>(set.positions, radius);
-  const auto scheme = mfv::make_scheme<Dim, S>(name);
+  const auto scheme = make<Dim, S>(name);
   const auto outputs = scheme->outputs();
   int max_claim = -1;
   for (const auto& a : outputs) max_claim = std::max(max_claim, scheme->claimed_degree(a));
@@ -97,9 +104,10 @@ Summary check_scheme(const std::string& name, const std::string& kernel_name, in
         BOOST_TEST(fail_ratio[c] > kTolFactor * kFailFactor);
       }
   }
-  // Every class was exercised (in 1D a particle cannot be near both the interface and an edge).
+  // Every class was exercised (in 1D a particle cannot be near both the interface and an edge),
+  // unless the scheme claims nothing (sph-sym: only its failure on constants is checked).
   for (const Where w : {Where::interior, Where::boundary, Where::interface, Where::interface_boundary})
-    if (Dim > 1 || w != Where::interface_boundary)
+    if ((Dim > 1 || w != Where::interface_boundary) && max_claim >= 0)
       BOOST_TEST_CONTEXT(name << " " << kernel_name << " " << Dim << "D class " << mfv::test::to_string(w))
       BOOST_TEST(sum.checked[w] > 0u);
   // Particles may be singular or ill-conditioned only where the subset is too small for the
@@ -114,10 +122,12 @@ Summary check_scheme(const std::string& name, const std::string& kernel_name, in
 
 template <int Dim, typename S>
 void check_all(const std::vector<std::string>& kernels, int n) {
-  for (const auto& name : mfv::scheme_names())
+  auto names = mfv::scheme_names();
+  names.push_back("sph-laplacian");
+  for (const auto& name : names)
     for (const auto& kernel : kernels) {
       const auto k = mfv::Kernel::from_name(kernel);
-      if (mfv::make_scheme<Dim, S>(name)->kernel_order() > k.smoothness()) continue;
+      if (make<Dim, S>(name)->kernel_order() > k.smoothness()) continue;
       check_scheme<Dim, S>(name, kernel, n, 11 + Dim);
     }
 }

@@ -1,6 +1,8 @@
 #include "mfv/core/error.hpp"
 #include "mfv/schemes/scheme.hpp"
 
+#include "pair_schemes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -384,8 +386,10 @@ class MomentMatching final : public SystemScheme<Dim, Scalar, MomentSystem<Dim, 
 }  // namespace
 
 std::vector<std::string> scheme_names() {
-  return {"sph", "shepard", "cspm", "dsph", "dsph-fixed", "rsph1", "rsph2", "rsph3",
-          "rdsph1", "rdsph2", "rdsph3"};
+  std::vector<std::string> names{"sph", "shepard", "cspm", "dsph", "dsph-fixed", "rsph1", "rsph2", "rsph3",
+                                 "rdsph1", "rdsph2", "rdsph3"};
+  for (auto& n : pair_scheme_names()) names.push_back(std::move(n));
+  return names;
 }
 
 template <int Dim, typename Scalar>
@@ -395,6 +399,7 @@ std::unique_ptr<Scheme<Dim, Scalar>> make_scheme(std::string_view name) {
   if (name == "cspm") return std::make_unique<Cspm<Dim, Scalar>>();
   if (name == "dsph") return std::make_unique<Dsph<Dim, Scalar>>(false);
   if (name == "dsph-fixed") return std::make_unique<Dsph<Dim, Scalar>>(true);
+  if (auto pair = make_pair_scheme<Dim, Scalar>(name)) return pair;
   for (int k = 1; k <= max_kernel_derivative_order; ++k) {
     if (name == "rsph" + std::to_string(k)) return std::make_unique<MomentMatching<Dim, Scalar>>(k, Subset::all);
     if (name == "rdsph" + std::to_string(k))

@@ -72,7 +72,7 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
           const auto kept = setup.neighbors.of(i);
           std::erase_if(st.nb, [&](const auto& e) { return !std::binary_search(kept.begin(), kept.end(), static_cast<Index>(e.j)); });
         }
-        const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin);
+        const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin, oracle::Float50(setup.h));
         for (std::size_t o = 0; o < outputs.size(); ++o) {
           const std::string id = reference_entry_id(unit, static_cast<long>(i), outputs[o].name);
           const auto it = stored.find(id);

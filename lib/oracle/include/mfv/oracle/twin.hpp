@@ -414,13 +414,189 @@ bool twin_shepard_then_cspm(const TwinStencil<Dim>& st, const TwinParticles<Dim>
   return true;
 }
 
+/// grad_i W_ij (the jets are derivatives with respect to r = x_j - x_i) and x_ij = x_i - x_j.
+template <int Dim>
+std::array<Float50, Dim> twin_grad_i(const typename TwinStencil<Dim>::Entry& e) {
+  std::array<Float50, Dim> g;
+  for (int a = 0; a < Dim; ++a) g[a] = -e.dw[1 + a];
+  return g;
+}
+
+/// The pair forms by their formulas: brookshaw, morris (eta = 0.1 h), the sph Laplacian
+/// ("sph-laplacian") and sph-sym; each output with the sum of its absolute terms.
+template <int Dim>
+bool twin_pair(const std::string& scheme, const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, const Float50& h,
+               TwinResult& res) {
+  const Float50 fi = p.f[st.i];
+  if (scheme == "brookshaw" || scheme == "morris") {
+    const Float50 eta2 = scheme == "morris" ? h * h / 100 : Float50(0);
+    Float50 lap = 0, sc = 0;
+    for (const auto& e : st.nb) {
+      if (e.j == st.i) continue;
+      const auto g = twin_grad_i<Dim>(e);
+      Float50 xg = 0, r2 = 0;
+      for (int a = 0; a < Dim; ++a) {
+        xg += -e.r[a] * g[a];
+        r2 += e.r[a] * e.r[a];
+      }
+      const Float50 t = 2 * p.volume[e.j] * (fi - p.f[e.j]) * xg / (r2 + eta2);
+      lap += t;
+      sc += boost::multiprecision::abs(t);
+    }
+    res.value.push_back(lap);
+    res.scale.push_back(sc);
+    return true;
+  }
+  if (scheme == "sph-laplacian") {
+    Float50 lap = 0, sc = 0;
+    for (const auto& e : st.nb) {
+      if (e.j == st.i) continue;
+      Float50 lw = 0;
+      for (int c = 0; c < Dim; ++c) {
+        MultiIndex<Dim> a{};
+        a[c] = 2;
+        lw += e.dw[canonical_position<Dim>(a)];
+      }
+      const Float50 t = p.volume[e.j] * (p.f[e.j] - fi) * lw;
+      lap += t;
+      sc += boost::multiprecision::abs(t);
+    }
+    res.value.push_back(lap);
+    res.scale.push_back(sc);
+    return true;
+  }
+  if (scheme == "sph-sym") {
+    std::array<Float50, Dim> grad{}, gsc{};
+    for (const auto& e : st.nb) {
+      if (e.j == st.i) continue;
+      const auto g = twin_grad_i<Dim>(e);
+      for (int a = 0; a < Dim; ++a) {
+        const Float50 t = p.volume[e.j] * (fi + p.f[e.j]) * g[a];
+        grad[a] += t;
+        gsc[a] += boost::multiprecision::abs(t);
+      }
+    }
+    for (int a = 0; a < Dim; ++a) {
+      res.value.push_back(grad[a]);
+      res.scale.push_back(gsc[a]);
+    }
+    return true;
+  }
+  return false;
+}
+
+/// Fatehi & Manzari (2011) as its published implementations assemble it (thermal_iwf's
+/// nmfs.c, sympler's PCa2ndSPHDerivCorr): with x = x_ij, e = x / r and grad = grad_i W_ij,
+///   B = -(sum V grad (x) x)^-1, g = sum V (f_j - f_i) B grad,
+///   A^abk = sum V e^a e^b grad^k, C^lcd = sum V x^l x^c grad^d, E^abcd = sum V e^a e^b x^c grad^d,
+///   Bhat^ab (E^abcd + A^abk B^kl C^lcd) = -delta^cd for symmetric Bhat (eq. 40),
+///   L = Bhat : sum 2 V e (x) grad [(f_i - f_j) / r - e . g].
+/// False (singular) when a system has a zero pivot.
+template <int Dim>
+bool twin_fatehi_manzari(const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, TwinResult& res) {
+  using boost::multiprecision::abs;
+  const Float50 fi = p.f[st.i];
+  std::vector<Float50> m(Dim * Dim, 0);
+  Float50 a3[Dim][Dim][Dim] = {}, c3[Dim][Dim][Dim] = {}, e4[Dim][Dim][Dim][Dim] = {};
+  for (const auto& n : st.nb) {
+    if (n.j == st.i) continue;
+    const auto g = twin_grad_i<Dim>(n);
+    std::array<Float50, Dim> x, e;
+    Float50 r2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      x[a] = -n.r[a];
+      r2 += x[a] * x[a];
+    }
+    const Float50 r = boost::multiprecision::sqrt(r2), v = p.volume[n.j];
+    for (int a = 0; a < Dim; ++a) e[a] = x[a] / r;
+    for (int b = 0; b < Dim; ++b)
+      for (int c = 0; c < Dim; ++c) m[b * Dim + c] += v * g[b] * x[c];
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b)
+        for (int c = 0; c < Dim; ++c) {
+          a3[a][b][c] += v * e[a] * e[b] * g[c];
+          c3[a][b][c] += v * x[a] * x[b] * g[c];
+          for (int d = 0; d < Dim; ++d) e4[a][b][c][d] += v * e[a] * e[b] * x[c] * g[d];
+        }
+  }
+  // B = -M^-1 (columns of the identity as right-hand sides).
+  std::vector<Float50> id(Dim * Dim, 0), minv;
+  for (int a = 0; a < Dim; ++a) id[a * Dim + a] = 1;
+  if (!gauss_solve(m, id, Dim, Dim, minv)) return false;
+  Float50 bm[Dim][Dim];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = 0; b < Dim; ++b) bm[a][b] = -minv[a * Dim + b];
+  std::array<Float50, Dim> grad{};
+  for (const auto& n : st.nb) {
+    if (n.j == st.i) continue;
+    const auto g = twin_grad_i<Dim>(n);
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) grad[a] += p.volume[n.j] * (p.f[n.j] - fi) * bm[a][b] * g[b];
+  }
+  // F = E + A.B.C; the symmetric unknowns and equations in the order (a, b), a <= b.
+  std::vector<std::pair<int, int>> pairs;
+  for (int a = 0; a < Dim; ++a)
+    for (int b = a; b < Dim; ++b) pairs.push_back({a, b});
+  const int ns = static_cast<int>(pairs.size());
+  const auto f4 = [&](int a, int b, int c, int d) {
+    Float50 s = e4[a][b][c][d];
+    for (int k = 0; k < Dim; ++k)
+      for (int l = 0; l < Dim; ++l) s += a3[a][b][k] * bm[k][l] * c3[l][c][d];
+    return s;
+  };
+  std::vector<Float50> sys(ns * ns, 0), rhs(ns, 0), bhat;
+  for (int q = 0; q < ns; ++q) {
+    const auto [c, d] = pairs[q];
+    rhs[q] = c == d ? Float50(-1) : Float50(0);
+    for (int u = 0; u < ns; ++u) {
+      const auto [a, b] = pairs[u];
+      sys[q * ns + u] = a == b ? f4(a, a, c, d) : f4(a, b, c, d) + f4(b, a, c, d);
+    }
+  }
+  if (!gauss_solve(sys, rhs, ns, 1, bhat)) return false;
+  Float50 bh[Dim][Dim];
+  for (int u = 0; u < ns; ++u) bh[pairs[u].first][pairs[u].second] = bh[pairs[u].second][pairs[u].first] = bhat[u];
+  Float50 lap = 0, sc = 0;
+  for (const auto& n : st.nb) {
+    if (n.j == st.i) continue;
+    const auto g = twin_grad_i<Dim>(n);
+    std::array<Float50, Dim> x, e;
+    Float50 r2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      x[a] = -n.r[a];
+      r2 += x[a] * x[a];
+    }
+    const Float50 r = boost::multiprecision::sqrt(r2);
+    Float50 eg = 0;
+    for (int a = 0; a < Dim; ++a) {
+      e[a] = x[a] / r;
+      eg += e[a] * grad[a];
+    }
+    const Float50 bracket = (fi - p.f[n.j]) / r - eg;
+    Float50 ebg = 0;
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) ebg += bh[a][b] * e[a] * g[b];
+    const Float50 t = 2 * p.volume[n.j] * ebg * bracket;
+    lap += t;
+    sc += abs(t);
+  }
+  res.value.push_back(lap);
+  res.scale.push_back(sc);
+  return true;
+}
+
 /// Evaluates a built-in scheme by its definition (docs/mathematics.md, "Schemes") at the
 /// stencil's particle.
 template <int Dim>
-TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, const TwinParticles<Dim>& p) {
+TwinResult twin_evaluate(const std::string& scheme, const TwinStencil<Dim>& st, const TwinParticles<Dim>& p, const Float50& h) {
   const std::size_t i = st.i;
   const auto& nb = st.nb;
   TwinResult res;
+  if (twin_pair<Dim>(scheme, st, p, h, res)) return res;
+  if (scheme == "fatehi-manzari") {
+    res.singular = !twin_fatehi_manzari<Dim>(st, p, res);
+    return res;
+  }
   const std::size_t m = nb.size();
   std::vector<Float50> g(m);
   std::vector<bool> all(m, true), same(m);

@@ -19,6 +19,15 @@
 //               every D^a, |a| <= K: degree K (the field must be one polynomial on N(i)).
 //   rdsphK      the same over S(i) only (Yan & Xu sec. 4): degree K on each side, any jump.
 //
+// The pair forms (x_ij = x_i - x_j, r = |x_ij|, sums over j != i; mfv/schemes/operator.hpp for
+// how operators select outputs):
+//   sph-sym     G_i = sum V_j (f_i + f_j) grad_i W_ij: d_x.. only, conservative, claim -1
+//   brookshaw   lap = 2 sum V_j (f_i - f_j) (x_ij . grad_i W_ij) / r^2        claim 0
+//   morris      the same with r^2 + eta^2, eta = 0.1 h                      claim 0
+//   fatehi-manzari  lap = Bhat : sum 2 V_j e_ij (x) grad_i W_ij [(f_i - f_j)/r - e_ij . g_i],
+//               g_i the CSPM gradient, Bhat exact for quadratics (Fatehi & Manzari 2011): claim 2
+//   (sph's Laplacian sum V_j (f_j - f_i) lap W_ij is make_operator_scheme("sph", laplacian): 0)
+//
 // "On each side" means the field may be a different polynomial on every side label; "on N(i)"
 // means it must be one polynomial across the support.
 #pragma once
@@ -48,7 +57,8 @@ struct Diagnostics {
   int n_neighbors = 0;  ///< |N(i)|, i included
   int n_same_side = 0;  ///< |S(i)|, i included
   /// Largest 1-norm condition number of the (scaled) systems solved for this particle; 1 for
-  /// schemes that solve nothing (sph) and for a Shepard division.
+  /// sph and for a Shepard division; for the pair forms (sph-sym, brookshaw, morris, the sph
+  /// Laplacian, fatehi-manzari) at least h^|a| sum_k |phi_k|, the amplification of round-off.
   Scalar cond = 1;
   SolveStatus status = SolveStatus::ok;
   int n_unknowns = 0;  ///< size of the system that decided the status (0: none solved)
@@ -142,7 +152,8 @@ class Scheme {
   }
 };
 
-/// Built-in scheme names: sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3.
+/// Built-in scheme names: sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3, sph-sym,
+/// brookshaw, morris, fatehi-manzari.
 std::vector<std::string> scheme_names();
 
 /// Creates a built-in scheme; throws InputError naming the known schemes.

@@ -1,0 +1,86 @@
+// Operators beyond partial derivatives (docs/mathematics.md, "Operators"): what `--operator`
+// selects, and how its columns are formed from a scheme's outputs.
+//
+//   derivatives  every output of the scheme (value and D^a f in canonical order; a pair-form
+//                scheme's own operator, e.g. brookshaw's lap)
+//   gradient     d_x[, d_y, d_z]
+//   laplacian    lap: the scheme's own Laplacian output, else the trace of its second derivatives
+//   divergence   div = sum_c D_c u_c of a vector field (one field per component)
+//   curl         2D curl = D_x v - D_y u; 3D curl_x, curl_y, curl_z
+//
+// Divergence and curl apply the scheme to each component and combine its first derivatives, so a
+// scheme with first derivatives offers them all; for sph, div = sum_j V_j (u_j - u_i) . grad_i W_ij.
+#pragma once
+
+#include "mfv/core/output.hpp"
+#include "mfv/schemes/scheme.hpp"
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mfv {
+
+enum class Operator { derivatives, gradient, laplacian, divergence, curl };
+
+/// derivatives, gradient, laplacian, divergence, curl.
+std::vector<std::string> operator_names();
+/// InputError naming the known operators for another word.
+Operator parse_operator(std::string_view word);
+const char* to_string(Operator op);
+/// Field components the operator takes: Dim for divergence and curl, else 1.
+int operator_components(Operator op, int dim);
+
+/// One column of an operator: sum_t coefficient_t * (output `output` of the scheme applied to
+/// component `component` of the field).
+struct OperatorColumn {
+  struct Term {
+    int component = 0;
+    std::size_t output = 0;
+    int coefficient = 1;
+  };
+  std::string name;
+  std::vector<Term> terms;
+};
+
+/// The columns of op from a scheme's outputs. UnsupportedError naming the scheme, the operator
+/// and the scheme's outputs when it lacks what op needs (and for curl in 1D).
+template <int Dim>
+std::vector<OperatorColumn> operator_columns(const std::string& scheme, const std::vector<Output<Dim>>& outputs, Operator op);
+
+/// What a column estimates, applied to component c of the exact field: its terms on c with
+/// their outputs (empty when the column does not read component c).
+template <int Dim>
+Output<Dim> column_output(const OperatorColumn& column, const std::vector<Output<Dim>>& outputs, int component);
+
+/// The claim of a column: the smallest claim of the outputs it combines.
+template <int Dim, typename Scalar>
+int column_claim(const OperatorColumn& column, const Scheme<Dim, Scalar>& scheme);
+
+/// The built-in scheme that computes op: make_scheme(name), except for (sph, laplacian), which is
+/// sph's own Laplacian sum_j V_j (f_j - f_i) lap W_ij.
+template <int Dim, typename Scalar>
+std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name, Operator op);
+
+/// The columns of an operator at the targets.
+template <int Dim, typename Scalar>
+struct OperatorEvaluation {
+  std::vector<std::string> columns;
+  std::vector<Index> targets;
+  std::vector<Scalar> values;  ///< values[t * columns.size() + q]
+  /// The worst over the components (the same stencil for every component: cond agrees).
+  std::vector<Diagnostics<Scalar>> diagnostics;
+  Scalar value(std::size_t t, std::size_t q) const { return values[t * columns.size() + q]; }
+};
+
+/// Evaluates the scheme on each component field (fields: one column name per component) and
+/// combines the columns; a column is NaN where a component it reads is NaN. InputError when the
+/// number of fields is not the columns' component count or a field column is missing.
+template <int Dim, typename Scalar>
+OperatorEvaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
+                                                  const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                                  const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
+                                                  const EvaluationRequest& request, Scalar cond_max);
+
+}  // namespace mfv

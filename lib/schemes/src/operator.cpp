@@ -1,0 +1,210 @@
+#include "mfv/schemes/operator.hpp"
+
+#include "mfv/core/error.hpp"
+
+#include "pair_schemes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mfv {
+
+std::vector<std::string> operator_names() { return {"derivatives", "gradient", "laplacian", "divergence", "curl"}; }
+
+Operator parse_operator(std::string_view word) {
+  static const Operator all[] = {Operator::derivatives, Operator::gradient, Operator::laplacian, Operator::divergence, Operator::curl};
+  for (const Operator op : all)
+    if (word == to_string(op)) return op;
+  std::string known;
+  for (const auto& n : operator_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown operator '" + std::string(word) + "' (known: " + known + ")");
+}
+
+const char* to_string(Operator op) {
+  switch (op) {
+    case Operator::derivatives: return "derivatives";
+    case Operator::gradient: return "gradient";
+    case Operator::laplacian: return "laplacian";
+    case Operator::divergence: return "divergence";
+    case Operator::curl: return "curl";
+  }
+  return "?";
+}
+
+int operator_components(Operator op, int dim) { return op == Operator::divergence || op == Operator::curl ? dim : 1; }
+
+namespace {
+
+template <int Dim>
+MultiIndex<Dim> unit(int c) {
+  MultiIndex<Dim> a{};
+  a[static_cast<std::size_t>(c)] = 1;
+  return a;
+}
+
+template <int Dim>
+std::string listed(const std::vector<Output<Dim>>& outputs) {
+  std::string s;
+  for (const auto& o : outputs) s += (s.empty() ? "" : ", ") + o.name;
+  return s.empty() ? "nothing" : s;
+}
+
+}  // namespace
+
+template <int Dim>
+std::vector<OperatorColumn> operator_columns(const std::string& scheme, const std::vector<Output<Dim>>& outputs, Operator op) {
+  const auto find = [&](const Output<Dim>& o) -> std::optional<std::size_t> {
+    for (std::size_t k = 0; k < outputs.size(); ++k)
+      if (outputs[k] == o) return k;
+    return std::nullopt;
+  };
+  const auto lacks = [&](const std::string& what) {
+    return UnsupportedError("scheme " + scheme + " does not offer the " + to_string(op) + " in " + std::to_string(Dim) +
+                            "D: it needs " + what + ", the scheme outputs " + listed<Dim>(outputs));
+  };
+  // The first derivatives D_c, all of them or an error.
+  const auto gradient = [&] {
+    std::vector<std::size_t> g;
+    for (int c = 0; c < Dim; ++c) {
+      const auto k = find(Output<Dim>(unit<Dim>(c)));
+      if (!k) throw lacks("the first derivatives");
+      g.push_back(*k);
+    }
+    return g;
+  };
+  std::vector<OperatorColumn> cols;
+  switch (op) {
+    case Operator::derivatives:
+      for (std::size_t k = 0; k < outputs.size(); ++k) cols.push_back({outputs[k].name, {{0, k, 1}}});
+      break;
+    case Operator::gradient: {
+      const auto g = gradient();
+      for (int c = 0; c < Dim; ++c) cols.push_back({outputs[g[static_cast<std::size_t>(c)]].name, {{0, g[static_cast<std::size_t>(c)], 1}}});
+      break;
+    }
+    case Operator::laplacian: {
+      if (const auto k = find(laplacian_output<Dim>())) {
+        cols.push_back({"lap", {{0, *k, 1}}});
+        break;
+      }
+      OperatorColumn lap{"lap", {}};
+      for (int c = 0; c < Dim; ++c) {
+        const auto k = find(Output<Dim>(pure_second<Dim>(c)));
+        if (!k) throw lacks("a Laplacian output or the pure second derivatives");
+        lap.terms.push_back({0, *k, 1});
+      }
+      cols.push_back(lap);
+      break;
+    }
+    case Operator::divergence: {
+      const auto g = gradient();
+      OperatorColumn div{"div", {}};
+      for (int c = 0; c < Dim; ++c) div.terms.push_back({c, g[static_cast<std::size_t>(c)], 1});
+      cols.push_back(div);
+      break;
+    }
+    case Operator::curl: {
+      if (Dim == 1) throw UnsupportedError("the curl needs two or three dimensions (the particles are 1D)");
+      const auto g = gradient();
+      // curl_a = D_b u_c - D_c u_b for (a, b, c) cyclic; in 2D only the z component.
+      const auto term = [&](int derivative, int component, int sign) {
+        return OperatorColumn::Term{component, g[static_cast<std::size_t>(derivative)], sign};
+      };
+      if (Dim == 2) {
+        cols.push_back({"curl", {term(0, 1, 1), term(1, 0, -1)}});
+      } else {
+        cols.push_back({"curl_x", {term(1, 2, 1), term(2, 1, -1)}});
+        cols.push_back({"curl_y", {term(2, 0, 1), term(0, 2, -1)}});
+        cols.push_back({"curl_z", {term(0, 1, 1), term(1, 0, -1)}});
+      }
+      break;
+    }
+  }
+  return cols;
+}
+
+template <int Dim>
+Output<Dim> column_output(const OperatorColumn& column, const std::vector<Output<Dim>>& outputs, int component) {
+  Output<Dim> o;
+  o.name = column.name;
+  for (const auto& t : column.terms) {
+    if (t.component != component) continue;
+    for (const auto& term : outputs[t.output].terms) o.terms.push_back({term.a, term.coefficient * t.coefficient});
+  }
+  return o;
+}
+
+template <int Dim, typename Scalar>
+int column_claim(const OperatorColumn& column, const Scheme<Dim, Scalar>& scheme) {
+  const auto outputs = scheme.outputs();
+  int claim = std::numeric_limits<int>::max();
+  for (const auto& t : column.terms) claim = std::min(claim, scheme.claimed_degree(outputs[t.output]));
+  return column.terms.empty() ? -1 : claim;
+}
+
+template <int Dim, typename Scalar>
+std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name, Operator op) {
+  if (name == "sph" && op == Operator::laplacian) return make_sph_laplacian<Dim, Scalar>();
+  return make_scheme<Dim, Scalar>(name);
+}
+
+template <int Dim, typename Scalar>
+OperatorEvaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
+                                                  const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                                  const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
+                                                  const EvaluationRequest& request, Scalar cond_max) {
+  int n_components = 1;
+  for (const auto& c : columns)
+    for (const auto& t : c.terms) n_components = std::max(n_components, t.component + 1);
+  if (static_cast<int>(fields.size()) != n_components)
+    throw InputError("the operator takes " + std::to_string(n_components) + " field column" + (n_components == 1 ? "" : "s") +
+                     " (one per component), " + std::to_string(fields.size()) + " given");
+  for (const auto& f : fields)
+    if (!particles.find_field(f)) throw InputError("field column '" + f + "' is not in the particle set");
+  std::vector<Evaluation<Dim, Scalar>> per;
+  for (const auto& f : fields) {
+    EvaluationRequest r = request;
+    r.field = f;
+    per.push_back(evaluate(scheme, particles, neighbors, kernel, h, r, cond_max));
+  }
+  OperatorEvaluation<Dim, Scalar> out;
+  for (const auto& c : columns) out.columns.push_back(c.name);
+  out.targets = per.front().targets;
+  const std::size_t n_t = out.targets.size(), n_q = columns.size();
+  out.values.assign(n_t * n_q, std::numeric_limits<Scalar>::quiet_NaN());
+  out.diagnostics = per.front().diagnostics;
+  for (std::size_t t = 0; t < n_t; ++t) {
+    for (const auto& ev : per) out.diagnostics[t].status = std::max(out.diagnostics[t].status, ev.diagnostics[t].status);
+    for (std::size_t q = 0; q < n_q; ++q) {
+      Scalar s = 0;
+      for (const auto& term : columns[q].terms)
+        s += static_cast<Scalar>(term.coefficient) * per[static_cast<std::size_t>(term.component)].value(t, term.output);
+      out.values[t * n_q + q] = s;
+    }
+  }
+  return out;
+}
+
+#define MFV_INSTANTIATE_DIM(D)                                                                                       \
+  template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator); \
+  template Output<D> column_output<D>(const OperatorColumn&, const std::vector<Output<D>>&, int);
+#define MFV_INSTANTIATE(D, S)                                                                                              \
+  template int column_claim<D, S>(const OperatorColumn&, const Scheme<D, S>&);                                             \
+  template std::unique_ptr<Scheme<D, S>> make_operator_scheme<D, S>(std::string_view, Operator);                           \
+  template OperatorEvaluation<D, S> evaluate_operator<D, S>(const Scheme<D, S>&, const std::vector<OperatorColumn>&,        \
+                                                            const ParticleSet<D, S>&, const NeighborLists&, const Kernel&, S, \
+                                                            const std::vector<std::string>&, const EvaluationRequest&, S);
+MFV_INSTANTIATE_DIM(1)
+MFV_INSTANTIATE_DIM(2)
+MFV_INSTANTIATE_DIM(3)
+MFV_INSTANTIATE(1, double)
+MFV_INSTANTIATE(2, double)
+MFV_INSTANTIATE(3, double)
+MFV_INSTANTIATE(1, long double)
+MFV_INSTANTIATE(2, long double)
+MFV_INSTANTIATE(3, long double)
+#undef MFV_INSTANTIATE
+#undef MFV_INSTANTIATE_DIM
+
+}  // namespace mfv
