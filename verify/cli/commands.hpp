@@ -43,6 +43,7 @@ struct EvalArgs {
   bool override_sides = false;
   std::string cond_max;
   std::string fallback = "none";
+  std::string op = "derivatives";
   int order = 0;
   int digits = 0;
 };
@@ -58,6 +59,7 @@ struct GenerateArgs {
   unsigned long long seed = 1;
   std::string field;
   std::vector<std::string> side_field;
+  std::vector<std::string> component;  ///< NAME=EXPR: further field columns (a vector field's components)
 };
 void register_generate(CLI::App& app, GenerateArgs& a);
 int generate_command(const GenerateArgs& a);

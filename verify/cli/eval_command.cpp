@@ -4,6 +4,7 @@
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/particles/csv.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/geometry/classify.hpp"
 #include "mfv/verify/reports/eval_output.hpp"
@@ -39,15 +40,23 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "dsph-fixed, rsph1..3, rdsph1..3 (rsph/rdsph with --order K also work), and your own: a\n"
       "scheme of --plugin, or --external with its claims (--scheme defaults to its --name); these\n"
       "compute in their own arithmetic (--precision applies to the built-ins).\n"
+      "Pair forms: sph-sym (conservative gradient), brookshaw, morris, fatehi-manzari (Laplacians).\n"
       "Kernels: cubic, quintic, wendland-c2, wendland-c4 (order 3 needs quintic or wendland-c4).\n\n"
-      "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5");
+      "--operator (docs/mathematics.md, \"Operators\"): derivatives (the scheme's outputs, the\n"
+      "default), gradient (d_x[,d_y,d_z]), laplacian (lap: the scheme's own, e.g. brookshaw's or\n"
+      "sph's sum V (f_j - f_i) lap W, else the trace of its second derivatives), divergence (div)\n"
+      "and curl (2D curl; 3D curl_x,curl_y,curl_z) of a vector field given as --field u,v[,w].\n\n"
+      "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
+      "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");
   cmd->add_option("--particles", o.particles, "particle CSV file (docs/formats.md)")->required();
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--scheme", o.scheme, "scheme name (a built-in, or one of --plugin or --external)");
   cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
   cmd->add_option("--h", o.h, "smoothing length h (> 0); the support radius is kappa h")->required();
-  cmd->add_option("--field", o.field, "field column to differentiate")->capture_default_str();
+  cmd->add_option("--field", o.field, "field column to differentiate; for divergence and curl one column per component, u,v[,w]")
+      ->capture_default_str();
+  cmd->add_option("--operator", o.op, "derivatives, gradient, laplacian, divergence or curl")->capture_default_str();
   cmd->add_option("--targets", o.targets, "'all' or comma-separated 0-based particle indices")->capture_default_str();
   cmd->add_option("--out", o.out, "write the CSV to FILE (atomically) instead of standard output");
   cmd->add_option("--precision", o.precision, "scalar type: long-double (reference) or double")
@@ -103,7 +112,17 @@ int run(const EvalArgs& o, const std::string& text) {
   if (user && std::is_same_v<Scalar, double>)
     throw InputError("option --precision double: scheme '" + name + "' is your own and computes in its own arithmetic "
                      "(--precision chooses the built-ins' instantiation)");
-  const auto scheme = user ? nullptr : make_scheme<Dim, Scalar>(name);
+  const Operator op = parse_operator(o.op);
+  const auto scheme = user ? nullptr : make_operator_scheme<Dim, Scalar>(name, op);
+  const auto columns = operator_columns<Dim>(name, user ? verify::find_scheme<Dim>(name)->outputs() : scheme->outputs(), op);
+  const std::vector<std::string> fields = split_commas(o.field);
+  {
+    const int n = operator_components(op, Dim);
+    if (static_cast<int>(fields.size()) != n)
+      throw InputError("option --field: the " + std::string(to_string(op)) + " in " + std::to_string(Dim) + "D takes " +
+                       (n == 1 ? std::string("one field column") : std::to_string(n) + " field columns, one per component (u,v" + (n == 3 ? ",w" : "") + ")") +
+                       ", got '" + o.field + "'");
+  }
   const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
   if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
   {
@@ -122,21 +141,22 @@ int run(const EvalArgs& o, const std::string& text) {
   }
   if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
   EvaluationRequest req;
-  req.field = o.field;
   if (o.fallback == "lower-order") req.fallback = Fallback::lower_order;
   else if (o.fallback != "none") throw InputError("option --fallback: expected none or lower-order, got '" + o.fallback + "'");
   if (req.fallback == Fallback::lower_order) {
+    if (op != Operator::derivatives)
+      throw InputError("option --fallback: applies to --operator derivatives only (got --operator " + o.op + ")");
     try {
       (void)lower_order_chain<Dim, Scalar>(name);
     } catch (const InputError& e) {
       throw InputError(std::string("option --fallback: ") + e.what());
     }
   }
-  try {
-    particles.field(o.field);
-  } catch (const InputError& e) {
-    throw InputError(o.particles + ": " + e.what() + "; choose one with --field NAME");
-  }
+  for (const auto& f : fields) try {
+      particles.field(f);
+    } catch (const InputError& e) {
+      throw InputError(o.particles + ": " + e.what() + (fields.size() == 1 ? "; choose one with --field NAME" : "; name the component columns with --field u,v[,w]"));
+    }
   req.targets = parse_targets(o.targets);
   auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
   if (!o.interface.empty()) {
@@ -155,13 +175,19 @@ int run(const EvalArgs& o, const std::string& text) {
     particles.sides = sides;
     if (iface->visibility) neighbors = geometry::filter_by_visibility<Dim, Scalar>(neighbors, particles.positions, *iface);
   }
-  Evaluation<Dim, Scalar> ev;
-  if constexpr (std::is_same_v<Scalar, Real>) {
-    ev = user ? verify::evaluate_scheme<Dim>(name, particles, neighbors, kernel, h, req, cond_max, o.particles)
-              : evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
-  } else {
-    ev = evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max);
+  // One evaluation per component field, combined into the operator's columns (for the default
+  // operator on one field: the scheme's own evaluation, fallback columns included).
+  std::vector<Evaluation<Dim, Scalar>> per;
+  for (const auto& f : fields) {
+    req.field = f;
+    if constexpr (std::is_same_v<Scalar, Real>) {
+      per.push_back(user ? verify::evaluate_scheme<Dim>(name, particles, neighbors, kernel, h, req, cond_max, o.particles)
+                         : evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max));
+    } else {
+      per.push_back(evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max));
+    }
   }
+  const Evaluation<Dim, Scalar> ev = op == Operator::derivatives ? std::move(per.front()) : combine_operator(columns, per);
   write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
   if (ev.n_fallback() > 0)
     std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",

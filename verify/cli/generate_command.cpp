@@ -44,6 +44,10 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
   cmd->add_option("--field", o.field, "lattice: polynomial on every side, e.g. '3*x^2*y - x + 1'");
   cmd->add_option("--side-field", o.side_field, "lattice: polynomial on one side, S=EXPR (repeatable)");
   cmd->add_option("--field-name", o.field_name, "name of the field column")->capture_default_str();
+  cmd->add_option("--component", o.component,
+                  "lattice: a further field column NAME=EXPR on every side, with its exact gradient (repeatable:\n"
+                  "the components of a vector field for --operator divergence or curl, e.g. --component u='x*y'\n"
+                  "--component v='y^2')");
 }
 
 namespace {
@@ -89,8 +93,19 @@ ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
     set.sides = geometry::classify_sides<Dim, Real>(set.positions, *iface);
     set.provenance.push_back("sides from the interface " + o.interface + " (" + iface->describe() + "; closed: on it is side 1)");
   }
-  if (o.field.empty() && o.side_field.empty())
-    throw InputError("generate lattice: give the field with --field EXPR (and/or --side-field S=EXPR)");
+  for (const auto& spec : o.component) {
+    const auto eq = spec.find('=');
+    const std::string name = eq == std::string::npos ? "" : std::string(trim(spec.substr(0, eq)));
+    if (name.empty()) throw InputError("option --component: expected NAME=EXPR, got '" + spec + "'");
+    if (name == o.field_name || set.find_field(name))
+      throw InputError("option --component: column '" + name + "' is given twice");
+    sample_field(set, name, PiecewisePolynomial<Dim, Real>(Polynomial<Dim, Real>::parse(spec.substr(eq + 1))), true);
+    set.provenance.push_back("field " + name + ": " + std::string(trim(spec.substr(eq + 1))) + " (with exact gradient columns)");
+  }
+  if (o.field.empty() && o.side_field.empty()) {
+    if (!o.component.empty()) return set;
+    throw InputError("generate lattice: give the field with --field EXPR (and/or --side-field S=EXPR, --component NAME=EXPR)");
+  }
   PiecewisePolynomial<Dim, Real> f = o.field.empty() ? PiecewisePolynomial<Dim, Real>()
                                                   : PiecewisePolynomial<Dim, Real>(Polynomial<Dim, Real>::parse(o.field));
   std::string description = o.field.empty() ? "" : "f = " + o.field;

@@ -149,31 +149,26 @@ std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name,
   return make_scheme<Dim, Scalar>(name);
 }
 
-template <int Dim, typename Scalar>
-OperatorEvaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
-                                                  const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                                  const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
-                                                  const EvaluationRequest& request, Scalar cond_max) {
-  int n_components = 1;
+int column_components(const std::vector<OperatorColumn>& columns) {
+  int n = 1;
   for (const auto& c : columns)
-    for (const auto& t : c.terms) n_components = std::max(n_components, t.component + 1);
-  if (static_cast<int>(fields.size()) != n_components)
-    throw InputError("the operator takes " + std::to_string(n_components) + " field column" + (n_components == 1 ? "" : "s") +
-                     " (one per component), " + std::to_string(fields.size()) + " given");
-  for (const auto& f : fields)
-    if (!particles.find_field(f)) throw InputError("field column '" + f + "' is not in the particle set");
-  std::vector<Evaluation<Dim, Scalar>> per;
-  for (const auto& f : fields) {
-    EvaluationRequest r = request;
-    r.field = f;
-    per.push_back(evaluate(scheme, particles, neighbors, kernel, h, r, cond_max));
-  }
-  OperatorEvaluation<Dim, Scalar> out;
-  for (const auto& c : columns) out.columns.push_back(c.name);
+    for (const auto& t : c.terms) n = std::max(n, t.component + 1);
+  return n;
+}
+
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> combine_operator(const std::vector<OperatorColumn>& columns,
+                                         const std::vector<Evaluation<Dim, Scalar>>& per) {
+  if (per.empty() || static_cast<int>(per.size()) < column_components(columns))
+    throw std::invalid_argument("combine_operator: fewer evaluations than components");
+  Evaluation<Dim, Scalar> out;
+  for (const auto& c : columns) out.outputs.push_back(Output<Dim>(c.name, {}));
   out.targets = per.front().targets;
-  const std::size_t n_t = out.targets.size(), n_q = columns.size();
-  out.values.assign(n_t * n_q, std::numeric_limits<Scalar>::quiet_NaN());
   out.diagnostics = per.front().diagnostics;
+  const std::size_t n_t = out.targets.size(), n_q = columns.size();
+  for (const auto& ev : per)
+    if (ev.targets != out.targets) throw std::invalid_argument("combine_operator: the evaluations have other targets");
+  out.values.assign(n_t * n_q, std::numeric_limits<Scalar>::quiet_NaN());
   for (std::size_t t = 0; t < n_t; ++t) {
     for (const auto& ev : per) out.diagnostics[t].status = std::max(out.diagnostics[t].status, ev.diagnostics[t].status);
     for (std::size_t q = 0; q < n_q; ++q) {
@@ -186,15 +181,36 @@ OperatorEvaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& sch
   return out;
 }
 
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
+                                          const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                          const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
+                                          const EvaluationRequest& request, Scalar cond_max) {
+  const int n_components = column_components(columns);
+  if (static_cast<int>(fields.size()) != n_components)
+    throw InputError("the operator takes " + std::to_string(n_components) + " field column" + (n_components == 1 ? "" : "s") +
+                     " (one per component), " + std::to_string(fields.size()) + " given");
+  for (const auto& f : fields)
+    if (!particles.find_field(f)) throw InputError("field column '" + f + "' is not in the particle set");
+  std::vector<Evaluation<Dim, Scalar>> per;
+  for (const auto& f : fields) {
+    EvaluationRequest r = request;
+    r.field = f;
+    per.push_back(evaluate(scheme, particles, neighbors, kernel, h, r, cond_max));
+  }
+  return combine_operator(columns, per);
+}
+
 #define MFV_INSTANTIATE_DIM(D)                                                                                       \
   template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator); \
   template Output<D> column_output<D>(const OperatorColumn&, const std::vector<Output<D>>&, int);
 #define MFV_INSTANTIATE(D, S)                                                                                              \
   template int column_claim<D, S>(const OperatorColumn&, const Scheme<D, S>&);                                             \
   template std::unique_ptr<Scheme<D, S>> make_operator_scheme<D, S>(std::string_view, Operator);                           \
-  template OperatorEvaluation<D, S> evaluate_operator<D, S>(const Scheme<D, S>&, const std::vector<OperatorColumn>&,        \
-                                                            const ParticleSet<D, S>&, const NeighborLists&, const Kernel&, S, \
-                                                            const std::vector<std::string>&, const EvaluationRequest&, S);
+  template Evaluation<D, S> combine_operator<D, S>(const std::vector<OperatorColumn>&, const std::vector<Evaluation<D, S>>&); \
+  template Evaluation<D, S> evaluate_operator<D, S>(const Scheme<D, S>&, const std::vector<OperatorColumn>&,                  \
+                                                    const ParticleSet<D, S>&, const NeighborLists&, const Kernel&, S,         \
+                                                    const std::vector<std::string>&, const EvaluationRequest&, S);
 MFV_INSTANTIATE_DIM(1)
 MFV_INSTANTIATE_DIM(2)
 MFV_INSTANTIATE_DIM(3)

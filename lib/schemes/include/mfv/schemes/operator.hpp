@@ -63,24 +63,25 @@ int column_claim(const OperatorColumn& column, const Scheme<Dim, Scalar>& scheme
 template <int Dim, typename Scalar>
 std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name, Operator op);
 
-/// The columns of an operator at the targets.
+/// The columns from the scheme's evaluations of each component (per_component[c]: the same
+/// targets): an Evaluation whose outputs are the columns (named, no terms), a column NaN where a
+/// component it reads is NaN, the diagnostics the worst over the components (the same stencil
+/// for every component: n_neighbors and cond agree). std::invalid_argument when the evaluations
+/// do not match the columns.
 template <int Dim, typename Scalar>
-struct OperatorEvaluation {
-  std::vector<std::string> columns;
-  std::vector<Index> targets;
-  std::vector<Scalar> values;  ///< values[t * columns.size() + q]
-  /// The worst over the components (the same stencil for every component: cond agrees).
-  std::vector<Diagnostics<Scalar>> diagnostics;
-  Scalar value(std::size_t t, std::size_t q) const { return values[t * columns.size() + q]; }
-};
+Evaluation<Dim, Scalar> combine_operator(const std::vector<OperatorColumn>& columns,
+                                         const std::vector<Evaluation<Dim, Scalar>>& per_component);
 
 /// Evaluates the scheme on each component field (fields: one column name per component) and
-/// combines the columns; a column is NaN where a component it reads is NaN. InputError when the
-/// number of fields is not the columns' component count or a field column is missing.
+/// combines the columns. InputError when the number of fields is not the columns' component
+/// count or a field column is missing.
 template <int Dim, typename Scalar>
-OperatorEvaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
-                                                  const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                                  const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
-                                                  const EvaluationRequest& request, Scalar cond_max);
+Evaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, const std::vector<OperatorColumn>& columns,
+                                          const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                          const Kernel& kernel, Scalar h, const std::vector<std::string>& fields,
+                                          const EvaluationRequest& request, Scalar cond_max);
+
+/// The number of components the columns read (1 + the largest component index).
+int column_components(const std::vector<OperatorColumn>& columns);
 
 }  // namespace mfv
