@@ -6,6 +6,7 @@
 #include "test_support.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <memory>
@@ -413,4 +414,61 @@ BOOST_AUTO_TEST_CASE(evaluate_fields_has_evaluates_bits) {
   check_evaluate_fields<1>("quintic");
   check_evaluate_fields<2>("wendland-c4");
   check_evaluate_fields<3>("cubic");
+}
+
+// The operators' C++ API (mfv/schemes/operator.hpp) on a perturbed lattice with random quadratic
+// components: rsph2's divergence, curl and Laplacian (trace) and fatehi-manzari's Laplacian are
+// exact to round-off, K cond eps F / h^|a| with K = 64 and F = max |u_c| (the reproduction test's
+// bound); the columns are the combinations of the per-component evaluations; a scheme without
+// the outputs an operator needs, or the wrong number of fields, is refused.
+BOOST_AUTO_TEST_CASE(operators_api) {
+  constexpr int Dim = 2;
+  const Real dx = 0.1L, h = 1.5L * dx;
+  auto set = mfv::test::perturbed_case<Dim, Real>(12, dx, 0.2L, 21, 100);
+  const auto kernel = mfv::Kernel::from_name("wendland-c4");
+  const auto nb = mfv::find_neighbors<Dim, Real>(set.positions, Real(kernel.support()) * h);
+  mfv::SplitMix64 rng(5);
+  const mfv::Vec<Dim, Real> centre = mfv::Vec<Dim, Real>::Constant(0.3L);
+  const auto u = mfv::PiecewisePolynomial<Dim, Real>(mfv::test::random_polynomial<Dim, Real>(2, rng, centre));
+  const auto v = mfv::PiecewisePolynomial<Dim, Real>(mfv::test::random_polynomial<Dim, Real>(2, rng, centre));
+  mfv::sample_field(set, "u", u, false);
+  mfv::sample_field(set, "v", v, false);
+  Real big = 0;
+  for (std::size_t j = 0; j < set.size(); ++j) big = std::max({big, std::fabs(set.field("u")[j]), std::fabs(set.field("v")[j])});
+  const auto d = [](int c, int p) { return mfv::axis_index<Dim>(c, p); };
+  struct Case {
+    std::string scheme;
+    mfv::Operator op;
+    std::vector<std::string> fields;
+    int order;
+  };
+  for (const Case& c : {Case{"rsph2", mfv::Operator::divergence, {"u", "v"}, 1}, Case{"rsph2", mfv::Operator::curl, {"u", "v"}, 1},
+                        Case{"rsph2", mfv::Operator::laplacian, {"u"}, 2}, Case{"fatehi-manzari", mfv::Operator::laplacian, {"u"}, 2}}) {
+    const auto scheme = mfv::make_operator_scheme<Dim, Real>(c.scheme, c.op);
+    const auto columns = mfv::operator_columns<Dim>(c.scheme, scheme->outputs(), c.op);
+    BOOST_TEST_REQUIRE(columns.size() == 1u);
+    const auto ev = mfv::evaluate_operator(*scheme, columns, set, nb, kernel, h, c.fields, mfv::EvaluationRequest{},
+                                           mfv::default_cond_max<Real>());
+    std::size_t checked = 0;
+    for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+      if (ev.diagnostics[t].status != mfv::SolveStatus::ok) continue;
+      const auto& x = set.positions[ev.targets[t]];
+      const Real exact = c.op == mfv::Operator::divergence ? u.derivative(d(0, 1), x, 0) + v.derivative(d(1, 1), x, 0)
+                         : c.op == mfv::Operator::curl     ? v.derivative(d(0, 1), x, 0) - u.derivative(d(1, 1), x, 0)
+                                                           : u.derivative(d(0, 2), x, 0) + u.derivative(d(1, 2), x, 0);
+      const Real allowed = 64 * ev.diagnostics[t].cond * kEps * big / std::pow(h, c.order);
+      BOOST_TEST_CONTEXT(c.scheme << " " << mfv::to_string(c.op) << " particle " << ev.targets[t] << ": " << ev.value(t, 0)
+                                  << " exact " << exact)
+      BOOST_TEST(std::fabs(ev.value(t, 0) - exact) <= allowed);
+      ++checked;
+    }
+    BOOST_TEST(checked * 10 >= ev.targets.size() * 9);
+  }
+  const auto cspm = mfv::make_scheme<Dim, Real>("cspm");
+  BOOST_CHECK_THROW(mfv::operator_columns<Dim>("cspm", cspm->outputs(), mfv::Operator::laplacian), mfv::UnsupportedError);
+  const auto div = mfv::operator_columns<Dim>("cspm", cspm->outputs(), mfv::Operator::divergence);
+  BOOST_CHECK_THROW(mfv::evaluate_operator(*cspm, div, set, nb, kernel, h, {"u"}, mfv::EvaluationRequest{}, mfv::default_cond_max<Real>()),
+                    mfv::InputError);
+  BOOST_CHECK_THROW(mfv::operator_columns<1>("cspm", mfv::make_scheme<1, Real>("cspm")->outputs(), mfv::Operator::curl),
+                    mfv::UnsupportedError);
 }

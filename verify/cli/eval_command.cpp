@@ -114,7 +114,9 @@ int run(const EvalArgs& o, const std::string& text) {
                      "(--precision chooses the built-ins' instantiation)");
   const Operator op = parse_operator(o.op);
   const auto scheme = user ? nullptr : make_operator_scheme<Dim, Scalar>(name, op);
-  const auto columns = operator_columns<Dim>(name, user ? verify::find_scheme<Dim>(name)->outputs() : scheme->outputs(), op);
+  const auto declared = user ? verify::find_scheme<Dim>(name) : nullptr;  // a plugin scheme may lack this dimension
+  if (user && !declared) throw InputError("scheme '" + name + "' has no " + std::to_string(Dim) + "D");
+  const auto columns = operator_columns<Dim>(name, user ? declared->outputs() : scheme->outputs(), op);
   const std::vector<std::string> fields = split_commas(o.field);
   {
     const int n = operator_components(op, Dim);

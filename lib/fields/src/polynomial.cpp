@@ -323,8 +323,7 @@ void sample_field(ParticleSet<Dim, Scalar>& particles, const std::string& name,
   if (!with_gradient) return;
   const auto names = prior_gradient_columns<Dim>(name);
   for (int a = 0; a < Dim; ++a) {
-    MultiIndex<Dim> e{};
-    e[static_cast<std::size_t>(a)] = 1;
+    const MultiIndex<Dim> e = axis_index<Dim>(a, 1);
     auto& g = particles.set_field(names[static_cast<std::size_t>(a)]);
     for (std::size_t j = 0; j < particles.size(); ++j)
       g[j] = f.derivative(e, particles.positions[j], particles.sides[j]);

@@ -16,21 +16,6 @@ std::vector<Output<Dim>> value_and_gradient() {
   return derivative_outputs<Dim>(taylor_basis<Dim>(1));
 }
 
-template <int Dim>
-std::vector<MultiIndex<Dim>> gradient_basis() {
-  auto b = taylor_basis<Dim>(1);
-  b.erase(b.begin());
-  return b;
-}
-
-/// Canonical positions 1..Dim of the first derivatives D_x, D_y, D_z in a derivative table.
-template <int Dim>
-std::vector<int> gradient_tests() {
-  std::vector<int> t;
-  for (int a = 0; a < Dim; ++a) t.push_back(1 + a);
-  return t;
-}
-
 /// Combines the outcome of one system into the particle's diagnostics: the worst status wins,
 /// cond is the largest over the systems (+inf for a singular one), n_unknowns / n_used describe
 /// the system that decided the status (the larger one on a tie).
@@ -45,18 +30,11 @@ void record(const MomentSystem<Dim, Scalar>& system, Diagnostics<Scalar>& d) {
   d.cond = std::max(d.cond, system.cond());
 }
 
-/// The Shepard system (the 1 x 1 moment system sum V W) and the CSPM gradient system (B[b][a] =
-/// sum V dW/dx_b r_a) of a stencil over a subset.
+/// The Shepard system (the 1 x 1 moment system sum V W) of a stencil over a subset.
 template <int Dim, typename Scalar>
 MomentSystem<Dim, Scalar> shepard_system(const Stencil<Dim, Scalar>& st, Subset subset) {
   static const std::vector<int> tests{0};
   static const std::vector<MultiIndex<Dim>> basis{MultiIndex<Dim>{}};
-  return MomentSystem<Dim, Scalar>(st, subset, tests, basis);
-}
-template <int Dim, typename Scalar>
-MomentSystem<Dim, Scalar> gradient_system(const Stencil<Dim, Scalar>& st, Subset subset) {
-  static const std::vector<int> tests = gradient_tests<Dim>();
-  static const std::vector<MultiIndex<Dim>> basis = gradient_basis<Dim>();
   return MomentSystem<Dim, Scalar>(st, subset, tests, basis);
 }
 

@@ -37,13 +37,6 @@ int operator_components(Operator op, int dim) { return op == Operator::divergenc
 namespace {
 
 template <int Dim>
-MultiIndex<Dim> unit(int c) {
-  MultiIndex<Dim> a{};
-  a[static_cast<std::size_t>(c)] = 1;
-  return a;
-}
-
-template <int Dim>
 std::string listed(const std::vector<Output<Dim>>& outputs) {
   std::string s;
   for (const auto& o : outputs) s += (s.empty() ? "" : ", ") + o.name;
@@ -67,7 +60,7 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
   const auto gradient = [&] {
     std::vector<std::size_t> g;
     for (int c = 0; c < Dim; ++c) {
-      const auto k = find(Output<Dim>(unit<Dim>(c)));
+      const auto k = find(Output<Dim>(axis_index<Dim>(c, 1)));
       if (!k) throw lacks("the first derivatives");
       g.push_back(*k);
     }
@@ -90,7 +83,7 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
       }
       OperatorColumn lap{"lap", {}};
       for (int c = 0; c < Dim; ++c) {
-        const auto k = find(Output<Dim>(pure_second<Dim>(c)));
+        const auto k = find(Output<Dim>(axis_index<Dim>(c, 2)));
         if (!k) throw lacks("a Laplacian output or the pure second derivatives");
         lap.terms.push_back({0, *k, 1});
       }
@@ -122,25 +115,6 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
     }
   }
   return cols;
-}
-
-template <int Dim>
-Output<Dim> column_output(const OperatorColumn& column, const std::vector<Output<Dim>>& outputs, int component) {
-  Output<Dim> o;
-  o.name = column.name;
-  for (const auto& t : column.terms) {
-    if (t.component != component) continue;
-    for (const auto& term : outputs[t.output].terms) o.terms.push_back({term.a, term.coefficient * t.coefficient});
-  }
-  return o;
-}
-
-template <int Dim, typename Scalar>
-int column_claim(const OperatorColumn& column, const Scheme<Dim, Scalar>& scheme) {
-  const auto outputs = scheme.outputs();
-  int claim = std::numeric_limits<int>::max();
-  for (const auto& t : column.terms) claim = std::min(claim, scheme.claimed_degree(outputs[t.output]));
-  return column.terms.empty() ? -1 : claim;
 }
 
 template <int Dim, typename Scalar>
@@ -202,10 +176,8 @@ Evaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, con
 }
 
 #define MFV_INSTANTIATE_DIM(D)                                                                                       \
-  template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator); \
-  template Output<D> column_output<D>(const OperatorColumn&, const std::vector<Output<D>>&, int);
+  template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator);
 #define MFV_INSTANTIATE(D, S)                                                                                              \
-  template int column_claim<D, S>(const OperatorColumn&, const Scheme<D, S>&);                                             \
   template std::unique_ptr<Scheme<D, S>> make_operator_scheme<D, S>(std::string_view, Operator);                           \
   template Evaluation<D, S> combine_operator<D, S>(const std::vector<OperatorColumn>&, const std::vector<Evaluation<D, S>>&); \
   template Evaluation<D, S> evaluate_operator<D, S>(const Scheme<D, S>&, const std::vector<OperatorColumn>&,                  \

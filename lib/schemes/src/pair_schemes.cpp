@@ -32,9 +32,11 @@ Vec<Dim, Scalar> scaled_gradient(const Stencil<Dim, Scalar>& st, std::size_t k) 
 template <int Dim, typename Scalar>
 class PairScheme : public Scheme<Dim, Scalar> {
  public:
+  explicit PairScheme(std::vector<Output<Dim>> outputs) : outputs_(std::move(outputs)) {}
+  std::vector<Output<Dim>> outputs() const final { return outputs_; }
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const final {
     const auto& st = in.stencil;
-    const std::size_t n_out = this->outputs().size(), m = st.size();
+    const std::size_t n_out = outputs_.size(), m = st.size();
     std::vector<Scalar> d(n_out * m, Scalar(0));
     const Diagnostics<Scalar> diag = conditioned(st, d);
     const Scalar fi = in.field[st.i];
@@ -47,7 +49,7 @@ class PairScheme : public Scheme<Dim, Scalar> {
     return diag;
   }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const final {
-    const std::size_t n_out = this->outputs().size(), m = st.size();
+    const std::size_t n_out = outputs_.size(), m = st.size();
     w.reset(n_out, m);
     std::vector<Scalar> d(n_out * m, Scalar(0));
     const Diagnostics<Scalar> diag = conditioned(st, d);
@@ -70,19 +72,21 @@ class PairScheme : public Scheme<Dim, Scalar> {
   Diagnostics<Scalar> conditioned(const Stencil<Dim, Scalar>& st, std::vector<Scalar>& d) const {
     Diagnostics<Scalar> diag = coefficients(st, d);
     if (diag.status != SolveStatus::ok) return diag;
-    const auto outs = this->outputs();
     const std::size_t m = st.size();
-    for (std::size_t o = 0; o < outs.size(); ++o) {
+    for (std::size_t o = 0; o < outputs_.size(); ++o) {
       Scalar norm = 0;
       for (std::size_t k = 0; k < m; ++k)
         if (k != st.self) norm += 2 * std::fabs(d[o * m + k]);
-      diag.cond = std::max(diag.cond, norm * std::pow(st.h, outs[o].order()));
+      diag.cond = std::max(diag.cond, norm * std::pow(st.h, outputs_[o].order()));
     }
     return diag;
   }
   virtual Scalar sign() const { return -1; }
   /// d[o * m + k] for the stencil's m entries (the self entry is ignored).
   virtual Diagnostics<Scalar> coefficients(const Stencil<Dim, Scalar>& st, std::vector<Scalar>& d) const = 0;
+
+ private:
+  std::vector<Output<Dim>> outputs_;
 };
 
 /// Brookshaw (1985): L_i = 2 sum_{j != i} V_j (f_i - f_j) (x_ij . grad_i W_ij) / r^2; Morris,
@@ -90,9 +94,8 @@ class PairScheme : public Scheme<Dim, Scalar> {
 template <int Dim, typename Scalar>
 class Brookshaw final : public PairScheme<Dim, Scalar> {
  public:
-  explicit Brookshaw(bool morris) : morris_(morris) {}
+  explicit Brookshaw(bool morris) : PairScheme<Dim, Scalar>({laplacian_output<Dim>()}), morris_(morris) {}
   std::string name() const override { return morris_ ? "morris" : "brookshaw"; }
-  std::vector<Output<Dim>> outputs() const override { return {laplacian_output<Dim>()}; }
   int claimed_degree(const Output<Dim>&) const override { return 0; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
@@ -117,8 +120,8 @@ class Brookshaw final : public PairScheme<Dim, Scalar> {
 template <int Dim, typename Scalar>
 class SphLaplacian final : public PairScheme<Dim, Scalar> {
  public:
+  SphLaplacian() : PairScheme<Dim, Scalar>({laplacian_output<Dim>()}) {}
   std::string name() const override { return "sph"; }
-  std::vector<Output<Dim>> outputs() const override { return {laplacian_output<Dim>()}; }
   int claimed_degree(const Output<Dim>&) const override { return 0; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 2; }
@@ -127,7 +130,7 @@ class SphLaplacian final : public PairScheme<Dim, Scalar> {
   Diagnostics<Scalar> coefficients(const Stencil<Dim, Scalar>& st, std::vector<Scalar>& d) const override {
     const Scalar scale = st.normalisation / std::pow(st.h, Dim + 2);
     int pure[3] = {0, 0, 0};
-    for (int c = 0; c < Dim; ++c) pure[c] = canonical_position<Dim>(pure_second<Dim>(c));
+    for (int c = 0; c < Dim; ++c) pure[c] = canonical_position<Dim>(axis_index<Dim>(c, 2));
     for (std::size_t k = 0; k < st.size(); ++k) {
       if (k == st.self) continue;
       Scalar lap = 0;
@@ -142,12 +145,8 @@ class SphLaplacian final : public PairScheme<Dim, Scalar> {
 template <int Dim, typename Scalar>
 class SphSym final : public PairScheme<Dim, Scalar> {
  public:
+  SphSym() : PairScheme<Dim, Scalar>(derivative_outputs<Dim>(first_derivatives<Dim>())) {}
   std::string name() const override { return "sph-sym"; }
-  std::vector<Output<Dim>> outputs() const override {
-    auto b = taylor_basis<Dim>(1);
-    b.erase(b.begin());
-    return derivative_outputs<Dim>(b);
-  }
   int claimed_degree(const Output<Dim>&) const override { return -1; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
@@ -174,8 +173,8 @@ class SphSym final : public PairScheme<Dim, Scalar> {
 template <int Dim, typename Scalar>
 class FatehiManzari final : public PairScheme<Dim, Scalar> {
  public:
+  FatehiManzari() : PairScheme<Dim, Scalar>({laplacian_output<Dim>()}) {}
   std::string name() const override { return "fatehi-manzari"; }
-  std::vector<Output<Dim>> outputs() const override { return {laplacian_output<Dim>()}; }
   int claimed_degree(const Output<Dim>&) const override { return 2; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
@@ -188,17 +187,7 @@ class FatehiManzari final : public PairScheme<Dim, Scalar> {
     Diagnostics<Scalar> d;
     const std::size_t m = st.size();
     // The renormalised gradient in the scaled frame: g = Phi (f - f_i), Phi = B^-1 P.
-    static const std::vector<int> tests = [] {
-      std::vector<int> t;
-      for (int a = 0; a < Dim; ++a) t.push_back(1 + a);
-      return t;
-    }();
-    static const std::vector<MultiIndex<Dim>> basis = [] {
-      auto b = taylor_basis<Dim>(1);
-      b.erase(b.begin());
-      return b;
-    }();
-    const MomentSystem<Dim, Scalar> gradient(st, Subset::all, tests, basis);
+    const MomentSystem<Dim, Scalar> gradient = gradient_system(st, Subset::all);
     d.n_unknowns = Dim;
     d.n_used = gradient.n_used();
     d.cond = gradient.cond();
@@ -244,7 +233,7 @@ class FatehiManzari final : public PairScheme<Dim, Scalar> {
     };
     Square g = Square::Zero(n_sym, n_sym);
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, n_sym, 1> rhs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, n_sym, 1>::Zero(n_sym);
-    const auto quadratics = [] {
+    static const auto quadratics = [] {
       std::vector<MultiIndex<Dim>> q;
       for (const auto& b : taylor_basis<Dim>(2))
         if (degree<Dim>(b) == 2) q.push_back(b);

@@ -62,11 +62,7 @@ Real monomial_output(const Output<Dim>& o, const MultiIndex<Dim>& b, const Vec<D
 template <int Dim>
 Vec<Dim, Real> monomial_gradient(const MultiIndex<Dim>& b, const Vec<Dim, Real>& r) {
   Vec<Dim, Real> g;
-  for (int a = 0; a < Dim; ++a) {
-    MultiIndex<Dim> unit{};
-    unit[static_cast<std::size_t>(a)] = 1;
-    g[a] = monomial_derivative<Dim>(unit, b, r);
-  }
+  for (int a = 0; a < Dim; ++a) g[a] = monomial_derivative<Dim>(axis_index<Dim>(a, 1), b, r);
   return g;
 }
 

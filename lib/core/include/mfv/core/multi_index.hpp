@@ -48,6 +48,22 @@ std::vector<MultiIndex<Dim>> taylor_basis(int k) {
   return out;
 }
 
+/// power e_c: the multi-index of D_c^power (D_x = axis_index(0, 1), D_yy = axis_index(1, 2)).
+template <int Dim>
+MultiIndex<Dim> axis_index(int c, int power) {
+  MultiIndex<Dim> a{};
+  a[static_cast<std::size_t>(c)] = power;
+  return a;
+}
+
+/// The first derivatives D_x[, D_y, D_z] in canonical order (taylor_basis(1) without the value).
+template <int Dim>
+std::vector<MultiIndex<Dim>> first_derivatives() {
+  std::vector<MultiIndex<Dim>> b;
+  for (int c = 0; c < Dim; ++c) b.push_back(axis_index<Dim>(c, 1));
+  return b;
+}
+
 /// Position of a in the canonical order (the inverse of taylor_basis).
 template <int Dim>
 int canonical_position(const MultiIndex<Dim>& a) {

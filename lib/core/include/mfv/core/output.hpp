@@ -44,19 +44,11 @@ struct Output {
   friend bool operator==(const Output&, const Output&) = default;
 };
 
-/// D^{2 e_c}: the pure second derivative along axis c.
-template <int Dim>
-MultiIndex<Dim> pure_second(int c) {
-  MultiIndex<Dim> a{};
-  a[static_cast<std::size_t>(c)] = 2;
-  return a;
-}
-
 /// "lap": sum_c D^{2 e_c} f.
 template <int Dim>
 Output<Dim> laplacian_output() {
   std::vector<typename Output<Dim>::Term> t;
-  for (int c = 0; c < Dim; ++c) t.push_back({pure_second<Dim>(c), 1});
+  for (int c = 0; c < Dim; ++c) t.push_back({axis_index<Dim>(c, 2), 1});
   return Output<Dim>("lap", std::move(t));
 }
 

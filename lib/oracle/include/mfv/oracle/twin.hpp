@@ -452,11 +452,7 @@ bool twin_pair(const std::string& scheme, const TwinStencil<Dim>& st, const Twin
     for (const auto& e : st.nb) {
       if (e.j == st.i) continue;
       Float50 lw = 0;
-      for (int c = 0; c < Dim; ++c) {
-        MultiIndex<Dim> a{};
-        a[c] = 2;
-        lw += e.dw[canonical_position<Dim>(a)];
-      }
+      for (int c = 0; c < Dim; ++c) lw += e.dw[canonical_position<Dim>(axis_index<Dim>(c, 2))];
       const Float50 t = p.volume[e.j] * (p.f[e.j] - fi) * lw;
       lap += t;
       sc += boost::multiprecision::abs(t);

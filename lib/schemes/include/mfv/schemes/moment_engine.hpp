@@ -96,4 +96,17 @@ class MomentSystem {
   bool singular_ = false;
 };
 
+/// The CSPM gradient system of a stencil over a subset: tests the first kernel derivatives,
+/// basis the first-order monomials, M[b][a] = sum V_k dw/drho_b rho_a (unknowns h D_a f).
+template <int Dim, typename Scalar>
+MomentSystem<Dim, Scalar> gradient_system(const Stencil<Dim, Scalar>& st, Subset subset) {
+  static const std::vector<int> tests = [] {
+    std::vector<int> t;
+    for (int a = 0; a < Dim; ++a) t.push_back(1 + a);  // canonical positions of D_x, D_y, D_z
+    return t;
+  }();
+  static const std::vector<MultiIndex<Dim>> basis = first_derivatives<Dim>();
+  return MomentSystem<Dim, Scalar>(st, subset, tests, basis);
+}
+
 }  // namespace mfv

@@ -49,15 +49,6 @@ struct OperatorColumn {
 template <int Dim>
 std::vector<OperatorColumn> operator_columns(const std::string& scheme, const std::vector<Output<Dim>>& outputs, Operator op);
 
-/// What a column estimates, applied to component c of the exact field: its terms on c with
-/// their outputs (empty when the column does not read component c).
-template <int Dim>
-Output<Dim> column_output(const OperatorColumn& column, const std::vector<Output<Dim>>& outputs, int component);
-
-/// The claim of a column: the smallest claim of the outputs it combines.
-template <int Dim, typename Scalar>
-int column_claim(const OperatorColumn& column, const Scheme<Dim, Scalar>& scheme);
-
 /// The built-in scheme that computes op: make_scheme(name), except for (sph, laplacian), which is
 /// sph's own Laplacian sum_j V_j (f_j - f_i) lap W_ij.
 template <int Dim, typename Scalar>
