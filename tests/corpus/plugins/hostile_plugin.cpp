@@ -1,6 +1,7 @@
 // Hostile plugins for the bad-input corpus (tests/corpus/cases.txt): one source, one variant per
 // HOSTILE_* definition. Each is a well-formed shared library that breaks one rule of the C ABI
-// (lib/schemes/include/mfv/schemes/plugin.h); mfverify must refuse it with a clear message.
+// (lib/schemes/include/mfv/schemes/plugin.h); mfverify must refuse it with a clear message. One,
+// ONLY_1D, is valid but offers 1D only: asked for another dimension, mfverify must say so.
 #include <mfv/schemes/plugin.h>
 
 #include <cmath>
@@ -56,6 +57,8 @@ static const mfv_scheme_v1 schemes[] = {{
 #endif
 #if defined(HOSTILE_BAD_DIMENSIONS)
     8u,
+#elif defined(HOSTILE_ONLY_1D)
+    1u,
 #else
     7u,
 #endif
