@@ -149,11 +149,11 @@ void reproduce(const std::string& kernel_name, int k, const std::vector<mfv::Vec
         if (clean_report) BOOST_TEST(r.report.ok());
         BOOST_TEST(!r.singular);
         for (std::size_t c = 0; c < r.outputs.size(); ++c) {
-          const double exact = poly.derivative(r.outputs[c], x, d.side(x));
-          const double scale = std::pow(h, mfv::degree<Dim>(r.outputs[c]));
+          const double exact = poly.exact(r.outputs[c], x, d.side(x));
+          const double scale = std::pow(h, r.outputs[c].order());
           worst_actual = std::max(worst_actual, std::fabs(r.values[c] - exact) * scale);
           worst_estimate = std::max(worst_estimate, r.errors[c] * scale);
-          BOOST_TEST_CONTEXT(mfv::derivative_name<Dim>(r.outputs[c]) << ": " << r.values[c] << " vs " << exact << ", estimated error " << r.errors[c]) {
+          BOOST_TEST_CONTEXT(r.outputs[c].name << ": " << r.values[c] << " vs " << exact << ", estimated error " << r.errors[c]) {
             BOOST_TEST(std::fabs(r.values[c] - exact) <= r.errors[c] + 1e-13 * (1 + std::fabs(exact)));
             if (clean_report) BOOST_TEST(r.errors[c] * scale <= 1e-8);
             BOOST_TEST(std::fabs(r.values[c] - exact) * scale <= max_scaled_error);
@@ -195,6 +195,57 @@ BOOST_AUTO_TEST_CASE(continuous_reproduction_3d_second_order, *boost::unit_test:
   // estimate and the report must say so, which is what this checks.
   const std::vector<mfv::Vec<3, double>> pts{mfv::Vec<3, double>(0.02, 0.5, 0.03), mfv::Vec<3, double>(0.5, 0.4, 0.5)};
   reproduce<3>("cubic", 2, pts, 1e-9, {1e-9, 1e-11}, false);
+}
+
+// The pair forms' continuous forms on a quadratic: with the whole support inside the box,
+// Brookshaw's, sph's and Fatehi & Manzari's Laplacians and the conservative gradient (the
+// smoothed gradient of a quadratic) are exact to the quadrature; Morris's eta shifts its
+// Laplacian by a few per cent (2.8 % in 1D, 2.1 % in 2D for this kernel, measured). At the free
+// boundary only Fatehi & Manzari's stays exact, Brookshaw's misses by order 1 / h (the missing
+// half of the support).
+template <int Dim>
+void pair_forms(const mfv::Vec<Dim, double>& inside, const mfv::Vec<Dim, double>& edge) {
+  const auto kernel = Kernel::from_name("wendland-c4");
+  const double h = 0.1;
+  const q::Domain<Dim> d{mfv::Vec<Dim, double>::Zero(), mfv::Vec<Dim, double>::Ones(), nullptr};
+  const std::string text = Dim == 1 ? "1 + 2*x - 3*x^2" : Dim == 2 ? "1 + 2*x - 3*x^2 + 5*x*y + 2*y^2" : "1 + x*y - 3*x^2 + 2*z^2 - y*z";
+  const auto poly = mfv::PiecewisePolynomial<Dim, double>(mfv::Polynomial<Dim, double>::parse(text));
+  const auto f = field_of<Dim>(poly);
+  const q::Tolerance tol{1e-11, 1e-13};
+  const auto lap = poly.exact(mfv::laplacian_output<Dim>(), inside, 0);
+  for (const std::string scheme : {"brookshaw", "sph-laplacian", "fatehi-manzari", "sph-sym"}) {
+    const auto r = q::continuous_evaluate<Dim>(scheme, kernel, h, d, inside, f, tol);
+    for (std::size_t c = 0; c < r.outputs.size(); ++c) {
+      const double exact = poly.exact(r.outputs[c], inside, 0);
+      BOOST_TEST_CONTEXT(scheme << " " << Dim << "D " << r.outputs[c].name << ": " << r.values[c] << " vs " << exact << ", error "
+                                << r.errors[c] << ", " << r.report.message) {
+        BOOST_TEST(r.report.ok());
+        BOOST_TEST(std::fabs(r.values[c] - exact) <= r.errors[c] + 1e-12 * (1 + std::fabs(exact)));
+        BOOST_TEST(r.errors[c] * h * h <= 1e-8);
+      }
+    }
+  }
+  const auto morris = q::continuous_evaluate<Dim>("morris", kernel, h, d, inside, f, tol);
+  BOOST_TEST_CONTEXT("morris " << Dim << "D: " << morris.values[0] << " vs " << lap) {
+    BOOST_TEST(std::fabs(morris.values[0] - lap) > 1e-2 * std::fabs(lap));
+    BOOST_TEST(std::fabs(morris.values[0] - lap) < 5e-2 * std::fabs(lap));
+  }
+  const auto fm = q::continuous_evaluate<Dim>("fatehi-manzari", kernel, h, d, edge, f, tol);
+  const auto brookshaw = q::continuous_evaluate<Dim>("brookshaw", kernel, h, d, edge, f, tol);
+  const auto lap_edge = poly.exact(mfv::laplacian_output<Dim>(), edge, 0);
+  BOOST_TEST_CONTEXT(Dim << "D at the edge: fatehi-manzari " << fm.values[0] << ", brookshaw " << brookshaw.values[0] << " vs " << lap_edge) {
+    BOOST_TEST(std::fabs(fm.values[0] - lap_edge) <= fm.errors[0] + 1e-10 * (1 + std::fabs(lap_edge)));
+    BOOST_TEST(std::fabs(brookshaw.values[0] - lap_edge) > 1.0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(pair_forms_continuous) {
+  pair_forms<1>(mfv::Vec<1, double>(0.5), mfv::Vec<1, double>(0.02));
+  pair_forms<2>(mfv::Vec<2, double>(0.5, 0.45), mfv::Vec<2, double>(0.02, 0.5));
+}
+
+BOOST_AUTO_TEST_CASE(pair_forms_continuous_3d, *boost::unit_test::label("full")) {
+  pair_forms<3>(mfv::Vec<3, double>(0.5, 0.45, 0.5), mfv::Vec<3, double>(0.02, 0.5, 0.5));
 }
 
 // Requests the quadrature cannot meet are reported, not hidden; bad requests are errors.

@@ -86,6 +86,8 @@ BOOST_AUTO_TEST_CASE(example_plugin_gets_the_builtin_verdicts) {
   const auto mb = by_unit(b);
   for (const auto& c : a.checks) {
     BOOST_TEST_CONTEXT(c.id) {
+      // The operators cspm lacks (the Laplacian; the curl in 1D) are skipped for both.
+      if (c.status == mfv::verify::CheckStatus::skipped && c.skip == mfv::verify::Skip::not_applicable) continue;
       BOOST_TEST(c.status == mfv::verify::CheckStatus::pass);
       const auto it = mb.find({c.type, c.case_name, c.kernel, c.particle_class, c.derivative});
       BOOST_REQUIRE(it != mb.end());
@@ -172,8 +174,12 @@ void same_verdicts_as_builtin(const std::string& name, const std::string& case_g
   external.filters = {"reproduction/" + case_glob + "/" + kernel_glob + "/" + name,
                       "same-as/" + case_glob + "/" + kernel_glob + "/" + name, "case/*"};
   const auto b = mfv::verify::run_suite(with_external, external);
-  for (const auto& c : b.checks)
-    BOOST_TEST_CONTEXT(c.id) { BOOST_TEST(c.status == mfv::verify::CheckStatus::pass, c.message); }
+  for (const auto& c : b.checks)  // the operators cspm lacks (the Laplacian; the curl in 1D) are skipped for both
+    BOOST_TEST_CONTEXT(c.id) {
+      BOOST_TEST((c.status == mfv::verify::CheckStatus::pass ||
+                  (c.status == mfv::verify::CheckStatus::skipped && c.skip == mfv::verify::Skip::not_applicable)),
+                 c.message);
+    }
   BOOST_TEST(a.checks.size() >= 10u);
   std::size_t same_as = 0;
   for (const auto& c : b.checks) same_as += c.type == "same-as";

@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include <filesystem>
+#include <map>
 
 namespace {
 
@@ -139,6 +140,54 @@ BOOST_AUTO_TEST_CASE(claims_are_checked_both_ways) {
   BOOST_TEST(mfv::verify::exit_code(piecewise) == 1);
   for (const auto& c : piecewise.checks)
     if (c.status == CheckStatus::fail) BOOST_TEST(c.particle_class == "interface");
+}
+
+// The operators' columns are judged on vector monomials with claims per column: the moment
+// schemes' Laplacian (trace), divergence and curl keep their derivatives' claims, Brookshaw's
+// Laplacian reproduces constants only on perturbed particles, and a claim too strong for a column
+// fails naming it. A claim on a column of an operator the scheme lacks is an error.
+BOOST_AUTO_TEST_CASE(operator_claims_are_checked) {
+  Scratch s;
+  const std::string ops = "\n[[check]]\ntype = \"reproduction\"\noperators = [\"laplacian\", \"divergence\", \"curl\"]\n";
+  const auto ok = run(s.suite(kCase2d + scheme("rsph2") + scheme("cspm") + scheme("brookshaw") + scheme("fatehi-manzari") + ops));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::map<std::string, int> achieved;  // scheme/column at the perturbed interior
+  std::size_t skipped = 0;
+  for (const auto& c : ok.checks) {
+    if (c.status == CheckStatus::skipped) ++skipped;
+    if (c.particle_class == "interior-perturbed") achieved[c.scheme + "/" + c.derivative] = c.achieved;
+  }
+  BOOST_TEST(skipped == 5u);  // cspm: no Laplacian; brookshaw, fatehi-manzari: no divergence, no curl
+  BOOST_TEST(achieved["rsph2/lap"] >= 2);
+  BOOST_TEST(achieved["rsph2/div"] >= 2);
+  BOOST_TEST(achieved["rsph2/curl"] >= 2);
+  BOOST_TEST(achieved["cspm/div"] == 1);
+  BOOST_TEST(achieved["cspm/curl"] == 1);
+  BOOST_TEST(achieved["brookshaw/lap"] == 0);
+  BOOST_TEST(achieved["fatehi-manzari/lap"] == 2);
+  BOOST_TEST(achieved.count("cspm/d_x") == 0u);  // the derivatives are not in the check
+
+  const auto strong = run(s.suite(kCase2d + scheme("cspm", "claims = { div = 2 }\n") + ops));
+  BOOST_TEST(mfv::verify::exit_code(strong) == 1);
+  bool named = false;
+  for (const auto& c : strong.checks)
+    if (c.status == CheckStatus::fail) {
+      BOOST_TEST(c.derivative == "div");
+      named = named || c.message.find("cspm 2D interior-perturbed div: reproduces degree 1, claims 2") != std::string::npos;
+    }
+  BOOST_TEST(named);
+  const auto lap = run(s.suite(kCase2d + scheme("brookshaw", "claims = { lap = 1 }\n") + ops));
+  BOOST_TEST(mfv::verify::exit_code(lap) == 1);
+
+  const auto lacking = run(s.suite(kCase2d + scheme("brookshaw", "claims = { div = 0 }\n") + ops));
+  BOOST_TEST(mfv::verify::exit_code(lacking) == 2);
+  bool error = false;
+  for (const auto& c : lacking.checks)
+    error = error || (c.status == CheckStatus::error &&
+                      c.message.find("scheme 'brookshaw' claims div = 0, but scheme brookshaw does not offer the divergence") == 0);
+  BOOST_TEST(error);
+  expect_suite_error(s, kCase2d + scheme("cspm") + "\n[[check]]\ntype = \"reproduction\"\noperators = [\"gradiant\"]\n",
+                     "check 1: key 'operators': unknown operator 'gradiant'");
 }
 
 // A canary passes only when the broken scheme is caught; one that cannot be caught where it is

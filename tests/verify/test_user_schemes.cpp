@@ -170,8 +170,8 @@ BOOST_AUTO_TEST_CASE(a_skip_of_an_added_scheme_is_reported_not_failed) {
   mfv::verify::RunOptions o;
   o.filters = {"*/2d-perturbed/cubic/*"};
   const auto r = mfv::verify::run_suite(suite, o);
-  BOOST_TEST(r.count(CheckStatus::skipped) == 2u);
-  BOOST_TEST(r.count(CheckStatus::pass) == 25u);  // its reproduction checks and the case's sides check
+  BOOST_TEST(r.count(CheckStatus::skipped) == 3u);  // moments, precision, the Laplacian (cspm has none)
+  BOOST_TEST(r.count(CheckStatus::pass) == 33u);     // its reproduction checks (derivatives, div, curl) and the case's sides check
   BOOST_TEST(mfv::verify::exit_code(r) == 0);
   for (const auto& c : r.checks)
     if (c.status == CheckStatus::skipped) {

@@ -25,9 +25,13 @@ struct SchemeName {
   int order = 1;
 };
 
+const char* const kPairForms[] = {"sph-sym", "brookshaw", "morris", "sph-laplacian", "fatehi-manzari"};
+
 SchemeName parse(const std::string& s) {
   for (const char* f : {"sph", "shepard", "cspm", "dsph", "dsph-fixed"})
     if (s == f) return {s, 1};
+  for (const char* f : kPairForms)
+    if (s == f) return {s, s == "sph-laplacian" ? 2 : 1};
   for (const std::string f : {"rsph", "rdsph"})
     for (int k = 1; k <= max_kernel_derivative_order; ++k)
       if (s == f + std::to_string(k)) return {f, k};
@@ -136,7 +140,7 @@ void shepard_part(const PartIntegrals& m, int part, double& value, double& err, 
 /// The value output (outputs: the value and the gradient, in canonical order) and its error.
 template <int Dim>
 void set_value(double v, double dv, ContinuousResult<Dim>& res) {
-  res.outputs = taylor_basis<Dim>(1);
+  res.outputs = derivative_outputs<Dim>(taylor_basis<Dim>(1));
   res.values.push_back(v);
   res.errors.push_back(dv);
 }
@@ -188,7 +192,7 @@ template <int Dim>
 void shepard_form(const PartIntegrals& m, ContinuousResult<Dim>& res) {
   double v, dv;
   shepard_part(m, 2, v, dv, res);
-  res.outputs = {MultiIndex<Dim>{}};
+  res.outputs = {Output<Dim>(MultiIndex<Dim>{})};
   res.values = {v};
   res.errors = {dv};
 }
@@ -241,15 +245,198 @@ void moment_form(const PartIntegrals& m, int part, int order, double h, Continuo
   }
   const Solve s = solve(a, da, b, db);
   record(s, res);
-  res.outputs = taylor_basis<Dim>(order);
+  res.outputs = derivative_outputs<Dim>(taylor_basis<Dim>(order));
   for (std::size_t c = 0; c < nk; ++c) {
-    const double unscale = std::pow(h, degree<Dim>(res.outputs[c]));
+    const double unscale = std::pow(h, res.outputs[c].order());
     res.values.push_back(s.singular ? std::nan("") : s.y[static_cast<Eigen::Index>(c)] / unscale);
     res.errors.push_back(s.singular ? std::nan("") : s.err[static_cast<Eigen::Index>(c)] / unscale);
   }
 }
 
+/// sph-sym over N: G = int (f(x) + f(y)) grad_x W dy = -norm / h int (f + f(x)) psi_grad drho.
+template <int Dim>
+void sph_sym_form(const PartIntegrals& m, const Kernel& kernel, double h, double fi, ContinuousResult<Dim>& res) {
+  const double norm = kernel.normalisation<Dim, double>();
+  for (int b = 0; b < Dim; ++b) {
+    const auto t = 1 + static_cast<std::size_t>(b);
+    res.outputs.emplace_back(axis_index<Dim>(b, 1));
+    res.values.push_back(-norm / h * (m.Jp(2, t) + fi * m.Mp(2, t, 0)));
+    res.errors.push_back(norm / h * (m.dJp(2, t) + std::fabs(fi) * m.dMp(2, t, 0)));
+  }
+}
+
+/// sph's Laplacian over N: int (f(y) - f(x)) lap W dy = norm / h^2 sum_c int (f - f(x)) psi_{2 e_c} drho.
+template <int Dim>
+void sph_laplacian_form(const PartIntegrals& m, const Kernel& kernel, double h, double fi, ContinuousResult<Dim>& res) {
+  const double norm = kernel.normalisation<Dim, double>();
+  double v = 0, dv = 0;
+  for (int c = 0; c < Dim; ++c) {
+    const auto t = static_cast<std::size_t>(canonical_position<Dim>(axis_index<Dim>(c, 2)));
+    v += m.Jp(2, t) - fi * m.Mp(2, t, 0);
+    dv += m.dJp(2, t) + std::fabs(fi) * m.dMp(2, t, 0);
+  }
+  res.outputs = {laplacian_output<Dim>()};
+  res.values = {norm / (h * h) * v};
+  res.errors = {norm / (h * h) * dv};
+}
+
+/// Brookshaw's (eta2 = 0) and Morris's (eta2 = 0.01) Laplacian over N:
+///   2 int (f(x) - f(y)) (x - y) . grad_x W / (|x - y|^2 + eta^2 h^2) dy
+///   = -2 norm / h^2 int (f - f(x)) (rho . psi_grad) / (|rho|^2 + eta2) drho.
+/// The integrand is bounded at rho = 0 (psi_grad ~ rho there) and taken as 0 at that one point.
+template <int Dim>
+void brookshaw_form(const Kernel& kernel, double h, double eta2, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+                    const Field<Dim>& field, double fi, const Tolerance& tol, ContinuousResult<Dim>& res) {
+  const TableFn<Dim> table = table_of<Dim>(kernel);
+  std::vector<double> knots;
+  for (const int q : kernel.knots()) knots.push_back(q * h);
+  const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
+    const Vec<Dim, double> rho = r / h;
+    const double rr = rho.squaredNorm() + eta2;
+    if (rr == 0) return;
+    double psi[1 + Dim];
+    table(rho, 1, std::span<double>(psi, 1 + Dim));
+    double dot = 0;
+    for (int a = 0; a < Dim; ++a) dot += rho[a] * psi[1 + a];
+    const double q = dot / rr;
+    out[0] += q * field.value(Vec<Dim, double>(x + r), side);
+    out[1] += q;
+  };
+  const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
+  const VectorIntegral in = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, 2, integrand, scaled);
+  res.report = in.report;
+  const double c = 2 * kernel.normalisation<Dim, double>() / (h * h) * std::pow(h, -Dim);  // the integrals are in y
+  res.outputs = {laplacian_output<Dim>()};
+  res.values = {-c * (in.value[0] - fi * in.value[1])};
+  res.errors = {c * (in.error[0] + std::fabs(fi) * in.error[1])};
+}
+
+/// Fatehi & Manzari's corrected Laplacian over N, the discrete scheme's construction with the
+/// sums replaced by integrals in rho (mfv/schemes pair_schemes.cpp): e = -rho / |rho|,
+/// gamma = -psi_grad, g(f) the continuous CSPM gradient B^-1 int (f - f(x)) psi_grad (B = int
+/// psi_grad rho^T), T(f) = int 2 e gamma^T [(f(x) - f) / |rho| - e . g(f)], Bhat the symmetric
+/// tensor with Bhat : T(m_b) = lap m_b for the quadratic Taylor monomials, L = Bhat : T(f) / h^2.
+/// The kernel's normalisation cancels. The error is propagated to first order from the
+/// integrals' errors through the solves (solve()) and the contractions.
+template <int Dim>
+void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+                         const Field<Dim>& field, double fi, const Tolerance& tol, ContinuousResult<Dim>& res) {
+  constexpr int n_sym = Dim * (Dim + 1) / 2;
+  constexpr std::size_t D = Dim, D2 = D * D;
+  std::vector<MultiIndex<Dim>> quadratics;
+  for (const auto& b : taylor_basis<Dim>(2))
+    if (degree<Dim>(b) == 2) quadratics.push_back(b);
+  // Fields u = 0: f, 1: the constant 1, 2 + q: quadratic q. Layout: P[u][p][c] = int rho_p psi_c u / |rho|^2
+  // (= int e_p gamma_c u / |rho|), then Q[p][c][s] = int rho_p psi_c rho_s / |rho|^2 (= -int e_p gamma_c e_s),
+  // then the CSPM integrals R[u][c] = int psi_c u and B[c][a] = int psi_c rho_a.
+  const std::size_t n_fields = 2 + quadratics.size();
+  const std::size_t at_q = n_fields * D2, at_r = at_q + D2 * D, at_b = at_r + n_fields * D, n = at_b + D2;
+  const TableFn<Dim> table = table_of<Dim>(kernel);
+  std::vector<double> knots;
+  for (const int k : kernel.knots()) knots.push_back(k * h);
+  const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
+    const Vec<Dim, double> rho = r / h;
+    const double rr = rho.squaredNorm();
+    if (rr == 0) return;
+    double psi[1 + Dim], u[2 + Dim * (Dim + 1) / 2];
+    table(rho, 1, std::span<double>(psi, 1 + Dim));
+    u[0] = field.value(Vec<Dim, double>(x + r), side);
+    u[1] = 1;
+    for (std::size_t q = 0; q < quadratics.size(); ++q) u[2 + q] = taylor_monomial<Dim, double>(quadratics[q], rho);
+    for (std::size_t p = 0; p < D; ++p)
+      for (std::size_t c = 0; c < D; ++c) {
+        const double k = rho[static_cast<int>(p)] * psi[1 + c] / rr;
+        for (std::size_t f = 0; f < n_fields; ++f) out[f * D2 + p * D + c] += k * u[f];
+        for (std::size_t a = 0; a < D; ++a) out[at_q + (p * D + c) * D + a] += k * rho[static_cast<int>(a)];
+      }
+    for (std::size_t c = 0; c < D; ++c) {
+      for (std::size_t f = 0; f < n_fields; ++f) out[at_r + f * D + c] += psi[1 + c] * u[f];
+      for (std::size_t a = 0; a < D; ++a) out[at_b + c * D + a] += psi[1 + c] * rho[static_cast<int>(a)];
+    }
+  };
+  const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
+  const VectorIntegral in = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, n, integrand, scaled);
+  res.report = in.report;
+  res.outputs = {laplacian_output<Dim>()};
+  const double jac = std::pow(h, -Dim);  // the integrals are in y; the construction is in rho
+  const auto v = [&](std::size_t k) { return in.value[k] * jac; };
+  const auto dv = [&](std::size_t k) { return in.error[k] * jac; };
+  Mat b(Dim, Dim), db(Dim, Dim);
+  for (std::size_t c = 0; c < D; ++c)
+    for (std::size_t a = 0; a < D; ++a) {
+      b(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(a)) = v(at_b + c * D + a);
+      db(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(a)) = dv(at_b + c * D + a);
+    }
+  // T(u) and its error for field u with value u0 at x (f(x) for the field, 0 for the quadratics).
+  const auto bracket = [&](std::size_t f, double u0, Mat& t, Mat& dt) {
+    VecX rhs(Dim), drhs(Dim);
+    for (std::size_t c = 0; c < D; ++c) {
+      rhs[static_cast<Eigen::Index>(c)] = v(at_r + f * D + c) - u0 * v(at_r + D + c);
+      drhs[static_cast<Eigen::Index>(c)] = dv(at_r + f * D + c) + std::fabs(u0) * dv(at_r + D + c);
+    }
+    const Solve g = solve(b, db, rhs, drhs);
+    record(g, res);
+    t = Mat::Zero(Dim, Dim);
+    dt = Mat::Zero(Dim, Dim);
+    if (g.singular) return;
+    for (std::size_t p = 0; p < D; ++p)
+      for (std::size_t c = 0; c < D; ++c) {
+        const std::size_t pc = p * D + c;
+        double val = u0 * v(D2 + pc) - v(f * D2 + pc), err = std::fabs(u0) * dv(D2 + pc) + dv(f * D2 + pc);
+        for (std::size_t a = 0; a < D; ++a) {
+          const auto ga = static_cast<Eigen::Index>(a);
+          val += g.y[ga] * v(at_q + pc * D + a);  // - e . g with e_p gamma_c e_a = -Q
+          err += std::fabs(g.y[ga]) * dv(at_q + pc * D + a) + g.err[ga] * std::fabs(v(at_q + pc * D + a));
+        }
+        t(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c)) = 2 * val;
+        dt(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c)) = 2 * err;
+      }
+  };
+  int pair_a[n_sym], pair_c[n_sym];
+  for (int a = 0, w = 0; a < Dim; ++a)
+    for (int c = a; c < Dim; ++c, ++w) {
+      pair_a[w] = a;
+      pair_c[w] = c;
+    }
+  const auto contract = [&](const Mat& t, int w) { return pair_a[w] == pair_c[w] ? t(pair_a[w], pair_a[w]) : t(pair_a[w], pair_c[w]) + t(pair_c[w], pair_a[w]); };
+  Mat g(n_sym, n_sym), dg(n_sym, n_sym), t, dt;
+  VecX rhs = VecX::Zero(n_sym);
+  for (int q = 0; q < n_sym; ++q) {
+    bracket(2 + static_cast<std::size_t>(q), 0, t, dt);
+    for (int w = 0; w < n_sym; ++w) {
+      g(q, w) = contract(t, w);
+      dg(q, w) = contract(dt, w);
+    }
+    for (int c = 0; c < Dim; ++c)
+      if (quadratics[static_cast<std::size_t>(q)][static_cast<std::size_t>(c)] == 2) rhs[q] = 1;  // lap (rho_c^2 / 2) = 1
+  }
+  const Solve bhat = solve(g, dg, rhs, VecX::Zero(n_sym));
+  record(bhat, res);
+  bracket(0, fi, t, dt);
+  if (bhat.singular || res.singular) {
+    res.values = {std::nan("")};
+    res.errors = {std::nan("")};
+    return;
+  }
+  double l = 0, dl = 0;
+  for (int w = 0; w < n_sym; ++w) {
+    l += bhat.y[w] * contract(t, w);
+    dl += std::fabs(bhat.y[w]) * contract(dt, w) + bhat.err[w] * std::fabs(contract(t, w));
+  }
+  res.values = {l / (h * h)};
+  res.errors = {dl / (h * h)};
+}
+
 }  // namespace
+
+bool has_continuous_form(const std::string& scheme) {
+  try {
+    parse(scheme);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
 
 template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,
@@ -257,19 +444,31 @@ ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kerne
                                           std::optional<int> side_of_x) {
   const SchemeName name = parse(scheme);
   const bool moment_family = name.family == "rsph" || name.family == "rdsph";
-  const int kernel_order = moment_family ? name.order : (name.family == "shepard" ? 0 : 1);
+  const int kernel_order = moment_family || name.family == "sph-laplacian" ? name.order : (name.family == "shepard" ? 0 : 1);
   if (kernel.smoothness() < kernel_order)
     throw UnsupportedError("scheme " + scheme + " needs kernel derivatives of order " + std::to_string(kernel_order) +
                            "; kernel " + kernel.name() + " is only C" + std::to_string(kernel.smoothness()));
   if (!(h > 0)) throw InputError("continuous form: h must be positive");
-  const int order = std::max(1, moment_family ? name.order : 1);
+  const int order = std::max(1, name.order);
   const int side_x = side_of_x ? *side_of_x : domain.side(x);
-  const PartIntegrals parts = integrate_parts<Dim>(kernel, h, domain, x, field, tol, order, side_x);
   ContinuousResult<Dim> res;
-  res.report = parts.integral.report;
   const double fi = field.value(x, side_x);
+  if (name.family == "brookshaw" || name.family == "morris") {
+    brookshaw_form<Dim>(kernel, h, name.family == "morris" ? 0.01 : 0.0, domain, x, field, fi, tol, res);
+    return res;
+  }
+  if (name.family == "fatehi-manzari") {
+    fatehi_manzari_form<Dim>(kernel, h, domain, x, field, fi, tol, res);
+    return res;
+  }
+  const PartIntegrals parts = integrate_parts<Dim>(kernel, h, domain, x, field, tol, order, side_x);
+  res.report = parts.integral.report;
   const Vec<Dim, double> gi = field.gradient(x, side_x);
-  if (name.family == "sph") {
+  if (name.family == "sph-sym") {
+    sph_sym_form(parts, kernel, h, fi, res);
+  } else if (name.family == "sph-laplacian") {
+    sph_laplacian_form(parts, kernel, h, fi, res);
+  } else if (name.family == "sph") {
     sph_form(parts, kernel, h, fi, res);
   } else if (name.family == "shepard") {
     shepard_form(parts, res);

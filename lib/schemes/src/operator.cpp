@@ -32,6 +32,14 @@ const char* to_string(Operator op) {
   return "?";
 }
 
+std::string operator_needs(Operator op) {
+  switch (op) {
+    case Operator::derivatives: return {};
+    case Operator::laplacian: return "a Laplacian output or the pure second derivatives";
+    default: return "the first derivatives";
+  }
+}
+
 int operator_components(Operator op, int dim) { return op == Operator::divergence || op == Operator::curl ? dim : 1; }
 
 namespace {
@@ -61,7 +69,7 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
     std::vector<std::size_t> g;
     for (int c = 0; c < Dim; ++c) {
       const auto k = find(Output<Dim>(axis_index<Dim>(c, 1)));
-      if (!k) throw lacks("the first derivatives");
+      if (!k) throw lacks(operator_needs(op));
       g.push_back(*k);
     }
     return g;
@@ -84,7 +92,7 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
       OperatorColumn lap{"lap", {}};
       for (int c = 0; c < Dim; ++c) {
         const auto k = find(Output<Dim>(axis_index<Dim>(c, 2)));
-        if (!k) throw lacks("a Laplacian output or the pure second derivatives");
+        if (!k) throw lacks(operator_needs(op));
         lap.terms.push_back({0, *k, 1});
       }
       cols.push_back(lap);

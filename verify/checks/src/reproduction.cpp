@@ -10,7 +10,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <cstring>
 #include <limits>
 
@@ -23,6 +26,67 @@ using namespace detail;
 /// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
 /// as its class's example (a message per failing particle would cost four long double
 /// conversions each, most of them never shown).
+/// What the check judges for an operator's columns. Column q applied to the vector monomial
+/// m_b e_c is a scalar functional of m_b: sum_t c_t (output o_t) over the terms on component c.
+/// Each distinct functional (up to its sign; with its claim) is one slot, judged once: the
+/// divergence's D_c u_c is the derivative d_c itself, the curl's -D_z u_y is d_z negated.
+template <int Dim>
+struct Derivation {
+  struct Entry {
+    std::size_t slot;
+    int component;
+    int sign;  ///< the column's functional on this component is sign * the slot's
+  };
+  std::vector<Output<Dim>> outputs;                             ///< per slot: its functional of m_b
+  std::vector<std::vector<std::pair<std::size_t, int>>> terms;  ///< per slot: (scheme output, c_t)
+  std::vector<Real> weight;  ///< per slot: sum_t |c_t| (the round-off of the combination scales with it)
+  Claims<Dim> claims;        ///< per slot: its columns' claim
+  std::vector<Output<Dim>> columns;             ///< the result rows (names only)
+  std::vector<std::vector<Entry>> entries;      ///< per column: its slots
+  std::vector<bool> vector_field;               ///< per column: it reads several components
+  Claims<Dim> column_claims;
+};
+
+template <int Dim>
+Derivation<Dim> derivation(const std::vector<OperatorColumn>& columns, const std::vector<Output<Dim>>& outputs,
+                           const Claims<Dim>& column_claims) {
+  Derivation<Dim> d;
+  d.column_claims = column_claims;
+  d.claims.piecewise = column_claims.piecewise;
+  const int components = column_components(columns);
+  for (std::size_t q = 0; q < columns.size(); ++q) {
+    d.columns.push_back(Output<Dim>(columns[q].name, {}));
+    d.vector_field.push_back(column_components({columns[q]}) > 1);
+    d.entries.emplace_back();
+    for (int c = 0; c < components; ++c) {
+      std::vector<std::pair<std::size_t, int>> terms;
+      for (const auto& t : columns[q].terms)
+        if (t.component == c) terms.emplace_back(t.output, t.coefficient);
+      if (terms.empty()) continue;  // the column does not read this component
+      std::sort(terms.begin(), terms.end());
+      const int sign = terms.front().second < 0 ? -1 : 1;
+      for (auto& t : terms) t.second *= sign;
+      const int claim = column_claims.degree[q];
+      std::size_t slot = 0;
+      while (slot < d.terms.size() && !(d.terms[slot] == terms && d.claims.degree[slot] == claim)) ++slot;
+      if (slot == d.terms.size()) {
+        Output<Dim> f(columns[q].name, {});
+        Real weight = 0;
+        for (const auto& [o, coefficient] : terms) {
+          weight += static_cast<Real>(std::abs(coefficient));
+          for (const auto& a : outputs[o].terms) f.terms.push_back({a.a, a.coefficient * coefficient});
+        }
+        d.outputs.push_back(std::move(f));
+        d.terms.push_back(terms);
+        d.weight.push_back(weight);
+        d.claims.degree.push_back(claim);
+      }
+      d.entries[q].push_back({slot, c, sign});
+    }
+  }
+  return d;
+}
+
 struct ReproductionFailure {
   std::size_t b = 0;
   int side = 0;
@@ -38,13 +102,17 @@ struct ReproductionFailure {
 /// neighbour is on is skipped); diag[i] the particle's diagnostics (cond, status); mono =
 
 template <int Dim, typename Estimate>
-void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<Output<Dim>>& outputs,
-                       bool prior_gradient, const Claims<Dim>& claims, int max_degree,
+void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<Output<Dim>>& scheme_outputs,
+                       bool prior_gradient, const Claims<Dim>& scheme_claims, const Derivation<Dim>* derive, int max_degree,
                        const std::vector<std::vector<Real>>& mono, const std::vector<Diagnostics<Real>>& diag, const Estimate& est,
                        const Tolerance& tol, std::vector<CheckResult>& out) {
   const Real eps = static_cast<Real>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto n_particles = s.particles.size();
+  const std::size_t n_scheme = scheme_outputs.size();
+  // What is judged: the scheme's outputs, or the operator's columns per component.
+  const auto& outputs = derive ? derive->outputs : scheme_outputs;
+  const auto& claims = derive ? derive->claims : scheme_claims;
   const std::size_t n_out = outputs.size();
   std::vector<Real> h_power(n_out), h_prior_power(n_out);  // h^|a| and h^(1 - |a|) of output a
   for (std::size_t o = 0; o < n_out; ++o) {
@@ -55,7 +123,8 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
   std::vector<ReproductionFailure> failures(n_particles * n_out);
 #pragma omp parallel
   {
-    std::vector<Real> e(basis.size() * n_out);
+    std::vector<Real> e_scheme(basis.size() * n_scheme), e_derived(derive ? basis.size() * n_out : 0);
+    std::vector<Real>& e = derive ? e_derived : e_scheme;
     std::vector<std::size_t> on_side;
 #pragma omp for schedule(dynamic, 16)
     for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
@@ -73,7 +142,14 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           if (s.particles.sides[nb[k]] == side) on_side.push_back(k);
         if (on_side.empty()) continue;  // the field is zero on the whole stencil: trivially reproduced
         const bool own = s.particles.sides[i] == side;
-        est(i, si, own, on_side, e);
+        est(i, si, own, on_side, e_scheme);
+        if (derive)
+          for (std::size_t b = 0; b < basis.size(); ++b)
+            for (std::size_t o = 0; o < n_out; ++o) {
+              Real v = 0;
+              for (const auto& [so, c] : derive->terms[o]) v += static_cast<Real>(c) * e_scheme[b * n_scheme + so];
+              e[b * n_out + o] = v;
+            }
         for (std::size_t b = 0; b < basis.size(); ++b) {
           const int p = degree<Dim>(basis[b]);
           // The largest |m_b| on the side, in two interleaved maxima (a shorter dependency chain;
@@ -91,7 +167,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
             if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
             const Real estimate = e[b * n_out + o];
             const Real exact = own ? monomial_output<Dim>(outputs[o], basis[b], ri) : Real(0);
-            Real scale = big / h_power[o];
+            Real scale = (derive ? derive->weight[o] : Real(1)) * big / h_power[o];
             if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
               // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
               scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * h_prior_power[o];
@@ -110,14 +186,46 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
   }
   std::vector<Index> all(n_particles);
   for (std::size_t i = 0; i < n_particles; ++i) all[i] = static_cast<Index>(i);
-  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
-  fold(outcomes, s.classes, all, tally, [&](std::size_t i, std::size_t o) {
-    const auto& f = failures[i * n_out + o];
+  const auto message = [&](std::size_t i, const ReproductionFailure& f, int sign, const std::string& field) {
+    const auto signed_ = [sign](Real v) { return sign > 0 ? v : Real(0) - v; };  // 0 - 0 is +0: no "-0" printed
     return fmt::format("particle {} (side {}), field {} on side {}: estimate {}, exact {}, error {} > tolerance {}", i,
-                       s.particles.sides[i], monomial_label<Dim>(basis[f.b]), f.side, format_significant(f.estimate, 10),
-                       format_significant(f.exact, 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
+                       s.particles.sides[i], field, f.side, format_significant(signed_(f.estimate), 10),
+                       format_significant(signed_(f.exact), 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
+  };
+  if (!derive) {
+    std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
+    fold(outcomes, s.classes, all, tally, [&](std::size_t i, std::size_t o) {
+      const auto& f = failures[i * n_out + o];
+      return message(i, f, 1, monomial_label<Dim>(basis[f.b]));
+    });
+    return emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, out);
+  }
+  // Per particle and column: the lowest failing degree over its slots (the first such entry is
+  // its example), the worst ratio over them.
+  const std::size_t n_col = derive->columns.size();
+  std::vector<Outcome> by_column(n_particles, Outcome(n_col));
+  std::vector<std::size_t> example_entry(n_particles * n_col, 0);
+  for (std::size_t i = 0; i < n_particles; ++i) {
+    by_column[i].evaluated = outcomes[i].evaluated;
+    for (std::size_t q = 0; q < n_col; ++q)
+      for (std::size_t k = 0; k < derive->entries[q].size(); ++k) {
+        const std::size_t slot = derive->entries[q][k].slot;
+        by_column[i].worst_ratio[q] = std::max(by_column[i].worst_ratio[q], outcomes[i].worst_ratio[slot]);
+        if (outcomes[i].first_failure[slot] < by_column[i].first_failure[q]) {
+          by_column[i].first_failure[q] = outcomes[i].first_failure[slot];
+          example_entry[i * n_col + q] = k;
+        }
+      }
+  }
+  std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_col));
+  fold(by_column, s.classes, all, tally, [&](std::size_t i, std::size_t q) {
+    const auto& entry = derive->entries[q][example_entry[i * n_col + q]];
+    const auto& f = failures[i * n_out + entry.slot];
+    std::string field = monomial_label<Dim>(basis[f.b]);
+    if (derive->vector_field[q]) field = fmt::format("{} e_{}", field, entry.component + 1);
+    return message(i, f, entry.sign, field);
   });
-  emit_degree_results<Dim>("reproduction", s, scheme_name, outputs, claims, tally, max_degree, true, out);
+  emit_degree_results<Dim>("reproduction", s, scheme_name, derive->columns, derive->column_claims, tally, max_degree, true, out);
 }
 
 
@@ -133,8 +241,9 @@ int reproduction_degree(const Claims<Dim>& claims) {
 
 template <int Dim>
 std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims,
-                                            const Tolerance& tol) {
+                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns) {
   std::vector<CheckResult> out;
+  const auto derive = columns ? std::optional(derivation<Dim>(*columns, scheme.outputs(), claims)) : std::nullopt;
   const auto aw = all_weights(s, scheme);
   const int max_degree = reproduction_degree(claims);
   const auto basis = taylor_basis<Dim>(max_degree);
@@ -170,7 +279,8 @@ std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Di
           for (int a = 0; a < Dim; ++a) e[b * n_out + o] += w.prior[o * Dim + static_cast<std::size_t>(a)] * g[a];
       }
   };
-  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, max_degree, mono, aw.d, est, tol, out);
+  reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, derive ? &*derive : nullptr, max_degree, mono, aw.d, est,
+                         tol, out);
   return out;
 }
 
@@ -178,8 +288,10 @@ std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Di
 
 template <int Dim>
 std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
-                                                     const Claims<Dim>& claims, const Tolerance& tol) {
+                                                     const Claims<Dim>& claims, const Tolerance& tol,
+                                                     const std::vector<OperatorColumn>* columns) {
   std::vector<CheckResult> out;
+  const auto derive = columns ? std::optional(derivation<Dim>(*columns, scheme.outputs(), claims)) : std::nullopt;
   const int max_degree = reproduction_degree(claims);
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto mono = monomial_table(s, max_degree);
@@ -219,18 +331,25 @@ std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const 
     for (std::size_t b = 0; b < basis.size(); ++b)
       for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
   };
-  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, max_degree, mono, diag, est, tol, out);
+  reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, derive ? &*derive : nullptr, max_degree, mono,
+                         diag, est, tol, out);
   return out;
 }
 
-template std::vector<CheckResult> reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const Claims<1>&, const Tolerance&);
-template std::vector<CheckResult> reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const Claims<2>&, const Tolerance&);
-template std::vector<CheckResult> reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const Claims<3>&, const Tolerance&);
+template std::vector<CheckResult> reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const Claims<1>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
+template std::vector<CheckResult> reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const Claims<2>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
+template std::vector<CheckResult> reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const Claims<3>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
 template std::vector<CheckResult> external_reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const ExternalSpec&,
-                                                                 const Claims<1>&, const Tolerance&);
+                                                                 const Claims<1>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
 template std::vector<CheckResult> external_reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const ExternalSpec&,
-                                                                 const Claims<2>&, const Tolerance&);
+                                                                 const Claims<2>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
 template std::vector<CheckResult> external_reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const ExternalSpec&,
-                                                                 const Claims<3>&, const Tolerance&);
+                                                                 const Claims<3>&, const Tolerance&,
+                                                        const std::vector<OperatorColumn>*);
 
 }  // namespace mfv::verify

@@ -12,6 +12,7 @@
 
 #include <optional>
 
+#include <algorithm>
 #include <cfloat>
 #include <filesystem>
 #include <map>
@@ -25,6 +26,14 @@ namespace {
 /// Order of a derivative name: value 0, d_x 1, d_xy 2, ...
 int derivative_order(const std::string& name) { return name == "value" ? 0 : static_cast<int>(name.size()) - 2; }
 
+/// The operator a result's output belongs to: "lap", "div" or "curl" for an operator's column
+/// (curl_x, curl_y, curl_z are the curl's), empty for a derivative.
+std::string operator_of(const std::string& output) {
+  if (output == "lap" || output == "div" || output == "curl") return output;
+  if (output.rfind("curl_", 0) == 0) return "curl";
+  return {};
+}
+
 std::string degree_text(int d) { return d < 0 ? "-" : std::to_string(d); }
 
 struct Cell {
@@ -35,18 +44,22 @@ struct Cell {
 
 
 /// The reproduction matrix: per (scheme, dimension) and class, the lowest achieved degree per
-/// derivative order over kernels and derivatives, marked '+' (better than claimed) or '!' (fails).
+/// derivative order over kernels and derivatives, marked '+' (better than claimed) or '!' (fails);
+/// then a table with a row per (scheme, dimension, operator) for the operators' columns (lap,
+/// div, curl).
 std::string reproduction_matrix(const RunResult& r) {
   std::string out;
-  std::map<std::pair<std::string, int>, std::map<std::string, Cell>> matrix;
-  std::vector<std::pair<std::string, int>> order;
+  using Row = std::tuple<std::string, int, std::string>;  // scheme, dimension, operator (empty: derivatives)
+  std::map<Row, std::map<std::string, Cell>> matrix;
+  std::vector<Row> order;
   for (const auto& c : r.checks) {
-    if (c.type != "reproduction" || c.status == CheckStatus::skipped) continue;
-    const auto key = std::make_pair(c.scheme, c.dimension);
+    if (c.type != "reproduction" || c.status == CheckStatus::skipped || c.particle_class.empty()) continue;
+    const std::string op = operator_of(c.derivative);
+    const Row key{c.scheme, c.dimension, op};
     if (!matrix.count(key)) order.push_back(key);
     Cell& cell = matrix[key][c.particle_class];
     cell.present = true;
-    const int o = derivative_order(c.derivative);
+    const int o = op.empty() ? derivative_order(c.derivative) : 0;
     if (!cell.min_achieved.count(o)) {
       cell.min_achieved[o] = c.achieved;
       cell.claim[o] = c.claimed;
@@ -57,15 +70,23 @@ std::string reproduction_matrix(const RunResult& r) {
     cell.failed[o] = cell.failed[o] || c.status != CheckStatus::pass;
     cell.better_all[o] = cell.better_all[o] && c.better;
   }
-  if (!order.empty()) {
-    out += "\nreproduction: achieved polynomial degree per derivative order (value/first/second/...), lowest over\n"
-           "kernels and derivatives; '+' better than claimed, '!' below the claim (fails), '-' none, '.' class absent\n";
+  // The derivatives' rows, then the operators' (a table of their own).
+  for (const bool operators : {false, true}) {
+    std::vector<Row> rows;
+    for (const auto& key : order)
+      if (std::get<2>(key).empty() != operators) rows.push_back(key);
+    if (rows.empty()) continue;
+    out += operators ? "\nreproduction of the operators (vector monomials): achieved degree of each column, lowest over kernels\n"
+                       "and the operator's columns (curl: curl_x, curl_y, curl_z in 3D)\n"
+                     : "\nreproduction: achieved polynomial degree per derivative order (value/first/second/...), lowest over\n"
+                       "kernels and derivatives; '+' better than claimed, '!' below the claim (fails), '-' none, '.' class absent\n";
     const auto classes = all_particle_classes();
-    out += fmt::format("{:<24} {:>3}", "scheme", "dim");
+    out += fmt::format("{:<24} {:>3}", operators ? "scheme, operator" : "scheme", "dim");
     for (const auto cls : classes) out += fmt::format(" {:>19}", to_string(cls));
     out += "\n";
-    for (const auto& key : order) {
-      out += fmt::format("{:<24} {:>2}D", key.first, key.second);
+    for (const auto& key : rows) {
+      const auto& [scheme, dim, op] = key;
+      out += fmt::format("{:<24} {:>2}D", op.empty() ? scheme : scheme + " " + op, dim);
       for (const auto cls : classes) {
         const auto it = matrix[key].find(to_string(cls));
         std::string text = ".";
@@ -127,6 +148,7 @@ std::string type_counts(const RunResult& r) {
 std::string skipped_section(const RunResult& r) {
   struct Group {
     std::map<std::string, std::size_t> types;
+    std::set<std::string> schemes;
     std::size_t n = 0;
     bool fails = false;
   };
@@ -139,6 +161,7 @@ std::string skipped_section(const RunResult& r) {
     failing += fails;
     auto& g = groups[{to_string(c.skip), c.message}];
     ++g.types[c.type];
+    if (!c.scheme.empty()) g.schemes.insert(c.scheme);
     ++g.n;
     g.fails = g.fails || fails;
   }
@@ -151,8 +174,13 @@ std::string skipped_section(const RunResult& r) {
   for (const auto& [key, g] : groups) {
     std::string types;
     for (const auto& [type, count] : g.types) types += fmt::format("{}{} {}", types.empty() ? "" : ", ", type, count);
-    out += fmt::format("  {}{} {} ({}), {}: {}\n", g.fails ? "FAIL " : "", g.n, g.n == 1 ? "check" : "checks", types, key.first,
-                       key.second);
+    // A reason that does not name its schemes (an operator a scheme does not offer) lists them.
+    std::string schemes;
+    if (std::none_of(g.schemes.begin(), g.schemes.end(), [&](const std::string& name) { return key.second.find(name) != std::string::npos; }))
+      for (const auto& name : g.schemes) schemes += (schemes.empty() ? " (" : ", ") + name;
+    if (!schemes.empty()) schemes += ")";
+    out += fmt::format("  {}{} {} ({}), {}: {}{}\n", g.fails ? "FAIL " : "", g.n, g.n == 1 ? "check" : "checks", types, key.first,
+                       key.second, schemes);
   }
   return out;
 }

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
 #include <type_traits>
 
 namespace mfv::verify::detail {
@@ -65,12 +66,97 @@ void skip(const char* type, const Unit<Dim>& u, Skip why, const std::string& rea
   ctx.result.checks.push_back(std::move(r));
 }
 
+/// Why a scheme has no columns for op, in words that do not depend on the scheme (the skipped
+/// results of many schemes share it; each names its scheme).
+std::string not_offered(Operator op, int dim) {
+  if (op == Operator::curl && dim == 1) return "the curl needs two or three dimensions";
+  return fmt::format("the scheme does not offer the {}: it needs {}", to_string(op), operator_needs(op));
+}
+
+/// The first claim of a [[scheme]] entry on one of the columns, if any.
+std::optional<std::pair<std::string, int>> claim_on_columns(const SchemeSpec* spec, const std::vector<std::string>& columns) {
+  if (spec)
+    for (const auto& [name, degree] : spec->claims)
+      if (std::find(columns.begin(), columns.end(), name) != columns.end()) return std::pair(name, degree);
+  return std::nullopt;
+}
+
+/// A check result of the unit skipped as not applicable under its own id.
 template <int Dim>
-void run_unit(const ReproductionCheck&, const Unit<Dim>& u, Context& ctx) {
+CheckResult not_applicable_result(const std::string& id, const Unit<Dim>& u, const std::string& why) {
+  auto r = skipped_result(id, "reproduction", Skip::not_applicable, why);
+  r.case_name = u.setup.spec.name;
+  r.kernel = u.setup.kernel.name();
+  r.scheme = u.name;
+  r.dimension = Dim;
+  r.scheme_named_by_suite = !u.added;
+  return r;
+}
+
+/// The reproduction check of a unit for the check's operators. Each operator's columns come from
+/// the scheme that computes it (a built-in's operator scheme, e.g. sph's own Laplacian, else the
+/// unit's own scheme); the columns of one scheme are judged in one pass over its weights (the
+/// derivatives' columns are its outputs). A column already judged under an earlier operator is not
+/// judged again (brookshaw's lap is its derivatives' output and the laplacian). An operator the
+/// scheme does not offer is skipped as not applicable, unless the [[scheme]] entry claims one of
+/// its columns: then that claim is an error.
+template <int Dim>
+void run_unit(const ReproductionCheck& check, const Unit<Dim>& u, Context& ctx) {
   const auto& tol = ctx.suite.tolerances.reproduction;
-  ctx.add(u.ext ? external_reproduction_check(u.setup, u.scheme, *u.ext, u.claims, tol)
-                : reproduction_check(u.setup, u.scheme, u.claims, tol),
-          id_of("reproduction", u));
+  if (check.operators == std::vector<Operator>{Operator::derivatives}) {
+    ctx.add(u.ext ? external_reproduction_check(u.setup, u.scheme, *u.ext, u.claims, tol)
+                  : reproduction_check(u.setup, u.scheme, u.claims, tol),
+            id_of("reproduction", u));
+    return;
+  }
+  struct Pass {
+    std::unique_ptr<Scheme<Dim, Real>> own;  ///< null: the unit's scheme
+    std::vector<OperatorColumn> columns;
+  };
+  std::vector<Pass> passes(1);
+  std::vector<CheckResult> out;
+  std::set<std::string> judged;  // the columns judged so far
+  const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
+  for (const Operator op : check.operators) {
+    const std::string id = id_of("reproduction", u) + "/" + to_string(op);
+    auto own = op == Operator::derivatives || user_scheme(u.name) ? nullptr : find_operator_scheme<Dim>(u.name, op);
+    if (own && own->name() == u.scheme.name() && own->outputs() == u.scheme.outputs()) own.reset();  // the same scheme
+    const Scheme<Dim, Real>& scheme = own ? *own : u.scheme;
+    std::vector<OperatorColumn> columns;
+    try {
+      columns = operator_columns<Dim>(u.name, scheme.outputs(), op);
+    } catch (const UnsupportedError& e) {
+      const auto claim = claim_on_columns(spec, column_names<Dim>(op));
+      out.push_back(claim ? error_result(id, "reproduction",
+                                         fmt::format("scheme '{}' claims {} = {}, but {}", u.name, claim->first, claim->second, e.what()))
+                          : not_applicable_result(id, u, not_offered(op, Dim)));
+      continue;
+    }
+    std::erase_if(columns, [&](const OperatorColumn& q) { return judged.count(q.name) > 0; });
+    if (columns.empty()) continue;
+    if (scheme.kernel_order() > u.setup.kernel.smoothness()) {
+      out.push_back(not_applicable_result(id, u,
+                                          fmt::format("the {} of {} needs a kernel with {} continuous derivatives; {} has {}", to_string(op),
+                                                      u.name, scheme.kernel_order(), u.setup.kernel.name(), u.setup.kernel.smoothness())));
+      continue;
+    }
+    for (const auto& q : columns) judged.insert(q.name);
+    if (own) {
+      passes.push_back({std::move(own), std::move(columns)});
+    } else {
+      auto& c = passes.front().columns;
+      c.insert(c.end(), columns.begin(), columns.end());
+    }
+  }
+  for (const auto& pass : passes) {
+    if (pass.columns.empty()) continue;
+    const Scheme<Dim, Real>& scheme = pass.own ? *pass.own : u.scheme;
+    const auto claims = column_claims<Dim>(pass.columns, scheme, spec);
+    const auto r = u.ext ? external_reproduction_check(u.setup, scheme, *u.ext, claims, tol, &pass.columns)
+                         : reproduction_check(u.setup, scheme, claims, tol, &pass.columns);
+    out.insert(out.end(), r.begin(), r.end());
+  }
+  ctx.add(out, id_of("reproduction", u));
 }
 
 template <int Dim>

@@ -366,6 +366,13 @@ std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name) {
   return make_scheme<Dim, Real>(name);
 }
 
+template <int Dim>
+std::unique_ptr<Scheme<Dim, Real>> find_operator_scheme(const std::string& name, Operator op) {
+  if (op == Operator::derivatives || user_scheme(name)) return find_scheme<Dim>(name);
+  if (auto c = make_canary<Dim, Real>(name)) return c;
+  return make_operator_scheme<Dim, Real>(name, op);
+}
+
 std::optional<int> kernel_order_of(const std::string& name, int dim) {
   switch (dim) {
     case 1: if (const auto s = find_scheme<1>(name)) return s->kernel_order(); break;
@@ -386,5 +393,8 @@ double scheme_epsilon(const std::string& name) {
 template std::unique_ptr<Scheme<1, Real>> find_scheme<1>(const std::string&);
 template std::unique_ptr<Scheme<2, Real>> find_scheme<2>(const std::string&);
 template std::unique_ptr<Scheme<3, Real>> find_scheme<3>(const std::string&);
+template std::unique_ptr<Scheme<1, Real>> find_operator_scheme<1>(const std::string&, Operator);
+template std::unique_ptr<Scheme<2, Real>> find_operator_scheme<2>(const std::string&, Operator);
+template std::unique_ptr<Scheme<3, Real>> find_operator_scheme<3>(const std::string&, Operator);
 
 }  // namespace mfv::verify

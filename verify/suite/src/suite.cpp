@@ -418,7 +418,7 @@ FieldSpec read_field(Reader& r) {
 
 const std::vector<std::string> kCheckKeys{"type",  "cases",   "schemes", "kernels", "sample",   "particles", "file",     "field",
                                           "canary", "levels", "fixed_h", "band",    "expected", "two_sided", "decompose", "ties",
-                                          "form"};
+                                          "form", "operators"};
 
 /// The keys every check has: its type and the globs of its scope.
 CheckScope read_scope(Reader& r) {
@@ -475,7 +475,7 @@ ConvergenceCheck read_convergence(Reader& r, const CheckScope& scope) {
 
 /// The keys each check type reads (every one has type, cases, schemes, kernels).
 const std::map<std::string, std::vector<std::string>> kCheckTypeKeys{
-    {"reproduction", {}},
+    {"reproduction", {"operators"}},
     {"moments", {"sample"}},
     {"reference", {"sample", "particles", "file", "field", "form"}},
     {"published", {"file"}},
@@ -520,7 +520,20 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
   CheckScope scope = read_scope(r);
   CheckSpec out;
   if (type == "reproduction") {
-    out = with_scope<ReproductionCheck>(scope);
+    auto c = with_scope<ReproductionCheck>(scope);
+    if (r.has("operators")) {
+      c.operators.clear();
+      for (const auto& word : r.strings("operators")) {
+        try {
+          const Operator op = parse_operator(word);
+          if (std::find(c.operators.begin(), c.operators.end(), op) == c.operators.end()) c.operators.push_back(op);
+        } catch (const InputError& e) {
+          r.fail("operators", e.what());
+        }
+      }
+      if (c.operators.empty()) r.fail("operators", "expected at least one operator");
+    }
+    out = c;
   } else if (type == "moments") {
     auto c = with_scope<MomentsCheck>(scope);
     c.sample = read_sample(r);

@@ -7,11 +7,16 @@
 //   dsph       [int_S f W + f(x) int_O W] / int_N W;  B over N, int_S (f - f(x)) grad W + int_O ((y - x).g) grad W
 //   dsph-fixed shepard and cspm over S
 //   rsphK      moment matching over N; rdsphK over S
+//   sph-sym    int_N (f + f(x)) grad_x W;  sph-laplacian  int_N (f - f(x)) lap W
+//   brookshaw  2 int_N (f(x) - f) (x - y) . grad_x W / |x - y|^2   (morris: + (0.1 h)^2)
+//   fatehi-manzari  Bhat : int_N 2 e grad_x W^T [(f(x) - f) / |x - y| - e . g], e = (x - y) / |x - y|,
+//              g the cspm gradient, Bhat exact for quadratics
 // S is the part of the support on the evaluation point's side, O the rest. Fields are any
 // functions with their exact gradient (the DSPH prior). Double precision (GSL).
 #pragma once
 
 #include "mfv/core/multi_index.hpp"
+#include "mfv/core/output.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/quadrature/integrate.hpp"
 
@@ -31,7 +36,7 @@ struct Field {
 
 template <int Dim>
 struct ContinuousResult {
-  std::vector<MultiIndex<Dim>> outputs;
+  std::vector<Output<Dim>> outputs;
   std::vector<double> values;
   std::vector<double> errors;  ///< estimated absolute error of each value from the integrals' errors
   double cond = 1;             ///< 1-norm condition number of the scaled system (largest)
@@ -39,8 +44,12 @@ struct ContinuousResult {
   Report report;               ///< quadrature status (requested tolerance, worst GSL status)
 };
 
+/// Whether continuous_evaluate knows the scheme.
+bool has_continuous_form(const std::string& scheme);
+
 /// Evaluates a scheme's continuous form at x (inside the domain box). The scheme is a built-in
-/// name (sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3); InputError otherwise, and
+/// name (sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3, sph-sym, brookshaw, morris,
+/// fatehi-manzari, and sph-laplacian: sph's own Laplacian); InputError otherwise, and
 /// UnsupportedError when the kernel is not smooth enough.
 /// side_of_x: the evaluation point's side when it is known (a particle's label); by default the
 /// interface classifies x itself (in double, which can flip a point that lies within rounding of

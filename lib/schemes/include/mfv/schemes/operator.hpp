@@ -29,6 +29,8 @@ std::vector<std::string> operator_names();
 /// InputError naming the known operators for another word.
 Operator parse_operator(std::string_view word);
 const char* to_string(Operator op);
+/// What a scheme must output to offer op ("the first derivatives", ...); empty for the derivatives.
+std::string operator_needs(Operator op);
 /// Field components the operator takes: Dim for divergence and curl, else 1.
 int operator_components(Operator op, int dim);
 

@@ -3,10 +3,12 @@
 #pragma once
 
 #include "mfv/core/types.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/cases/classes.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
+#include <string>
 #include <vector>
 
 namespace mfv::verify {
@@ -27,5 +29,21 @@ struct Claims {
 /// for a claim on a derivative the scheme does not output in this dimension.
 template <int Dim>
 Claims<Dim> claims_of(const Scheme<Dim, Real>& scheme, const SchemeSpec* spec);
+
+/// The claims of an operator's columns (mfv/schemes/operator.hpp) computed from the scheme's
+/// outputs: the claim the suite's [[scheme]] entry gives by the column's name ("lap", "div",
+/// "curl"), else the lowest claim of the outputs the column reads (each the entry's claim by the
+/// output's name, else the scheme's).
+template <int Dim>
+Claims<Dim> column_claims(const std::vector<OperatorColumn>& columns, const Scheme<Dim, Real>& scheme, const SchemeSpec* spec);
+
+/// Whether a name is a column of an operator other than the derivatives in this dimension (lap,
+/// div, curl in 2D, curl_x, curl_y, curl_z in 3D): a [[scheme]] entry may claim it.
+template <int Dim>
+bool is_operator_column(const std::string& name);
+
+/// The column names of the laplacian, divergence or curl in this dimension (none for the curl in 1D).
+template <int Dim>
+std::vector<std::string> column_names(Operator op);
 
 }  // namespace mfv::verify

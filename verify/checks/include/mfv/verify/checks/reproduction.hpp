@@ -2,9 +2,17 @@
 // to one side, |b| <= claim + 1 (at most 4), against the exact derivatives of that field, at
 // every particle; one result per (class, output): the achieved degree against the claim. Exact
 // means within the round-off tolerance (docs/tolerances.md, "reproduction").
+//
+// With an operator's columns (mfv/schemes/operator.hpp), each column sum_t c_t D_{o_t} u_{c_t} is
+// applied to the vector monomials m_b e_c of every component c it reads (for the divergence
+// D_c m_b, for the 2D curl D_x m_b on e_2 and -D_y m_b on e_1) and judged against the same column
+// of the exact derivatives; the claims are then per column, one result per (class, column), and
+// a column reproduces degree p when it does for every component. The tolerance of a combination
+// scales with sum_t |c_t|.
 #pragma once
 
 #include "mfv/core/types.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/claims.hpp"
@@ -20,12 +28,13 @@ namespace mfv::verify {
 /// computation per particle serves every test field.
 template <int Dim>
 std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims,
-                                            const Tolerance& tol);
+                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns = nullptr);
 
 /// For an external scheme: one subprocess call per test field (monomial and side), the calls run
 /// concurrently. InputError for a call that fails (the first in call order).
 template <int Dim>
 std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
-                                                     const Claims<Dim>& claims, const Tolerance& tol);
+                                                     const Claims<Dim>& claims, const Tolerance& tol,
+                                                     const std::vector<OperatorColumn>* columns = nullptr);
 
 }  // namespace mfv::verify

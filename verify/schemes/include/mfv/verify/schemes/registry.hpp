@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mfv/core/types.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/plugin.h"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/schemes/external.hpp"
@@ -74,6 +75,11 @@ bool user_scheme(const std::string& name);
 /// subprocess protocol.
 template <int Dim>
 std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name);
+
+/// The scheme that computes op: find_scheme(name), except that a built-in name gets the built-in
+/// for op (make_operator_scheme: sph's own Laplacian for the laplacian).
+template <int Dim>
+std::unique_ptr<Scheme<Dim, Real>> find_operator_scheme(const std::string& name, Operator op);
 
 /// The kernel derivative order a scheme needs in this dimension; nullopt if it does not support
 /// the dimension. InputError for an unknown name.

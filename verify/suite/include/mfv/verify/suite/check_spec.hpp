@@ -3,6 +3,7 @@
 // needs depends on its kind. The runner dispatches on the type (std::visit), never on a string.
 #pragma once
 
+#include "mfv/schemes/operator.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
 
 #include <map>
@@ -20,9 +21,11 @@ struct CheckScope {
 };
 
 /// Polynomial reproduction of every claimed degree, per particle class and side (test fields
-/// m_b(x - centre) restricted to one side).
+/// m_b(x - centre) restricted to one side), for each operator: the derivatives are the scheme's
+/// outputs; the others' columns (lap, div, curl) are judged on the vector monomials m_b e_c.
 struct ReproductionCheck : CheckScope {
   static constexpr const char* type = "reproduction";
+  std::vector<Operator> operators{Operator::derivatives};
 };
 
 /// The moment conditions of the effective weights, probed through evaluate() at `sample`
