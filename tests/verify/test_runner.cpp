@@ -190,6 +190,57 @@ BOOST_AUTO_TEST_CASE(operator_claims_are_checked) {
                      "check 1: key 'operators': unknown operator 'gradiant'");
 }
 
+// Conservation and summation by parts from the weights: sph-sym's gradient conserves and is the
+// negative adjoint of sph's divergence (claimed, holds to round-off); sph's and cspm's do not (a
+// property, not a failure), and claiming it for cspm fails. The canary using the particle's own
+// volume in sph-sym is caught where the volumes differ (a graded lattice).
+BOOST_AUTO_TEST_CASE(conservation_and_adjoint) {
+  Scratch s;
+  const std::string graded = R"(
+[[case]]
+name = "g2"
+generator = "lattice"
+dimension = 2
+count = 10
+dx = 0.1
+grading = 1.04
+perturbation = 0.1
+seed = 5
+kernels = ["cubic"]
+support_over_dx = 3.2
+)";
+  const std::string checks = "\n[[check]]\ntype = \"conservation\"\n\n[[check]]\ntype = \"adjoint\"\n";
+  const auto ok = run(s.suite(graded + scheme("sph-sym") + scheme("sph") + scheme("cspm") + checks));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::map<std::string, const mfv::verify::CheckResult*> by_id;
+  for (const auto& c : ok.checks) by_id[c.id] = &c;
+  BOOST_REQUIRE(by_id.size() == 6u);
+  for (const std::string type : {"conservation", "adjoint"}) {
+    const auto* sym = by_id.at(type + "/g2/cubic/sph-sym");
+    BOOST_TEST_CONTEXT(sym->message) {
+      BOOST_TEST(sym->achieved == 1);
+      BOOST_TEST(sym->claimed == 1);
+      BOOST_TEST(sym->worst_ratio < 0.1);  // a few eps of the sums' scale
+    }
+    for (const std::string other : {"sph", "cspm"}) {
+      const auto* c = by_id.at(type + "/g2/cubic/" + other);
+      BOOST_TEST_CONTEXT(c->message) {
+        BOOST_TEST((c->status == CheckStatus::pass));
+        BOOST_TEST(c->achieved == 0);
+        BOOST_TEST(c->worst_ratio > 1e6);
+      }
+    }
+  }
+  BOOST_TEST(by_id.at("adjoint/g2/cubic/sph-sym")->message.find("with the divergence of sph") != std::string::npos);
+  const auto claimed = run(s.suite(graded + scheme("cspm", "conservative = true\nadjoint = \"cspm\"\n") + checks));
+  BOOST_TEST(mfv::verify::exit_code(claimed) == 1);
+  BOOST_TEST(claimed.count(CheckStatus::fail) == 2u);
+  const auto canary = run(s.suite(graded + "\n[[check]]\ntype = \"canary\"\ncanary = \"sph-sym-own-volume\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(canary) == 0);
+  BOOST_TEST(canary.checks.front().message.find("caught") == 0);
+  expect_suite_error(s, graded + scheme("cspm", "adjoint = \"nope\"\n") + checks, "key 'adjoint': unknown scheme 'nope'");
+}
+
 // A canary passes only when the broken scheme is caught; one that cannot be caught where it is
 // run (no cross term in 1D) makes the suite fail.
 BOOST_AUTO_TEST_CASE(canaries) {

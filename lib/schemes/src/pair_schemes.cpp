@@ -148,6 +148,8 @@ class SphSym final : public PairScheme<Dim, Scalar> {
   SphSym() : PairScheme<Dim, Scalar>(derivative_outputs<Dim>(first_derivatives<Dim>())) {}
   std::string name() const override { return "sph-sym"; }
   int claimed_degree(const Output<Dim>&) const override { return -1; }
+  bool conservative() const override { return true; }
+  std::string adjoint_divergence() const override { return "sph"; }
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 1; }
 

@@ -70,6 +70,16 @@ std::string reproduction_matrix(const RunResult& r) {
     cell.failed[o] = cell.failed[o] || c.status != CheckStatus::pass;
     cell.better_all[o] = cell.better_all[o] && c.better;
   }
+  // Conservation (sum_i V_i G_i = 0) per (scheme, dimension), when the run judged it: "yes"
+  // where every case holds, "no" where one does not, "!" appended where claimed and failing.
+  std::map<std::pair<std::string, int>, std::string> conservative;
+  for (const auto& c : r.checks) {
+    if (c.type != "conservation" || c.status == CheckStatus::skipped || c.status == CheckStatus::error) continue;
+    auto& text = conservative[{c.scheme, c.dimension}];
+    if (text.empty()) text = "yes";
+    if (c.achieved == 0) text = "no";
+    if (c.status == CheckStatus::fail) text = "no!";
+  }
   // The derivatives' rows, then the operators' (a table of their own).
   for (const bool operators : {false, true}) {
     std::vector<Row> rows;
@@ -81,8 +91,11 @@ std::string reproduction_matrix(const RunResult& r) {
                      : "\nreproduction: achieved polynomial degree per derivative order (value/first/second/...), lowest over\n"
                        "kernels and derivatives; '+' better than claimed, '!' below the claim (fails), '-' none, '.' class absent\n";
     const auto classes = all_particle_classes();
+    const bool with_conservation = !operators && !conservative.empty();
+    if (with_conservation) out += "conservative: sum_i V_i G_i = 0 on every case judged ('!' claimed and failing, '.' not judged)\n";
     out += fmt::format("{:<24} {:>3}", operators ? "scheme, operator" : "scheme", "dim");
     for (const auto cls : classes) out += fmt::format(" {:>19}", to_string(cls));
+    if (with_conservation) out += fmt::format(" {:>13}", "conservative");
     out += "\n";
     for (const auto& key : rows) {
       const auto& [scheme, dim, op] = key;
@@ -100,6 +113,10 @@ std::string reproduction_matrix(const RunResult& r) {
           }
         }
         out += fmt::format(" {:>19}", text);
+      }
+      if (with_conservation) {
+        const auto it = conservative.find({scheme, dim});
+        out += fmt::format(" {:>13}", it == conservative.end() ? "." : it->second);
       }
       out += "\n";
     }

@@ -5,6 +5,7 @@
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/claims.hpp"
+#include "mfv/verify/checks/conservation.hpp"
 #include "mfv/verify/checks/decomposition.hpp"
 #include "mfv/verify/checks/moments.hpp"
 #include "mfv/verify/checks/neighbors.hpp"
@@ -35,7 +36,8 @@ namespace {
 template <typename C>
 constexpr bool runs_per_case = std::is_same_v<C, ReproductionCheck> || std::is_same_v<C, MomentsCheck> ||
                                std::is_same_v<C, ReferenceCheck> || std::is_same_v<C, CanaryCheck> ||
-                               std::is_same_v<C, DecompositionCheck> || std::is_same_v<C, PrecisionCheck>;
+                               std::is_same_v<C, DecompositionCheck> || std::is_same_v<C, PrecisionCheck> ||
+                               std::is_same_v<C, ConservationCheck> || std::is_same_v<C, AdjointCheck>;
 
 /// One (case, kernel, scheme) unit that passed selection and applicability.
 template <int Dim>
@@ -162,8 +164,58 @@ void run_unit(const ReproductionCheck& check, const Unit<Dim>& u, Context& ctx) 
 template <int Dim>
 void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
   ++ctx.canary_runs[u.name];
-  for (const auto& r : reproduction_check(u.setup, u.scheme, u.claims, ctx.suite.tolerances.reproduction))
+  auto results = reproduction_check(u.setup, u.scheme, u.claims, ctx.suite.tolerances.reproduction);
+  // A canary that claims conservation (a broken pair form) is judged on it too.
+  if (u.scheme.conservative())
+    results.push_back(conservation_check(u.setup, u.scheme, u.name, true, ctx.suite.tolerances.conservation));
+  if (const auto partner = u.scheme.adjoint_divergence(); !partner.empty()) {
+    const auto divergence = find_scheme<Dim>(partner);
+    results.push_back(adjoint_check(u.setup, u.scheme, u.name, *divergence, partner, true, ctx.suite.tolerances.conservation));
+  }
+  for (const auto& r : results)
     if (r.status == CheckStatus::fail) ctx.canary_failures[u.name].push_back(r.message);
+}
+
+/// The conservation of the unit's gradient: claimed by the scheme or its [[scheme]] entry.
+template <int Dim>
+void run_unit(const ConservationCheck&, const Unit<Dim>& u, Context& ctx) {
+  if (u.ext)
+    return skip("conservation", u, Skip::cannot_run,
+                "a subprocess scheme gives values, not the weights the column sums are formed from; plugins and C++ schemes get "
+                "this check",
+                ctx);
+  const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
+  const bool claimed = spec && spec->conservative ? *spec->conservative : u.scheme.conservative();
+  try {
+    ctx.add({conservation_check(u.setup, u.scheme, u.name, claimed, ctx.suite.tolerances.conservation)}, id_of("conservation", u));
+  } catch (const UnsupportedError&) {
+    skip("conservation", u, Skip::not_applicable, not_offered(Operator::gradient, Dim), ctx);
+  }
+}
+
+/// Summation by parts between the unit's gradient and a divergence: the check's, else the one the
+/// scheme (or its [[scheme]] entry) claims, else its own. Claimed when that is the claimed one.
+template <int Dim>
+void run_unit(const AdjointCheck& check, const Unit<Dim>& u, Context& ctx) {
+  if (u.ext)
+    return skip("adjoint", u, Skip::cannot_run,
+                "a subprocess scheme gives values, not the weights the identity is formed from; plugins and C++ schemes get "
+                "this check",
+                ctx);
+  const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
+  const std::string partner = spec && spec->adjoint ? *spec->adjoint : u.scheme.adjoint_divergence();
+  const std::string name = !check.divergence.empty() ? check.divergence : !partner.empty() ? partner : u.name;
+  const auto other = name == u.name ? nullptr : find_scheme<Dim>(name);
+  if (name != u.name && !other)
+    return skip("adjoint", u, Skip::not_applicable, fmt::format("the divergence's scheme {} has no {}D", name, Dim), ctx);
+  try {
+    ctx.add({adjoint_check(u.setup, u.scheme, u.name, other ? *other : u.scheme, name, !partner.empty() && partner == name,
+                           ctx.suite.tolerances.conservation)},
+            id_of("adjoint", u));
+  } catch (const UnsupportedError&) {
+    skip("adjoint", u, Skip::not_applicable,
+         name == u.name ? not_offered(Operator::gradient, Dim) : "the divergence's scheme " + name + " has no first derivatives", ctx);
+  }
 }
 
 template <int Dim>

@@ -4,6 +4,19 @@ namespace mfv::verify {
 
 namespace {
 
+/// evaluate() of a scheme defined by its weights: sum_k phi_k f_k per output.
+template <int Dim, typename Scalar>
+Diagnostics<Scalar> evaluate_by_weights(const Scheme<Dim, Scalar>& scheme, const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) {
+  Weights<Dim, Scalar> w;
+  const auto d = scheme.weights(in.stencil, w);
+  for (std::size_t c = 0; c < w.n_outputs; ++c) {
+    Scalar s = 0;
+    for (std::size_t k = 0; k < w.n_stencil; ++k) s += w.at(c, k) * in.field[in.stencil.j[k]];
+    out[c] = s;
+  }
+  return d;
+}
+
 /// Delegates to a built-in scheme, changing its name, its claims or its results.
 template <int Dim, typename Scalar>
 class Wrapped : public Scheme<Dim, Scalar> {
@@ -15,6 +28,8 @@ class Wrapped : public Scheme<Dim, Scalar> {
   bool piecewise_by_side() const override { return inner_->piecewise_by_side(); }
   int kernel_order() const override { return inner_->kernel_order(); }
   bool needs_prior_gradient() const override { return inner_->needs_prior_gradient(); }
+  bool conservative() const override { return inner_->conservative(); }
+  std::string adjoint_divergence() const override { return inner_->adjoint_divergence(); }
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
     const auto d = inner_->evaluate(in, out);
     mutate(out);
@@ -56,6 +71,32 @@ class SignFlip final : public Wrapped<Dim, Scalar> {
   }
 };
 
+/// sph-sym with the particle's own volume in place of its neighbour's, G_i = sum_j V_i (f_i +
+/// f_j) grad_i W_ij (the slip m_i / rho_i for m_j / rho_j): still a pair sum, no longer
+/// antisymmetric where volumes differ, so sum_i V_i G_i != 0. It claims what sph-sym claims.
+template <int Dim, typename Scalar>
+class OwnVolume final : public Wrapped<Dim, Scalar> {
+ public:
+  OwnVolume() : Wrapped<Dim, Scalar>("sph-sym-own-volume", make_scheme<Dim, Scalar>("sph-sym")) {}
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    return evaluate_by_weights(*this, in, out);
+  }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    const auto d = this->inner_->weights(st, w);
+    const Scalar own = st.volume[st.self];
+    for (std::size_t c = 0; c < w.n_outputs; ++c) {
+      Scalar self = 0;
+      for (std::size_t k = 0; k < w.n_stencil; ++k)
+        if (k != st.self) {
+          w.at(c, k) *= own / st.volume[k];
+          self += w.at(c, k);
+        }
+      w.at(c, st.self) = self;
+    }
+    return d;
+  }
+};
+
 /// rsph2 with the d_xy term missing from the basis: tests and unknowns lose the mixed index.
 template <int Dim, typename Scalar>
 class NoCrossTerm final : public Scheme<Dim, Scalar> {
@@ -74,14 +115,7 @@ class NoCrossTerm final : public Scheme<Dim, Scalar> {
   bool piecewise_by_side() const override { return false; }
   int kernel_order() const override { return 2; }
   Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
-    Weights<Dim, Scalar> w;
-    const auto d = weights(in.stencil, w);
-    for (std::size_t c = 0; c < w.n_outputs; ++c) {
-      Scalar s = 0;
-      for (std::size_t k = 0; k < w.n_stencil; ++k) s += w.at(c, k) * in.field[in.stencil.j[k]];
-      out[c] = s;
-    }
-    return d;
+    return evaluate_by_weights(*this, in, out);
   }
   Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
     Diagnostics<Scalar> d;
@@ -110,13 +144,16 @@ class NoCrossTerm final : public Scheme<Dim, Scalar> {
 
 }  // namespace
 
-std::vector<std::string> canary_names() { return {"rdsph2-all-neighbours", "cspm-sign-flip", "rsph2-no-cross-term"}; }
+std::vector<std::string> canary_names() {
+  return {"rdsph2-all-neighbours", "cspm-sign-flip", "rsph2-no-cross-term", "sph-sym-own-volume"};
+}
 
 template <int Dim, typename Scalar>
 std::unique_ptr<Scheme<Dim, Scalar>> make_canary(const std::string& name) {
   if (name == "rdsph2-all-neighbours") return std::make_unique<AllNeighbours<Dim, Scalar>>();
   if (name == "cspm-sign-flip") return std::make_unique<SignFlip<Dim, Scalar>>();
   if (name == "rsph2-no-cross-term") return std::make_unique<NoCrossTerm<Dim, Scalar>>();
+  if (name == "sph-sym-own-volume") return std::make_unique<OwnVolume<Dim, Scalar>>();
   return nullptr;
 }
 

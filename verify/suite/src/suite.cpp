@@ -371,7 +371,7 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
 }
 
 SchemeSpec read_scheme(Reader& r) {
-  r.reject_unknown({"name", "claims", "piecewise"});
+  r.reject_unknown({"name", "claims", "piecewise", "conservative", "adjoint"});
   SchemeSpec s;
   s.line = r.line();
   s.name = r.required_string("name");
@@ -394,7 +394,12 @@ SchemeSpec read_scheme(Reader& r) {
     }
   }
   s.piecewise = r.boolean("piecewise");
-  r.finish({"name", "claims", "piecewise"});
+  s.conservative = r.boolean("conservative");
+  if (const auto adjoint = r.string("adjoint")) {
+    if (!adjoint->empty() && !known_scheme(*adjoint)) r.fail("adjoint", "unknown scheme '" + *adjoint + "'");
+    s.adjoint = *adjoint;
+  }
+  r.finish({"name", "claims", "piecewise", "conservative", "adjoint"});
   return s;
 }
 
@@ -418,7 +423,7 @@ FieldSpec read_field(Reader& r) {
 
 const std::vector<std::string> kCheckKeys{"type",  "cases",   "schemes", "kernels", "sample",   "particles", "file",     "field",
                                           "canary", "levels", "fixed_h", "band",    "expected", "two_sided", "decompose", "ties",
-                                          "form", "operators"};
+                                          "form", "operators", "divergence"};
 
 /// The keys every check has: its type and the globs of its scope.
 CheckScope read_scope(Reader& r) {
@@ -486,7 +491,9 @@ const std::map<std::string, std::vector<std::string>> kCheckTypeKeys{
     {"precision", {"sample"}},
     {"neighbors", {}},
     {"conditioning", {}},
-    {"sides", {"ties"}}};
+    {"sides", {"ties"}},
+    {"conservation", {}},
+    {"adjoint", {"divergence"}}};
 
 /// The scope keys of the check types that do not take all of cases, schemes and kernels.
 const std::map<std::string, std::vector<std::string>> kScopeKeys{
@@ -532,6 +539,15 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
         }
       }
       if (c.operators.empty()) r.fail("operators", "expected at least one operator");
+    }
+    out = c;
+  } else if (type == "conservation") {
+    out = with_scope<ConservationCheck>(scope);
+  } else if (type == "adjoint") {
+    auto c = with_scope<AdjointCheck>(scope);
+    if (const auto d = r.string("divergence")) {
+      if (!known_scheme(*d)) r.fail("divergence", "unknown scheme '" + *d + "'");
+      c.divergence = *d;
     }
     out = c;
   } else if (type == "moments") {
@@ -626,7 +642,8 @@ TolerancePolicy load_tolerances(const std::string& path) {
   quantity("same_as", p.same_as);
   quantity("precision", p.precision);
   quantity("conditioning", p.conditioning);
-  r.finish({"reproduction", "moments", "reference", "same_as", "precision", "conditioning"});
+  quantity("conservation", p.conservation);
+  r.finish({"reproduction", "moments", "reference", "same_as", "precision", "conditioning", "conservation"});
   return p;
 }
 

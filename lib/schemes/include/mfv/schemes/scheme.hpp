@@ -113,6 +113,13 @@ class Scheme {
   /// Highest kernel derivative order used (the kernel must be at least this smooth).
   virtual int kernel_order() const = 0;
   virtual bool needs_prior_gradient() const { return false; }
+  /// Whether its gradient conserves: sum_i V_i G(f)_i = 0 for every field (docs/mathematics.md,
+  /// "Conservation"; e.g. sph-sym, the symmetric pair form).
+  virtual bool conservative() const { return false; }
+  /// The scheme whose divergence is minus the adjoint of this one's gradient,
+  /// sum_i V_i u_i . G(f)_i + sum_i V_i f_i D(u)_i = 0 for all f, u (summation by parts), if it
+  /// claims one ("sph" for sph-sym); empty otherwise.
+  virtual std::string adjoint_divergence() const { return {}; }
   /// Writes outputs().size() values into out and returns the diagnostics (n_neighbors and
   /// n_same_side are filled in by the caller). Values are unspecified unless status is ok.
   virtual Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const = 0;

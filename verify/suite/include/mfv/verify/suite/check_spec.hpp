@@ -109,8 +109,25 @@ struct SidesCheck : CheckScope {
   long ties = 0;
 };
 
+/// Conservation of the gradient, sum_i V_i G(f)_i = 0 for every field, from the effective weights:
+/// every column sum sum_i V_i phi^a_ik vanishes to round-off (mfv/verify/checks/conservation.hpp).
+/// A failure only where the scheme claims it; otherwise reported as a property.
+struct ConservationCheck : CheckScope {
+  static constexpr const char* type = "conservation";
+};
+
+/// Summation by parts between a scheme's gradient and a divergence: sum_i V_i u_i . G(f)_i +
+/// sum_i V_i f_i D(u)_i = 0 for all f, u, i.e. V_i phi^a_ik + V_k psi^a_ki = 0 for every pair.
+/// `divergence`: the scheme whose divergence pairs with the gradient (default: the one the
+/// scheme claims, else the scheme itself). A failure only where the pair is claimed.
+struct AdjointCheck : CheckScope {
+  static constexpr const char* type = "adjoint";
+  std::string divergence;
+};
+
 using CheckSpec = std::variant<ReproductionCheck, MomentsCheck, ReferenceCheck, PublishedCheck, CanaryCheck, KernelsCheck,
-                               DecompositionCheck, ConvergenceCheck, PrecisionCheck, NeighborsCheck, ConditioningCheck, SidesCheck>;
+                               DecompositionCheck, ConvergenceCheck, PrecisionCheck, NeighborsCheck, ConditioningCheck, SidesCheck,
+                               ConservationCheck, AdjointCheck>;
 
 /// The check's kind as suites spell it ("reproduction", ...).
 inline const char* check_type(const CheckSpec& check) {

@@ -25,7 +25,7 @@ struct Tolerance {
 struct TolerancePolicy {
   std::string source;  ///< file it was read from (resolved path)
   std::string name;    ///< as the suite names it (relative), for provenance
-  Tolerance reproduction, moments, reference, same_as, precision, conditioning;
+  Tolerance reproduction, moments, reference, same_as, precision, conditioning, conservation;
 };
 
 /// Reads a tolerance policy file (reference/tolerances.toml); InputError on any defect.
@@ -40,6 +40,8 @@ struct SchemeSpec {
   long line = 0;
   std::map<std::string, int> claims;  ///< derivative name ("value", "d_x", ...) -> degree
   std::optional<bool> piecewise;      ///< claims hold for a different polynomial on each side
+  std::optional<bool> conservative;   ///< claims sum_i V_i G(f)_i = 0 (Scheme::conservative)
+  std::optional<std::string> adjoint; ///< claims its gradient is minus the adjoint of this scheme's divergence (empty: none)
   /// Added to the suite from a plugin (--plugin) rather than named by it: only the checks that
   /// derive their expectations from the claims (reproduction, moments) run it.
   bool added = false;
