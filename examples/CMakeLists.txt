@@ -14,6 +14,10 @@ enable_testing()
 add_library(cspm_plugin MODULE plugin/cspm_plugin.cpp)
 target_link_libraries(cspm_plugin PRIVATE MFVerify::plugin_abi)
 mfverify_add_scheme_suite(NAME example_plugin PLUGIN cspm_plugin)
+# ... and of ABI version 2: an operator output, Brookshaw's Laplacian.
+add_library(brookshaw_plugin MODULE plugin/brookshaw_plugin.cpp)
+target_link_libraries(brookshaw_plugin PRIVATE MFVerify::plugin_abi)
+mfverify_add_scheme_suite(NAME example_plugin_v2 PLUGIN brookshaw_plugin)
 
 # 2. A subprocess: a stand-alone program (links nothing of MFVerify) and a Python script.
 add_executable(cspm_external external/cspm_external.cpp)

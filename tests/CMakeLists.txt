@@ -61,9 +61,10 @@ mfv_add_test(random SOURCES verify/test_random.cpp LIBS mfv_verify FULL)
 add_subdirectory(plugins)
 mfv_add_test(plugins SOURCES verify/test_plugins.cpp LIBS mfv_verify FULL)
 target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:example_cspm_plugin>"
+                           MFV_BROOKSHAW_PLUGIN="$<TARGET_FILE:example_brookshaw_plugin>"
                            MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>"
                            MFV_MUTANTS_PLUGIN="$<TARGET_FILE:mfv_mutants>")
-add_dependencies(test_plugins example_cspm_plugin example_cspm_external mfv_mutants)
+add_dependencies(test_plugins example_cspm_plugin example_brookshaw_plugin example_cspm_external mfv_mutants)
 mfv_add_test(library_checks SOURCES verify/test_library_checks.cpp LIBS mfv_verify)
 mfv_add_test(user_schemes SOURCES verify/test_user_schemes.cpp LIBS mfv_verify nlohmann_json::nlohmann_json)
 target_compile_definitions(test_user_schemes PRIVATE MFV_CSPM_EXTERNAL="$<TARGET_FILE:example_cspm_external>")

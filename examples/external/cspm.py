@@ -70,6 +70,23 @@ def read_particles(path, dim):
     return rows
 
 
+def cell_list(parts, radius, dim):
+    """near(x): the particles in the 3^dim cells (of the support radius) around x, candidates for
+    its neighbours."""
+    cells = {}
+    for j, (x, _, _, _) in enumerate(parts):
+        cells.setdefault(tuple(math.floor(c / radius) for c in x), []).append(j)
+    offsets = [()]
+    for _ in range(dim):
+        offsets = [o + (d,) for o in offsets for d in (-1, 0, 1)]
+
+    def near(x):
+        key = tuple(math.floor(c / radius) for c in x)
+        for off in offsets:
+            yield from cells.get(tuple(k + o for k, o in zip(key, off)), ())
+    return near
+
+
 def solve(b, rhs):
     """Gaussian elimination with partial pivoting; returns (x, inverse) or None if singular."""
     n = len(b)
@@ -105,41 +122,32 @@ def main():
     parts = read_particles(args.particles, dim)
     radius = support * h
 
-    # Cell list with cells of the support radius: neighbours are in the 3^dim adjacent cells.
-    cells = {}
-    for j, (x, _, _, _) in enumerate(parts):
-        cells.setdefault(tuple(math.floor(c / radius) for c in x), []).append(j)
-    offsets = [()]
-    for _ in range(dim):
-        offsets = [o + (d,) for o in offsets for d in (-1, 0, 1)]
-
+    near = cell_list(parts, radius, dim)
     out = [",".join(["index"] + expected + ["n_neighbors", "n_same_side", "cond", "status"])]
     for i, (xi, _, si, fi) in enumerate(parts):
-        key = tuple(math.floor(c / radius) for c in xi)
         num = den = 0.0
         b = [[0.0] * dim for _ in range(dim)]
         rhs = [0.0] * dim
         n_nb = n_same = 0
-        for off in offsets:
-            for j in cells.get(tuple(k + o for k, o in zip(key, off)), ()):
-                xj, vj, sj, fj = parts[j]
-                r = [xj[a] - xi[a] for a in range(dim)]
-                dist = math.sqrt(sum(c * c for c in r))
-                if dist >= radius:
-                    continue
-                n_nb += 1
-                n_same += sj == si
-                q = dist / h
-                wq = w(q)
-                num += vj * fj * wq
-                den += vj * wq
-                if dist > 0:
-                    g = dw(q) / (h * dist)  # dW/dx_j = w'(q) / h * r / |r|
-                    for bb in range(dim):
-                        dwb = g * r[bb]
-                        rhs[bb] += vj * (fj - fi) * dwb
-                        for a in range(dim):
-                            b[bb][a] += vj * dwb * r[a]
+        for j in near(xi):
+            xj, vj, sj, fj = parts[j]
+            r = [xj[a] - xi[a] for a in range(dim)]
+            dist = math.sqrt(sum(c * c for c in r))
+            if dist >= radius:
+                continue
+            n_nb += 1
+            n_same += sj == si
+            q = dist / h
+            wq = w(q)
+            num += vj * fj * wq
+            den += vj * wq
+            if dist > 0:
+                g = dw(q) / (h * dist)  # dW/dx_j = w'(q) / h * r / |r|
+                for bb in range(dim):
+                    dwb = g * r[bb]
+                    rhs[bb] += vj * (fj - fi) * dwb
+                    for a in range(dim):
+                        b[bb][a] += vj * dwb * r[a]
         solved = solve(b, rhs) if den > 0 else None
         if solved is None:
             out.append(",".join([str(i)] + [""] * len(expected) + [str(n_nb), str(n_same), "", "singular"]))

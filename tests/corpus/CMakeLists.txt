@@ -7,7 +7,8 @@ target_link_libraries(corpus_runner PRIVATE mfv_warnings)
 # Hostile plugins: one library per variant of plugins/hostile_plugin.cpp, in one directory.
 set(corpus_plugins ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set(corpus_plugin_targets "")
-foreach(variant NAN_VALUE INF_VALUE BAD_STATUS ERROR_STATUS BUILTIN_NAME BAD_DIMENSIONS ONLY_1D BAD_EPSILON ABI_VERSION NO_ENTRY NULL_TABLE)
+foreach(variant NAN_VALUE INF_VALUE BAD_STATUS ERROR_STATUS BUILTIN_NAME BAD_DIMENSIONS ONLY_1D BAD_EPSILON ABI_VERSION NO_ENTRY NULL_TABLE
+                V2_BAD_OPERATOR V2_NO_OUTPUTS)
   string(TOLOWER ${variant} lower)
   add_library(corpus_plugin_${lower} MODULE plugins/hostile_plugin.cpp)
   target_link_libraries(corpus_plugin_${lower} PRIVATE mfv_plugin_abi)

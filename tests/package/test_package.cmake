@@ -1,6 +1,6 @@
 # Installs MFVerify into a temporary prefix, builds examples/ as a separate project against it
 # with find_package(MFVerify), and runs that project's tests (mfverify run --plugin on the
-# example plugin, --external on the example programs, the C++ MLS scheme).
+# example plugins of ABI versions 1 and 2, --external on the example programs, the C++ MLS scheme).
 # -DBUILD=<MFVerify build dir> -DWORK=<scratch dir> [-DCXX=<compiler> -DCXX_FLAGS=<flags of that build>]
 file(REMOVE_RECURSE ${WORK})
 set(prefix ${WORK}/prefix)
@@ -28,8 +28,8 @@ step("configure examples" ${CMAKE_COMMAND} -S ${prefix}/share/mfverify/examples 
 step("build examples" ${CMAKE_COMMAND} --build ${WORK}/examples -j2)
 step("test examples" ${CMAKE_CTEST_COMMAND} --test-dir ${WORK}/examples --output-on-failure)
 message(STATUS "${last_output}")
-if(NOT last_output MATCHES "100% tests passed, 0 tests failed out of 4")
-  message(FATAL_ERROR "expected the 4 example tests to pass:\n${last_output}")
+if(NOT last_output MATCHES "100% tests passed, 0 tests failed out of 5")
+  message(FATAL_ERROR "expected the 5 example tests to pass:\n${last_output}")
 endif()
 # The installed mfverify finds its installed data (default suite) on its own.
 step("installed mfverify run" ${prefix}/bin/mfverify run --filter "published/*")

@@ -4,6 +4,11 @@ add_library(example_cspm_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/plugin/csp
 target_link_libraries(example_cspm_plugin PRIVATE mfv_plugin_abi)
 set_target_properties(example_cspm_plugin PROPERTIES OUTPUT_NAME cspm_plugin PREFIX lib)
 
+# The ABI version 2 example: an operator output (Brookshaw's Laplacian).
+add_library(example_brookshaw_plugin MODULE ${PROJECT_SOURCE_DIR}/examples/plugin/brookshaw_plugin.cpp)
+target_link_libraries(example_brookshaw_plugin PRIVATE mfv_plugin_abi)
+set_target_properties(example_brookshaw_plugin PROPERTIES OUTPUT_NAME brookshaw_plugin PREFIX lib)
+
 # The C++ example of the subprocess protocol (a stand-alone program, links nothing of MFVerify).
 add_executable(example_cspm_external ${PROJECT_SOURCE_DIR}/examples/external/cspm_external.cpp)
 set_target_properties(example_cspm_external PROPERTIES OUTPUT_NAME cspm_external)

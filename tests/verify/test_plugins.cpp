@@ -99,15 +99,59 @@ BOOST_AUTO_TEST_CASE(example_plugin_gets_the_builtin_verdicts) {
   }
 }
 
+// ABI version 2: a plugin whose only output is an operator (Brookshaw's Laplacian, in double)
+// gets the built-in brookshaw's verdicts on every reproduction check of the default suite
+// (derivatives and laplacian) and equals it to round-off in every same-as check.
+BOOST_AUTO_TEST_CASE(abi_v2_plugin_claims_a_laplacian) {
+  const auto p = mfv::verify::load_plugin(MFV_BROOKSHAW_PLUGIN);
+  BOOST_TEST(p.schemes == std::vector<std::string>{"user-brookshaw"});
+  const auto scheme = mfv::verify::find_scheme<2>("user-brookshaw");
+  BOOST_REQUIRE(scheme);
+  BOOST_TEST(mfv::output_names<2>(scheme->outputs()) == std::vector<std::string>{"lap"});
+  BOOST_TEST(scheme->claimed_degree(mfv::laplacian_output<2>()) == 0);
+
+  const auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
+  mfv::verify::RunOptions builtin;
+  builtin.filters = {"reproduction/*/*/brookshaw"};
+  const auto a = mfv::verify::run_suite(suite, builtin);
+  auto with_plugin = suite;
+  mfv::verify::adopt_schemes(with_plugin, {"user-brookshaw"}, false);
+  mfv::verify::RunOptions plugin;
+  plugin.filters = {"reproduction/*/*/user-brookshaw", "same-as/*/*/user-brookshaw"};
+  const auto b = mfv::verify::run_suite(with_plugin, plugin);
+  std::size_t same_as = 0, lap = 0;
+  for (const auto& c : b.checks)
+    BOOST_TEST_CONTEXT(c.id) {
+      same_as += c.type == "same-as";
+      BOOST_TEST((c.status == mfv::verify::CheckStatus::pass ||
+                  (c.status == mfv::verify::CheckStatus::skipped && c.skip == mfv::verify::Skip::not_applicable)),
+                 c.message);
+    }
+  BOOST_TEST(same_as >= 90u);  // 92: every lattice case, kernel and class
+  const auto mb = by_unit(b);
+  for (const auto& c : a.checks) {
+    if (c.status == mfv::verify::CheckStatus::skipped) continue;
+    BOOST_TEST_CONTEXT(c.id) {
+      lap += c.derivative == "lap";
+      const auto it = mb.find({c.type, c.case_name, c.kernel, c.particle_class, c.derivative});
+      BOOST_REQUIRE(it != mb.end());
+      BOOST_TEST((it->second->status == c.status));
+      BOOST_TEST(it->second->achieved == c.achieved);
+      BOOST_TEST(it->second->claimed == c.claimed);
+    }
+  }
+  BOOST_TEST(lap == same_as);
+}
+
 BOOST_AUTO_TEST_CASE(loading_errors_are_named) {
   BOOST_TEST(message_of([] { mfv::verify::load_plugin("/nonexistent/libx.so"); }).find("no such plugin file") != std::string::npos);
   const std::string not_a_library = mfv::test::source_path("verify/suites/default.toml");
   BOOST_TEST(message_of([&] { mfv::verify::load_plugin(not_a_library); }).find("cannot load the plugin") != std::string::npos);
 
   mfv_scheme_v1 s = minimal_scheme("t-ok");
-  mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION + 1, "t", 1, &s};
-  const std::string mismatch = "built for plugin ABI version " + std::to_string(MFV_PLUGIN_ABI_VERSION + 1) +
-                               ", this mfverify speaks version " + std::to_string(MFV_PLUGIN_ABI_VERSION);
+  mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION_2 + 1, "t", 1, &s};
+  const std::string mismatch = "built for plugin ABI version " + std::to_string(MFV_PLUGIN_ABI_VERSION_2 + 1) +
+                               ", this mfverify speaks versions 1 and 2";
   BOOST_TEST(message_of([&] { mfv::verify::register_plugin(&table, "t.so"); }).find(mismatch) != std::string::npos);
   table.abi_version = MFV_PLUGIN_ABI_VERSION;
   s.name = "cspm";
@@ -224,6 +268,41 @@ BOOST_AUTO_TEST_CASE(python_external_gets_the_builtin_verdicts) {
   mfv::verify::register_external(cspm_external("py-cspm", "python3 " + mfv::test::source_path("examples/external/cspm.py")));
   same_verdicts_as_builtin("py-cspm", "1d-*", "cubic");
   same_verdicts_as_builtin("py-cspm", "2d-*", "cubic");
+}
+
+// A subprocess scheme whose output is an operator (examples/external/laplacian.py, a normalised
+// Brookshaw Laplacian, --claims lap=0): its Laplacian is judged on the monomials like any other
+// output. Exact for constants everywhere and for linears on the uniform lattice's interior
+// (symmetric stencils); claiming linears fails on perturbed particles, naming lap.
+BOOST_AUTO_TEST_CASE(python_external_claims_a_laplacian) {
+  const std::string command = "python3 " + mfv::test::source_path("examples/external/laplacian.py");
+  const auto run_with = [&](const std::string& name, int claim) {
+    mfv::verify::ExternalSpec e;
+    e.name = name;
+    e.command = command;
+    e.operator_claims = {{"lap", claim}};
+    mfv::verify::register_external(e);
+    auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
+    mfv::verify::adopt_schemes(suite, {name}, false);
+    mfv::verify::RunOptions o;
+    o.filters = {"reproduction/2d-uniform/cubic/" + name, "reproduction/2d-perturbed/cubic/" + name};
+    return mfv::verify::run_suite(suite, o);
+  };
+  const auto ok = run_with("py-lap-0", 0);
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::map<std::string, int> achieved;
+  for (const auto& c : ok.checks)
+    if (c.derivative == "lap") achieved[c.particle_class] = c.achieved;
+  BOOST_TEST(achieved.size() == 5u);  // interior-uniform, interior-perturbed, boundary, corner, interface
+  BOOST_TEST(achieved["interior-uniform"] >= 1);
+  BOOST_TEST(achieved["interior-perturbed"] == 0);
+  const auto strong = run_with("py-lap-1", 1);
+  BOOST_TEST(mfv::verify::exit_code(strong) == 1);
+  bool named = false;
+  for (const auto& c : strong.checks)
+    named = named || (c.status == mfv::verify::CheckStatus::fail &&
+                      c.message.find("py-lap-1 2D interior-perturbed lap: reproduces degree 0, claims 1") == 0);
+  BOOST_TEST(named);
 }
 
 BOOST_AUTO_TEST_CASE(python_external_every_case, *boost::unit_test::label("full")) {

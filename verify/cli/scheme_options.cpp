@@ -32,7 +32,8 @@ void add_scheme_options(CLI::App* cmd, SchemeArgs& a) {
   const auto needs_external = [&](CLI::Option* o) { o->needs(external); };
   needs_external(cmd->add_option("--name", a.external.name, "with --external: the scheme's name")->capture_default_str());
   needs_external(cmd->add_option("--claims", a.external.claims,
-                                 "with --external (required): reproduced degree per derivative order, value first, e.g. 0,1 for CSPM"));
+                                 "with --external (required): reproduced degree per derivative order, value first, e.g. 0,1 for CSPM; "
+                                 "then NAME=DEGREE per operator output, e.g. lap=0"));
   needs_external(cmd->add_option("--dimensions", a.external.dimensions, "with --external: dimensions it supports")->capture_default_str());
   needs_external(cmd->add_option("--epsilon", a.external.epsilon, "with --external: unit round-off of its arithmetic (default: double's)"));
   needs_external(cmd->add_option("--timeout", a.external.timeout, "with --external: seconds per call before it is killed")->capture_default_str());
@@ -59,7 +60,20 @@ std::vector<std::string> load_schemes(const SchemeArgs& a) {
     e.dimensions |= 1u << (d - 1);
   }
   if (a.external.claims.empty()) throw InputError("--external needs --claims (e.g. --claims 0,1 for value and gradient)");
-  e.claimed_degree = split_degrees(a.external.claims, "--claims");
+  // Degrees per derivative order, value first, and NAME=DEGREE for an operator output (lap=0).
+  std::string orders;
+  for (const auto& item : split_commas(a.external.claims)) {
+    if (const auto eq = item.find('='); eq != std::string::npos) {
+      const auto d = split_degrees(item.substr(eq + 1), "--claims " + item.substr(0, eq));
+      if (d.size() != 1) throw InputError("--claims: expected NAME=DEGREE, got '" + item + "'");
+      e.operator_claims.emplace_back(item.substr(0, eq), d.front());
+    } else {
+      if (!e.operator_claims.empty())
+        throw InputError("--claims: the degrees per derivative order come before NAME=DEGREE, got '" + a.external.claims + "'");
+      orders += (orders.empty() ? "" : ",") + item;
+    }
+  }
+  if (!orders.empty()) e.claimed_degree = split_degrees(orders, "--claims");
   e.piecewise = a.external.piecewise;
   e.needs_prior_gradient = a.external.prior_gradient;
   e.epsilon = a.external.epsilon;

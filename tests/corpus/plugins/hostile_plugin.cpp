@@ -78,7 +78,27 @@ static const mfv_plugin_v1 table = {
 #endif
     "hostile", 1, schemes};
 
-#if defined(HOSTILE_NO_ENTRY)
+// Version 2 tables: an operator that is not one (V2_BAD_OPERATOR), and no derivatives and no
+// operator either (V2_NO_OUTPUTS).
+#if defined(HOSTILE_V2_BAD_OPERATOR) || defined(HOSTILE_V2_NO_OUTPUTS)
+static const char* const operators[] = {"laplace"};
+static const int operator_claims[] = {0};
+static mfv_scheme_v2 v2_scheme() {
+  mfv_scheme_v2 s{};
+  s.v1 = schemes[0];
+#if defined(HOSTILE_V2_BAD_OPERATOR)
+  s.n_operators = 1;
+  s.operators = operators;
+  s.operator_claims = operator_claims;
+#else
+  s.v1.derivative_order = -1;
+#endif
+  return s;
+}
+static const mfv_scheme_v2 schemes_v2[] = {v2_scheme()};
+static const mfv_plugin_v2 table_v2 = {MFV_PLUGIN_ABI_VERSION_2, "hostile", 1, schemes_v2};
+const mfv_plugin_v1* mfv_plugin_entry(void) { return reinterpret_cast<const mfv_plugin_v1*>(&table_v2); }
+#elif defined(HOSTILE_NO_ENTRY)
 const mfv_plugin_v1* not_the_entry(void) { return &table; }
 #elif defined(HOSTILE_NULL_TABLE)
 const mfv_plugin_v1* mfv_plugin_entry(void) { return nullptr; }

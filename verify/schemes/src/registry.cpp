@@ -22,6 +22,10 @@ namespace {
 struct Registered {
   mfv_scheme_v1 scheme;  ///< copied from the plugin's table (its strings stay in the library)
   std::string name, origin;
+  std::vector<std::string> operators;  ///< version 2: the operator outputs after the derivatives
+  std::vector<int> operator_claims;
+  bool conservative = false;
+  std::string adjoint_divergence;
 };
 
 std::mutex registry_mutex;
@@ -80,11 +84,23 @@ class PluginScheme final : public Scheme<Dim, Real> {
  public:
   explicit PluginScheme(const Registered& r) : r_(r) {}
   std::string name() const override { return r_.name; }
-  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(taylor_basis<Dim>(r_.scheme.derivative_order)); }
-  int claimed_degree(const Output<Dim>& a) const override { return r_.scheme.claimed_degree[a.order()]; }
+  std::vector<Output<Dim>> outputs() const override {
+    auto o = r_.scheme.derivative_order < 0 ? std::vector<Output<Dim>>{}
+                                            : derivative_outputs<Dim>(taylor_basis<Dim>(r_.scheme.derivative_order));
+    for (const auto& name : r_.operators)
+      if (name == "lap") o.push_back(laplacian_output<Dim>());
+    return o;
+  }
+  int claimed_degree(const Output<Dim>& a) const override {
+    for (std::size_t k = 0; k < r_.operators.size(); ++k)
+      if (a.name == r_.operators[k]) return r_.operator_claims[k];
+    return r_.scheme.claimed_degree[a.order()];
+  }
   bool piecewise_by_side() const override { return r_.scheme.piecewise != 0; }
   int kernel_order() const override { return r_.scheme.kernel_order; }
   bool needs_prior_gradient() const override { return r_.scheme.needs_prior_gradient != 0; }
+  bool conservative() const override { return r_.conservative; }
+  std::string adjoint_divergence() const override { return r_.adjoint_divergence; }
 
   Diagnostics<Real> evaluate(const SchemeInput<Dim, Real>& in, std::span<Real> out) const override {
     std::vector<Real> f(in.stencil.size());
@@ -196,8 +212,15 @@ class ExternalScheme final : public Scheme<Dim, Real> {
  public:
   explicit ExternalScheme(const ExternalSpec& e) : e_(e) {}
   std::string name() const override { return e_.name; }
-  std::vector<Output<Dim>> outputs() const override { return derivative_outputs<Dim>(taylor_basis<Dim>(e_.derivative_order())); }
+  std::vector<Output<Dim>> outputs() const override {
+    auto o = e_.claimed_degree.empty() ? std::vector<Output<Dim>>{} : derivative_outputs<Dim>(taylor_basis<Dim>(e_.derivative_order()));
+    for (const auto& [name, degree] : e_.operator_claims)
+      if (name == "lap") o.push_back(laplacian_output<Dim>());
+    return o;
+  }
   int claimed_degree(const Output<Dim>& a) const override {
+    for (const auto& [name, degree] : e_.operator_claims)
+      if (a.name == name) return degree;
     return e_.claimed_degree[static_cast<std::size_t>(a.order())];
   }
   bool piecewise_by_side() const override { return e_.piecewise; }
@@ -213,7 +236,7 @@ class ExternalScheme final : public Scheme<Dim, Real> {
   const ExternalSpec& e_;
 };
 
-void validate(const mfv_scheme_v1& s, const std::string& origin, int index) {
+void validate(const mfv_scheme_v1& s, const std::string& origin, int index, bool operators_only = false) {
   const auto bad = [&](const std::string& what) {
     throw InputError(fmt::format("{}: scheme {} of the table{}: {}", origin, index, s.name ? " ('" + std::string(s.name) + "')" : "", what));
   };
@@ -222,7 +245,8 @@ void validate(const mfv_scheme_v1& s, const std::string& origin, int index) {
   if (builtin_or_canary(name)) bad("the name is taken by a built-in scheme");
   if (find_registered(name) || find_external(name) || find_cpp(name)) bad("the name is taken by another loaded scheme");
   if (s.dimensions == 0 || (s.dimensions & ~7u) != 0) bad(fmt::format("dimensions must be a mask of 1 (1D), 2 (2D), 4 (3D), got {}", s.dimensions));
-  if (s.derivative_order < 0 || s.derivative_order > 3) bad(fmt::format("derivative_order must be 0..3, got {}", s.derivative_order));
+  if (s.derivative_order < (operators_only ? -1 : 0) || s.derivative_order > 3)
+    bad(fmt::format("derivative_order must be {}..3, got {}", operators_only ? "-1" : "0", s.derivative_order));
   if (s.kernel_order < 0 || s.kernel_order > 3) bad(fmt::format("kernel_order must be 0..3, got {}", s.kernel_order));
   for (int m = 0; m <= s.derivative_order; ++m)
     if (s.claimed_degree[m] < -1 || s.claimed_degree[m] > 3)
@@ -234,28 +258,76 @@ void validate(const mfv_scheme_v1& s, const std::string& origin, int index) {
 
 }  // namespace
 
-LoadedPlugin register_plugin(const mfv_plugin_v1* table, const std::string& origin) {
-  if (!table) throw InputError(origin + ": mfv_plugin_entry returned no table");
-  if (table->abi_version != MFV_PLUGIN_ABI_VERSION)
-    throw InputError(fmt::format("{}: built for plugin ABI version {}, this mfverify speaks version {} (rebuild the plugin "
-                                 "against this MFVerify's mfv/schemes/plugin.h)",
-                                 origin, table->abi_version, MFV_PLUGIN_ABI_VERSION));
-  if (table->n_schemes <= 0 || !table->schemes) throw InputError(origin + ": the plugin declares no scheme");
+namespace {
+
+/// A version 2 scheme's additions, validated.
+Registered registered_v2(const mfv_scheme_v2& s, const std::string& origin, int index) {
+  const auto bad = [&](const std::string& what) {
+    throw InputError(fmt::format("{}: scheme {} of the table{}: {}", origin, index, s.v1.name ? " ('" + std::string(s.v1.name) + "')" : "", what));
+  };
+  validate(s.v1, origin, index, s.n_operators > 0);
+  Registered r{s.v1, s.v1.name, origin, {}, {}, false, {}};
+  if (s.n_operators < 0 || s.n_operators > 1) bad(fmt::format("n_operators must be 0 or 1, got {}", s.n_operators));
+  if (s.n_operators > 0 && (!s.operators || !s.operator_claims)) bad("operators or operator_claims missing");
+  for (int k = 0; k < s.n_operators; ++k) {
+    const std::string name = s.operators[k] ? s.operators[k] : "";
+    if (name != "lap") bad(fmt::format("operators[{}]: '{}' is not an operator output (known: lap)", k, name));
+    if (s.operator_claims[k] < -1 || s.operator_claims[k] > 3)
+      bad(fmt::format("operator_claims[{}] must be -1..3, got {}", k, s.operator_claims[k]));
+    r.operators.push_back(name);
+    r.operator_claims.push_back(s.operator_claims[k]);
+  }
+  r.conservative = s.conservative != 0;
+  if (s.adjoint_divergence && *s.adjoint_divergence) {
+    if (!builtin_or_canary(s.adjoint_divergence))
+      bad(fmt::format("adjoint_divergence: '{}' is not a built-in scheme", s.adjoint_divergence));
+    r.adjoint_divergence = s.adjoint_divergence;
+  }
+  return r;
+}
+
+LoadedPlugin add_to_registry(std::vector<Registered> schemes, const std::string& origin, const char* name) {
+  for (std::size_t k = 0; k < schemes.size(); ++k)
+    for (std::size_t j = 0; j < k; ++j)
+      if (schemes[j].name == schemes[k].name) throw InputError(fmt::format("{}: scheme name '{}' appears twice", origin, schemes[k].name));
   LoadedPlugin p;
   p.path = origin;
-  p.name = table->name ? table->name : origin;
-  for (int k = 0; k < table->n_schemes; ++k) {
-    const auto& s = table->schemes[k];
-    validate(s, origin, k);
-    for (int j = 0; j < k; ++j)
-      if (std::string(table->schemes[j].name) == s.name) throw InputError(fmt::format("{}: scheme name '{}' appears twice", origin, s.name));
-  }
+  p.name = name ? name : origin;
   const std::lock_guard<std::mutex> lock(registry_mutex);
-  for (int k = 0; k < table->n_schemes; ++k) {
-    registry().push_back({table->schemes[k], table->schemes[k].name, origin});
-    p.schemes.push_back(table->schemes[k].name);
+  for (auto& r : schemes) {
+    p.schemes.push_back(r.name);
+    registry().push_back(std::move(r));
   }
   return p;
+}
+
+}  // namespace
+
+LoadedPlugin register_plugin(const mfv_plugin_v1* table, const std::string& origin) {
+  if (!table) throw InputError(origin + ": mfv_plugin_entry returned no table");
+  if (table->abi_version == MFV_PLUGIN_ABI_VERSION_2) return register_plugin(reinterpret_cast<const mfv_plugin_v2*>(table), origin);
+  if (table->abi_version != MFV_PLUGIN_ABI_VERSION)
+    throw InputError(fmt::format("{}: built for plugin ABI version {}, this mfverify speaks versions {} and {} (rebuild the plugin "
+                                 "against this MFVerify's mfv/schemes/plugin.h)",
+                                 origin, table->abi_version, MFV_PLUGIN_ABI_VERSION, MFV_PLUGIN_ABI_VERSION_2));
+  if (table->n_schemes <= 0 || !table->schemes) throw InputError(origin + ": the plugin declares no scheme");
+  std::vector<Registered> schemes;
+  for (int k = 0; k < table->n_schemes; ++k) {
+    validate(table->schemes[k], origin, k);
+    schemes.push_back({table->schemes[k], table->schemes[k].name, origin, {}, {}, false, {}});
+  }
+  return add_to_registry(std::move(schemes), origin, table->name);
+}
+
+LoadedPlugin register_plugin(const mfv_plugin_v2* table, const std::string& origin) {
+  if (!table) throw InputError(origin + ": mfv_plugin_entry returned no table");
+  if (table->abi_version != MFV_PLUGIN_ABI_VERSION_2)
+    throw InputError(fmt::format("{}: a version 2 table must declare abi_version {}, got {}", origin, MFV_PLUGIN_ABI_VERSION_2,
+                                 table->abi_version));
+  if (table->n_schemes <= 0 || !table->schemes) throw InputError(origin + ": the plugin declares no scheme");
+  std::vector<Registered> schemes;
+  for (int k = 0; k < table->n_schemes; ++k) schemes.push_back(registered_v2(table->schemes[k], origin, k));
+  return add_to_registry(std::move(schemes), origin, table->name);
 }
 
 LoadedPlugin load_plugin(const std::string& path) {
@@ -303,9 +375,14 @@ void register_external(const ExternalSpec& spec) {
   if (find_registered(spec.name) || find_external(spec.name) || find_cpp(spec.name)) bad("the name is taken by another loaded scheme");
   if (spec.command.empty()) bad("no command");
   if (spec.dimensions == 0 || (spec.dimensions & ~7u) != 0) bad("dimensions must be among 1, 2, 3");
-  if (spec.claimed_degree.empty() || spec.claimed_degree.size() > 4) bad("claims: one degree per derivative order 0..3, e.g. 0,1");
+  if ((spec.claimed_degree.empty() && spec.operator_claims.empty()) || spec.claimed_degree.size() > 4)
+    bad("claims: one degree per derivative order 0..3, e.g. 0,1, and/or an operator's, e.g. lap=0");
   for (const int d : spec.claimed_degree)
     if (d < -1 || d > 3) bad(fmt::format("claims: degrees must be -1..3, got {}", d));
+  for (const auto& [name, d] : spec.operator_claims) {
+    if (name != "lap") bad(fmt::format("claims: '{}' is not an operator output (known: lap)", name));
+    if (d < -1 || d > 3) bad(fmt::format("claims: degrees must be -1..3, got {}", d));
+  }
   if (!(spec.epsilon > 0 && spec.epsilon < 1e-3)) bad(fmt::format("epsilon must be the unit round-off of its arithmetic, got {}", spec.epsilon));
   if (!(spec.timeout > 0)) bad("timeout must be positive");
   if (!spec.same_as.empty() && !builtin_or_canary(spec.same_as)) bad("same_as: '" + spec.same_as + "' is not a built-in scheme");

@@ -20,6 +20,11 @@
  *   1D: 1, x, xx, xxx          2D: 1, x, y, xx, xy, yy, xxx, xxy, xyy, yyy
  *   3D: 1, x, y, z, xx, xy, xz, yy, yz, zz, xxx, xxy, xxz, xyy, xyz, xzz, yyy, yyz, yzz, zzz
  * Output names: "value", "d_x", "d_xy", ... (the axis letters of the multi-index).
+ *
+ * Version 2 (mfv_plugin_v2, abi_version MFV_PLUGIN_ABI_VERSION_2) extends a version 1 scheme with
+ * operator outputs after its derivatives (the Laplacian "lap" = sum_c D^{2 e_c} f, with its own
+ * claim; derivative_order may then be -1: no derivatives) and the conservation claims of its
+ * gradient. The stencil is the same. mfverify loads plugins of either version.
  */
 #ifndef MFV_SCHEMES_PLUGIN_H
 #define MFV_SCHEMES_PLUGIN_H
@@ -30,7 +35,8 @@
 extern "C" {
 #endif
 
-#define MFV_PLUGIN_ABI_VERSION 1
+#define MFV_PLUGIN_ABI_VERSION 1   /* the abi_version of an mfv_plugin_v1 table */
+#define MFV_PLUGIN_ABI_VERSION_2 2 /* the abi_version of an mfv_plugin_v2 table */
 
 /* Status returned by evaluate(). */
 enum mfv_status_v1 {
@@ -87,7 +93,26 @@ typedef struct mfv_plugin_v1 {
   const mfv_scheme_v1* schemes;
 } mfv_plugin_v1;
 
-/* The entry point every plugin exports. */
+/* Version 2: a version 1 scheme and what it adds. */
+typedef struct mfv_scheme_v2 {
+  mfv_scheme_v1 v1;               /* as in version 1; v1.derivative_order -1..3 (-1: operators only) */
+  int n_operators;                /* operator outputs written after the derivatives: 0 or 1 */
+  const char* const* operators;   /* their names: "lap" */
+  const int* operator_claims;     /* per operator: the polynomial degree it reproduces (-1..3) */
+  int conservative;               /* 1: its gradient claims sum_i V_i G_i = 0 for every field */
+  const char* adjoint_divergence; /* a built-in whose divergence its gradient is minus the adjoint of
+                                     (summation by parts, e.g. "sph"), or NULL */
+} mfv_scheme_v2;
+
+typedef struct mfv_plugin_v2 {
+  int abi_version;                /* MFV_PLUGIN_ABI_VERSION_2 */
+  const char* name;
+  int n_schemes;
+  const mfv_scheme_v2* schemes;
+} mfv_plugin_v2;
+
+/* The entry point every plugin exports (a version 2 plugin returns its mfv_plugin_v2 table
+ * through this type: the first member, abi_version, tells which it is). */
 typedef const mfv_plugin_v1* (*mfv_plugin_entry_fn)(void);
 #define MFV_PLUGIN_ENTRY_SYMBOL "mfv_plugin_entry"
 

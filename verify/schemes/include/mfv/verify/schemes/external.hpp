@@ -15,6 +15,7 @@
 #include "mfv/schemes/moment_engine.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mfv::verify {
@@ -23,7 +24,9 @@ struct ExternalSpec {
   std::string name;     ///< the scheme's name in the suite and the results
   std::string command;  ///< run by /bin/sh with the protocol's arguments appended
   unsigned dimensions = 7;  ///< bit mask: 1 = 1D, 2 = 2D, 4 = 3D
-  std::vector<int> claimed_degree;  ///< per derivative order |a| = 0..size()-1
+  std::vector<int> claimed_degree;  ///< per derivative order |a| = 0..size()-1 (empty: no derivatives)
+  /// Operator outputs after the derivatives, with their claims: ("lap", degree).
+  std::vector<std::pair<std::string, int>> operator_claims;
   bool piecewise = false;           ///< the claims hold for a different polynomial per side
   bool needs_prior_gradient = false;
   double epsilon = 2.220446049250313e-16;  ///< unit round-off of its arithmetic (double's by default)

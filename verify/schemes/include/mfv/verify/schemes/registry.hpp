@@ -32,6 +32,9 @@ LoadedPlugin load_plugin(const std::string& path);
 /// Registers a scheme table directly (what load_plugin does after dlopen); for tests and for
 /// programs that link their schemes in. `origin` names it in messages.
 LoadedPlugin register_plugin(const mfv_plugin_v1* table, const std::string& origin);
+/// A version 2 table (operator outputs, conservation claims); register_plugin of a version 1
+/// pointer whose abi_version says 2 comes here.
+LoadedPlugin register_plugin(const mfv_plugin_v2* table, const std::string& origin);
 
 /// Registers an external (subprocess) scheme. InputError for a name taken by a built-in or
 /// another loaded scheme, an empty command, no dimension or claims out of range.
