@@ -77,6 +77,15 @@ mfv_cli_case(eval_divergence EXIT 0 DEPENDS vector2d
 mfv_cli_case(eval_curl EXIT 0 DEPENDS vector2d
              ARGS eval --particles vector2d.csv --scheme rsph2 --operator curl --field u,v --kernel wendland-c4 --h 0.13 --targets 84 --digits 15
              STDOUT "^index,curl,n_neighbors,n_same_side,cond,status\n84,-2,21,21,")
+# A periodic box: particle 0 of the lattice x_j = j / 20 gets the images of particles 18 and 19
+# behind x = 0 (5 neighbours, as in the interior; 3 without --periodic) and sin(2 pi x) odd about
+# it gives a value zero to the field's rounding.
+mfv_cli_case(generate_periodic1d EXIT 0 ARGS generate lattice --dim 1 --count 20 --dx 0.05 --field "sin(6.283185307179586*x)"
+             --out periodic1d.csv CREATES ${work}/periodic1d.csv)
+set_tests_properties(cli_generate_periodic1d PROPERTIES FIXTURES_SETUP periodic1d)
+mfv_cli_case(eval_periodic EXIT 0 DEPENDS periodic1d
+             ARGS eval --particles periodic1d.csv --scheme cspm --kernel cubic --h 0.07 --periodic x=0:1 --targets 0,5 --digits 6
+             STDOUT "^index,value,d_x,n_neighbors,n_same_side,cond,status\n0,-?[0-9.]+e-1[5-9],6.08055,5,5,1,ok\n5,0.967978,")
 mfv_cli_case(generate_vector3d EXIT 0
              ARGS generate lattice --dim 3 --count 6 --dx 0.1 --perturb 0.01 --component u=y --component v=z --component w=x
                   --out vector3d.csv CREATES ${work}/vector3d.csv)

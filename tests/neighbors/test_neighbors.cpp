@@ -7,6 +7,7 @@
 #include "mfv/neighbors/cell_grid.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/particles/periodic.hpp"
 
 #include <omp.h>
 
@@ -302,4 +303,88 @@ BOOST_AUTO_TEST_CASE(large_random_sets, *boost::unit_test::label("full")) {
       pts.emplace_back(rng.uniform<Real>() * 5, rng.uniform<Real>() * 2, rng.uniform<Real>());
     expect_same_as_brute_force<3, Real>(pts, 0.3L, "uniform random");
   }
+}
+
+namespace {
+
+/// The periodic neighbours by ghost images against the minimum-image brute force: for every
+/// original particle, the (original index, offset) pairs of its neighbours over the images
+/// equal those of every periodic copy x_j + s L within the radius (s in {-1, 0, 1} per periodic
+/// axis), the offsets to round-off of one shift.
+template <int Dim>
+void periodic_against_brute_force(const std::string& spec, Real radius) {
+  std::array<int, Dim> counts;
+  counts.fill(Dim == 2 ? 12 : 6);
+  auto set = mfv::lattice<Dim, Real>(counts, Real(1) / counts[0], mfv::Vec<Dim, Real>::Zero());
+  mfv::perturb(set, Real(0.02), 7);
+  for (auto& x : set.positions)  // keep the lattice inside [0, 1)^Dim after the perturbation
+    for (int a = 0; a < Dim; ++a) x[a] = std::clamp(x[a], Real(0), std::nextafter(Real(1), Real(0)));
+  auto& id = set.set_field("id");
+  for (std::size_t j = 0; j < set.size(); ++j) id[j] = static_cast<Real>(j);
+  const auto box = mfv::parse_periodic<Dim>(spec, "test");
+  const auto ext = mfv::with_periodic_images(set, box, radius, "test");
+  const auto nb = mfv::find_neighbors<Dim, Real>(ext.positions, radius);
+  const auto& ext_id = ext.field("id");
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    std::vector<std::pair<long, std::vector<long>>> fast, slow;  // (original, offset in units of 1e-12)
+    const auto key = [](const mfv::Vec<Dim, Real>& d) {
+      std::vector<long> k;
+      for (int a = 0; a < Dim; ++a) k.push_back(std::lround(d[a] * Real(1e12)));
+      return k;
+    };
+    for (const auto j : nb.of(i)) fast.emplace_back(std::lround(ext_id[j]), key(ext.positions[j] - set.positions[i]));
+    for (std::size_t j = 0; j < set.size(); ++j) {
+      // Every copy: shifts counted in base 3 over all axes, those along a non-periodic axis left out.
+      int n_shifts = 1;
+      for (int a = 0; a < Dim; ++a) n_shifts *= 3;
+      for (int code = 0; code < n_shifts; ++code) {
+        mfv::Vec<Dim, Real> d = set.positions[j] - set.positions[i];
+        bool allowed = true;
+        for (int a = 0, c = code; a < Dim; ++a, c /= 3) {
+          const int shift = c % 3 - 1;
+          allowed = allowed && (shift == 0 || box.periodic[static_cast<std::size_t>(a)]);
+          d[a] += shift;
+        }
+        if (allowed && d.squaredNorm() < radius * radius) slow.emplace_back(static_cast<long>(j), key(d));
+      }
+    }
+    std::sort(fast.begin(), fast.end());
+    std::sort(slow.begin(), slow.end());
+    BOOST_TEST_CONTEXT(spec << " " << Dim << "D particle " << i) BOOST_TEST((fast == slow));
+    compared += slow.size();
+  }
+  BOOST_TEST(compared > set.size() * 5);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(periodic_images_give_the_minimum_image_neighbours) {
+  periodic_against_brute_force<2>("x=0:1,y=0:1", Real(0.27));
+  periodic_against_brute_force<2>("x=0:1", Real(0.27));  // a channel: periodic in x only
+  periodic_against_brute_force<2>("x=0:1,y=0:1", Real(0.7));  // more than half the box: a copy seen twice
+  periodic_against_brute_force<3>("x=0:1,y=0:1,z=0:1", Real(0.4));
+  periodic_against_brute_force<3>("y=0:1", Real(0.4));
+}
+
+BOOST_AUTO_TEST_CASE(periodic_box_errors) {
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const mfv::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  BOOST_TEST(message([] { mfv::parse_periodic<2>("z=0:1", "--periodic"); }).find("'z' is not an axis of the 2D particles") != std::string::npos);
+  BOOST_TEST(message([] { mfv::parse_periodic<2>("x=1:0", "--periodic"); }).find("the upper bound must exceed the lower") != std::string::npos);
+  BOOST_TEST(message([] { mfv::parse_periodic<2>("x=0:1,x=0:2", "--periodic"); }).find("axis x given twice") != std::string::npos);
+  BOOST_TEST(message([] { mfv::parse_periodic<1>("x0:1", "--periodic"); }).find("is not AXIS=LO:HI") != std::string::npos);
+  auto set = mfv::lattice<1, Real>({4}, Real(0.25), mfv::Vec<1, Real>::Zero());
+  const auto box = mfv::parse_periodic<1>("x=0:0.75", "--periodic");
+  BOOST_TEST(message([&] { mfv::with_periodic_images(set, box, Real(0.3), "p.csv"); })
+                 .find("p.csv: particle 3 lies outside the periodic box: x = 0.75 is not in [0, 0.75)") != std::string::npos);
+  const auto wide = mfv::parse_periodic<1>("x=0:1", "--periodic");
+  BOOST_TEST(message([&] { mfv::with_periodic_images(set, wide, Real(1), "p.csv"); }).find("is not below the box length 1") !=
+             std::string::npos);
 }

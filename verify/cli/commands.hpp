@@ -44,6 +44,7 @@ struct EvalArgs {
   std::string cond_max;
   std::string fallback = "none";
   std::string op = "derivatives";
+  std::string periodic;  ///< AXIS=LO:HI,... (empty: no periodic axis)
   int order = 0;
   int digits = 0;
 };

@@ -9,6 +9,7 @@
 #include "mfv/geometry/classify.hpp"
 #include "mfv/verify/reports/eval_output.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/particles/periodic.hpp"
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/suite/suite.hpp"
@@ -67,6 +68,9 @@ void register_eval(CLI::App& app, EvalArgs& o) {
                   "sides come from it (checked against a 'side' column if the file has one) and, for a\n"
                   "crack (or visibility = true), neighbours it blocks are removed");
   cmd->add_flag("--override-sides", o.override_sides, "with --interface: replace the file's side column instead of checking it");
+  cmd->add_option("--periodic", o.periodic,
+                  "periodic axes and their box, AXIS=LO:HI,... (e.g. x=0:1,y=0:1): the particles must lie in [LO, HI);\n"
+                  "the neighbour search wraps (images of the particles near a face; periodic fields)");
   cmd->add_option("--cond-max", o.cond_max,
                   "condition-number threshold above which a particle is ill-conditioned "
                   "(default 1/sqrt(eps): 3.0e9 in long double, 6.7e7 in double)");
@@ -160,6 +164,19 @@ int run(const EvalArgs& o, const std::string& text) {
       throw InputError(o.particles + ": " + e.what() + (fields.size() == 1 ? "; choose one with --field NAME" : "; name the component columns with --field u,v[,w]"));
     }
   req.targets = parse_targets(o.targets);
+  if (!o.periodic.empty()) {
+    // Images of the particles near a periodic face, appended; only the originals are evaluated.
+    if (!o.interface.empty()) throw InputError("option --periodic: not with --interface (an interface is not periodic)");
+    const auto box = parse_periodic<Dim>(o.periodic, "--periodic");
+    const std::size_t n = particles.size();
+    particles = with_periodic_images(particles, box, Scalar(kernel.support()) * h, o.particles);
+    if (req.targets.empty())
+      for (std::size_t j = 0; j < n; ++j) req.targets.push_back(static_cast<Index>(j));
+    for (const Index t : req.targets)
+      if (static_cast<std::size_t>(t) >= n)
+        throw InputError("option --targets: particle " + std::to_string(t) + " is not in " + o.particles + " (" + std::to_string(n) +
+                         " particles)");
+  }
   auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
   if (!o.interface.empty()) {
     const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));

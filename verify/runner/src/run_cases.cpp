@@ -168,10 +168,9 @@ void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
   // A canary that claims conservation (a broken pair form) is judged on it too.
   if (u.scheme.conservative())
     results.push_back(conservation_check(u.setup, u.scheme, u.name, true, ctx.suite.tolerances.conservation));
-  if (const auto partner = u.scheme.adjoint_divergence(); !partner.empty()) {
-    const auto divergence = find_scheme<Dim>(partner);
-    results.push_back(adjoint_check(u.setup, u.scheme, u.name, *divergence, partner, true, ctx.suite.tolerances.conservation));
-  }
+  if (const auto partner = u.scheme.adjoint_divergence(); !partner.empty())
+    if (const auto divergence = find_scheme<Dim>(partner))
+      results.push_back(adjoint_check(u.setup, u.scheme, u.name, *divergence, partner, true, ctx.suite.tolerances.conservation));
   for (const auto& r : results)
     if (r.status == CheckStatus::fail) ctx.canary_failures[u.name].push_back(r.message);
 }
