@@ -23,9 +23,6 @@ namespace {
 
 using namespace detail;
 
-/// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
-/// as its class's example (a message per failing particle would cost four long double
-/// conversions each, most of them never shown).
 /// What the check judges for an operator's columns. Column q applied to the vector monomial
 /// m_b e_c is a scalar functional of m_b: sum_t c_t (output o_t) over the terms on component c.
 /// Each distinct functional (up to its sign; with its claim) is one slot, judged once: the
@@ -87,6 +84,9 @@ Derivation<Dim> derivation(const std::vector<OperatorColumn>& columns, const std
   return d;
 }
 
+/// The numbers of a particle's first failure for one output, formatted only if fold() keeps it
+/// as its class's example (a message per failing particle would cost four long double
+/// conversions each, most of them never shown).
 struct ReproductionFailure {
   std::size_t b = 0;
   int side = 0;
