@@ -193,7 +193,8 @@ std::string skipped_section(const RunResult& r) {
     for (const auto& [type, count] : g.types) types += fmt::format("{}{} {}", types.empty() ? "" : ", ", type, count);
     // A reason that does not name its schemes (an operator a scheme does not offer) lists them.
     std::string schemes;
-    if (std::none_of(g.schemes.begin(), g.schemes.end(), [&](const std::string& name) { return key.second.find(name) != std::string::npos; }))
+    const std::string& reason = key.second;  // (a structured binding cannot be captured before C++20's clang 16)
+    if (std::none_of(g.schemes.begin(), g.schemes.end(), [&](const std::string& name) { return reason.find(name) != std::string::npos; }))
       for (const auto& name : g.schemes) schemes += (schemes.empty() ? " (" : ", ") + name;
     if (!schemes.empty()) schemes += ")";
     out += fmt::format("  {}{} {} ({}), {}: {}{}\n", g.fails ? "FAIL " : "", g.n, g.n == 1 ? "check" : "checks", types, key.first,
