@@ -109,11 +109,16 @@ def norm1(m):
     return max(sum(abs(m[r][c]) for r in range(len(m))) for c in range(len(m)))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def protocol_arguments(description):
+    """The arguments mfverify appends to the command: --particles, --out, --kernel, --h, --dimension, --outputs."""
+    ap = argparse.ArgumentParser(description=description)
     for name in ("--particles", "--out", "--kernel", "--h", "--dimension", "--outputs"):
         ap.add_argument(name, required=True)
-    args = ap.parse_args()
+    return ap.parse_args()
+
+
+def main():
+    args = protocol_arguments(__doc__.splitlines()[0])
     dim, h = int(args.dimension), float(args.h)
     expected = ["value"] + ["d_" + a for a in "xyz"[:dim]]
     if args.outputs.split(",") != expected:

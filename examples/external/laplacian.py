@@ -16,18 +16,14 @@ It is exact for constants on any particles (claim 0) and for quadratics only whe
 symmetric (a uniform lattice's interior). Standard library only; exit status 2 with a message on
 stderr for anything it cannot do.
 """
-import argparse
 import math
 import sys
 
-from cspm import cell_list, profile, read_particles
+from cspm import cell_list, profile, protocol_arguments, read_particles
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ("--particles", "--out", "--kernel", "--h", "--dimension", "--outputs"):
-        ap.add_argument(name, required=True)
-    args = ap.parse_args()
+    args = protocol_arguments(__doc__.splitlines()[0])
     dim, h = int(args.dimension), float(args.h)
     if args.outputs != "lap":
         raise ValueError(f"outputs {args.outputs} requested; this scheme computes lap")

@@ -177,7 +177,9 @@ int run(const EvalArgs& o, const std::string& text) {
         throw InputError("option --targets: particle " + std::to_string(t) + " is not in " + o.particles + " (" + std::to_string(n) +
                          " particles)");
   }
-  auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
+  // With images, lists for the originals only (the images are never evaluated).
+  auto neighbors = o.periodic.empty() ? find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h)
+                                      : find_neighbors_of<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h, req.targets);
   if (!o.interface.empty()) {
     const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
     const auto sides = geometry::classify_sides<Dim, Scalar>(particles.positions, *iface);

@@ -323,9 +323,7 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
                          const Field<Dim>& field, double fi, const Tolerance& tol, ContinuousResult<Dim>& res) {
   constexpr int n_sym = Dim * (Dim + 1) / 2;
   constexpr std::size_t D = Dim, D2 = D * D;
-  std::vector<MultiIndex<Dim>> quadratics;
-  for (const auto& b : taylor_basis<Dim>(2))
-    if (degree<Dim>(b) == 2) quadratics.push_back(b);
+  const auto quadratics = homogeneous_basis<Dim>(2);
   // Fields u = 0: f, 1: the constant 1, 2 + q: quadratic q. Layout: P[u][p][c] = int rho_p psi_c u / |rho|^2
   // (= int e_p gamma_c u / |rho|), then Q[p][c][s] = int rho_p psi_c rho_s / |rho|^2 (= -int e_p gamma_c e_s),
   // then the CSPM integrals R[u][c] = int psi_c u and B[c][a] = int psi_c rho_a.
@@ -392,13 +390,8 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
         dt(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c)) = 2 * err;
       }
   };
-  int pair_a[n_sym], pair_c[n_sym];
-  for (int a = 0, w = 0; a < Dim; ++a)
-    for (int c = a; c < Dim; ++c, ++w) {
-      pair_a[w] = a;
-      pair_c[w] = c;
-    }
-  const auto contract = [&](const Mat& t, int w) { return pair_a[w] == pair_c[w] ? t(pair_a[w], pair_a[w]) : t(pair_a[w], pair_c[w]) + t(pair_c[w], pair_a[w]); };
+  const auto pairs = symmetric_pairs<Dim>();
+  const auto contract = [&](const Mat& t, int w) { return symmetric_contraction(t, pairs[static_cast<std::size_t>(w)]); };
   Mat g(n_sym, n_sym), dg(n_sym, n_sym), t, dt;
   VecX rhs = VecX::Zero(n_sym);
   for (int q = 0; q < n_sym; ++q) {
@@ -407,8 +400,7 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
       g(q, w) = contract(t, w);
       dg(q, w) = contract(dt, w);
     }
-    for (int c = 0; c < Dim; ++c)
-      if (quadratics[static_cast<std::size_t>(q)][static_cast<std::size_t>(c)] == 2) rhs[q] = 1;  // lap (rho_c^2 / 2) = 1
+    rhs[q] = laplacian_at_origin<Dim, double>(quadratics[static_cast<std::size_t>(q)]);
   }
   const Solve bhat = solve(g, dg, rhs, VecX::Zero(n_sym));
   record(bhat, res);
@@ -428,15 +420,6 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
 }
 
 }  // namespace
-
-bool has_continuous_form(const std::string& scheme) {
-  try {
-    parse(scheme);
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
-}
 
 template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,

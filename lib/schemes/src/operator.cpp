@@ -127,9 +127,22 @@ std::vector<OperatorColumn> operator_columns(const std::string& scheme, const st
 
 template <int Dim, typename Scalar>
 std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name, Operator op) {
-  if (name == "sph" && op == Operator::laplacian) return make_sph_laplacian<Dim, Scalar>();
+  if (separate_operator_scheme(name, op)) return make_sph_laplacian<Dim, Scalar>();
   return make_scheme<Dim, Scalar>(name);
 }
+
+template <int Dim>
+std::vector<std::string> operator_column_names(Operator op) {
+  if (op == Operator::derivatives || (op == Operator::curl && Dim == 1)) return {};
+  std::vector<Output<Dim>> outputs;  // what the operators read: the first and pure second derivatives
+  for (int c = 0; c < Dim; ++c) outputs.emplace_back(axis_index<Dim>(c, 1));
+  for (int c = 0; c < Dim; ++c) outputs.emplace_back(axis_index<Dim>(c, 2));
+  std::vector<std::string> names;
+  for (const auto& q : operator_columns<Dim>("", outputs, op)) names.push_back(q.name);
+  return names;
+}
+
+bool separate_operator_scheme(std::string_view name, Operator op) { return name == "sph" && op == Operator::laplacian; }
 
 int column_components(const std::vector<OperatorColumn>& columns) {
   int n = 1;
@@ -184,7 +197,8 @@ Evaluation<Dim, Scalar> evaluate_operator(const Scheme<Dim, Scalar>& scheme, con
 }
 
 #define MFV_INSTANTIATE_DIM(D)                                                                                       \
-  template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator);
+  template std::vector<OperatorColumn> operator_columns<D>(const std::string&, const std::vector<Output<D>>&, Operator); \
+  template std::vector<std::string> operator_column_names<D>(Operator);
 #define MFV_INSTANTIATE(D, S)                                                                                              \
   template std::unique_ptr<Scheme<D, S>> make_operator_scheme<D, S>(std::string_view, Operator);                           \
   template Evaluation<D, S> combine_operator<D, S>(const std::vector<OperatorColumn>&, const std::vector<Evaluation<D, S>>&); \

@@ -222,33 +222,18 @@ class FatehiManzari final : public PairScheme<Dim, Scalar> {
       }
       return t;
     };
-    // The symmetric unknowns (a, c), a <= c, row by row; Bhat : T = sum Bhat_ac (T_ac + T_ca) over a < c.
-    int pair_a[n_sym], pair_c[n_sym];
-    for (int a = 0, u = 0; a < Dim; ++a)
-      for (int c = a; c < Dim; ++c, ++u) {
-        pair_a[u] = a;
-        pair_c[u] = c;
-      }
-    const auto contract = [&](const Tensor& t, int u) {
-      const int a = pair_a[u], c = pair_c[u];
-      return a == c ? t(a, a) : t(a, c) + t(c, a);
-    };
+    // The symmetric unknowns (a, c), a <= c; Bhat : T = sum Bhat_ac (T_ac + T_ca) over a < c.
+    static const auto pairs = symmetric_pairs<Dim>();
     Square g = Square::Zero(n_sym, n_sym);
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, n_sym, 1> rhs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, n_sym, 1>::Zero(n_sym);
-    static const auto quadratics = [] {
-      std::vector<MultiIndex<Dim>> q;
-      for (const auto& b : taylor_basis<Dim>(2))
-        if (degree<Dim>(b) == 2) q.push_back(b);
-      return q;
-    }();
+    static const auto quadratics = homogeneous_basis<Dim>(2);
     std::vector<Scalar> f(m);
     for (int q = 0; q < n_sym; ++q) {
       const auto& b = quadratics[static_cast<std::size_t>(q)];
       for (std::size_t k = 0; k < m; ++k) f[k] = taylor_monomial<Dim, Scalar>(b, st.rho[k]);
       const Tensor t = bracket(f);
-      for (int u = 0; u < n_sym; ++u) g(q, u) = contract(t, u);
-      for (int c = 0; c < Dim; ++c)
-        if (b[static_cast<std::size_t>(c)] == 2) rhs[q] = 1;  // lap (rho_c^2 / 2) = 1
+      for (int u = 0; u < n_sym; ++u) g(q, u) = symmetric_contraction(t, pairs[static_cast<std::size_t>(u)]);
+      rhs[q] = laplacian_at_origin<Dim, Scalar>(b);
     }
     Eigen::FullPivLU<Square> lu(g);
     d.n_unknowns = n_sym;
@@ -261,7 +246,10 @@ class FatehiManzari final : public PairScheme<Dim, Scalar> {
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, n_sym, 1> bhat_sym = inverse * rhs;
     d.cond = std::max(d.cond, g.cwiseAbs().colwise().sum().maxCoeff() * inverse.cwiseAbs().colwise().sum().maxCoeff());
     Tensor bhat;
-    for (int u = 0; u < n_sym; ++u) bhat(pair_a[u], pair_c[u]) = bhat(pair_c[u], pair_a[u]) = bhat_sym[u];
+    for (int u = 0; u < n_sym; ++u) {
+      const auto& [a, c] = pairs[static_cast<std::size_t>(u)];
+      bhat(a, c) = bhat(c, a) = bhat_sym[u];
+    }
     // L_rho = sum_k A_k (f_i - f_k) / r_k - (sum_k A_k e_k) . g(f), A_k = 2 V_k e_k^T Bhat gamma_k,
     // g(f) = sum_k Phi_k (f_k - f_i): L = sum_k (-A_k / r_k - c . Phi_k) (f_k - f_i) / h^2.
     const Scalar unscale = 1 / (st.h * st.h);

@@ -15,7 +15,7 @@ template <int Dim>
 std::vector<std::string> operator_column_names() {
   std::vector<std::string> names;
   for (const auto op : {Operator::laplacian, Operator::divergence, Operator::curl}) {
-    const auto n = column_names<Dim>(op);
+    const auto n = operator_column_names<Dim>(op);
     names.insert(names.end(), n.begin(), n.end());
   }
   return names;
@@ -29,17 +29,6 @@ std::string operator_column_list() {
 }
 
 }  // namespace
-
-template <int Dim>
-std::vector<std::string> column_names(Operator op) {
-  if (op == Operator::curl && Dim == 1) return {};
-  std::vector<Output<Dim>> outputs;  // what the operators read: the first and pure second derivatives
-  for (int c = 0; c < Dim; ++c) outputs.emplace_back(axis_index<Dim>(c, 1));
-  for (int c = 0; c < Dim; ++c) outputs.emplace_back(axis_index<Dim>(c, 2));
-  std::vector<std::string> names;
-  for (const auto& q : operator_columns<Dim>("", outputs, op)) names.push_back(q.name);
-  return names;
-}
 
 template <int Dim>
 Claims<Dim> claims_of(const Scheme<Dim, Real>& scheme, const SchemeSpec* spec) {
@@ -98,9 +87,6 @@ template Claims<1> column_claims<1>(const std::vector<OperatorColumn>&, const Sc
 template Claims<2> column_claims<2>(const std::vector<OperatorColumn>&, const Scheme<2, Real>&, const SchemeSpec*);
 template Claims<3> column_claims<3>(const std::vector<OperatorColumn>&, const Scheme<3, Real>&, const SchemeSpec*);
 template bool is_operator_column<1>(const std::string&);
-template std::vector<std::string> column_names<1>(Operator);
-template std::vector<std::string> column_names<2>(Operator);
-template std::vector<std::string> column_names<3>(Operator);
 template bool is_operator_column<2>(const std::string&);
 template bool is_operator_column<3>(const std::string&);
 

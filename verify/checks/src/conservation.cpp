@@ -40,7 +40,6 @@ CheckResult base_result(const Setup<Dim>& s, const char* type, const std::string
 }
 
 /// The verdict from the worst residual / tolerance over the sums (> 1: does not hold).
-template <int Dim>
 void conclude(CheckResult& r, double worst, std::size_t not_evaluated, const std::string& where, const std::string& what) {
   r.worst_ratio = worst;
   r.n_not_evaluated = not_evaluated;
@@ -93,7 +92,7 @@ CheckResult conservation_check(const Setup<Dim>& s, const Scheme<Dim, Real>& sch
                             format_significant(sum[a * n + k], 3), format_significant(scale[a * n + k], 3));
       }
     }
-  conclude<Dim>(r, worst, not_evaluated, where, fmt::format("{} {}D: sum_i V_i G_i = 0", name, Dim));
+  conclude(r, worst, not_evaluated, where, fmt::format("{} {}D: sum_i V_i G_i = 0", name, Dim));
   return r;
 }
 
@@ -138,7 +137,7 @@ CheckResult adjoint_check(const Setup<Dim>& s, const Scheme<Dim, Real>& gradient
         }
       }
     }
-  conclude<Dim>(r, worst, not_evaluated, where,
+  conclude(r, worst, not_evaluated, where,
                 fmt::format("{} {}D with the divergence of {}: sum_i V_i u_i . G(f)_i + sum_i V_i f_i D(u)_i = 0", name, Dim,
                             divergence_name));
   return r;

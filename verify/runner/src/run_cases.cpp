@@ -121,14 +121,13 @@ void run_unit(const ReproductionCheck& check, const Unit<Dim>& u, Context& ctx) 
   const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
   for (const Operator op : check.operators) {
     const std::string id = id_of("reproduction", u) + "/" + to_string(op);
-    auto own = op == Operator::derivatives || user_scheme(u.name) ? nullptr : find_operator_scheme<Dim>(u.name, op);
-    if (own && own->name() == u.scheme.name() && own->outputs() == u.scheme.outputs()) own.reset();  // the same scheme
+    auto own = separate_operator_scheme<Dim>(u.name, op);
     const Scheme<Dim, Real>& scheme = own ? *own : u.scheme;
     std::vector<OperatorColumn> columns;
     try {
       columns = operator_columns<Dim>(u.name, scheme.outputs(), op);
     } catch (const UnsupportedError& e) {
-      const auto claim = claim_on_columns(spec, column_names<Dim>(op));
+      const auto claim = claim_on_columns(spec, operator_column_names<Dim>(op));
       out.push_back(claim ? error_result(id, "reproduction",
                                          fmt::format("scheme '{}' claims {} = {}, but {}", u.name, claim->first, claim->second, e.what()))
                           : not_applicable_result(id, u, not_offered(op, Dim)));
@@ -175,14 +174,17 @@ void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
     if (r.status == CheckStatus::fail) ctx.canary_failures[u.name].push_back(r.message);
 }
 
+/// A check formed from the weights, which a subprocess scheme does not give.
+template <int Dim>
+void skip_weights_check(const char* type, const Unit<Dim>& u, Context& ctx) {
+  skip(type, u, Skip::cannot_run,
+       "a subprocess scheme gives values, not the weights this check is formed from; plugins and C++ schemes get it", ctx);
+}
+
 /// The conservation of the unit's gradient: claimed by the scheme or its [[scheme]] entry.
 template <int Dim>
 void run_unit(const ConservationCheck&, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext)
-    return skip("conservation", u, Skip::cannot_run,
-                "a subprocess scheme gives values, not the weights the column sums are formed from; plugins and C++ schemes get "
-                "this check",
-                ctx);
+  if (u.ext) return skip_weights_check("conservation", u, ctx);
   const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
   const bool claimed = spec && spec->conservative ? *spec->conservative : u.scheme.conservative();
   try {
@@ -196,11 +198,7 @@ void run_unit(const ConservationCheck&, const Unit<Dim>& u, Context& ctx) {
 /// scheme (or its [[scheme]] entry) claims, else its own. Claimed when that is the claimed one.
 template <int Dim>
 void run_unit(const AdjointCheck& check, const Unit<Dim>& u, Context& ctx) {
-  if (u.ext)
-    return skip("adjoint", u, Skip::cannot_run,
-                "a subprocess scheme gives values, not the weights the identity is formed from; plugins and C++ schemes get "
-                "this check",
-                ctx);
+  if (u.ext) return skip_weights_check("adjoint", u, ctx);
   const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
   const std::string partner = spec && spec->adjoint ? *spec->adjoint : u.scheme.adjoint_divergence();
   const std::string name = !check.divergence.empty() ? check.divergence : !partner.empty() ? partner : u.name;

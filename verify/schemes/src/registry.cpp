@@ -444,9 +444,8 @@ std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name) {
 }
 
 template <int Dim>
-std::unique_ptr<Scheme<Dim, Real>> find_operator_scheme(const std::string& name, Operator op) {
-  if (op == Operator::derivatives || user_scheme(name)) return find_scheme<Dim>(name);
-  if (auto c = make_canary<Dim, Real>(name)) return c;
+std::unique_ptr<Scheme<Dim, Real>> separate_operator_scheme(const std::string& name, Operator op) {
+  if (user_scheme(name) || !mfv::separate_operator_scheme(name, op)) return nullptr;
   return make_operator_scheme<Dim, Real>(name, op);
 }
 
@@ -470,8 +469,8 @@ double scheme_epsilon(const std::string& name) {
 template std::unique_ptr<Scheme<1, Real>> find_scheme<1>(const std::string&);
 template std::unique_ptr<Scheme<2, Real>> find_scheme<2>(const std::string&);
 template std::unique_ptr<Scheme<3, Real>> find_scheme<3>(const std::string&);
-template std::unique_ptr<Scheme<1, Real>> find_operator_scheme<1>(const std::string&, Operator);
-template std::unique_ptr<Scheme<2, Real>> find_operator_scheme<2>(const std::string&, Operator);
-template std::unique_ptr<Scheme<3, Real>> find_operator_scheme<3>(const std::string&, Operator);
+template std::unique_ptr<Scheme<1, Real>> separate_operator_scheme<1>(const std::string&, Operator);
+template std::unique_ptr<Scheme<2, Real>> separate_operator_scheme<2>(const std::string&, Operator);
+template std::unique_ptr<Scheme<3, Real>> separate_operator_scheme<3>(const std::string&, Operator);
 
 }  // namespace mfv::verify

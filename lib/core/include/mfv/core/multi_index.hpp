@@ -64,6 +64,33 @@ std::vector<MultiIndex<Dim>> first_derivatives() {
   return b;
 }
 
+/// The multi-indices of degree exactly p, in canonical order (taylor_basis(p) without the lower
+/// degrees).
+template <int Dim>
+std::vector<MultiIndex<Dim>> homogeneous_basis(int p) {
+  std::vector<MultiIndex<Dim>> b;
+  for (const auto& a : taylor_basis<Dim>(p))
+    if (degree<Dim>(a) == p) b.push_back(a);
+  return b;
+}
+
+/// The Dim (Dim + 1) / 2 unknowns of a symmetric Dim x Dim tensor: the index pairs (a, c),
+/// a <= c, row by row.
+template <int Dim>
+std::vector<std::array<int, 2>> symmetric_pairs() {
+  std::vector<std::array<int, 2>> p;
+  for (int a = 0; a < Dim; ++a)
+    for (int c = a; c < Dim; ++c) p.push_back({a, c});
+  return p;
+}
+
+/// The coefficient of a symmetric tensor's unknown p in S : T: T_aa on the diagonal, T_ac + T_ca
+/// off it.
+template <typename Tensor>
+auto symmetric_contraction(const Tensor& t, const std::array<int, 2>& p) {
+  return p[0] == p[1] ? t(p[0], p[0]) : t(p[0], p[1]) + t(p[1], p[0]);
+}
+
 /// Position of a in the canonical order (the inverse of taylor_basis).
 template <int Dim>
 int canonical_position(const MultiIndex<Dim>& a) {

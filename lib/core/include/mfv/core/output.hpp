@@ -52,6 +52,13 @@ Output<Dim> laplacian_output() {
   return Output<Dim>("lap", std::move(t));
 }
 
+/// lap m_b(0) of the Taylor monomial m_b(rho) = rho^b / b!, whose D^a at 0 is 1 for a = b and 0
+/// otherwise: 1 for b = 2 e_c, else 0.
+template <int Dim, typename Scalar>
+Scalar laplacian_at_origin(const MultiIndex<Dim>& b) {
+  return laplacian_output<Dim>().exact([&](const MultiIndex<Dim>& a) { return a == b ? Scalar(1) : Scalar(0); });
+}
+
 /// The derivatives of a basis as outputs, in its order.
 template <int Dim>
 std::vector<Output<Dim>> derivative_outputs(const std::vector<MultiIndex<Dim>>& basis) {

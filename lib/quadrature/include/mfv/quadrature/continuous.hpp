@@ -44,9 +44,6 @@ struct ContinuousResult {
   Report report;               ///< quadrature status (requested tolerance, worst GSL status)
 };
 
-/// Whether continuous_evaluate knows the scheme.
-bool has_continuous_form(const std::string& scheme);
-
 /// Evaluates a scheme's continuous form at x (inside the domain box). The scheme is a built-in
 /// name (sph, shepard, cspm, dsph, dsph-fixed, rsph1..3, rdsph1..3, sph-sym, brookshaw, morris,
 /// fatehi-manzari, and sph-laplacian: sph's own Laplacian); InputError otherwise, and

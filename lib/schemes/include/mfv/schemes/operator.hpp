@@ -51,8 +51,18 @@ struct OperatorColumn {
 template <int Dim>
 std::vector<OperatorColumn> operator_columns(const std::string& scheme, const std::vector<Output<Dim>>& outputs, Operator op);
 
-/// The built-in scheme that computes op: make_scheme(name), except for (sph, laplacian), which is
-/// sph's own Laplacian sum_j V_j (f_j - f_i) lap W_ij.
+/// Whether op of the built-in `name` is a scheme of its own rather than columns of name's outputs:
+/// (sph, laplacian), sph's own Laplacian sum_j V_j (f_j - f_i) lap W_ij.
+bool separate_operator_scheme(std::string_view name, Operator op);
+
+/// The column names of op in Dim whatever the scheme: lap; div; curl (2D) or curl_x, curl_y,
+/// curl_z (3D), none for the curl in 1D; d_x[, d_y, d_z] for the gradient; none for the
+/// derivatives (a scheme's own outputs).
+template <int Dim>
+std::vector<std::string> operator_column_names(Operator op);
+
+/// The built-in scheme that computes op: make_scheme(name), or the separate one
+/// (separate_operator_scheme).
 template <int Dim, typename Scalar>
 std::unique_ptr<Scheme<Dim, Scalar>> make_operator_scheme(std::string_view name, Operator op);
 

@@ -42,8 +42,4 @@ Claims<Dim> column_claims(const std::vector<OperatorColumn>& columns, const Sche
 template <int Dim>
 bool is_operator_column(const std::string& name);
 
-/// The column names of the laplacian, divergence or curl in this dimension (none for the curl in 1D).
-template <int Dim>
-std::vector<std::string> column_names(Operator op);
-
 }  // namespace mfv::verify

@@ -79,10 +79,10 @@ bool user_scheme(const std::string& name);
 template <int Dim>
 std::unique_ptr<Scheme<Dim, Real>> find_scheme(const std::string& name);
 
-/// The scheme that computes op: find_scheme(name), except that a built-in name gets the built-in
-/// for op (make_operator_scheme: sph's own Laplacian for the laplacian).
+/// The built-in that computes op when that is not the scheme `name` itself (sph's own Laplacian
+/// for the laplacian: separate_operator_scheme); nullptr when the scheme's outputs give op.
 template <int Dim>
-std::unique_ptr<Scheme<Dim, Real>> find_operator_scheme(const std::string& name, Operator op);
+std::unique_ptr<Scheme<Dim, Real>> separate_operator_scheme(const std::string& name, Operator op);
 
 /// The kernel derivative order a scheme needs in this dimension; nullopt if it does not support
 /// the dimension. InputError for an unknown name.
