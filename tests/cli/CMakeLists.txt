@@ -237,7 +237,7 @@ add_test(NAME convergence_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verif
 set_tests_properties(convergence_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
 mfv_cli_case(run_convergence_filtered EXIT 0 ARGS run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --progress
              --filter "convergence/2d-sph-interior/*"
-             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/13: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
+             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/22: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
 mfv_cli_case(report_seed EXIT 0 ARGS report --seed --out seed-report STDOUT "seed report: seed-report/index.html \\([0-9]+ plots and pages, [0-9]+ numbers\\)"
              CREATES ${work}/seed-report/fig9-dsph.svg)
 mfv_cli_case(report_convergence EXIT 0 ARGS report ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --out conv-report --quiet
@@ -254,6 +254,16 @@ mfv_cli_case(converge_1d EXIT 0 ARGS converge --dim 1 --scheme rsph2 --kernel cu
 # boundary value's order (-0.5 over levels 2..4) is below the one-sided band: exit 1.
 mfv_cli_case(converge_sph_does_not_converge EXIT 1 ARGS converge --dim 1 --scheme sph --kernel cubic --count 33 --field "sin(3*x + 0.2)" --quiet
              STDOUT "PASS sph 1D interior-perturbed d_x: order -?0\\.[0-9]+ .*expected 0 \\+- 0\\.3")
+# The operators on a periodic box: rsph2's divergence of a periodic vector field converges at
+# claim + 1 - 1 = 2, every particle interior; Brookshaw's Laplacian on the same jittered lattice
+# diverges like 1/h.
+mfv_cli_case(converge_periodic_divergence EXIT 0 ARGS converge --dim 2 --scheme rsph2 --kernel quintic --count 16 --levels 3
+             --periodic x,y --perturb 0.15 --operator divergence --component "sin(6.283185307179586*x + 0.3)*cos(6.283185307179586*y)"
+             --component "cos(6.283185307179586*y)*sin(6.283185307179586*x)" --quiet
+             STDOUT "periodic in x, y.*PASS rsph2 2D interior-perturbed div: order [0-9.]+ .*expected 2 \\+- 0\\.3")
+mfv_cli_case(converge_periodic_brookshaw EXIT 0 ARGS converge --dim 2 --scheme brookshaw --kernel quintic --count 16 --levels 3
+             --periodic x,y --perturb 0.15 --operator laplacian --field "sin(6.283185307179586*x)*cos(6.283185307179586*y)" --quiet
+             STDOUT "PASS brookshaw 2D interior-perturbed lap: order -[0-9.]+ .*expected -1 \\+- 0\\.3")
 mfv_cli_case(converge_not_applicable EXIT 2 ARGS converge --dim 2 --scheme rsph3 --kernel cubic --field x
              STDERR "scheme 'rsph3': not applicable: rsph3 needs a kernel with 3 continuous derivatives; cubic has 2")
 mfv_cli_case(converge_bad_field EXIT 2 ARGS converge --dim 1 --scheme rsph1 --kernel cubic --field "x^2+" STDERR "polynomial 'x\\^2\\+'")

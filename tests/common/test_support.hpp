@@ -3,6 +3,8 @@
 
 #include "same_bits.hpp"
 
+#include "mfv/core/error.hpp"
+
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -22,6 +24,17 @@ bool same_bits(const std::vector<S>& a, const std::vector<S>& b) {
   for (std::size_t k = 0; k < a.size(); ++k)
     if (!same_value_bits(a[k], b[k])) return false;
   return true;
+}
+
+/// f() throws an InputError whose message contains `text`.
+template <typename F>
+void expect_input_error(F&& f, const std::string& text) {
+  try {
+    f();
+    BOOST_ERROR("no InputError (expected one containing '" + text + "')");
+  } catch (const InputError& e) {
+    BOOST_TEST_CONTEXT(e.what()) BOOST_TEST(std::string(e.what()).find(text) != std::string::npos);
+  }
 }
 
 }  // namespace mfv::test

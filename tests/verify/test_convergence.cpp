@@ -102,6 +102,57 @@ BOOST_AUTO_TEST_CASE(sph_gradient_does_not_converge) {
   BOOST_TEST(!w[1].within_band);  // observed ~1, claimed 0.5: too fast
 }
 
+// The operators on a periodic box (the unit square, every particle interior), a lattice jittered
+// by 15 % of dx at fixed dx/h: the divergence of rsph2 and the Laplacian of rsph3 converge at
+// claim + 1 - |a|; Brookshaw's Laplacian diverges like 1/h (its first-moment term on perturbed
+// particles). A field that is not periodic on the box, or a vector field of the wrong size, is
+// refused.
+BOOST_AUTO_TEST_CASE(periodic_operators) {
+  const std::string two_pi = "6.283185307179586";
+  mfv::verify::StudySpec s;
+  s.base = lattice(2, 16, 0.15, false);
+  s.base.dx = 1.0L / 16;
+  s.base.periodic = {true, true, false};
+  s.kernel = "quintic";
+  s.base.kernels = {s.kernel};
+  s.levels = 4;
+  const auto order = [](const mfv::verify::StudyResult& r) {
+    BOOST_REQUIRE(r.orders.size() == 1u);  // interior-perturbed only: no boundary on a periodic box
+    const auto& f = r.orders.at(mfv::verify::ParticleClass::interior_perturbed).front();
+    BOOST_TEST_MESSAGE(r.spec.scheme << " " << r.outputs.front() << ": least squares " << f.least_squares << " (expected " << f.expected << ")");
+    return f;
+  };
+  auto div = s;
+  div.scheme = "rsph2";
+  div.op = mfv::Operator::divergence;
+  div.components.resize(2);
+  div.components[0].everywhere = "sin(" + two_pi + "*x + 0.3)*cos(" + two_pi + "*y)";
+  div.components[1].everywhere = "cos(" + two_pi + "*y)*sin(" + two_pi + "*x)";
+  const auto d = mfv::verify::run_study(div);
+  BOOST_TEST(d.outputs == std::vector<std::string>{"div"});
+  BOOST_TEST(d.levels.back().n_particles == 128u * 128u);
+  const auto fd = order(d);
+  BOOST_TEST(fd.expected == 2);
+  BOOST_TEST(fd.within_band);
+  auto lap = s;
+  lap.op = mfv::Operator::laplacian;
+  lap.field.everywhere = "sin(" + two_pi + "*x)*cos(" + two_pi + "*y)";
+  lap.scheme = "rsph3";
+  const auto fl = order(mfv::verify::run_study(lap));
+  BOOST_TEST(fl.expected == 2);
+  BOOST_TEST(fl.within_band);
+  lap.scheme = "brookshaw";
+  const auto fb = order(mfv::verify::run_study(lap));
+  BOOST_TEST(fb.expected == -1);
+  BOOST_TEST(fb.least_squares < -0.6);
+  auto not_periodic = lap;
+  not_periodic.field.everywhere = "sin(3*x)";
+  mfv::test::expect_input_error([&] { mfv::verify::run_study(not_periodic); }, "is not periodic on the box");
+  auto short_vector = div;
+  short_vector.components.pop_back();
+  mfv::test::expect_input_error([&] { mfv::verify::run_study(short_vector); }, "expected 2 field components");
+}
+
 // The regression data of Celik et al. (2008), Table 1 (docs/mathematics.md, "Grid Convergence Index"):
 // N = 18000, 8000, 4500 cells in 2D (h ~ N^-1/2), phi = 6.063, 5.972, 5.863 -> p = 1.534, phi_ext = 6.1685,
 // e_a = 1.50 %, GCI_fine = 2.17 %: compared at the printed precision.

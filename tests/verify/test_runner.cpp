@@ -11,6 +11,7 @@
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
@@ -239,6 +240,74 @@ support_over_dx = 3.2
   BOOST_TEST(mfv::verify::exit_code(canary) == 0);
   BOOST_TEST(canary.checks.front().message.find("caught") == 0);
   expect_suite_error(s, graded + scheme("cspm", "adjoint = \"nope\"\n") + checks, "key 'adjoint': unknown scheme 'nope'");
+}
+
+// A periodic case: every particle interior (the search wraps through images), sph-sym's sums
+// telescope over the images as over the originals, a monomial seen across the seam is reproduced
+// at the claims, the pair-symmetry canary is still caught; the errors of a periodic case name it.
+BOOST_AUTO_TEST_CASE(periodic_cases) {
+  Scratch s;
+  const std::string periodic = R"(
+[[case]]
+name = "p2"
+generator = "lattice"
+dimension = 2
+count = 10
+dx = 0.1
+perturbation = 0.2
+seed = 5
+periodic = ["x", "y"]
+kernels = ["cubic"]
+support_over_dx = 3.2
+)";
+  const std::string checks = "\n[[check]]\ntype = \"conservation\"\n\n[[check]]\ntype = \"adjoint\"\n\n[[check]]\n"
+                             "type = \"reproduction\"\noperators = [\"derivatives\", \"divergence\"]\n";
+  const auto ok = run(s.suite(periodic + scheme("sph-sym") + scheme("rsph2") + checks));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::map<std::string, const mfv::verify::CheckResult*> by_id;
+  for (const auto& c : ok.checks) by_id[c.id] = &c;
+  for (const std::string type : {"conservation", "adjoint"}) {
+    const auto* sym = by_id.at(type + "/p2/cubic/sph-sym");
+    BOOST_TEST_CONTEXT(sym->message) {
+      BOOST_TEST(sym->achieved == 1);
+      BOOST_TEST(sym->worst_ratio < 0.1);
+      BOOST_TEST(sym->n_particles == 100u);  // the originals, not their images
+    }
+  }
+  std::size_t reproduction = 0;
+  for (const auto& c : ok.checks)
+    if (c.type == "reproduction" && c.scheme == "rsph2" && c.status == CheckStatus::pass) {
+      ++reproduction;
+      BOOST_TEST(c.particle_class == "interior-perturbed");  // no boundary on a periodic box
+      BOOST_TEST(c.achieved >= 2);
+    }
+  BOOST_TEST(reproduction > 0u);
+  // The canary (V_i for V_j) is invisible where all volumes are equal, as on this lattice, and
+  // caught on a periodic file case of unequal volumes.
+  const std::string canary_check = "\n[[check]]\ntype = \"canary\"\ncanary = \"sph-sym-own-volume\"\n";
+  BOOST_TEST(mfv::verify::exit_code(run(s.suite(periodic + canary_check))) == 1);
+  std::string csv = "x,y,volume\n";
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      csv += fmt::format("{},{},{}\n", (i + 0.5 + 0.2 * std::sin(7 * i + 3 * j)) / 10, (j + 0.5 + 0.2 * std::cos(5 * i + 2 * j)) / 10,
+                         0.01 * (1 + 0.3 * std::sin(i + 2 * j)));
+  mfv::write_file_atomically((s.dir / "p.csv").string(), csv);
+  const std::string file_case = "\n[[case]]\nname = \"pf\"\nfile = \"p.csv\"\nperiodic = \"x=0:1,y=0:1\"\nkernels = [\"cubic\"]\nh = 0.16\n";
+  const auto canary = run(s.suite(file_case + canary_check));
+  BOOST_TEST(mfv::verify::exit_code(canary) == 0);
+  BOOST_TEST(canary.checks.front().message.find("caught") == 0);
+  const auto own = run(s.suite(file_case + scheme("sph-sym") + checks));
+  BOOST_TEST(mfv::verify::exit_code(own) == 0);
+  std::string outside = file_case;
+  outside.replace(outside.find("x=0:1"), 5, "x=0:0.9");
+  const auto bad = run(s.suite(outside + scheme("sph-sym") + checks));
+  BOOST_TEST(mfv::verify::exit_code(bad) == 2);
+  BOOST_TEST(bad.checks.front().message.find("lies outside the periodic box") != std::string::npos);
+  std::string graded = periodic;
+  graded.replace(graded.find("seed = 5"), 8, "grading = 1.1");
+  expect_suite_error(s, graded + scheme("sph-sym") + checks, "key 'periodic': a graded lattice is not periodic");
+  std::string iface = periodic + "interface = { type = \"halfspace\", normal = [1, 0], offset = 0.55 }\n";
+  expect_suite_error(s, iface + scheme("sph-sym") + checks, "key 'periodic': not with an interface");
 }
 
 // A canary passes only when the broken scheme is caught; one that cannot be caught where it is

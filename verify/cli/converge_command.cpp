@@ -15,7 +15,8 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
   auto* cmd = app.add_subcommand("converge", "A refinement study of one scheme on perturbed lattices: norms, observed orders, verdict");
   cmd->footer(
       "Level l is a lattice of (count - 1) 2^l + 1 particles per axis and spacing dx / 2^l on\n"
-      "[0, (count - 1) dx]^d, perturbed by a fraction of its own spacing (seed + l), with h following\n"
+      "[0, (count - 1) dx]^d (along a --periodic axis count 2^l particles in the box [0, count dx), the\n"
+      "neighbour search wrapping), perturbed by a fraction of its own spacing (seed + l), with h following\n"
       "dx (h = support_over_dx dx / kappa) or, with --fixed-h, the h of level 0. Every particle is\n"
       "evaluated; per particle class and derivative the Linf, L1 and L2 norms (volume-weighted) of the\n"
       "error against the exact field, the pairwise and least-squares orders (L2, asymptotic range),\n"
@@ -24,12 +25,19 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
       "band. For a suite of studies: a \"convergence\" check (docs/suites.md).\n\n"
       "Example (2D, up to 1025 x 1025 = 1,050,625 particles):\n"
       "  mfverify converge --dim 2 --scheme rsph2 --kernel cubic --count 33 --levels 6 \\\n"
-      "    --field \"sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y\"");
+      "    --field \"sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y\"\n"
+      "The divergence of a periodic vector field on the unit square:\n"
+      "  mfverify converge --dim 2 --scheme rsph2 --kernel quintic --count 16 --levels 4 --periodic x,y \\\n"
+      "    --operator divergence --component \"sin(6.283185307179586*x)\" --component \"cos(6.283185307179586*y)\"");
   cmd->add_option("--dim", o.dim, "dimension (1, 2, 3)")->required();
   cmd->add_option("--scheme", o.scheme, "scheme: a built-in, or one of --plugin or --external (its --name by default)");
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--kernel", o.kernel, "kernel")->required();
+  cmd->add_option("--operator", o.op, "operator: derivatives, gradient, laplacian, divergence, curl")->capture_default_str();
   cmd->add_option("--field", o.field, "field: polynomial terms with sin/cos/exp factors");
+  cmd->add_option("--component", o.component,
+                  "a component of the vector field of --operator divergence or curl, in axis order (repeat: one per axis)");
+  cmd->add_option("--periodic", o.periodic, "periodic axes, e.g. x,y: the box is [0, count dx) along each (dx default 1 / count)");
   cmd->add_option("--side-field", o.side_field, "S=EXPR: the field on side S (with --split-x; repeatable)");
   cmd->add_option("--split-x", o.split_x, "a planar interface x = X (sides 0 below, 1 above)");
   cmd->add_option("--count", o.count, "particles per axis at level 0")->capture_default_str();
@@ -62,7 +70,20 @@ int converge_command(const ConvergeArgs& o) {
   c.generator = "lattice";
   c.dimension = o.dim;
   c.count.assign(static_cast<std::size_t>(o.dim), o.count);
-  c.dx = o.dx.empty() ? 1.0L / (o.count - 1) : parse_option_number("--dx", o.dx);
+  const Operator op = parse_operator(o.op);
+  if (!o.periodic.empty()) {
+    std::size_t start = 0;
+    while (start <= o.periodic.size()) {
+      const std::size_t end = std::min(o.periodic.find(',', start), o.periodic.size());
+      const std::string axis = o.periodic.substr(start, end - start);
+      const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+      if (a < 0 || a >= o.dim) throw InputError("--periodic: '" + axis + "' is not an axis of the " + std::to_string(o.dim) + "D lattice (expected e.g. x,y)");
+      if (c.periodic[static_cast<std::size_t>(a)]) throw InputError("--periodic: axis " + axis + " given twice");
+      c.periodic[static_cast<std::size_t>(a)] = true;
+      start = end + 1;
+    }
+  }
+  c.dx = !o.dx.empty() ? parse_option_number("--dx", o.dx) : c.is_periodic() ? 1.0L / o.count : 1.0L / (o.count - 1);
   if (!(c.dx > 0)) throw InputError("--dx: expected a positive spacing");
   c.perturbation = o.perturb;
   c.seed = o.seed;
@@ -75,6 +96,8 @@ int converge_command(const ConvergeArgs& o) {
   check.fixed_h = o.fixed_h;
   check.band = o.band;
   verify::FieldSpec field;
+  if (!o.split_x.empty() && operator_components(op, o.dim) > 1)
+    throw InputError(fmt::format("--operator {}: not with --split-x (the vector field has no sides)", to_string(op)));
   if (!o.split_x.empty()) {
     verify::InterfaceSpec i;
     i.type = "halfspace";
@@ -90,12 +113,26 @@ int converge_command(const ConvergeArgs& o) {
         throw InputError("--side-field '" + sf + "': expected S=EXPR with S 0 or 1");
       field.by_side[std::stoi(sf.substr(0, eq))] = sf.substr(eq + 1);
     }
+    if (c.is_periodic()) throw InputError("--periodic: not with --split-x (an interface is not periodic)");
+  } else if (operator_components(op, o.dim) > 1) {
+    if (static_cast<int>(o.component.size()) != o.dim)
+      throw InputError(fmt::format("--operator {}: give the vector field with --component EXPR, one per axis ({} of them), got {}",
+                                   to_string(op), o.dim, o.component.size()));
+    if (!o.field.empty() || !o.side_field.empty())
+      throw InputError(fmt::format("--operator {}: the field is a vector (--component), not --field", to_string(op)));
+    for (const auto& text : o.component) {
+      verify::FieldSpec f;
+      f.everywhere = text;
+      check.components.push_back(f);
+    }
   } else {
     if (o.field.empty()) throw InputError("give the field with --field EXPR (or --split-x with --side-field)");
     if (!o.side_field.empty()) throw InputError("--side-field needs --split-x");
+    if (!o.component.empty()) throw InputError("--component: only for --operator divergence or curl");
     field.everywhere = o.field;
   }
   check.field = field;
+  check.operators = {op};
   suite.cases.push_back(c);
   verify::SchemeSpec s;
   s.name = scheme;
@@ -112,6 +149,9 @@ int converge_command(const ConvergeArgs& o) {
                                       "--seed {} --support-over-dx {:g} --band {:g}",
                                       o.dim, scheme, o.kernel, o.count, o.levels, o.perturb, o.seed, o.support_over_dx, o.band);
     if (!o.dx.empty()) command += " --dx " + o.dx;
+    if (op != Operator::derivatives) command += std::string(" --operator ") + to_string(op);
+    if (!o.periodic.empty()) command += " --periodic " + o.periodic;
+    for (const auto& comp : o.component) command += " --component '" + comp + "'";
     if (o.fixed_h) command += " --fixed-h";
     if (!o.field.empty()) command += " --field '" + o.field + "'";
     if (!o.split_x.empty()) command += " --split-x " + o.split_x;

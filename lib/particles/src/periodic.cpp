@@ -11,7 +11,8 @@ template <int Dim>
 PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& option) {
   PeriodicBox<Dim> box;
   const auto bad = [&](const std::string& what) {
-    throw InputError("option " + option + ": " + what + " (expected AXIS=LO:HI per periodic axis, e.g. x=0:1,y=0:2)");
+    throw InputError((option.empty() ? std::string() : "option " + option + ": ") + what +
+                     " (expected AXIS=LO:HI per periodic axis, e.g. x=0:1,y=0:2)");
   };
   if (text.empty()) bad("empty");
   std::size_t start = 0;
@@ -37,7 +38,7 @@ PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& opti
 
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> with_periodic_images(const ParticleSet<Dim, Scalar>& particles, const PeriodicBox<Dim>& box, Scalar radius,
-                                              const std::string& source) {
+                                              const std::string& source, std::vector<Index>* origin) {
   static constexpr const char* axes = "xyz";
   std::array<Scalar, Dim> lo{}, hi{}, length{};
   for (int a = 0; a < Dim; ++a) {
@@ -61,6 +62,10 @@ ParticleSet<Dim, Scalar> with_periodic_images(const ParticleSet<Dim, Scalar>& pa
                          format_roundtrip(x) + " is not in [" + format_roundtrip(lo[u]) + ", " + format_roundtrip(hi[u]) + ")");
     }
   ParticleSet<Dim, Scalar> out = particles;
+  if (origin) {
+    origin->resize(n);
+    for (std::size_t j = 0; j < n; ++j) (*origin)[j] = static_cast<Index>(j);
+  }
   // Every shift s in {-1, 0, 1} per periodic axis (0 elsewhere) but the zero one, in a fixed order.
   std::vector<std::array<int, Dim>> shifts{{}};
   for (int a = 0; a < Dim; ++a) {
@@ -91,17 +96,33 @@ ParticleSet<Dim, Scalar> with_periodic_images(const ParticleSet<Dim, Scalar>& pa
       out.positions.push_back(x);
       out.volumes.push_back(particles.volumes[j]);
       out.sides.push_back(particles.sides[j]);
+      if (origin) origin->push_back(static_cast<Index>(j));
       for (std::size_t c = 0; c < out.fields.size(); ++c) out.fields[c].push_back(particles.fields[c][j]);
     }
   }
   return out;
 }
 
+template <int Dim, typename Scalar>
+void wrap_into_box(ParticleSet<Dim, Scalar>& particles, const PeriodicBox<Dim>& box) {
+  for (auto& x : particles.positions)
+    for (int a = 0; a < Dim; ++a) {
+      const auto u = static_cast<std::size_t>(a);
+      if (!box.periodic[u]) continue;
+      const auto lo = static_cast<Scalar>(box.lo[u]), length = static_cast<Scalar>(box.hi[u] - box.lo[u]);
+      x[a] -= length * std::floor((x[a] - lo) / length);
+      if (x[a] < lo) x[a] += length;  // (x - lo) / length rounded up to an integer
+      if (!(x[a] < lo + length)) x[a] = lo;  // x - lo a hair below a multiple of the length
+    }
+}
+
 template PeriodicBox<1> parse_periodic<1>(const std::string&, const std::string&);
 template PeriodicBox<2> parse_periodic<2>(const std::string&, const std::string&);
 template PeriodicBox<3> parse_periodic<3>(const std::string&, const std::string&);
 #define MFV_INSTANTIATE(D, S) \
-  template ParticleSet<D, S> with_periodic_images<D, S>(const ParticleSet<D, S>&, const PeriodicBox<D>&, S, const std::string&);
+  template ParticleSet<D, S> with_periodic_images<D, S>(const ParticleSet<D, S>&, const PeriodicBox<D>&, S, const std::string&, \
+                                                         std::vector<Index>*);                                             \
+  template void wrap_into_box<D, S>(ParticleSet<D, S>&, const PeriodicBox<D>&);
 MFV_INSTANTIATE(1, double)
 MFV_INSTANTIATE(2, double)
 MFV_INSTANTIATE(3, double)

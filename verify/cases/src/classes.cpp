@@ -58,7 +58,8 @@ bool symmetric_stencil(const ParticleSet<Dim, Scalar>& p, std::span<const Index>
 
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                              Scalar radius, const std::vector<int>* blocked) {
+                                              Scalar radius, const std::vector<int>* blocked,
+                                              const std::array<bool, 3>& periodic) {
   std::vector<ParticleClass> out(particles.size(), ParticleClass::interior_perturbed);
   if (particles.size() == 0) return out;
   Vec<Dim, Scalar> lo = particles.positions[0], hi = lo;
@@ -73,6 +74,7 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
     if (blocked && (*blocked)[i] > 0) interface = true;
     int cut_axes = 0;
     for (int a = 0; a < Dim; ++a) {
+      if (periodic[static_cast<std::size_t>(a)]) continue;
       const Scalar x = particles.positions[i][a];
       cut_axes += (x - radius < lo[a] || x + radius > hi[a]) ? 1 : 0;
     }
@@ -84,11 +86,17 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
   return out;
 }
 
-template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, Real, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, Real, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, Real, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, const std::vector<int>*);
-template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*);
+template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, Real, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, Real, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, Real, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*,
+                                                                         const std::array<bool, 3>&);
 
 }  // namespace mfv::verify

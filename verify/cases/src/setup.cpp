@@ -20,6 +20,7 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
     for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
     set = graded_lattice<Dim, Real>(counts, c.dx, c.grading, Vec<Dim, Real>::Zero());
     if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
+    if (c.is_periodic()) wrap_into_box(set, case_periodic_box<Dim>(c));
     if (interface && c.on_interface) add_interface_particles(set, *interface, c.dx);
   } else if (c.generator.empty()) {
     set = read_particle_csv<Dim, Real>(c.file);
@@ -47,17 +48,36 @@ int case_dimension(const CaseSpec& c) {
 }
 
 template <int Dim>
+PeriodicBox<Dim> case_periodic_box(const CaseSpec& c) {
+  PeriodicBox<Dim> box;
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (!c.periodic[a]) continue;
+    if (a >= static_cast<std::size_t>(Dim))
+      throw InputError("case '" + c.name + "': periodic axis " + "xyz"[a] + " beyond its " + std::to_string(Dim) + " dimension(s)");
+    box.periodic[a] = true;
+    box.lo[a] = c.generator == "lattice" ? 0 : c.periodic_lo[a];
+    box.hi[a] = c.generator == "lattice" ? c.count[a] * c.dx : c.periodic_hi[a];
+  }
+  return box;
+}
+
+template <int Dim>
 Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,
                       const geometry::Interface<Dim>* interface) {
-  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, Real>::Zero(), {}, {}, std::nullopt};
+  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, Real>::Zero(), {}, {}, particles.size(), {}, std::nullopt};
   s.h = spec.h_for(s.kernel.support());
   const Real radius = Real(s.kernel.support()) * s.h;
+  if (spec.is_periodic()) {
+    if (interface) throw InputError("case '" + spec.name + "': periodic with an interface (an interface is not periodic)");
+    s.particles = with_periodic_images(particles, case_periodic_box<Dim>(spec), radius, "case '" + spec.name + "'" + (spec.file.empty() ? std::string() : " (" + spec.file + ")"), &s.origin);
+  }
   s.neighbors = find_neighbors<Dim, Real>(s.particles.positions, radius);
   if (interface && interface->visibility)
     s.neighbors = geometry::filter_by_visibility<Dim, Real>(s.neighbors, s.particles.positions, *interface, &s.blocked);
-  s.classes = classify_particles(s.particles, s.neighbors, radius, s.blocked.empty() ? nullptr : &s.blocked);
-  Vec<Dim, Real> lo = s.particles.positions[0], hi = lo;
-  for (const auto& x : s.particles.positions) {
+  s.classes = classify_particles(s.particles, s.neighbors, radius, s.blocked.empty() ? nullptr : &s.blocked, spec.periodic);
+  s.classes.resize(s.n_originals);
+  Vec<Dim, Real> lo = particles.positions[0], hi = lo;
+  for (const auto& x : particles.positions) {
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
@@ -106,6 +126,9 @@ template Setup<3> make_setup<3>(const CaseSpec&, const ParticleSet<3, Real>&, co
 template std::vector<Index> sample_particles<1>(const Setup<1>&, int);
 template std::vector<Index> sample_particles<2>(const Setup<2>&, int);
 template std::vector<Index> sample_particles<3>(const Setup<3>&, int);
+template PeriodicBox<1> case_periodic_box<1>(const CaseSpec&);
+template PeriodicBox<2> case_periodic_box<2>(const CaseSpec&);
+template PeriodicBox<3> case_periodic_box<3>(const CaseSpec&);
 template PiecewisePolynomial<1, Real> reference_field<1>(const FieldSpec&);
 template PiecewisePolynomial<2, Real> reference_field<2>(const FieldSpec&);
 template PiecewisePolynomial<3, Real> reference_field<3>(const FieldSpec&);

@@ -12,7 +12,7 @@ AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme
   out.w.resize(s.particles.size());
   out.d.resize(s.particles.size());
   const Real cond_max = default_cond_max<Real>();
-  const auto n = static_cast<long>(targets ? targets->size() : s.particles.size());
+  const auto n = static_cast<long>(targets ? targets->size() : s.n_originals);
   ExceptionCollector errors;
 #pragma omp parallel
   {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace mfv::verify {
 
@@ -25,6 +26,36 @@ std::vector<std::size_t> gradient_outputs(const Scheme<Dim, Real>& scheme, const
   return g;
 }
 
+/// The original a row copies (itself but for a periodic image).
+template <int Dim>
+Index original(const Setup<Dim>& s, Index row) {
+  return s.origin.empty() ? row : s.origin[row];
+}
+
+/// Where i appears in the stencil of the original of row j (as seen from it: i itself, or on a
+/// periodic case the image of i displaced as i is from j), if it does.
+template <int Dim>
+std::optional<std::size_t> partner(const Setup<Dim>& s, Index i, Index j) {
+  const Index k = original(s, j);
+  const auto nk = s.neighbors.of(k);
+  if (s.origin.empty()) {
+    const auto at = std::lower_bound(nk.begin(), nk.end(), i);
+    if (at != nk.end() && *at == i) return static_cast<std::size_t>(at - nk.begin());
+    return std::nullopt;
+  }
+  // x_r - x_k should be x_i - x_j: the row r of i's copies nearest that offset (the shifts are
+  // multiples of the box lengths, exact up to the rounding of the sums).
+  const Vec<Dim, Real> want = s.particles.positions[k] + (s.particles.positions[i] - s.particles.positions[j]);
+  std::optional<std::size_t> best;
+  Real best_d = 0;
+  for (std::size_t q = 0; q < nk.size(); ++q) {
+    if (original(s, nk[q]) != i) continue;
+    const Real d = (s.particles.positions[nk[q]] - want).cwiseAbs().maxCoeff();
+    if (!best || d < best_d) best = q, best_d = d;
+  }
+  return best;
+}
+
 template <int Dim>
 CheckResult base_result(const Setup<Dim>& s, const char* type, const std::string& name, bool claimed) {
   CheckResult r;
@@ -35,7 +66,7 @@ CheckResult base_result(const Setup<Dim>& s, const char* type, const std::string
   r.scheme = name;
   r.dimension = Dim;
   r.claimed = claimed ? 1 : 0;
-  r.n_particles = s.particles.size();
+  r.n_particles = s.n_originals;
   return r;
 }
 
@@ -62,7 +93,7 @@ CheckResult conservation_check(const Setup<Dim>& s, const Scheme<Dim, Real>& sch
   const auto g = gradient_outputs(scheme, name);
   CheckResult r = base_result(s, "conservation", name, claimed);
   const auto aw = all_weights(s, scheme);
-  const std::size_t n = s.particles.size();
+  const std::size_t n = s.n_originals;  // on a periodic case a weight on an image sums into its original's column
   const Real eps = static_cast<Real>(scheme_epsilon(name));
   // Column sums in particle order (deterministic): sum[a][k] and its scale.
   std::vector<Real> sum(Dim * n, Real(0)), scale(Dim * n, Real(0));
@@ -77,8 +108,9 @@ CheckResult conservation_check(const Setup<Dim>& s, const Scheme<Dim, Real>& sch
     for (int a = 0; a < Dim; ++a)
       for (std::size_t k = 0; k < nb.size(); ++k) {
         const Real t = vi * aw.w[i].at(g[static_cast<std::size_t>(a)], k);
-        sum[static_cast<std::size_t>(a) * n + nb[k]] += t;
-        scale[static_cast<std::size_t>(a) * n + nb[k]] += std::fabs(t);
+        const std::size_t col = static_cast<std::size_t>(a) * n + original(s, nb[k]);
+        sum[col] += t;
+        scale[col] += std::fabs(t);
       }
   }
   double worst = 0;
@@ -106,7 +138,7 @@ CheckResult adjoint_check(const Setup<Dim>& s, const Scheme<Dim, Real>& gradient
   AllWeights<Dim> own;
   if (&gradient != &divergence) own = all_weights(s, divergence);
   const auto& psi = &gradient == &divergence ? phi : own;
-  const std::size_t n = s.particles.size();
+  const std::size_t n = s.n_originals;
   const Real eps = std::max(static_cast<Real>(scheme_epsilon(name)), static_cast<Real>(scheme_epsilon(divergence_name)));
   std::size_t not_evaluated = 0;
   for (std::size_t i = 0; i < n; ++i) not_evaluated += phi.d[i].status != SolveStatus::ok || psi.d[i].status != SolveStatus::ok;
@@ -123,11 +155,10 @@ CheckResult adjoint_check(const Setup<Dim>& s, const Scheme<Dim, Real>& gradient
         for (std::size_t k = 0; k < nb.size(); ++k) row += vi * (std::fabs(phi.w[i].at(ga, k)) + std::fabs(psi.w[i].at(da, k)));
         const Real allowed = tolerance(tol, eps, 1, 0, row);
         for (std::size_t k = 0; k < nb.size(); ++k) {
-          const auto nk = s.neighbors.of(nb[k]);
-          const auto at = std::lower_bound(nk.begin(), nk.end(), static_cast<Index>(i));
-          const Real back = at != nk.end() && *at == static_cast<Index>(i)
-                                ? psi.w[nb[k]].at(da, static_cast<std::size_t>(at - nk.begin())) : Real(0);
-          const Real residual = vi * phi.w[i].at(ga, k) + s.particles.volumes[nb[k]] * back;
+          const Index j = original(s, nb[k]);
+          const auto back_at = partner(s, static_cast<Index>(i), nb[k]);
+          const Real back = back_at ? psi.w[j].at(da, *back_at) : Real(0);
+          const Real residual = vi * phi.w[i].at(ga, k) + s.particles.volumes[j] * back;
           const double ratio = ratio_of(std::fabs(residual), allowed);
           if (ratio > worst) {
             worst = ratio;

@@ -7,7 +7,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <set>
 
 namespace mfv::verify {
 
@@ -24,34 +27,61 @@ std::vector<StudySpec> convergence_studies(const Suite& suite, std::vector<Check
         for (const auto& sc : suite.schemes) {
           if (!any_glob(check->schemes, sc.name)) continue;
           const auto k = Kernel::from_name(kernel);
-          const auto order = kernel_order_of(sc.name, c.dimension);
-          if (!order || *order > k.smoothness()) {
-            if (not_applicable) {
-              auto r = skipped_result(unit_id("convergence", c.name, kernel, sc.name), "convergence", Skip::not_applicable,
-                                      !order ? fmt::format("{} has no {}D", sc.name, c.dimension)
-                                             : fmt::format("{} needs a kernel with {} continuous derivatives; {} has {}", sc.name,
-                                                           *order, kernel, k.smoothness()));
-              r.case_name = c.name;
-              r.kernel = kernel;
-              r.scheme = sc.name;
-              r.dimension = c.dimension;
-              r.scheme_named_by_suite = !sc.added;
-              not_applicable->push_back(std::move(r));
+          const auto skip = [&](const std::string& id, const std::string& why) {
+            if (!not_applicable) return;
+            auto r = skipped_result(id, "convergence", Skip::not_applicable, why);
+            r.case_name = c.name;
+            r.kernel = kernel;
+            r.scheme = sc.name;
+            r.dimension = c.dimension;
+            r.scheme_named_by_suite = !sc.added;
+            not_applicable->push_back(std::move(r));
+          };
+          std::set<std::string> studied;  // columns of an earlier operator (brookshaw's lap is its derivatives' output)
+          for (const Operator op : check->operators) {
+            const std::string id = unit_id("convergence", c.name, kernel, sc.name) +
+                                   (op == Operator::derivatives ? std::string() : std::string("/") + to_string(op));
+            std::optional<OperatorOffer> offer;
+            try {
+              offer = operator_offer(sc.name, c.dimension, op);
+            } catch (const UnsupportedError&) {
+              skip(id, op == Operator::curl && c.dimension == 1
+                           ? std::string("the curl needs two or three dimensions")
+                           : fmt::format("the scheme does not offer the {}: it needs {}", to_string(op), operator_needs(op)));
+              continue;
             }
-            continue;
+            if (!offer) {
+              skip(id, fmt::format("{} has no {}D", sc.name, c.dimension));
+              break;
+            }
+            if (offer->kernel_order > k.smoothness()) {
+              skip(id, fmt::format("{} needs a kernel with {} continuous derivatives; {} has {}", sc.name, offer->kernel_order, kernel,
+                                   k.smoothness()));
+              continue;
+            }
+            if (std::all_of(offer->columns.begin(), offer->columns.end(), [&](const std::string& q) { return studied.count(q) > 0; }))
+              continue;
+            studied.insert(offer->columns.begin(), offer->columns.end());
+            StudySpec s;
+            s.base = c;
+            s.scheme = sc.name;
+            s.kernel = kernel;
+            s.op = op;
+            s.field = check->field;
+            s.components = check->components;
+            s.levels = check->levels;
+            s.fixed_h = check->fixed_h;
+            s.decompose = check->decompose && op == Operator::derivatives;
+            s.band = check->band;
+            s.two_sided = check->two_sided;
+            for (const auto& [name, order] : check->expected)  // each study its own columns' orders
+              if (std::find(offer->columns.begin(), offer->columns.end(), name) != offer->columns.end()) s.expected[name] = order;
+            out.push_back(s);
           }
-          StudySpec s;
-          s.base = c;
-          s.scheme = sc.name;
-          s.kernel = kernel;
-          s.field = check->field;
-          s.levels = check->levels;
-          s.fixed_h = check->fixed_h;
-          s.decompose = check->decompose;
-          s.band = check->band;
-          s.two_sided = check->two_sided;
-          s.expected = check->expected;
-          out.push_back(s);
+          for (const auto& [name, order] : check->expected)
+            if (!studied.empty() && !studied.count(name))
+              throw InputError("convergence check: expected order given for '" + name + "', not an output of " + sc.name +
+                               " or a column of the check's operators");
         }
       }
     }

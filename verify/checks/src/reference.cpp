@@ -29,9 +29,9 @@ template <int Dim>
 std::vector<Index> reference_targets(const Setup<Dim>& s, const ReferenceCheck& check) {
   auto targets = sample_particles(s, check.sample);
   for (const long p : check.particles) {
-    if (p >= static_cast<long>(s.particles.size()))
+    if (p >= static_cast<long>(s.n_originals))
       throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
-                       std::to_string(s.particles.size()) + " particles)");
+                       std::to_string(s.n_originals) + " particles)");
     if (std::find(targets.begin(), targets.end(), static_cast<Index>(p)) == targets.end()) targets.push_back(static_cast<Index>(p));
   }
   std::sort(targets.begin(), targets.end());

@@ -108,7 +108,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
                        const Tolerance& tol, std::vector<CheckResult>& out) {
   const Real eps = static_cast<Real>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
-  const auto n_particles = s.particles.size();
+  const auto n_particles = s.n_originals;
   const std::size_t n_scheme = scheme_outputs.size();
   // What is judged: the scheme's outputs, or the operator's columns per component.
   const auto& outputs = derive ? derive->outputs : scheme_outputs;

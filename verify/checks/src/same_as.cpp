@@ -58,7 +58,7 @@ UserValues<Dim> evaluate_user(const Setup<Dim>& s, const Scheme<Dim, Real>& sche
   {
     Stencil<Dim, Real> st;
 #pragma omp for schedule(dynamic, 16)
-    for (long ii = 0; ii < static_cast<long>(n); ++ii)
+    for (long ii = 0; ii < static_cast<long>(s.n_originals); ++ii)  // the images are not judged
       errors.run(ii, [&] {
         const auto i = static_cast<std::size_t>(ii);
         build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);

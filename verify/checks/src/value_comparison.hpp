@@ -73,7 +73,7 @@ std::vector<std::vector<Unit>> compare_values(const Setup<Dim>& s, const std::st
                                               const std::vector<Index>& targets = {},
                                               const std::function<bool(std::size_t)>& expected_worse = {}) {
   const auto names = output_names<Dim>(builtin.outputs());
-  const std::size_t n = targets.empty() ? s.particles.size() : targets.size(), n_out = ref_index.size();
+  const std::size_t n = targets.empty() ? s.n_originals : targets.size(), n_out = ref_index.size();
   std::vector<std::vector<Unit>> units(n_particle_classes, std::vector<Unit>(n_out));
   for (std::size_t t = 0; t < n; ++t) {
     const std::size_t i = targets.empty() ? t : static_cast<std::size_t>(targets[t]);

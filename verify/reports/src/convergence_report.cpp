@@ -99,14 +99,15 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
   for (const auto& spec : studies) {
     ++index;
     if (show_progress)
-      std::fprintf(stderr, "study %d/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), spec.scheme.c_str(),
+      std::fprintf(stderr, "study %d/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), study_label(spec).c_str(),
                    spec.kernel.c_str(), spec.base.name.c_str(), spec.base.dimension, spec.levels);
     const auto r = run_study(spec, show_progress ? progress_bar() : Progress{});
     const auto checks = convergence_checks(r);
     std::size_t failed = 0;
     for (const auto& c : checks) failed += c.status != CheckStatus::pass;
     sum.all_within_band = sum.all_within_band && failed == 0;
-    const std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
+    std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
+    if (spec.op != Operator::derivatives) stem += std::string("-") + to_string(spec.op);
     const std::string table = study_markdown(r, false);
     md += table;
     html += markdown_to_html(table);
@@ -151,7 +152,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
         }
       }
       const std::string file = stem + "-" + to_string(cls) + ".svg";
-      const std::string title = fmt::format("{} {} {}D, {}: L2 error", spec.scheme, spec.kernel, r.dimension, to_string(cls));
+      const std::string title = fmt::format("{} {} {}D, {}: L2 error", study_label(spec), spec.kernel, r.dimension, to_string(cls));
       plot_loglog(out_dir + "/" + file, title, spec.fixed_h ? "dx" : "h", "L2 error", series);
       md += "![" + title + "](" + file + ")\n\n";
       html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + title +
@@ -164,7 +165,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
     }
     double seconds = 0;
     for (const auto& lv : r.levels) seconds += lv.seconds;
-    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band ({:.2f} s)\n", spec.scheme,
+    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band ({:.2f} s)\n", study_label(spec),
                             spec.kernel, r.dimension, spec.base.name, r.levels.size(), r.levels.back().n_particles,
                             checks.size() - failed, checks.size(), seconds);
   }

@@ -225,8 +225,13 @@ void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
   ctx.add(moments_check(u.setup, u.scheme, u.claims, check.sample, ctx.suite.tolerances.moments), id_of("moments", u));
 }
 
+/// Why the continuous forms do not apply to a periodic case.
+constexpr const char* kNotPeriodic =
+    "the continuous forms (by quadrature) integrate over the case's bounding box, which a periodic case does not bound";
+
 template <int Dim>
 void run_unit(const DecompositionCheck& check, const Unit<Dim>& u, Context& ctx) {
+  if (u.setup.spec.is_periodic()) return skip("decomposition", u, Skip::not_applicable, kNotPeriodic, ctx);
   if (user_scheme(u.name) && same_as_of(u.name).empty())
     return skip("decomposition", u, Skip::cannot_run,
                 "the continuous form (by quadrature) is the built-ins': a scheme of your own is split against the built-in it "
@@ -258,6 +263,7 @@ void run_unit(const ReferenceCheck& check, const Unit<Dim>& u, Context& ctx) {
                 "the continuous forms (by quadrature) are the built-ins': a scheme of your own has the continuous form of the "
                 "built-in it claims to equal, and this one claims none",
                 ctx);
+  if (check.continuous && u.setup.spec.is_periodic()) return skip(type, u, Skip::not_applicable, kNotPeriodic, ctx);
   const auto& tol = ctx.suite.tolerances.reference;
   auto entries = check.continuous ? continuous_reference_entries(u.setup, u.scheme, u.interface, check, tol)
                  : u.ext          ? external_reference_entries(u.setup, u.scheme, *u.ext, check, tol)

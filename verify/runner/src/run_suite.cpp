@@ -82,10 +82,11 @@ void run_convergence(Context& ctx) {
   for (const auto& spec : studies) {
     ++index;
     if (!ctx.sel.unit({"convergence", spec.base.name, spec.kernel, spec.scheme})) continue;
-    const std::string uid = unit_id("convergence", spec.base.name, spec.kernel, spec.scheme);
+    const std::string uid = unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
+                            (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op));
     try {
       if (ctx.sel.options.progress)
-        std::fprintf(stderr, "study %zu/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), spec.scheme.c_str(),
+        std::fprintf(stderr, "study %zu/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), study_label(spec).c_str(),
                      spec.kernel.c_str(), spec.base.name.c_str(), spec.base.dimension, spec.levels);
       const auto r = run_study(spec, ctx.sel.options.progress ? progress_bar() : Progress{});
       ctx.add(convergence_checks(r), uid);

@@ -459,6 +459,30 @@ std::optional<int> kernel_order_of(const std::string& name, int dim) {
   return std::nullopt;
 }
 
+namespace {
+
+template <int Dim>
+std::optional<OperatorOffer> operator_offer_dim(const std::string& name, Operator op) {
+  auto scheme = separate_operator_scheme<Dim>(name, op);
+  if (!scheme) scheme = find_scheme<Dim>(name);
+  if (!scheme) return std::nullopt;
+  OperatorOffer offer;
+  for (const auto& c : operator_columns<Dim>(name, scheme->outputs(), op)) offer.columns.push_back(c.name);
+  offer.kernel_order = scheme->kernel_order();
+  return offer;
+}
+
+}  // namespace
+
+std::optional<OperatorOffer> operator_offer(const std::string& name, int dim, Operator op) {
+  switch (dim) {
+    case 1: return operator_offer_dim<1>(name, op);
+    case 2: return operator_offer_dim<2>(name, op);
+    case 3: return operator_offer_dim<3>(name, op);
+    default: return std::nullopt;
+  }
+}
+
 double scheme_epsilon(const std::string& name) {
   if (const auto* r = find_registered(name)) return r->scheme.epsilon;
   if (const auto* e = find_external(name)) return e->epsilon;

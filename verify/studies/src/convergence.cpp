@@ -9,6 +9,8 @@
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/geometry/classify.hpp"
+#include "mfv/particles/periodic.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>
@@ -23,8 +25,8 @@ namespace mfv::verify {
 namespace {
 
 
-/// The scheme's values and diagnostics at every particle of one level: threads over chunks of
-/// particles, results in particle order (deterministic).
+/// The scheme's values and diagnostics at the first n particles of one level (the rest are
+/// periodic images): threads over chunks of particles, results in particle order (deterministic).
 template <int Dim>
 struct LevelValues {
   std::vector<Real> values;  ///< [particle * n_outputs + output]; NaN where not evaluated
@@ -33,9 +35,9 @@ struct LevelValues {
 
 template <int Dim>
 LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleSet<Dim, Real>& particles,
-                                const NeighborLists& neighbors, const Kernel& kernel, Real h, int level, int levels,
+                                const NeighborLists& neighbors, const Kernel& kernel, Real h, std::size_t n, int level, int levels,
                                 const Progress& progress) {
-  const std::size_t n = particles.size(), n_out = scheme.outputs().size();
+  const std::size_t n_out = scheme.outputs().size();
   LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
   if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
     const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, {}, default_cond_max<Real>(),
@@ -73,41 +75,55 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
   return lv;
 }
 
-/// The error norms per class and output of one level (convergence.hpp: Linf, L1, L2 weighted by
-/// volume) and their round-off floors, 64 cond eps max_j |f_j| / h^|a| over the particles.
+/// What a study judges: the operator's columns of the scheme that computes it, and the field
+/// per component.
 template <int Dim>
-std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, const NeighborLists& neighbors,
-                                                         const std::vector<ParticleClass>& classes,
-                                                         const std::vector<Output<Dim>>& outputs,
-                                                         const PiecewisePolynomial<Dim, Real>& field, const LevelValues<Dim>& lv,
-                                                         Real h) {
+struct StudyOperator {
+  std::unique_ptr<Scheme<Dim, Real>> scheme;
+  std::vector<OperatorColumn> columns;
+  std::vector<PiecewisePolynomial<Dim, Real>> fields;  ///< one per component
+  std::vector<int> degree;                             ///< |a| of each column
+};
+
+/// The error norms per class and column of one level (convergence.hpp: Linf, L1, L2 weighted by
+/// volume) and their round-off floors, 64 cond eps max_j |f_j| / h^|a| over the particles (the
+/// largest component); only the first n_originals particles (the rest are periodic images).
+template <int Dim>
+std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, std::size_t n_originals,
+                                                         const NeighborLists& neighbors, const std::vector<ParticleClass>& classes,
+                                                         const StudyOperator<Dim>& op, const std::vector<std::vector<Real>>& component_values,
+                                                         const LevelValues<Dim>& lv, Real h) {
   const Real eps = std::numeric_limits<Real>::epsilon();
-  const std::size_t n = particles.size(), n_out = outputs.size();
+  const auto outputs = op.scheme->outputs();
+  const std::size_t n_col = op.columns.size();
   struct Acc {
     Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
     std::size_t particles = 0, not_evaluated = 0;
   };
   std::map<ParticleClass, std::vector<Acc>> acc;
-  const auto& f = particles.field("f");
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n_originals; ++i) {
     auto& a = acc[classes[i]];
-    if (a.empty()) a.resize(n_out);
+    if (a.empty()) a.resize(n_col);
     if (lv.diagnostics[i].status != SolveStatus::ok) {
       for (auto& x : a) ++x.not_evaluated;
       continue;
     }
     Real big = 0;
-    for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
-    for (std::size_t o = 0; o < n_out; ++o) {
-      const Real exact = field.exact(outputs[o], particles.positions[i], particles.sides[i]);
-      const Real e = std::fabs(lv.values[i * n_out + o] - exact);
+    for (const auto& f : component_values)
+      for (const Index j : neighbors.of(i)) big = std::max(big, std::fabs(f[j]));
+    for (std::size_t o = 0; o < n_col; ++o) {
+      Real exact = 0;
+      for (const auto& t : op.columns[o].terms)
+        exact += static_cast<Real>(t.coefficient) *
+                 op.fields[static_cast<std::size_t>(t.component)].exact(outputs[t.output], particles.positions[i], particles.sides[i]);
+      const Real e = std::fabs(lv.values[i * n_col + o] - exact);
       auto& x = a[o];
       ++x.particles;
       x.linf = std::max(x.linf, e);
       x.l1 += particles.volumes[i] * e;
       x.l2 += particles.volumes[i] * e * e;
       x.vol += particles.volumes[i];
-      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, outputs[o].order()));
+      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, op.degree[o]));
     }
   }
   std::map<ParticleClass, std::vector<Norms>> norms;
@@ -127,45 +143,116 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
   return norms;
 }
 
-/// Level `level` of the study: its lattice (counts and dx refined, seed + level), h, and the norms.
+/// The columns from the scheme's values on each component: sum_t coefficient_t value_t, NaN where
+/// a component is; the diagnostics the worst over the components (the same stencil for all).
 template <int Dim>
-StudyLevel run_level(const StudySpec& spec, const Scheme<Dim, Real>& scheme, const Kernel& kernel,
-                     const geometry::Interface<Dim>* iface, const PiecewisePolynomial<Dim, Real>& field, int level,
-                     const Progress& progress) {
-  const auto t0 = std::chrono::steady_clock::now();
+LevelValues<Dim> combine_columns(const StudyOperator<Dim>& op, std::size_t n_outputs, const std::vector<LevelValues<Dim>>& per_component) {
+  const std::size_t n = per_component.front().diagnostics.size(), n_col = op.columns.size();
+  LevelValues<Dim> out{std::vector<Real>(n * n_col), per_component.front().diagnostics};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& c : per_component) {
+      out.diagnostics[i].status = std::max(out.diagnostics[i].status, c.diagnostics[i].status);
+      out.diagnostics[i].cond = std::max(out.diagnostics[i].cond, c.diagnostics[i].cond);
+    }
+    for (std::size_t o = 0; o < n_col; ++o) {
+      Real v = 0;
+      for (const auto& t : op.columns[o].terms)
+        v += static_cast<Real>(t.coefficient) * per_component[static_cast<std::size_t>(t.component)].values[i * n_outputs + t.output];
+      out.values[i * n_col + o] = v;
+    }
+  }
+  return out;
+}
+
+/// The particles of level l (a periodic axis keeps its box: count 2^l particles; another keeps
+/// its ends: (count - 1) 2^l + 1).
+CaseSpec level_case(const StudySpec& spec, int level) {
   CaseSpec c = spec.base;
-  for (auto& n : c.count) n = (n - 1) * (1 << level) + 1;
+  for (std::size_t a = 0; a < c.count.size(); ++a)
+    c.count[a] = c.periodic[a] ? c.count[a] * (1 << level) : (c.count[a] - 1) * (1 << level) + 1;
   c.dx = spec.base.dx / static_cast<Real>(1 << level);
   c.seed = spec.base.seed + static_cast<std::uint64_t>(level);
+  return c;
+}
+
+/// InputError unless the field takes the same value at every periodic image as at its original
+/// (to 1e-12 of the field's scale: a periodic field sampled at shifted arguments).
+template <int Dim>
+void require_periodic_field(const ParticleSet<Dim, Real>& extended, const std::vector<Index>& origin, std::size_t n_originals,
+                            const PiecewisePolynomial<Dim, Real>& field, const std::vector<Real>& values, const std::string& what) {
+  Real scale = 0;
+  for (std::size_t j = 0; j < n_originals; ++j) scale = std::max(scale, std::fabs(values[j]));
+  for (std::size_t r = n_originals; r < extended.size(); ++r) {
+    const Real at_image = field.derivative(MultiIndex<Dim>{}, extended.positions[r], extended.sides[r]);
+    if (std::fabs(at_image - values[origin[r]]) > Real(1e-12) * std::max(scale, Real(1)))
+      throw InputError(fmt::format("convergence study: the field {} is not periodic on the box: {} at particle {}, {} at its image "
+                                   "(a periodic case needs a periodic field, e.g. sin(6.283185307179586*x))",
+                                   what, format_significant(values[origin[r]], 10), origin[r], format_significant(at_image, 10)));
+  }
+}
+
+/// Level `level` of the study: its lattice (level_case), h, and the norms of the operator's columns.
+template <int Dim>
+StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const Kernel& kernel,
+                     const geometry::Interface<Dim>* iface, const std::vector<std::string>& field_names, int level,
+                     const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const CaseSpec c = level_case(spec, level);
   auto particles = case_particles<Dim>(c, iface);
+  const std::size_t n = particles.size();
   const Real h0 = spec.base.h_for(kernel.support());
   const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
-  sample_field(particles, "f", field, true);
   const Real radius = Real(kernel.support()) * h;
+  std::vector<Index> origin;
+  if (c.is_periodic()) particles = with_periodic_images(particles, case_periodic_box<Dim>(c), radius, "case '" + c.name + "'", &origin);
   auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
   std::vector<int> blocked;
+  const auto& scheme = *op.scheme;
   if (iface && iface->visibility) {
     if (find_external(scheme.name()))
       throw InputError("convergence study of '" + scheme.name() + "' on case '" + spec.base.name +
                        "': its neighbour lists are filtered by visibility (a crack), which the subprocess protocol cannot pass on");
     neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
   }
-  const auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked);
-  const auto values = evaluate_level<Dim>(scheme, particles, neighbors, kernel, h, level, spec.levels, progress);
+  auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked, c.periodic);
+  classes.resize(n);
+  // The scheme on each component in turn as the field f (its exact gradient as the prior one),
+  // sampled at the originals and copied to their images.
+  std::vector<LevelValues<Dim>> per_component;
+  std::vector<std::vector<Real>> component_values;
+  for (std::size_t k = 0; k < op.fields.size(); ++k) {
+    ParticleSet<Dim, Real> originals;
+    originals.positions.assign(particles.positions.begin(), particles.positions.begin() + static_cast<long>(n));
+    originals.volumes.assign(particles.volumes.begin(), particles.volumes.begin() + static_cast<long>(n));
+    originals.sides.assign(particles.sides.begin(), particles.sides.begin() + static_cast<long>(n));
+    originals.sides_given = particles.sides_given;
+    sample_field(originals, "f", op.fields[k], true);
+    for (const auto& name : originals.field_names) {
+      auto& col = particles.set_field(name);
+      const auto& from = originals.field(name);
+      for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
+    }
+    if (!origin.empty()) require_periodic_field(particles, origin, n, op.fields[k], particles.field("f"), field_names[k]);
+    per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, h, n, level, spec.levels, progress));
+    component_values.push_back(particles.field("f"));
+  }
+  const auto values = combine_columns(op, scheme.outputs().size(), per_component);
   StudyLevel lv;
   lv.dx = static_cast<double>(c.dx);
   lv.h = static_cast<double>(h);
-  lv.n_particles = particles.size();
-  lv.norms = level_norms<Dim>(particles, neighbors, classes, scheme.outputs(), field, values, h);
+  lv.n_particles = n;
+  lv.norms = level_norms<Dim>(particles, n, neighbors, classes, op, component_values, values, h);
   lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return lv;
 }
 
-/// Orders per class and output, over the levels where the class occurs at every level, judged
-/// against the expected order (claim + 1 - |a|, 0 at fixed h, or the study's override).
+/// Orders per class and column, over the levels where the class occurs at every level, judged
+/// against the expected order (claim + 1 - |a|, the claim of a column the lowest of the outputs it
+/// reads; 0 at fixed h; or the study's override).
 template <int Dim>
-void fit_study_orders(const Scheme<Dim, Real>& scheme, StudyResult& res) {
+void fit_study_orders(const StudyOperator<Dim>& op, StudyResult& res) {
   const auto& spec = res.spec;
+  const auto& scheme = *op.scheme;
   const auto outputs = scheme.outputs();
   const auto claims_piecewise = scheme.piecewise_by_side();
   for (const auto cls : spec.base.classes) {
@@ -173,7 +260,7 @@ void fit_study_orders(const Scheme<Dim, Real>& scheme, StudyResult& res) {
     for (const auto& lv : res.levels) everywhere = everywhere && lv.norms.count(cls) && lv.norms.at(cls)[0].particles > 0;
     if (!everywhere) continue;
     auto& fits = res.orders[cls];
-    for (std::size_t o = 0; o < outputs.size(); ++o) {
+    for (std::size_t o = 0; o < op.columns.size(); ++o) {
       std::vector<double> hs, e2, einf, fl;
       for (const auto& lv : res.levels) {
         hs.push_back(spec.fixed_h ? lv.dx : lv.h);
@@ -189,7 +276,9 @@ void fit_study_orders(const Scheme<Dim, Real>& scheme, StudyResult& res) {
       } else if (spec.fixed_h) {
         fit.expected = 0;  // dx -> 0 at fixed h: the error tends to the smoothing error
       } else {
-        const int claim = cls == ParticleClass::interface && !claims_piecewise ? -1 : scheme.claimed_degree(outputs[o]);
+        int claim = std::numeric_limits<int>::max();
+        for (const auto& t : op.columns[o].terms) claim = std::min(claim, scheme.claimed_degree(outputs[t.output]));
+        if (cls == ParticleClass::interface && !claims_piecewise) claim = -1;
         fit.expected = claim + 1 - res.output_degree[o];
       }
       fit.two_sided = std::find(spec.two_sided.begin(), spec.two_sided.end(), to_string(cls)) != spec.two_sided.end();
@@ -209,20 +298,40 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
   res.spec = spec;
   res.dimension = Dim;
   const auto kernel = Kernel::from_name(spec.kernel);
-  const auto scheme = find_scheme<Dim>(spec.scheme);
-  check_kernel_supports(kernel, scheme->kernel_order(), scheme->name());
-  for (const auto& a : scheme->outputs()) {
-    res.outputs.push_back(a.name);
-    res.output_degree.push_back(a.order());
+  StudyOperator<Dim> op;
+  op.scheme = separate_operator_scheme<Dim>(spec.scheme, spec.op);
+  if (!op.scheme) op.scheme = find_scheme<Dim>(spec.scheme);
+  check_kernel_supports(kernel, op.scheme->kernel_order(), op.scheme->name());
+  const auto outputs = op.scheme->outputs();
+  op.columns = operator_columns<Dim>(spec.scheme, outputs, spec.op);
+  const int n_components = operator_components(spec.op, Dim);
+  std::vector<std::string> field_names;
+  if (n_components == 1) {
+    op.fields.push_back(reference_field<Dim>(spec.field));
+    field_names.push_back("'" + spec.field.describe() + "'");
+  } else {
+    if (static_cast<int>(spec.components.size()) != n_components)
+      throw InputError(fmt::format("convergence study of the {}: expected {} field components (one per axis), got {}", to_string(spec.op),
+                                   n_components, spec.components.size()));
+    for (std::size_t k = 0; k < spec.components.size(); ++k) {
+      op.fields.push_back(reference_field<Dim>(spec.components[k]));
+      field_names.push_back(fmt::format("component {} '{}'", "uvw"[k], spec.components[k].describe()));
+    }
+  }
+  for (const auto& q : op.columns) {
+    res.outputs.push_back(q.name);
+    op.degree.push_back(outputs[q.terms.front().output].order());
+    res.output_degree.push_back(op.degree.back());
   }
   for (const auto& [name, v] : spec.expected)
     if (std::find(res.outputs.begin(), res.outputs.end(), name) == res.outputs.end())
-      throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme);
+      throw InputError("convergence study: expected order given for '" + name + "', not an output of " + spec.scheme +
+                       (spec.op == Operator::derivatives ? std::string() : std::string(" (the ") + to_string(spec.op) + ")"));
   const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
-  const auto field = reference_field<Dim>(spec.field);
+  if (iface && spec.base.is_periodic()) throw InputError("case '" + spec.base.name + "': periodic with an interface (an interface is not periodic)");
   for (int level = 0; level < spec.levels; ++level)
-    res.levels.push_back(run_level<Dim>(spec, *scheme, kernel, iface.get(), field, level, progress));
-  fit_study_orders<Dim>(*scheme, res);
+    res.levels.push_back(run_level<Dim>(spec, op, kernel, iface.get(), field_names, level, progress));
+  fit_study_orders<Dim>(op, res);
   return res;
 }
 
@@ -274,6 +383,10 @@ OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, 
   return fit;
 }
 
+std::string study_label(const StudySpec& spec) {
+  return spec.op == Operator::derivatives ? spec.scheme : spec.scheme + " " + to_string(spec.op);
+}
+
 StudyResult run_study(const StudySpec& spec, const Progress& progress) {
   if (spec.base.generator != "lattice") throw InputError("convergence study: case '" + spec.base.name + "' is not a lattice");
   if (spec.levels < 2 || spec.levels > 12) throw InputError("convergence study: levels must be 2..12");
@@ -312,8 +425,18 @@ Gci grid_convergence_index(double h1, double h2, double h3, double phi1, double 
 }
 
 std::string study_markdown(const StudyResult& r, bool with_time) {
-  std::string md = fmt::format("### {} with {} on case '{}' ({}D, {})\n\n", r.spec.scheme, r.spec.kernel, r.spec.base.name,
-                               r.dimension, r.spec.fixed_h ? "dx -> 0 at fixed h" : "dx/h fixed");
+  std::string periodic;
+  for (std::size_t a = 0; a < 3; ++a)
+    if (r.spec.base.periodic[a]) periodic += std::string(periodic.empty() ? ", periodic in " : ", ") + "xyz"[a];
+  std::string md = fmt::format("### {} with {} on case '{}' ({}D, {}{})\n\n", study_label(r.spec), r.spec.kernel, r.spec.base.name,
+                               r.dimension, r.spec.fixed_h ? "dx -> 0 at fixed h" : "dx/h fixed", periodic);
+  if (r.spec.op != Operator::derivatives) {
+    md += "Field: ";
+    if (r.spec.components.empty()) md += "`" + r.spec.field.describe() + "`";
+    for (std::size_t k = 0; k < r.spec.components.size(); ++k)
+      md += fmt::format("{}{} = `{}`", k ? ", " : "", "uvw"[k], r.spec.components[k].describe());
+    md += ".\n\n";
+  }
   // The perturbation of level l is drawn from SplitMix64(seed + l) (run_study): recorded here so
   // that every level can be regenerated (`mfverify generate lattice ... --perturb --seed`).
   md += with_time ? "| level | particles | dx | h | perturbation (x dx) | seed | not evaluated | seconds |\n|---|---|---|---|---|---|---|---|\n"

@@ -1,4 +1,5 @@
 #include "mfv/verify/suite/suite.hpp"
+#include "mfv/particles/periodic.hpp"
 
 #include "mfv/verify/schemes/registry.hpp"
 
@@ -266,7 +267,37 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
 
 const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
                                          "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
-                                         "support_over_dx", "classes", "shuffle"};
+                                         "support_over_dx", "classes", "shuffle", "periodic"};
+
+/// `periodic`: the axes of a lattice (["x", "y"]: its box is [0, count dx)), or a particle file's
+/// box as AXIS=LO:HI,... (the syntax of `mfverify eval --periodic`).
+void read_periodic(Reader& r, const toml::node& n, CaseSpec& c) {
+  if (c.generator == "lattice") {
+    if (!n.is_array()) r.fail("periodic", "on a lattice: expected an array of axes, e.g. [\"x\", \"y\"] (the box is [0, count dx))");
+    for (const auto& axis : r.strings("periodic")) {
+      const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+      if (a < 0 || a >= c.dimension) r.fail("periodic", "'" + axis + "' is not an axis of the " + std::to_string(c.dimension) + "D lattice");
+      if (c.periodic[static_cast<std::size_t>(a)]) r.fail("periodic", "axis " + axis + " given twice");
+      c.periodic[static_cast<std::size_t>(a)] = true;
+    }
+    if (!c.is_periodic()) r.fail("periodic", "no axis given");
+    if (c.grading != 1) r.fail("periodic", "a graded lattice is not periodic (grading must be 1)");
+  } else if (c.generator.empty()) {
+    if (!n.is_string()) r.fail("periodic", "for a particle file: expected the box as AXIS=LO:HI,... (e.g. \"x=0:1,y=0:1\")");
+    const auto text = r.string("periodic");
+    PeriodicBox<3> box;
+    try {
+      box = parse_periodic<3>(*text, "");
+    } catch (const InputError& e) {
+      r.fail("periodic", e.what());
+    }
+    c.periodic = box.periodic;
+    for (std::size_t a = 0; a < 3; ++a) c.periodic_lo[a] = box.lo[a], c.periodic_hi[a] = box.hi[a];
+  } else {
+    r.fail("periodic", "the seed layouts are not periodic");
+  }
+  if (c.interface) r.fail("periodic", "not with an interface (an interface is not periodic)");
+}
 
 CaseSpec read_case(Reader& r, const std::string& dir) {
   r.reject_unknown(kCaseKeys);
@@ -360,6 +391,7 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
   if (!(c.h_value > 0)) r.fail("h", "must be positive");
   if (c.h_rule != CaseSpec::HRule::absolute && c.generator != "lattice")
     r.fail("h_over_dx", "'h_over_dx' and 'support_over_dx' need a lattice (dx); give 'h'");
+  if (const auto* n = r.node("periodic")) read_periodic(r, *n, c);
   for (const auto& name : r.strings("classes")) {
     const auto cls = particle_class_from_string(name);
     if (!cls) r.fail("classes", "unknown class '" + name + "' (known: interior-uniform, interior-perturbed, boundary, corner, interface)");
@@ -423,7 +455,7 @@ FieldSpec read_field(Reader& r) {
 
 const std::vector<std::string> kCheckKeys{"type",  "cases",   "schemes", "kernels", "sample",   "particles", "file",     "field",
                                           "canary", "levels", "fixed_h", "band",    "expected", "two_sided", "decompose", "ties",
-                                          "form", "operators", "divergence"};
+                                          "form", "operators", "divergence", "components"};
 
 /// The keys every check has: its type and the globs of its scope.
 CheckScope read_scope(Reader& r) {
@@ -456,8 +488,37 @@ FieldSpec read_check_field(Reader& r, const std::string& type) {
   return read_field(r);
 }
 
+/// `operators`: operator names (mfv/schemes/operator.hpp), each once, at least one.
+std::vector<Operator> read_operators(Reader& r) {
+  std::vector<Operator> ops;
+  for (const auto& word : r.strings("operators")) {
+    try {
+      const Operator op = parse_operator(word);
+      if (std::find(ops.begin(), ops.end(), op) == ops.end()) ops.push_back(op);
+    } catch (const InputError& e) {
+      r.fail("operators", e.what());
+    }
+  }
+  if (ops.empty()) r.fail("operators", "expected at least one operator");
+  return ops;
+}
+
 ConvergenceCheck read_convergence(Reader& r, const CheckScope& scope) {
   auto c = with_scope<ConvergenceCheck>(scope);
+  if (r.has("operators")) c.operators = read_operators(r);
+  bool scalar = false, vector = false;
+  for (const Operator op : c.operators) (operator_components(op, 2) > 1 ? vector : scalar) = true;
+  if (r.has("components")) {
+    if (!vector) r.fail("components", "only for the divergence and curl (give them in 'operators')");
+    for (const auto& text : r.strings("components")) {
+      FieldSpec f;
+      f.everywhere = text;
+      c.components.push_back(f);
+    }
+    if (c.components.size() < 2 || c.components.size() > 3) r.fail("components", "expected one field per axis (2 or 3)");
+  } else if (vector) {
+    r.fail("components", "missing (required for the divergence and curl): one field per axis, e.g. [\"sin(x)\", \"cos(y)\"]");
+  }
   if (r.has("field")) c.field = read_field(r);
   c.levels = static_cast<int>(r.integer("levels", 2, 12).value_or(c.levels));
   c.fixed_h = r.boolean("fixed_h").value_or(false);
@@ -474,7 +535,7 @@ ConvergenceCheck read_convergence(Reader& r, const CheckScope& scope) {
       if (!v.is_number()) r.fail("expected", "expected orders must be numbers");
       c.expected[std::string(k.str())] = static_cast<double>(r.number_of(v, "expected"));
     }
-  if (!r.has("field")) r.fail("field", std::string("missing (required for a ") + c.type + " check)");
+  if (scalar && !r.has("field")) r.fail("field", std::string("missing (required for a ") + c.type + " check)");
   return c;
 }
 
@@ -487,7 +548,7 @@ const std::map<std::string, std::vector<std::string>> kCheckTypeKeys{
     {"canary", {"canary"}},
     {"kernels", {}},
     {"decomposition", {"sample", "field"}},
-    {"convergence", {"field", "levels", "fixed_h", "band", "expected", "two_sided", "decompose"}},
+    {"convergence", {"field", "levels", "fixed_h", "band", "expected", "two_sided", "decompose", "operators", "components"}},
     {"precision", {"sample"}},
     {"neighbors", {}},
     {"conditioning", {}},
@@ -522,24 +583,13 @@ CheckSpec read_check(Reader& r, const toml::table& t, const std::string& dir) {
   if (!kCheckTypeKeys.count(type))
     r.fail("type", "unknown check type '" + type +
                        "' (known: reproduction, moments, reference, published, canary, kernels, decomposition, convergence, "
-                       "precision, neighbors, conditioning, sides)");
+                       "precision, neighbors, conditioning, sides, conservation, adjoint)");
   reject_inapplicable(r, t, type);
   CheckScope scope = read_scope(r);
   CheckSpec out;
   if (type == "reproduction") {
     auto c = with_scope<ReproductionCheck>(scope);
-    if (r.has("operators")) {
-      c.operators.clear();
-      for (const auto& word : r.strings("operators")) {
-        try {
-          const Operator op = parse_operator(word);
-          if (std::find(c.operators.begin(), c.operators.end(), op) == c.operators.end()) c.operators.push_back(op);
-        } catch (const InputError& e) {
-          r.fail("operators", e.what());
-        }
-      }
-      if (c.operators.empty()) r.fail("operators", "expected at least one operator");
-    }
+    if (r.has("operators")) c.operators = read_operators(r);
     out = c;
   } else if (type == "conservation") {
     out = with_scope<ConservationCheck>(scope);

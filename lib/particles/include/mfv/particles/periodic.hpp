@@ -22,7 +22,7 @@ struct PeriodicBox {
   bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
 };
 
-/// "x=0:1,y=0:2" (axis=lo:hi per periodic axis). InputError naming `option` for another text,
+/// "x=0:1,y=0:2" (axis=lo:hi per periodic axis). InputError naming `option` (when not empty) for another text,
 /// an axis beyond Dim or repeated, or hi <= lo.
 template <int Dim>
 PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& option);
@@ -30,9 +30,14 @@ PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& opti
 /// The originals (rows 0..n-1, unchanged) followed by their images within `radius` of the box.
 /// InputError when a particle lies outside [lo, hi) on a periodic axis (naming its row and the
 /// axis; `source` names the input) or when radius >= a box length (one layer of images would
-/// not hold every neighbour).
+/// not hold every neighbour). `origin`, when given, receives per row of the result the original
+/// it copies (the identity on rows 0..n-1).
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> with_periodic_images(const ParticleSet<Dim, Scalar>& particles, const PeriodicBox<Dim>& box, Scalar radius,
-                                              const std::string& source);
+                                              const std::string& source, std::vector<Index>* origin = nullptr);
+
+/// Positions wrapped into [lo, hi) along the periodic axes (a periodic lattice after perturbation).
+template <int Dim, typename Scalar>
+void wrap_into_box(ParticleSet<Dim, Scalar>& particles, const PeriodicBox<Dim>& box);
 
 }  // namespace mfv

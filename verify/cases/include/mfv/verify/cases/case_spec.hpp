@@ -7,6 +7,7 @@
 #include "mfv/core/types.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -61,6 +62,12 @@ struct CaseSpec {
   enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
   Real h_value = 0;
   std::vector<ParticleClass> classes;  ///< classes to check (default: all)
+  /// Periodic axes (docs/suites.md, "Periodic cases"): a lattice's box is [0, count dx) along each
+  /// (the lattice is periodic, perturbed positions wrapped into it); a particle file's box is
+  /// [periodic_lo, periodic_hi) per axis. The neighbour search wraps through images.
+  std::array<bool, 3> periodic{false, false, false};
+  std::array<Real, 3> periodic_lo{0, 0, 0}, periodic_hi{0, 0, 0};
+  bool is_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
 
   /// h for a kernel of the given support (kappa): h, h_over_dx * dx or support_over_dx * dx / kappa.
   Real h_for(int support) const;

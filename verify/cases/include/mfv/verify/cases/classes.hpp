@@ -4,6 +4,7 @@
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -27,9 +28,11 @@ const char* to_string(ParticleClass c);
 std::optional<ParticleClass> particle_class_from_string(std::string_view s);
 std::vector<ParticleClass> all_particle_classes();
 
-/// blocked (optional): per particle, the neighbours visibility removed.
+/// blocked (optional): per particle, the neighbours visibility removed. Along a periodic axis the
+/// support is never cut (the particles include their periodic images).
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
-                                              Scalar radius, const std::vector<int>* blocked = nullptr);
+                                              Scalar radius, const std::vector<int>* blocked = nullptr,
+                                              const std::array<bool, 3>& periodic = {false, false, false});
 
 }  // namespace mfv::verify

@@ -9,6 +9,7 @@
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
 #include "mfv/particles/particle_set.hpp"
+#include "mfv/particles/periodic.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
@@ -28,9 +29,17 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
 /// The case's dimension: given, or read from its particle file's header.
 int case_dimension(const CaseSpec& c);
 
+/// The case's periodic box (CaseSpec::periodic): [0, count dx) along a lattice's periodic axes,
+/// the given bounds for a file. InputError for a periodic axis beyond Dim.
+template <int Dim>
+PeriodicBox<Dim> case_periodic_box(const CaseSpec& c);
+
 /// Everything computed once per (case, kernel): particles, h, neighbours, classes, the centre of
 /// the bounding box (the origin of the test monomials), the sides present and, with visibility,
-/// the neighbours the interface blocked per particle.
+/// the neighbours the interface blocked per particle. On a periodic case the particles are the
+/// case's (rows 0..n_originals-1, the only ones judged; `classes` has one entry per original)
+/// followed by their periodic images, `origin` maps every row to the original it copies, and
+/// the test fields are sampled at every row's own position (a monomial seen across the seam).
 template <int Dim>
 struct Setup {
   const CaseSpec& spec;
@@ -42,6 +51,8 @@ struct Setup {
   Vec<Dim, Real> centre;
   std::vector<int> sides_present;
   std::vector<int> blocked;  ///< neighbours removed by visibility, per particle
+  std::size_t n_originals = 0;  ///< the case's particles; the rest are periodic images
+  std::vector<Index> origin;    ///< periodic: the original of every row; empty otherwise
   /// The neighbour lists of the positions rounded to double, searched in double (and filtered by
   /// visibility as `neighbors` is): a memo of the precision check, the same for every scheme.
   mutable std::optional<NeighborLists> double_neighbors;

@@ -88,6 +88,15 @@ std::unique_ptr<Scheme<Dim, Real>> separate_operator_scheme(const std::string& n
 /// the dimension. InputError for an unknown name.
 std::optional<int> kernel_order_of(const std::string& name, int dim);
 
+/// What op of the scheme `name` in dim judges: its columns' names and the kernel derivative order
+/// of the scheme that computes it (separate_operator_scheme, else `name`). nullopt when the scheme
+/// lacks the dimension; UnsupportedError when it does not offer op.
+struct OperatorOffer {
+  std::vector<std::string> columns;
+  int kernel_order = 0;
+};
+std::optional<OperatorOffer> operator_offer(const std::string& name, int dim, Operator op);
+
 /// The unit round-off of a scheme's arithmetic: that of long double for the built-ins, the
 /// declared epsilon for plugin schemes (a scheme computing in double is judged by double's).
 double scheme_epsilon(const std::string& name);

@@ -9,6 +9,7 @@
 
 #include "mfv/verify/cases/case_spec.hpp"
 #include "mfv/verify/cases/classes.hpp"
+#include "mfv/schemes/operator.hpp"
 
 #include <functional>
 #include <map>
@@ -21,10 +22,16 @@ namespace mfv::verify {
 /// seed, interface, h rule) refined `levels` times, halving dx (count - 1 doubles) each time.
 /// With fixed_h the smoothing length stays that of level 0 (dx -> 0 at fixed h); otherwise h
 /// follows dx (dx/h fixed), the setting in which a k-th order scheme converges like h^(k+1-|a|).
+/// A periodic base case (CaseSpec::periodic) keeps its box: level l has count 2^l particles along
+/// a periodic axis, the neighbour search wraps and the field must be periodic on the box.
+/// `op` selects the operator (mfv/schemes/operator.hpp): its columns are the study's outputs,
+/// `components` its vector field for the divergence and curl (one FieldSpec per component).
 struct StudySpec {
   CaseSpec base;
   std::string scheme, kernel;
+  Operator op = Operator::derivatives;
   FieldSpec field;
+  std::vector<FieldSpec> components;
   int levels = 4;
   bool fixed_h = false;
   bool decompose = false;  ///< reports: also the smoothing / discretisation split at fixed h
@@ -67,11 +74,15 @@ struct OrderFit {
 struct StudyResult {
   StudySpec spec;
   int dimension = 0;
-  std::vector<std::string> outputs;  ///< derivative names
-  std::vector<int> output_degree;    ///< |a|
+  std::vector<std::string> outputs;  ///< derivative or operator column names
+  std::vector<int> output_degree;    ///< |a| (lap: 2, div and curl: 1)
   std::vector<StudyLevel> levels;
   std::map<ParticleClass, std::vector<OrderFit>> orders;
 };
+
+/// The study's scheme and, for another operator than the derivatives, the operator ("rsph2",
+/// "rsph2 laplacian"): its name in titles and messages.
+std::string study_label(const StudySpec& spec);
 
 /// Progress of a study: (level, levels, fraction of this level done).
 using Progress = std::function<void(int, int, double)>;

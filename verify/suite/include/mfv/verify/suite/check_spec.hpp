@@ -74,7 +74,9 @@ struct DecompositionCheck : CheckScope {
 /// A refinement study per (case, kernel, scheme): observed orders against the expected ones.
 struct ConvergenceCheck : CheckScope {
   static constexpr const char* type = "convergence";
-  FieldSpec field;
+  std::vector<Operator> operators{Operator::derivatives};  ///< one study per operator
+  FieldSpec field;                                         ///< the scalar operators' field
+  std::vector<FieldSpec> components;                       ///< the divergence's and curl's, per axis
   int levels = 4;          ///< refinement levels (dx halves each time)
   bool fixed_h = false;    ///< dx -> 0 at fixed h instead of dx/h fixed
   bool decompose = false;  ///< report: smoothing and discretisation errors at fixed h, plotted
