@@ -7,6 +7,7 @@
 #   reports/seed/tables.md          the seed's tables, cell by cell (committed)
 #   reports/seed/index.html, .md    the seed reproduced: Tables 1-4, Figs. 3, 7, 9, 10 (committed)
 #   reports/convergence/index.html  the convergence studies of verify/suites/convergence.toml (committed)
+#   reports/operators/index.html    the operators of verify/suites/operators.toml: a page per family (committed)
 #   build/reports/default-suite.json, .xml   every check (JSON, JUnit)
 # Exit code: that of the suite (0 all pass, 1 a check failed, 2 a check could not run).
 set -euo pipefail
@@ -19,6 +20,7 @@ mkdir -p reports/seed "$build/reports"
 "$build/verify/mfverify" seed-tables --report reports/seed/tables.md > /dev/null
 "$build/verify/mfverify" report --seed --out reports/seed
 "$build/verify/mfverify" report verify/suites/convergence.toml --out reports/convergence --quiet
+"$build/verify/mfverify" report verify/suites/operators.toml --out reports/operators --quiet
 "$build/verify/mfverify" run verify/suites/geometry.toml --report reports/geometry-suite.md \
   --json "$build/reports/geometry-suite.json" --junit "$build/reports/geometry-suite.xml" > /dev/null
 "$build/verify/mfverify" run --report reports/default-suite.md \

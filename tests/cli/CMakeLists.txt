@@ -235,9 +235,15 @@ mfv_cli_case(continuous_crack EXIT 3 ARGS continuous --particles ${data}/crack_p
 # not converging on perturbed particles.
 add_test(NAME convergence_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --junit ${work}/convergence-suite.xml)
 set_tests_properties(convergence_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+# The operators suite: every Laplacian, divergence and curl side by side, conservation, and the
+# studies of reports/operators (about 50 s: the full tier; the main job regenerates that report).
+if(MFV_FULL_TESTS)
+  add_test(NAME operators_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/operators.toml --junit ${work}/operators-suite.xml)
+  set_tests_properties(operators_suite PROPERTIES LABELS "full;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
+endif()
 mfv_cli_case(run_convergence_filtered EXIT 0 ARGS run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --progress
              --filter "convergence/2d-sph-interior/*"
-             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/22: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
+             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/10: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
 mfv_cli_case(report_seed EXIT 0 ARGS report --seed --out seed-report STDOUT "seed report: seed-report/index.html \\([0-9]+ plots and pages, [0-9]+ numbers\\)"
              CREATES ${work}/seed-report/fig9-dsph.svg)
 mfv_cli_case(report_convergence EXIT 0 ARGS report ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --out conv-report --quiet

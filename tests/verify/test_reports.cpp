@@ -187,3 +187,75 @@ field = "sin(3*x + 0.2) + exp(x)"
   BOOST_TEST(md.find("### rsph1 with cubic on case '1d'") != std::string::npos);
   BOOST_TEST(count(slurp(dir.path / "out" / "index.html"), "<svg") == svgs);
 }
+
+// The pages per operator family: the Laplacian's matrix (what each scheme reproduces, who does
+// not offer it) and its study with its plot, the divergence's study, the conservation table
+// (sph-sym holds everywhere, sph nowhere), all linked from the index; a suite of derivatives
+// only has none.
+BOOST_AUTO_TEST_CASE(operator_family_pages) {
+  TempDir dir("operator-report");
+  const std::string toml = R"toml(
+name = "tiny-operators"
+tolerances = "TOLERANCES"
+[[case]]
+name = "p"
+generator = "lattice"
+dimension = 2
+count = 8
+dx = 0.125
+perturbation = 0.15
+seed = 5
+periodic = ["x", "y"]
+kernels = ["quintic"]
+support_over_dx = 3.2
+[[scheme]]
+name = "sph"
+[[scheme]]
+name = "sph-sym"
+[[scheme]]
+name = "brookshaw"
+[[check]]
+type = "reproduction"
+operators = ["laplacian", "divergence"]
+[[check]]
+type = "conservation"
+[[check]]
+type = "convergence"
+schemes = ["brookshaw"]
+operators = ["laplacian"]
+levels = 3
+field = "sin(6.283185307179586*x)*cos(6.283185307179586*y)"
+[[check]]
+type = "convergence"
+schemes = ["sph-sym"]
+operators = ["divergence"]
+levels = 3
+components = ["sin(6.283185307179586*x)", "cos(6.283185307179586*y)"]
+)toml";
+  std::string text = toml;
+  text.replace(text.find("TOLERANCES"), 10, mfv::test::source_path("reference/tolerances.toml"));
+  const auto path = (dir.path / "suite.toml").string();
+  mfv::write_file_atomically(path, text);
+  const auto summary = mfv::verify::write_convergence_report(mfv::verify::load_suite(path), (dir.path / "out").string(), false);
+  BOOST_TEST(summary.all_within_band);
+  const auto out = dir.path / "out";
+  for (const std::string page : {"laplacian", "divergence", "conservation"}) {
+    BOOST_TEST(fs::exists(out / (page + ".md")));
+    BOOST_TEST(fs::exists(out / (page + ".html")));
+  }
+  BOOST_TEST(!fs::exists(out / "curl.md"));  // neither checked nor studied
+  const std::string lap = slurp(out / "laplacian.md");
+  BOOST_TEST(lap.find("| brookshaw | 2D | lap | . | 0 | . | . | . |") != std::string::npos, lap);
+  BOOST_TEST(lap.find("| sph | 2D | lap | . | 0 | . | . | . |") != std::string::npos);
+  BOOST_TEST(lap.find("Not offered (laplacian needs a Laplacian output or the pure second derivatives): sph-sym.") != std::string::npos);
+  BOOST_TEST(lap.find("### brookshaw laplacian with quintic on case 'p' (2D, dx/h fixed, periodic in x, y)") != std::string::npos);
+  BOOST_TEST(lap.find("(p-quintic-brookshaw-laplacian-interior-perturbed.svg)") != std::string::npos);
+  BOOST_TEST(count(slurp(out / "laplacian.html"), "<svg") == 1u);
+  BOOST_TEST(slurp(out / "divergence.md").find("### sph-sym divergence with quintic") != std::string::npos);
+  const std::string cons = slurp(out / "conservation.md");
+  BOOST_TEST(cons.find("| conservation | sph-sym | yes | 1 of 1 cases |") != std::string::npos, cons);
+  BOOST_TEST(cons.find("| conservation | sph | no | 0 of 1 cases |") != std::string::npos);
+  const std::string index = slurp(out / "index.md");
+  BOOST_TEST(index.find("- [Conservation: suite 'tiny-operators'](conservation.md)") != std::string::npos);
+  BOOST_TEST(slurp(out / "index.html").find("<a href=\"laplacian.html\">") != std::string::npos);
+}

@@ -5,6 +5,7 @@
 #include "mfv/core/format.hpp"
 #include "mfv/verify/studies/decomposition.hpp"
 #include "mfv/verify/reports/markdown_html.hpp"
+#include "operator_pages.hpp"
 #include "mfv/verify/reports/plots.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
@@ -96,6 +97,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
   const auto studies = convergence_studies(suite);
   if (studies.empty()) throw InputError(suite.path + ": the suite has no convergence check");
   int index = 0;
+  std::vector<detail::StudySection> sections;
   for (const auto& spec : studies) {
     ++index;
     if (show_progress)
@@ -109,8 +111,7 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
     std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
     if (spec.op != Operator::derivatives) stem += std::string("-") + to_string(spec.op);
     const std::string table = study_markdown(r, false);
-    md += table;
-    html += markdown_to_html(table);
+    detail::StudySection section{spec.op, table, markdown_to_html(table)};
     for (const auto& [cls, fits] : r.orders) {
       std::vector<Series> series;
       for (std::size_t o = 0; o < fits.size(); ++o) {
@@ -154,28 +155,35 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
       const std::string file = stem + "-" + to_string(cls) + ".svg";
       const std::string title = fmt::format("{} {} {}D, {}: L2 error", study_label(spec), spec.kernel, r.dimension, to_string(cls));
       plot_loglog(out_dir + "/" + file, title, spec.fixed_h ? "dx" : "h", "L2 error", series);
-      md += "![" + title + "](" + file + ")\n\n";
-      html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + title +
-              " (dashed grey: expected slope; dotted black: least-squares fit)</figcaption></figure>\n";
+      section.markdown += "![" + title + "](" + file + ")\n\n";
+      section.html += "<figure>" + inline_svg(out_dir + "/" + file) + "<figcaption>" + title +
+                      " (dashed grey: expected slope; dotted black: least-squares fit)</figcaption></figure>\n";
       sum.files.push_back(out_dir + "/" + file);
     }
-    if (spec.decompose) {
-      const std::string section = decomposition_section(r, out_dir, stem, html, sum.files);
-      md += section;
-    }
+    if (spec.decompose) section.markdown += decomposition_section(r, out_dir, stem, section.html, sum.files);
+    md += section.markdown;
+    html += section.html;
+    sections.push_back(std::move(section));
     double seconds = 0;
     for (const auto& lv : r.levels) seconds += lv.seconds;
     sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band ({:.2f} s)\n", study_label(spec),
                             spec.kernel, r.dimension, spec.base.name, r.levels.size(), r.levels.back().n_particles,
                             checks.size() - failed, checks.size(), seconds);
   }
+  if (detail::has_operator_pages(suite, sections)) {
+    const std::string head = "## Pages per operator family\n\nEach with the achieved degree of its columns on vector monomials and "
+                             "its refinement studies; conservation with the pair forms' sums:\n\n";
+    md += head;
+    html += markdown_to_html(head) + "<ul>\n";
+    for (const auto& p : detail::write_operator_pages(suite, sections, out_dir, sum.files)) {
+      md += fmt::format("- [{}]({}.md)\n", p.title, p.name);
+      html += fmt::format("<li><a href=\"{}.html\">{}</a></li>\n", p.name, xml_escape(p.title));
+    }
+    md += "\n";
+    html += "</ul>\n";
+  }
   write_file_atomically(out_dir + "/index.md", md);
-  write_file_atomically(out_dir + "/index.html",
-                        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Convergence</title><style>body{font-family:"
-                        "sans-serif;max-width:1000px;margin:2em auto}pre{white-space:pre-wrap}svg{max-width:100%;height:auto}"
-                        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #aaa;padding:2px 6px;font-size:90%}"
-                        "figcaption{font-style:italic}</style>"
-                        "</head><body><h1>Convergence studies of suite '" + suite.name + "'</h1>\n" + html + "</body></html>\n");
+  write_file_atomically(out_dir + "/index.html", html_document("Convergence studies of suite '" + suite.name + "'", html));
   sum.files.push_back(out_dir + "/index.md");
   sum.files.push_back(out_dir + "/index.html");
   return sum;

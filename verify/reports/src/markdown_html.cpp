@@ -111,4 +111,12 @@ std::string markdown_to_html(const std::string& markdown) {
   return out;
 }
 
+std::string html_document(const std::string& title, const std::string& body_html) {
+  return "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +
+         "</title><style>body{font-family:sans-serif;max-width:1000px;margin:2em auto}pre{white-space:pre-wrap}"
+         "svg{max-width:100%;height:auto}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #aaa;padding:2px 6px;"
+         "font-size:90%}figcaption{font-style:italic}</style></head><body><h1>" +
+         xml_escape(title) + "</h1>\n" + body_html + "</body></html>\n";
+}
+
 }  // namespace mfv::verify

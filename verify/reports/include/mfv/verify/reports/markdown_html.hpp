@@ -15,4 +15,8 @@ std::string xml_escape(const std::string& s);
 /// blocks and ![...](...) image lines.
 std::string markdown_to_html(const std::string& markdown);
 
+/// A self-contained HTML page: the title (escaped) as <title> and <h1>, then body_html, with the
+/// reports' style (tables, figures, inlined SVGs).
+std::string html_document(const std::string& title, const std::string& body_html);
+
 }  // namespace mfv::verify

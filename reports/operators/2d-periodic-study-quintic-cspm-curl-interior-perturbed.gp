@@ -1,0 +1,32 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-cspm-curl-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 0.10413330366362623
+0.016666666666666666 0.031240130488194812
+0.0083333333333333332 0.012022567660252744
+0.0041666666666666666 0.0054085097740139117
+0.0020833333333333333 0.0026174615378018449
+EOD
+$d1 << EOD
+0.033333333333333333 0.041879384604829518
+0.016666666666666666 0.020939692302414759
+0.0083333333333333332 0.01046984615120738
+0.0041666666666666666 0.0052349230756036898
+0.0020833333333333333 0.0026174615378018449
+EOD
+$d2 << EOD
+0.016666666666666666 0.029378497404944203
+0.0083333333333333332 0.012891037129793594
+0.0041666666666666666 0.0056564784778186262
+0.0020833333333333333 0.0024820150968363221
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'cspm curl quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'curl (fit 1.19, expected 1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

@@ -1,0 +1,32 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-cspm-divergence-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 0.10273141659640546
+0.016666666666666666 0.031481677501600212
+0.0083333333333333332 0.012053627805120726
+0.0041666666666666666 0.0053969545044893867
+0.0020833333333333333 0.0026278315337769928
+EOD
+$d1 << EOD
+0.033333333333333333 0.042045304540431885
+0.016666666666666666 0.021022652270215943
+0.0083333333333333332 0.010511326135107971
+0.0041666666666666666 0.0052556630675539857
+0.0020833333333333333 0.0026278315337769928
+EOD
+$d2 << EOD
+0.016666666666666666 0.029538129389668853
+0.0083333333333333332 0.012940408396654205
+0.0041666666666666666 0.0056690851090511795
+0.0020833333333333333 0.0024835789558214695
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'cspm divergence quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'div (fit 1.19, expected 1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

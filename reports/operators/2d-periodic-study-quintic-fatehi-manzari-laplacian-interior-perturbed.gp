@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-fatehi-manzari-laplacian-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 0.53224831221609081
+0.016666666666666666 0.18964618778135661
+0.0083333333333333332 0.083906122355284385
+0.0041666666666666666 0.039952134081473578
+0.0020833333333333333 0.019746384641869563
+EOD
+$d1 << EOD
+0.033333333333333333 0.31594215426991301
+0.016666666666666666 0.15797107713495651
+0.0083333333333333332 0.078985538567478253
+0.0041666666666666666 0.039492769283739126
+0.0020833333333333333 0.019746384641869563
+EOD
+$d2 << EOD
+0.033333333333333333 0.47044345876815513
+0.016666666666666666 0.20832513923110907
+0.0083333333333333332 0.092252029073379288
+0.0041666666666666666 0.040851703733721809
+0.0020833333333333333 0.018090243810467643
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'fatehi-manzari laplacian quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'lap (fit 1.18, expected 1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

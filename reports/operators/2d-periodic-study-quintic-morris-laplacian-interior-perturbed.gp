@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-morris-laplacian-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 15.417517569030579
+0.016666666666666666 30.971947181702035
+0.0083333333333333332 63.141119570918647
+0.0041666666666666666 124.7618666676707
+0.0020833333333333333 247.41993212872478
+EOD
+$d1 << EOD
+0.033333333333333333 15.463745758045299
+0.016666666666666666 30.927491516090598
+0.0083333333333333332 61.854983032181195
+0.0041666666666666666 123.70996606436239
+0.0020833333333333333 247.41993212872478
+EOD
+$d2 << EOD
+0.033333333333333333 15.508564268875036
+0.016666666666666666 31.057534464364316
+0.0083333333333333332 62.195986055332369
+0.0041666666666666666 124.55401718490141
+0.0020833333333333333 249.4325467096061
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'morris laplacian quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'lap (fit -1, expected -1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

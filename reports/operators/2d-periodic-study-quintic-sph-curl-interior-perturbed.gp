@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-sph-curl-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 0.2836876372746624
+0.016666666666666666 0.24878531761774791
+0.0083333333333333332 0.2473928151851717
+0.0041666666666666666 0.24769957525861283
+0.0020833333333333333 0.24705328569465665
+EOD
+$d1 << EOD
+0.033333333333333333 0.24705328569465665
+0.016666666666666666 0.24705328569465665
+0.0083333333333333332 0.24705328569465665
+0.0041666666666666666 0.24705328569465665
+0.0020833333333333333 0.24705328569465665
+EOD
+$d2 << EOD
+0.033333333333333333 0.2692485879568115
+0.016666666666666666 0.26179028789580533
+0.0083333333333333332 0.25453858590917389
+0.0041666666666666666 0.24748775914264934
+0.0020833333333333333 0.2406322432674538
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'sph curl quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'curl (fit 0.0405, expected 0)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-sph-divergence-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 0.27316089812127731
+0.016666666666666666 0.24699405476949265
+0.0083333333333333332 0.24997012448958117
+0.0041666666666666666 0.24755759173718214
+0.0020833333333333333 0.24626912061273251
+EOD
+$d1 << EOD
+0.033333333333333333 0.24626912061273251
+0.016666666666666666 0.24626912061273251
+0.0083333333333333332 0.24626912061273251
+0.0041666666666666666 0.24626912061273251
+0.0020833333333333333 0.24626912061273251
+EOD
+$d2 << EOD
+0.033333333333333333 0.26316089119279451
+0.016666666666666666 0.25782119019532862
+0.0083333333333333332 0.25258983510979932
+0.0041666666666666666 0.24746462752909751
+0.0020833333333333333 0.24244341365318545
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'sph divergence quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'div (fit 0.0296, expected 0)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-sph-laplacian-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 20.452202989352084
+0.016666666666666666 38.650290651739411
+0.0083333333333333332 76.688891192514959
+0.0041666666666666666 150.86063098835453
+0.0020833333333333333 303.58742519541585
+EOD
+$d1 << EOD
+0.033333333333333333 18.97421407471349
+0.016666666666666666 37.948428149426981
+0.0083333333333333332 75.896856298853962
+0.0041666666666666666 151.79371259770792
+0.0020833333333333333 303.58742519541585
+EOD
+$d2 << EOD
+0.033333333333333333 20.03525610678113
+0.016666666666666666 39.377301484489607
+0.0083333333333333332 77.392166286089179
+0.0041666666666666666 152.10659889461726
+0.0020833333333333333 298.95037879882437
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'sph laplacian quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'lap (fit -0.975, expected -1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

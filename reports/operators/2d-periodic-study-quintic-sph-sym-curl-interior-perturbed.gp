@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-sph-sym-curl-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 2.6382092246929019
+0.016666666666666666 4.9147160463607902
+0.0083333333333333332 10.269533641898635
+0.0041666666666666666 20.091711300212552
+0.0020833333333333333 40.097202861590198
+EOD
+$d1 << EOD
+0.033333333333333333 2.5060751788493874
+0.016666666666666666 5.0121503576987747
+0.0083333333333333332 10.024300715397549
+0.0041666666666666666 20.048601430795099
+0.0020833333333333333 40.097202861590198
+EOD
+$d2 << EOD
+0.033333333333333333 2.5767497463698632
+0.016666666666666666 5.1119319094852855
+0.0083333333333333332 10.141399211944641
+0.0041666666666666666 20.119199511479223
+0.0020833333333333333 39.913840341276504
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'sph-sym curl quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'curl (fit -0.988, expected -1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output

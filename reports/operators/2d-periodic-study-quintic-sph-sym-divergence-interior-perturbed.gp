@@ -1,0 +1,33 @@
+set terminal svg size 720,480 dynamic enhanced font 'sans,11' background rgb 'white'
+set output '2d-periodic-study-quintic-sph-sym-divergence-interior-perturbed.svg.part'
+$d0 << EOD
+0.033333333333333333 2.5435899225727923
+0.016666666666666666 5.1196214374652245
+0.0083333333333333332 10.146230529899372
+0.0041666666666666666 19.974151718593131
+0.0020833333333333333 40.122314850270413
+EOD
+$d1 << EOD
+0.033333333333333333 2.5076446781419008
+0.016666666666666666 5.0152893562838017
+0.0083333333333333332 10.030578712567603
+0.0041666666666666666 20.061157425135207
+0.0020833333333333333 40.122314850270413
+EOD
+$d2 << EOD
+0.033333333333333333 2.5559193493537498
+0.016666666666666666 5.0846138078791796
+0.0083333333333333332 10.115067825521367
+0.0041666666666666666 20.122392964505895
+0.0020833333333333333 40.030448198910221
+EOD
+set logscale xy
+set format x '%g'
+set format y '10^{%L}'
+set key outside right top width -4
+set grid
+set title 'sph-sym divergence quintic 2D, interior-perturbed: L2 error' noenhanced
+set xlabel 'h' noenhanced
+set ylabel 'L2 error' noenhanced
+plot $d0 using 1:2 with linespoints pt 7 ps 0.6 title 'div (fit -0.992, expected -1)' noenhanced, $d1 using 1:2 with lines dashtype 2 lc rgb 'gray' notitle, $d2 using 1:2 with lines dashtype 3 lw 2 lc rgb 'black' notitle
+unset output
