@@ -225,6 +225,14 @@ mfv_cli_case(continuous_decomposition EXIT 0 DEPENDS disk ARGS continuous --part
              STDOUT "max\\|smoothing\\|.*\ninterface " CREATES ${work}/decomposition.csv)
 mfv_cli_case(continuous_convergence EXIT 0 ARGS continuous --convergence --dim 1 --scheme shepard --kernel cubic --h 0.3 --length 3
              --ratio 2.6 --levels 4 --function "1 + x^2" STDOUT "fitted order \\(least squares, levels above 1e-11\\): interior [0-9.]+, boundary [0-9.]+")
+# An operator's split from its components': rsph2's Laplacian (the trace) of a quadratic has no
+# smoothing or discretisation error at any particle; cspm's divergence of a vector field does.
+mfv_cli_case(continuous_operator_laplacian EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rsph2 --kernel cubic
+             --h 0.15 --operator laplacian --function "x^2 + 3*x*y"
+             STDOUT "rsph2 laplacian cubic h = 0.15.*
+interior-perturbed +[0-9]+ +[0-9.]+e-1[0-9] +[0-9.]+e-1[0-9]")
+mfv_cli_case(continuous_operator_divergence EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme cspm --kernel cubic
+             --h 0.15 --operator divergence --component "x^2" --component "y^2" STDOUT "cspm divergence cubic h = 0.15")
 mfv_cli_case(continuous_needs_field EXIT 2 DEPENDS disk ARGS continuous --particles disk.csv --scheme cspm --kernel cubic --h 0.15
              STDERR "give the field with --function EXPR or --side-function S=EXPR")
 mfv_cli_case(continuous_crack EXIT 3 ARGS continuous --particles ${data}/crack_pair.csv --scheme cspm --kernel cubic --h 0.2

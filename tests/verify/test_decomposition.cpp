@@ -5,6 +5,7 @@
 
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/studies/decomposition.hpp"
 
@@ -93,4 +94,51 @@ BOOST_AUTO_TEST_CASE(decomposition_identity_and_exact_cases) {
   }
   BOOST_TEST(smoothing > 1e-3);
   BOOST_TEST(discretisation > 1e-4);
+}
+
+// An operator's decomposition from its components': the divergence of cspm for u = (x^2 + y,
+// sin(y)) is d_x of the first component's decomposition plus d_y of the second's, row by row
+// (exact, discrete and continuous values; the errors recomputed from them, the identity total =
+// smoothing + discretisation kept); rsph2's Laplacian of a quadratic (the trace of its second
+// derivatives) has no smoothing or discretisation error. Mismatched rows are refused.
+BOOST_AUTO_TEST_CASE(operator_columns_from_component_decompositions) {
+  auto set = mfv::lattice<2, long double>({10, 10}, 0.1L, mfv::Vec<2, long double>::Zero());
+  mfv::perturb(set, 0.02L, 4);
+  const auto [lo, hi] = mfv::verify::cell_box<2>(set);
+  const std::vector<mfv::Index> targets{0, 44, 99};
+  const mfv::quadrature::Tolerance tol{1e-12, 1e-14};
+  const auto outputs = mfv::make_scheme<2, long double>("cspm")->outputs();  // value, d_x, d_y
+  std::vector<std::string> names;
+  for (const auto& o : outputs) names.push_back(o.name);
+  const auto u = mfv::verify::decompose<2>(set, "cspm", "cubic", 0.15L, lo, hi, nullptr, poly("x^2 + y"), targets, tol);
+  const auto v = mfv::verify::decompose<2>(set, "cspm", "cubic", 0.15L, lo, hi, nullptr, poly("sin(y)"), targets, tol);
+  const auto div_columns = mfv::operator_columns<2>("cspm", outputs, mfv::Operator::divergence);
+  const auto div = mfv::verify::combine_decomposition(div_columns, names, {u, v});
+  BOOST_REQUIRE(div.size() == targets.size());
+  for (std::size_t p = 0; p < targets.size(); ++p) {
+    const auto& r = div[p];
+    const auto& du = u[p * 3 + 1];  // d_x of u
+    const auto& dv = v[p * 3 + 2];  // d_y of v
+    BOOST_TEST(r.output == "div");
+    BOOST_TEST(r.particle == targets[p]);
+    BOOST_TEST((r.exact == du.exact + dv.exact));
+    BOOST_TEST((r.discrete == du.discrete + dv.discrete));
+    BOOST_TEST(r.continuous == du.continuous + dv.continuous);
+    BOOST_TEST(std::fabs(r.total - (r.smoothing + r.discretisation)) < 1e-12 * (1 + std::fabs(r.total)));
+    const long double x = set.positions[targets[p]][0], y = set.positions[targets[p]][1];
+    BOOST_TEST(std::fabs(static_cast<double>(r.exact - (2 * x + std::cos(y)))) < 1e-15);
+  }
+  const auto rsph2 = mfv::make_scheme<2, long double>("rsph2")->outputs();
+  std::vector<std::string> rnames;
+  for (const auto& o : rsph2) rnames.push_back(o.name);
+  const auto q = mfv::verify::decompose<2>(set, "rsph2", "cubic", 0.15L, lo, hi, nullptr, poly("x^2 + 3*x*y - y^2"), targets, tol);
+  const auto lap = mfv::verify::combine_decomposition(mfv::operator_columns<2>("rsph2", rsph2, mfv::Operator::laplacian), rnames, {q});
+  for (const auto& r : lap) {
+    BOOST_TEST(r.status == "ok");
+    BOOST_TEST(std::fabs(static_cast<double>(r.exact)) == 0.0);  // lap (x^2 + 3xy - y^2) = 0
+    BOOST_TEST(std::fabs(r.smoothing) < 1e-9);
+    BOOST_TEST(std::fabs(r.discretisation) < 1e-9);
+  }
+  BOOST_CHECK_THROW(mfv::verify::combine_decomposition(div_columns, names, {u, std::vector<mfv::verify::DecompositionRow>(u.begin(), u.end() - 3)}),
+                    std::invalid_argument);
 }

@@ -117,9 +117,10 @@ void register_random(CLI::App& app, RandomArgs& a);
 int random_command(const RandomArgs& a);
 
 struct ContinuousArgs {
-  std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out;
+  std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out,
+      op = "derivatives";
   SchemeArgs schemes;
-  std::vector<std::string> side_function;
+  std::vector<std::string> side_function, component;
   bool convergence = false;
   int dim = 0, levels = 5;
   double length = 1, ratio = 2;

@@ -5,6 +5,8 @@
 #include "mfv/core/format.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/kernels/kernel.hpp"
+#include "mfv/schemes/operator.hpp"
+#include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/studies/decomposition.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/suite/suite.hpp"
@@ -37,7 +39,10 @@ void register_continuous(CLI::App& app, ContinuousArgs& o) {
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
   cmd->add_option("--h", o.h, "smoothing length")->required();
+  cmd->add_option("--operator", o.op, "operator: derivatives, gradient, laplacian, divergence, curl")->capture_default_str();
   cmd->add_option("--function", o.function, "the field: a polynomial on every side, e.g. '1 + x*y'");
+  cmd->add_option("--component", o.component,
+                  "a component of the vector field of --operator divergence or curl, in axis order (repeat: one per axis)");
   cmd->add_option("--side-function", o.side_function, "the field on one side: S=EXPR (repeatable)");
   cmd->add_option("--interface", o.interface, "interface file (sides of particles and of the integration region)");
   cmd->add_option("--domain", o.domain, "domain box 'x0,y0,...:x1,y1,...' (default: the particles' cells)");
@@ -94,8 +99,49 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
       targets.push_back(static_cast<Index>(*v));
     }
   const double rel = static_cast<double>(parse_option_number("--tolerance", o.tolerance));
-  const auto rows = verify::decompose<Dim>(particles, o.scheme, o.kernel, parse_option_number("--h", o.h), lo, hi, iface.get(),
-                                           field_of(o), targets, {rel, 1e-12});
+  const Real h = parse_option_number("--h", o.h);
+  const Operator op = parse_operator(o.op);
+  std::vector<verify::DecompositionRow> rows;
+  if (op == Operator::derivatives) {
+    rows = verify::decompose<Dim>(particles, o.scheme, o.kernel, h, lo, hi, iface.get(), field_of(o), targets, {rel, 1e-12});
+  } else {
+    // The operator's columns from the decomposition of each component (the continuous form of a
+    // column is the same combination of the continuous outputs).
+    if (separate_operator_scheme(o.scheme, op))
+      throw InputError(fmt::format("option --operator: the {} of {} is a scheme of its own, not a combination of {}'s outputs; "
+                                   "its continuous form is not offered here",
+                                   to_string(op), o.scheme, o.scheme));
+    const auto scheme = verify::find_scheme<Dim>(o.scheme);
+    if (!scheme) throw InputError("scheme '" + o.scheme + "' has no " + std::to_string(Dim) + "D");
+    std::vector<OperatorColumn> columns;
+    try {
+      columns = operator_columns<Dim>(o.scheme, scheme->outputs(), op);
+    } catch (const UnsupportedError& e) {
+      throw InputError(e.what());
+    }
+    std::vector<verify::FieldSpec> fields;
+    if (operator_components(op, Dim) == 1) {
+      if (!o.component.empty()) throw InputError("option --component: only for --operator divergence or curl");
+      fields.push_back(field_of(o));
+    } else {
+      if (!o.function.empty() || !o.side_function.empty())
+        throw InputError(fmt::format("--operator {}: the field is a vector (--component), not --function", to_string(op)));
+      if (static_cast<int>(o.component.size()) != Dim)
+        throw InputError(fmt::format("--operator {}: give the vector field with --component EXPR, one per axis ({} of them), got {}",
+                                     to_string(op), Dim, o.component.size()));
+      for (const auto& expr : o.component) {
+        verify::FieldSpec f;
+        f.everywhere = expr;
+        fields.push_back(f);
+      }
+    }
+    std::vector<std::vector<verify::DecompositionRow>> per_component;
+    for (const auto& f : fields)
+      per_component.push_back(verify::decompose<Dim>(particles, o.scheme, o.kernel, h, lo, hi, iface.get(), f, targets, {rel, 1e-12}));
+    std::vector<std::string> outputs;
+    for (const auto& a : scheme->outputs()) outputs.push_back(a.name);
+    rows = verify::combine_decomposition(columns, outputs, per_component);
+  }
   // Per class: the largest errors over particles and outputs.
   struct Worst {
     double smoothing = 0, discretisation = 0, total = 0, quadrature = 0;
@@ -129,7 +175,8 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
     w.total = std::max(w.total, std::fabs(r.total));
     w.quadrature = std::max(w.quadrature, r.quadrature_error);
   }
-  std::string table = fmt::format("{} {} h = {} on {} ({} particle outputs), domain box [{}] .. [{}]\n", o.scheme, o.kernel, o.h,
+  std::string table = fmt::format("{}{} {} h = {} on {} ({} particle outputs), domain box [{}] .. [{}]\n", o.scheme,
+                                  op == Operator::derivatives ? std::string() : std::string(" ") + to_string(op), o.kernel, o.h,
                                   o.particles, rows.size(), fmt::join(std::vector<double>(lo.data(), lo.data() + Dim), ", "),
                                   fmt::join(std::vector<double>(hi.data(), hi.data() + Dim), ", "));
   table += fmt::format("{:<20} {:>8} {:>14} {:>14} {:>14} {:>12} {:>8}\n", "class", "outputs", "max|smoothing|",

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace mfv::verify {
 
@@ -73,6 +74,50 @@ std::pair<Vec<Dim, double>, Vec<Dim, double>> cell_box(const ParticleSet<Dim, Re
   }
   const Real spacing = std::pow(volume / static_cast<Real>(particles.size()), 1.0L / Dim);
   return {(lo.array() - spacing / 2).matrix().template cast<double>(), (hi.array() + spacing / 2).matrix().template cast<double>()};
+}
+
+std::vector<DecompositionRow> combine_decomposition(const std::vector<OperatorColumn>& columns,
+                                                    const std::vector<std::string>& outputs,
+                                                    const std::vector<std::vector<DecompositionRow>>& per_component) {
+  const std::size_t n_out = outputs.size();
+  if (per_component.empty() || n_out == 0 || per_component.front().size() % n_out != 0)
+    throw std::invalid_argument("combine_decomposition: rows do not match the outputs");
+  const std::size_t n_particles = per_component.front().size() / n_out;
+  for (const auto& rows : per_component)
+    if (rows.size() != n_particles * n_out) throw std::invalid_argument("combine_decomposition: components differ in rows");
+  std::vector<DecompositionRow> out;
+  for (std::size_t p = 0; p < n_particles; ++p)
+    for (const auto& col : columns) {
+      DecompositionRow r;
+      const auto& first = per_component.front()[p * n_out];
+      r.particle = first.particle;
+      r.particle_class = first.particle_class;
+      r.output = col.name;
+      r.status = "ok";
+      double continuous = 0;
+      for (const auto& t : col.terms) {
+        const auto c = static_cast<std::size_t>(t.component);
+        if (c >= per_component.size() || t.output >= n_out) throw std::invalid_argument("combine_decomposition: term out of range");
+        const auto& q = per_component[c][p * n_out + t.output];
+        if (q.particle != r.particle || q.output != outputs[t.output])
+          throw std::invalid_argument("combine_decomposition: rows out of order");
+        r.exact += static_cast<Real>(t.coefficient) * q.exact;
+        r.discrete += static_cast<Real>(t.coefficient) * q.discrete;
+        continuous += t.coefficient * q.continuous;
+        r.quadrature_error += std::abs(t.coefficient) * q.quadrature_error;
+        r.discrete_cond = std::max(r.discrete_cond, q.discrete_cond);
+        r.continuous_cond = std::max(r.continuous_cond, q.continuous_cond);
+        r.quadrature_fallbacks += q.quadrature_fallbacks;
+        r.quadrature_rounding += q.quadrature_rounding;
+        if (r.status == "ok" && q.status != "ok") r.status = q.status;
+      }
+      r.continuous = continuous;
+      r.smoothing = continuous - static_cast<double>(r.exact);
+      r.discretisation = static_cast<double>(r.discrete - static_cast<Real>(continuous));
+      r.total = static_cast<double>(r.discrete - r.exact);
+      out.push_back(r);
+    }
+  return out;
 }
 
 std::string continuous_form_of(const std::string& scheme) {

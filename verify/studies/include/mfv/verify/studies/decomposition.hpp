@@ -10,6 +10,7 @@
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/quadrature/continuous.hpp"
 #include "mfv/quadrature/integrate.hpp"
+#include "mfv/schemes/operator.hpp"
 #include "mfv/verify/cases/classes.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
 
@@ -68,6 +69,16 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& particles,
                                         const std::string& kernel, Real h, const Vec<Dim, double>& lo,
                                         const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
                                         const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol);
+
+/// The decomposition of an operator's columns (mfv/schemes/operator.hpp) from that of each
+/// component field (per_component[c]: decompose() of component c, the same particles and
+/// outputs in the same order): per particle and column sum_t coefficient_t row_t of exact,
+/// discrete and continuous values, the errors recomputed from those sums, the quadrature error
+/// sum_t |coefficient_t| error_t, the worst condition numbers, fallbacks and rounding summed,
+/// the first status that is not ok. std::invalid_argument when the rows do not match.
+std::vector<DecompositionRow> combine_decomposition(const std::vector<OperatorColumn>& columns,
+                                                    const std::vector<std::string>& outputs,
+                                                    const std::vector<std::vector<DecompositionRow>>& per_component);
 
 /// The cell box of a particle set: its bounding box widened by half the typical spacing
 /// (mean volume ^ (1/d)) on every side, the domain the particles discretise.
