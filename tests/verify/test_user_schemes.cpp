@@ -277,3 +277,32 @@ BOOST_AUTO_TEST_CASE(a_decomposition_of_a_scheme_without_a_builtin_is_skipped_an
     BOOST_TEST(mfv::verify::exit_code(r) == 0);
   }
 }
+
+// A C++ scheme and a subprocess scheme claim a divergence (the [[scheme]] entry's claims): the
+// divergence of their first derivatives is judged on vector monomials, the claim of degree 1 holds
+// on the jittered lattice and a claim of degree 2 fails naming the column (the plugin's and the
+// Laplacians': tests/verify/test_plugins.cpp).
+BOOST_AUTO_TEST_CASE(user_schemes_claim_a_divergence) {
+  register_mine();
+  register_external("ext-cspm");
+  for (const std::string name : {"mine-cspm", "ext-cspm"}) {
+    const Scratch dir;
+    const std::string check = "[[check]]\ntype = \"reproduction\"\noperators = [\"divergence\"]\n";
+    const auto ok = run(write_suite(dir, name, "claims = { div = 1 }\n" + check));
+    BOOST_TEST(mfv::verify::exit_code(ok) == 0, name);
+    std::size_t judged = 0;
+    for (const auto& c : ok.checks)
+      if (c.derivative == "div" && c.particle_class == "interior-perturbed") {
+        ++judged;
+        BOOST_TEST(c.claimed == 1);
+        BOOST_TEST(c.achieved == 1, name << ": " << c.message);
+      }
+    BOOST_TEST(judged == 1u, name);
+    const auto strong = run(write_suite(dir, name, "claims = { div = 2 }\n" + check));
+    BOOST_TEST(mfv::verify::exit_code(strong) == 1, name);
+    bool named = false;
+    for (const auto& c : strong.checks)
+      named = named || (c.status == CheckStatus::fail && c.message.find(name + " 2D interior-perturbed div: reproduces degree 1, claims 2") == 0);
+    BOOST_TEST(named, name);
+  }
+}
