@@ -2,6 +2,7 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/kernels/kernel.hpp"
+#include "mfv/particles/periodic.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/reports/convergence_report.hpp"
 
@@ -72,15 +73,16 @@ int converge_command(const ConvergeArgs& o) {
   c.count.assign(static_cast<std::size_t>(o.dim), o.count);
   const Operator op = parse_operator(o.op);
   if (!o.periodic.empty()) {
-    std::size_t start = 0;
-    while (start <= o.periodic.size()) {
+    std::vector<std::string> names;
+    for (std::size_t start = 0; start <= o.periodic.size();) {
       const std::size_t end = std::min(o.periodic.find(',', start), o.periodic.size());
-      const std::string axis = o.periodic.substr(start, end - start);
-      const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
-      if (a < 0 || a >= o.dim) throw InputError("--periodic: '" + axis + "' is not an axis of the " + std::to_string(o.dim) + "D lattice (expected e.g. x,y)");
-      if (c.periodic[static_cast<std::size_t>(a)]) throw InputError("--periodic: axis " + axis + " given twice");
-      c.periodic[static_cast<std::size_t>(a)] = true;
+      names.push_back(o.periodic.substr(start, end - start));
       start = end + 1;
+    }
+    try {
+      c.periodic = periodic_axes(names, o.dim, "lattice");
+    } catch (const InputError& e) {
+      throw InputError(std::string("--periodic: ") + e.what() + " (expected e.g. x,y)");
     }
   }
   c.dx = !o.dx.empty() ? parse_option_number("--dx", o.dx) : c.is_periodic() ? 1.0L / o.count : 1.0L / (o.count - 1);

@@ -3,9 +3,27 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mfv {
+
+namespace {
+
+int axis_of(const std::string& name) { return name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1; }
+
+}  // namespace
+
+std::array<bool, 3> periodic_axes(const std::vector<std::string>& names, int dim, const std::string& what) {
+  std::array<bool, 3> axes{false, false, false};
+  for (const auto& name : names) {
+    const int a = axis_of(name);
+    if (a < 0 || a >= dim) throw InputError("'" + name + "' is not an axis of the " + std::to_string(dim) + "D " + what);
+    if (axes[static_cast<std::size_t>(a)]) throw InputError("axis " + name + " given twice");
+    axes[static_cast<std::size_t>(a)] = true;
+  }
+  return axes;
+}
 
 template <int Dim>
 PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& option) {
@@ -21,8 +39,13 @@ PeriodicBox<Dim> parse_periodic(const std::string& text, const std::string& opti
     const std::string item = text.substr(start, end - start);
     const auto eq = item.find('='), colon = item.find(':');
     if (eq != 1 || colon == std::string::npos || colon < eq) bad("'" + item + "' is not AXIS=LO:HI");
-    const int axis = item[0] == 'x' ? 0 : item[0] == 'y' ? 1 : item[0] == 'z' ? 2 : -1;
-    if (axis < 0 || axis >= Dim) bad("'" + item.substr(0, 1) + "' is not an axis of the " + std::to_string(Dim) + "D particles");
+    std::array<bool, 3> one{false, false, false};
+    try {
+      one = periodic_axes({item.substr(0, 1)}, Dim, "particles");
+    } catch (const InputError& e) {
+      bad(e.what());
+    }
+    const auto axis = static_cast<int>(std::find(one.begin(), one.end(), true) - one.begin());
     if (box.periodic[static_cast<std::size_t>(axis)]) bad("axis " + item.substr(0, 1) + " given twice");
     const auto lo = parse_number<long double>(item.substr(eq + 1, colon - eq - 1));
     const auto hi = parse_number<long double>(item.substr(colon + 1));

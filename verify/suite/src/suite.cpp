@@ -274,11 +274,10 @@ const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension
 void read_periodic(Reader& r, const toml::node& n, CaseSpec& c) {
   if (c.generator == "lattice") {
     if (!n.is_array()) r.fail("periodic", "on a lattice: expected an array of axes, e.g. [\"x\", \"y\"] (the box is [0, count dx))");
-    for (const auto& axis : r.strings("periodic")) {
-      const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
-      if (a < 0 || a >= c.dimension) r.fail("periodic", "'" + axis + "' is not an axis of the " + std::to_string(c.dimension) + "D lattice");
-      if (c.periodic[static_cast<std::size_t>(a)]) r.fail("periodic", "axis " + axis + " given twice");
-      c.periodic[static_cast<std::size_t>(a)] = true;
+    try {
+      c.periodic = periodic_axes(r.strings("periodic"), c.dimension, "lattice");
+    } catch (const InputError& e) {
+      r.fail("periodic", e.what());
     }
     if (!c.is_periodic()) r.fail("periodic", "no axis given");
     if (c.grading != 1) r.fail("periodic", "a graded lattice is not periodic (grading must be 1)");

@@ -22,6 +22,11 @@ struct PeriodicBox {
   bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
 };
 
+/// Which of the axes x, y, z the names select, for a dim-dimensional set. InputError ("'w' is
+/// not an axis of the 2D lattice", "axis x given twice"; `what` names the set) for another name,
+/// an axis beyond dim or one named twice.
+std::array<bool, 3> periodic_axes(const std::vector<std::string>& names, int dim, const std::string& what);
+
 /// "x=0:1,y=0:2" (axis=lo:hi per periodic axis). InputError naming `option` (when not empty) for another text,
 /// an axis beyond Dim or repeated, or hi <= lo.
 template <int Dim>
