@@ -12,6 +12,8 @@
 //               allows and the measured rate
 //   bound       batch cspm (2D, 3D) against its own arithmetic on neighbours only (packed
 //               neighbour data, no candidate selection): the rate no candidate selection can beat
+//   variable-h  per-particle h on graded sets: the variable-radius search per mode against the
+//               uniform search at the median h, and cspm's evaluation per mode
 //   suite       wall time of the default suite (`mfverify run --quiet`, a child process)
 // With --particles FILE only the batch cspm on that file is timed (the PySPH comparison,
 // bench/pysph_compare.py; --bound adds the packed cspm), and --values OUT writes its double gradient.
@@ -588,6 +590,59 @@ void section_suite(const BenchArgs& o) {
   std::printf("default suite: median %.2f s over %d runs (goal < 3 s)\n", median(times), o.suite_repeats);
 }
 
+/// Per-particle h on a graded set: the lattice graded along every axis so that h = --h-over-dx
+/// V^(1/d) grows by `spread` from one corner to the other, perturbed by 0.1 of the smallest
+/// spacing. Times, side by side: the uniform search at the median radius (what a
+/// single h costs on these particles), the variable-radius search in each mode, and cspm's
+/// evaluation (long double) uniform and per mode.
+template <int Dim>
+void variable_h_dim(const BenchArgs& o, double spread) {
+  using S = long double;
+  const int per_axis = std::max(4, static_cast<int>(std::lround(std::pow(static_cast<double>(o.n), 1.0 / Dim))));
+  std::array<int, Dim> counts{};
+  counts.fill(per_axis);
+  const S ratio = std::pow(S(spread), S(1) / S(per_axis - 1));  // the spacing, and h, grow by `spread` along each axis
+  auto particles = graded_lattice<Dim, S>(counts, S(1) / S(per_axis), ratio, Vec<Dim, S>::Zero());
+  perturb(particles, S(0.1) / S(per_axis), 1);
+  smoothing_from_volumes(particles, S(o.h_over_dx));
+  auto& f = particles.set_field("f");
+  for (std::size_t j = 0; j < particles.size(); ++j) f[j] = std::sin(S(2) * particles.positions[j][0] + S(0.3));
+  const auto kernel = Kernel::from_name(o.kernel);
+  std::vector<S> sorted_h = particles.h;
+  std::sort(sorted_h.begin(), sorted_h.end());
+  const S h_median = sorted_h[sorted_h.size() / 2];
+  const auto radii = support_radii(particles, kernel);
+  const auto scheme = make_scheme<Dim, S>("cspm");
+  std::printf("%dD: %zu particles, h from %.3g to %.3g (x%.1f), median %.3g\n", Dim, particles.size(), static_cast<double>(sorted_h.front()),
+              static_cast<double>(sorted_h.back()), static_cast<double>(sorted_h.back() / sorted_h.front()), static_cast<double>(h_median));
+  std::printf("  %-22s %10s %12s %14s %12s\n", "search", "nb/part", "search [s]", "ns/pair", "cspm [s]");
+  const auto row = [&](const char* what, const NeighborLists& nb, double t_search, double t_eval) {
+    const double pairs = static_cast<double>(nb.indices.size());
+    std::printf("  %-22s %10.1f %12.4f %14.2f %12.4f\n", what, pairs / static_cast<double>(particles.size()), t_search,
+                1e9 * t_search / pairs, t_eval);
+  };
+  NeighborLists nb;
+  const double t_uniform = time_median(o.repeats, [&] { nb = find_neighbors<Dim, S>(particles.positions, S(kernel.support()) * h_median); });
+  const double e_uniform = time_median(o.repeats, [&] { (void)evaluate(*scheme, particles, nb, kernel, h_median, EvaluationRequest{}, default_cond_max<S>()); });
+  row("uniform (median h)", nb, t_uniform, e_uniform);
+  for (const HMode mode : all_h_modes) {
+    const double t = time_median(o.repeats, [&] { nb = find_neighbors<Dim, S>(particles.positions, radii, mode); });
+    const auto smoothing = Smoothing<S>::variable(mode);
+    const double e = time_median(o.repeats, [&] { (void)evaluate(*scheme, particles, nb, kernel, smoothing, EvaluationRequest{}, default_cond_max<S>()); });
+    row((std::string("per-particle, ") + to_string(mode)).c_str(), nb, t, e);
+  }
+}
+
+void section_variable_h(const BenchArgs& o) {
+  std::printf("\n== variable-h: per-particle h on graded sets (h = %g V^(1/d)), long double, all threads, medians of %d ==\n",
+              o.h_over_dx, o.repeats);
+  for (const double spread : {2.0, 4.0}) {
+    std::printf("-- h spread x%g from corner to corner --\n", spread);
+    variable_h_dim<2>(o, spread);
+    variable_h_dim<3>(o, spread);
+  }
+}
+
 template <typename S>
 void file_rates(const ParticleSet<2, S>& particles, const BenchArgs& o, const Kernel& kernel, S h) {
   Evaluation<2, S> ev;
@@ -639,7 +694,7 @@ int run_particles(const BenchArgs& o) {
 }
 
 /// The sections of --sections, in the order they run.
-constexpr std::array<std::string_view, 6> section_names{"rates", "threads", "scaling", "arithmetic", "bound", "suite"};
+constexpr std::array<std::string_view, 7> section_names{"rates", "threads", "scaling", "arithmetic", "bound", "variable-h", "suite"};
 
 }  // namespace
 
@@ -703,6 +758,7 @@ int bench_command(const BenchArgs& o) {
   if (want("scaling")) section_scaling(o);
   if (want("arithmetic")) section_arithmetic(o);
   if (want("bound")) section_bound(o);
+  if (want("variable-h")) section_variable_h(o);
   if (want("suite")) section_suite(o);
   return exit_code::ok;
 }

@@ -314,7 +314,7 @@ mfv_cli_case(random_zero EXIT 2 ARGS random --count 0 STDERR "--count must be at
 mfv_cli_case(run_claims_without_external EXIT 2 ARGS run --claims 0,1 STDERR "--claims requires --external")
 mfv_cli_case(bench_small EXIT 0 ARGS bench --sections rates --n 400 --repeats 1 --schemes cspm,rdsph2 --dims 2 --precision double,long-double
              STDOUT "machine: .*generic +cspm +2 +double +1 +400 .*batch +cspm +2 +double +1 +400 .*generic +rdsph2 +2 +long double +1 +400 ")
-mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, bound, suite")
+mfv_cli_case(bench_bad_section EXIT 2 ARGS bench --sections speed STDERR "--sections: 'speed' is not one of rates, threads, scaling, arithmetic, bound, variable-h, suite")
 mfv_cli_case(bench_bound EXIT 0 ARGS bench --sections bound --n 400 --repeats 1 --dims 2,3 --precision double,long-double
              STDOUT "== bound: .*\n2 +double +[0-9.e+]+ +[0-9.]+ +[0-9.e+]+ .*\n3 +double .*\n2 +long double .*\n3 +long double ")
 mfv_cli_case(bench_bad_precision EXIT 2 ARGS bench --n 400 --repeats 1 --precision quad STDERR "--precision: 'quad' is not double or long-double")
@@ -354,3 +354,16 @@ foreach(precision long-double double)
                        --scheme cspm --kernel quintic --h 0.09 --precision ${precision} --out @OUT@)
 endforeach()
 mfv_determinism_case(suite_3d_rdsph2 "\"seconds\"" "" run --filter reproduction/*/*/rdsph2/* --json @OUT@)
+
+# --- per-particle h: a graded lattice with an h column, evaluated in each mode
+mfv_cli_case(generate_h_column EXIT 0 ARGS generate lattice --dim 2 --count 12 --dx 0.1 --grading 1.05 --perturb 0.01
+             --h-over-spacing 1.4 --field x^2-3*x*y+y --out graded_h.csv CREATES ${work}/graded_h.csv)
+set_tests_properties(cli_generate_h_column PROPERTIES FIXTURES_SETUP graded_h)
+foreach(mode gather scatter mean average)
+  # rsph2 reproduces the quadratic in every mode: d_xx = 2, d_xy = -3 printed exactly.
+  mfv_cli_case(eval_h_per_particle_${mode} EXIT 0 DEPENDS graded_h
+               ARGS eval --particles graded_h.csv --scheme rsph2 --kernel quintic --h per-particle --h-mode ${mode} --targets 70 --digits 12
+               STDOUT "\n70,0.[0-9]+,-?[0-9.e-]+,[0-9.e-]+,2,-3,")
+endforeach()
+mfv_cli_case(generate_step_and_grading EXIT 2 ARGS generate lattice --dim 2 --count 8 --dx 0.1 --grading 1.05 --step 2 --field x
+             STDERR "option --step: not with --grading")

@@ -210,6 +210,67 @@ BOOST_AUTO_TEST_CASE(targets_only) {
   BOOST_CHECK_THROW((mfv::find_neighbors_of<2, Real>(set.positions, 0.27L, std::vector<mfv::Index>{9999})), mfv::InputError);
 }
 
+// Per-particle radii, every mode: the cell search (gather by cells, scatter its transpose, mean
+// and average from the union) and the targets-only search equal the O(N^2) pair test, list for
+// list. Radii on a lattice's distances put many pairs exactly at a pair radius; graded radii
+// (ratio 8 across the set) make the coarse end reach several cells.
+template <int Dim, typename S>
+void variable_radii(std::uint64_t seed) {
+  std::array<int, Dim> counts;
+  counts.fill(Dim == 1 ? 120 : Dim == 2 ? 18 : 8);
+  auto set = mfv::lattice<Dim, S>(counts, S(0.125), mfv::Vec<Dim, S>::Zero());
+  const std::size_t n = set.size();
+  for (const bool perturbed : {false, true}) {
+    if (perturbed) mfv::perturb(set, S(0.03), seed);
+    mfv::SplitMix64 rng(seed);
+    std::vector<S> tied(n), graded(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      tied[j] = S(0.125) * S(1 + rng.next() % 3);  // 1, 2 or 3 dx: distances of the lattice
+      graded[j] = S(0.15) * std::pow(S(8), set.positions[j][0] / S(counts[0] * 0.125));
+    }
+    std::vector<mfv::Index> targets;
+    for (std::size_t j = 0; j < n; j += 7) targets.push_back(static_cast<mfv::Index>(j));
+    for (const auto* radii : {&tied, &graded})
+      for (const mfv::HMode mode : mfv::all_h_modes) {
+        const auto fast = mfv::find_neighbors<Dim, S>(set.positions, *radii, mode);
+        const auto slow = mfv::find_neighbors_brute_force<Dim, S>(set.positions, *radii, mode);
+        const auto some = mfv::find_neighbors_of<Dim, S>(set.positions, *radii, mode, targets);
+        BOOST_TEST_CONTEXT(Dim << "D " << (perturbed ? "perturbed" : "lattice") << ", " << (radii == &tied ? "tied" : "graded")
+                               << " radii, " << mfv::to_string(mode)) {
+          BOOST_TEST(fast.offsets == slow.offsets, boost::test_tools::per_element());
+          BOOST_TEST(fast.indices == slow.indices, boost::test_tools::per_element());
+          std::size_t asymmetric = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            const auto a = slow.of(i), b = some.of(i);
+            const bool wanted = i % 7 == 0;
+            if (wanted) BOOST_TEST(std::vector<mfv::Index>(a.begin(), a.end()) == std::vector<mfv::Index>(b.begin(), b.end()), boost::test_tools::per_element());
+            else BOOST_TEST(b.size() == 0u);
+            for (const mfv::Index j : a) {
+              const auto back = slow.of(j);
+              asymmetric += !std::binary_search(back.begin(), back.end(), static_cast<mfv::Index>(i));
+            }
+          }
+          // Only gather and scatter relations are asymmetric, and with unequal radii they are.
+          if (mfv::symmetric(mode)) BOOST_TEST(asymmetric == 0u);
+          else BOOST_TEST(asymmetric > 0u);
+        }
+      }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(variable_radii_against_brute_force) {
+  variable_radii<1, Real>(11);
+  variable_radii<2, Real>(12);
+  variable_radii<3, Real>(13);
+  variable_radii<2, double>(14);
+  variable_radii<3, double>(15);
+  const std::vector<mfv::Vec<1, Real>> pts{mfv::Vec<1, Real>(0), mfv::Vec<1, Real>(1)};
+  mfv::test::expect_input_error([&] { (void)mfv::find_neighbors<1, Real>(pts, std::vector<Real>{1, 0}, mfv::HMode::gather); },
+                                "neighbour search: the support radius of particle 1 is not positive and finite");
+  mfv::test::expect_input_error([&] { (void)mfv::find_neighbors<1, Real>(pts, std::vector<Real>{1}, mfv::HMode::mean); },
+                                "neighbour search: 1 radii for 2 particles");
+}
+
 // A particle at exactly the support radius is not a neighbour; just inside, it is; every
 // particle is its own neighbour; lists are ascending.
 BOOST_AUTO_TEST_CASE(support_radius_policy) {

@@ -45,6 +45,7 @@ struct EvalArgs {
   std::string fallback = "none";
   std::string op = "derivatives";
   std::string periodic;  ///< AXIS=LO:HI,... (empty: no periodic axis)
+  std::string h_mode;    ///< with --h per-particle: gather (default), scatter, mean, average
   int order = 0;
   int digits = 0;
 };
@@ -56,6 +57,8 @@ struct GenerateArgs {
   // lattice
   int dim = 0;
   std::string count, dx, origin, perturb = "0", split_x, field_name = "f", grading = "1", interface;
+  std::string h_over_spacing;  ///< an h column h_j = ETA V_j^(1/d) (empty: none)
+  int step = 1;                ///< a stepped lattice: the upper half along x at step dx
   bool on_interface = false;
   unsigned long long seed = 1;
   std::string field;

@@ -14,6 +14,7 @@
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
@@ -47,14 +48,24 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "default), gradient (d_x[,d_y,d_z]), laplacian (lap: the scheme's own, e.g. brookshaw's or\n"
       "sph's sum V (f_j - f_i) lap W, else the trace of its second derivatives), divergence (div)\n"
       "and curl (2D curl; 3D curl_x,curl_y,curl_z) of a vector field given as --field u,v[,w].\n\n"
+      "--h per-particle (docs/mathematics.md, \"Variable smoothing length\"): every particle its own h from the\n"
+      "file's h column; --h-mode chooses how a pair's kernel combines h_i and h_j. Gradients are grad_i of the pair\n"
+      "kernel with h held fixed; j is a neighbour of i where that kernel's support holds it.\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
+      "         mfverify eval --particles P.csv --scheme cspm --kernel quintic --h per-particle --h-mode mean\n"
       "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");
   cmd->add_option("--particles", o.particles, "particle CSV file (docs/formats.md)")->required();
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--scheme", o.scheme, "scheme name (a built-in, or one of --plugin or --external)");
   cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
-  cmd->add_option("--h", o.h, "smoothing length h (> 0); the support radius is kappa h")->required();
+  cmd->add_option("--h", o.h,
+                  "smoothing length h (> 0; the support radius is kappa h), or per-particle: each particle's own,\n"
+                  "from the file's h column (a number ignores the column)")
+      ->required();
+  cmd->add_option("--h-mode", o.h_mode,
+                  "with --h per-particle, the pair kernel: gather W(x_ij, h_i) (the default), scatter W(x_ij, h_j),\n"
+                  "mean W(x_ij, (h_i + h_j)/2) or average (W(x_ij, h_i) + W(x_ij, h_j))/2");
   cmd->add_option("--field", o.field, "field column to differentiate; for divergence and curl one column per component, u,v[,w]")
       ->capture_default_str();
   cmd->add_option("--operator", o.op, "derivatives, gradient, laplacian, divergence or curl")->capture_default_str();
@@ -107,6 +118,43 @@ std::string scheme_name(const EvalArgs& o) {
                    "' (use it with rsph or rdsph)");
 }
 
+/// The smoothing of --h and --h-mode: a number is one h for every particle (--h-mode refused),
+/// "per-particle" the file's h column combined by --h-mode (gather by default). Each h must be
+/// one the scalar can evaluate the kernel at: h^(Dim+3) and (kappa h)^2 normal numbers.
+template <int Dim, typename Scalar>
+Smoothing<Scalar> smoothing_option(const EvalArgs& o, const ParticleSet<Dim, Scalar>& particles, const Kernel& kernel) {
+  const auto check_range = [&](Scalar h, auto shown) {
+    // The kernel's derivatives scale like h^-(Dim+3) and the search compares (kappa h)^2: outside
+    // the range where these are normal numbers of the scalar every particle would be alone or
+    // every value zero (found by the bad-input corpus: h = 1e-4900 left particles without themselves).
+    const Scalar r = Scalar(kernel.support()) * h, p = std::pow(h, Dim + 3);
+    if (!std::isnormal(r * r) || !std::isnormal(p) || !std::isnormal(Scalar(1) / p))
+      throw InputError(shown() + " is outside the range " + std::string(std::is_same_v<Scalar, double> ? "double" : "long double") +
+                       " can evaluate the kernel in (h^" + std::to_string(Dim + 3) + " and (support radius)^2 must be normal numbers)");
+  };
+  if (o.h == "per-particle") {
+    if (particles.h.empty())
+      throw InputError(o.particles + ": option --h per-particle: the file has no 'h' column (the smoothing length of each particle)");
+    for (std::size_t j = 0; j < particles.h.size(); ++j)
+      check_range(particles.h[j], [&] { return o.particles + ": column 'h': h = " + format_roundtrip(particles.h[j]) + " of particle " + std::to_string(j); });
+    const HMode mode = o.h_mode.empty() ? HMode::gather : parse_h_mode(o.h_mode, "option --h-mode");
+    return Smoothing<Scalar>::variable(mode);
+  }
+  if (!o.h_mode.empty())
+    throw InputError("option --h-mode: applies to --h per-particle only (--h " + o.h + " is one h for every particle)");
+  const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
+  if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
+  check_range(h, [&] { return "option --h: h = " + o.h; });
+  return Smoothing<Scalar>(h);
+}
+
+/// The largest support radius of a smoothing (the reach of periodic images).
+template <int Dim, typename Scalar>
+Scalar largest_radius(const Smoothing<Scalar>& h, const ParticleSet<Dim, Scalar>& particles, const Kernel& kernel) {
+  if (!h.per_particle) return Scalar(kernel.support()) * h.h;
+  return Scalar(kernel.support()) * *std::max_element(particles.h.begin(), particles.h.end());
+}
+
 template <int Dim, typename Scalar>
 int run(const EvalArgs& o, const std::string& text) {
   auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
@@ -129,17 +177,7 @@ int run(const EvalArgs& o, const std::string& text) {
                        (n == 1 ? std::string("one field column") : std::to_string(n) + " field columns, one per component (u,v" + (n == 3 ? ",w" : "") + ")") +
                        ", got '" + o.field + "'");
   }
-  const auto h = static_cast<Scalar>(parse_option_number("--h", o.h));
-  if (!(h > Scalar(0))) throw InputError("option --h: h must be positive, got '" + o.h + "'");
-  {
-    // The kernel's derivatives scale like h^-(Dim+3) and the search compares (kappa h)^2: outside
-    // the range where these are normal numbers of the scalar every particle would be alone or
-    // every value zero (found by the bad-input corpus: h = 1e-4900 left particles without themselves).
-    const Scalar r = Scalar(kernel.support()) * h, p = std::pow(h, Dim + 3);
-    if (!std::isnormal(r * r) || !std::isnormal(p) || !std::isnormal(Scalar(1) / p))
-      throw InputError("option --h: h = " + o.h + " is outside the range " + std::string(std::is_same_v<Scalar, double> ? "double" : "long double") +
-                       " can evaluate the kernel in (h^" + std::to_string(Dim + 3) + " and (support radius)^2 must be normal numbers)");
-  }
+  const Smoothing<Scalar> h = smoothing_option(o, particles, kernel);
   Scalar cond_max = default_cond_max<Scalar>();
   if (!o.cond_max.empty()) {
     cond_max = static_cast<Scalar>(parse_option_number("--cond-max", o.cond_max));
@@ -169,7 +207,7 @@ int run(const EvalArgs& o, const std::string& text) {
     if (!o.interface.empty()) throw InputError("option --periodic: not with --interface (an interface is not periodic)");
     const auto box = parse_periodic<Dim>(o.periodic, "--periodic");
     const std::size_t n = particles.size();
-    particles = with_periodic_images(particles, box, Scalar(kernel.support()) * h, o.particles);
+    particles = with_periodic_images(particles, box, largest_radius(h, particles, kernel), o.particles);
     if (req.targets.empty())
       for (std::size_t j = 0; j < n; ++j) req.targets.push_back(static_cast<Index>(j));
     for (const Index t : req.targets)
@@ -178,8 +216,8 @@ int run(const EvalArgs& o, const std::string& text) {
                          " particles)");
   }
   // With images, lists for the originals only (the images are never evaluated).
-  auto neighbors = o.periodic.empty() ? find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h)
-                                      : find_neighbors_of<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h, req.targets);
+  auto neighbors = find_neighbors_for<Dim, Scalar>(particles, kernel, h,
+                                                  o.periodic.empty() ? std::span<const Index>() : std::span<const Index>(req.targets));
   if (!o.interface.empty()) {
     const auto iface = verify::make_interface<Dim>(verify::load_interface_file(o.interface));
     const auto sides = geometry::classify_sides<Dim, Scalar>(particles.positions, *iface);

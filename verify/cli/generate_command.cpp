@@ -23,7 +23,8 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
       "  seed-fig6   Fig. 4 with particles 8 and 10 moved by --m, --n (Table 4; eq30)\n"
       "  seed-fig8   the 2D layout of Figs. 8-10 (eq33)\n"
       "  lattice     --dim D --count N[,N[,N]] --dx DX [--origin X,Y,Z] [--perturb A --seed S]\n"
-      "              [--split-x C: side 1 where x >= C] [--grading R] [--interface FILE [--on-interface]]\n"
+      "              [--split-x C: side 1 where x >= C] [--grading R | --step S] [--interface FILE [--on-interface]]\n"
+      "              [--h-over-spacing ETA: an h column, h_j = ETA V_j^(1/d)]\n"
       "              --field EXPR [--side-field S=EXPR ...]\n\n"
       "Example: mfverify generate seed-fig4 --out P.csv");
   cmd->add_option("layout", o.layout, "seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8 or lattice")->required();
@@ -39,6 +40,10 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
   cmd->add_option("--seed", o.seed, "lattice: seed of the perturbation (SplitMix64)")->capture_default_str();
   cmd->add_option("--split-x", o.split_x, "lattice: side 1 for particles with x >= C (before perturbation)");
   cmd->add_option("--grading", o.grading, "lattice: each spacing is R times the previous one (R >= 1)")->capture_default_str();
+  cmd->add_option("--step", o.step, "lattice: a sharp grading, the upper half along x at spacing S dx (S = 2..4)");
+  cmd->add_option("--h-over-spacing", o.h_over_spacing,
+                  "lattice: write an h column, each particle's own smoothing length h_j = ETA V_j^(1/d) (h proportional to\n"
+                  "the local spacing; for --h per-particle)");
   cmd->add_option("--interface", o.interface, "lattice: sides from an interface file (TOML; docs/suites.md)");
   cmd->add_flag("--on-interface", o.on_interface, "lattice: add particles exactly on the interface (vertices, tips, edges)");
   cmd->add_option("--field", o.field, "lattice: polynomial on every side, e.g. '3*x^2*y - x + 1'");
@@ -77,7 +82,10 @@ ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
     for (int a = 0; a < Dim; ++a) origin[a] = v[static_cast<std::size_t>(a)];
   }
   const Real dx = parse_option_number("--dx", o.dx);
-  auto set = graded_lattice<Dim, Real>(counts, dx, parse_option_number("--grading", o.grading), origin);
+  const Real grading = parse_option_number("--grading", o.grading);
+  if (o.step != 1 && grading != 1) throw InputError("option --step: not with --grading (a sharp or a smooth grading, not both)");
+  if (o.step != 1 && (o.step < 2 || o.step > 4)) throw InputError("option --step: expected 2, 3 or 4, got " + std::to_string(o.step));
+  auto set = o.step > 1 ? stepped_lattice<Dim, Real>(counts, dx, o.step, origin) : graded_lattice<Dim, Real>(counts, dx, grading, origin);
   if (!o.split_x.empty() && !o.interface.empty()) throw InputError("give --split-x or --interface, not both");
   if (o.on_interface && o.interface.empty()) throw InputError("--on-interface needs --interface FILE");
   if (!o.split_x.empty()) {
@@ -92,6 +100,11 @@ ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
     if (o.on_interface) verify::add_interface_particles<Dim>(set, *iface, dx);
     set.sides = geometry::classify_sides<Dim, Real>(set.positions, *iface);
     set.provenance.push_back("sides from the interface " + o.interface + " (" + iface->describe() + "; closed: on it is side 1)");
+  }
+  if (!o.h_over_spacing.empty()) {
+    const Real eta = parse_option_number("--h-over-spacing", o.h_over_spacing);
+    if (!(eta > 0)) throw InputError("option --h-over-spacing: expected a positive number, got '" + o.h_over_spacing + "'");
+    smoothing_from_volumes(set, eta);
   }
   for (const auto& spec : o.component) {
     const auto eq = spec.find('=');

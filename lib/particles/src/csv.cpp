@@ -79,7 +79,7 @@ bool valid_name(std::string_view name) {
 struct Layout {
   int dim = 0;
   int coord[3] = {-1, -1, -1};
-  int volume = -1, mass = -1, density = -1, side = -1;
+  int volume = -1, mass = -1, density = -1, side = -1, h = -1;
   std::vector<int> field_columns;
   std::vector<std::string> names;
   long header_line = 0;
@@ -107,6 +107,7 @@ Layout parse_header(const std::vector<Line>& lines, const std::string& source) {
     else if (name == "mass") layout.mass = c;
     else if (name == "density") layout.density = c;
     else if (name == "side") layout.side = c;
+    else if (name == "h") layout.h = c;
     else layout.field_columns.push_back(c);
   }
   if (layout.coord[0] < 0)
@@ -257,6 +258,7 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
     set.positions.push_back(x);
     set.volumes.push_back(volume);
     set.sides.push_back(side);
+    if (layout.h >= 0) set.h.push_back(number_cell<Scalar>(cell(layout.h), source, ln, "h", true));
     for (std::size_t f = 0; f < layout.field_columns.size(); ++f) {
       const int c = layout.field_columns[f];
       set.fields[f].push_back(number_cell<Scalar>(cell(c), source, ln, name(c), false));
@@ -296,12 +298,15 @@ std::string format_particle_csv(const ParticleSet<Dim, Scalar>& particles) {
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < Dim; ++a) out += std::string(a ? "," : "") + axes[a];
   out += ",volume,side";
+  const bool h = !particles.h.empty();
+  if (h) out += ",h";
   for (const auto& name : particles.field_names) out += "," + name;
   out += "\n";
   for (std::size_t j = 0; j < particles.size(); ++j) {
     for (int a = 0; a < Dim; ++a)
       out += (a ? "," : "") + format_roundtrip(particles.positions[j][a]);
     out += "," + format_roundtrip(particles.volumes[j]) + "," + std::to_string(particles.sides[j]);
+    if (h) out += "," + format_roundtrip(particles.h[j]);
     for (const auto& column : particles.fields) out += "," + format_roundtrip(column[j]);
     out += "\n";
   }

@@ -97,6 +97,31 @@ ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scal
 }
 
 template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> stepped_lattice(const std::array<int, Dim>& counts, Scalar dx, int step, const Vec<Dim, Scalar>& origin) {
+  if (step < 2) throw InputError("stepped lattice: the step must be an integer of at least 2");
+  if (counts[0] % (2 * step) != 0)
+    throw InputError("stepped lattice: the count along x (" + std::to_string(counts[0]) + ") must be a multiple of 2 step (" +
+                     std::to_string(2 * step) + ")");
+  for (int a = 1; a < Dim; ++a)
+    if (counts[static_cast<std::size_t>(a)] % step != 0)
+      throw InputError("stepped lattice: the count along axis " + std::to_string(a) + " (" + std::to_string(counts[static_cast<std::size_t>(a)]) +
+                       ") must be a multiple of the step (" + std::to_string(step) + ")");
+  std::array<int, Dim> fine = counts, coarse{};
+  fine[0] = counts[0] / 2;
+  coarse[0] = counts[0] / 2 / step;
+  for (int a = 1; a < Dim; ++a) coarse[static_cast<std::size_t>(a)] = counts[static_cast<std::size_t>(a)] / step;
+  auto set = lattice<Dim, Scalar>(fine, dx, origin);
+  const Scalar wide = Scalar(step) * dx;
+  Vec<Dim, Scalar> start = origin;
+  start[0] += Scalar(fine[0] - 1) * dx + (dx + wide) / 2;
+  for (int a = 1; a < Dim; ++a) start[a] += (wide - dx) / 2;
+  const auto upper = lattice<Dim, Scalar>(coarse, wide, start);
+  for (std::size_t j = 0; j < upper.size(); ++j) set.add(upper.positions[j], upper.volumes[j], 0);
+  set.provenance.back() += ", the upper half along x at " + std::to_string(step) + " dx (stepped lattice)";
+  return set;
+}
+
+template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed) {
   if (!(amplitude >= Scalar(0)) || !std::isfinite(amplitude))
     throw InputError("perturb: amplitude must be non-negative and finite");
@@ -128,6 +153,7 @@ void renumber(ParticleSet<Dim, Scalar>& particles, std::span<const std::size_t> 
   permute(particles.positions);
   permute(particles.volumes);
   permute(particles.sides);
+  if (!particles.h.empty()) permute(particles.h);
   for (auto& column : particles.fields) permute(column);
   particles.provenance.push_back(why);
 }
@@ -259,6 +285,27 @@ template ParticleSet<3, double> graded_lattice<3, double>(const std::array<int, 
 template ParticleSet<1, long double> graded_lattice<1, long double>(const std::array<int, 1>&, long double, long double, const Vec<1, long double>&);
 template ParticleSet<2, long double> graded_lattice<2, long double>(const std::array<int, 2>&, long double, long double, const Vec<2, long double>&);
 template ParticleSet<3, long double> graded_lattice<3, long double>(const std::array<int, 3>&, long double, long double, const Vec<3, long double>&);
+template <int Dim, typename Scalar>
+void smoothing_from_volumes(ParticleSet<Dim, Scalar>& particles, Scalar eta) {
+  if (!(eta > Scalar(0)) || !std::isfinite(eta)) throw InputError("smoothing_from_volumes: eta must be positive and finite");
+  particles.h.resize(particles.size());
+  for (std::size_t j = 0; j < particles.size(); ++j)
+    particles.h[j] = eta * (Dim == 1 ? particles.volumes[j] : std::pow(particles.volumes[j], Scalar(1) / Scalar(Dim)));
+  particles.provenance.push_back("h = " + format_roundtrip(eta) + " V^(1/" + std::to_string(Dim) + ") per particle");
+}
+
+template void smoothing_from_volumes<1, double>(ParticleSet<1, double>&, double);
+template void smoothing_from_volumes<2, double>(ParticleSet<2, double>&, double);
+template void smoothing_from_volumes<3, double>(ParticleSet<3, double>&, double);
+template void smoothing_from_volumes<1, long double>(ParticleSet<1, long double>&, long double);
+template void smoothing_from_volumes<2, long double>(ParticleSet<2, long double>&, long double);
+template void smoothing_from_volumes<3, long double>(ParticleSet<3, long double>&, long double);
+template ParticleSet<1, double> stepped_lattice<1, double>(const std::array<int, 1>&, double, int, const Vec<1, double>&);
+template ParticleSet<2, double> stepped_lattice<2, double>(const std::array<int, 2>&, double, int, const Vec<2, double>&);
+template ParticleSet<3, double> stepped_lattice<3, double>(const std::array<int, 3>&, double, int, const Vec<3, double>&);
+template ParticleSet<1, long double> stepped_lattice<1, long double>(const std::array<int, 1>&, long double, int, const Vec<1, long double>&);
+template ParticleSet<2, long double> stepped_lattice<2, long double>(const std::array<int, 2>&, long double, int, const Vec<2, long double>&);
+template ParticleSet<3, long double> stepped_lattice<3, long double>(const std::array<int, 3>&, long double, int, const Vec<3, long double>&);
 template void perturb<1, double>(ParticleSet<1, double>&, double, std::uint64_t);
 template void perturb<2, double>(ParticleSet<2, double>&, double, std::uint64_t);
 template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t);

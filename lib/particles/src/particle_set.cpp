@@ -2,6 +2,8 @@
 
 #include "mfv/core/error.hpp"
 
+#include <limits>
+
 namespace mfv {
 
 template <int Dim, typename Scalar>
@@ -9,6 +11,7 @@ void ParticleSet<Dim, Scalar>::add(const Vec<Dim, Scalar>& x, Scalar volume, int
   positions.push_back(x);
   volumes.push_back(volume);
   sides.push_back(side);
+  if (!h.empty()) h.push_back(std::numeric_limits<Scalar>::quiet_NaN());
   for (auto& column : fields) column.push_back(Scalar(0));
 }
 

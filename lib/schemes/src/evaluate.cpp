@@ -24,12 +24,23 @@ std::size_t Evaluation<Dim, Scalar>::n_fallback() const {
   return n;
 }
 
+namespace {
+
+template <int Dim, typename Scalar>
+void check_smoothing(const ParticleSet<Dim, Scalar>& particles, const Kernel& kernel, const Smoothing<Scalar>& h) {
+  if (h.per_particle) (void)support_radii(particles, kernel);
+  else if (!(h.h > Scalar(0)) || !std::isfinite(h.h)) throw InputError("h must be positive and finite");
+}
+
+}  // namespace
+
 template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
-                                 const NeighborLists& neighbors, const Kernel& kernel, Scalar h,
-                                 const EvaluationRequest& request, Scalar cond_max) {
+                                 const NeighborLists& neighbors, const Kernel& kernel,
+                                 const std::type_identity_t<Smoothing<Scalar>>& h, const EvaluationRequest& request,
+                                 std::type_identity_t<Scalar> cond_max) {
   check_kernel_supports(kernel, scheme.kernel_order(), scheme.name());
-  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
+  check_smoothing(particles, kernel, h);
   if (neighbors.size() != particles.size())
     throw InputError("neighbour lists do not belong to this particle set");
   const std::vector<Scalar>& field = particles.field(request.field);
@@ -125,10 +136,10 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
 
 template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
-                                 const Kernel& kernel, Scalar h, const EvaluationRequest& request,
-                                 Scalar cond_max) {
-  if (!(h > Scalar(0)) || !std::isfinite(h)) throw InputError("h must be positive and finite");
-  const auto neighbors = find_neighbors<Dim, Scalar>(particles.positions, Scalar(kernel.support()) * h);
+                                 const Kernel& kernel, const std::type_identity_t<Smoothing<Scalar>>& h,
+                                 const EvaluationRequest& request, std::type_identity_t<Scalar> cond_max) {
+  check_smoothing(particles, kernel, h);
+  const auto neighbors = find_neighbors_for<Dim, Scalar>(particles, kernel, h, request.targets);
   return evaluate(scheme, particles, neighbors, kernel, h, request, cond_max);
 }
 
@@ -138,17 +149,17 @@ template struct Evaluation<3, double>;
 template struct Evaluation<1, long double>;
 template struct Evaluation<2, long double>;
 template struct Evaluation<3, long double>;
-template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const NeighborLists&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
-template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
-template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const NeighborLists&, const Kernel&, long double, const EvaluationRequest&, long double);
-template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const Kernel&, double, const EvaluationRequest&, double);
-template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
-template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
-template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const Kernel&, long double, const EvaluationRequest&, long double);
+template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const NeighborLists&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
+template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const NeighborLists&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
+template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const NeighborLists&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
+template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
+template Evaluation<1, long double> evaluate<1, long double>(const Scheme<1, long double>&, const ParticleSet<1, long double>&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
+template Evaluation<2, long double> evaluate<2, long double>(const Scheme<2, long double>&, const ParticleSet<2, long double>&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
+template Evaluation<3, long double> evaluate<3, long double>(const Scheme<3, long double>&, const ParticleSet<3, long double>&, const Kernel&, const Smoothing<long double>&, const EvaluationRequest&, long double);
 
 }  // namespace mfv

@@ -60,6 +60,23 @@ template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               Scalar radius, const std::vector<int>* blocked,
                                               const std::array<bool, 3>& periodic) {
+  const std::vector<Scalar> reach(particles.size(), radius);
+  return classify_particles<Dim, Scalar>(particles, neighbors, std::span<const Scalar>(reach), blocked, periodic);
+}
+
+template <typename Scalar>
+std::vector<Scalar> support_reach(std::span<const Scalar> radii, const NeighborLists& neighbors, HMode mode) {
+  std::vector<Scalar> out(radii.begin(), radii.end());
+  if (mode == HMode::gather) return out;
+  for (std::size_t i = 0; i < out.size() && i < neighbors.size(); ++i)
+    for (const Index j : neighbors.of(i)) out[i] = std::max(out[i], radii[j]);
+  return out;
+}
+
+template <int Dim, typename Scalar>
+std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                              std::span<const Scalar> reach, const std::vector<int>* blocked,
+                                              const std::array<bool, 3>& periodic) {
   std::vector<ParticleClass> out(particles.size(), ParticleClass::interior_perturbed);
   if (particles.size() == 0) return out;
   Vec<Dim, Scalar> lo = particles.positions[0], hi = lo;
@@ -69,6 +86,7 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const auto nb = neighbors.of(i);
+    const Scalar radius = reach[i];
     bool interface = false;
     for (const Index j : nb) interface = interface || particles.sides[j] != particles.sides[i];
     if (blocked && (*blocked)[i] > 0) interface = true;
@@ -98,5 +116,20 @@ template std::vector<ParticleClass> classify_particles<2, double>(const Particle
                                                                          const std::array<bool, 3>&);
 template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*,
                                                                          const std::array<bool, 3>&);
+
+template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, std::span<const Real>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, std::span<const double>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, std::span<const Real>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, std::span<const double>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, std::span<const Real>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, std::span<const double>,
+                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+template std::vector<Real> support_reach<Real>(std::span<const Real>, const NeighborLists&, HMode);
+template std::vector<double> support_reach<double>(std::span<const double>, const NeighborLists&, HMode);
 
 }  // namespace mfv::verify

@@ -5,6 +5,7 @@
 #include "mfv/geometry/classify.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
+#include "mfv/schemes/stencil.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
 
 #include <algorithm>
@@ -18,7 +19,8 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
   if (c.generator == "lattice") {
     std::array<int, Dim> counts{};
     for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
-    set = graded_lattice<Dim, Real>(counts, c.dx, c.grading, Vec<Dim, Real>::Zero());
+    set = c.step > 1 ? stepped_lattice<Dim, Real>(counts, c.dx, c.step, Vec<Dim, Real>::Zero())
+                     : graded_lattice<Dim, Real>(counts, c.dx, c.grading, Vec<Dim, Real>::Zero());
     if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
     if (c.is_periodic()) wrap_into_box(set, case_periodic_box<Dim>(c));
     if (interface && c.on_interface) add_interface_particles(set, *interface, c.dx);
@@ -64,17 +66,35 @@ PeriodicBox<Dim> case_periodic_box(const CaseSpec& c) {
 template <int Dim>
 Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,
                       const geometry::Interface<Dim>* interface) {
-  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, Real>::Zero(), {}, {}, particles.size(), {}, std::nullopt};
+  Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, Real>::Zero(), {}, {}, particles.size(), {}, std::nullopt, Smoothing<Real>(Real(0))};
   s.h = spec.h_for(s.kernel.support());
-  const Real radius = Real(s.kernel.support()) * s.h;
+  s.smoothing = Smoothing<Real>(s.h);
+  Real radius = Real(s.kernel.support()) * s.h;
+  if (spec.h_per_particle) {
+    // A lattice's h_j follow its local spacing; a file brings its own (the nominal h: the median).
+    if (spec.generator == "lattice") smoothing_from_volumes(s.particles, s.h / spec.dx);
+    if (s.particles.h.empty())
+      throw InputError("case '" + spec.name + "': h_per_particle: " + spec.file + " has no 'h' column (the smoothing length of each particle)");
+    std::vector<Real> sorted = s.particles.h;
+    std::sort(sorted.begin(), sorted.end());
+    if (spec.generator.empty()) s.h = sorted[sorted.size() / 2];
+    s.smoothing = Smoothing<Real>::variable(spec.h_mode, s.h);
+    radius = Real(s.kernel.support()) * sorted.back();
+  }
   if (spec.is_periodic()) {
     if (interface) throw InputError("case '" + spec.name + "': periodic with an interface (an interface is not periodic)");
-    s.particles = with_periodic_images(particles, case_periodic_box<Dim>(spec), radius, "case '" + spec.name + "'" + (spec.file.empty() ? std::string() : " (" + spec.file + ")"), &s.origin);
+    s.particles = with_periodic_images(s.particles, case_periodic_box<Dim>(spec), radius, "case '" + spec.name + "'" + (spec.file.empty() ? std::string() : " (" + spec.file + ")"), &s.origin);
   }
-  s.neighbors = find_neighbors<Dim, Real>(s.particles.positions, radius);
+  s.neighbors = find_neighbors_for<Dim, Real>(s.particles, s.kernel, s.smoothing);
   if (interface && interface->visibility)
     s.neighbors = geometry::filter_by_visibility<Dim, Real>(s.neighbors, s.particles.positions, *interface, &s.blocked);
-  s.classes = classify_particles(s.particles, s.neighbors, radius, s.blocked.empty() ? nullptr : &s.blocked, spec.periodic);
+  const auto* blocked = s.blocked.empty() ? nullptr : &s.blocked;
+  if (spec.h_per_particle) {
+    const auto reach = support_reach<Real>(support_radii(s.particles, s.kernel), s.neighbors, spec.h_mode);
+    s.classes = classify_particles<Dim, Real>(s.particles, s.neighbors, std::span<const Real>(reach), blocked, spec.periodic);
+  } else {
+    s.classes = classify_particles(s.particles, s.neighbors, radius, blocked, spec.periodic);
+  }
   s.classes.resize(s.n_originals);
   Vec<Dim, Real> lo = particles.positions[0], hi = lo;
   for (const auto& x : particles.positions) {

@@ -21,7 +21,7 @@ AllWeights<Dim> all_weights(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme
     for (long ii = 0; ii < n; ++ii) {
       errors.run(ii, [&] {
         const auto i = targets ? static_cast<std::size_t>((*targets)[static_cast<std::size_t>(ii)]) : static_cast<std::size_t>(ii);
-        build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+        build_stencil(s.particles, s.neighbors, s.kernel, s.smoothing, static_cast<Index>(i), scheme.kernel_order(), st);
         auto d = scheme.weights(st, out.w[i]);
         d.status = std::max(d.status, classify(d.status == SolveStatus::singular, d.cond, cond_max));
         d.n_neighbors = static_cast<int>(st.size());

@@ -159,7 +159,7 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, con
                        const std::vector<MultiIndex<Dim>>& basis, Index i) {
   Outcome oc(scheme.outputs().size());
   Stencil<Dim, Real> st;
-  build_stencil(s.particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
+  build_stencil(s.particles, s.neighbors, s.kernel, s.smoothing, i, scheme.kernel_order(), st);
   const auto pw = probe_weights<Dim>(scheme, st);
   if (!pw.ok) return oc;
   oc.evaluated = true;

@@ -24,6 +24,7 @@ ParticleSet<Dim, double> double_set(const Setup<Dim>& s, const std::vector<Real>
   for (std::size_t j = 0; j < s.particles.size(); ++j)
     p.add(s.particles.positions[j].template cast<double>(), static_cast<double>(s.particles.volumes[j]), s.particles.sides[j]);
   p.sides_given = true;
+  for (const Real hj : s.particles.h) p.h.push_back(static_cast<double>(hj));
   auto& col = p.set_field("f");
   for (std::size_t j = 0; j < f.size(); ++j) col[j] = static_cast<double>(f[j]);
   const auto names = prior_gradient_columns<Dim>("f");
@@ -60,6 +61,8 @@ std::vector<CheckResult> precision_check(const Setup<Dim>& s, const Scheme<Dim, 
   const auto aw = all_weights(s, scheme, &targets);
   const auto pd = double_set(s, f, g);
   const double h = static_cast<double>(s.h), radius = double(s.kernel.support()) * h;
+  Smoothing<double> smoothing(h);
+  if (s.smoothing.per_particle) smoothing = Smoothing<double>::variable(s.smoothing.mode, h);
   const double cond_max = default_cond_max<double>();
   const auto names = output_names<Dim>(scheme.outputs());
   std::vector<std::size_t> same(names.size());
@@ -82,7 +85,7 @@ std::vector<CheckResult> precision_check(const Setup<Dim>& s, const Scheme<Dim, 
   };
   // The generic engine, as `mfverify eval --precision double` runs it: its own search in double.
   if (!s.double_neighbors) {
-    s.double_neighbors = find_neighbors<Dim, double>(pd.positions, radius);
+    s.double_neighbors = find_neighbors_for<Dim, double>(pd, s.kernel, smoothing);
     if (interface && interface->visibility)
       s.double_neighbors = geometry::filter_by_visibility<Dim, double>(*s.double_neighbors, pd.positions, *interface);
   }
@@ -90,9 +93,10 @@ std::vector<CheckResult> precision_check(const Setup<Dim>& s, const Scheme<Dim, 
   const auto dscheme = make_scheme<Dim, double>(scheme.name());
   EvaluationRequest request;
   request.targets = targets;
-  add("double-generic", "double generic engine", evaluate<Dim, double>(*dscheme, pd, neighbors, s.kernel, h, request, cond_max));
-  // The batch engine uses every neighbour within the radius: not for visibility-filtered lists.
-  if (batch_supports(scheme.name()) && !(interface && interface->visibility)) {
+  add("double-generic", "double generic engine", evaluate<Dim, double>(*dscheme, pd, neighbors, s.kernel, smoothing, request, cond_max));
+  // The batch engine uses every neighbour within the radius: not for visibility-filtered lists,
+  // nor for per-particle h (it knows one h).
+  if (batch_supports(scheme.name()) && !(interface && interface->visibility) && !s.smoothing.per_particle) {
     const BatchGrid<Dim, double> grid(pd, radius);
     add("double-batch", "double batch engine", evaluate_batch<Dim, double>(scheme.name(), grid, pd.field("f"), s.kernel, h, cond_max));
   }

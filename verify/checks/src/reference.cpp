@@ -48,7 +48,7 @@ ReferenceEntry entry_of(const Setup<Dim>& s, const std::string& scheme, Index i,
   e.scheme = scheme;
   e.output = output.name;
   e.particle = static_cast<long>(i);
-  e.h = s.h;
+  e.h = h_of(s, i);
   return e;
 }
 
@@ -67,7 +67,7 @@ std::vector<ReferenceEntry> external_reference_entries(const Setup<Dim>& s, cons
     for (int a = 0; a < Dim; ++a) prior[j][a] = particles.field(prior_names[static_cast<std::size_t>(a)])[j];
   const auto outputs = scheme.outputs();
   const auto v = run_external<Dim>(ext, protocol_particles<Dim>(particles, f, ext.needs_prior_gradient ? &prior : nullptr),
-                                   s.kernel.name(), s.h, output_names<Dim>(outputs),
+                                   s.kernel.name(), s.smoothing, output_names<Dim>(outputs),
                                    "case " + s.spec.name + ", kernel " + s.kernel.name() + ", reference field " + check.field.describe());
   const Real eps = static_cast<Real>(ext.epsilon);
   std::vector<ReferenceEntry> out;
@@ -82,8 +82,9 @@ std::vector<ReferenceEntry> external_reference_entries(const Setup<Dim>& s, cons
       e.cond = v.cond[i];
       e.value = v.values[i][o];
       if (v.status[i] == SolveStatus::ok) {
-        Real scale = big / std::pow(s.h, outputs[o].order());
-        if (ext.needs_prior_gradient) scale += prior[i].cwiseAbs().maxCoeff() * std::pow(s.h, 1 - outputs[o].order());
+        const Real hi = h_of(s, i);
+        Real scale = big / std::pow(hi, outputs[o].order());
+        if (ext.needs_prior_gradient) scale += prior[i].cwiseAbs().maxCoeff() * std::pow(hi, 1 - outputs[o].order());
         e.tolerance = tolerance(tol, eps, e.cond, e.value, scale);
         e.cond_tolerance = tolerance(tol, eps, e.cond, e.cond, 0);
       } else {
@@ -104,7 +105,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   const Real eps = static_cast<Real>(scheme_epsilon(scheme.name()));
   EvaluationRequest req;
   req.targets = reference_targets(s, check);
-  const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.h, req, default_cond_max<Real>());
+  const auto ev = evaluate(scheme, particles, s.neighbors, s.kernel, s.smoothing, req, default_cond_max<Real>());
   std::vector<ReferenceEntry> out;
   Stencil<Dim, Real> st;
   Weights<Dim, Real> w;
@@ -112,7 +113,7 @@ std::vector<ReferenceEntry> reference_entries(const Setup<Dim>& s, const Scheme<
   const auto prior_names = prior_gradient_columns<Dim>("f");
   for (std::size_t t = 0; t < ev.targets.size(); ++t) {
     const Index i = ev.targets[t];
-    build_stencil(particles, s.neighbors, s.kernel, s.h, i, scheme.kernel_order(), st);
+    build_stencil(particles, s.neighbors, s.kernel, s.smoothing, i, scheme.kernel_order(), st);
     scheme.weights(st, w);
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
@@ -153,7 +154,7 @@ std::vector<ReferenceEntry> continuous_reference_entries(const Setup<Dim>& s, co
   constexpr Real eps = std::numeric_limits<double>::epsilon();
   std::vector<ReferenceEntry> out;
   for (const Index i : reference_targets(s, check)) {
-    const auto at = continuous_at<Dim>(builtin, s.kernel, static_cast<double>(s.h), domain, s.particles.positions[i].template cast<double>(),
+    const auto at = continuous_at<Dim>(builtin, s.kernel, static_cast<double>(h_of(s, i)), domain, s.particles.positions[i].template cast<double>(),
                                        field, kContinuousReferenceQuadrature, s.particles.sides[i]);
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);

@@ -114,11 +114,15 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
   const auto& outputs = derive ? derive->outputs : scheme_outputs;
   const auto& claims = derive ? derive->claims : scheme_claims;
   const std::size_t n_out = outputs.size();
-  std::vector<Real> h_power(n_out), h_prior_power(n_out);  // h^|a| and h^(1 - |a|) of output a
-  for (std::size_t o = 0; o < n_out; ++o) {
-    h_power[o] = std::pow(s.h, outputs[o].order());
-    h_prior_power[o] = std::pow(s.h, 1 - outputs[o].order());
-  }
+  // h^|a| and h^(1 - |a|) of output a (per particle with per-particle h: its own h_i).
+  std::vector<Real> h_power(n_out), h_prior_power(n_out);
+  const auto h_powers = [&](Real h, std::vector<Real>& power, std::vector<Real>& prior_power) {
+    for (std::size_t o = 0; o < n_out; ++o) {
+      power[o] = std::pow(h, outputs[o].order());
+      prior_power[o] = std::pow(h, 1 - outputs[o].order());
+    }
+  };
+  h_powers(s.h, h_power, h_prior_power);
   std::vector<Outcome> outcomes(n_particles, Outcome(n_out));
   std::vector<ReproductionFailure> failures(n_particles * n_out);
 #pragma omp parallel
@@ -126,6 +130,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
     std::vector<Real> e_scheme(basis.size() * n_scheme), e_derived(derive ? basis.size() * n_out : 0);
     std::vector<Real>& e = derive ? e_derived : e_scheme;
     std::vector<std::size_t> on_side;
+    std::vector<Real> power = h_power, prior_power = h_prior_power;
 #pragma omp for schedule(dynamic, 16)
     for (long ii = 0; ii < static_cast<long>(n_particles); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
@@ -133,6 +138,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
       const auto& d = diag[i];
       if (d.status != SolveStatus::ok) continue;
       oc.evaluated = true;
+      if (s.smoothing.per_particle) h_powers(s.particles.h[i], power, prior_power);
       const auto nb = s.neighbors.of(i);
       const Vec<Dim, Real> ri = s.particles.positions[i] - s.centre;
       for (std::size_t si = 0; si < s.sides_present.size(); ++si) {
@@ -167,10 +173,10 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
             if (p >= oc.first_failure[o]) continue;  // already failed at a lower degree
             const Real estimate = e[b * n_out + o];
             const Real exact = own ? monomial_output<Dim>(outputs[o], basis[b], ri) : Real(0);
-            Real scale = (derive ? derive->weight[o] : Real(1)) * big / h_power[o];
+            Real scale = (derive ? derive->weight[o] : Real(1)) * big / power[o];
             if (own && prior_gradient)  // The prior gradient g_i enters with weights that scale like
               // h^(1 - |a|): its round-off counts too (a particle alone on its side has only that term).
-              scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * h_prior_power[o];
+              scale += monomial_gradient<Dim>(basis[b], ri).cwiseAbs().maxCoeff() * prior_power[o];
             const Real allowed = tolerance(tol, eps, d.cond, exact, scale);
             const Real err = std::fabs(estimate - exact);
             // The worst ratio is over the claimed degrees, failures included: > 1 exactly when
@@ -318,7 +324,7 @@ std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const 
       }
       const std::string what =
           fmt::format("case {}, kernel {}, field {} on side {}", s.spec.name, s.kernel.name(), monomial_label<Dim>(basis[b]), side);
-      calls[c] = run_external<Dim>(ext, with_field(s, f, ext.needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h, names, what);
+      calls[c] = run_external<Dim>(ext, with_field(s, f, ext.needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.smoothing, names, what);
     });
   errors.rethrow();
   std::vector<Diagnostics<Real>> diag(n);

@@ -43,7 +43,7 @@ UserValues<Dim> evaluate_user(const Setup<Dim>& s, const Scheme<Dim, Real>& sche
   const std::size_t n = s.particles.size(), n_out = scheme.outputs().size();
   UserValues<Dim> user{std::vector<std::vector<Real>>(n, std::vector<Real>(n_out)), std::vector<Diagnostics<Real>>(n)};
   if (ext) {
-    const auto v = run_external<Dim>(*ext, with_field(s, f, ext->needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.h,
+    const auto v = run_external<Dim>(*ext, with_field(s, f, ext->needs_prior_gradient ? &g : nullptr), s.kernel.name(), s.smoothing,
                                      output_names<Dim>(scheme.outputs()),
                                      fmt::format("case {}, kernel {}, smooth field", s.spec.name, s.kernel.name()));
     for (std::size_t i = 0; i < n; ++i) {
@@ -61,7 +61,7 @@ UserValues<Dim> evaluate_user(const Setup<Dim>& s, const Scheme<Dim, Real>& sche
     for (long ii = 0; ii < static_cast<long>(s.n_originals); ++ii)  // the images are not judged
       errors.run(ii, [&] {
         const auto i = static_cast<std::size_t>(ii);
-        build_stencil(s.particles, s.neighbors, s.kernel, s.h, static_cast<Index>(i), scheme.kernel_order(), st);
+        build_stencil(s.particles, s.neighbors, s.kernel, s.smoothing, static_cast<Index>(i), scheme.kernel_order(), st);
         SchemeInput<Dim, Real> in{st, f, std::nullopt};
         if (scheme.needs_prior_gradient()) in.prior_gradient = g[i];
         user.diagnostics[i] = scheme.evaluate(in, user.values[i]);

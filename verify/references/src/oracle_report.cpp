@@ -44,6 +44,7 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
       twin.volume.push_back(particles.volumes[j]);
       twin.side.push_back(particles.sides[j]);
       twin.f.push_back(particles.field("f")[j]);
+      if (setup.smoothing.per_particle) twin.h.push_back(particles.h[j]);
     }
     auto targets = sample_particles(setup, check.sample);
     for (const long p : check.particles)
@@ -65,14 +66,16 @@ void oracle_case(const Suite& suite, const ReferenceCheck& check, const CaseSpec
       double unit_min = 100;
       std::size_t unit_n = 0;
       for (const Index i : targets) {
-        auto st = oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
+        auto st = setup.smoothing.per_particle
+                      ? oracle::twin_stencil_variable<Dim>(kernel_name, twin, to_string(setup.smoothing.mode), i)
+                      : oracle::twin_stencil<Dim>(kernel_name, twin, oracle::Float50(setup.h), i);
         // Neighbours the interface blocks (visibility) are geometry, decided exactly: the twin
         // drops those the case's lists dropped.
         if (!setup.blocked.empty()) {
           const auto kept = setup.neighbors.of(i);
           std::erase_if(st.nb, [&](const auto& e) { return !std::binary_search(kept.begin(), kept.end(), static_cast<Index>(e.j)); });
         }
-        const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin, oracle::Float50(setup.h));
+        const auto tw = oracle::twin_evaluate<Dim>(twin_of, st, twin, oracle::Float50(h_of(setup, i)));
         for (std::size_t o = 0; o < outputs.size(); ++o) {
           const std::string id = reference_entry_id(unit, static_cast<long>(i), outputs[o].name);
           const auto it = stored.find(id);

@@ -15,7 +15,7 @@ namespace {
 template <int Dim>
 Evaluation<Dim, Real> evaluate_external(const ExternalSpec& ext, const Scheme<Dim, Real>& scheme,
                                         const ParticleSet<Dim, Real>& particles, const NeighborLists& neighbors,
-                                        const Kernel& kernel, Real h, const EvaluationRequest& request, Real cond_max,
+                                        const Kernel& kernel, const Smoothing<Real>& h, const EvaluationRequest& request, Real cond_max,
                                         const std::string& what) {
   if (request.fallback != Fallback::none) throw InputError("external scheme '" + ext.name + "': a fallback applies to rsphK/rdsphK only");
   const auto& f = particles.field(request.field);
@@ -60,7 +60,7 @@ Evaluation<Dim, Real> evaluate_external(const ExternalSpec& ext, const Scheme<Di
 
 template <int Dim>
 Evaluation<Dim, Real> evaluate_scheme(const std::string& name, const ParticleSet<Dim, Real>& particles,
-                                      const NeighborLists& neighbors, const Kernel& kernel, Real h,
+                                      const NeighborLists& neighbors, const Kernel& kernel, const Smoothing<Real>& h,
                                       const EvaluationRequest& request, Real cond_max, const std::string& what) {
   const auto scheme = find_scheme<Dim>(name);
   if (!scheme) throw InputError(fmt::format("scheme '{}' has no {}D", name, Dim));
@@ -71,10 +71,10 @@ Evaluation<Dim, Real> evaluate_scheme(const std::string& name, const ParticleSet
 }
 
 template Evaluation<1, Real> evaluate_scheme<1>(const std::string&, const ParticleSet<1, Real>&, const NeighborLists&, const Kernel&,
-                                                Real, const EvaluationRequest&, Real, const std::string&);
+                                                const Smoothing<Real>&, const EvaluationRequest&, Real, const std::string&);
 template Evaluation<2, Real> evaluate_scheme<2>(const std::string&, const ParticleSet<2, Real>&, const NeighborLists&, const Kernel&,
-                                                Real, const EvaluationRequest&, Real, const std::string&);
+                                                const Smoothing<Real>&, const EvaluationRequest&, Real, const std::string&);
 template Evaluation<3, Real> evaluate_scheme<3>(const std::string&, const ParticleSet<3, Real>&, const NeighborLists&, const Kernel&,
-                                                Real, const EvaluationRequest&, Real, const std::string&);
+                                                const Smoothing<Real>&, const EvaluationRequest&, Real, const std::string&);
 
 }  // namespace mfv::verify

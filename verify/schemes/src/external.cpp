@@ -240,7 +240,7 @@ ParticleSet<Dim, Real> protocol_particles(const ParticleSet<Dim, Real>& particle
 
 template <int Dim>
 ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
-                            const std::string& kernel, Real h, const std::vector<std::string>& outputs,
+                            const std::string& kernel, const Smoothing<Real>& h, const std::vector<std::string>& outputs,
                             const std::string& what) {
   const TempDir dir;
   const fs::path in = dir.path / "particles.csv", out = dir.path / "values.csv", so = dir.path / "stdout.txt",
@@ -252,13 +252,18 @@ ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Rea
   }
   std::string joined;
   for (const auto& o : outputs) joined += (joined.empty() ? "" : ",") + o;
-  const std::string hs = format_roundtrip(h), dim = std::to_string(Dim);
-  const std::vector<std::string> args{"/bin/sh", "-c", spec.command + " \"$@\"", "mfverify-external",
-                                      "--particles", in.string(), "--out", out.string(), "--kernel", kernel,
-                                      "--h", hs, "--dimension", dim, "--outputs", joined};
-  const std::vector<std::string> env{"MFV_PROTOCOL=1", "MFV_PARTICLES=" + in.string(), "MFV_OUT=" + out.string(),
-                                     "MFV_KERNEL=" + kernel, "MFV_H=" + hs, "MFV_DIMENSION=" + dim,
-                                     "MFV_OUTPUTS=" + joined};
+  // Per-particle h: "--h per-particle --h-mode MODE", the h column in the particle file.
+  const std::string hs = h.per_particle ? std::string("per-particle") : format_roundtrip(h.h), dim = std::to_string(Dim);
+  std::vector<std::string> args{"/bin/sh", "-c", spec.command + " \"$@\"", "mfverify-external",
+                                "--particles", in.string(), "--out", out.string(), "--kernel", kernel,
+                                "--h", hs, "--dimension", dim, "--outputs", joined};
+  std::vector<std::string> env{"MFV_PROTOCOL=1", "MFV_PARTICLES=" + in.string(), "MFV_OUT=" + out.string(),
+                               "MFV_KERNEL=" + kernel, "MFV_H=" + hs, "MFV_DIMENSION=" + dim,
+                               "MFV_OUTPUTS=" + joined};
+  if (h.per_particle) {
+    args.insert(args.end(), {"--h-mode", to_string(h.mode)});
+    env.push_back(std::string("MFV_H_MODE=") + to_string(h.mode));
+  }
   const std::string who = fmt::format("external scheme '{}' ({})", spec.name, what);
   const auto done = spawn_and_wait(args, env, so, se, spec.timeout, who);
   const std::string err = tail_of(se, 600);
@@ -289,11 +294,11 @@ template ParticleSet<2, Real> protocol_particles<2>(const ParticleSet<2, Real>&,
                                                    const std::vector<Vec<2, Real>>*);
 template ParticleSet<3, Real> protocol_particles<3>(const ParticleSet<3, Real>&, const std::vector<Real>&,
                                                    const std::vector<Vec<3, Real>>*);
-template ExternalValues run_external<1>(const ExternalSpec&, const ParticleSet<1, Real>&, const std::string&, Real,
+template ExternalValues run_external<1>(const ExternalSpec&, const ParticleSet<1, Real>&, const std::string&, const Smoothing<Real>&,
                                         const std::vector<std::string>&, const std::string&);
-template ExternalValues run_external<2>(const ExternalSpec&, const ParticleSet<2, Real>&, const std::string&, Real,
+template ExternalValues run_external<2>(const ExternalSpec&, const ParticleSet<2, Real>&, const std::string&, const Smoothing<Real>&,
                                         const std::vector<std::string>&, const std::string&);
-template ExternalValues run_external<3>(const ExternalSpec&, const ParticleSet<3, Real>&, const std::string&, Real,
+template ExternalValues run_external<3>(const ExternalSpec&, const ParticleSet<3, Real>&, const std::string&, const Smoothing<Real>&,
                                         const std::vector<std::string>&, const std::string&);
 
 }  // namespace mfv::verify

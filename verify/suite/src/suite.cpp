@@ -267,7 +267,8 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
 
 const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
                                          "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
-                                         "support_over_dx", "classes", "shuffle", "periodic"};
+                                         "support_over_dx", "classes", "shuffle", "periodic", "h_per_particle", "h_modes",
+                                         "step"};
 
 /// `periodic`: the axes of a lattice (["x", "y"]: its box is [0, count dx)), or a particle file's
 /// box as AXIS=LO:HI,... (the syntax of `mfverify eval --periodic`).
@@ -280,7 +281,7 @@ void read_periodic(Reader& r, const toml::node& n, CaseSpec& c) {
       r.fail("periodic", e.what());
     }
     if (!c.is_periodic()) r.fail("periodic", "no axis given");
-    if (c.grading != 1) r.fail("periodic", "a graded lattice is not periodic (grading must be 1)");
+    if (c.grading != 1 || c.step > 1) r.fail("periodic", "a graded lattice is not periodic (grading and step must be 1)");
   } else if (c.generator.empty()) {
     if (!n.is_string()) r.fail("periodic", "for a particle file: expected the box as AXIS=LO:HI,... (e.g. \"x=0:1,y=0:1\")");
     const auto text = r.string("periodic");
@@ -336,6 +337,13 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long>::max()).value_or(1));
     c.grading = r.number("grading").value_or(1);
     if (!(c.grading >= 1) || c.grading > 2) r.fail("grading", "expected a spacing ratio in [1, 2]");
+    c.step = static_cast<int>(r.integer("step", 1, 4).value_or(1));
+    if (c.step > 1 && c.grading != 1) r.fail("step", "a sharp grading (step) and a smooth one (grading) together are not supported");
+    if (c.step > 1)
+      for (std::size_t a = 0; a < c.count.size(); ++a)
+        if (c.count[a] % (a == 0 ? 2 * c.step : c.step) != 0)
+          r.fail("step", "the count along x must be a multiple of 2 step (" + std::to_string(2 * c.step) + "), the others of step (" +
+                             std::to_string(c.step) + "); got " + std::to_string(c.count[a]));
   } else if (!c.generator.empty()) {
     c.dimension = c.generator == "seed-fig8" ? 2 : 1;
     c.m = r.number("m").value_or(0);
@@ -370,6 +378,18 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
       r.fail("kernels", e.what());
     }
   }
+  c.h_per_particle = r.boolean("h_per_particle").value_or(false);
+  for (const auto& m : r.strings("h_modes")) {
+    try {
+      c.h_modes.push_back(parse_h_mode(m, "h_modes"));
+    } catch (const InputError& e) {
+      r.fail("h_modes", e.what());
+    }
+  }
+  if (!c.h_modes.empty() && !c.h_per_particle) r.fail("h_modes", "applies to h_per_particle = true only");
+  if (c.h_per_particle && c.h_modes.empty()) c.h_modes.push_back(HMode::gather);
+  if (c.h_per_particle && !c.generator.empty() && c.generator != "lattice")
+    r.fail("h_per_particle", "the seed layouts have one h (a lattice or a particle file with an h column)");
   int rules = 0;
   if (const auto h = r.number("h")) {
     c.h_rule = CaseSpec::HRule::absolute;
@@ -386,6 +406,14 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     c.h_value = *h;
     ++rules;
   }
+  if (c.h_per_particle && c.generator.empty()) {
+    if (rules != 0) r.fail("h_per_particle", "a particle file's h comes from its h column: give no 'h', 'h_over_dx' or 'support_over_dx'");
+    c.h_rule = CaseSpec::HRule::absolute;
+    c.h_value = 1;  // nominal: the file's column decides
+    rules = 1;
+  }
+  if (c.h_per_particle && c.h_rule == CaseSpec::HRule::absolute && !c.generator.empty())
+    r.fail("h_per_particle", "on a lattice h_j = h_over_dx V_j^(1/d) (h proportional to the local spacing): give 'h_over_dx' or 'support_over_dx'");
   if (rules != 1) r.fail("h", "give exactly one of 'h', 'h_over_dx', 'support_over_dx'");
   if (!(c.h_value > 0)) r.fail("h", "must be positive");
   if (c.h_rule != CaseSpec::HRule::absolute && c.generator != "lattice")
@@ -744,8 +772,20 @@ Suite load_suite(const std::string& path) {
     const std::string name = tab.contains("name") && tab.get("name")->is_string()
                                  ? std::string(*tab.get("name")->value<std::string_view>()) : "";
     Reader named(tab, path, lines, name.empty() ? what : "case '" + name + "'");
-    s.cases.push_back(read_case(named, dir));
-    if (!case_names.insert(s.cases.back().name).second) named.fail("name", "duplicate case name");
+    CaseSpec c = read_case(named, dir);
+    // Per-particle h in several modes: one case per mode, NAME.MODE.
+    std::vector<CaseSpec> expanded;
+    if (!c.h_per_particle) expanded.push_back(c);
+    for (const HMode m : c.h_modes) {
+      expanded.push_back(c);
+      expanded.back().h_mode = m;
+      expanded.back().name = c.name + "." + to_string(m);
+    }
+    for (auto& e : expanded) {
+      if (!case_names.insert(e.name).second)
+        named.fail("name", e.name == c.name ? std::string("duplicate case name") : "duplicate case name '" + e.name + "' (NAME.MODE of its h_modes)");
+      s.cases.push_back(std::move(e));
+    }
   });
   for_each_table(top, "scheme", "scheme", [&](const toml::table& tab, const std::string& what) {
     Reader r(tab, path, lines, what);

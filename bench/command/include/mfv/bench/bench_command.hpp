@@ -10,7 +10,7 @@
 namespace mfv::cli {
 
 struct BenchArgs {
-  std::string sections = "rates,threads,scaling,arithmetic,bound,suite";
+  std::string sections = "rates,threads,scaling,arithmetic,bound,variable-h,suite";
   std::string schemes = "cspm,rdsph2", dims = "2,3", precision = "double,long-double", kernel = "cubic";
   std::string numbering = "lattice";  ///< "lattice" (x fastest), "reversed" or "shuffled" (mfv::shuffle, seed 2)
   std::size_t n = 100000;

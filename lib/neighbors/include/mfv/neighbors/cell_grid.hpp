@@ -69,17 +69,17 @@ class CellGrid {
     return {start_[static_cast<std::size_t>(first - keys_.begin())], start_[static_cast<std::size_t>(last - keys_.begin())]};
   }
 
-  /// Calls f(begin, end) for the rows of cells adjacent to c (c's own row included): positions
-  /// [begin, end) into order() of the particles in cells c + (-1..1, dy, dz), rows in ascending
-  /// (dz, dy). Empty rows are skipped.
+  /// for_each_adjacent_row() with a reach of `reach` >= 1 cells: the rows of cells c + (-reach..reach,
+  /// dy, dz), |dy|, |dz| <= reach. A particle within reach * radius of one in c lies in them (the
+  /// edge's margin over the radius is relative, so it covers every multiple of it).
   template <typename F>
-  void for_each_adjacent_row(const Cell& c, F&& f) const {
-    const long long z0 = Dim > 2 ? -1 : 0, y0 = Dim > 1 ? -1 : 0;
-    for (long long dz = z0; dz <= -z0; ++dz)
-      for (long long dy = y0; dy <= -y0; ++dy) {
+  void for_each_row_within(const Cell& c, long long reach, F&& f) const {
+    const long long rz = Dim > 2 ? reach : 0, ry = Dim > 1 ? reach : 0;
+    for (long long dz = -rz; dz <= rz; ++dz)
+      for (long long dy = -ry; dy <= ry; ++dy) {
         const long long y = c[1] + dy, z = c[2] + dz;
         if (y < 0 || y >= extent_[1] || z < 0 || z >= extent_[2]) continue;
-        const long long x0 = std::max(c[0] - 1, 0LL), x1 = std::min(c[0] + 1, extent_[0] - 1);
+        const long long x0 = std::max(c[0] - reach, 0LL), x1 = std::min(c[0] + reach, extent_[0] - 1);
         std::size_t b, e;
         if (dense_) {
           const long long row = (z * extent_[1] + y) * extent_[0];
@@ -94,6 +94,14 @@ class CellGrid {
         }
         if (b < e) f(b, e);
       }
+  }
+
+  /// Calls f(begin, end) for the rows of cells adjacent to c (c's own row included): positions
+  /// [begin, end) into order() of the particles in cells c + (-1..1, dy, dz), rows in ascending
+  /// (dz, dy). Empty rows are skipped.
+  template <typename F>
+  void for_each_adjacent_row(const Cell& c, F&& f) const {
+    for_each_row_within(c, 1, std::forward<F>(f));
   }
 
  private:

@@ -12,6 +12,7 @@
 // does not depend on the cell layout, the search algorithm or the thread count.
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 
 #include <algorithm>
@@ -84,6 +85,24 @@ NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, Scalar ra
 /// evaluation points in a large set cost O(N) instead of O(N k).
 template <int Dim, typename Scalar>
 NeighborLists find_neighbors_of(std::span<const Vec<Dim, Scalar>> points, Scalar radius, std::span<const Index> targets);
+
+/// Variable radii (per-particle smoothing lengths, mfv/core/smoothing.hpp): radii[j] = kappa h_j
+/// > 0, and j is a neighbour of i where squared_distance(x_j, x_i) < R * R, R =
+/// pair_radius(mode, radii[i], radii[j]) (every search compares exactly this). gather and
+/// scatter lists are not symmetric. Cells of max(r_min, r_max / 8), each particle reaching as far
+/// as its radius needs. InputError for a radius that is not positive and finite (naming the
+/// particle) or a count unlike the points'.
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors(std::span<const Vec<Dim, Scalar>> points, std::span<const Scalar> radii, HMode mode);
+
+/// The same lists for the targets only (every target searched to the largest radius but in gather mode).
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors_of(std::span<const Vec<Dim, Scalar>> points, std::span<const Scalar> radii, HMode mode,
+                                std::span<const Index> targets);
+
+/// The O(N^2) twin of the variable-radius search.
+template <int Dim, typename Scalar>
+NeighborLists find_neighbors_brute_force(std::span<const Vec<Dim, Scalar>> points, std::span<const Scalar> radii, HMode mode);
 
 /// The O(N^2) twin: every pair tested. For tests and tiny sets.
 template <int Dim, typename Scalar>

@@ -282,6 +282,7 @@ struct TwinParticles {
   std::vector<int> side;
   std::vector<Float50> f;
   std::vector<std::array<Float50, Dim>> prior;  ///< DSPH prior gradient
+  std::vector<Float50> h;                       ///< per-particle smoothing lengths (twin_stencil_variable)
 };
 
 /// One particle's twin result: estimates of the scheme's outputs and, per output, the scale
@@ -305,6 +306,20 @@ struct TwinStencil {
   std::vector<Entry> nb;
 };
 
+/// x_j - x_i, exactly (Float50 holds the difference of two long doubles), and its squared norm.
+template <int Dim>
+std::array<Float50, Dim> twin_offset(const TwinParticles<Dim>& p, std::size_t i, std::size_t j) {
+  std::array<Float50, Dim> r;
+  for (int k = 0; k < Dim; ++k) r[k] = p.x[j][k] - p.x[i][k];
+  return r;
+}
+template <int Dim>
+Float50 twin_norm2(const std::array<Float50, Dim>& r) {
+  Float50 r2 = 0;
+  for (int k = 0; k < Dim; ++k) r2 += r[k] * r[k];
+  return r2;
+}
+
 template <int Dim>
 TwinStencil<Dim> twin_stencil(const std::string& kernel, const TwinParticles<Dim>& p, const Float50& h, std::size_t i) {
   const Float50 norm = twin_normalisation(kernel, Dim);
@@ -312,14 +327,40 @@ TwinStencil<Dim> twin_stencil(const std::string& kernel, const TwinParticles<Dim
   TwinStencil<Dim> st;
   st.i = i;
   for (std::size_t j = 0; j < p.x.size(); ++j) {
-    std::array<Float50, Dim> r;
-    Float50 r2 = 0;
-    for (int k = 0; k < Dim; ++k) {
-      r[k] = p.x[j][k] - p.x[i][k];
-      r2 += r[k] * r[k];
-    }
+    const auto r = twin_offset<Dim>(p, i, j);
+    const Float50 r2 = twin_norm2<Dim>(r);
     if (!(r2 < Float50(kappa) * kappa * h * h)) continue;
     st.nb.push_back({j, r, twin_kernel_derivatives<Dim>(kernel, r, h, norm), p.side[j] == p.side[i]});
+  }
+  return st;
+}
+
+/// The neighbourhood of particle i with per-particle smoothing lengths p.h and a pair kernel
+/// rule (mfv/core/smoothing.hpp), from the definitions: the pair kernel is W(r, H) with H = h_i
+/// (gather), h_j (scatter), (h_i + h_j) / 2 (mean), or the mean of W(r, h_i) and W(r, h_j)
+/// (average), each by jets at H; j belongs where that kernel's support holds it, |r| < kappa H
+/// (average: the larger H). Nothing of the library's rescaling into h_i's frame is shared.
+template <int Dim>
+TwinStencil<Dim> twin_stencil_variable(const std::string& kernel, const TwinParticles<Dim>& p, const std::string& mode,
+                                       std::size_t i) {
+  const Float50 norm = twin_normalisation(kernel, Dim);
+  const int kappa = twin_support(kernel);
+  TwinStencil<Dim> st;
+  st.i = i;
+  for (std::size_t j = 0; j < p.x.size(); ++j) {
+    const auto r = twin_offset<Dim>(p, i, j);
+    const Float50 r2 = twin_norm2<Dim>(r);
+    const Float50 hi = p.h[i], hj = p.h[j];
+    const Float50 H = mode == "gather" ? hi : mode == "scatter" ? hj : mode == "mean" ? (hi + hj) / 2 : (hi > hj ? hi : hj);
+    if (!(r2 < Float50(kappa) * kappa * H * H)) continue;
+    std::array<Float50, Jet<Dim>::n> dw;
+    if (mode == "average") {
+      const auto a = twin_kernel_derivatives<Dim>(kernel, r, hi, norm), b = twin_kernel_derivatives<Dim>(kernel, r, hj, norm);
+      for (int t = 0; t < Jet<Dim>::n; ++t) dw[t] = (a[t] + b[t]) / 2;
+    } else {
+      dw = twin_kernel_derivatives<Dim>(kernel, r, H, norm);
+    }
+    st.nb.push_back({j, r, dw, p.side[j] == p.side[i]});
   }
   return st;
 }

@@ -37,14 +37,29 @@ template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
                                         const Vec<Dim, Scalar>& origin);
 
+/// A sharply graded lattice: the box of lattice(counts, dx, origin) with its lower half along x
+/// at spacing dx and its upper half at spacing step dx (step >= 2 an integer; counts[0] a
+/// multiple of 2 step, the other counts of step). The first coarse column lies (dx + step dx) / 2
+/// after the last fine one; the coarse rows are centred in the fine rows' extent. Volumes are
+/// the spacing to the power Dim. Throws InputError for counts that do not divide.
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> stepped_lattice(const std::array<int, Dim>& counts, Scalar dx, int step,
+                                         const Vec<Dim, Scalar>& origin);
+
 /// Moves every coordinate of every particle by amplitude * (2u - 1), u uniform in [0, 1) from
 /// SplitMix64(seed), particle by particle, x before y before z. Volumes are kept. Records the
 /// seed in the provenance. Throws InputError unless 0 <= amplitude.
 template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);
 
+/// Gives every particle its own smoothing length from its volume, h_j = eta V_j^(1/Dim) (h
+/// proportional to the local spacing, as adaptive SPH codes set it), and records eta in the
+/// provenance. Throws InputError unless eta > 0.
+template <int Dim, typename Scalar>
+void smoothing_from_volumes(ParticleSet<Dim, Scalar>& particles, Scalar eta);
+
 /// Renumbers the particles: particle k becomes the old particle perm[k]. Positions, volumes,
-/// sides and every field column move together; `why` is recorded in the provenance. Throws
+/// sides, h and every field column move together; `why` is recorded in the provenance. Throws
 /// InputError unless perm is a permutation of 0, ..., size() - 1.
 template <int Dim, typename Scalar>
 void renumber(ParticleSet<Dim, Scalar>& particles, std::span<const std::size_t> perm, const std::string& why);

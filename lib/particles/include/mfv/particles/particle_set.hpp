@@ -18,6 +18,9 @@ struct ParticleSet {
   std::vector<Scalar> volumes;  ///< V_j = m_j / rho_j > 0
   std::vector<int> sides;       ///< material / region label s_j
   bool sides_given = false;     ///< the labels came from the input (a CSV 'side' column)
+  /// Each particle's own smoothing length h_j > 0 (a CSV 'h' column; mfv/core/smoothing.hpp):
+  /// empty, or one per particle. Used only by an evaluation with Smoothing::per_particle.
+  std::vector<Scalar> h;
   std::vector<std::string> field_names;
   std::vector<std::vector<Scalar>> fields;  ///< fields[c][j]: column c at particle j
   /// Free-text lines describing where the set came from (generator, parameters, seed); written
@@ -26,7 +29,7 @@ struct ParticleSet {
 
   std::size_t size() const { return positions.size(); }
 
-  /// Appends one particle; fields get zeros (set them afterwards).
+  /// Appends one particle; fields get zeros (set them afterwards), h (if present) NaN.
   void add(const Vec<Dim, Scalar>& x, Scalar volume, int side = 0);
 
   /// Index of a field column, or nullopt.

@@ -222,16 +222,18 @@ std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> lower_order_chain(const std::s
 /// Evaluates a scheme at the targets: checks the kernel, reads the field (and the prior
 /// gradient columns when the scheme needs them; InputError if absent), builds each stencil and
 /// classifies each particle's status against cond_max. The neighbour lists must come from a
-/// search with radius kernel.support() * h.
+/// search with radius kernel.support() * h (per-particle h: find_neighbors_for, stencil.hpp). A
+/// number is a uniform h; Smoothing::variable(mode) uses the set's own h column.
 template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
-                                 const NeighborLists& neighbors, const Kernel& kernel, Scalar h,
-                                 const EvaluationRequest& request, Scalar cond_max);
+                                 const NeighborLists& neighbors, const Kernel& kernel,
+                                 const std::type_identity_t<Smoothing<Scalar>>& smoothing, const EvaluationRequest& request,
+                                 std::type_identity_t<Scalar> cond_max);
 
 /// Same, with the neighbour search done here.
 template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
-                                 const Kernel& kernel, Scalar h, const EvaluationRequest& request,
-                                 Scalar cond_max);
+                                 const Kernel& kernel, const std::type_identity_t<Smoothing<Scalar>>& smoothing,
+                                 const EvaluationRequest& request, std::type_identity_t<Scalar> cond_max);
 
 }  // namespace mfv

@@ -4,6 +4,7 @@
 // from TOML, `mfverify converge` builds one from its options.
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
@@ -55,12 +56,20 @@ struct CaseSpec {
   std::optional<InterfaceSpec> interface;
   bool on_interface = false;     ///< add particles exactly on the interface (vertices, tips, edges)
   Real grading = 1;       ///< lattice: each spacing is `grading` times the previous one
+  /// lattice: a sharp grading, the spacing jumping from dx to step dx halfway along x (1: none)
+  int step = 1;
   /// The particles renumbered by a random permutation with this seed (mfv::shuffle), after they
   /// are made and before their sides are classified; particle indices then refer to the new numbers.
   std::optional<std::uint64_t> shuffle;
   std::vector<std::string> kernels;
   enum class HRule { absolute, over_dx, support_over_dx } h_rule = HRule::absolute;
   Real h_value = 0;
+  /// Per-particle smoothing lengths (docs/suites.md, "Variable smoothing length"): a lattice's
+  /// h_j = (h_for(kappa) / dx) V_j^(1/d), h proportional to the local spacing; a file's h column.
+  /// A suite case with h_modes expands into one case per mode, named NAME.MODE.
+  bool h_per_particle = false;
+  HMode h_mode = HMode::gather;
+  std::vector<HMode> h_modes;  ///< as read (the expansion's list)
   std::vector<ParticleClass> classes;  ///< classes to check (default: all)
   /// Periodic axes (docs/suites.md, "Periodic cases"): a lattice's box is [0, count dx) along each
   /// (the lattice is periodic, perturbed positions wrapped into it); a particle file's box is

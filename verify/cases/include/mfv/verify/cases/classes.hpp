@@ -6,6 +6,7 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,5 +35,17 @@ template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               Scalar radius, const std::vector<int>* blocked = nullptr,
                                               const std::array<bool, 3>& periodic = {false, false, false});
+
+/// The same with each particle's own reach (per-particle h: the largest pair radius its stencil
+/// can have, support_reach()) in place of one radius.
+template <int Dim, typename Scalar>
+std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
+                                              std::span<const Scalar> reach, const std::vector<int>* blocked = nullptr,
+                                              const std::array<bool, 3>& periodic = {false, false, false});
+
+/// Per particle i, the largest pair radius of its stencil under the mode (mfv/core/smoothing.hpp):
+/// r_i in gather mode, else the largest of r_i and the r_j of its neighbours. radii[j] = kappa h_j.
+template <typename Scalar>
+std::vector<Scalar> support_reach(std::span<const Scalar> radii, const NeighborLists& neighbors, HMode mode);
 
 }  // namespace mfv::verify

@@ -3,6 +3,7 @@
 // classes), computed once per (case, kernel).
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/geometry/interface.hpp"
@@ -56,7 +57,16 @@ struct Setup {
   /// The neighbour lists of the positions rounded to double, searched in double (and filtered by
   /// visibility as `neighbors` is): a memo of the precision check, the same for every scheme.
   mutable std::optional<NeighborLists> double_neighbors;
+  /// How the checks smooth: Smoothing(h), or the particles' own h (a case with h_per_particle;
+  /// h is then a nominal scale: the lattice's h_over_dx dx, a file's median h).
+  Smoothing<Real> smoothing = Smoothing<Real>(Real(0));
 };
+
+/// The smoothing length of particle i: its own (per-particle h) or the case's.
+template <int Dim>
+Real h_of(const Setup<Dim>& s, std::size_t i) {
+  return s.smoothing.per_particle ? s.particles.h[i] : s.h;
+}
 
 template <int Dim>
 Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,

@@ -3,6 +3,7 @@
 // scheme by one call of the subprocess protocol on the whole set.
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/neighbors/neighbor_lists.hpp"
@@ -21,7 +22,7 @@ namespace mfv::verify {
 /// dimension, a kernel not smooth enough, a missing field column or a failing external call.
 template <int Dim>
 Evaluation<Dim, Real> evaluate_scheme(const std::string& scheme, const ParticleSet<Dim, Real>& particles,
-                                      const NeighborLists& neighbors, const Kernel& kernel, Real h,
+                                      const NeighborLists& neighbors, const Kernel& kernel, const Smoothing<Real>& h,
                                       const EvaluationRequest& request, Real cond_max, const std::string& what);
 
 }  // namespace mfv::verify

@@ -10,6 +10,7 @@
 // MFV_H, MFV_DIMENSION, MFV_OUTPUTS), and reads OUT.csv in the format of `mfverify eval`.
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/schemes/moment_engine.hpp"
@@ -49,7 +50,7 @@ struct ExternalValues {
 /// malformed (file, line and column named), lacks a particle or a column, or repeats one.
 template <int Dim>
 ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
-                            const std::string& kernel, Real h, const std::vector<std::string>& outputs,
+                            const std::string& kernel, const Smoothing<Real>& h, const std::vector<std::string>& outputs,
                             const std::string& what);
 
 /// The particle set an external scheme receives: the given set's positions, volumes and sides with
