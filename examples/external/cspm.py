@@ -6,7 +6,11 @@ The subprocess protocol (docs/external.md): mfverify runs
     python3 cspm.py --particles IN.csv --out OUT.csv --kernel NAME --h H \
         --dimension D --outputs value,d_x[,d_y[,d_z]]
 
-IN.csv is a particle file (x[,y,z],volume,side,f); OUT.csv must be in the format of
+With --h per-particle --h-mode MODE each particle's h is the file's h column and the pair
+kernel W_ij is MODE's (gather W(x, h_i), scatter W(x, h_j), mean W(x, (h_i + h_j)/2), average
+the mean of both), normalised by H^dim, which no longer cancels.
+
+IN.csv is a particle file (x[,y,z],volume,side[,h],f); OUT.csv must be in the format of
 `mfverify eval`: index, the outputs, n_neighbors, n_same_side, cond, status.
 
     value   f_i ~ sum_j V_j f_j W_ij / sum_j V_j W_ij                    (reproduces constants)
@@ -57,8 +61,9 @@ def profile(kernel, dim):
     return 2, (lambda q: f(q / 2) if q < 2 else 0.0), (lambda q: 0.5 * df(q / 2) if q < 2 else 0.0)
 
 
-def read_particles(path, dim):
-    rows = []
+def read_particles(path, dim, per_particle_h=False):
+    """(x, V, side, f) per particle, and each particle's own h (the h column) when asked."""
+    rows, hs = [], []
     with open(path, newline="") as fh:
         lines = [line for line in fh if line.strip() and not line.lstrip().startswith("#")]
     reader = csv.DictReader(lines)
@@ -67,7 +72,11 @@ def read_particles(path, dim):
         x = [float(row[a]) for a in axes]
         v = float(row["volume"]) if "volume" in row else float(row["mass"]) / float(row["density"])
         rows.append((x, v, int(row.get("side", 0) or 0), float(row["f"])))
-    return rows
+        if per_particle_h:
+            if "h" not in row:
+                raise ValueError(f"{path}: --h per-particle but no column 'h'")
+            hs.append(float(row["h"]))
+    return rows, hs
 
 
 def cell_list(parts, radius, dim):
@@ -109,23 +118,56 @@ def norm1(m):
     return max(sum(abs(m[r][c]) for r in range(len(m))) for c in range(len(m)))
 
 
-def protocol_arguments(description):
-    """The arguments mfverify appends to the command: --particles, --out, --kernel, --h, --dimension, --outputs."""
+def protocol_arguments(description, extra=None):
+    """The arguments mfverify appends to the command: --particles, --out, --kernel, --h, --dimension, --outputs
+    (and --h-mode); extra(parser) adds a scheme's own options (given in the command itself)."""
     ap = argparse.ArgumentParser(description=description)
     for name in ("--particles", "--out", "--kernel", "--h", "--dimension", "--outputs"):
         ap.add_argument(name, required=True)
+    ap.add_argument("--h-mode", default="gather", choices=("gather", "scatter", "mean", "average"))
+    if extra:
+        extra(ap)
     return ap.parse_args()
 
 
 def main():
     args = protocol_arguments(__doc__.splitlines()[0])
-    dim, h = int(args.dimension), float(args.h)
+    per_particle = args.h == "per-particle"
+    parts, hs = read_particles(args.particles, int(args.dimension), per_particle)
+    out = evaluate(args, parts, hs)
+    with open(args.out, "w") as fh:
+        fh.write("\n".join(out) + "\n")
+
+
+def evaluate(args, parts, hs, amplification=None):
+    """The output rows (header first) of CSPM at every particle of parts (read_particles);
+    amplification(i), when given, multiplies particle i's reported condition number (the
+    round-off a caller's own preprocessing of the values adds)."""
+    # One h for every pair (the kernel's normalisation then cancels in both formulas), or with
+    # --h per-particle each particle's own (the h column), combined into the pair kernel
+    # W(x, H) = w(|x| / H) / H^dim by --h-mode (docs/external.md).
+    per_particle = args.h == "per-particle"
+    dim = int(args.dimension)
+    h = None if per_particle else float(args.h)
     expected = ["value"] + ["d_" + a for a in "xyz"[:dim]]
     if args.outputs.split(",") != expected:
         raise ValueError(f"outputs {args.outputs} requested; this scheme computes {','.join(expected)}")
     support, w, dw = profile(args.kernel, dim)
-    parts = read_particles(args.particles, dim)
-    radius = support * h
+    radius = support * (max(hs) if per_particle else h)
+
+    def pair_kernel(i, j, dist):
+        """(W, dW/dr / r) of the pair (i, j) at distance dist > 0 (W alone at 0): one h, or the
+        mode's pair kernel of h_i and h_j."""
+        def at(H, scale):
+            q = dist / H
+            return w(q) * scale, (dw(q) / (H * dist) * scale if dist > 0 else 0.0)  # dW/dx_j = w'(q) / H * r / |r|
+        if not per_particle:
+            return at(h, 1.0)
+        if args.h_mode == "average":
+            (wa, ga), (wb, gb) = at(hs[i], hs[i] ** -dim), at(hs[j], hs[j] ** -dim)
+            return (wa + wb) / 2, (ga + gb) / 2
+        H = {"gather": hs[i], "scatter": hs[j], "mean": (hs[i] + hs[j]) / 2}[args.h_mode]
+        return at(H, H ** -dim)
 
     near = cell_list(parts, radius, dim)
     out = [",".join(["index"] + expected + ["n_neighbors", "n_same_side", "cond", "status"])]
@@ -140,14 +182,14 @@ def main():
             dist = math.sqrt(sum(c * c for c in r))
             if dist >= radius:
                 continue
+            wq, g = pair_kernel(i, j, dist)
+            if wq == 0 and g == 0:
+                continue  # outside the pair kernel's support
             n_nb += 1
             n_same += sj == si
-            q = dist / h
-            wq = w(q)
             num += vj * fj * wq
             den += vj * wq
             if dist > 0:
-                g = dw(q) / (h * dist)  # dW/dx_j = w'(q) / h * r / |r|
                 for bb in range(dim):
                     dwb = g * r[bb]
                     rhs[bb] += vj * (fj - fi) * dwb
@@ -158,11 +200,10 @@ def main():
             out.append(",".join([str(i)] + [""] * len(expected) + [str(n_nb), str(n_same), "", "singular"]))
             continue
         grad, inv = solved
-        cond = norm1(b) * norm1(inv)
+        cond = norm1(b) * norm1(inv) * (amplification(i) if amplification else 1.0)
         values = [num / den] + grad
         out.append(",".join([str(i)] + [repr(v) for v in values] + [str(n_nb), str(n_same), repr(cond), "ok"]))
-    with open(args.out, "w") as fh:
-        fh.write("\n".join(out) + "\n")
+    return out
 
 
 if __name__ == "__main__":

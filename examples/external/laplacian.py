@@ -13,8 +13,9 @@ with the claims given as `--claims lap=0`. It computes
 (r_j = x_j - x_i): Brookshaw's pair sum divided by its own value on |x - x_i|^2 / (2 d), whose
 Laplacian is 1. The kernel's normalisation cancels, so the unnormalised shapes of cspm.py serve.
 It is exact for constants on any particles (claim 0) and for quadratics only where the stencil is
-symmetric (a uniform lattice's interior). Standard library only; exit status 2 with a message on
-stderr for anything it cannot do.
+symmetric (a uniform lattice's interior). One h for every particle (a case with per-particle h
+gets exit status 2, which mfverify reports as a failed call). Standard library only; exit status
+2 with a message on stderr for anything it cannot do.
 """
 import math
 import sys
@@ -24,11 +25,13 @@ from cspm import cell_list, profile, protocol_arguments, read_particles
 
 def main():
     args = protocol_arguments(__doc__.splitlines()[0])
+    if args.h == "per-particle":
+        raise ValueError("this scheme knows one h for every particle (--h per-particle is not supported; cspm.py is)")
     dim, h = int(args.dimension), float(args.h)
     if args.outputs != "lap":
         raise ValueError(f"outputs {args.outputs} requested; this scheme computes lap")
     support, _, dw = profile(args.kernel, dim)
-    parts = read_particles(args.particles, dim)
+    parts, _ = read_particles(args.particles, dim)
     radius = support * h
     near = cell_list(parts, radius, dim)
     out = ["index,lap,n_neighbors,n_same_side,cond,status"]

@@ -367,3 +367,24 @@ foreach(mode gather scatter mean average)
 endforeach()
 mfv_cli_case(generate_step_and_grading EXIT 2 ARGS generate lattice --dim 2 --count 8 --dx 0.1 --grading 1.05 --step 2 --field x
              STDERR "option --step: not with --grading")
+
+# --- wall particles: a solver's wall boundary condition judged at the near-wall particles
+# (examples/external/cspm_walls.py): Adami et al.'s extrapolation reproduces constants only there,
+# a linear extrapolation keeps CSPM's first order
+mfv_cli_case(walls_adami_bc EXIT 1
+             ARGS run --external "python3 ${PROJECT_SOURCE_DIR}/examples/external/cspm_walls.py --bc adami" --name walls-cspm
+                  --claims 0,1 --filter "reproduction/walls-2d-box/cubic/*"
+             STDOUT "walls-cspm 2D near-wall d_x: reproduces degree 0, claims 1")
+mfv_cli_case(walls_linear_bc EXIT 0
+             ARGS run --external "python3 ${PROJECT_SOURCE_DIR}/examples/external/cspm_walls.py --bc linear" --name walls-cspm
+                  --claims 0,1 --filter "reproduction/walls-2d-box/cubic/*"
+             STDOUT "RESULT: PASS")
+mfv_cli_case(generate_walls EXIT 0 ARGS generate lattice --dim 2 --count 6 --dx 0.1 --walls 2 --field x --out walls.csv
+             CREATES ${work}/walls.csv)
+set_tests_properties(cli_generate_walls PROPERTIES FIXTURES_SETUP walls)
+# eval prints the fluid rows only: 36 particles and the header (the 64 walls are neighbours)
+mfv_cli_case(eval_walls_fluid_rows EXIT 0 DEPENDS walls ARGS eval --particles walls.csv --scheme cspm --kernel cubic --h 0.1
+             STDOUT "\n35,[^\n]*ok\n$")
+mfv_cli_case(eval_wall_target EXIT 2 DEPENDS walls ARGS eval --particles walls.csv --scheme cspm --kernel cubic --h 0.1 --targets 40
+             STDERR "target particle 40 is a wall particle \\(kind wall\\): walls are neighbours, never evaluated")
+mfv_cli_case(generate_circle EXIT 0 ARGS generate circle --dim 2 --radius 0.5 --dx 0.1 --walls 2 --field x*y STDOUT "disk of radius 0.5")

@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 
 namespace {
 
@@ -308,6 +309,116 @@ support_over_dx = 3.2
   expect_suite_error(s, graded + scheme("sph-sym") + checks, "key 'periodic': a graded lattice is not periodic");
   std::string iface = periodic + "interface = { type = \"halfspace\", normal = [1, 0], offset = 0.55 }\n";
   expect_suite_error(s, iface + scheme("sph-sym") + checks, "key 'periodic': not with an interface");
+}
+
+// Per-particle h: a case with h_modes becomes one case per mode (NAME.MODE); the moment schemes
+// keep their claims in each; sph-sym's conservation and summation by parts are claimed (and
+// hold) only with a symmetric pair kernel (mean, average), a property with gather and scatter,
+// where they fail; the h-slip canary is caught with per-particle h and missed with one h.
+BOOST_AUTO_TEST_CASE(variable_h_cases) {
+  Scratch s;
+  const std::string graded = R"(
+[[case]]
+name = "v2"
+generator = "lattice"
+dimension = 2
+count = 10
+dx = 0.1
+grading = 1.06
+perturbation = 0.15
+seed = 7
+h_per_particle = true
+h_modes = ["gather", "scatter", "mean", "average"]
+kernels = ["cubic"]
+support_over_dx = 3.2
+)";
+  const std::string checks = "\n[[check]]\ntype = \"conservation\"\n\n[[check]]\ntype = \"adjoint\"\n\n[[check]]\n"
+                             "type = \"reproduction\"\n";
+  const auto ok = run(s.suite(graded + scheme("sph-sym") + scheme("rsph2") + scheme("cspm") + checks));
+  BOOST_TEST(mfv::verify::exit_code(ok) == 0);
+  std::map<std::string, const mfv::verify::CheckResult*> by_id;
+  std::set<std::string> cases;
+  for (const auto& c : ok.checks) by_id[c.id] = &c, cases.insert(c.case_name);
+  BOOST_TEST((cases == std::set<std::string>{"v2.gather", "v2.scatter", "v2.mean", "v2.average"}));
+  for (const std::string mode : {"gather", "scatter", "mean", "average"})
+    for (const std::string type : {"conservation", "adjoint"}) {
+      const auto* sym = by_id.at(type + "/v2." + mode + "/cubic/sph-sym");
+      const bool symmetric = mode == "mean" || mode == "average";
+      BOOST_TEST_CONTEXT(mode << " " << sym->message) {
+        BOOST_TEST(sym->claimed == (symmetric ? 1 : 0));
+        BOOST_TEST(sym->achieved == (symmetric ? 1 : 0));
+        if (symmetric) BOOST_TEST(sym->worst_ratio < 0.1);
+      }
+    }
+  std::size_t reproduced = 0;
+  for (const auto& c : ok.checks)
+    if (c.type == "reproduction" && c.scheme == "rsph2" && c.status == CheckStatus::pass && c.n_particles > 0) {
+      BOOST_TEST(c.achieved >= 2);
+      ++reproduced;
+    }
+  BOOST_TEST(reproduced >= 4u * 6u * 2u);  // 4 modes, 6 outputs, at least 2 classes
+  const std::string canary = "\n[[check]]\ntype = \"canary\"\ncanary = \"cspm-h-slip\"\n";
+  BOOST_TEST(mfv::verify::exit_code(run(s.suite(graded + canary))) == 0);
+  std::string one_h = graded;
+  for (const std::string line : {"h_per_particle = true\n", "h_modes = [\"gather\", \"scatter\", \"mean\", \"average\"]\n"})
+    one_h.erase(one_h.find(line), line.size());
+  BOOST_TEST(mfv::verify::exit_code(run(s.suite(one_h + canary))) == 1);
+  std::string bad = graded;
+  bad.replace(bad.find("\"mean\""), 6, "\"median\"");
+  expect_suite_error(s, bad + checks, "key 'h_modes': h_modes: unknown h mode 'median' (expected gather, scatter, mean or average)");
+  std::string absolute = graded;
+  absolute.replace(absolute.find("support_over_dx = 3.2"), 21, "h = 0.1");
+  expect_suite_error(s, absolute + checks, "key 'h_per_particle': on a lattice h_j = h_over_dx V_j^(1/d)");
+}
+
+// Wall particles: neighbours, never judged (a class's particle count is of fluid particles only);
+// the fluid particles whose support holds one are near-wall, where the built-ins keep their claims
+// (the walls carry the test fields' own values); conservation is not applicable with walls.
+BOOST_AUTO_TEST_CASE(wall_cases) {
+  Scratch s;
+  const std::string box = R"(
+[[case]]
+name = "w2"
+generator = "lattice"
+dimension = 2
+count = 8
+dx = 0.1
+perturbation = 0.15
+seed = 3
+walls = 2
+kernels = ["cubic"]
+support_over_dx = 2.0
+
+[[case]]
+name = "c2"
+generator = "circle"
+dimension = 2
+radius = 0.45
+dx = 0.1
+walls = 2
+kernels = ["cubic"]
+support_over_dx = 2.0
+)";
+  const auto r = run(s.suite(box + scheme("rsph2") + scheme("sph-sym") + "\n[[check]]\ntype = \"reproduction\"\n\n[[check]]\n"
+                                   "type = \"conservation\"\n"));
+  BOOST_TEST(mfv::verify::exit_code(r) == 0);
+  std::map<std::string, std::size_t> particles;  // class -> particles, w2, rsph2, value
+  std::size_t near_wall = 0;
+  for (const auto& c : r.checks) {
+    if (c.type == "reproduction" && c.case_name == "w2" && c.scheme == "rsph2" && c.derivative == "value")
+      particles[c.particle_class] = c.n_particles;
+    if (c.type == "reproduction" && c.scheme == "rsph2" && c.particle_class == "near-wall" && c.status == CheckStatus::pass) {
+      BOOST_TEST(c.achieved >= 2);
+      ++near_wall;
+    }
+    if (c.type == "conservation") BOOST_TEST((c.status == CheckStatus::skipped));
+  }
+  BOOST_TEST(near_wall >= 2u * 6u);  // both cases, every output
+  std::size_t total = 0;
+  for (const auto& [cls, n] : particles) total += n;
+  BOOST_TEST(total == 64u);  // the 8 x 8 fluid particles, none of the 80 walls
+  BOOST_TEST(particles.count("wall") == 0u);
+  BOOST_TEST(particles["near-wall"] > 0u);
 }
 
 // A canary passes only when the broken scheme is caught; one that cannot be caught where it is

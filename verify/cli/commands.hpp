@@ -59,6 +59,8 @@ struct GenerateArgs {
   std::string count, dx, origin, perturb = "0", split_x, field_name = "f", grading = "1", interface;
   std::string h_over_spacing;  ///< an h column h_j = ETA V_j^(1/d) (empty: none)
   int step = 1;                ///< a stepped lattice: the upper half along x at step dx
+  int walls = 0;               ///< layers of wall particles (lattice, circle)
+  std::string radius;          ///< circle: its radius
   bool on_interface = false;
   unsigned long long seed = 1;
   std::string field;

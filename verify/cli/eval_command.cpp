@@ -51,6 +51,8 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "--h per-particle (docs/mathematics.md, \"Variable smoothing length\"): every particle its own h from the\n"
       "file's h column; --h-mode chooses how a pair's kernel combines h_i and h_j. Gradients are grad_i of the pair\n"
       "kernel with h held fixed; j is a neighbour of i where that kernel's support holds it.\n\n"
+      "A 'kind' column (fluid or wall, or 0/1) marks wall particles: neighbours of the fluid, never evaluated; the\n"
+      "output has the fluid rows only (docs/formats.md).\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
       "         mfverify eval --particles P.csv --scheme cspm --kernel quintic --h per-particle --h-mode mean\n"
       "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");
@@ -158,6 +160,8 @@ Scalar largest_radius(const Smoothing<Scalar>& h, const ParticleSet<Dim, Scalar>
 template <int Dim, typename Scalar>
 int run(const EvalArgs& o, const std::string& text) {
   auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
+  if (!particles.wall.empty() && particles.fluid_indices().empty())
+    throw InputError(o.particles + ": column 'kind': every particle is a wall particle: there is nothing to evaluate");
   const auto kernel = Kernel::from_name(o.kernel);
   const std::string name = scheme_name(o);
   const bool user = verify::user_scheme(name);
@@ -209,7 +213,8 @@ int run(const EvalArgs& o, const std::string& text) {
     const std::size_t n = particles.size();
     particles = with_periodic_images(particles, box, largest_radius(h, particles, kernel), o.particles);
     if (req.targets.empty())
-      for (std::size_t j = 0; j < n; ++j) req.targets.push_back(static_cast<Index>(j));
+      for (std::size_t j = 0; j < n; ++j)
+        if (!particles.is_wall(j)) req.targets.push_back(static_cast<Index>(j));
     for (const Index t : req.targets)
       if (static_cast<std::size_t>(t) >= n)
         throw InputError("option --targets: particle " + std::to_string(t) + " is not in " + o.particles + " (" + std::to_string(n) +

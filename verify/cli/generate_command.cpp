@@ -24,10 +24,12 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
       "  seed-fig8   the 2D layout of Figs. 8-10 (eq33)\n"
       "  lattice     --dim D --count N[,N[,N]] --dx DX [--origin X,Y,Z] [--perturb A --seed S]\n"
       "              [--split-x C: side 1 where x >= C] [--grading R | --step S] [--interface FILE [--on-interface]]\n"
-      "              [--h-over-spacing ETA: an h column, h_j = ETA V_j^(1/d)]\n"
+      "              [--h-over-spacing ETA: an h column, h_j = ETA V_j^(1/d)] [--walls L: L layers of wall particles]\n"
+      "  circle      --dim 2|3 --radius R --dx DX [--origin C] [--walls L] and the lattice's other options: the\n"
+      "              lattice points inside the circle (ball) are fluid, L layers around it wall particles\n"
       "              --field EXPR [--side-field S=EXPR ...]\n\n"
       "Example: mfverify generate seed-fig4 --out P.csv");
-  cmd->add_option("layout", o.layout, "seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8 or lattice")->required();
+  cmd->add_option("layout", o.layout, "seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8, lattice or circle")->required();
   cmd->add_option("--out", o.out, "output file (written atomically; '-' for standard output)")->capture_default_str();
   cmd->add_option("--function", o.function, "seed function for a seed layout: eq13, eq15, eq29, eq30, eq31, eq32, eq33");
   cmd->add_option("--m", o.m, "seed-fig2 (default 0) / seed-fig6 (required): move of the first moving particle");
@@ -40,6 +42,9 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
   cmd->add_option("--seed", o.seed, "lattice: seed of the perturbation (SplitMix64)")->capture_default_str();
   cmd->add_option("--split-x", o.split_x, "lattice: side 1 for particles with x >= C (before perturbation)");
   cmd->add_option("--grading", o.grading, "lattice: each spacing is R times the previous one (R >= 1)")->capture_default_str();
+  cmd->add_option("--walls", o.walls,
+                  "lattice, circle: layers (1-3) of wall particles (kind wall) beyond the box's faces or around the circle");
+  cmd->add_option("--radius", o.radius, "circle: the radius of the disk (--dim 2) or ball (--dim 3) of fluid, centred at --origin");
   cmd->add_option("--step", o.step, "lattice: a sharp grading, the upper half along x at spacing S dx (S = 2..4)");
   cmd->add_option("--h-over-spacing", o.h_over_spacing,
                   "lattice: write an h column, each particle's own smoothing length h_j = ETA V_j^(1/d) (h proportional to\n"
@@ -64,7 +69,29 @@ std::vector<Real> parse_list(const std::string& option, const std::string& text)
 }
 
 template <int Dim>
+ParticleSet<Dim, Real> finish_lattice(const GenerateArgs& o, ParticleSet<Dim, Real> set, Real dx);
+
+/// The circle layout's particles: a disk (2D) or ball (3D) of --radius around --origin on a lattice
+/// of --dx, with --walls layers of wall particles around it.
+template <int Dim>
+ParticleSet<Dim, Real> make_circle(const GenerateArgs& o, const Vec<Dim, Real>& centre) {
+  if (o.radius.empty() || o.dx.empty()) throw InputError("generate circle: --radius and --dx are required");
+  if (!o.count.empty() || o.grading != "1" || o.step != 1)
+    throw InputError("generate circle: --count, --grading and --step apply to a lattice only");
+  return ball_with_walls<Dim, Real>(parse_option_number("--radius", o.radius), parse_option_number("--dx", o.dx), o.walls, centre);
+}
+
+template <int Dim>
 ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
+  if (o.layout == "circle") {
+    Vec<Dim, Real> centre = Vec<Dim, Real>::Zero();
+    if (!o.origin.empty()) {
+      const auto v = parse_list("--origin", o.origin);
+      if (v.size() != static_cast<std::size_t>(Dim)) throw InputError("option --origin: expected " + std::to_string(Dim) + " coordinates");
+      for (int a = 0; a < Dim; ++a) centre[a] = v[static_cast<std::size_t>(a)];
+    }
+    return finish_lattice<Dim>(o, make_circle<Dim>(o, centre), parse_option_number("--dx", o.dx));
+  }
   if (o.count.empty() || o.dx.empty()) throw InputError("generate lattice: --count and --dx are required");
   const auto counts_raw = parse_list("--count", o.count);
   if (counts_raw.size() != 1 && counts_raw.size() != static_cast<std::size_t>(Dim))
@@ -86,6 +113,17 @@ ParticleSet<Dim, Real> make_lattice(const GenerateArgs& o) {
   if (o.step != 1 && grading != 1) throw InputError("option --step: not with --grading (a sharp or a smooth grading, not both)");
   if (o.step != 1 && (o.step < 2 || o.step > 4)) throw InputError("option --step: expected 2, 3 or 4, got " + std::to_string(o.step));
   auto set = o.step > 1 ? stepped_lattice<Dim, Real>(counts, dx, o.step, origin) : graded_lattice<Dim, Real>(counts, dx, grading, origin);
+  if (o.walls != 0) {
+    if (grading != 1 || o.step != 1) throw InputError("option --walls: wall layers need a uniform lattice (no --grading or --step)");
+    add_box_walls<Dim, Real>(set, counts, dx, origin, o.walls);
+  }
+  return finish_lattice<Dim>(o, std::move(set), dx);
+}
+
+/// What every lattice-like layout gets after its particles are placed: sides, perturbation,
+/// interface, h column and fields.
+template <int Dim>
+ParticleSet<Dim, Real> finish_lattice(const GenerateArgs& o, ParticleSet<Dim, Real> set, Real dx) {
   if (!o.split_x.empty() && !o.interface.empty()) throw InputError("give --split-x or --interface, not both");
   if (o.on_interface && o.interface.empty()) throw InputError("--on-interface needs --interface FILE");
   if (!o.split_x.empty()) {
@@ -165,13 +203,13 @@ int generate_command(const GenerateArgs& o) {
     text = seed_layout<1>(o, seed::fig6<Real>(m, n), "eq30");
   }
   else if (o.layout == "seed-fig8") text = seed_layout<2>(o, seed::fig8<Real>(), "eq33");
-  else if (o.layout == "lattice") {
+  else if (o.layout == "lattice" || o.layout == "circle") {
     if (o.dim == 1) text = format_particle_csv(make_lattice<1>(o));
     else if (o.dim == 2) text = format_particle_csv(make_lattice<2>(o));
     else if (o.dim == 3) text = format_particle_csv(make_lattice<3>(o));
-    else throw InputError("generate lattice: --dim must be 1, 2 or 3");
+    else throw InputError("generate " + o.layout + ": --dim must be 1, 2 or 3");
   } else {
-    throw InputError("unknown layout '" + o.layout + "' (known: seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8, lattice)");
+    throw InputError("unknown layout '" + o.layout + "' (known: seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8, lattice, circle)");
   }
   write_output(o.out, text);
   return exit_code::ok;

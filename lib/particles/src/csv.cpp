@@ -79,7 +79,7 @@ bool valid_name(std::string_view name) {
 struct Layout {
   int dim = 0;
   int coord[3] = {-1, -1, -1};
-  int volume = -1, mass = -1, density = -1, side = -1, h = -1;
+  int volume = -1, mass = -1, density = -1, side = -1, h = -1, kind = -1;
   std::vector<int> field_columns;
   std::vector<std::string> names;
   long header_line = 0;
@@ -108,6 +108,7 @@ Layout parse_header(const std::vector<Line>& lines, const std::string& source) {
     else if (name == "density") layout.density = c;
     else if (name == "side") layout.side = c;
     else if (name == "h") layout.h = c;
+    else if (name == "kind") layout.kind = c;
     else layout.field_columns.push_back(c);
   }
   if (layout.coord[0] < 0)
@@ -259,6 +260,14 @@ ParticleSet<Dim, Scalar> parse_particle_csv(std::string_view text, const std::st
     set.volumes.push_back(volume);
     set.sides.push_back(side);
     if (layout.h >= 0) set.h.push_back(number_cell<Scalar>(cell(layout.h), source, ln, "h", true));
+    if (layout.kind >= 0) {
+      const auto k = cell(layout.kind);
+      if (k == "fluid" || k == "0") set.wall.push_back(0);
+      else if (k == "wall" || k == "1") set.wall.push_back(1);
+      else
+        throw InputError::at(source, ln, "kind",
+                             "expected fluid or wall (or 0 / 1), got '" + std::string(k.size() > 40 ? k.substr(0, 40) : k) + "'");
+    }
     for (std::size_t f = 0; f < layout.field_columns.size(); ++f) {
       const int c = layout.field_columns[f];
       set.fields[f].push_back(number_cell<Scalar>(cell(c), source, ln, name(c), false));
@@ -298,8 +307,9 @@ std::string format_particle_csv(const ParticleSet<Dim, Scalar>& particles) {
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < Dim; ++a) out += std::string(a ? "," : "") + axes[a];
   out += ",volume,side";
-  const bool h = !particles.h.empty();
+  const bool h = !particles.h.empty(), kind = !particles.wall.empty();
   if (h) out += ",h";
+  if (kind) out += ",kind";
   for (const auto& name : particles.field_names) out += "," + name;
   out += "\n";
   for (std::size_t j = 0; j < particles.size(); ++j) {
@@ -307,6 +317,7 @@ std::string format_particle_csv(const ParticleSet<Dim, Scalar>& particles) {
       out += (a ? "," : "") + format_roundtrip(particles.positions[j][a]);
     out += "," + format_roundtrip(particles.volumes[j]) + "," + std::to_string(particles.sides[j]);
     if (h) out += "," + format_roundtrip(particles.h[j]);
+    if (kind) out += particles.wall[j] ? ",wall" : ",fluid";
     for (const auto& column : particles.fields) out += "," + format_roundtrip(column[j]);
     out += "\n";
   }

@@ -122,12 +122,75 @@ ParticleSet<Dim, Scalar> stepped_lattice(const std::array<int, Dim>& counts, Sca
 }
 
 template <int Dim, typename Scalar>
+void add_box_walls(ParticleSet<Dim, Scalar>& set, const std::array<int, Dim>& counts, Scalar dx, const Vec<Dim, Scalar>& origin,
+                   int layers, const std::array<bool, 3>& walled) {
+  if (layers < 1 || layers > 3) throw InputError("wall layers: expected 1, 2 or 3, got " + std::to_string(layers));
+  bool any = false;
+  for (int a = 0; a < Dim; ++a) any = any || walled[static_cast<std::size_t>(a)];
+  if (!any) throw InputError("wall layers: no axis to put walls on (every axis is periodic)");
+  if (set.wall.empty()) set.wall.assign(set.size(), 0);
+  int lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, idx[3];
+  for (int a = 0; a < Dim; ++a) {
+    const auto u = static_cast<std::size_t>(a);
+    lo[a] = walled[u] ? -layers : 0;
+    hi[a] = counts[u] + (walled[u] ? layers : 0);
+  }
+  const Scalar volume = std::pow(dx, Dim);
+  for (idx[2] = lo[2]; idx[2] < hi[2]; ++idx[2])
+    for (idx[1] = lo[1]; idx[1] < hi[1]; ++idx[1])
+      for (idx[0] = lo[0]; idx[0] < hi[0]; ++idx[0]) {
+        bool inside = true;
+        for (int a = 0; a < Dim; ++a) inside = inside && idx[a] >= 0 && idx[a] < counts[static_cast<std::size_t>(a)];
+        if (inside) continue;
+        Vec<Dim, Scalar> x;
+        for (int a = 0; a < Dim; ++a) x[a] = origin[a] + static_cast<Scalar>(idx[a]) * dx;
+        set.add(x, volume, 0);
+        set.wall.back() = 1;
+      }
+  set.provenance.push_back(std::to_string(layers) + " layer(s) of wall particles beyond the box");
+}
+
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> ball_with_walls(Scalar radius, Scalar dx, int layers, const Vec<Dim, Scalar>& centre) {
+  if (!(radius > Scalar(0)) || !std::isfinite(radius)) throw InputError("ball: the radius must be positive and finite");
+  if (!(dx > Scalar(0)) || !(dx < radius)) throw InputError("ball: the spacing must be positive and below the radius");
+  if (layers < 0 || layers > 3) throw InputError("wall layers: expected 0 to 3, got " + std::to_string(layers));
+  const Scalar outer = radius + Scalar(layers) * dx;
+  const long n = static_cast<long>(std::ceil(outer / dx));
+  if (std::pow(2.0 * static_cast<double>(n) + 1, Dim) > 1e8) throw InputError("ball: more than 1e8 lattice points");
+  ParticleSet<Dim, Scalar> set;
+  const Scalar volume = std::pow(dx, Dim);
+  long lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, idx[3];
+  for (int a = 0; a < Dim; ++a) lo[a] = -n, hi[a] = n;
+  for (idx[2] = lo[2]; idx[2] <= hi[2]; ++idx[2])
+    for (idx[1] = lo[1]; idx[1] <= hi[1]; ++idx[1])
+      for (idx[0] = lo[0]; idx[0] <= hi[0]; ++idx[0]) {
+        Vec<Dim, Scalar> r;
+        for (int a = 0; a < Dim; ++a) r[a] = static_cast<Scalar>(idx[a]) * dx;
+        const Scalar d = r.norm();
+        if (!(d < outer)) continue;
+        set.add(centre + r, volume, 0);
+        if (layers > 0) {
+          set.wall.resize(set.size(), 0);
+          set.wall.back() = d < radius ? 0 : 1;
+        }
+      }
+  set.provenance.push_back("generator: " + std::string(Dim == 2 ? "disk" : Dim == 3 ? "ball" : "segment") + " of radius " +
+                           format_roundtrip(radius) + " on a lattice, dx = " + format_roundtrip(dx) + ", " + std::to_string(layers) +
+                           " layer(s) of wall particles");
+  return set;
+}
+
+template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed) {
   if (!(amplitude >= Scalar(0)) || !std::isfinite(amplitude))
     throw InputError("perturb: amplitude must be non-negative and finite");
   SplitMix64 rng(seed);
-  for (auto& x : particles.positions)
+  for (std::size_t j = 0; j < particles.size(); ++j) {
+    if (particles.is_wall(j)) continue;  // walls stay on their lattice
+    auto& x = particles.positions[j];
     for (int a = 0; a < Dim; ++a) x[a] += amplitude * (Scalar(2) * rng.uniform<Scalar>() - Scalar(1));
+  }
   particles.provenance.push_back("perturbed: uniform in [-a, a] per coordinate, a = " +
                                  format_roundtrip(amplitude) + ", SplitMix64 seed = " +
                                  std::to_string(seed));
@@ -154,6 +217,7 @@ void renumber(ParticleSet<Dim, Scalar>& particles, std::span<const std::size_t> 
   permute(particles.volumes);
   permute(particles.sides);
   if (!particles.h.empty()) permute(particles.h);
+  if (!particles.wall.empty()) permute(particles.wall);
   for (auto& column : particles.fields) permute(column);
   particles.provenance.push_back(why);
 }
@@ -306,6 +370,17 @@ template ParticleSet<3, double> stepped_lattice<3, double>(const std::array<int,
 template ParticleSet<1, long double> stepped_lattice<1, long double>(const std::array<int, 1>&, long double, int, const Vec<1, long double>&);
 template ParticleSet<2, long double> stepped_lattice<2, long double>(const std::array<int, 2>&, long double, int, const Vec<2, long double>&);
 template ParticleSet<3, long double> stepped_lattice<3, long double>(const std::array<int, 3>&, long double, int, const Vec<3, long double>&);
+#define MFV_WALLS(D, S)                                                                                              \
+  template void add_box_walls<D, S>(ParticleSet<D, S>&, const std::array<int, D>&, S, const Vec<D, S>&, int,           \
+                                    const std::array<bool, 3>&);                                                    \
+  template ParticleSet<D, S> ball_with_walls<D, S>(S, S, int, const Vec<D, S>&);
+MFV_WALLS(1, double)
+MFV_WALLS(2, double)
+MFV_WALLS(3, double)
+MFV_WALLS(1, long double)
+MFV_WALLS(2, long double)
+MFV_WALLS(3, long double)
+#undef MFV_WALLS
 template void perturb<1, double>(ParticleSet<1, double>&, double, std::uint64_t);
 template void perturb<2, double>(ParticleSet<2, double>&, double, std::uint64_t);
 template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t);

@@ -12,7 +12,17 @@ void ParticleSet<Dim, Scalar>::add(const Vec<Dim, Scalar>& x, Scalar volume, int
   volumes.push_back(volume);
   sides.push_back(side);
   if (!h.empty()) h.push_back(std::numeric_limits<Scalar>::quiet_NaN());
+  if (!wall.empty()) wall.push_back(0);
   for (auto& column : fields) column.push_back(Scalar(0));
+}
+
+template <int Dim, typename Scalar>
+std::vector<Index> ParticleSet<Dim, Scalar>::fluid_indices() const {
+  std::vector<Index> out;
+  out.reserve(size());
+  for (std::size_t j = 0; j < size(); ++j)
+    if (!is_wall(j)) out.push_back(static_cast<Index>(j));
+  return out;
 }
 
 template <int Dim, typename Scalar>

@@ -120,6 +120,7 @@ ParticleSet<Dim, Scalar> with_periodic_images(const ParticleSet<Dim, Scalar>& pa
       out.volumes.push_back(particles.volumes[j]);
       out.sides.push_back(particles.sides[j]);
       if (!particles.h.empty()) out.h.push_back(particles.h[j]);
+      if (!particles.wall.empty()) out.wall.push_back(particles.wall[j]);
       if (origin) origin->push_back(static_cast<Index>(j));
       for (std::size_t c = 0; c < out.fields.size(); ++c) out.fields[c].push_back(particles.fields[c][j]);
     }

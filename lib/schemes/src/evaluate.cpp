@@ -56,15 +56,15 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
   }
   Evaluation<Dim, Scalar> ev;
   ev.outputs = scheme.outputs();
-  ev.targets = request.targets;
-  if (ev.targets.empty()) {
-    ev.targets.resize(particles.size());
-    std::iota(ev.targets.begin(), ev.targets.end(), Index{0});
-  }
-  for (const Index t : ev.targets)
+  ev.targets = request.targets.empty() ? particles.fluid_indices() : request.targets;
+  if (ev.targets.empty()) throw InputError("every particle is a wall particle (kind wall): there is nothing to evaluate");
+  for (const Index t : ev.targets) {
     if (t >= particles.size())
       throw InputError("target particle " + std::to_string(t) + " does not exist (the set has " +
                        std::to_string(particles.size()) + " particles, indices from 0)");
+    if (particles.is_wall(t))
+      throw InputError("target particle " + std::to_string(t) + " is a wall particle (kind wall): walls are neighbours, never evaluated");
+  }
   const std::size_t n_out = ev.outputs.size();
   ev.values.assign(ev.targets.size() * n_out, std::numeric_limits<Scalar>::quiet_NaN());
   ev.diagnostics.resize(ev.targets.size());

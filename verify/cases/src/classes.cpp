@@ -13,13 +13,21 @@ const char* to_string(ParticleClass c) {
     case ParticleClass::boundary: return "boundary";
     case ParticleClass::corner: return "corner";
     case ParticleClass::interface: return "interface";
+    case ParticleClass::near_wall: return "near-wall";
+    case ParticleClass::wall: return "wall";
   }
   return "?";
 }
 
 std::vector<ParticleClass> all_particle_classes() {
   return {ParticleClass::interior_uniform, ParticleClass::interior_perturbed, ParticleClass::boundary,
-          ParticleClass::corner, ParticleClass::interface};
+          ParticleClass::corner, ParticleClass::interface, ParticleClass::near_wall};
+}
+
+std::vector<ParticleClass> table_classes(bool with_walls) {
+  auto out = all_particle_classes();
+  if (!with_walls) std::erase(out, ParticleClass::near_wall);
+  return out;
 }
 
 std::optional<ParticleClass> particle_class_from_string(std::string_view s) {
@@ -87,8 +95,15 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const auto nb = neighbors.of(i);
     const Scalar radius = reach[i];
-    bool interface = false;
-    for (const Index j : nb) interface = interface || particles.sides[j] != particles.sides[i];
+    if (particles.is_wall(i)) {
+      out[i] = ParticleClass::wall;
+      continue;
+    }
+    bool interface = false, near_wall = false;
+    for (const Index j : nb) {
+      interface = interface || particles.sides[j] != particles.sides[i];
+      near_wall = near_wall || particles.is_wall(j);
+    }
     if (blocked && (*blocked)[i] > 0) interface = true;
     int cut_axes = 0;
     for (int a = 0; a < Dim; ++a) {
@@ -97,6 +112,7 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
       cut_axes += (x - radius < lo[a] || x + radius > hi[a]) ? 1 : 0;
     }
     if (interface) out[i] = ParticleClass::interface;
+    else if (near_wall) out[i] = ParticleClass::near_wall;
     else if (cut_axes >= 2) out[i] = ParticleClass::corner;
     else if (cut_axes == 1) out[i] = ParticleClass::boundary;
     else if (symmetric_stencil(particles, nb, i, radius)) out[i] = ParticleClass::interior_uniform;

@@ -21,9 +21,17 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
     for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
     set = c.step > 1 ? stepped_lattice<Dim, Real>(counts, c.dx, c.step, Vec<Dim, Real>::Zero())
                      : graded_lattice<Dim, Real>(counts, c.dx, c.grading, Vec<Dim, Real>::Zero());
+    if (c.walls > 0) {
+      std::array<bool, 3> walled{};
+      for (std::size_t a = 0; a < 3; ++a) walled[a] = !c.periodic[a];
+      add_box_walls<Dim, Real>(set, counts, c.dx, Vec<Dim, Real>::Zero(), c.walls, walled);
+    }
     if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
     if (c.is_periodic()) wrap_into_box(set, case_periodic_box<Dim>(c));
     if (interface && c.on_interface) add_interface_particles(set, *interface, c.dx);
+  } else if (c.generator == "circle") {
+    set = ball_with_walls<Dim, Real>(c.radius, c.dx, c.walls, Vec<Dim, Real>::Zero());
+    if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
   } else if (c.generator.empty()) {
     set = read_particle_csv<Dim, Real>(c.file);
   } else {
@@ -67,12 +75,14 @@ template <int Dim>
 Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,
                       const geometry::Interface<Dim>* interface) {
   Setup<Dim> s{spec, Kernel::from_name(kernel_name), particles, 0, {}, {}, Vec<Dim, Real>::Zero(), {}, {}, particles.size(), {}, std::nullopt, Smoothing<Real>(Real(0))};
+  if (!particles.wall.empty() && particles.fluid_indices().empty())
+    throw InputError("case '" + spec.name + "': every particle is a wall particle (kind wall): there is nothing to judge");
   s.h = spec.h_for(s.kernel.support());
   s.smoothing = Smoothing<Real>(s.h);
   Real radius = Real(s.kernel.support()) * s.h;
   if (spec.h_per_particle) {
     // A lattice's h_j follow its local spacing; a file brings its own (the nominal h: the median).
-    if (spec.generator == "lattice") smoothing_from_volumes(s.particles, s.h / spec.dx);
+    if (!spec.generator.empty()) smoothing_from_volumes(s.particles, s.h / spec.dx);
     if (s.particles.h.empty())
       throw InputError("case '" + spec.name + "': h_per_particle: " + spec.file + " has no 'h' column (the smoothing length of each particle)");
     std::vector<Real> sorted = s.particles.h;

@@ -22,15 +22,20 @@ std::optional<std::string> first_difference(std::size_t i, std::span<const Index
                      same_content ? " (the same particles in another order)" : "");
 }
 
+/// radii empty: one radius; else each particle's own with the mode's pair rule.
 template <int Dim, typename Scalar>
-CheckResult check_searches(const std::string& id, std::span<const Vec<Dim, Scalar>> points, Scalar radius) {
-  const auto twin = find_neighbors_brute_force<Dim, Scalar>(points, radius);
-  const auto cells = find_neighbors<Dim, Scalar>(points, radius);
+CheckResult check_searches(const std::string& id, std::span<const Vec<Dim, Scalar>> points, Scalar radius,
+                           std::span<const Scalar> radii, HMode mode) {
+  const bool variable = !radii.empty();
+  const auto twin = variable ? find_neighbors_brute_force<Dim, Scalar>(points, radii, mode)
+                             : find_neighbors_brute_force<Dim, Scalar>(points, radius);
+  const auto cells = variable ? find_neighbors<Dim, Scalar>(points, radii, mode) : find_neighbors<Dim, Scalar>(points, radius);
   // Every other particle as a target: the targeted search must give the same lists there and
   // none elsewhere.
   std::vector<Index> targets;
   for (std::size_t i = 0; i < points.size(); i += 2) targets.push_back(static_cast<Index>(i));
-  const auto of = find_neighbors_of<Dim, Scalar>(points, radius, targets);
+  const auto of = variable ? find_neighbors_of<Dim, Scalar>(points, radii, mode, targets)
+                           : find_neighbors_of<Dim, Scalar>(points, radius, targets);
   CheckResult r;
   r.id = id;
   r.type = "neighbors";
@@ -53,8 +58,10 @@ CheckResult check_searches(const std::string& id, std::span<const Vec<Dim, Scala
   }
   if (problem) {
     r.status = CheckStatus::fail;
-    r.message = fmt::format("{}D {} neighbour search, radius {}: {}", Dim, id.substr(id.rfind('/') + 1),
-                            format_significant(static_cast<Real>(radius), 6), *problem);
+    r.message = fmt::format("{}D {} neighbour search, {}: {}", Dim, id.substr(id.rfind('/') + 1),
+                            variable ? fmt::format("per-particle radii ({})", to_string(mode))
+                                     : "radius " + format_significant(static_cast<Real>(radius), 6),
+                            *problem);
   } else {
     r.message = fmt::format("{} particles, {} pairs: the cell-list and targeted searches equal the brute-force twin, in order",
                             points.size(), pairs);
@@ -66,12 +73,18 @@ CheckResult check_searches(const std::string& id, std::span<const Vec<Dim, Scala
 
 template <int Dim>
 std::vector<CheckResult> neighbors_check(const std::string& case_name, const std::string& kernel,
-                                         const ParticleSet<Dim, Real>& particles, Real radius) {
+                                         const ParticleSet<Dim, Real>& particles, Real radius, const std::vector<Real>* radii,
+                                         HMode mode) {
   std::vector<Vec<Dim, double>> rounded;
   for (const auto& x : particles.positions) rounded.push_back(x.template cast<double>());
+  std::vector<double> rounded_radii;
+  if (radii)
+    for (const Real r : *radii) rounded_radii.push_back(static_cast<double>(r));
   const std::string prefix = "neighbors/" + case_name + "/" + kernel + "/";
-  std::vector<CheckResult> out{check_searches<Dim, Real>(prefix + "long-double", particles.positions, radius),
-                               check_searches<Dim, double>(prefix + "double", rounded, static_cast<double>(radius))};
+  std::vector<CheckResult> out{
+      check_searches<Dim, Real>(prefix + "long-double", particles.positions, radius,
+                                radii ? std::span<const Real>(*radii) : std::span<const Real>(), mode),
+      check_searches<Dim, double>(prefix + "double", rounded, static_cast<double>(radius), rounded_radii, mode)};
   for (auto& r : out) {
     r.case_name = case_name;
     r.kernel = kernel;
@@ -79,8 +92,11 @@ std::vector<CheckResult> neighbors_check(const std::string& case_name, const std
   return out;
 }
 
-template std::vector<CheckResult> neighbors_check<1>(const std::string&, const std::string&, const ParticleSet<1, Real>&, Real);
-template std::vector<CheckResult> neighbors_check<2>(const std::string&, const std::string&, const ParticleSet<2, Real>&, Real);
-template std::vector<CheckResult> neighbors_check<3>(const std::string&, const std::string&, const ParticleSet<3, Real>&, Real);
+template std::vector<CheckResult> neighbors_check<1>(const std::string&, const std::string&, const ParticleSet<1, Real>&, Real,
+                                                     const std::vector<Real>*, HMode);
+template std::vector<CheckResult> neighbors_check<2>(const std::string&, const std::string&, const ParticleSet<2, Real>&, Real,
+                                                     const std::vector<Real>*, HMode);
+template std::vector<CheckResult> neighbors_check<3>(const std::string&, const std::string&, const ParticleSet<3, Real>&, Real,
+                                                     const std::vector<Real>*, HMode);
 
 }  // namespace mfv::verify

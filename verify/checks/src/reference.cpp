@@ -32,6 +32,8 @@ std::vector<Index> reference_targets(const Setup<Dim>& s, const ReferenceCheck& 
     if (p >= static_cast<long>(s.n_originals))
       throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " does not exist (" +
                        std::to_string(s.n_originals) + " particles)");
+    if (s.particles.is_wall(static_cast<std::size_t>(p)))
+      throw InputError("case '" + s.spec.name + "': reference particle " + std::to_string(p) + " is a wall particle (never evaluated)");
     if (std::find(targets.begin(), targets.end(), static_cast<Index>(p)) == targets.end()) targets.push_back(static_cast<Index>(p));
   }
   std::sort(targets.begin(), targets.end());

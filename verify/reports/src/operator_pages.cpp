@@ -74,12 +74,14 @@ std::string degree_matrix(const RunResult& run, const Family& f, const std::vect
   if (rows.empty()) return {};
   std::string md = "| scheme | dim | column |";
   std::string sep = "|---|---|---|";
-  for (const auto cls : all_particle_classes()) md += std::string(" ") + to_string(cls) + " |", sep += "---|";
+  const auto classes = table_classes(std::any_of(run.checks.begin(), run.checks.end(),
+                                                 [](const CheckResult& c) { return c.particle_class == "near-wall"; }));
+  for (const auto cls : classes) md += std::string(" ") + to_string(cls) + " |", sep += "---|";
   md += "\n" + sep + "\n";
   for (const auto& [row, cells] : rows) {
     const auto& [place, dim, column] = row;
     md += fmt::format("| {} | {}D | {} |", place < schemes.size() ? schemes[place] : std::string("?"), dim, column);
-    for (const auto cls : all_particle_classes()) {
+    for (const auto cls : classes) {
       const auto it = cells.find(cls);
       if (it == cells.end() || !it->second.present) {
         md += " . |";

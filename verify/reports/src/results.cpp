@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <optional>
+#include <set>
 
 #include <algorithm>
 #include <cfloat>
@@ -71,10 +72,16 @@ std::string reproduction_matrix(const RunResult& r) {
     cell.better_all[o] = cell.better_all[o] && c.better;
   }
   // Conservation (sum_i V_i G_i = 0) per (scheme, dimension), when the run judged it: "yes"
-  // where every case holds, "no" where one does not, "!" appended where claimed and failing.
+  // where every case holds, "no" where one does not, "!" appended where claimed and failing. A
+  // scheme that claims it somewhere is judged on the cases it claims it on: the others are those
+  // with an asymmetric pair kernel (per-particle h, gather or scatter), where no pair form can.
   std::map<std::pair<std::string, int>, std::string> conservative;
+  std::set<std::pair<std::string, int>> claims_somewhere;
+  for (const auto& c : r.checks)
+    if (c.type == "conservation" && c.claimed == 1) claims_somewhere.insert({c.scheme, c.dimension});
   for (const auto& c : r.checks) {
     if (c.type != "conservation" || c.status == CheckStatus::skipped || c.status == CheckStatus::error) continue;
+    if (c.claimed == 0 && claims_somewhere.count({c.scheme, c.dimension})) continue;
     auto& text = conservative[{c.scheme, c.dimension}];
     if (text.empty()) text = "yes";
     if (c.achieved == 0) text = "no";
@@ -90,9 +97,12 @@ std::string reproduction_matrix(const RunResult& r) {
                        "and the operator's columns (curl: curl_x, curl_y, curl_z in 3D)\n"
                      : "\nreproduction: achieved polynomial degree per derivative order (value/first/second/...), lowest over\n"
                        "kernels and derivatives; '+' better than claimed, '!' below the claim (fails), '-' none, '.' class absent\n";
-    const auto classes = all_particle_classes();
+    const auto classes = table_classes(std::any_of(r.checks.begin(), r.checks.end(),
+                                                   [](const CheckResult& c) { return c.particle_class == "near-wall"; }));
     const bool with_conservation = !operators && !conservative.empty();
-    if (with_conservation) out += "conservative: sum_i V_i G_i = 0 on every case judged ('!' claimed and failing, '.' not judged)\n";
+    if (with_conservation)
+      out += "conservative: sum_i V_i G_i = 0 on every case judged, or where claimed on every case claimed ('!' claimed and\n"
+             "failing, '.' not judged)\n";
     out += fmt::format("{:<24} {:>3}", operators ? "scheme, operator" : "scheme", "dim");
     for (const auto cls : classes) out += fmt::format(" {:>19}", to_string(cls));
     if (with_conservation) out += fmt::format(" {:>13}", "conservative");

@@ -2,6 +2,8 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/kernels/kernel.hpp"
+#include "mfv/particles/generators.hpp"
+#include "mfv/schemes/stencil.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/claims.hpp"
@@ -165,14 +167,31 @@ void run_unit(const CanaryCheck&, const Unit<Dim>& u, Context& ctx) {
   ++ctx.canary_runs[u.name];
   auto results = reproduction_check(u.setup, u.scheme, u.claims, ctx.suite.tolerances.reproduction);
   // A canary that claims conservation (a broken pair form) is judged on it too.
-  if (u.scheme.conservative())
+  if (u.scheme.conservative() && pair_kernel_symmetric(u))
     results.push_back(conservation_check(u.setup, u.scheme, u.name, true, ctx.suite.tolerances.conservation));
-  if (const auto partner = u.scheme.adjoint_divergence(); !partner.empty())
+  if (const auto partner = u.scheme.adjoint_divergence(); !partner.empty() && pair_kernel_symmetric(u))
     if (const auto divergence = find_scheme<Dim>(partner))
       results.push_back(adjoint_check(u.setup, u.scheme, u.name, *divergence, partner, true, ctx.suite.tolerances.conservation));
   for (const auto& r : results)
     if (r.status == CheckStatus::fail) ctx.canary_failures[u.name].push_back(r.message);
 }
+
+/// Whether a conservation or summation-by-parts claim can hold on the unit's case: the pair
+/// kernel must be symmetric (grad_i W_ij = -grad_j W_ji, j in N(i) iff i in N(j)), so not with
+/// per-particle h in gather or scatter mode (docs/mathematics.md, "Variable smoothing length").
+template <int Dim>
+bool pair_kernel_symmetric(const Unit<Dim>& u) {
+  return !u.setup.smoothing.per_particle || symmetric(u.setup.smoothing.mode);
+}
+
+/// Why sums over the particles do not apply with wall particles.
+constexpr const char* kWalls =
+    "wall particles are neighbours but never evaluated: the sums over the fluid particles leave the pairs with the walls "
+    "(the force on the walls) unbalanced";
+
+/// Why the continuous forms do not apply with wall particles.
+constexpr const char* kWallsContinuous =
+    "the continuous forms integrate over the case's bounding box, which with wall particles is not the fluid's domain";
 
 /// A check formed from the weights, which a subprocess scheme does not give.
 template <int Dim>
@@ -185,8 +204,9 @@ void skip_weights_check(const char* type, const Unit<Dim>& u, Context& ctx) {
 template <int Dim>
 void run_unit(const ConservationCheck&, const Unit<Dim>& u, Context& ctx) {
   if (u.ext) return skip_weights_check("conservation", u, ctx);
+  if (!u.setup.particles.wall.empty()) return skip("conservation", u, Skip::not_applicable, kWalls, ctx);
   const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
-  const bool claimed = spec && spec->conservative ? *spec->conservative : u.scheme.conservative();
+  const bool claimed = (spec && spec->conservative ? *spec->conservative : u.scheme.conservative()) && pair_kernel_symmetric(u);
   try {
     ctx.add({conservation_check(u.setup, u.scheme, u.name, claimed, ctx.suite.tolerances.conservation)}, id_of("conservation", u));
   } catch (const UnsupportedError&) {
@@ -199,6 +219,7 @@ void run_unit(const ConservationCheck&, const Unit<Dim>& u, Context& ctx) {
 template <int Dim>
 void run_unit(const AdjointCheck& check, const Unit<Dim>& u, Context& ctx) {
   if (u.ext) return skip_weights_check("adjoint", u, ctx);
+  if (!u.setup.particles.wall.empty()) return skip("adjoint", u, Skip::not_applicable, kWalls, ctx);
   const SchemeSpec* spec = find_scheme_spec(ctx.suite, u.name);
   const std::string partner = spec && spec->adjoint ? *spec->adjoint : u.scheme.adjoint_divergence();
   const std::string name = !check.divergence.empty() ? check.divergence : !partner.empty() ? partner : u.name;
@@ -206,7 +227,8 @@ void run_unit(const AdjointCheck& check, const Unit<Dim>& u, Context& ctx) {
   if (name != u.name && !other)
     return skip("adjoint", u, Skip::not_applicable, fmt::format("the divergence's scheme {} has no {}D", name, Dim), ctx);
   try {
-    ctx.add({adjoint_check(u.setup, u.scheme, u.name, other ? *other : u.scheme, name, !partner.empty() && partner == name,
+    ctx.add({adjoint_check(u.setup, u.scheme, u.name, other ? *other : u.scheme, name,
+                           !partner.empty() && partner == name && pair_kernel_symmetric(u),
                            ctx.suite.tolerances.conservation)},
             id_of("adjoint", u));
   } catch (const UnsupportedError&) {
@@ -229,9 +251,18 @@ void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
 constexpr const char* kNotPeriodic =
     "the continuous forms (by quadrature) integrate over the case's bounding box, which a periodic case does not bound";
 
+/// Why the continuous forms do not apply to per-particle h other than gather.
+constexpr const char* kNotGather =
+    "the continuous forms integrate W(y - x_i, h) with one h per evaluation point: per-particle h in gather mode (h_i "
+    "fixed) has them, scatter, mean and average would need h as a field of y";
+
 template <int Dim>
 void run_unit(const DecompositionCheck& check, const Unit<Dim>& u, Context& ctx) {
   if (u.setup.spec.is_periodic()) return skip("decomposition", u, Skip::not_applicable, kNotPeriodic, ctx);
+  if (!u.setup.particles.wall.empty()) return skip("decomposition", u, Skip::not_applicable, kWallsContinuous, ctx);
+  if (u.setup.smoothing.per_particle)
+    return skip("decomposition", u, Skip::not_applicable,
+                "the decomposition study splits the error at one h for every particle; the case gives each its own", ctx);
   if (user_scheme(u.name) && same_as_of(u.name).empty())
     return skip("decomposition", u, Skip::cannot_run,
                 "the continuous form (by quadrature) is the built-ins': a scheme of your own is split against the built-in it "
@@ -264,6 +295,9 @@ void run_unit(const ReferenceCheck& check, const Unit<Dim>& u, Context& ctx) {
                 "built-in it claims to equal, and this one claims none",
                 ctx);
   if (check.continuous && u.setup.spec.is_periodic()) return skip(type, u, Skip::not_applicable, kNotPeriodic, ctx);
+  if (check.continuous && !u.setup.particles.wall.empty()) return skip(type, u, Skip::not_applicable, kWallsContinuous, ctx);
+  if (check.continuous && u.setup.smoothing.per_particle && u.setup.smoothing.mode != HMode::gather)
+    return skip(type, u, Skip::not_applicable, kNotGather, ctx);
   const auto& tol = ctx.suite.tolerances.reference;
   auto entries = check.continuous ? continuous_reference_entries(u.setup, u.scheme, u.interface, check, tol)
                  : u.ext          ? external_reference_entries(u.setup, u.scheme, *u.ext, check, tol)
@@ -370,7 +404,15 @@ void run_neighbors(const NeighborsCheck& check, const CaseState<Dim>& cs, Contex
   if (!ctx.sel.unit({"neighbors", cs.spec.name, cs.kernel_name})) return;
   const auto kernel = Kernel::from_name(cs.kernel_name);
   const Real radius = Real(kernel.support()) * cs.spec.h_for(kernel.support());
-  ctx.add(neighbors_check<Dim>(cs.spec.name, cs.kernel_name, cs.particles, radius), "neighbors/" + cs.spec.name + "/" + cs.kernel_name);
+  std::optional<std::vector<Real>> radii;
+  if (cs.spec.h_per_particle) {
+    // The h the case's set-up gives (make_setup): the lattice's local spacing, or the file's column.
+    auto p = cs.particles;
+    if (!cs.spec.generator.empty()) smoothing_from_volumes(p, cs.spec.h_for(kernel.support()) / cs.spec.dx);
+    radii = support_radii(p, kernel);
+  }
+  ctx.add(neighbors_check<Dim>(cs.spec.name, cs.kernel_name, cs.particles, radius, radii ? &*radii : nullptr, cs.spec.h_mode),
+          "neighbors/" + cs.spec.name + "/" + cs.kernel_name);
 }
 
 template <int Dim>

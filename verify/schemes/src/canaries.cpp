@@ -1,5 +1,7 @@
 #include "mfv/verify/schemes/canaries.hpp"
 
+#include <cmath>
+
 namespace mfv::verify {
 
 namespace {
@@ -97,6 +99,34 @@ class OwnVolume final : public Wrapped<Dim, Scalar> {
   }
 };
 
+/// cspm whose gradient sum takes each neighbour's kernel normalised at the particle's own h where
+/// the pair kernel has h_j: weight k of the gradient times (h_j / h_i)^(Dim + 1), the self entry
+/// rebalanced (constants stay exact), the correction matrix as cspm's. The slip of a variable-h
+/// code that corrects with one kernel and sums with another: invisible with one h, and with
+/// per-particle h no longer exact for linear fields. It claims what cspm claims.
+template <int Dim, typename Scalar>
+class HSlip final : public Wrapped<Dim, Scalar> {
+ public:
+  HSlip() : Wrapped<Dim, Scalar>("cspm-h-slip", make_scheme<Dim, Scalar>("cspm")) {}
+  Diagnostics<Scalar> evaluate(const SchemeInput<Dim, Scalar>& in, std::span<Scalar> out) const override {
+    return evaluate_by_weights(*this, in, out);
+  }
+  Diagnostics<Scalar> weights(const Stencil<Dim, Scalar>& st, Weights<Dim, Scalar>& w) const override {
+    const auto d = this->inner_->weights(st, w);
+    if (!st.per_particle) return d;
+    for (std::size_t c = 1; c < w.n_outputs; ++c) {
+      Scalar self = 0;
+      for (std::size_t k = 0; k < w.n_stencil; ++k)
+        if (k != st.self) {
+          w.at(c, k) *= std::pow(st.h_j[k] / st.h, Dim + 1);
+          self -= w.at(c, k);
+        }
+      w.at(c, st.self) = self;
+    }
+    return d;
+  }
+};
+
 /// rsph2 with the d_xy term missing from the basis: tests and unknowns lose the mixed index.
 template <int Dim, typename Scalar>
 class NoCrossTerm final : public Scheme<Dim, Scalar> {
@@ -145,7 +175,7 @@ class NoCrossTerm final : public Scheme<Dim, Scalar> {
 }  // namespace
 
 std::vector<std::string> canary_names() {
-  return {"rdsph2-all-neighbours", "cspm-sign-flip", "rsph2-no-cross-term", "sph-sym-own-volume"};
+  return {"rdsph2-all-neighbours", "cspm-sign-flip", "rsph2-no-cross-term", "sph-sym-own-volume", "cspm-h-slip"};
 }
 
 template <int Dim, typename Scalar>
@@ -154,6 +184,7 @@ std::unique_ptr<Scheme<Dim, Scalar>> make_canary(const std::string& name) {
   if (name == "cspm-sign-flip") return std::make_unique<SignFlip<Dim, Scalar>>();
   if (name == "rsph2-no-cross-term") return std::make_unique<NoCrossTerm<Dim, Scalar>>();
   if (name == "sph-sym-own-volume") return std::make_unique<OwnVolume<Dim, Scalar>>();
+  if (name == "cspm-h-slip") return std::make_unique<HSlip<Dim, Scalar>>();
   return nullptr;
 }
 

@@ -34,14 +34,11 @@ Evaluation<Dim, Real> evaluate_external(const ExternalSpec& ext, const Scheme<Di
   for (const auto& o : ev.outputs) names.push_back(o.name);
   const auto v = run_external<Dim>(ext, protocol_particles<Dim>(particles, f, ext.needs_prior_gradient ? &prior : nullptr),
                                    kernel.name(), h, names, what);
-  ev.targets = request.targets;
-  if (ev.targets.empty()) {
-    ev.targets.resize(particles.size());
-    std::iota(ev.targets.begin(), ev.targets.end(), Index(0));
-  }
+  ev.targets = request.targets.empty() ? particles.fluid_indices() : request.targets;
   for (const Index i : ev.targets) {
     if (i >= particles.size())
       throw InputError(fmt::format("target {} does not exist ({} particles)", i, particles.size()));
+    if (particles.is_wall(i)) throw InputError(fmt::format("target {} is a wall particle (kind wall): walls are never evaluated", i));
     Diagnostics<Real> d;
     d.cond = v.cond[i];
     d.status = std::max(v.status[i], classify(v.status[i] == SolveStatus::singular, v.cond[i], cond_max));

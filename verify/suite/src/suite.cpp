@@ -268,7 +268,7 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
 const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
                                          "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
                                          "support_over_dx", "classes", "shuffle", "periodic", "h_per_particle", "h_modes",
-                                         "step"};
+                                         "step", "walls", "radius"};
 
 /// `periodic`: the axes of a lattice (["x", "y"]: its box is [0, count dx)), or a particle file's
 /// box as AXIS=LO:HI,... (the syntax of `mfverify eval --periodic`).
@@ -314,9 +314,10 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
   } else {
     c.generator = *generator;
-    static const std::set<std::string> known{"lattice", "seed-fig2", "seed-fig4", "seed-fig5", "seed-fig6", "seed-fig8"};
+    static const std::set<std::string> known{"lattice", "circle", "seed-fig2", "seed-fig4", "seed-fig5", "seed-fig6", "seed-fig8"};
     if (!known.count(c.generator))
-      r.fail("generator", "unknown generator '" + c.generator + "' (known: lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8)");
+      r.fail("generator",
+             "unknown generator '" + c.generator + "' (known: lattice, circle, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8)");
   }
   if (c.generator == "lattice") {
     c.dimension = static_cast<int>(r.integer("dimension", 1, 3).value_or(0));
@@ -344,6 +345,19 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
         if (c.count[a] % (a == 0 ? 2 * c.step : c.step) != 0)
           r.fail("step", "the count along x must be a multiple of 2 step (" + std::to_string(2 * c.step) + "), the others of step (" +
                              std::to_string(c.step) + "); got " + std::to_string(c.count[a]));
+    c.walls = static_cast<int>(r.integer("walls", 0, 3).value_or(0));
+    if (c.walls > 0 && (c.grading != 1 || c.step > 1)) r.fail("walls", "wall layers need a uniform lattice (grading and step 1)");
+  } else if (c.generator == "circle") {
+    c.dimension = static_cast<int>(r.integer("dimension", 2, 3).value_or(0));
+    if (c.dimension == 0) r.fail("dimension", "missing (required for a circle: 2, or 3 for a ball)");
+    c.dx = r.number("dx").value_or(0);
+    if (!(c.dx > 0)) r.fail("dx", "expected a positive spacing (required for a circle)");
+    c.radius = r.number("radius").value_or(0);
+    if (!(c.radius > 2 * c.dx) || c.radius > 1000 * c.dx) r.fail("radius", "expected a radius between 2 dx and 1000 dx");
+    c.walls = static_cast<int>(r.integer("walls", 0, 3).value_or(0));
+    c.perturbation = r.number("perturbation").value_or(0);
+    if (!(c.perturbation >= 0) || c.perturbation >= 0.5L) r.fail("perturbation", "expected a fraction of dx in [0, 0.5)");
+    c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, std::numeric_limits<long>::max()).value_or(1));
   } else if (!c.generator.empty()) {
     c.dimension = c.generator == "seed-fig8" ? 2 : 1;
     c.m = r.number("m").value_or(0);
@@ -388,8 +402,8 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
   }
   if (!c.h_modes.empty() && !c.h_per_particle) r.fail("h_modes", "applies to h_per_particle = true only");
   if (c.h_per_particle && c.h_modes.empty()) c.h_modes.push_back(HMode::gather);
-  if (c.h_per_particle && !c.generator.empty() && c.generator != "lattice")
-    r.fail("h_per_particle", "the seed layouts have one h (a lattice or a particle file with an h column)");
+  if (c.h_per_particle && !c.generator.empty() && c.generator != "lattice" && c.generator != "circle")
+    r.fail("h_per_particle", "the seed layouts have one h (a lattice, a circle or a particle file with an h column)");
   int rules = 0;
   if (const auto h = r.number("h")) {
     c.h_rule = CaseSpec::HRule::absolute;
@@ -416,12 +430,12 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     r.fail("h_per_particle", "on a lattice h_j = h_over_dx V_j^(1/d) (h proportional to the local spacing): give 'h_over_dx' or 'support_over_dx'");
   if (rules != 1) r.fail("h", "give exactly one of 'h', 'h_over_dx', 'support_over_dx'");
   if (!(c.h_value > 0)) r.fail("h", "must be positive");
-  if (c.h_rule != CaseSpec::HRule::absolute && c.generator != "lattice")
-    r.fail("h_over_dx", "'h_over_dx' and 'support_over_dx' need a lattice (dx); give 'h'");
+  if (c.h_rule != CaseSpec::HRule::absolute && c.generator != "lattice" && c.generator != "circle")
+    r.fail("h_over_dx", "'h_over_dx' and 'support_over_dx' need a lattice or a circle (dx); give 'h'");
   if (const auto* n = r.node("periodic")) read_periodic(r, *n, c);
   for (const auto& name : r.strings("classes")) {
     const auto cls = particle_class_from_string(name);
-    if (!cls) r.fail("classes", "unknown class '" + name + "' (known: interior-uniform, interior-perturbed, boundary, corner, interface)");
+    if (!cls) r.fail("classes", "unknown class '" + name + "' (known: interior-uniform, interior-perturbed, boundary, corner, interface, near-wall)");
     c.classes.push_back(*cls);
   }
   if (c.classes.empty()) c.classes = all_particle_classes();

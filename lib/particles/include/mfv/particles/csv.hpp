@@ -8,6 +8,8 @@
 //   mass, density        m_j > 0 and rho_j > 0 (V_j = m_j / rho_j)
 //   side                 optional integer label (default 0)
 //   h                    optional smoothing length h_j > 0 of each particle (ParticleSet::h)
+//   kind                 optional fluid or wall (or 0 / 1; default fluid): wall particles are
+//                        neighbours, never evaluated (ParticleSet::wall)
 //   anything else        a field column (finite numbers); f_x, f_y, f_z are the DSPH prior
 //                        gradient of field f
 // Numbers are parsed at the full precision of the scalar, locale-independently; NaN, infinity,

@@ -46,8 +46,23 @@ template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> stepped_lattice(const std::array<int, Dim>& counts, Scalar dx, int step,
                                          const Vec<Dim, Scalar>& origin);
 
+/// Appends `layers` (1 to 3) rows of wall particles (kind wall, volume dx^Dim) beyond every face
+/// of the box of lattice(counts, dx, origin) whose axis is walled (corners and edges included),
+/// on the lattice's continuation; the set's own particles keep their indices and become fluid.
+/// Throws InputError for a layer count outside 1..3 or no walled axis.
+template <int Dim, typename Scalar>
+void add_box_walls(ParticleSet<Dim, Scalar>& set, const std::array<int, Dim>& counts, Scalar dx, const Vec<Dim, Scalar>& origin,
+                   int layers, const std::array<bool, 3>& walled = {true, true, true});
+
+/// A disk (2D) or ball (3D) on the lattice of spacing dx through `centre`: the points with
+/// |x - centre| < radius are fluid, those with radius <= |x - centre| < radius + layers dx wall
+/// particles (layers 1 to 3), in lattice order (x fastest); volume dx^Dim. 1D is the segment.
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> ball_with_walls(Scalar radius, Scalar dx, int layers, const Vec<Dim, Scalar>& centre);
+
 /// Moves every coordinate of every particle by amplitude * (2u - 1), u uniform in [0, 1) from
-/// SplitMix64(seed), particle by particle, x before y before z. Volumes are kept. Records the
+/// SplitMix64(seed), particle by particle, x before y before z; wall particles stay (and draw no
+/// numbers). Volumes are kept. Records the
 /// seed in the provenance. Throws InputError unless 0 <= amplitude.
 template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);

@@ -21,6 +21,9 @@ struct ParticleSet {
   /// Each particle's own smoothing length h_j > 0 (a CSV 'h' column; mfv/core/smoothing.hpp):
   /// empty, or one per particle. Used only by an evaluation with Smoothing::per_particle.
   std::vector<Scalar> h;
+  /// 1 for a wall particle (a CSV 'kind' column: fluid or wall, or 0/1): a neighbour of the fluid
+  /// particles, never evaluated or judged itself. Empty, or one per particle; empty: all fluid.
+  std::vector<char> wall;
   std::vector<std::string> field_names;
   std::vector<std::vector<Scalar>> fields;  ///< fields[c][j]: column c at particle j
   /// Free-text lines describing where the set came from (generator, parameters, seed); written
@@ -28,8 +31,12 @@ struct ParticleSet {
   std::vector<std::string> provenance;
 
   std::size_t size() const { return positions.size(); }
+  bool is_wall(std::size_t j) const { return !wall.empty() && wall[j] != 0; }
+  /// The fluid particles' indices, ascending (every particle without a kind column).
+  std::vector<Index> fluid_indices() const;
 
-  /// Appends one particle; fields get zeros (set them afterwards), h (if present) NaN.
+  /// Appends one particle; fields get zeros (set them afterwards), h (if present) NaN, kind (if
+  /// present) fluid.
   void add(const Vec<Dim, Scalar>& x, Scalar volume, int side = 0);
 
   /// Index of a field column, or nullopt.

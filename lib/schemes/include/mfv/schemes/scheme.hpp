@@ -207,7 +207,7 @@ enum class Fallback {
 
 struct EvaluationRequest {
   std::string field = "f";
-  std::vector<Index> targets;  ///< empty: every particle
+  std::vector<Index> targets;  ///< empty: every fluid particle (ParticleSet::wall); a wall target is an InputError
   Fallback fallback = Fallback::none;
 };
 

@@ -46,7 +46,7 @@ struct CaseSpec {
   std::string name;
   long line = 0;
   int dimension = 0;
-  std::string generator;  ///< lattice, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
+  std::string generator;  ///< lattice, circle, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
   std::string file;       ///< particle CSV (resolved against the suite's directory)
   std::vector<int> count;
   Real dx = 0;
@@ -58,6 +58,9 @@ struct CaseSpec {
   Real grading = 1;       ///< lattice: each spacing is `grading` times the previous one
   /// lattice: a sharp grading, the spacing jumping from dx to step dx halfway along x (1: none)
   int step = 1;
+  /// lattice: layers (1-3) of wall particles beyond every face not periodic; circle: around it
+  int walls = 0;
+  Real radius = 0;  ///< circle: a disk (2D) or ball (3D) of this radius centred at 0, spacing dx
   /// The particles renumbered by a random permutation with this seed (mfv::shuffle), after they
   /// are made and before their sides are classified; particle indices then refer to the new numbers.
   std::optional<std::uint64_t> shuffle;

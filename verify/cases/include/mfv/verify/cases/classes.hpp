@@ -16,18 +16,23 @@ namespace mfv::verify {
 /// Disjoint classes, decided in this order of precedence:
 ///   interface           the support contains a particle of another side, or the interface
 ///                       blocked some of its neighbours (visibility: a crack)
+///   near-wall           the support contains a wall particle (ParticleSet::wall)
 ///   corner              the support is cut by the domain box in two or more axes
 ///   boundary            ... in exactly one axis (a free boundary)
 ///   interior-uniform    neither, and the stencil is point-symmetric with equal volumes
 ///   interior-perturbed  neither, otherwise
 /// "Cut" means the support ball reaches beyond the domain box: x_a - radius < lo_a or
 /// x_a + radius > hi_a. The domain box is the particles' bounding box.
-enum class ParticleClass { interior_uniform, interior_perturbed, boundary, corner, interface };
-inline constexpr int n_particle_classes = 5;
+/// Wall particles have the class `wall`, which is never judged (not among all_particle_classes()).
+enum class ParticleClass { interior_uniform, interior_perturbed, boundary, corner, interface, near_wall, wall };
+inline constexpr int n_particle_classes = 7;
 
 const char* to_string(ParticleClass c);
 std::optional<ParticleClass> particle_class_from_string(std::string_view s);
 std::vector<ParticleClass> all_particle_classes();
+/// The classes a table shows: all_particle_classes(), near-wall only when `with_walls` (a run
+/// with no wall particle keeps the columns it had before walls existed).
+std::vector<ParticleClass> table_classes(bool with_walls);
 
 /// blocked (optional): per particle, the neighbours visibility removed. Along a periodic axis the
 /// support is never cut (the particles include their periodic images).

@@ -5,6 +5,7 @@
 // One result per precision.
 #pragma once
 
+#include "mfv/core/smoothing.hpp"
 #include "mfv/core/types.hpp"
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/verify/checks/result.hpp"
@@ -14,9 +15,11 @@
 
 namespace mfv::verify {
 
-/// The searches at `radius` on the case's particles; ids "neighbors/<case>/<kernel>/<precision>".
+/// The searches at `radius` on the case's particles, or with `radii` (per-particle h: kappa h_j)
+/// the variable-radius searches in `mode`; ids "neighbors/<case>/<kernel>/<precision>".
 template <int Dim>
 std::vector<CheckResult> neighbors_check(const std::string& case_name, const std::string& kernel,
-                                         const ParticleSet<Dim, Real>& particles, Real radius);
+                                         const ParticleSet<Dim, Real>& particles, Real radius,
+                                         const std::vector<Real>* radii = nullptr, HMode mode = HMode::gather);
 
 }  // namespace mfv::verify

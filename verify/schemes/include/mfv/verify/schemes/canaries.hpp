@@ -15,6 +15,9 @@ namespace mfv::verify {
 ///   cspm-sign-flip         cspm with the sign of its gradient flipped
 ///   rsph2-no-cross-term    rsph2 in which the mixed second derivative d_xy is dropped from the
 ///                          Taylor basis (2D and 3D; the system is solved in the remaining basis)
+///   sph-sym-own-volume     sph-sym with the particle's own volume for its neighbour's
+///   cspm-h-slip            cspm whose gradient sum normalises the kernel at h_i where the pair
+///                          kernel has h_j (per-particle h only; with one h it is cspm)
 std::vector<std::string> canary_names();
 
 /// A canary by name; nullptr if the name is not a canary.
