@@ -251,7 +251,7 @@ if(MFV_FULL_TESTS)
 endif()
 mfv_cli_case(run_convergence_filtered EXIT 0 ARGS run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --progress
              --filter "convergence/2d-sph-interior/*"
-             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/10: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
+             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/18: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
 mfv_cli_case(report_seed EXIT 0 ARGS report --seed --out seed-report STDOUT "seed report: seed-report/index.html \\([0-9]+ plots and pages, [0-9]+ numbers\\)"
              CREATES ${work}/seed-report/fig9-dsph.svg)
 mfv_cli_case(report_convergence EXIT 0 ARGS report ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --out conv-report --quiet
@@ -388,3 +388,10 @@ mfv_cli_case(eval_walls_fluid_rows EXIT 0 DEPENDS walls ARGS eval --particles wa
 mfv_cli_case(eval_wall_target EXIT 2 DEPENDS walls ARGS eval --particles walls.csv --scheme cspm --kernel cubic --h 0.1 --targets 40
              STDERR "target particle 40 is a wall particle \\(kind wall\\): walls are neighbours, never evaluated")
 mfv_cli_case(generate_circle EXIT 0 ARGS generate circle --dim 2 --radius 0.5 --dx 0.1 --walls 2 --field x*y STDOUT "disk of radius 0.5")
+
+# --- plugin ABI version 3: a scheme reading per-particle h and the pair-kernel mode equals sph in
+# every mode; one that swaps gather and scatter is caught where they differ
+mfv_cli_case(plugin_v3_per_particle_h EXIT 0 ARGS run --plugin $<TARGET_FILE:vh_sph_plugin> --filter same-as/vh-2d-*/cubic/vh-sph --quiet
+             STDOUT "RESULT: PASS \\(24 checks: 24 pass")
+mfv_cli_case(plugin_v3_swapped_modes EXIT 1 ARGS run --plugin $<TARGET_FILE:vh_sph_plugin>
+             --filter same-as/vh-2d-smooth.scatter/cubic/vh-sph-swapped --quiet STDOUT "RESULT: FAIL")

@@ -20,3 +20,9 @@ target_link_libraries(example_mls_scheme PRIVATE mfv_verify)
 target_compile_definitions(example_mls_scheme PRIVATE MFV_DEFAULT_SUITE="${PROJECT_SOURCE_DIR}/verify/suites/default.toml")
 add_test(NAME example_mls_scheme COMMAND example_mls_scheme)
 set_tests_properties(example_mls_scheme PROPERTIES LABELS quick)
+
+# ABI version 3: a scheme that builds the pair kernel from the per-particle h and the mode it
+# receives (mfv_stencil_v3), compared with the built-in sph on the default suite's vh cases.
+add_library(vh_sph_plugin MODULE vh_sph_plugin.cpp)
+target_link_libraries(vh_sph_plugin PRIVATE mfv_plugin_abi)
+set_target_properties(vh_sph_plugin PROPERTIES PREFIX lib)

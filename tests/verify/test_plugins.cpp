@@ -149,9 +149,9 @@ BOOST_AUTO_TEST_CASE(loading_errors_are_named) {
   BOOST_TEST(message_of([&] { mfv::verify::load_plugin(not_a_library); }).find("cannot load the plugin") != std::string::npos);
 
   mfv_scheme_v1 s = minimal_scheme("t-ok");
-  mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION_2 + 1, "t", 1, &s};
-  const std::string mismatch = "built for plugin ABI version " + std::to_string(MFV_PLUGIN_ABI_VERSION_2 + 1) +
-                               ", this mfverify speaks versions 1 and 2";
+  mfv_plugin_v1 table{MFV_PLUGIN_ABI_VERSION_3 + 1, "t", 1, &s};
+  const std::string mismatch = "built for plugin ABI version " + std::to_string(MFV_PLUGIN_ABI_VERSION_3 + 1) +
+                               ", this mfverify speaks versions 1, 2 and 3";
   BOOST_TEST(message_of([&] { mfv::verify::register_plugin(&table, "t.so"); }).find(mismatch) != std::string::npos);
   table.abi_version = MFV_PLUGIN_ABI_VERSION;
   s.name = "cspm";

@@ -143,9 +143,9 @@ int report_command(const ReportArgs& a);
 
 struct ConvergeArgs {
   int dim = 0, count = 17, levels = 5;
-  std::string scheme, kernel, field, split_x, dx, out, periodic, op = "derivatives";
+  std::string scheme, kernel, field, split_x, dx, out, periodic, op = "derivatives", h_mode;
   std::vector<std::string> side_field, component;
-  double perturb = 0.2, support_over_dx = 3.2, band = 0.3;
+  double perturb = 0.2, support_over_dx = 3.2, band = 0.3, grading = 1;
   unsigned long long seed = 17;
   bool fixed_h = false, quiet = false;
   SchemeArgs schemes;

@@ -48,6 +48,11 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
   cmd->add_option("--seed", o.seed, "perturbation seed (level l uses seed + l)")->capture_default_str();
   cmd->add_option("--support-over-dx", o.support_over_dx, "kernel support radius in spacings")->capture_default_str();
   cmd->add_flag("--fixed-h", o.fixed_h, "dx -> 0 at the h of level 0 (expected order 0)");
+  cmd->add_option("--grading", o.grading, "a graded lattice: each spacing R times the previous at level 0 (R^(2^-l) at level l)")
+      ->capture_default_str();
+  cmd->add_option("--h-mode", o.h_mode,
+                  "per-particle h following the local spacing at every level (h_j = (support_over_dx / kappa) V_j^(1/d)),\n"
+                  "the pair kernel gather, scatter, mean or average (docs/mathematics.md, \"Variable smoothing length\")");
   cmd->add_option("--band", o.band, "allowed |observed - expected order|")->capture_default_str();
   cmd->add_option("--out", o.out, "also write the report (Markdown, HTML, SVG plots) to DIR");
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
@@ -89,6 +94,14 @@ int converge_command(const ConvergeArgs& o) {
   if (!(c.dx > 0)) throw InputError("--dx: expected a positive spacing");
   c.perturbation = o.perturb;
   c.seed = o.seed;
+  if (!(o.grading >= 1) || o.grading > 2) throw InputError("--grading: expected a spacing ratio in [1, 2]");
+  if (o.grading != 1 && c.is_periodic()) throw InputError("--grading: a graded lattice is not periodic");
+  c.grading = static_cast<Real>(o.grading);
+  if (!o.h_mode.empty()) {
+    if (o.fixed_h) throw InputError("--h-mode: not with --fixed-h (per-particle h follows the spacing at every level)");
+    c.h_per_particle = true;
+    c.h_mode = parse_h_mode(o.h_mode, "option --h-mode");
+  }
   c.kernels = {o.kernel};
   c.h_rule = verify::CaseSpec::HRule::support_over_dx;
   c.h_value = o.support_over_dx;

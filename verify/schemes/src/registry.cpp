@@ -162,7 +162,12 @@ class PluginScheme final : public Scheme<Dim, Real> {
 
   Diagnostics<Real> call(const Converted& c, const std::vector<Real>& f, const Real* prior, std::span<Real> out) const {
     const auto& st = c.st;
-    mfv_stencil_v1 in{};
+    static_assert(static_cast<int>(HMode::gather) == MFV_H_GATHER && static_cast<int>(HMode::scatter) == MFV_H_SCATTER &&
+                  static_cast<int>(HMode::mean) == MFV_H_MEAN && static_cast<int>(HMode::average) == MFV_H_AVERAGE);
+    mfv_stencil_v3 full{};
+    full.h = st.per_particle ? st.h_j.data() : nullptr;
+    full.h_mode = static_cast<int>(st.mode);
+    mfv_stencil_v1& in = full.v1;
     in.dim = Dim;
     in.n = static_cast<long>(st.size());
     in.self = static_cast<long>(st.self);
@@ -305,11 +310,13 @@ LoadedPlugin add_to_registry(std::vector<Registered> schemes, const std::string&
 
 LoadedPlugin register_plugin(const mfv_plugin_v1* table, const std::string& origin) {
   if (!table) throw InputError(origin + ": mfv_plugin_entry returned no table");
-  if (table->abi_version == MFV_PLUGIN_ABI_VERSION_2) return register_plugin(reinterpret_cast<const mfv_plugin_v2*>(table), origin);
+  if (table->abi_version == MFV_PLUGIN_ABI_VERSION_2 || table->abi_version == MFV_PLUGIN_ABI_VERSION_3)
+    return register_plugin(reinterpret_cast<const mfv_plugin_v2*>(table), origin);
   if (table->abi_version != MFV_PLUGIN_ABI_VERSION)
-    throw InputError(fmt::format("{}: built for plugin ABI version {}, this mfverify speaks versions {} and {} (rebuild the plugin "
-                                 "against this MFVerify's mfv/schemes/plugin.h)",
-                                 origin, table->abi_version, MFV_PLUGIN_ABI_VERSION, MFV_PLUGIN_ABI_VERSION_2));
+    throw InputError(fmt::format("{}: built for plugin ABI version {}, this mfverify speaks versions {}, {} and {} (rebuild the "
+                                 "plugin against this MFVerify's mfv/schemes/plugin.h)",
+                                 origin, table->abi_version, MFV_PLUGIN_ABI_VERSION, MFV_PLUGIN_ABI_VERSION_2,
+                                 MFV_PLUGIN_ABI_VERSION_3));
   if (table->n_schemes <= 0 || !table->schemes) throw InputError(origin + ": the plugin declares no scheme");
   std::vector<Registered> schemes;
   for (int k = 0; k < table->n_schemes; ++k) {
@@ -321,9 +328,9 @@ LoadedPlugin register_plugin(const mfv_plugin_v1* table, const std::string& orig
 
 LoadedPlugin register_plugin(const mfv_plugin_v2* table, const std::string& origin) {
   if (!table) throw InputError(origin + ": mfv_plugin_entry returned no table");
-  if (table->abi_version != MFV_PLUGIN_ABI_VERSION_2)
-    throw InputError(fmt::format("{}: a version 2 table must declare abi_version {}, got {}", origin, MFV_PLUGIN_ABI_VERSION_2,
-                                 table->abi_version));
+  if (table->abi_version != MFV_PLUGIN_ABI_VERSION_2 && table->abi_version != MFV_PLUGIN_ABI_VERSION_3)
+    throw InputError(fmt::format("{}: a version 2 table must declare abi_version {} (or {}), got {}", origin, MFV_PLUGIN_ABI_VERSION_2,
+                                 MFV_PLUGIN_ABI_VERSION_3, table->abi_version));
   if (table->n_schemes <= 0 || !table->schemes) throw InputError(origin + ": the plugin declares no scheme");
   std::vector<Registered> schemes;
   for (int k = 0; k < table->n_schemes; ++k) schemes.push_back(registered_v2(table->schemes[k], origin, k));

@@ -9,12 +9,14 @@
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/geometry/classify.hpp"
+#include "mfv/particles/generators.hpp"
 #include "mfv/particles/periodic.hpp"
 #include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -35,16 +37,19 @@ struct LevelValues {
 
 template <int Dim>
 LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleSet<Dim, Real>& particles,
-                                const NeighborLists& neighbors, const Kernel& kernel, Real h, std::size_t n, int level, int levels,
-                                const Progress& progress) {
+                                const NeighborLists& neighbors, const Kernel& kernel, const Smoothing<Real>& h, std::size_t n, int level,
+                                int levels, const Progress& progress) {
   const std::size_t n_out = scheme.outputs().size();
   LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
   if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
-    const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, {}, default_cond_max<Real>(),
+    EvaluationRequest req;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!particles.is_wall(i)) req.targets.push_back(static_cast<Index>(i));
+    const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, req, default_cond_max<Real>(),
                                          fmt::format("convergence level {}, {} particles", level, n));
-    for (std::size_t i = 0; i < n; ++i) {
-      lv.diagnostics[i] = ev.diagnostics[i];
-      for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(i, o);
+    for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+      lv.diagnostics[ev.targets[t]] = ev.diagnostics[t];
+      for (std::size_t o = 0; o < n_out; ++o) lv.values[ev.targets[t] * n_out + o] = ev.value(t, o);
     }
     if (progress) progress(level, levels, 1.0);
     return lv;
@@ -58,7 +63,8 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
     errors.run(ch, [&] {
       EvaluationRequest req;
       for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
-        req.targets.push_back(static_cast<Index>(i));
+        if (!particles.is_wall(i)) req.targets.push_back(static_cast<Index>(i));
+      if (req.targets.empty()) return;  // a chunk of wall particles only
       const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
       for (std::size_t t = 0; t < ev.targets.size(); ++t) {
         lv.diagnostics[ev.targets[t]] = ev.diagnostics[t];
@@ -87,12 +93,13 @@ struct StudyOperator {
 
 /// The error norms per class and column of one level (convergence.hpp: Linf, L1, L2 weighted by
 /// volume) and their round-off floors, 64 cond eps max_j |f_j| / h^|a| over the particles (the
-/// largest component); only the first n_originals particles (the rest are periodic images).
+/// largest component), h the particle's own with per-particle h; only the first n_originals
+/// particles (the rest are periodic images), wall particles left out.
 template <int Dim>
 std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, std::size_t n_originals,
                                                          const NeighborLists& neighbors, const std::vector<ParticleClass>& classes,
                                                          const StudyOperator<Dim>& op, const std::vector<std::vector<Real>>& component_values,
-                                                         const LevelValues<Dim>& lv, Real h) {
+                                                         const LevelValues<Dim>& lv, const Smoothing<Real>& smoothing) {
   const Real eps = std::numeric_limits<Real>::epsilon();
   const auto outputs = op.scheme->outputs();
   const std::size_t n_col = op.columns.size();
@@ -102,6 +109,8 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
   };
   std::map<ParticleClass, std::vector<Acc>> acc;
   for (std::size_t i = 0; i < n_originals; ++i) {
+    if (particles.is_wall(i)) continue;
+    const Real h = smoothing.per_particle ? particles.h[i] : smoothing.h;
     auto& a = acc[classes[i]];
     if (a.empty()) a.resize(n_col);
     if (lv.diagnostics[i].status != SolveStatus::ok) {
@@ -165,9 +174,14 @@ LevelValues<Dim> combine_columns(const StudyOperator<Dim>& op, std::size_t n_out
 }
 
 /// The particles of level l (a periodic axis keeps its box: count 2^l particles; another keeps
-/// its ends: (count - 1) 2^l + 1).
+/// its ends: (count - 1) 2^l + 1). A graded lattice keeps its stretch: the ratio of level l is
+/// grading^(2^-l), so that 2^l spacings of level l span one of level 0 (to the order of the ratio's
+/// logarithm) and h_j, following the local spacing, halves with dx everywhere.
 CaseSpec level_case(const StudySpec& spec, int level) {
   CaseSpec c = spec.base;
+  if (c.step > 1)
+    throw InputError("convergence study on case '" + c.name + "': a sharp grading (step) cannot be refined keeping its ends; use grading");
+  c.grading = std::pow(spec.base.grading, Real(1) / static_cast<Real>(1 << level));
   for (std::size_t a = 0; a < c.count.size(); ++a)
     c.count[a] = c.periodic[a] ? c.count[a] * (1 << level) : (c.count[a] - 1) * (1 << level) + 1;
   c.dx = spec.base.dx / static_cast<Real>(1 << level);
@@ -202,10 +216,17 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   const std::size_t n = particles.size();
   const Real h0 = spec.base.h_for(kernel.support());
   const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
-  const Real radius = Real(kernel.support()) * h;
+  Real radius = Real(kernel.support()) * h;
+  Smoothing<Real> smoothing(h);
+  if (c.h_per_particle) {
+    // h following the level's local spacing, h_j = (h / dx) V_j^(1/d): the case's rule at every level.
+    smoothing_from_volumes(particles, h / c.dx);
+    smoothing = Smoothing<Real>::variable(c.h_mode, h);
+    radius = Real(kernel.support()) * *std::max_element(particles.h.begin(), particles.h.end());
+  }
   std::vector<Index> origin;
   if (c.is_periodic()) particles = with_periodic_images(particles, case_periodic_box<Dim>(c), radius, "case '" + c.name + "'", &origin);
-  auto neighbors = find_neighbors<Dim, Real>(particles.positions, radius);
+  auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing);
   std::vector<int> blocked;
   const auto& scheme = *op.scheme;
   if (iface && iface->visibility) {
@@ -214,7 +235,11 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
                        "': its neighbour lists are filtered by visibility (a crack), which the subprocess protocol cannot pass on");
     neighbors = geometry::filter_by_visibility<Dim, Real>(neighbors, particles.positions, *iface, &blocked);
   }
-  auto classes = classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked, c.periodic);
+  auto classes = c.h_per_particle
+                     ? classify_particles<Dim, Real>(particles, neighbors,
+                                                     std::span<const Real>(support_reach<Real>(support_radii(particles, kernel), neighbors, c.h_mode)),
+                                                     blocked.empty() ? nullptr : &blocked, c.periodic)
+                     : classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked, c.periodic);
   classes.resize(n);
   // The scheme on each component in turn as the field f (its exact gradient as the prior one),
   // sampled at the originals and copied to their images.
@@ -233,7 +258,7 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
       for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
     }
     if (!origin.empty()) require_periodic_field(particles, origin, n, op.fields[k], particles.field("f"), field_names[k]);
-    per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, h, n, level, spec.levels, progress));
+    per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, smoothing, n, level, spec.levels, progress));
     component_values.push_back(particles.field("f"));
   }
   const auto values = combine_columns(op, scheme.outputs().size(), per_component);
@@ -241,7 +266,7 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   lv.dx = static_cast<double>(c.dx);
   lv.h = static_cast<double>(h);
   lv.n_particles = n;
-  lv.norms = level_norms<Dim>(particles, n, neighbors, classes, op, component_values, values, h);
+  lv.norms = level_norms<Dim>(particles, n, neighbors, classes, op, component_values, values, smoothing);
   lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return lv;
 }

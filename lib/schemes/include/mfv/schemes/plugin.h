@@ -25,6 +25,13 @@
  * operator outputs after its derivatives (the Laplacian "lap" = sum_c D^{2 e_c} f, with its own
  * claim; derivative_order may then be -1: no derivatives) and the conservation claims of its
  * gradient. The stencil is the same. mfverify loads plugins of either version.
+ *
+ * Version 3 (abi_version MFV_PLUGIN_ABI_VERSION_3, the mfv_plugin_v2 table) adds what a scheme
+ * needs with per-particle smoothing lengths (docs/mathematics.md, "Variable smoothing length"):
+ * the stencil every scheme receives is an mfv_stencil_v3, whose first member is the version 1
+ * stencil (so versions 1 and 2 read it unchanged), and a version 3 scheme may read the rest: the
+ * h of every entry and the pair-kernel mode. With per-particle h, v1.h is h_i and v1.kernel holds
+ * the derivatives of the pair kernel of the mode (what every version's scheme then sums with).
  */
 #ifndef MFV_SCHEMES_PLUGIN_H
 #define MFV_SCHEMES_PLUGIN_H
@@ -37,6 +44,7 @@ extern "C" {
 
 #define MFV_PLUGIN_ABI_VERSION 1   /* the abi_version of an mfv_plugin_v1 table */
 #define MFV_PLUGIN_ABI_VERSION_2 2 /* the abi_version of an mfv_plugin_v2 table */
+#define MFV_PLUGIN_ABI_VERSION_3 3 /* an mfv_plugin_v2 table whose schemes read mfv_stencil_v3 */
 
 /* Status returned by evaluate(). */
 enum mfv_status_v1 {
@@ -63,6 +71,17 @@ typedef struct mfv_stencil_v1 {
   const long double* kernel;         /* [n * n_kernel_terms]: D^t W(x_j - x_i) w.r.t. x_j */
   const long double* prior_gradient; /* [dim]: g_i when the scheme asked for it, else NULL */
 } mfv_stencil_v1;
+
+/* The pair kernel with per-particle smoothing lengths: W(x_j - x_i, H), H = h_i (gather), h_j
+ * (scatter), (h_i + h_j) / 2 (mean), or the mean of W at h_i and at h_j (average). */
+enum mfv_h_mode_v3 { MFV_H_GATHER = 0, MFV_H_SCATTER = 1, MFV_H_MEAN = 2, MFV_H_AVERAGE = 3 };
+
+/* What every scheme's evaluate() receives (as a pointer to its first member). */
+typedef struct mfv_stencil_v3 {
+  mfv_stencil_v1 v1;    /* as in version 1 (v1.h = h_i; v1.kernel: the pair kernel's derivatives) */
+  const long double* h; /* [n]: h_j of every entry with per-particle smoothing lengths; NULL with one h */
+  int h_mode;           /* an mfv_h_mode_v3; MFV_H_GATHER with one h */
+} mfv_stencil_v3;
 
 /* A scheme. Claims are per derivative order: claimed_degree[m] is the polynomial degree that
  * every D^a with |a| = m reproduces exactly (-1: not even constants). */
