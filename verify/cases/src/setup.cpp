@@ -81,10 +81,8 @@ Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& partic
   s.smoothing = Smoothing<Real>(s.h);
   Real radius = Real(s.kernel.support()) * s.h;
   if (spec.h_per_particle) {
-    // A lattice's h_j follow its local spacing; a file brings its own (the nominal h: the median).
-    if (!spec.generator.empty()) smoothing_from_volumes(s.particles, s.h / spec.dx);
-    if (s.particles.h.empty())
-      throw InputError("case '" + spec.name + "': h_per_particle: " + spec.file + " has no 'h' column (the smoothing length of each particle)");
+    // A file brings its own h (the nominal h: the median).
+    give_case_smoothing_lengths(spec, s.particles, s.h);
     std::vector<Real> sorted = s.particles.h;
     std::sort(sorted.begin(), sorted.end());
     if (spec.generator.empty()) s.h = sorted[sorted.size() / 2];
@@ -115,6 +113,13 @@ Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& partic
   std::set<int> sides(s.particles.sides.begin(), s.particles.sides.end());
   s.sides_present.assign(sides.begin(), sides.end());
   return s;
+}
+
+template <int Dim>
+void give_case_smoothing_lengths(const CaseSpec& spec, ParticleSet<Dim, Real>& particles, Real h) {
+  if (!spec.generator.empty()) smoothing_from_volumes(particles, h / spec.dx);
+  if (particles.h.empty())
+    throw InputError("case '" + spec.name + "': h_per_particle: " + spec.file + " has no 'h' column (the smoothing length of each particle)");
 }
 
 std::vector<Index> sample_particles_of(const std::vector<Index>& members, std::size_t n) {
@@ -153,6 +158,9 @@ template ParticleSet<3, Real> case_particles<3>(const CaseSpec&, const geometry:
 template Setup<1> make_setup<1>(const CaseSpec&, const ParticleSet<1, Real>&, const std::string&, const geometry::Interface<1>*);
 template Setup<2> make_setup<2>(const CaseSpec&, const ParticleSet<2, Real>&, const std::string&, const geometry::Interface<2>*);
 template Setup<3> make_setup<3>(const CaseSpec&, const ParticleSet<3, Real>&, const std::string&, const geometry::Interface<3>*);
+template void give_case_smoothing_lengths<1>(const CaseSpec&, ParticleSet<1, Real>&, Real);
+template void give_case_smoothing_lengths<2>(const CaseSpec&, ParticleSet<2, Real>&, Real);
+template void give_case_smoothing_lengths<3>(const CaseSpec&, ParticleSet<3, Real>&, Real);
 template std::vector<Index> sample_particles<1>(const Setup<1>&, int);
 template std::vector<Index> sample_particles<2>(const Setup<2>&, int);
 template std::vector<Index> sample_particles<3>(const Setup<3>&, int);

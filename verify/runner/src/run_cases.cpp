@@ -2,7 +2,6 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/kernels/kernel.hpp"
-#include "mfv/particles/generators.hpp"
 #include "mfv/schemes/stencil.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
 #include "mfv/verify/cases/setup.hpp"
@@ -408,7 +407,7 @@ void run_neighbors(const NeighborsCheck& check, const CaseState<Dim>& cs, Contex
   if (cs.spec.h_per_particle) {
     // The h the case's set-up gives (make_setup): the lattice's local spacing, or the file's column.
     auto p = cs.particles;
-    if (!cs.spec.generator.empty()) smoothing_from_volumes(p, cs.spec.h_for(kernel.support()) / cs.spec.dx);
+    give_case_smoothing_lengths(cs.spec, p, cs.spec.h_for(kernel.support()));
     radii = support_radii(p, kernel);
   }
   ctx.add(neighbors_check<Dim>(cs.spec.name, cs.kernel_name, cs.particles, radius, radii ? &*radii : nullptr, cs.spec.h_mode),

@@ -9,7 +9,6 @@
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/geometry/classify.hpp"
-#include "mfv/particles/generators.hpp"
 #include "mfv/particles/periodic.hpp"
 #include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/scheme.hpp"
@@ -219,8 +218,8 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   Real radius = Real(kernel.support()) * h;
   Smoothing<Real> smoothing(h);
   if (c.h_per_particle) {
-    // h following the level's local spacing, h_j = (h / dx) V_j^(1/d): the case's rule at every level.
-    smoothing_from_volumes(particles, h / c.dx);
+    // h following the level's local spacing: the case's rule at every level.
+    give_case_smoothing_lengths(c, particles, h);
     smoothing = Smoothing<Real>::variable(c.h_mode, h);
     radius = Real(kernel.support()) * *std::max_element(particles.h.begin(), particles.h.end());
   }

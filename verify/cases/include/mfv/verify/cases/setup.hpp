@@ -72,6 +72,12 @@ template <int Dim>
 Setup<Dim> make_setup(const CaseSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel_name,
                       const geometry::Interface<Dim>* interface);
 
+/// A case's per-particle smoothing lengths (CaseSpec::h_per_particle) for a nominal h: a generated
+/// case's h_j = (h / dx) V_j^(1/d), h following the local spacing; a particle file keeps its own
+/// column. InputError when the particles end up without one.
+template <int Dim>
+void give_case_smoothing_lengths(const CaseSpec& spec, ParticleSet<Dim, Real>& particles, Real h);
+
 /// Up to n of the members, evenly spaced (deterministic).
 std::vector<Index> sample_particles_of(const std::vector<Index>& members, std::size_t n);
 
