@@ -259,3 +259,184 @@ BOOST_AUTO_TEST_CASE(reports_and_refusals) {
   BOOST_CHECK_THROW(q::continuous_evaluate<2>("rsph3", k, 0.1, box<2>(0, 1), mfv::Vec<2, double>(0.3, 0.3), f, {}), mfv::UnsupportedError);
   BOOST_CHECK_THROW(q::continuous_evaluate<2>("magic", k, 0.1, box<2>(0, 1), mfv::Vec<2, double>(0.3, 0.3), f, {}), mfv::InputError);
 }
+
+namespace {
+// h(y) = 0.1 (1 + sum_a c_a y_a), c = (0.3, 0.2), increasing along every axis on [0, 1]^Dim: its
+// bound over a box is its value at the box's upper corner; kappa |grad h| < 0.08 for the cubic.
+template <int Dim>
+double graded_coefficient(int a) {
+  return 0.1 * (0.3 - 0.1 * a);
+}
+
+template <int Dim>
+q::SmoothingField<Dim> graded_field(mfv::HMode mode) {
+  const auto h = [](const mfv::Vec<Dim, double>& y) {
+    double s = 0.1;
+    for (int a = 0; a < Dim; ++a) s += graded_coefficient<Dim>(a) * y[a];
+    return s;
+  };
+  return {h, [h](const mfv::Vec<Dim, double>&, const mfv::Vec<Dim, double>& hi) { return h(hi); }, {}, mode};
+}
+
+// The twin of a continuous form by nested one-dimensional adaptive quadrature (GSL qagp) of the
+// definitions in physical units, with the kernel's own value and derivatives (Kernel::derivatives,
+// in r = y - x): sph's value int f W_xy, gradient -int (f - f(x)) D W_xy, Laplacian
+// int (f - f(x)) lap W_xy, W_xy the pair kernel of the mode. The innermost integral (along y_0)
+// breaks where the pair kernel is not smooth, in closed form: with H = alpha + beta y_0 linear
+// along the line (h(x) for gather, h(y) for scatter, their mean for mean), |y - x| = q H is
+// (1 - q^2 beta^2) y_0^2 - 2 (x_0 + q^2 alpha beta) y_0 + x_0^2 + d^2 - q^2 alpha^2 = 0 for the
+// knot q = 1 and the support q = 2 (d^2 the other axes' part of |y - x|^2); the outer integral
+// (2D) breaks where those curves are tangent to its lines. Returns each value and whether every
+// integral met its tolerance.
+template <int Dim>
+std::pair<std::vector<double>, bool> twin_sph(const Kernel& k, const q::SmoothingField<Dim>& hf, const mfv::Vec<Dim, double>& x,
+                                              const std::function<double(const mfv::Vec<Dim, double>&)>& f) {
+  const double hx = hf.h(x), fx = f(x);
+  const auto n_out = static_cast<std::size_t>(2 + Dim);  // value, gradient, Laplacian
+  const auto integrand = [&](const mfv::Vec<Dim, double>& y, std::size_t c) {
+    const mfv::Vec<Dim, double> r = y - x;
+    const auto at = [&](double H) {
+      const auto d = k.derivatives<Dim, double>(r, H, 2);
+      double lap = 0;
+      for (int a = 0; a < Dim; ++a) lap += d[static_cast<std::size_t>(mfv::canonical_position<Dim>(mfv::axis_index<Dim>(a, 2)))];
+      return c == 0 ? f(y) * d[0] : c <= static_cast<std::size_t>(Dim) ? -(f(y) - fx) * d[c] : (f(y) - fx) * lap;
+    };
+    const double hy = hf.h(y);
+    switch (hf.mode) {
+      case mfv::HMode::gather: return at(hx);
+      case mfv::HMode::scatter: return at(hy);
+      case mfv::HMode::mean: return at((hx + hy) / 2);
+      case mfv::HMode::average: return (at(hx) + at(hy)) / 2;
+    }
+    return 0.0;
+  };
+  // The lines' H = alpha + beta y_0 at y_1 (2D): gather h(x), scatter h(y), mean their mean.
+  const auto lines_at = [&](double y1) {
+    double rest = 0.1;  // h(y) = rest + beta y_0 along the line
+    if constexpr (Dim == 2) rest += graded_coefficient<Dim>(1) * y1;
+    const double beta_y = graded_coefficient<Dim>(0);
+    std::vector<std::pair<double, double>> lines;
+    if (hf.mode == mfv::HMode::gather || hf.mode == mfv::HMode::average) lines.emplace_back(hx, 0);
+    if (hf.mode == mfv::HMode::scatter || hf.mode == mfv::HMode::average) lines.emplace_back(rest, beta_y);
+    if (hf.mode == mfv::HMode::mean) lines.emplace_back((hx + rest) / 2, beta_y / 2);
+    return lines;
+  };
+  // The quadratic's coefficients for line l and edge q at y_1.
+  const auto quadratic = [&](double y1, std::size_t l, double qq) {
+    const auto [alpha, beta] = lines_at(y1)[l];
+    const double d2 = Dim == 2 ? (y1 - x[Dim - 1]) * (y1 - x[Dim - 1]) : 0, qa = qq * qq;
+    return std::array<double, 3>{1 - qa * beta * beta, -2 * (x[0] + qa * alpha * beta), x[0] * x[0] + d2 - qa * alpha * alpha};
+  };
+  const auto inner_breaks = [&](double y1) {
+    std::vector<double> b{0, 1};
+    for (std::size_t l = 0; l < lines_at(y1).size(); ++l)
+      for (const double qq : {1.0, 2.0}) {
+        const auto [A, B, C] = quadratic(y1, l, qq);
+        const double disc = B * B - 4 * A * C;
+        if (disc < 0) continue;
+        for (const double sg : {-1.0, 1.0}) {
+          const double root = (-B + sg * std::sqrt(disc)) / (2 * A);
+          if (root > 0 && root < 1) b.push_back(root);
+        }
+      }
+    return b;
+  };
+  // The outer breaks: where a curve is tangent to the lines y_1 = const, the zeros of the
+  // discriminant, itself a quadratic in y_1 (fitted exactly through y_1 = 0, 1/2, 1).
+  std::vector<double> outer{0, 1, x[Dim - 1]};
+  for (std::size_t l = 0; l < lines_at(0).size(); ++l)
+    for (const double qq : {1.0, 2.0}) {
+      const auto disc = [&](double y1) {
+        const auto [A, B, C] = quadratic(y1, l, qq);
+        return B * B - 4 * A * C;
+      };
+      const double d0 = disc(0), d1 = disc(0.5), d2 = disc(1);
+      const double a2 = 2 * (d2 - 2 * d1 + d0), a1 = d2 - d0 - a2, a0 = d0;  // disc = a2 y^2 + a1 y + a0
+      const double dd = a1 * a1 - 4 * a2 * a0;
+      if (a2 == 0 || dd < 0) continue;
+      for (const double sg : {-1.0, 1.0}) {
+        const double root = (-a1 + sg * std::sqrt(dd)) / (2 * a2);
+        if (root > 0 && root < 1) outer.push_back(root);
+      }
+    }
+  bool ok = true;
+  std::vector<double> out(n_out);
+  for (std::size_t c = 0; c < n_out; ++c) {
+    const auto inner = [&](double y1) {
+      const auto r = q::integrate_1d([&](double y0) {
+        mfv::Vec<Dim, double> y;
+        y[0] = y0;
+        if constexpr (Dim == 2) y[1] = y1;
+        return integrand(y, c);
+      }, inner_breaks(y1), {1e-12, 1e-12});
+      // GSL_EROUND (18) with the error within ten times the request: at the rounding floor of
+      // the Laplacian's cancelling integrand, accepted as the library accepts it (Report).
+      ok = ok && (r.status == 0 || (r.status == 18 && r.error <= 10 * std::max(1e-12, 1e-12 * std::fabs(r.value))));
+      return r.value;
+    };
+    if constexpr (Dim == 1) {
+      out[c] = inner(0);
+    } else {
+      const auto r = q::integrate_1d(inner, outer, {1e-11, 1e-14});
+      ok = ok && r.status == 0;
+      out[c] = r.value;
+    }
+  }
+  return {out, ok};
+}
+}  // namespace
+
+// Continuous forms with a smoothing length that varies in space: in every mode, sph's value,
+// gradient and Laplacian (every term of the pair kernel's table to order 2, rescaled into h(x)'s
+// frame, and its support found along each ray) equal the twin above at an interior point and at
+// one whose support the box cuts, in 1D and 2D, to 1e-10 relative (both are computed to 1e-12
+// relative; the twin meets the support's edge, a kink off its breakpoints, adaptively). Gather mode is the uniform form at h(x) bit for bit;
+// a constant field gives every mode the uniform values to 1e-13; a field that outgrows its
+// support is refused.
+BOOST_AUTO_TEST_CASE(continuous_forms_with_a_smoothing_field) {
+  const auto k = Kernel::from_name("cubic");
+  auto run = [&]<int Dim>(std::integral_constant<int, Dim>) {
+    const auto f = [](const mfv::Vec<Dim, double>& y) { return Dim == 1 ? std::sin(2 * y[0]) : std::sin(2 * y[0]) + y[Dim - 1] * y[Dim - 1] * y[0]; };
+    const q::Field<Dim> field{[&](const mfv::Vec<Dim, double>& y, int) { return f(y); },
+                              [](const mfv::Vec<Dim, double>&, int) { return mfv::Vec<Dim, double>::Zero().eval(); }};
+    const q::Tolerance tol{1e-12, 1e-14};
+    for (const double edge : {0.5, 0.04}) {
+      mfv::Vec<Dim, double> x = mfv::Vec<Dim, double>::Constant(0.45);
+      x[0] = edge;
+      for (const auto mode : mfv::all_h_modes) {
+        const auto hf = graded_field<Dim>(mode);
+        const auto value = q::continuous_evaluate<Dim>("sph", k, hf, box<Dim>(0, 1), x, field, tol);
+        const auto lap = q::continuous_evaluate<Dim>("sph-laplacian", k, hf, box<Dim>(0, 1), x, field, tol);
+        const auto [twin, twin_ok] = twin_sph<Dim>(k, hf, x, f);
+        std::vector<double> lib = value.values;
+        lib.push_back(lap.values[0]);
+        BOOST_TEST_CONTEXT(Dim << "D x0 = " << edge << " " << mfv::to_string(mode)) {
+          BOOST_TEST(value.report.ok());
+          BOOST_TEST(lap.report.ok());
+          BOOST_TEST(twin_ok);
+          const double hx = hf.h(x);
+          for (std::size_t c = 0; c < lib.size(); ++c) {
+            BOOST_TEST_CONTEXT("output " << c << ": " << lib[c] << " twin " << twin[c])
+            BOOST_TEST(std::fabs(lib[c] - twin[c]) <= 1e-10 * (1 + std::fabs(twin[c])));
+          }
+          if (mode == mfv::HMode::gather) {
+            const auto uniform = q::continuous_evaluate<Dim>("sph", k, hx, box<Dim>(0, 1), x, field, tol);
+            BOOST_TEST(uniform.values == value.values);
+          }
+          const auto constant = q::SmoothingField<Dim>{[](const mfv::Vec<Dim, double>&) { return 0.12; },
+                                                       [](const mfv::Vec<Dim, double>&, const mfv::Vec<Dim, double>&) { return 0.12; }, {}, mode};
+          const auto c = q::continuous_evaluate<Dim>("cspm", k, constant, box<Dim>(0, 1), x, field, tol);
+          const auto u = q::continuous_evaluate<Dim>("cspm", k, 0.12, box<Dim>(0, 1), x, field, tol);
+          for (std::size_t o = 0; o < u.values.size(); ++o) BOOST_TEST(std::fabs(c.values[o] - u.values[o]) <= 1e-13 * (1 + std::fabs(u.values[o]) * 10));
+        }
+      }
+    }
+    auto steep = graded_field<Dim>(mfv::HMode::scatter);
+    steep.h = [](const mfv::Vec<Dim, double>& y) { return 0.1 + 10 * y[0]; };
+    steep.bound = [](const mfv::Vec<Dim, double>&, const mfv::Vec<Dim, double>& hi) { return 0.1 + 10 * hi[0]; };
+    BOOST_CHECK_THROW(q::continuous_evaluate<Dim>("sph", k, steep, box<Dim>(0, 1), mfv::Vec<Dim, double>::Constant(0.5), field, tol),
+                      mfv::InputError);
+  };
+  run(std::integral_constant<int, 1>{});
+  run(std::integral_constant<int, 2>{});
+}

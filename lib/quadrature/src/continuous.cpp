@@ -20,6 +20,175 @@ TableFn<Dim> table_of(const Kernel& k) {
   return k.visit([](auto p) -> TableFn<Dim> { return &kernels::derivative_table<decltype(p), Dim, double>; });
 }
 
+/// The pair kernel at x of a smoothing field (SmoothingField): its derivative table in h(x)'s
+/// frame, as the discrete stencils store it (mfv/schemes/stencil.hpp: the table at (y - x) / H
+/// times (h(x) / H)^(Dim + |t|), average the half sum with gather's), how far its support
+/// reaches, and where it is not smooth: fixed radii (gather's knots) and each ray's own.
+template <int Dim>
+struct PairKernel {
+  TableFn<Dim> table = nullptr;
+  double h = 0;  ///< h(x)
+  HMode mode = HMode::gather;
+  const SmoothingField<Dim>* field = nullptr;
+  Vec<Dim, double> x;
+  double radius = 0;           ///< the support's reach
+  std::vector<double> knots;   ///< radii where the kernel is not smooth on every ray
+  std::vector<double> edges;   ///< the knots and the support, in units of the pair's H (per-ray knots)
+
+  /// The table of every term up to `order` at offset r = y - x.
+  void operator()(const Vec<Dim, double>& r, int order, std::span<double> psi) const {
+    const Vec<Dim, double> rho = r / h;
+    if (mode == HMode::gather) {
+      table(rho, order, psi);
+      return;
+    }
+    const double H = pair_h(field->h(Vec<Dim, double>(x + r)));
+    double other[20];  // at most C(3 + 3, 3) = 20 terms
+    const auto n = static_cast<std::size_t>(n_taylor_terms(Dim, order));
+    table(Vec<Dim, double>(r / H), order, std::span<double>(other, n));
+    const double ratio = h / H;
+    double power = 1;
+    for (int a = 0; a < Dim; ++a) power *= ratio;
+    for (int p = 0, t = 0; p <= order; ++p, power *= ratio)
+      for (; t < n_taylor_terms(Dim, p); ++t) other[t] *= power;
+    if (mode == HMode::average) {
+      table(rho, order, psi);
+      for (std::size_t t = 0; t < n; ++t) psi[t] = (psi[t] + other[t]) / 2;
+    } else {
+      std::copy_n(other, n, psi.begin());
+    }
+  }
+
+  /// The pair's H from h(y): scatter and average h(y), mean (h(x) + h(y)) / 2.
+  double pair_h(double hy) const { return mode == HMode::mean ? (h + hy) / 2 : hy; }
+
+  /// Each ray's radii where |r| = q H(r) for the edges q (the roots of |r| - q H, scanned at
+  /// kSupportScan points and bisected), and where it crosses the field's breaks.
+  RayKnots<Dim> ray_knots() const {
+    if (mode == HMode::gather) return {};
+    return [this](const Vec<Dim, double>& e, double rmax, std::vector<double>& radii) {
+      const auto gap = [&](double q, double r) { return r - q * pair_h(field->h(Vec<Dim, double>(x + r * e))); };
+      for (const double q : edges) {
+        double r0 = 0, g0 = gap(q, 0);
+        for (int k = 1; k <= kSupportScan; ++k) {
+          const double r1 = rmax * k / kSupportScan, g1 = gap(q, r1);
+          if ((g0 < 0) != (g1 < 0)) {
+            double a = r0, b = r1;
+            const bool rising = g0 < 0;
+            for (int it = 0; it < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
+              const double m = (a + b) / 2;
+              ((gap(q, m) < 0) == rising ? a : b) = m;
+            }
+            radii.push_back((a + b) / 2);
+          }
+          r0 = r1;
+          g0 = g1;
+        }
+      }
+      for (const auto& [axis, c] : field->breaks)
+        if (e[axis] != 0) radii.push_back((c - x[axis]) / e[axis]);
+    };
+  }
+
+  /// The kinks (quadrature::Kinks): each ray's radii, and in 2D the points where an edge
+  /// |y - x| = q H meets a box edge or a break line of the field (H from either side of a break),
+  /// scanned along each line within the reach (4 kSupportScan points) and bisected.
+  Kinks<Dim> kinks(const Domain<Dim>& domain) const {
+    Kinks<Dim> k;
+    k.along_rays = ray_knots();
+    if constexpr (Dim == 2) {
+      if (mode == HMode::gather) return k;
+      struct Line {
+        int axis;
+        double c;
+        double side;  // 0: a box edge; -1, +1: H from below or above a break
+      };
+      std::vector<Line> lines;
+      for (int a = 0; a < 2; ++a)
+        for (const double c : {domain.lo[a], domain.hi[a]}) lines.push_back({a, c, 0});
+      for (const auto& [axis, c] : field->breaks)
+        for (const double side : {-1.0, 1.0}) lines.push_back({axis, c, side});
+      // Where two lines cross (a break meeting a box edge or another break): a corner of the region.
+      for (const Line& u : lines)
+        for (const Line& v : lines)
+          if (u.axis == 0 && v.axis == 1 && u.side >= 0 && v.side >= 0) {
+            const Vec<2, double> y(u.c, v.c);
+            if ((y - x).norm() < radius) k.directions.push_back(y);
+          }
+      for (const Line& l : lines) {
+        if (std::fabs(l.c - x[l.axis]) >= radius) continue;
+        const int o = 1 - l.axis;
+        const double t0 = std::max(domain.lo[o], x[o] - radius), t1 = std::min(domain.hi[o], x[o] + radius);
+        const double nudge = 1e-9 * radius;
+        const auto at = [&](double t) {
+          Vec<2, double> y;
+          y[l.axis] = l.c;
+          y[o] = t;
+          return y;
+        };
+        for (const double q : edges) {
+          const auto gap = [&](double t) {
+            const Vec<2, double> y = at(t);
+            Vec<2, double> hy = y;
+            hy[l.axis] += l.side * nudge;
+            return (y - x).norm() - q * pair_h(field->h(hy));
+          };
+          const int n = 4 * kSupportScan;
+          double a = t0, ga = gap(t0);
+          for (int s = 1; s <= n; ++s) {
+            const double b = t0 + (t1 - t0) * s / n, gb = gap(b);
+            if ((ga < 0) != (gb < 0)) {
+              double lo = a, hi = b;
+              const bool rising = ga < 0;
+              for (int it = 0; it < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * (std::fabs(hi) + radius); ++it) {
+                const double m = (lo + hi) / 2;
+                ((gap(m) < 0) == rising ? lo : hi) = m;
+              }
+              k.directions.push_back(at((lo + hi) / 2));
+            }
+            a = b;
+            ga = gb;
+          }
+        }
+      }
+    }
+    return k;
+  }
+};
+
+template <int Dim>
+PairKernel<Dim> pair_kernel(const Kernel& kernel, const SmoothingField<Dim>& field, const Vec<Dim, double>& x,
+                            std::optional<double> h_of_x) {
+  PairKernel<Dim> p;
+  p.table = table_of<Dim>(kernel);
+  p.h = h_of_x ? *h_of_x : field.h(x);
+  if (!(p.h > 0) || !std::isfinite(p.h)) throw InputError("continuous form: h must be positive");
+  p.mode = field.mode;
+  p.field = &field;
+  p.x = x;
+  const double kappa = kernel.support();
+  if (p.mode == HMode::gather || p.mode == HMode::average)
+    for (const int q : kernel.knots()) p.knots.push_back(q * p.h);
+  p.radius = kappa * p.h;
+  if (p.mode == HMode::gather) return p;
+  if (p.mode == HMode::average) p.knots.push_back(p.radius);
+  for (const int q : kernel.knots()) p.edges.push_back(q);
+  p.edges.push_back(kappa);
+  // The reach: R = kappa max(h(x), H over the box of half-width R), to its fixed point.
+  // It converges from below; a margin of 1% covers the last steps (the reach only bounds the
+  // integration ball: the integrand vanishes beyond the support).
+  for (int it = 0;; ++it) {
+    const Vec<Dim, double> half = Vec<Dim, double>::Constant(p.radius);
+    const double next = kappa * std::max(p.h, p.pair_h(field.bound(Vec<Dim, double>(x - half), Vec<Dim, double>(x + half))));
+    if (!(next > p.radius * (1 + 1e-9))) break;
+    if (it == 1000 || !std::isfinite(next))
+      throw InputError("continuous form: the smoothing length grows faster than its support around the point (kappa |grad h| >= 1)");
+    p.radius = next;
+  }
+  p.radius *= 1.01;
+  return p;
+}
+
 struct SchemeName {
   std::string family;  // sph, shepard, cspm, dsph, dsph-fixed, rsph, rdsph
   int order = 1;
@@ -88,23 +257,21 @@ struct PartIntegrals {
 };
 
 /// Integrates the moments and right-hand sides of the Taylor basis of `order` over the support
-/// ball within the domain, split by side against side_x (PartIntegrals). The absolute tolerance
+/// ball within the domain (the pair kernel's support), split by side against side_x (PartIntegrals). The absolute tolerance
 /// is meant for the dimensionless moments, so it is scaled by h^d (the integrals are in y).
 template <int Dim>
-PartIntegrals integrate_parts(const Kernel& kernel, double h, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+PartIntegrals integrate_parts(const PairKernel<Dim>& pair, const Domain<Dim>& domain, const Vec<Dim, double>& x,
                               const Field<Dim>& field, const Tolerance& tol, int order, int side_x) {
   const auto basis = taylor_basis<Dim>(order);
   PartIntegrals parts;
   parts.nb = basis.size();
   parts.block = parts.nb * parts.nb + parts.nb;
   const std::size_t nb = parts.nb, block = parts.block, n = 2 * block;
-  const TableFn<Dim> table = table_of<Dim>(kernel);
-  std::vector<double> knots;
-  for (const int q : kernel.knots()) knots.push_back(q * h);
+  const double h = pair.h;
   const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
     const Vec<Dim, double> rho = r / h;
     double psi[20], mono[20];  // at most C(3 + 3, 3) = 20 terms
-    table(rho, order, std::span<double>(psi, nb));
+    pair(r, order, std::span<double>(psi, nb));
     for (std::size_t a = 0; a < nb; ++a) mono[a] = taylor_monomial<Dim, double>(basis[a], rho);
     const double f = field.value(Vec<Dim, double>(x + r), side);
     const std::size_t off = side == side_x ? 0 : block;
@@ -115,7 +282,7 @@ PartIntegrals integrate_parts(const Kernel& kernel, double h, const Domain<Dim>&
     }
   };
   const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
-  parts.integral = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, n, integrand, scaled);
+  parts.integral = integrate_ball<Dim>(x, pair.radius, pair.knots, domain, n, integrand, scaled, pair.kinks(domain));
   parts.jac = std::pow(h, -Dim);
   return parts;
 }
@@ -285,17 +452,15 @@ void sph_laplacian_form(const PartIntegrals& m, const Kernel& kernel, double h, 
 ///   = -2 norm / h^2 int (f - f(x)) (rho . psi_grad) / (|rho|^2 + eta2) drho.
 /// The integrand is bounded at rho = 0 (psi_grad ~ rho there) and taken as 0 at that one point.
 template <int Dim>
-void brookshaw_form(const Kernel& kernel, double h, double eta2, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+void brookshaw_form(const Kernel& kernel, const PairKernel<Dim>& pair, double eta2, const Domain<Dim>& domain, const Vec<Dim, double>& x,
                     const Field<Dim>& field, double fi, const Tolerance& tol, ContinuousResult<Dim>& res) {
-  const TableFn<Dim> table = table_of<Dim>(kernel);
-  std::vector<double> knots;
-  for (const int q : kernel.knots()) knots.push_back(q * h);
+  const double h = pair.h;
   const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
     const Vec<Dim, double> rho = r / h;
     const double rr = rho.squaredNorm() + eta2;
     if (rr == 0) return;
     double psi[1 + Dim];
-    table(rho, 1, std::span<double>(psi, 1 + Dim));
+    pair(r, 1, std::span<double>(psi, 1 + Dim));
     double dot = 0;
     for (int a = 0; a < Dim; ++a) dot += rho[a] * psi[1 + a];
     const double q = dot / rr;
@@ -303,7 +468,7 @@ void brookshaw_form(const Kernel& kernel, double h, double eta2, const Domain<Di
     out[1] += q;
   };
   const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
-  const VectorIntegral in = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, 2, integrand, scaled);
+  const VectorIntegral in = integrate_ball<Dim>(x, pair.radius, pair.knots, domain, 2, integrand, scaled, pair.kinks(domain));
   res.report = in.report;
   const double c = 2 * kernel.normalisation<Dim, double>() / (h * h) * std::pow(h, -Dim);  // the integrals are in y
   res.outputs = {laplacian_output<Dim>()};
@@ -319,8 +484,9 @@ void brookshaw_form(const Kernel& kernel, double h, double eta2, const Domain<Di
 /// The kernel's normalisation cancels. The error is propagated to first order from the
 /// integrals' errors through the solves (solve()) and the contractions.
 template <int Dim>
-void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& domain, const Vec<Dim, double>& x,
+void fatehi_manzari_form(const PairKernel<Dim>& pair, const Domain<Dim>& domain, const Vec<Dim, double>& x,
                          const Field<Dim>& field, double fi, const Tolerance& tol, ContinuousResult<Dim>& res) {
+  const double h = pair.h;
   constexpr int n_sym = Dim * (Dim + 1) / 2;
   constexpr std::size_t D = Dim, D2 = D * D;
   const auto quadratics = homogeneous_basis<Dim>(2);
@@ -329,15 +495,12 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
   // then the CSPM integrals R[u][c] = int psi_c u and B[c][a] = int psi_c rho_a.
   const std::size_t n_fields = 2 + quadratics.size();
   const std::size_t at_q = n_fields * D2, at_r = at_q + D2 * D, at_b = at_r + n_fields * D, n = at_b + D2;
-  const TableFn<Dim> table = table_of<Dim>(kernel);
-  std::vector<double> knots;
-  for (const int k : kernel.knots()) knots.push_back(k * h);
   const Integrand<Dim> integrand = [&](const Vec<Dim, double>& r, int side, std::span<double> out) {
     const Vec<Dim, double> rho = r / h;
     const double rr = rho.squaredNorm();
     if (rr == 0) return;
     double psi[1 + Dim], u[2 + Dim * (Dim + 1) / 2];
-    table(rho, 1, std::span<double>(psi, 1 + Dim));
+    pair(r, 1, std::span<double>(psi, 1 + Dim));
     u[0] = field.value(Vec<Dim, double>(x + r), side);
     u[1] = 1;
     for (std::size_t q = 0; q < quadratics.size(); ++q) u[2 + q] = taylor_monomial<Dim, double>(quadratics[q], rho);
@@ -353,7 +516,7 @@ void fatehi_manzari_form(const Kernel& kernel, double h, const Domain<Dim>& doma
     }
   };
   const Tolerance scaled{tol.relative, tol.absolute * std::pow(h, Dim)};
-  const VectorIntegral in = integrate_ball<Dim>(x, kernel.support() * h, knots, domain, n, integrand, scaled);
+  const VectorIntegral in = integrate_ball<Dim>(x, pair.radius, pair.knots, domain, n, integrand, scaled, pair.kinks(domain));
   res.report = in.report;
   res.outputs = {laplacian_output<Dim>()};
   const double jac = std::pow(h, -Dim);  // the integrals are in y; the construction is in rho
@@ -425,26 +588,34 @@ template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,
                                           const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol,
                                           std::optional<int> side_of_x) {
+  return continuous_evaluate<Dim>(scheme, kernel, SmoothingField<Dim>::uniform(h), domain, x, field, tol, side_of_x);
+}
+
+template <int Dim>
+ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, const SmoothingField<Dim>& smoothing,
+                                          const Domain<Dim>& domain, const Vec<Dim, double>& x, const Field<Dim>& field,
+                                          const Tolerance& tol, std::optional<int> side_of_x, std::optional<double> h_of_x) {
   const SchemeName name = parse(scheme);
   const bool moment_family = name.family == "rsph" || name.family == "rdsph";
   const int kernel_order = moment_family || name.family == "sph-laplacian" ? name.order : (name.family == "shepard" ? 0 : 1);
   if (kernel.smoothness() < kernel_order)
     throw UnsupportedError("scheme " + scheme + " needs kernel derivatives of order " + std::to_string(kernel_order) +
                            "; kernel " + kernel.name() + " is only C" + std::to_string(kernel.smoothness()));
-  if (!(h > 0)) throw InputError("continuous form: h must be positive");
+  const PairKernel<Dim> pair = pair_kernel<Dim>(kernel, smoothing, x, h_of_x);
+  const double h = pair.h;
   const int order = std::max(1, name.order);
   const int side_x = side_of_x ? *side_of_x : domain.side(x);
   ContinuousResult<Dim> res;
   const double fi = field.value(x, side_x);
   if (name.family == "brookshaw" || name.family == "morris") {
-    brookshaw_form<Dim>(kernel, h, name.family == "morris" ? 0.01 : 0.0, domain, x, field, fi, tol, res);
+    brookshaw_form<Dim>(kernel, pair, name.family == "morris" ? 0.01 : 0.0, domain, x, field, fi, tol, res);
     return res;
   }
   if (name.family == "fatehi-manzari") {
-    fatehi_manzari_form<Dim>(kernel, h, domain, x, field, fi, tol, res);
+    fatehi_manzari_form<Dim>(pair, domain, x, field, fi, tol, res);
     return res;
   }
-  const PartIntegrals parts = integrate_parts<Dim>(kernel, h, domain, x, field, tol, order, side_x);
+  const PartIntegrals parts = integrate_parts<Dim>(pair, domain, x, field, tol, order, side_x);
   res.report = parts.integral.report;
   const Vec<Dim, double> gi = field.gradient(x, side_x);
   if (name.family == "sph-sym") {
@@ -490,8 +661,11 @@ VectorIntegral kernel_moments(const Kernel& kernel, double h, const Domain<Dim>&
 template ContinuousResult<1> continuous_evaluate<1>(const std::string&, const Kernel&, double, const Domain<1>&, const Vec<1, double>&, const Field<1>&, const Tolerance&, std::optional<int>);
 template ContinuousResult<2> continuous_evaluate<2>(const std::string&, const Kernel&, double, const Domain<2>&, const Vec<2, double>&, const Field<2>&, const Tolerance&, std::optional<int>);
 template ContinuousResult<3> continuous_evaluate<3>(const std::string&, const Kernel&, double, const Domain<3>&, const Vec<3, double>&, const Field<3>&, const Tolerance&, std::optional<int>);
+template ContinuousResult<1> continuous_evaluate<1>(const std::string&, const Kernel&, const SmoothingField<1>&, const Domain<1>&, const Vec<1, double>&, const Field<1>&, const Tolerance&, std::optional<int>, std::optional<double>);
 template VectorIntegral kernel_moments<1>(const Kernel&, double, const Domain<1>&, const Vec<1, double>&, int, const Tolerance&);
+template ContinuousResult<2> continuous_evaluate<2>(const std::string&, const Kernel&, const SmoothingField<2>&, const Domain<2>&, const Vec<2, double>&, const Field<2>&, const Tolerance&, std::optional<int>, std::optional<double>);
 template VectorIntegral kernel_moments<2>(const Kernel&, double, const Domain<2>&, const Vec<2, double>&, int, const Tolerance&);
+template ContinuousResult<3> continuous_evaluate<3>(const std::string&, const Kernel&, const SmoothingField<3>&, const Domain<3>&, const Vec<3, double>&, const Field<3>&, const Tolerance&, std::optional<int>, std::optional<double>);
 template VectorIntegral kernel_moments<3>(const Kernel&, double, const Domain<3>&, const Vec<3, double>&, int, const Tolerance&);
 
 }  // namespace mfv::quadrature

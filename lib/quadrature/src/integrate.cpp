@@ -249,10 +249,11 @@ std::vector<double> azimuthal_breaks(const Vec<3, double>& x, double u, double s
 }
 
 /// The radial integral along direction e: pieces split at knots, at the box exit and at
-/// interface crossings; Gauss-Legendre 10 and 20 on each piece.
+/// interface crossings (and at the ray's own knots); Gauss-Legendre 10 and 20 on each piece.
 template <int Dim>
 void radial(const Vec<Dim, double>& x, const Vec<Dim, double>& e, double radius, std::span<const double> knots,
-            const Domain<Dim>& d, const Integrand<Dim>& f, std::size_t n, std::vector<double>& out, std::vector<double>& err) {
+            const RayKnots<Dim>& ray_knots, const Domain<Dim>& d, const Integrand<Dim>& f, std::size_t n,
+            std::vector<double>& out, std::vector<double>& err) {
   out.assign(n, 0);
   err.assign(n, 0);
   // Where the ray leaves the box.
@@ -265,6 +266,12 @@ void radial(const Vec<Dim, double>& x, const Vec<Dim, double>& e, double radius,
   std::vector<double> breaks{0, rmax};
   for (const double k : knots)
     if (k < rmax) breaks.push_back(k);
+  if (ray_knots) {
+    std::vector<double> own;
+    ray_knots(e, rmax, own);
+    for (const double k : own)
+      if (k > 0 && k < rmax) breaks.push_back(k);
+  }
   std::vector<std::pair<double, double>> inside;  // radii inside the interface region
   if (d.interface) {
     const Vec<Dim, Real> a = x.template cast<Real>();
@@ -317,8 +324,10 @@ int Domain<Dim>::side(const Vec<Dim, double>& y) const {
 
 template <int Dim>
 VectorIntegral integrate_ball(const Vec<Dim, double>& x, double radius, std::span<const double> knots,
-                              const Domain<Dim>& domain, std::size_t n, const Integrand<Dim>& f, const Tolerance& tol) {
+                              const Domain<Dim>& domain, std::size_t n, const Integrand<Dim>& f, const Tolerance& tol,
+                              const Kinks<Dim>& kinks) {
   (void)kHandlerOff;
+  const RayKnots<Dim>& ray_knots = kinks.along_rays;
   for (int a = 0; a < Dim; ++a)
     if (!(x[a] >= domain.lo[a] && x[a] <= domain.hi[a]))
       throw InputError("quadrature: the evaluation point is outside the domain box");
@@ -329,7 +338,7 @@ VectorIntegral integrate_ball(const Vec<Dim, double>& x, double radius, std::spa
   std::vector<double> radial_error(n, 0);
   std::vector<double> rv, re;
   const auto ray = [&](const Vec<Dim, double>& e) {
-    radial<Dim>(x, e, radius, knots, domain, f, n, rv, re);
+    radial<Dim>(x, e, radius, knots, ray_knots, domain, f, n, rv, re);
     ++result.report.rays;
     for (std::size_t c = 0; c < n; ++c) radial_error[c] = std::max(radial_error[c], re[c]);
     return rv;
@@ -343,8 +352,14 @@ VectorIntegral integrate_ball(const Vec<Dim, double>& x, double radius, std::spa
     }
   } else if constexpr (Dim == 2) {
     const auto g = [&](double theta) { return ray(Vec<2, double>(std::cos(theta), std::sin(theta))); };
-    integrate_components(g, n, angular_breaks(x, radius, knots, domain), tol, "angular integral", result.value, result.error,
-                         result.report);
+    auto breaks = angular_breaks(x, radius, knots, domain);
+    for (const auto& y : kinks.directions) {
+      const Vec<2, double> v = y - x;
+      if (v[0] == 0 && v[1] == 0) continue;
+      const double a = std::atan2(v[1], v[0]);
+      breaks.push_back(a < 0 ? a + 2 * std::numbers::pi : a);
+    }
+    integrate_components(g, n, breaks, tol, "angular integral", result.value, result.error, result.report);
   } else {
     // u = cos(polar angle) in [-1, 1] outside, azimuth in [0, 2 pi] inside.
     std::vector<double> radii(knots.begin(), knots.end());
@@ -387,8 +402,8 @@ ScalarIntegral integrate_1d(const std::function<double(double)>& f, std::vector<
 template struct Domain<1>;
 template struct Domain<2>;
 template struct Domain<3>;
-template VectorIntegral integrate_ball<1>(const Vec<1, double>&, double, std::span<const double>, const Domain<1>&, std::size_t, const Integrand<1>&, const Tolerance&);
-template VectorIntegral integrate_ball<2>(const Vec<2, double>&, double, std::span<const double>, const Domain<2>&, std::size_t, const Integrand<2>&, const Tolerance&);
-template VectorIntegral integrate_ball<3>(const Vec<3, double>&, double, std::span<const double>, const Domain<3>&, std::size_t, const Integrand<3>&, const Tolerance&);
+template VectorIntegral integrate_ball<1>(const Vec<1, double>&, double, std::span<const double>, const Domain<1>&, std::size_t, const Integrand<1>&, const Tolerance&, const Kinks<1>&);
+template VectorIntegral integrate_ball<2>(const Vec<2, double>&, double, std::span<const double>, const Domain<2>&, std::size_t, const Integrand<2>&, const Tolerance&, const Kinks<2>&);
+template VectorIntegral integrate_ball<3>(const Vec<3, double>&, double, std::span<const double>, const Domain<3>&, std::size_t, const Integrand<3>&, const Tolerance&, const Kinks<3>&);
 
 }  // namespace mfv::quadrature

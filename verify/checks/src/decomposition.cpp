@@ -27,8 +27,9 @@ std::vector<CheckResult> decomposition_check(const Setup<Dim>& s, const Scheme<D
     degree_of_field = p.degree();
   }
   std::unique_ptr<geometry::Interface<Dim>> iface = s.spec.interface ? make_interface<Dim>(*s.spec.interface) : nullptr;
-  const auto rows = decompose<Dim>(s.particles, scheme.name(), s.kernel.name(), s.h, lo, hi, iface.get(), check.field, targets,
-                                   {1e-11, 1e-12});
+  const auto h_field = case_smoothing_field<Dim>(s.spec, s.h, s.smoothing.mode);
+  const auto rows = decompose<Dim>(s.particles, scheme.name(), s.kernel.name(), s.smoothing, lo, hi, iface.get(), check.field, targets,
+                                   {1e-11, 1e-12}, h_field ? &*h_field : nullptr);
   const auto outputs = scheme.outputs();
   std::map<std::string, CheckResult> by_class;
   std::map<std::string, std::set<Index>> particles_of;

@@ -154,10 +154,19 @@ std::vector<ReferenceEntry> continuous_reference_entries(const Setup<Dim>& s, co
   const quadrature::Domain<Dim> domain{lo, hi, interface};
   const auto field = continuous_field<Dim>(check.field);
   constexpr Real eps = std::numeric_limits<double>::epsilon();
+  // Per-particle h outside gather mode: h(y) from the case's field (run_cases skips a case without one).
+  const auto h_field = s.smoothing.per_particle && s.smoothing.mode != HMode::gather
+                           ? case_smoothing_field<Dim>(s.spec, s.h, s.smoothing.mode)
+                           : std::nullopt;
+  if (s.smoothing.per_particle && s.smoothing.mode != HMode::gather && !h_field)
+    throw InputError("case '" + s.spec.name + "': its per-particle h is known at the particles only, and the continuous forms in " +
+                     to_string(s.smoothing.mode) + " mode need h as a field of position");
   std::vector<ReferenceEntry> out;
   for (const Index i : reference_targets(s, check)) {
-    const auto at = continuous_at<Dim>(builtin, s.kernel, static_cast<double>(h_of(s, i)), domain, s.particles.positions[i].template cast<double>(),
-                                       field, kContinuousReferenceQuadrature, s.particles.sides[i]);
+    const Vec<Dim, double> xi = s.particles.positions[i].template cast<double>();
+    const auto hi = static_cast<double>(h_of(s, i));
+    const auto at = h_field ? continuous_at<Dim>(builtin, s.kernel, *h_field, hi, domain, xi, field, kContinuousReferenceQuadrature, s.particles.sides[i])
+                            : continuous_at<Dim>(builtin, s.kernel, hi, domain, xi, field, kContinuousReferenceQuadrature, s.particles.sides[i]);
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
       e.id = reference_entry_id(unit_id("reference-continuous", s.spec.name, s.kernel.name(), scheme.name()), static_cast<long>(i),

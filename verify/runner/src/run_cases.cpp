@@ -16,6 +16,7 @@
 #include "mfv/verify/checks/sides.hpp"
 #include "mfv/verify/checks/same_as.hpp"
 #include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/studies/decomposition.hpp"
 
 #include <fmt/format.h>
 
@@ -250,18 +251,23 @@ void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
 constexpr const char* kNotPeriodic =
     "the continuous forms (by quadrature) integrate over the case's bounding box, which a periodic case does not bound";
 
-/// Why the continuous forms do not apply to per-particle h other than gather.
-constexpr const char* kNotGather =
-    "the continuous forms integrate W(y - x_i, h) with one h per evaluation point: per-particle h in gather mode (h_i "
-    "fixed) has them, scatter, mean and average would need h as a field of y";
+/// Why the continuous forms cannot run with per-particle h other than gather on some cases.
+constexpr const char* kNoHField =
+    "the case's per-particle h is known at its particles only (not a lattice case): the continuous forms in scatter, mean "
+    "and average modes integrate W(y - x, h(y)) and need h as a field of position";
+
+/// Whether a unit's continuous forms need a field of h that its case does not have.
+template <int Dim>
+bool lacks_h_field(const Unit<Dim>& u) {
+  const auto& s = u.setup.smoothing;
+  return s.per_particle && s.mode != HMode::gather && !case_smoothing_field<Dim>(u.setup.spec, u.setup.h, s.mode);
+}
 
 template <int Dim>
 void run_unit(const DecompositionCheck& check, const Unit<Dim>& u, Context& ctx) {
   if (u.setup.spec.is_periodic()) return skip("decomposition", u, Skip::not_applicable, kNotPeriodic, ctx);
   if (!u.setup.particles.wall.empty()) return skip("decomposition", u, Skip::not_applicable, kWallsContinuous, ctx);
-  if (u.setup.smoothing.per_particle)
-    return skip("decomposition", u, Skip::not_applicable,
-                "the decomposition study splits the error at one h for every particle; the case gives each its own", ctx);
+  if (lacks_h_field(u)) return skip("decomposition", u, Skip::cannot_run, kNoHField, ctx);
   if (user_scheme(u.name) && same_as_of(u.name).empty())
     return skip("decomposition", u, Skip::cannot_run,
                 "the continuous form (by quadrature) is the built-ins': a scheme of your own is split against the built-in it "
@@ -295,8 +301,7 @@ void run_unit(const ReferenceCheck& check, const Unit<Dim>& u, Context& ctx) {
                 ctx);
   if (check.continuous && u.setup.spec.is_periodic()) return skip(type, u, Skip::not_applicable, kNotPeriodic, ctx);
   if (check.continuous && !u.setup.particles.wall.empty()) return skip(type, u, Skip::not_applicable, kWallsContinuous, ctx);
-  if (check.continuous && u.setup.smoothing.per_particle && u.setup.smoothing.mode != HMode::gather)
-    return skip(type, u, Skip::not_applicable, kNotGather, ctx);
+  if (check.continuous && lacks_h_field(u)) return skip(type, u, Skip::cannot_run, kNoHField, ctx);
   const auto& tol = ctx.suite.tolerances.reference;
   auto entries = check.continuous ? continuous_reference_entries(u.setup, u.scheme, u.interface, check, tol)
                  : u.ext          ? external_reference_entries(u.setup, u.scheme, *u.ext, check, tol)

@@ -7,6 +7,7 @@
 #include "mfv/particles/generators.hpp"
 #include "mfv/quadrature/continuous.hpp"
 #include "mfv/schemes/scheme.hpp"
+#include "mfv/schemes/stencil.hpp"
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
@@ -50,9 +51,16 @@ template <int Dim>
 ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, double h, const quadrature::Domain<Dim>& domain,
                                 const Vec<Dim, double>& x, const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol,
                                 int side) {
+  return continuous_at<Dim>(builtin, kernel, quadrature::SmoothingField<Dim>::uniform(h), h, domain, x, field, tol, side);
+}
+
+template <int Dim>
+ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, const quadrature::SmoothingField<Dim>& smoothing,
+                                double h_of_x, const quadrature::Domain<Dim>& domain, const Vec<Dim, double>& x,
+                                const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol, int side) {
   ContinuousAt<Dim> out;
   try {
-    out.result = quadrature::continuous_evaluate<Dim>(builtin, kernel, h, domain, x, field, tol, side);
+    out.result = quadrature::continuous_evaluate<Dim>(builtin, kernel, smoothing, domain, x, field, tol, side, h_of_x);
     if (!out.result.report.ok()) out.failure = "quadrature: " + out.result.report.message;
     if (out.result.singular) out.failure = "continuous system singular";
     else if (out.result.cond > default_cond_max<double>())
@@ -61,6 +69,48 @@ ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel
     out.failure = e.what();
   }
   return out;
+}
+
+template <int Dim>
+std::optional<quadrature::SmoothingField<Dim>> case_smoothing_field(const CaseSpec& spec, Real h, HMode mode) {
+  if (!spec.h_per_particle || spec.generator != "lattice") return std::nullopt;
+  const double eta = static_cast<double>(h / spec.dx), dx = static_cast<double>(spec.dx);
+  quadrature::SmoothingField<Dim> f;
+  f.mode = mode;
+  if (spec.step > 1) {
+    // The fine half's last cell ends at (count_x / 2) dx - dx / 2 (cells centred on k dx).
+    const double plane = (spec.count[0] / 2) * dx - dx / 2, fine = eta * dx, wide = eta * spec.step * dx;
+    f.h = [=](const Vec<Dim, double>& y) { return y[0] < plane ? fine : wide; };
+    f.bound = [=](const Vec<Dim, double>&, const Vec<Dim, double>& hi) { return hi[0] < plane ? fine : wide; };
+    f.breaks = {{0, plane}};
+    return f;
+  }
+  // The coordinate of the last but one particle per axis, summed as the generator sums it.
+  const double ratio = static_cast<double>(spec.grading);
+  std::array<double, 3> last{0, 0, 0};
+  for (int a = 0; a < Dim; ++a) {
+    double x = 0, step = dx;
+    for (int k = 0; k + 2 < spec.count[static_cast<std::size_t>(a)]; ++k) {
+      x += step;
+      step *= ratio;
+    }
+    last[static_cast<std::size_t>(a)] = x;
+  }
+  const auto h_at = [=](const Vec<Dim, double>& y) {
+    double v = 1;
+    for (int a = 0; a < Dim; ++a) v *= dx + (ratio - 1) * std::clamp(y[a], 0.0, last[static_cast<std::size_t>(a)]);
+    return eta * (Dim == 1 ? v : std::pow(v, 1.0 / Dim));
+  };
+  f.h = h_at;
+  // Kinks where the widths stop growing: below the first particle and beyond the last but one.
+  if (ratio != 1)
+    for (int a = 0; a < Dim; ++a) {
+      f.breaks.emplace_back(a, 0.0);
+      f.breaks.emplace_back(a, last[static_cast<std::size_t>(a)]);
+    }
+  // Nondecreasing along every axis: the largest at the box's upper corner.
+  f.bound = [=](const Vec<Dim, double>&, const Vec<Dim, double>& hi) { return h_at(hi); };
+  return f;
 }
 
 template <int Dim>
@@ -131,21 +181,35 @@ std::string continuous_form_of(const std::string& scheme) {
 
 template <int Dim>
 std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, const std::string& scheme_name,
-                                        const std::string& kernel_name, Real h, const Vec<Dim, double>& lo,
+                                        const std::string& kernel_name, const Smoothing<Real>& smoothing, const Vec<Dim, double>& lo,
                                         const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
-                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol) {
+                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol,
+                                        const quadrature::SmoothingField<Dim>* h_field) {
   auto particles = input;
   if (interface) particles.sides = geometry::classify_sides<Dim, Real>(particles.positions, *interface);
   const auto f_ld = polynomial_field<Dim, Real>(field);
   sample_field(particles, "f", f_ld, true);
   const auto kernel = Kernel::from_name(kernel_name);
   const std::string continuous_scheme = continuous_form_of(scheme_name);
-  const auto neighbors = targets.empty() ? find_neighbors<Dim, Real>(particles.positions, kernel.support() * h)
-                                         : find_neighbors_of<Dim, Real>(particles.positions, kernel.support() * h, targets);
-  const auto classes = classify_particles(particles, neighbors, static_cast<Real>(kernel.support()) * h);
+  const Real h = smoothing.h;
+  const bool variable = smoothing.per_particle;
+  if (variable && smoothing.mode != HMode::gather && !h_field)
+    throw InputError(std::string("the continuous form with per-particle h in ") + to_string(smoothing.mode) +
+                     " mode needs h as a field of position (W(y - x, h(y)))");
+  NeighborLists neighbors;
+  std::vector<ParticleClass> classes;
+  if (variable) {
+    neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing, targets);
+    const auto reach = support_reach<Real>(support_radii(particles, kernel), neighbors, smoothing.mode);
+    classes = classify_particles<Dim, Real>(particles, neighbors, std::span<const Real>(reach));
+  } else {
+    neighbors = targets.empty() ? find_neighbors<Dim, Real>(particles.positions, kernel.support() * h)
+                                : find_neighbors_of<Dim, Real>(particles.positions, kernel.support() * h, targets);
+    classes = classify_particles(particles, neighbors, static_cast<Real>(kernel.support()) * h);
+  }
   EvaluationRequest req;
   req.targets = targets;
-  const auto ev = evaluate_scheme<Dim>(scheme_name, particles, neighbors, kernel, h, req, default_cond_max<Real>(),
+  const auto ev = evaluate_scheme<Dim>(scheme_name, particles, neighbors, kernel, smoothing, req, default_cond_max<Real>(),
                                        "decomposition of " + field.describe());
   if (ev.outputs != make_scheme<Dim, Real>(continuous_scheme)->outputs())
     throw InputError("scheme '" + scheme_name + "' claims to equal '" + continuous_scheme + "' but has other outputs in " +
@@ -156,7 +220,9 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, con
   for (std::size_t t = 0; t < ev.targets.size(); ++t) {
     const Index i = ev.targets[t];
     const Vec<Dim, double> x = particles.positions[i].template cast<double>();
-    const auto at = continuous_at<Dim>(continuous_scheme, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i]);
+    const auto at = !variable ? continuous_at<Dim>(continuous_scheme, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i])
+                    : h_field ? continuous_at<Dim>(continuous_scheme, kernel, *h_field, static_cast<double>(particles.h[i]), domain, x, cf, tol, particles.sides[i])
+                              : continuous_at<Dim>(continuous_scheme, kernel, static_cast<double>(particles.h[i]), domain, x, cf, tol, particles.sides[i]);
     const auto& cont = at.result;
     const std::string& failure = at.failure;
     for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
@@ -272,14 +338,20 @@ template quadrature::Field<1> continuous_field<1>(const FieldSpec&);
 template quadrature::Field<2> continuous_field<2>(const FieldSpec&);
 template quadrature::Field<3> continuous_field<3>(const FieldSpec&);
 template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
+template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, const quadrature::SmoothingField<1>&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
+template std::optional<quadrature::SmoothingField<1>> case_smoothing_field<1>(const CaseSpec&, Real, HMode);
 template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
+template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, const quadrature::SmoothingField<2>&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
+template std::optional<quadrature::SmoothingField<2>> case_smoothing_field<2>(const CaseSpec&, Real, HMode);
 template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
+template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, const quadrature::SmoothingField<3>&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
+template std::optional<quadrature::SmoothingField<3>> case_smoothing_field<3>(const CaseSpec&, Real, HMode);
 template std::pair<Vec<1, double>, Vec<1, double>> cell_box<1>(const ParticleSet<1, Real>&);
 template std::pair<Vec<2, double>, Vec<2, double>> cell_box<2>(const ParticleSet<2, Real>&);
 template std::pair<Vec<3, double>, Vec<3, double>> cell_box<3>(const ParticleSet<3, Real>&);
-template std::vector<DecompositionRow> decompose<1>(const ParticleSet<1, Real>&, const std::string&, const std::string&, Real, const Vec<1, double>&, const Vec<1, double>&, const geometry::Interface<1>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
-template std::vector<DecompositionRow> decompose<2>(const ParticleSet<2, Real>&, const std::string&, const std::string&, Real, const Vec<2, double>&, const Vec<2, double>&, const geometry::Interface<2>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
-template std::vector<DecompositionRow> decompose<3>(const ParticleSet<3, Real>&, const std::string&, const std::string&, Real, const Vec<3, double>&, const Vec<3, double>&, const geometry::Interface<3>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&);
+template std::vector<DecompositionRow> decompose<1>(const ParticleSet<1, Real>&, const std::string&, const std::string&, const Smoothing<Real>&, const Vec<1, double>&, const Vec<1, double>&, const geometry::Interface<1>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&, const quadrature::SmoothingField<1>*);
+template std::vector<DecompositionRow> decompose<2>(const ParticleSet<2, Real>&, const std::string&, const std::string&, const Smoothing<Real>&, const Vec<2, double>&, const Vec<2, double>&, const geometry::Interface<2>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&, const quadrature::SmoothingField<2>*);
+template std::vector<DecompositionRow> decompose<3>(const ParticleSet<3, Real>&, const std::string&, const std::string&, const Smoothing<Real>&, const Vec<3, double>&, const Vec<3, double>&, const geometry::Interface<3>*, const FieldSpec&, const std::vector<Index>&, const quadrature::Tolerance&, const quadrature::SmoothingField<3>*);
 template ConvergenceStudy discretisation_convergence<1>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
 template ConvergenceStudy discretisation_convergence<2>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);
 template ConvergenceStudy discretisation_convergence<3>(const std::string&, const std::string&, double, double, double, int, const FieldSpec&, const quadrature::Tolerance&);

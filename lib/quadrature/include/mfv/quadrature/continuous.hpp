@@ -13,16 +13,24 @@
 //              g the cspm gradient, Bhat exact for quadratics
 // S is the part of the support on the evaluation point's side, O the rest. Fields are any
 // functions with their exact gradient (the DSPH prior). Double precision (GSL).
+//
+// With a smoothing length that varies in space (SmoothingField), W above is the pair kernel of
+// the field's mode between x and y, the continuous limit of per-particle h_j = h(x_j)
+// (mfv/core/smoothing.hpp): gather W(y - x, h(x)), scatter W(y - x, h(y)), mean
+// W(y - x, (h(x) + h(y)) / 2), average the half sum of gather and scatter; gradients are
+// grad_x with h held fixed, as in the discrete stencils, and h in the formulas is h(x).
 #pragma once
 
 #include "mfv/core/multi_index.hpp"
 #include "mfv/core/output.hpp"
+#include "mfv/core/smoothing.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/quadrature/integrate.hpp"
 
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mfv::quadrature {
@@ -33,6 +41,29 @@ struct Field {
   std::function<double(const Vec<Dim, double>&, int)> value;
   std::function<Vec<Dim, double>(const Vec<Dim, double>&, int)> gradient;
 };
+
+/// The smoothing length of a continuous form: h as a field of position and the pair-kernel mode.
+/// Contract: h(y) > 0 and finite on the domain box; bound(lo, hi) >= h on the box [lo, hi] (how
+/// far the support can reach); breaks are the planes (axis, coordinate) where h is not smooth.
+/// The support's edge along each ray is found by scanning and bisection (kSupportScan points),
+/// which resolves it when kappa |grad h| < 1 (kappa the kernel's support in units of h: then a
+/// ray crosses the edge once, the usual condition on a smoothing-length field).
+template <int Dim>
+struct SmoothingField {
+  std::function<double(const Vec<Dim, double>&)> h;
+  std::function<double(const Vec<Dim, double>&, const Vec<Dim, double>&)> bound;
+  std::vector<std::pair<int, double>> breaks;
+  HMode mode = HMode::gather;
+
+  /// One h everywhere (every mode is then gather's kernel).
+  static SmoothingField uniform(double h) {
+    return {[h](const Vec<Dim, double>&) { return h; }, [h](const Vec<Dim, double>&, const Vec<Dim, double>&) { return h; }, {},
+            HMode::gather};
+  }
+};
+
+/// Points per ray at which the support's edge is scanned for before it is bisected.
+inline constexpr int kSupportScan = 32;
 
 template <int Dim>
 struct ContinuousResult {
@@ -55,6 +86,16 @@ template <int Dim>
 ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, double h, const Domain<Dim>& domain,
                                           const Vec<Dim, double>& x, const Field<Dim>& field, const Tolerance& tol,
                                           std::optional<int> side_of_x = std::nullopt);
+
+/// The same with a smoothing length that varies in space. h_of_x: the evaluation point's own h
+/// when it is not the field's there (a particle's h_i: the continuous limit of its stencil).
+/// Gather mode is the uniform form at h_of_x (or h(x)), bit for bit; InputError when that is not
+/// positive or the support's reach does not settle (kappa |grad h| >= 1).
+template <int Dim>
+ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kernel& kernel, const SmoothingField<Dim>& smoothing,
+                                          const Domain<Dim>& domain, const Vec<Dim, double>& x, const Field<Dim>& field,
+                                          const Tolerance& tol, std::optional<int> side_of_x = std::nullopt,
+                                          std::optional<double> h_of_x = std::nullopt);
 
 /// The truncated kernel moments at x: int W (y - x)^a dy over the support within the domain,
 /// for every |a| <= order (canonical order), physical units.

@@ -60,18 +60,34 @@ struct Domain {
 template <int Dim>
 using Integrand = std::function<void(const Vec<Dim, double>& r, int side, std::span<double> out)>;
 
+/// More radii where the integrand is not smooth along one ray, for supports that are not balls
+/// (a smoothing length that varies in space): appends to `radii` the radii in (0, rmax) along the
+/// unit direction e.
+template <int Dim>
+using RayKnots = std::function<void(const Vec<Dim, double>& e, double rmax, std::vector<double>& radii)>;
+
+/// Where an integrand whose support is not a ball is not smooth: each ray's own radii, and (2D)
+/// points whose directions from x are kinks of the angular integrand (where the support's edge
+/// meets a box edge or a break of the smoothing length).
+template <int Dim>
+struct Kinks {
+  RayKnots<Dim> along_rays;
+  std::vector<Vec<Dim, double>> directions;
+};
+
 struct VectorIntegral {
   std::vector<double> value, error;  ///< per component: integral and estimated absolute error
   Report report;
 };
 
 /// The integral over { y : |y - x| < radius } within the domain of f, n components. knots are
-/// radii (0 < knot < radius) where the integrand is not smooth. Throws InputError when x is
-/// outside the domain box or the interface is a crack.
+/// radii (0 < knot < radius) where the integrand is not smooth; kinks, when given, adds each
+/// ray's own radii and (2D) angular breaks (3D: the angular rules meet those kinks adaptively).
+/// Throws InputError when x is outside the domain box or the interface is a crack.
 template <int Dim>
 VectorIntegral integrate_ball(const Vec<Dim, double>& x, double radius, std::span<const double> knots,
                               const Domain<Dim>& domain, std::size_t n_components, const Integrand<Dim>& f,
-                              const Tolerance& tol);
+                              const Tolerance& tol, const Kinks<Dim>& kinks = {});
 
 /// A one-dimensional adaptive integral of a smooth function with breakpoints (GSL qagp), for the
 /// kernel checks: returns value, error and status.

@@ -43,7 +43,9 @@ inline constexpr quadrature::Tolerance kContinuousReferenceQuadrature{1e-11, 1e-
 /// "reference-continuous/<case>/<kernel>/<scheme>". A value's tolerance is twice its estimated
 /// quadrature error plus its solve's round-off (docs/tolerances.md, "reference"), tol gives the
 /// round-off allowed on cond; a singular or ill-conditioned continuous system is stored as such,
-/// and a failed quadrature is an error (std::runtime_error naming the particle).
+/// and a failed quadrature is an error (std::runtime_error naming the particle). Per-particle h:
+/// h_i at the particle and, outside gather mode, the case's field for h(y) (case_smoothing_field;
+/// InputError for a case without one).
 template <int Dim>
 std::vector<ReferenceEntry> continuous_reference_entries(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme,
                                                          const geometry::Interface<Dim>* interface, const ReferenceCheck& check,

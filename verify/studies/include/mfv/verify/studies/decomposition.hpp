@@ -14,6 +14,7 @@
 #include "mfv/verify/cases/classes.hpp"
 #include "mfv/verify/cases/case_spec.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,17 +59,37 @@ ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel
                                 const Vec<Dim, double>& x, const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol,
                                 int side);
 
+/// The same with a smoothing length that varies in space, h_of_x the particle's own h_i
+/// (quadrature::continuous_evaluate).
+template <int Dim>
+ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, const quadrature::SmoothingField<Dim>& smoothing,
+                                double h_of_x, const quadrature::Domain<Dim>& domain, const Vec<Dim, double>& x,
+                                const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol, int side);
+
+/// A lattice case's per-particle h (CaseSpec::h_per_particle) as a field of position in `mode`,
+/// the continuous limit of its h_j = (h / dx) V_j^(1/d). Graded: the cell width along axis a
+/// grows linearly with the coordinate, w_a(y) = dx + (grading - 1) y_a, which is dx grading^k at
+/// the k-th particle (constant beyond the last but one, as the generator makes the last cell),
+/// and h(y) = (h / dx) (prod_a w_a(y_a))^(1/d). Stepped: h / dx times dx below the plane between
+/// the two halves and step dx above it (a break). std::nullopt for any other case (a file's
+/// particles, the other generators): their h is known at the particles only.
+template <int Dim>
+std::optional<quadrature::SmoothingField<Dim>> case_smoothing_field(const CaseSpec& spec, Real h, HMode mode);
+
 /// Decomposes the error of a scheme at the target particles (all if empty): the discrete values
 /// are the scheme's own (any kind: mfv/verify/schemes/evaluate.hpp), the continuous form that of
 /// continuous_form_of(scheme). The field is
 /// given by its polynomial text(s) (FieldSpec: one polynomial, or one per side); the particles'
 /// field values are sampled from it. The domain box is [lo, hi]; sides come from the interface when
-/// given, else from the particles.
+/// given, else from the particles. With per-particle h (smoothing.per_particle: the particles' h
+/// column) the continuous form at particle i takes h_i for h(x) and, outside gather mode,
+/// h_field for h(y) (InputError without it).
 template <int Dim>
 std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& particles, const std::string& scheme,
-                                        const std::string& kernel, Real h, const Vec<Dim, double>& lo,
+                                        const std::string& kernel, const Smoothing<Real>& smoothing, const Vec<Dim, double>& lo,
                                         const Vec<Dim, double>& hi, const geometry::Interface<Dim>* interface,
-                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol);
+                                        const FieldSpec& field, const std::vector<Index>& targets, const quadrature::Tolerance& tol,
+                                        const quadrature::SmoothingField<Dim>* h_field = nullptr);
 
 /// The decomposition of an operator's columns (mfv/schemes/operator.hpp) from that of each
 /// component field (per_component[c]: decompose() of component c, the same particles and
