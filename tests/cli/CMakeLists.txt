@@ -233,6 +233,12 @@ mfv_cli_case(continuous_operator_laplacian EXIT 0 DEPENDS disk ARGS continuous -
 interior-perturbed +[0-9]+ +[0-9.]+e-1[0-9] +[0-9.]+e-1[0-9]")
 mfv_cli_case(continuous_operator_divergence EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme cspm --kernel cubic
              --h 0.15 --operator divergence --component "x^2" --component "y^2" STDOUT "cspm divergence cubic h = 0.15")
+# Per-particle h with h as a field of position: rsph2's split of a quadratic vanishes in the
+# scatter mode too (the continuous form integrates W(y - x, h(y))).
+mfv_cli_case(continuous_h_field EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rsph2 --kernel cubic
+             --h per-particle --h-mode scatter --h-field "0.12 + 0.02*x" --function "x^2 + 3*x*y"
+             STDOUT "rsph2 cubic h = per-particle \\(scatter, the field 0.12 \\+ 0.02\\*x\\).*
+interior-uniform +[0-9]+ +[0-9.]+e-1[0-9] +[0-9.]+e-1[0-9]")
 mfv_cli_case(continuous_needs_field EXIT 2 DEPENDS disk ARGS continuous --particles disk.csv --scheme cspm --kernel cubic --h 0.15
              STDERR "give the field with --function EXPR or --side-function S=EXPR")
 mfv_cli_case(continuous_crack EXIT 3 ARGS continuous --particles ${data}/crack_pair.csv --scheme cspm --kernel cubic --h 0.2

@@ -123,7 +123,7 @@ int random_command(const RandomArgs& a);
 
 struct ContinuousArgs {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out,
-      op = "derivatives";
+      op = "derivatives", h_mode, h_field;
   SchemeArgs schemes;
   std::vector<std::string> side_function, component;
   bool convergence = false;

@@ -3,6 +3,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/schemes/operator.hpp"
@@ -31,14 +32,20 @@ void register_continuous(CLI::App& app, ContinuousArgs& o) {
       "spacing).\n\n"
       "With --convergence (no particle file): lattices of spacing h/ratio, h/(2 ratio), ... filling\n"
       "[0, length]^dim at fixed h; prints |discrete - continuous| at an interior particle and at one on\n"
-      "the free boundary x = 0, with the fitted orders.");
+      "the free boundary x = 0, with the fitted orders.\n\n"
+      "Per-particle h: --h per-particle takes the file's h column (h_i at each particle) and --h-mode the pair\n"
+      "kernel (docs/mathematics.md, \"Variable smoothing length\"). Outside gather mode the continuous form also\n"
+      "needs h between the particles, W(y - x, h(y)): give it as a field of position with --h-field EXPR (then\n"
+      "every particle's h is EXPR at the particle, and the file's h column is not read).");
   cmd->add_option("--particles", o.particles, "particle CSV file");
   cmd->add_option("--scheme", o.scheme,
                   "scheme: a built-in, or one of --plugin or --external (split against the continuous form of the built-in "
                   "it claims to equal)");
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--kernel", o.kernel, "kernel name")->required();
-  cmd->add_option("--h", o.h, "smoothing length")->required();
+  cmd->add_option("--h", o.h, "smoothing length: a number, or per-particle")->required();
+  cmd->add_option("--h-mode", o.h_mode, "with --h per-particle: the pair kernel, gather (default), scatter, mean or average");
+  cmd->add_option("--h-field", o.h_field, "with --h per-particle: h as a field of position, e.g. '0.1 + 0.02*x'");
   cmd->add_option("--operator", o.op, "operator: derivatives, gradient, laplacian, divergence, curl")->capture_default_str();
   cmd->add_option("--function", o.function, "the field: a polynomial on every side, e.g. '1 + x*y'");
   cmd->add_option("--component", o.component,
@@ -72,9 +79,44 @@ verify::FieldSpec field_of(const ContinuousArgs& o) {
   return f;
 }
 
+/// The smoothing of --h, --h-mode and --h-field, and h as a field for the continuous form (with
+/// --h-field; the particles then take its values as their h).
+template <int Dim>
+std::pair<Smoothing<Real>, std::optional<quadrature::SmoothingField<Dim>>> continuous_smoothing(const ContinuousArgs& o,
+                                                                                               ParticleSet<Dim, Real>& particles) {
+  if (o.h != "per-particle") {
+    if (!o.h_mode.empty() || !o.h_field.empty())
+      throw InputError(std::string("option ") + (o.h_mode.empty() ? "--h-field" : "--h-mode") + ": applies to --h per-particle only (--h " +
+                       o.h + " is one h for every particle)");
+    const Real h = parse_option_number("--h", o.h);
+    return {Smoothing<Real>(h), std::nullopt};
+  }
+  const HMode mode = o.h_mode.empty() ? HMode::gather : parse_h_mode(o.h_mode, "option --h-mode");
+  std::optional<quadrature::SmoothingField<Dim>> field;
+  if (!o.h_field.empty()) {
+    field = verify::expression_smoothing_field<Dim>(o.h_field, mode, "option --h-field");
+    const auto p = Polynomial<Dim, Real>::parse(o.h_field);
+    particles.h.resize(particles.size());
+    for (std::size_t j = 0; j < particles.size(); ++j) {
+      particles.h[j] = p.value(particles.positions[j]);
+      if (!(particles.h[j] > 0) || !std::isfinite(particles.h[j]))
+        throw InputError("option --h-field: h = " + format_roundtrip(particles.h[j]) + " at particle " + std::to_string(j) +
+                         ", not a positive finite number");
+    }
+  } else if (mode != HMode::gather) {
+    throw InputError(std::string("option --h-mode ") + to_string(mode) + ": the continuous form needs h between the particles as well, " +
+                     "W(y - x, h(y)): give h as a field of position with --h-field EXPR");
+  } else if (particles.h.empty()) {
+    throw InputError(o.particles + ": option --h per-particle: the file has no 'h' column (the smoothing length of each particle)");
+  }
+  std::vector<Real> sorted = particles.h;
+  std::sort(sorted.begin(), sorted.end());
+  return {Smoothing<Real>::variable(mode, sorted[sorted.size() / 2]), field};
+}
+
 template <int Dim>
 int run_decomposition(const ContinuousArgs& o, const std::string& text) {
-  const auto particles = parse_particle_csv<Dim, Real>(text, o.particles);
+  auto particles = parse_particle_csv<Dim, Real>(text, o.particles);
   auto [lo, hi] = verify::cell_box<Dim>(particles);
   if (!o.domain.empty()) {
     const auto colon = o.domain.find(':');
@@ -99,11 +141,13 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
       targets.push_back(static_cast<Index>(*v));
     }
   const double rel = static_cast<double>(parse_option_number("--tolerance", o.tolerance));
-  const Real h = parse_option_number("--h", o.h);
+  const auto [smoothing, h_field] = continuous_smoothing<Dim>(o, particles);
+  const auto* field_h = h_field ? &*h_field : nullptr;
   const Operator op = parse_operator(o.op);
   std::vector<verify::DecompositionRow> rows;
   if (op == Operator::derivatives) {
-    rows = verify::decompose<Dim>(particles, o.scheme, o.kernel, h, lo, hi, iface.get(), field_of(o), targets, {rel, 1e-12});
+    rows = verify::decompose<Dim>(particles, o.scheme, o.kernel, smoothing, lo, hi, iface.get(), field_of(o), targets, {rel, 1e-12},
+                                  field_h);
   } else {
     // The operator's columns from the decomposition of each component (the continuous form of a
     // column is the same combination of the continuous outputs).
@@ -137,7 +181,8 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
     }
     std::vector<std::vector<verify::DecompositionRow>> per_component;
     for (const auto& f : fields)
-      per_component.push_back(verify::decompose<Dim>(particles, o.scheme, o.kernel, h, lo, hi, iface.get(), f, targets, {rel, 1e-12}));
+      per_component.push_back(
+          verify::decompose<Dim>(particles, o.scheme, o.kernel, smoothing, lo, hi, iface.get(), f, targets, {rel, 1e-12}, field_h));
     std::vector<std::string> outputs;
     for (const auto& a : scheme->outputs()) outputs.push_back(a.name);
     rows = verify::combine_decomposition(columns, outputs, per_component);
@@ -176,7 +221,10 @@ int run_decomposition(const ContinuousArgs& o, const std::string& text) {
     w.quadrature = std::max(w.quadrature, r.quadrature_error);
   }
   std::string table = fmt::format("{}{} {} h = {} on {} ({} particle outputs), domain box [{}] .. [{}]\n", o.scheme,
-                                  op == Operator::derivatives ? std::string() : std::string(" ") + to_string(op), o.kernel, o.h,
+                                  op == Operator::derivatives ? std::string() : std::string(" ") + to_string(op), o.kernel,
+                                  !smoothing.per_particle ? o.h
+                                  : o.h_field.empty()     ? fmt::format("per-particle ({})", to_string(smoothing.mode))
+                                                          : fmt::format("per-particle ({}, the field {})", to_string(smoothing.mode), o.h_field),
                                   o.particles, rows.size(), fmt::join(std::vector<double>(lo.data(), lo.data() + Dim), ", "),
                                   fmt::join(std::vector<double>(hi.data(), hi.data() + Dim), ", "));
   table += fmt::format("{:<20} {:>8} {:>14} {:>14} {:>14} {:>12} {:>8}\n", "class", "outputs", "max|smoothing|",
@@ -203,6 +251,7 @@ int continuous_command(const ContinuousArgs& args) {
   Kernel::from_name(o.kernel);
   if (o.convergence) {
     if (!o.particles.empty()) throw InputError("--convergence builds its own lattices: drop --particles");
+    if (!o.h_mode.empty() || !o.h_field.empty()) throw InputError("--convergence keeps one h for every particle: drop --h-mode and --h-field");
     const double h = static_cast<double>(parse_option_number("--h", o.h));
     const double rel = static_cast<double>(parse_option_number("--tolerance", o.tolerance));
     if (o.levels < 2 || o.levels > 10) throw InputError("option --levels: expected 2..10");

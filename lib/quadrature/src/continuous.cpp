@@ -34,6 +34,7 @@ struct PairKernel {
   double radius = 0;           ///< the support's reach
   std::vector<double> knots;   ///< radii where the kernel is not smooth on every ray
   std::vector<double> edges;   ///< the knots and the support, in units of the pair's H (per-ray knots)
+  mutable bool non_positive_h = false;  ///< the field was not positive somewhere in the support
 
   /// The table of every term up to `order` at offset r = y - x.
   void operator()(const Vec<Dim, double>& r, int order, std::span<double> psi) const {
@@ -45,6 +46,12 @@ struct PairKernel {
     const double H = pair_h(field->h(Vec<Dim, double>(x + r)));
     double other[20];  // at most C(3 + 3, 3) = 20 terms
     const auto n = static_cast<std::size_t>(n_taylor_terms(Dim, order));
+    if (!(H > 0) || !std::isfinite(H)) {
+      // Not thrown from inside GSL's callbacks: recorded, and refused after the integration.
+      non_positive_h = true;
+      std::fill(psi.begin(), psi.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+      return;
+    }
     table(Vec<Dim, double>(r / H), order, std::span<double>(other, n));
     const double ratio = h / H;
     double power = 1;
@@ -607,15 +614,21 @@ ContinuousResult<Dim> continuous_evaluate(const std::string& scheme, const Kerne
   const int side_x = side_of_x ? *side_of_x : domain.side(x);
   ContinuousResult<Dim> res;
   const double fi = field.value(x, side_x);
+  const auto refuse_bad_h = [&] {
+    if (pair.non_positive_h) throw InputError("continuous form: the smoothing length is not positive somewhere in the support");
+  };
   if (name.family == "brookshaw" || name.family == "morris") {
     brookshaw_form<Dim>(kernel, pair, name.family == "morris" ? 0.01 : 0.0, domain, x, field, fi, tol, res);
+    refuse_bad_h();
     return res;
   }
   if (name.family == "fatehi-manzari") {
     fatehi_manzari_form<Dim>(pair, domain, x, field, fi, tol, res);
+    refuse_bad_h();
     return res;
   }
   const PartIntegrals parts = integrate_parts<Dim>(pair, domain, x, field, tol, order, side_x);
+  refuse_bad_h();
   res.report = parts.integral.report;
   const Vec<Dim, double> gi = field.gradient(x, side_x);
   if (name.family == "sph-sym") {

@@ -72,6 +72,33 @@ ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel
 }
 
 template <int Dim>
+quadrature::SmoothingField<Dim> expression_smoothing_field(const std::string& text, HMode mode, const std::string& where) {
+  Polynomial<Dim, double> p;
+  try {
+    p = Polynomial<Dim, double>::parse(text);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  quadrature::SmoothingField<Dim> f;
+  f.mode = mode;
+  f.h = [p](const Vec<Dim, double>& y) { return p.value(y); };
+  f.bound = [p](const Vec<Dim, double>& lo, const Vec<Dim, double>& hi) {
+    using Kind = typename Polynomial<Dim, double>::Factor::Kind;
+    double b = 0;
+    for (const auto& t : p.terms()) {
+      double m = std::fabs(t.coefficient);
+      for (int a = 0; a < Dim; ++a)
+        m *= std::pow(std::max(std::fabs(lo[a]), std::fabs(hi[a])), t.exponent[static_cast<std::size_t>(a)]);
+      for (const auto& g : t.factors)
+        if (g.kind == Kind::exp) m *= std::exp(std::max(g.k * lo[g.axis], g.k * hi[g.axis]) + g.phase);
+      b += m;
+    }
+    return b;
+  };
+  return f;
+}
+
+template <int Dim>
 std::optional<quadrature::SmoothingField<Dim>> case_smoothing_field(const CaseSpec& spec, Real h, HMode mode) {
   if (!spec.h_per_particle || spec.generator != "lattice") return std::nullopt;
   const double eta = static_cast<double>(h / spec.dx), dx = static_cast<double>(spec.dx);
@@ -340,12 +367,15 @@ template quadrature::Field<3> continuous_field<3>(const FieldSpec&);
 template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
 template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, const quadrature::SmoothingField<1>&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<1>> case_smoothing_field<1>(const CaseSpec&, Real, HMode);
+template quadrature::SmoothingField<1> expression_smoothing_field<1>(const std::string&, HMode, const std::string&);
 template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
 template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, const quadrature::SmoothingField<2>&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<2>> case_smoothing_field<2>(const CaseSpec&, Real, HMode);
+template quadrature::SmoothingField<2> expression_smoothing_field<2>(const std::string&, HMode, const std::string&);
 template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
 template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, const quadrature::SmoothingField<3>&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<3>> case_smoothing_field<3>(const CaseSpec&, Real, HMode);
+template quadrature::SmoothingField<3> expression_smoothing_field<3>(const std::string&, HMode, const std::string&);
 template std::pair<Vec<1, double>, Vec<1, double>> cell_box<1>(const ParticleSet<1, Real>&);
 template std::pair<Vec<2, double>, Vec<2, double>> cell_box<2>(const ParticleSet<2, Real>&);
 template std::pair<Vec<3, double>, Vec<3, double>> cell_box<3>(const ParticleSet<3, Real>&);

@@ -66,6 +66,13 @@ ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel
                                 double h_of_x, const quadrature::Domain<Dim>& domain, const Vec<Dim, double>& x,
                                 const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol, int side);
 
+/// h as a field of position given by an expression (fields::Polynomial::parse: a polynomial,
+/// with sin/cos/exp factors), in `mode`; its bound over a box from |coefficients| and the box's
+/// largest |coordinates| (sin and cos at most 1, exp at its largest). InputError naming `where`
+/// when the text does not parse.
+template <int Dim>
+quadrature::SmoothingField<Dim> expression_smoothing_field(const std::string& text, HMode mode, const std::string& where);
+
 /// A lattice case's per-particle h (CaseSpec::h_per_particle) as a field of position in `mode`,
 /// the continuous limit of its h_j = (h / dx) V_j^(1/d). Graded: the cell width along axis a
 /// grows linearly with the coordinate, w_a(y) = dx + (grading - 1) y_a, which is dx grading^k at
