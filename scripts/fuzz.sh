@@ -28,7 +28,7 @@ nice_level=${NICE:-19}
 budget=${1:-10000000}
 shift || true
 all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
-     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_neighbors)
+     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_neighbors)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 case "$budget" in
@@ -58,7 +58,8 @@ seeds() {
     fuzz_polygon_csv) printf '%s\n' "$root"/tests/corpus/geometry/*.csv ;;
     fuzz_mesh) printf '%s\n' "$root/tests/fuzz/seeds/mesh" ;;
     fuzz_published_csv) printf '%s\n' "$root"/reference/published/*.csv ;;
-    fuzz_results_json) printf '%s\n' "$root/tests/fuzz/seeds/results" ;;
+    fuzz_results_json) printf '%s\n' "$root/tests/fuzz/seeds/results" "$root"/tests/corpus/results/*.json ;;
+    fuzz_compare_toml) printf '%s\n' "$root"/reference/compare.toml "$root"/tests/corpus/compare/*.toml ;;
     fuzz_neighbors) printf '%s\n' "$root/tests/fuzz/seeds/neighbors" ;;
   esac
 }

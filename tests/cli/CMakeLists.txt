@@ -219,6 +219,33 @@ mfv_cli_case(wrong_dimension_interface EXIT 2 ARGS generate lattice --dim 3 --co
 add_test(NAME geometry_suite COMMAND mfverify run ${PROJECT_SOURCE_DIR}/verify/suites/geometry.toml --junit ${work}/geometry-suite.xml)
 set_tests_properties(geometry_suite PROPERTIES LABELS "quick;suite" PASS_REGULAR_EXPRESSION "RESULT: PASS")
 
+# --- compare: two runs of one suite (a fast slice of the default suite), the same results
+# against themselves, an edited copy whose passing check's worst error / tolerance grew 50x
+# (drift: listed, exit 0; exit 1 with --fail-on-drift), one whose check fails a degree lower.
+mfv_cli_case(compare_base EXIT 0 ARGS run --filter "reproduction/1d-uniform/*" --json compare-base.json --quiet
+             CREATES ${work}/compare-base.json)
+set_tests_properties(cli_compare_base PROPERTIES FIXTURES_SETUP compare_base)
+add_test(NAME cli_compare_edit COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/edit_results.py ${work}/compare-base.json
+         ${work}/compare-grown.json grow 50)
+add_test(NAME cli_compare_edit_regress COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/edit_results.py ${work}/compare-base.json
+         ${work}/compare-regressed.json regress)
+set_tests_properties(cli_compare_edit cli_compare_edit_regress PROPERTIES LABELS "quick;cli" FIXTURES_REQUIRED compare_base
+                     FIXTURES_SETUP compare_edited)
+mfv_cli_case(compare_same EXIT 0 DEPENDS compare_base ARGS compare compare-base.json compare-base.json
+             STDOUT "COMPARE: SAME \\(no changes\\)")
+mfv_cli_case(compare_drift EXIT 0 DEPENDS compare_edited ARGS compare compare-base.json compare-grown.json --markdown compare.md
+             STDOUT "drift \\(1\\):
+  reproduction/1d-uniform/[^ ]+: [0-9.e-]+ -> [0-9.e-]+ \\(50x\\)
+.*COMPARE: NOT WORSE \\(drift listed\\) \\(1 drift\\)"
+             CREATES ${work}/compare.md)
+mfv_cli_case(compare_drift_fails EXIT 1 DEPENDS compare_edited ARGS compare compare-base.json compare-grown.json --fail-on-drift
+             STDOUT "1 drift")
+mfv_cli_case(compare_regressed EXIT 1 DEPENDS compare_edited ARGS compare compare-base.json compare-regressed.json
+             STDOUT "newly failing \\(1\\):
+  reproduction/1d-uniform/[^ ]+: pass -> fail
+
+achieved degree lowered \\(1\\):.*COMPARE: WORSE")
+
 # --- continuous forms: error decomposition and convergence to the continuous limit
 mfv_cli_case(continuous_decomposition EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rdsph2 --kernel cubic --h 0.15
              --side-function "0=1 + x*y" --side-function "1=2 - x^2" --interface ${data}/disk.toml --out decomposition.csv

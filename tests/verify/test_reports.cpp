@@ -10,7 +10,10 @@
 #include "mfv/fields/polynomial.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/scheme.hpp"
+#include "mfv/core/error.hpp"
+#include "mfv/verify/reports/compare.hpp"
 #include "mfv/verify/reports/convergence_report.hpp"
+#include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/reports/seed_report.hpp"
 #include "mfv/verify/seed/seed_tables.hpp"
 
@@ -258,4 +261,99 @@ components = ["sin(6.283185307179586*x)", "cos(6.283185307179586*y)"]
   const std::string index = slurp(out / "index.md");
   BOOST_TEST(index.find("- [Conservation: suite 'tiny-operators'](conservation.md)") != std::string::npos);
   BOOST_TEST(slurp(out / "index.html").find("<a href=\"laplacian.html\">") != std::string::npos);
+}
+
+namespace {
+
+mfv::verify::CheckResult made_check(const std::string& id, const std::string& type, mfv::verify::CheckStatus status, double ratio,
+                                    int achieved = -1) {
+  mfv::verify::CheckResult c;
+  c.id = id;
+  c.type = type;
+  c.status = status;
+  c.worst_ratio = ratio;
+  c.claimed = achieved;
+  c.achieved = achieved;
+  return c;
+}
+
+/// A results file written by results_json and read back by compare's reader.
+mfv::verify::ResultsFile written(const TempDir& dir, const std::string& name, const mfv::verify::RunResult& r) {
+  const auto path = (dir.path / name).string();
+  mfv::write_file_atomically(path, mfv::verify::results_json(r));
+  return mfv::verify::read_results_file(path);
+}
+
+}  // namespace
+
+// compare: every kind of change between two runs written by results_json (format 3, with the
+// convergence numbers), the verdict, and what the reader refuses.
+BOOST_AUTO_TEST_CASE(compare_lists_every_kind_of_change) {
+  using mfv::verify::CheckStatus;
+  using Kind = mfv::verify::Change::Kind;
+  TempDir dir("compare");
+  mfv::verify::RunResult base, head;
+  base.suite_name = head.suite_name = "default";
+  base.checks = {made_check("reproduction/a/cubic/cspm/interior/d_x", "reproduction", CheckStatus::pass, 0.01, 1),
+                 made_check("reproduction/a/cubic/cspm/boundary/d_x", "reproduction", CheckStatus::pass, 0.02, 1),
+                 made_check("reference/a/cubic/cspm", "reference", CheckStatus::pass, 0.001),
+                 made_check("reference/a/cubic/sph", "reference", CheckStatus::pass, 1e-6),
+                 made_check("moments/a/cubic/rsph2/interior", "moments", CheckStatus::fail, 3, 1),
+                 made_check("kernels/cubic", "kernels", CheckStatus::pass, 0.1)};
+  head.checks = base.checks;
+  head.checks[0] = made_check("reproduction/a/cubic/cspm/interior/d_x", "reproduction", CheckStatus::fail, 4, 0);  // failing, lower
+  head.checks[2].worst_ratio = 0.05;   // 50x: drift
+  head.checks[3].worst_ratio = 5e-3;   // 5000x from 1e-6, but 5x from the floor 1e-3: not drift
+  head.checks[4] = made_check("moments/a/cubic/rsph2/interior", "moments", CheckStatus::pass, 0.5, 2);  // passing, higher
+  head.checks.pop_back();                                                                                 // removed
+  head.checks.push_back(made_check("kernels/quintic", "kernels", CheckStatus::pass, 0.1));               // added
+  auto conv = made_check("convergence/s/cubic/rsph2/interior-uniform/d_x", "convergence", CheckStatus::pass, 0.1);
+  conv.convergence = mfv::verify::ConvergenceNumbers{2.0, 2.1, 2, 0.3, true, {1.9, 2.0}, {{0.1, 0.2, 1e-3, 2e-3, 100}}};
+  base.checks.push_back(conv);
+  conv.convergence->observed = 1.85;  // moved by 0.15
+  head.checks.push_back(conv);
+  const auto b = written(dir, "base.json", base), h = written(dir, "head.json", head);
+  BOOST_TEST(b.format == 3);
+  BOOST_REQUIRE(b.checks.back().observed_order.has_value());
+  BOOST_TEST(*b.checks.back().observed_order == 2.0);
+  const auto c = mfv::verify::compare_results(b, h, {});
+  std::map<Kind, std::vector<std::string>> got;
+  for (const auto& x : c.changes) got[x.kind].push_back(x.id);
+  BOOST_TEST(got[Kind::newly_failing] == std::vector<std::string>{"reproduction/a/cubic/cspm/interior/d_x"});
+  BOOST_TEST(got[Kind::degree_lowered] == std::vector<std::string>{"reproduction/a/cubic/cspm/interior/d_x"});
+  BOOST_TEST(got[Kind::drift] == std::vector<std::string>{"reference/a/cubic/cspm"});
+  BOOST_TEST(got[Kind::order_moved] == std::vector<std::string>{"convergence/s/cubic/rsph2/interior-uniform/d_x"});
+  BOOST_TEST(got[Kind::newly_passing] == std::vector<std::string>{"moments/a/cubic/rsph2/interior"});
+  BOOST_TEST(got[Kind::degree_raised] == std::vector<std::string>{"moments/a/cubic/rsph2/interior"});
+  BOOST_TEST(got[Kind::added] == std::vector<std::string>{"kernels/quintic"});
+  BOOST_TEST(got[Kind::removed] == std::vector<std::string>{"kernels/cubic"});
+  BOOST_TEST(c.changes.size() == 8u);
+  BOOST_TEST(c.worse());
+  BOOST_TEST(c.drifted());
+  BOOST_TEST(c.matched == 6u);
+  // The same run against itself: nothing.
+  const auto same = mfv::verify::compare_results(b, b, {});
+  BOOST_TEST(same.changes.empty());
+  BOOST_TEST(!same.worse());
+  BOOST_TEST(count(mfv::verify::comparison_text(same, b, b, {}), "COMPARE: SAME (no changes)") == 1u);
+  const auto md = mfv::verify::comparison_markdown(c, b, h, {});
+  BOOST_TEST(count(md, "### newly failing (1)") == 1u);
+  BOOST_TEST(count(md, "| `reference/a/cubic/cspm` | 0.001 | 0.05 (50x) |") == 1u);
+  // Refused: another suite; a newer format; a duplicated id; not a results file.
+  head.suite_name = "geometry";
+  BOOST_CHECK_THROW(mfv::verify::compare_results(b, written(dir, "other.json", head), {}), mfv::InputError);
+  const auto refused = [&](const std::string& text, const std::string& expected) {
+    const auto path = (dir.path / "bad.json").string();
+    mfv::write_file_atomically(path, text);
+    try {
+      (void)mfv::verify::read_results_file(path);
+      BOOST_ERROR("accepted: " << text);
+    } catch (const mfv::InputError& e) {
+      BOOST_TEST_CONTEXT(text) BOOST_TEST(count(e.what(), expected) == 1u);
+    }
+  };
+  refused(R"({"format": "mfverify-results-4", "suite": "default", "checks": []})", "this one reads formats 1 to 3");
+  refused(R"({"format": "mfverify-results-3", "checks": [{"id": "a", "status": "pass"}, {"id": "a", "status": "pass"}]})", "appears twice");
+  refused(R"({"name": "x"})", "not a results file");
+  refused("", "not JSON");
 }

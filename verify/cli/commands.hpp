@@ -133,6 +133,13 @@ struct ContinuousArgs {
 void register_continuous(CLI::App& app, ContinuousArgs& a);
 int continuous_command(const ContinuousArgs& a);
 
+struct CompareArgs {
+  std::string base, head, markdown, drift, policy;
+  bool fail_on_drift = false;
+};
+void register_compare(CLI::App& app, CompareArgs& a);
+int compare_command(const CompareArgs& a);
+
 struct ReportArgs {
   bool seed = false, quiet = false;
   std::string suite, out, published;

@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   register_converge(app, converge);
   KernelsArgs kernels;
   register_kernels(app, kernels);
+  CompareArgs compare;
+  register_compare(app, compare);
   BenchArgs bench;
   register_bench(app, bench);
 
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
       if (name == "report") return report_command(report);
       if (name == "converge") return converge_command(converge);
       if (name == "kernels") return kernels_command(kernels);
+      if (name == "compare") return compare_command(compare);
       if (name == "bench") return bench_command(bench);
     }
   } catch (const mfv::InputError& e) {

@@ -117,6 +117,24 @@ std::vector<CheckResult> convergence_checks(const StudyResult& r) {
                               f.two_sided ? fmt::format("{:g} +- {:g}", f.expected, r.spec.band)
                                           : fmt::format("at least {:g} - {:g}", f.expected, r.spec.band),
                               f.why.empty() ? "" : " (" + f.why + ")");
+      ConvergenceNumbers n;
+      n.observed = f.least_squares;
+      n.observed_linf = f.least_squares_linf;
+      n.expected = f.expected;
+      n.band = r.spec.band;
+      n.two_sided = f.two_sided;
+      n.pairwise = f.pairwise;
+      for (const auto& level : r.levels) {
+        ConvergenceNumbers::Level l{level.dx, level.h, std::nan(""), std::nan(""), 0};
+        const auto at = level.norms.find(cls);
+        if (at != level.norms.end() && o < at->second.size()) {
+          l.l2 = at->second[o].l2;
+          l.linf = at->second[o].linf;
+          l.particles = at->second[o].particles;
+        }
+        n.levels.push_back(l);
+      }
+      c.convergence = n;
       out.push_back(c);
     }
   return out;

@@ -5,16 +5,21 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/core/sha256.hpp"
 #include "mfv/verify/cases/classes.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/utsname.h>
+
 #include <optional>
 #include <set>
+#include <thread>
 
 #include <algorithm>
 #include <cfloat>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -306,13 +311,66 @@ std::string console_summary(const RunResult& r, bool with_time) {
   return out;
 }
 
+namespace {
+
+/// The sha256 of a file's bytes, or null when it cannot be read (a suite built in memory).
+nlohmann::ordered_json file_sha256(const std::string& path) {
+  if (path.empty()) return nullptr;
+  try {
+    return sha256_hex(read_file(path));
+  } catch (const InputError&) {
+    return nullptr;
+  }
+}
+
+/// The machine and compiler a run was made with: what a comparison of two runs needs to know.
+nlohmann::ordered_json machine_json() {
+  nlohmann::ordered_json m;
+  utsname u{};
+  if (uname(&u) == 0) {
+    m["system"] = std::string(u.sysname) + " " + u.release;
+    m["arch"] = u.machine;
+  }
+  std::string cpu;
+  try {
+    const std::string info = read_file("/proc/cpuinfo");
+    const auto at = info.find("model name");
+    if (at != std::string::npos) {
+      const auto colon = info.find(':', at), end = info.find('\n', at);
+      if (colon != std::string::npos && colon < end) cpu = std::string(trim(std::string_view(info).substr(colon + 1, end - colon - 1)));
+    }
+  } catch (const InputError&) {
+  }
+  m["cpu"] = cpu.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(cpu);
+  m["hardware_threads"] = std::thread::hardware_concurrency();
+  return m;
+}
+
+std::string compiler_name() {
+#if defined(__clang__)
+  return std::string("clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("gcc ") + __VERSION__;
+#else
+  return "unknown";
+#endif
+}
+
+nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+
+}  // namespace
+
 std::string results_json(const RunResult& r) {
   nlohmann::ordered_json j;
-  j["format"] = "mfverify-results-2";
+  j["format"] = "mfverify-results-3";
   j["suite"] = r.suite_name;
   j["suite_path"] = display_path(r.suite_path);
+  j["suite_sha256"] = file_sha256(r.suite_path);
   j["tolerances"] = display_path(r.tolerance_source);
+  j["tolerances_sha256"] = file_sha256(r.tolerance_source);
   j["mfverify_version"] = MFV_VERSION;
+  j["compiler"] = compiler_name();
+  j["machine"] = machine_json();
   j["long_double_digits"] = LDBL_MANT_DIG;
   j["seconds"] = r.seconds;
   j["exit_code"] = exit_code(r);
@@ -353,6 +411,20 @@ std::string results_json(const RunResult& r) {
       e["not_evaluated"] = c.n_not_evaluated;
     }
     e["worst_error_over_tolerance"] = c.worst_ratio;
+    if (c.convergence) {
+      const auto& n = *c.convergence;
+      nlohmann::ordered_json v{{"observed_order", number_or_null(n.observed)},
+                               {"observed_order_linf", number_or_null(n.observed_linf)},
+                               {"expected_order", n.expected},
+                               {"band", n.band},
+                               {"two_sided", n.two_sided}};
+      auto& pairwise = v["pairwise_orders"] = nlohmann::ordered_json::array();
+      for (const double p : n.pairwise) pairwise.push_back(number_or_null(p));
+      auto& levels = v["levels"] = nlohmann::ordered_json::array();
+      for (const auto& l : n.levels)
+        levels.push_back({{"dx", l.dx}, {"h", l.h}, {"particles", l.particles}, {"l2", number_or_null(l.l2)}, {"linf", number_or_null(l.linf)}});
+      e["convergence"] = v;
+    }
     if (!c.message.empty()) e["message"] = c.message;
     checks.push_back(e);
   }
@@ -411,7 +483,7 @@ std::vector<std::string> failed_ids_from_json(const std::string& path) {
     return o[key].get<std::string>();
   };
   const auto format = string_member(j, "format");
-  if ((format != "mfverify-results-1" && format != "mfverify-results-2") || !j.contains("checks"))
+  if ((format != "mfverify-results-1" && format != "mfverify-results-2" && format != "mfverify-results-3") || !j.contains("checks"))
     throw InputError(path + ": not a results file (written by mfverify run --json)");
   if (!j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
   std::vector<std::string> ids;

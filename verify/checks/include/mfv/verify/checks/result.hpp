@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,20 @@ const char* to_string(Skip s);
 /// "decomposition/<case>/<kernel>/<scheme>/<class>", "convergence/<case>/<kernel>/<scheme>/<class>/<derivative>",
 /// "precision/<case>/<kernel>/<scheme>/<path>/<class>/<derivative>", "neighbors/<case>/<kernel>/<precision>",
 /// "conditioning/<engine>/<target>", "sides/<case>".
+/// A convergence check's numbers, kept for comparisons between runs: its orders and, per level,
+/// the norms of its class and output.
+struct ConvergenceNumbers {
+  double observed = 0, observed_linf = 0;  ///< least-squares orders (L2, Linf); NaN where none was fitted
+  double expected = 0, band = 0;
+  bool two_sided = true;
+  std::vector<double> pairwise;  ///< L2 orders between consecutive levels (NaN where not computable)
+  struct Level {
+    double dx = 0, h = 0, l2 = 0, linf = 0;
+    std::size_t particles = 0;
+  };
+  std::vector<Level> levels;
+};
+
 struct CheckResult {
   std::string id, type, case_name, kernel, scheme, particle_class, derivative;
   int dimension = 0;
@@ -41,6 +56,7 @@ struct CheckResult {
   Skip skip = Skip::none;            ///< with status skipped
   bool scheme_named_by_suite = false;  ///< the scheme is one of the suite's own (not added from outside)
   bool user = false;                 ///< a check of a user's scheme (plugin, C++, external), not a library self-check
+  std::optional<ConvergenceNumbers> convergence;  ///< convergence checks
 };
 
 /// A check that could not run (bad input met while running it).

@@ -1,0 +1,48 @@
+#include "commands.hpp"
+
+#include "mfv/core/error.hpp"
+#include "mfv/verify/reports/compare.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+
+namespace mfv::cli {
+
+void register_compare(CLI::App& app, CompareArgs& o) {
+  auto* cmd = app.add_subcommand("compare", "What changed between two runs of one suite (mfverify run --json): BASE against HEAD");
+  cmd->footer(
+      "Matches the checks of the two results files by id and lists, in this order: newly failing (failing\n"
+      "in HEAD, not in BASE; also a check new in HEAD that fails), achieved degree lowered (reproduction\n"
+      "and moments), drift (passing in both, worst error / tolerance grown by more than --drift times,\n"
+      "counted from the policy's floor), observed order moved (convergence, results format 3), newly\n"
+      "passing, achieved degree raised, checks added and removed. The policy's numbers and their\n"
+      "rationale are data (reference/compare.toml). --markdown writes the same for a CI job summary or a\n"
+      "pull-request comment.\n\n"
+      "Exit status: 0 nothing got worse, 1 a new failure or a lower degree (with --fail-on-drift also\n"
+      "drift or a moved order), 2 bad input (a file missing, damaged, of another suite or of a newer\n"
+      "results format: nothing is written).");
+  cmd->add_option("base", o.base, "results file of the base (e.g. main)")->required();
+  cmd->add_option("head", o.head, "results file of the head (e.g. the branch)")->required();
+  cmd->add_option("--markdown", o.markdown, "also write the comparison as Markdown to FILE");
+  cmd->add_option("--drift", o.drift, "drift factor (default: the policy's)");
+  cmd->add_flag("--fail-on-drift", o.fail_on_drift, "exit 1 on drift or a moved order too");
+  cmd->add_option("--policy", o.policy, "the comparison's policy (TOML, default reference/compare.toml)");
+}
+
+int compare_command(const CompareArgs& o) {
+  auto policy = verify::read_compare_policy(o.policy.empty() ? data_path("reference/compare.toml") : o.policy);
+  if (!o.drift.empty()) {
+    policy.drift = static_cast<double>(parse_option_number("--drift", o.drift));
+    if (!(policy.drift > 1)) throw InputError("option --drift: a factor above 1, got '" + o.drift + "'");
+    policy.source += " (drift from --drift)";
+  }
+  const auto base = verify::read_results_file(o.base);
+  const auto head = verify::read_results_file(o.head);
+  const auto c = verify::compare_results(base, head, policy);
+  std::fputs(verify::comparison_text(c, base, head, policy).c_str(), stdout);
+  if (!o.markdown.empty()) write_output(o.markdown, verify::comparison_markdown(c, base, head, policy));
+  return c.worse() || (o.fail_on_drift && c.drifted()) ? exit_code::check_failed : exit_code::ok;
+}
+
+}  // namespace mfv::cli
