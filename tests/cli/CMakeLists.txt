@@ -246,6 +246,14 @@ mfv_cli_case(compare_regressed EXIT 1 DEPENDS compare_edited ARGS compare compar
 
 achieved degree lowered \\(1\\):.*COMPARE: WORSE")
 
+# ... and on a real peer (full tier; skipped without Debian's python3-pysph): PySPH's
+# GradientCorrection always corrected as the base, with its default threshold as the head.
+if(MFV_FULL_TESTS)
+  add_test(NAME cli_compare_pysph COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pysph_compare.py $<TARGET_FILE:mfverify>
+           ${work}/pysph-compare)
+  set_tests_properties(cli_compare_pysph PROPERTIES LABELS "full;cli" SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
 # --- continuous forms: error decomposition and convergence to the continuous limit
 mfv_cli_case(continuous_decomposition EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rdsph2 --kernel cubic --h 0.15
              --side-function "0=1 + x*y" --side-function "1=2 - x^2" --interface ${data}/disk.toml --out decomposition.csv
