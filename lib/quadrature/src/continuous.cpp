@@ -20,6 +20,27 @@ TableFn<Dim> table_of(const Kernel& k) {
   return k.visit([](auto p) -> TableFn<Dim> { return &kernels::derivative_table<decltype(p), Dim, double>; });
 }
 
+/// The roots of g on [a, b]: g scanned at n + 1 equidistant points, each sign change bisected
+/// until its bracket is within 4 eps (|end| + scale); push(root) for each, in order.
+template <typename G, typename Push>
+void scan_roots(const G& g, double a, double b, int n, double scale, const Push& push) {
+  double t0 = a, g0 = g(a);
+  for (int k = 1; k <= n; ++k) {
+    const double t1 = a + (b - a) * k / n, g1 = g(t1);
+    if ((g0 < 0) != (g1 < 0)) {
+      double lo = t0, hi = t1;
+      const bool rising = g0 < 0;
+      for (int it = 0; it < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * (std::fabs(hi) + scale); ++it) {
+        const double m = (lo + hi) / 2;
+        ((g(m) < 0) == rising ? lo : hi) = m;
+      }
+      push((lo + hi) / 2);
+    }
+    t0 = t1;
+    g0 = g1;
+  }
+}
+
 /// The pair kernel at x of a smoothing field (SmoothingField): its derivative table in h(x)'s
 /// frame, as the discrete stencils store it (mfv/schemes/stencil.hpp: the table at (y - x) / H
 /// times (h(x) / H)^(Dim + |t|), average the half sum with gather's), how far its support
@@ -74,24 +95,9 @@ struct PairKernel {
   RayKnots<Dim> ray_knots() const {
     if (mode == HMode::gather) return {};
     return [this](const Vec<Dim, double>& e, double rmax, std::vector<double>& radii) {
-      const auto gap = [&](double q, double r) { return r - q * pair_h(field->h(Vec<Dim, double>(x + r * e))); };
-      for (const double q : edges) {
-        double r0 = 0, g0 = gap(q, 0);
-        for (int k = 1; k <= kSupportScan; ++k) {
-          const double r1 = rmax * k / kSupportScan, g1 = gap(q, r1);
-          if ((g0 < 0) != (g1 < 0)) {
-            double a = r0, b = r1;
-            const bool rising = g0 < 0;
-            for (int it = 0; it < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
-              const double m = (a + b) / 2;
-              ((gap(q, m) < 0) == rising ? a : b) = m;
-            }
-            radii.push_back((a + b) / 2);
-          }
-          r0 = r1;
-          g0 = g1;
-        }
-      }
+      for (const double q : edges)
+        scan_roots([&](double r) { return r - q * pair_h(field->h(Vec<Dim, double>(x + r * e))); }, 0, rmax, kSupportScan, 0,
+                   [&](double r) { radii.push_back(r); });
       for (const auto& [axis, c] : field->breaks)
         if (e[axis] != 0) radii.push_back((c - x[axis]) / e[axis]);
     };
@@ -140,22 +146,7 @@ struct PairKernel {
             hy[l.axis] += l.side * nudge;
             return (y - x).norm() - q * pair_h(field->h(hy));
           };
-          const int n = 4 * kSupportScan;
-          double a = t0, ga = gap(t0);
-          for (int s = 1; s <= n; ++s) {
-            const double b = t0 + (t1 - t0) * s / n, gb = gap(b);
-            if ((ga < 0) != (gb < 0)) {
-              double lo = a, hi = b;
-              const bool rising = ga < 0;
-              for (int it = 0; it < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * (std::fabs(hi) + radius); ++it) {
-                const double m = (lo + hi) / 2;
-                ((gap(m) < 0) == rising ? lo : hi) = m;
-              }
-              k.directions.push_back(at((lo + hi) / 2));
-            }
-            a = b;
-            ga = gb;
-          }
+          scan_roots(gap, t0, t1, 4 * kSupportScan, radius, [&](double t) { k.directions.push_back(at(t)); });
         }
       }
     }

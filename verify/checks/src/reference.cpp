@@ -165,8 +165,9 @@ std::vector<ReferenceEntry> continuous_reference_entries(const Setup<Dim>& s, co
   for (const Index i : reference_targets(s, check)) {
     const Vec<Dim, double> xi = s.particles.positions[i].template cast<double>();
     const auto h_i = static_cast<double>(h_of(s, i));
-    const auto at = h_field ? continuous_at<Dim>(builtin, s.kernel, *h_field, h_i, domain, xi, field, kContinuousReferenceQuadrature, s.particles.sides[i])
-                            : continuous_at<Dim>(builtin, s.kernel, h_i, domain, xi, field, kContinuousReferenceQuadrature, s.particles.sides[i]);
+    const auto uniform = quadrature::SmoothingField<Dim>::uniform(h_i);
+    const auto at = continuous_at<Dim>(builtin, s.kernel, h_field ? *h_field : uniform, h_i, domain, xi, field,
+                                       kContinuousReferenceQuadrature, s.particles.sides[i]);
     for (std::size_t o = 0; o < outputs.size(); ++o) {
       ReferenceEntry e = entry_of<Dim>(s, scheme.name(), i, outputs[o]);
       e.id = reference_entry_id(unit_id("reference-continuous", s.spec.name, s.kernel.name(), scheme.name()), static_cast<long>(i),

@@ -5,26 +5,16 @@
 #include "mfv/core/format.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace mfv::verify {
 
 namespace {
-
-std::optional<std::string> string_member(const nlohmann::json& o, const char* key) {
-  if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
-  return o[key].get<std::string>();
-}
-
-std::optional<double> number_member(const nlohmann::json& o, const char* key) {
-  if (!o.is_object() || !o.contains(key) || !o[key].is_number()) return std::nullopt;
-  return o[key].get<double>();
-}
 
 std::string ratio_text(double r) { return format_significant(r, 3); }
 
@@ -44,56 +34,6 @@ const char* to_string(Change::Kind k) {
     case Change::Kind::removed: return "removed";
   }
   return "?";
-}
-
-ResultsFile read_results_file(const std::string& path) {
-  const std::string text = read_file(path);  // InputError "PATH: cannot read: ..."
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not a results file (not JSON: " + e.what() + ")");
-  }
-  ResultsFile r;
-  r.path = path;
-  const auto format = string_member(j, "format");
-  const std::string prefix = "mfverify-results-";
-  if (!format || format->rfind(prefix, 0) != 0) throw InputError(path + ": not a results file (written by mfverify run --json)");
-  const std::string version = format->substr(prefix.size());
-  if (version.empty() || version.size() > 3 || !std::all_of(version.begin(), version.end(), [](char c) { return c >= '0' && c <= '9'; }))
-    throw InputError(path + ": unknown results format '" + *format + "'");
-  r.format = std::stoi(version);
-  if (r.format < 1 || r.format > kResultsFormat)
-    throw InputError(fmt::format("{}: results format {} (written by a newer mfverify); this one reads formats 1 to {}", path, r.format,
-                                 kResultsFormat));
-  r.suite = string_member(j, "suite").value_or("");
-  r.suite_sha256 = string_member(j, "suite_sha256").value_or("");
-  if (!j.contains("checks") || !j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
-  std::set<std::string> seen;
-  std::size_t k = 0;
-  for (const auto& c : j["checks"]) {
-    ++k;
-    StoredCheck s;
-    const auto id = string_member(c, "id");
-    const auto status = string_member(c, "status");
-    if (!id || !status)
-      throw InputError(path + ": check " + std::to_string(k) + ": expected an object with string members 'id' and 'status'");
-    s.id = *id;
-    s.status = *status;
-    if (s.status != "pass" && s.status != "fail" && s.status != "error" && s.status != "skipped")
-      throw InputError(path + ": check " + std::to_string(k) + " (" + s.id + "): unknown status '" + s.status + "'");
-    if (!seen.insert(s.id).second) throw InputError(path + ": check " + std::to_string(k) + ": the id " + s.id + " appears twice");
-    s.type = string_member(c, "type").value_or("");
-    s.fails_the_run = c.contains("fails_the_run") && c["fails_the_run"].is_boolean() && c["fails_the_run"].get<bool>();
-    if (const auto v = number_member(c, "claimed")) s.claimed = static_cast<int>(*v);
-    if (const auto v = number_member(c, "achieved")) s.achieved = static_cast<int>(*v);
-    s.worst_ratio = number_member(c, "worst_error_over_tolerance").value_or(0);
-    if (c.contains("convergence") && c["convergence"].is_object())
-      if (const auto v = number_member(c["convergence"], "observed_order")) s.observed_order = *v;
-    s.message = string_member(c, "message").value_or("");
-    r.checks.push_back(std::move(s));
-  }
-  return r;
 }
 
 ComparePolicy read_compare_policy(const std::string& path) {

@@ -22,7 +22,6 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <tuple>
 
 namespace mfv::verify {
@@ -362,7 +361,7 @@ nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nloh
 
 std::string results_json(const RunResult& r) {
   nlohmann::ordered_json j;
-  j["format"] = "mfverify-results-3";
+  j["format"] = "mfverify-results-" + std::to_string(kResultsFormat);
   j["suite"] = r.suite_name;
   j["suite_path"] = display_path(r.suite_path);
   j["suite_sha256"] = file_sha256(r.suite_path);
@@ -469,35 +468,74 @@ std::string results_junit(const RunResult& r) {
   return out;
 }
 
-std::vector<std::string> failed_ids_from_json(const std::string& path) {
+namespace {
+
+std::optional<std::string> string_member(const nlohmann::json& o, const char* key) {
+  if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
+  return o[key].get<std::string>();
+}
+
+std::optional<double> number_member(const nlohmann::json& o, const char* key) {
+  if (!o.is_object() || !o.contains(key) || !o[key].is_number()) return std::nullopt;
+  return o[key].get<double>();
+}
+
+}  // namespace
+
+ResultsFile read_results_file(const std::string& path) {
+  const std::string text = read_file(path);  // InputError "PATH: cannot read: ..."
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_file(path));
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not a results file: " + e.what());
+    throw InputError(path + ": not a results file (not JSON: " + e.what() + ")");
   }
-  // Every member type-checked: nlohmann's value() and iteration throw type errors (an internal
-  // error, exit 4) on a "format" that is not a string or "checks" that are not objects.
-  const auto string_member = [](const nlohmann::json& o, const char* key) -> std::optional<std::string> {
-    if (!o.is_object() || !o.contains(key) || !o[key].is_string()) return std::nullopt;
-    return o[key].get<std::string>();
-  };
+  ResultsFile r;
+  r.path = path;
   const auto format = string_member(j, "format");
-  if ((format != "mfverify-results-1" && format != "mfverify-results-2" && format != "mfverify-results-3") || !j.contains("checks"))
-    throw InputError(path + ": not a results file (written by mfverify run --json)");
-  if (!j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
-  std::vector<std::string> ids;
+  const std::string prefix = "mfverify-results-";
+  if (!format || format->rfind(prefix, 0) != 0) throw InputError(path + ": not a results file (written by mfverify run --json)");
+  const std::string version = format->substr(prefix.size());
+  if (version.empty() || version.size() > 3 || !std::all_of(version.begin(), version.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    throw InputError(path + ": unknown results format '" + *format + "'");
+  r.format = std::stoi(version);
+  if (r.format < 1 || r.format > kResultsFormat)
+    throw InputError(fmt::format("{}: results format {} (written by a newer mfverify); this one reads formats 1 to {}", path, r.format,
+                                 kResultsFormat));
+  r.suite = string_member(j, "suite").value_or("");
+  r.suite_sha256 = string_member(j, "suite_sha256").value_or("");
+  if (!j.contains("checks") || !j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
+  std::set<std::string> seen;
   std::size_t k = 0;
   for (const auto& c : j["checks"]) {
     ++k;
+    StoredCheck s;
     const auto id = string_member(c, "id");
     const auto status = string_member(c, "status");
     if (!id || !status)
       throw InputError(path + ": check " + std::to_string(k) + ": expected an object with string members 'id' and 'status'");
-    const bool failing_skip = *status == "skipped" && c.contains("fails_the_run") && c["fails_the_run"].is_boolean() &&
-                              c["fails_the_run"].get<bool>();
-    if (*status == "fail" || *status == "error" || failing_skip) ids.push_back(*id);
+    s.id = *id;
+    s.status = *status;
+    if (s.status != "pass" && s.status != "fail" && s.status != "error" && s.status != "skipped")
+      throw InputError(path + ": check " + std::to_string(k) + " (" + s.id + "): unknown status '" + s.status + "'");
+    if (!seen.insert(s.id).second) throw InputError(path + ": check " + std::to_string(k) + ": the id " + s.id + " appears twice");
+    s.type = string_member(c, "type").value_or("");
+    s.fails_the_run = c.contains("fails_the_run") && c["fails_the_run"].is_boolean() && c["fails_the_run"].get<bool>();
+    if (const auto v = number_member(c, "claimed")) s.claimed = static_cast<int>(*v);
+    if (const auto v = number_member(c, "achieved")) s.achieved = static_cast<int>(*v);
+    s.worst_ratio = number_member(c, "worst_error_over_tolerance").value_or(0);
+    if (c.contains("convergence") && c["convergence"].is_object())
+      if (const auto v = number_member(c["convergence"], "observed_order")) s.observed_order = *v;
+    s.message = string_member(c, "message").value_or("");
+    r.checks.push_back(std::move(s));
   }
+  return r;
+}
+
+std::vector<std::string> failed_ids_from_json(const std::string& path) {
+  std::vector<std::string> ids;
+  for (const auto& c : read_results_file(path).checks)
+    if (c.failing()) ids.push_back(c.id);
   return ids;
 }
 

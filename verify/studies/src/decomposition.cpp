@@ -48,13 +48,6 @@ quadrature::Field<Dim> continuous_field(const FieldSpec& field) {
 }
 
 template <int Dim>
-ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, double h, const quadrature::Domain<Dim>& domain,
-                                const Vec<Dim, double>& x, const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol,
-                                int side) {
-  return continuous_at<Dim>(builtin, kernel, quadrature::SmoothingField<Dim>::uniform(h), h, domain, x, field, tol, side);
-}
-
-template <int Dim>
 ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, const quadrature::SmoothingField<Dim>& smoothing,
                                 double h_of_x, const quadrature::Domain<Dim>& domain, const Vec<Dim, double>& x,
                                 const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol, int side) {
@@ -247,9 +240,10 @@ std::vector<DecompositionRow> decompose(const ParticleSet<Dim, Real>& input, con
   for (std::size_t t = 0; t < ev.targets.size(); ++t) {
     const Index i = ev.targets[t];
     const Vec<Dim, double> x = particles.positions[i].template cast<double>();
-    const auto at = !variable ? continuous_at<Dim>(continuous_scheme, kernel, static_cast<double>(h), domain, x, cf, tol, particles.sides[i])
-                    : h_field ? continuous_at<Dim>(continuous_scheme, kernel, *h_field, static_cast<double>(particles.h[i]), domain, x, cf, tol, particles.sides[i])
-                              : continuous_at<Dim>(continuous_scheme, kernel, static_cast<double>(particles.h[i]), domain, x, cf, tol, particles.sides[i]);
+    const auto hx = static_cast<double>(variable ? particles.h[i] : h);
+    const auto uniform = quadrature::SmoothingField<Dim>::uniform(hx);
+    const auto at = continuous_at<Dim>(continuous_scheme, kernel, variable && h_field ? *h_field : uniform, hx, domain, x, cf, tol,
+                                       particles.sides[i]);
     const auto& cont = at.result;
     const std::string& failure = at.failure;
     for (std::size_t c = 0; c < ev.outputs.size(); ++c) {
@@ -364,15 +358,12 @@ ConvergenceStudy discretisation_convergence(const std::string& scheme, const std
 template quadrature::Field<1> continuous_field<1>(const FieldSpec&);
 template quadrature::Field<2> continuous_field<2>(const FieldSpec&);
 template quadrature::Field<3> continuous_field<3>(const FieldSpec&);
-template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
 template ContinuousAt<1> continuous_at<1>(const std::string&, const Kernel&, const quadrature::SmoothingField<1>&, double, const quadrature::Domain<1>&, const Vec<1, double>&, const quadrature::Field<1>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<1>> case_smoothing_field<1>(const CaseSpec&, Real, HMode);
 template quadrature::SmoothingField<1> expression_smoothing_field<1>(const std::string&, HMode, const std::string&);
-template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
 template ContinuousAt<2> continuous_at<2>(const std::string&, const Kernel&, const quadrature::SmoothingField<2>&, double, const quadrature::Domain<2>&, const Vec<2, double>&, const quadrature::Field<2>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<2>> case_smoothing_field<2>(const CaseSpec&, Real, HMode);
 template quadrature::SmoothingField<2> expression_smoothing_field<2>(const std::string&, HMode, const std::string&);
-template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
 template ContinuousAt<3> continuous_at<3>(const std::string&, const Kernel&, const quadrature::SmoothingField<3>&, double, const quadrature::Domain<3>&, const Vec<3, double>&, const quadrature::Field<3>&, const quadrature::Tolerance&, int);
 template std::optional<quadrature::SmoothingField<3>> case_smoothing_field<3>(const CaseSpec&, Real, HMode);
 template quadrature::SmoothingField<3> expression_smoothing_field<3>(const std::string&, HMode, const std::string&);

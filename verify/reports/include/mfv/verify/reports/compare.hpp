@@ -11,38 +11,12 @@
 // Drift and moved orders fail the comparison only when asked (fail_on_drift).
 #pragma once
 
-#include <map>
-#include <optional>
+#include "mfv/verify/reports/results.hpp"
+
 #include <string>
 #include <vector>
 
 namespace mfv::verify {
-
-/// One check of a results file, as compare reads it.
-struct StoredCheck {
-  std::string id, type, status;
-  bool fails_the_run = false;           ///< a skip that failed the run
-  std::optional<int> claimed, achieved;  ///< reproduction and moments
-  double worst_ratio = 0;               ///< worst error / tolerance (0 where the file has none)
-  std::optional<double> observed_order;  ///< convergence (results format 3)
-  std::string message;
-  bool failing() const { return status == "fail" || status == "error" || (status == "skipped" && fails_the_run); }
-};
-
-/// A results file (mfverify run --json): formats mfverify-results-1 to -3.
-struct ResultsFile {
-  std::string path, suite, suite_sha256;
-  int format = 0;  ///< 1, 2 or 3
-  std::vector<StoredCheck> checks;  ///< in run order
-};
-
-/// The newest results format this build writes and reads.
-inline constexpr int kResultsFormat = 3;
-
-/// Reads a results file. InputError naming the file: missing or unreadable, not JSON, not a
-/// results file, a format newer than kResultsFormat (saying which this build reads), a check
-/// without string id and status, or an id twice.
-ResultsFile read_results_file(const std::string& path);
 
 /// The comparison's policy (reference/compare.toml).
 struct ComparePolicy {

@@ -3,6 +3,7 @@
 
 #include "mfv/verify/runner/runner.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,34 @@ std::string results_junit(const RunResult& r);
 /// print, so that they do not name the machine's directories).
 std::string display_path(const std::string& path);
 
-/// The ids of the failed and errored checks of a previous results JSON (for --rerun-failed), and
-/// of the skipped ones that failed the run; formats mfverify-results-1 and -2.
+/// One check of a results file, as it is read back.
+struct StoredCheck {
+  std::string id, type, status;
+  bool fails_the_run = false;           ///< a skip that failed the run
+  std::optional<int> claimed, achieved;  ///< reproduction and moments
+  double worst_ratio = 0;               ///< worst error / tolerance (0 where the file has none)
+  std::optional<double> observed_order;  ///< convergence (results format 3)
+  std::string message;
+  bool failing() const { return status == "fail" || status == "error" || (status == "skipped" && fails_the_run); }
+};
+
+/// A results file (mfverify run --json) read back: formats mfverify-results-1 to -3.
+struct ResultsFile {
+  std::string path, suite, suite_sha256;
+  int format = 0;  ///< 1, 2 or 3
+  std::vector<StoredCheck> checks;  ///< in run order
+};
+
+/// The results format results_json writes, the newest read_results_file reads.
+inline constexpr int kResultsFormat = 3;
+
+/// Reads a results file. InputError naming the file: missing or unreadable, not JSON, not a
+/// results file, a format newer than kResultsFormat (saying which this build reads), a check
+/// without string id and status, or an id twice.
+ResultsFile read_results_file(const std::string& path);
+
+/// The ids of the failed and errored checks of a previous results file (for --rerun-failed),
+/// and of the skipped ones that failed the run (read_results_file, and its refusals).
 std::vector<std::string> failed_ids_from_json(const std::string& path);
 
 }  // namespace mfv::verify

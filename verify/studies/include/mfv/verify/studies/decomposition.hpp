@@ -54,13 +54,8 @@ struct ContinuousAt {
   std::string failure;
 };
 
-template <int Dim>
-ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, double h, const quadrature::Domain<Dim>& domain,
-                                const Vec<Dim, double>& x, const quadrature::Field<Dim>& field, const quadrature::Tolerance& tol,
-                                int side);
-
-/// The same with a smoothing length that varies in space, h_of_x the particle's own h_i
-/// (quadrature::continuous_evaluate).
+/// Evaluates it (quadrature::continuous_evaluate) with a smoothing field: h_of_x the particle's
+/// own h_i, SmoothingField::uniform(h) for one h.
 template <int Dim>
 ContinuousAt<Dim> continuous_at(const std::string& builtin, const Kernel& kernel, const quadrature::SmoothingField<Dim>& smoothing,
                                 double h_of_x, const quadrature::Domain<Dim>& domain, const Vec<Dim, double>& x,
