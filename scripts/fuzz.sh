@@ -28,7 +28,7 @@ nice_level=${NICE:-19}
 budget=${1:-10000000}
 shift || true
 all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
-     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_neighbors)
+     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_history_db fuzz_neighbors)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 case "$budget" in
@@ -60,6 +60,7 @@ seeds() {
     fuzz_published_csv) printf '%s\n' "$root"/reference/published/*.csv ;;
     fuzz_results_json) printf '%s\n' "$root/tests/fuzz/seeds/results" "$root"/tests/corpus/results/*.json ;;
     fuzz_compare_toml) printf '%s\n' "$root"/reference/compare.toml "$root"/tests/corpus/compare/*.toml ;;
+    fuzz_history_db) printf '%s\n' "$root/tests/fuzz/seeds/history" "$root"/tests/corpus/history/*.db ;;
     fuzz_neighbors) printf '%s\n' "$root/tests/fuzz/seeds/neighbors" ;;
   esac
 }
@@ -68,6 +69,15 @@ scratch=${FUZZ_TMPDIR:-/dev/shm}
 [ -d "$scratch" ] && [ -w "$scratch" ] || scratch=${TMPDIR:-/tmp}
 max_len=${MAX_LEN:-4096}
 parallel=${PARALLEL:-1}
+
+# The largest input of target T: a history database is at least three pages of 512 bytes and its
+# seeds (tests/fuzz/seeds/history) are up to 8 KB.
+target_max_len() {
+  case "$1" in
+    fuzz_history_db) echo $((max_len > 16384 ? max_len : 16384)) ;;
+    *) echo "$max_len" ;;
+  esac
+}
 
 # run_target T: fuzzes T and writes its row of the table to BUILD_DIR/T.row.
 run_target() {
@@ -86,7 +96,7 @@ run_target() {
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
     nice -n "$nice_level" "$build/tests/fuzz/$t" "${limit[@]}" -timeout=20 -rss_limit_mb=2048 \
-      -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" > "$log" 2>&1
+      -max_len="$(target_max_len "$t")" -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" > "$log" 2>&1
   rc=$?
   set -e
   end=$(date +%s.%N)

@@ -57,6 +57,8 @@ mfv_add_test(quadrature SOURCES quadrature/test_quadrature.cpp LIBS mfv_quadratu
 mfv_add_test(decomposition SOURCES verify/test_decomposition.cpp LIBS mfv_verify)
 mfv_add_test(convergence SOURCES verify/test_convergence.cpp LIBS mfv_verify)
 mfv_add_test(reports SOURCES verify/test_reports.cpp LIBS mfv_verify)
+find_package(SQLite3 REQUIRED)
+mfv_add_test(history SOURCES verify/test_history.cpp LIBS mfv_verify SQLite::SQLite3)
 mfv_add_test(random SOURCES verify/test_random.cpp LIBS mfv_verify FULL)
 add_subdirectory(plugins)
 mfv_add_test(plugins SOURCES verify/test_plugins.cpp LIBS mfv_verify FULL)

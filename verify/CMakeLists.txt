@@ -8,6 +8,7 @@
 #   checks     -> cases, suite, schemes, references, studies, seed
 #   runner     -> checks
 #   reports    -> runner, checks, studies, seed
+#   history    -> reports            (SQLite)
 #   cli (the mfverify command) -> everything; nothing depends on it
 # MFVerify::verify is all of them, for programs that use the runner as a library.
 find_package(tomlplusplus REQUIRED)
@@ -25,7 +26,7 @@ function(mfv_verify_module name)
   set_target_properties(mfv_verify_${name} PROPERTIES EXPORT_NAME verify_${name})
 endfunction()
 
-set(mfv_verify_modules cases schemes suite references studies seed checks runner reports)
+set(mfv_verify_modules cases schemes suite references studies seed checks runner reports history)
 foreach(module IN LISTS mfv_verify_modules)
   add_subdirectory(${module})
 endforeach()

@@ -254,6 +254,34 @@ if(MFV_FULL_TESTS)
   set_tests_properties(cli_compare_pysph PROPERTIES LABELS "full;cli" SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
+# --- history: three runs recorded (out of date order), show, history compare as compare, the
+# trend report, concurrent records into one new file (tests/cli/history_cli.py). Its report is
+# the history page of the browser test below.
+add_test(NAME cli_history COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/history_cli.py $<TARGET_FILE:mfverify> ${work}/history
+         ${work}/compare-base.json ${work}/compare-grown.json ${work}/compare-regressed.json)
+set_tests_properties(cli_history PROPERTIES LABELS "quick;cli" FIXTURES_REQUIRED "compare_base;compare_edited" FIXTURES_SETUP history_report)
+
+# --- the CI templates of examples/ci, their commands run as GitHub Actions and GitLab CI would on
+# a fake solver repository: main, a branch that breaks the scheme, main again (skipped, 77,
+# without git, a git checkout or python3-yaml).
+add_test(NAME cli_ci_templates COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ci_templates.py $<TARGET_FILE:mfverify>
+         ${PROJECT_SOURCE_DIR} ${work}/ci-templates)
+set_tests_properties(cli_ci_templates PROPERTIES LABELS "quick;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# --- the HTML reports in a real browser (full tier; skipped, 77, without Debian's chromium): the
+# committed seed, convergence and operator reports and a history report; and the canary, a page
+# with every fault the test looks for, each of which it must find.
+if(MFV_FULL_TESTS)
+  file(GLOB operator_pages ${PROJECT_SOURCE_DIR}/reports/operators/*.html)
+  add_test(NAME cli_html_reports COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/html_reports.py chromium ${work}/html
+           ${PROJECT_SOURCE_DIR}/reports/seed/index.html ${PROJECT_SOURCE_DIR}/reports/convergence/index.html ${operator_pages}
+           ${work}/history/report/index.html)
+  set_tests_properties(cli_html_reports PROPERTIES LABELS "full;cli" SKIP_RETURN_CODE 77 TIMEOUT 600 FIXTURES_REQUIRED history_report)
+  add_test(NAME cli_html_reports_canary COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/html_reports.py --canary chromium
+           ${work}/html-canary ${data}/broken-report.html)
+  set_tests_properties(cli_html_reports_canary PROPERTIES LABELS "full;cli" SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
+
 # --- continuous forms: error decomposition and convergence to the continuous limit
 mfv_cli_case(continuous_decomposition EXIT 0 DEPENDS disk ARGS continuous --particles disk.csv --scheme rdsph2 --kernel cubic --h 0.15
              --side-function "0=1 + x*y" --side-function "1=2 - x^2" --interface ${data}/disk.toml --out decomposition.csv

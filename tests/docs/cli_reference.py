@@ -26,15 +26,22 @@ def help_text(exe, source, args):
     return out.replace(source.rstrip("/") + "/", "")
 
 
+def subcommands(text):
+    m = re.search(r"^Subcommands:\n((?:  \S.*\n?)+)", text, re.M)
+    return [line.split()[0] for line in m.group(1).splitlines()] if m else []
+
+
 def page(exe, source):
     top = help_text(exe, source, [])
-    m = re.search(r"^Subcommands:\n((?:  \S.*\n?)+)", top, re.M)
-    if not m:
+    commands = subcommands(top)
+    if not commands:
         raise SystemExit("mfverify --help lists no subcommands")
-    commands = [line.split()[0] for line in m.group(1).splitlines()]
     parts = [HEAD, "## mfverify\n\n```text\n" + top.rstrip() + "\n```\n"]
     for c in commands:
-        parts.append(f"## mfverify {c}\n\n```text\n" + help_text(exe, source, [c]).rstrip() + "\n```\n")
+        text = help_text(exe, source, [c])
+        parts.append(f"## mfverify {c}\n\n```text\n" + text.rstrip() + "\n```\n")
+        for sub in subcommands(text):  # a command of commands (mfverify history record ...)
+            parts.append(f"### mfverify {c} {sub}\n\n```text\n" + help_text(exe, source, [c, sub]).rstrip() + "\n```\n")
     return "\n".join(parts)
 
 

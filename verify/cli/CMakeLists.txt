@@ -11,7 +11,8 @@ target_compile_definitions(mfv_cli_options PRIVATE MFV_SOURCE_DIR="${PROJECT_SOU
 
 add_executable(mfverify main.cpp eval_command.cpp generate_command.cpp seed_tables_command.cpp run_command.cpp
                bless_command.cpp oracle_command.cpp mutants_command.cpp random_command.cpp continuous_command.cpp
-               report_command.cpp converge_command.cpp scheme_options.cpp kernels_command.cpp compare_command.cpp)
+               report_command.cpp converge_command.cpp scheme_options.cpp kernels_command.cpp compare_command.cpp
+               history_command.cpp)
 target_link_libraries(mfverify PRIVATE mfv_cli_options mfv_bench_command mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 # Where the docs and scripts run it from: build/verify/mfverify.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mfv/cli/options.hpp"
+#include "mfv/verify/reports/compare.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -139,6 +140,21 @@ struct CompareArgs {
 };
 void register_compare(CLI::App& app, CompareArgs& a);
 int compare_command(const CompareArgs& a);
+/// The comparison's policy: `policy` (default reference/compare.toml), its drift replaced by
+/// `drift` when given (InputError unless a factor above 1).
+verify::ComparePolicy compare_policy(const std::string& policy, const std::string& drift);
+/// Prints the comparison of BASE against HEAD (and writes its Markdown to `markdown` when given);
+/// returns compare's exit code.
+int report_comparison(const verify::ResultsFile& base, const verify::ResultsFile& head, const verify::ComparePolicy& policy,
+                      const std::string& markdown, bool fail_on_drift);
+
+struct HistoryArgs {
+  std::string db, commit, date, label, results, suite, out, base, head, markdown, drift, policy;
+  std::size_t last = 0;
+  bool fail_on_drift = false;
+};
+void register_history(CLI::App& app, HistoryArgs& a);
+int history_command(const CLI::App& app, const HistoryArgs& a);
 
 struct ReportArgs {
   bool seed = false, quiet = false;

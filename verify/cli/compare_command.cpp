@@ -30,19 +30,27 @@ void register_compare(CLI::App& app, CompareArgs& o) {
   cmd->add_option("--policy", o.policy, "the comparison's policy (TOML, default reference/compare.toml)");
 }
 
-int compare_command(const CompareArgs& o) {
-  auto policy = verify::read_compare_policy(o.policy.empty() ? data_path("reference/compare.toml") : o.policy);
-  if (!o.drift.empty()) {
-    policy.drift = static_cast<double>(parse_option_number("--drift", o.drift));
-    if (!(policy.drift > 1)) throw InputError("option --drift: a factor above 1, got '" + o.drift + "'");
+verify::ComparePolicy compare_policy(const std::string& path, const std::string& drift) {
+  auto policy = verify::read_compare_policy(path.empty() ? data_path("reference/compare.toml") : path);
+  if (!drift.empty()) {
+    policy.drift = static_cast<double>(parse_option_number("--drift", drift));
+    if (!(policy.drift > 1)) throw InputError("option --drift: a factor above 1, got '" + drift + "'");
     policy.source += " (drift from --drift)";
   }
-  const auto base = verify::read_results_file(o.base);
-  const auto head = verify::read_results_file(o.head);
+  return policy;
+}
+
+int compare_command(const CompareArgs& o) {
+  const auto policy = compare_policy(o.policy, o.drift);
+  return report_comparison(verify::read_results_file(o.base), verify::read_results_file(o.head), policy, o.markdown, o.fail_on_drift);
+}
+
+int report_comparison(const verify::ResultsFile& base, const verify::ResultsFile& head, const verify::ComparePolicy& policy,
+                      const std::string& markdown, bool fail_on_drift) {
   const auto c = verify::compare_results(base, head, policy);
   std::fputs(verify::comparison_text(c, base, head, policy).c_str(), stdout);
-  if (!o.markdown.empty()) write_output(o.markdown, verify::comparison_markdown(c, base, head, policy));
-  return c.worse() || (o.fail_on_drift && c.drifted()) ? exit_code::check_failed : exit_code::ok;
+  if (!markdown.empty()) write_output(markdown, verify::comparison_markdown(c, base, head, policy));
+  return c.worse() || (fail_on_drift && c.drifted()) ? exit_code::check_failed : exit_code::ok;
 }
 
 }  // namespace mfv::cli

@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   register_kernels(app, kernels);
   CompareArgs compare;
   register_compare(app, compare);
+  HistoryArgs history;
+  register_history(app, history);
   BenchArgs bench;
   register_bench(app, bench);
 
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
       if (name == "converge") return converge_command(converge);
       if (name == "kernels") return kernels_command(kernels);
       if (name == "compare") return compare_command(compare);
+      if (name == "history") return history_command(app, history);
       if (name == "bench") return bench_command(bench);
     }
   } catch (const mfv::InputError& e) {

@@ -146,6 +146,8 @@ std::string counts_line(const Comparison& c) {
 
 }  // namespace
 
+std::string comparison_summary(const Comparison& c) { return verdict(c) + " (" + counts_line(c) + ")"; }
+
 std::string comparison_text(const Comparison& c, const ResultsFile& base, const ResultsFile& head, const ComparePolicy& policy) {
   std::string out = fmt::format("mfverify compare: suite '{}', {} checks in {}, {} in {}, {} matched\n", head.suite, base.checks.size(),
                                 base.path, head.checks.size(), head.path, c.matched);
@@ -161,7 +163,7 @@ std::string comparison_text(const Comparison& c, const ResultsFile& base, const 
                : x.head.empty() ? fmt::format("  {}: {}\n", x.id, x.base)
                                 : fmt::format("  {}: {} -> {}\n", x.id, x.base, x.head);
   }
-  out += fmt::format("\nCOMPARE: {} ({})\n", verdict(c), counts_line(c));
+  out += "\nCOMPARE: " + comparison_summary(c) + "\n";
   return out;
 }
 

@@ -65,6 +65,23 @@ std::string datablock(std::string& blocks, const std::string& content) {
   return name;
 }
 
+/// The plot command of the series, their data appended to `blocks`: points whose y is not finite
+/// (or, when positive_only, not positive) are left out.
+std::string plot_command(std::string& blocks, const std::vector<Series>& series, bool positive_only) {
+  std::string plot = "plot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    std::string data;
+    for (std::size_t i = 0; i < series[k].x.size(); ++i)
+      if (std::isfinite(series[k].y[i]) && (!positive_only || series[k].y[i] > 0))
+        data += fmt::format("{:.17g} {:.17g}\n", series[k].x[i], series[k].y[i]);
+    if (data.empty()) data = "nan nan\n";
+    const std::string file = datablock(blocks, data);
+    plot += (k ? ", " : "") + file + " using 1:2 with " + series[k].style +
+            (series[k].title.empty() ? std::string(" notitle") : " title " + text(series[k].title));
+  }
+  return plot;
+}
+
 }  // namespace
 
 bool gnuplot_available() {
@@ -77,16 +94,20 @@ void plot_loglog(const std::string& svg, const std::string& title, const std::st
   std::string blocks;
   std::string body = "set logscale xy\nset format x '%g'\nset format y '10^{%L}'\nset key outside right top width -4\nset grid\n";
   body += "set title " + text(title) + "\nset xlabel " + text(xlabel) + "\nset ylabel " + text(ylabel) + "\n";
-  std::string plot = "plot ";
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    std::string data;
-    for (std::size_t i = 0; i < series[k].x.size(); ++i)
-      if (series[k].y[i] > 0 && std::isfinite(series[k].y[i])) data += fmt::format("{:.17g} {:.17g}\n", series[k].x[i], series[k].y[i]);
-    if (data.empty()) data = "nan nan\n";
-    const std::string file = datablock(blocks, data);
-    plot += (k ? ", " : "") + file + " using 1:2 with " + series[k].style +
-            (series[k].title.empty() ? std::string(" notitle") : " title " + text(series[k].title));
-  }
+  const std::string plot = plot_command(blocks, series, true);  // (appends the data blocks first)
+  run_gnuplot(svg, blocks + body + plot + "\n");
+}
+
+void plot_trend(const std::string& svg, const std::string& title, const std::string& ylabel, const std::vector<std::string>& labels,
+                const std::vector<Series>& series, bool log_y) {
+  std::string blocks;
+  std::string body = "set key outside right top width -4\nset grid\nset xtics rotate by -45 font ',9' noenhanced\n";
+  body += log_y ? "set logscale y\nset format y '10^{%L}'\n" : "set format y '%g'\n";
+  body += fmt::format("set xrange [-0.5:{}]\n", static_cast<double>(labels.size()) - 0.5);
+  std::string tics = "set xtics (";
+  for (std::size_t i = 0; i < labels.size(); ++i) tics += (i ? ", " : "") + quoted(labels[i]) + " " + std::to_string(i);
+  body += tics + ")\nset title " + text(title) + "\nset ylabel " + text(ylabel) + "\n";
+  const std::string plot = plot_command(blocks, series, log_y);  // (appends the data blocks first)
   run_gnuplot(svg, blocks + body + plot + "\n");
 }
 

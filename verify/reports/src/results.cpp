@@ -504,6 +504,16 @@ ResultsFile read_results_file(const std::string& path) {
                                  kResultsFormat));
   r.suite = string_member(j, "suite").value_or("");
   r.suite_sha256 = string_member(j, "suite_sha256").value_or("");
+  r.seconds = number_member(j, "seconds");
+  r.mfverify_version = string_member(j, "mfverify_version").value_or("");
+  r.tolerances_sha256 = string_member(j, "tolerances_sha256").value_or("");
+  r.compiler = string_member(j, "compiler").value_or("");
+  if (j.contains("machine") && j["machine"].is_object()) {
+    const auto& m = j["machine"];
+    const auto cpu = string_member(m, "cpu");
+    r.machine = string_member(m, "system").value_or("?") + " " + string_member(m, "arch").value_or("?") + (cpu ? ", " + *cpu : "");
+    if (const auto t = number_member(m, "hardware_threads")) r.machine += fmt::format(", {} threads", *t);
+  }
   if (!j.contains("checks") || !j["checks"].is_array()) throw InputError(path + ": 'checks' must be an array (written by mfverify run --json)");
   std::set<std::string> seen;
   std::size_t k = 0;
@@ -520,6 +530,7 @@ ResultsFile read_results_file(const std::string& path) {
       throw InputError(path + ": check " + std::to_string(k) + " (" + s.id + "): unknown status '" + s.status + "'");
     if (!seen.insert(s.id).second) throw InputError(path + ": check " + std::to_string(k) + ": the id " + s.id + " appears twice");
     s.type = string_member(c, "type").value_or("");
+    s.scheme = string_member(c, "scheme").value_or("");
     s.fails_the_run = c.contains("fails_the_run") && c["fails_the_run"].is_boolean() && c["fails_the_run"].get<bool>();
     if (const auto v = number_member(c, "claimed")) s.claimed = static_cast<int>(*v);
     if (const auto v = number_member(c, "achieved")) s.achieved = static_cast<int>(*v);

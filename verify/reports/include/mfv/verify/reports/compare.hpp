@@ -48,6 +48,10 @@ struct Comparison {
 /// BASE against HEAD. InputError when they are runs of different suites.
 Comparison compare_results(const ResultsFile& base, const ResultsFile& head, const ComparePolicy& policy);
 
+/// The verdict with the counts by kind, e.g. "WORSE (2 newly failing, 1 drift)": the last line
+/// of the console report after "COMPARE: ".
+std::string comparison_summary(const Comparison& c);
+
 /// The console report and the Markdown one (a CI job summary or a pull-request comment).
 std::string comparison_text(const Comparison& c, const ResultsFile& base, const ResultsFile& head, const ComparePolicy& policy);
 std::string comparison_markdown(const Comparison& c, const ResultsFile& base, const ResultsFile& head, const ComparePolicy& policy);

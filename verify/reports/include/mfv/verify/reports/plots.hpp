@@ -19,6 +19,12 @@ struct Series {
 void plot_loglog(const std::string& svg, const std::string& title, const std::string& xlabel, const std::string& ylabel,
                  const std::vector<Series>& series);
 
+/// A trend over runs: series' x are the runs' positions 0, 1, ... labelled by `labels` on the x axis
+/// (rotated); a logarithmic y axis when log_y. Points that are not finite (or not positive on a
+/// log axis) are left out.
+void plot_trend(const std::string& svg, const std::string& title, const std::string& ylabel, const std::vector<std::string>& labels,
+                const std::vector<Series>& series, bool log_y);
+
 /// Particles of a 2D set coloured by a value (an error map).
 void plot_particle_map(const std::string& svg, const std::string& title, const std::vector<double>& x, const std::vector<double>& y,
                        const std::vector<double>& value, const std::string& colour_label);

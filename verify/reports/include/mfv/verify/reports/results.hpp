@@ -28,6 +28,7 @@ std::string display_path(const std::string& path);
 /// One check of a results file, as it is read back.
 struct StoredCheck {
   std::string id, type, status;
+  std::string scheme;                   ///< empty for checks of no one scheme
   bool fails_the_run = false;           ///< a skip that failed the run
   std::optional<int> claimed, achieved;  ///< reproduction and moments
   double worst_ratio = 0;               ///< worst error / tolerance (0 where the file has none)
@@ -41,6 +42,9 @@ struct ResultsFile {
   std::string path, suite, suite_sha256;
   int format = 0;  ///< 1, 2 or 3
   std::vector<StoredCheck> checks;  ///< in run order
+  std::optional<double> seconds;    ///< the run's wall time
+  std::string mfverify_version, tolerances_sha256, compiler;  ///< empty where the format has none
+  std::string machine;  ///< "system arch, cpu, N threads" (format 3), else empty
 };
 
 /// The results format results_json writes, the newest read_results_file reads.
