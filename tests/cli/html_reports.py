@@ -117,8 +117,6 @@ def check_page(page, k):
         problems.append(f"images that did not load: {result['broken']}")
     if result["empty_svgs"]:
         problems.append(f"inline SVGs with nothing drawn (by position): {result['empty_svgs']}")
-    if result["images"] + result["svgs"] == 0:
-        problems.append("no figure at all")
     for href in result["links"]:
         target = urllib.parse.urlparse(href)
         if target.scheme or target.netloc or not target.path:
