@@ -9,6 +9,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/kernels/kernel.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
@@ -17,9 +18,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Dense>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
 #include <string>
 
 BOOST_TEST_DONT_PRINT_LOG_VALUE(mfv::verify::CheckStatus)
@@ -304,5 +310,126 @@ BOOST_AUTO_TEST_CASE(user_schemes_claim_a_divergence) {
     for (const auto& c : strong.checks)
       named = named || (c.status == CheckStatus::fail && c.message.find(name + " 2D interior-perturbed div: reproduces degree 1, claims 2") == 0);
     BOOST_TEST(named, name);
+  }
+}
+
+namespace {
+
+/// CSPM computed in double on the protocol's arrays, as an in-process scheme would (the Python
+/// module's callables are such schemes): the Shepard value and the corrected gradient, by brute
+/// force over all pairs. `correct` false drops the correction (the plain SPH gradient of the
+/// difference), which reproduces no linear field at a boundary.
+mfv::verify::ExternalValues cspm_in_process(const mfv::verify::InProcessCall& c, bool correct) {
+  const int d = c.dimension;
+  const auto kernel = mfv::Kernel::from_name(c.kernel);
+  mfv::verify::ExternalValues v;
+  v.values.assign(c.n, std::vector<Real>(c.outputs.size(), 0));
+  v.cond.assign(c.n, 1);
+  v.status.assign(c.n, mfv::SolveStatus::ok);
+  for (std::size_t i = 0; i < c.n; ++i) {
+    double num = 0, den = 0, b[3][3] = {}, rhs[3] = {};
+    for (std::size_t j = 0; j < c.n; ++j) {
+      mfv::Vec<3, double> r = mfv::Vec<3, double>::Zero();
+      for (int a = 0; a < d; ++a) r[a] = c.x[j * d + a] - c.x[i * d + a];
+      std::vector<double> w;
+      if (d == 1) w = kernel.derivatives<1, double>(r.head<1>(), c.h_uniform, 1);
+      else if (d == 2) w = kernel.derivatives<2, double>(r.head<2>(), c.h_uniform, 1);
+      else w = kernel.derivatives<3, double>(r, c.h_uniform, 1);
+      num += c.volume[j] * c.f[j] * w[0];
+      den += c.volume[j] * w[0];
+      for (int a = 0; a < d; ++a) {
+        rhs[a] += c.volume[j] * (c.f[j] - c.f[i]) * w[1 + a];
+        for (int e = 0; e < d; ++e) b[a][e] += c.volume[j] * w[1 + a] * r[e];
+      }
+    }
+    v.values[i][0] = num / den;
+    Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d g(rhs[0], rhs[1], rhs[2]);
+    for (int a = 0; a < d; ++a)
+      for (int e = 0; e < d; ++e) m(a, e) = b[a][e];
+    const Eigen::Vector3d grad = correct ? Eigen::Vector3d(m.lu().solve(g)) : g;
+    for (int a = 0; a < d; ++a) v.values[i][1 + static_cast<std::size_t>(a)] = grad[a];
+  }
+  return v;
+}
+
+void register_in_process(const std::string& name, std::function<mfv::verify::ExternalValues(const mfv::verify::InProcessCall&)> f) {
+  mfv::verify::unregister_external(name);
+  mfv::verify::ExternalSpec e;
+  e.name = name;
+  e.command = "in-process " + name;
+  e.claimed_degree = {0, 1};
+  e.same_as = "cspm";
+  e.in_process = std::move(f);
+  mfv::verify::register_external(e);
+}
+
+mfv::verify::RunResult run_added(const std::string& name, const std::string& filter) {
+  auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
+  mfv::verify::adopt_schemes(suite, {name}, false);
+  mfv::verify::RunOptions o;
+  o.filters = {filter};
+  return mfv::verify::run_suite(suite, o);
+}
+
+/// Each check's id with the scheme's name taken out, and its status.
+std::map<std::string, CheckStatus> verdicts(const mfv::verify::RunResult& r, const std::string& name) {
+  std::map<std::string, CheckStatus> out;
+  for (const auto& c : r.checks) {
+    std::string id = c.id;
+    if (const auto at = id.find(name); at != std::string::npos) id.replace(at, name.size(), "SCHEME");
+    out[id] = c.status;
+  }
+  return out;
+}
+
+}  // namespace
+
+// An in-process scheme is an external scheme without the process: the same checks, the same
+// verdicts as the subprocess route on the same scheme (examples/external/cspm_external.cpp), and
+// a broken one fails; what it throws or returns wrongly is a check error naming scheme and case.
+BOOST_AUTO_TEST_CASE(an_in_process_scheme_gets_the_checks_and_verdicts_of_an_external_one) {
+  register_external("ext-cspm");
+  register_in_process("inproc-cspm", [](const mfv::verify::InProcessCall& c) { return cspm_in_process(c, true); });
+  const std::string filter = "*/2d-perturbed/cubic/*";
+  const auto sub = run_added("ext-cspm", filter), in = run_added("inproc-cspm", filter);
+  BOOST_TEST(sub.checks.size() > 10u);
+  BOOST_TEST((verdicts(sub, "ext-cspm") == verdicts(in, "inproc-cspm")));
+  BOOST_TEST(in.count(CheckStatus::fail) == 0u);
+  BOOST_TEST(in.count(CheckStatus::error) == 0u);
+  std::size_t same_as = 0;
+  for (const auto& c : in.checks) same_as += c.type == "same-as" && c.status == CheckStatus::pass;
+  BOOST_TEST(same_as > 0u);  // equal to the built-in cspm to double's round-off
+
+  register_in_process("inproc-broken", [](const mfv::verify::InProcessCall& c) { return cspm_in_process(c, false); });
+  const auto broken = run_added("inproc-broken", filter);
+  bool boundary_fails = false;
+  for (const auto& c : broken.checks)
+    boundary_fails = boundary_fails || (c.type == "reproduction" && c.particle_class == "boundary" && c.status == CheckStatus::fail);
+  BOOST_TEST(boundary_fails);
+
+  register_in_process("inproc-throws", [](const mfv::verify::InProcessCall&) -> mfv::verify::ExternalValues {
+    throw mfv::InputError("ValueError: operands could not be broadcast together");
+  });
+  register_in_process("inproc-nan", [](const mfv::verify::InProcessCall& c) {
+    auto v = cspm_in_process(c, true);
+    v.values[3][1] = std::numeric_limits<Real>::quiet_NaN();
+    return v;
+  });
+  for (const std::string name : {"inproc-throws", "inproc-nan"}) {
+    const auto bad = run_added(name, filter);
+    BOOST_TEST(bad.count(CheckStatus::error) > 0u, name);
+    bool named = false;
+    for (const auto& c : bad.checks)
+      if (c.status == CheckStatus::error)
+        named = named || (c.message.find("scheme '" + name + "' (") != std::string::npos &&
+                          c.message.find("2d-perturbed") != std::string::npos &&
+                          c.message.find(name == "inproc-nan" ? "output 'd_x' at particle 3: nan is not a finite number (status ok)"
+                                                              : "ValueError: operands could not be broadcast together") != std::string::npos);
+    BOOST_TEST(named, name);
+  }
+  for (const std::string name : {"inproc-cspm", "inproc-broken", "inproc-throws", "inproc-nan"}) {
+    mfv::verify::unregister_external(name);
+    BOOST_TEST(!mfv::verify::known_scheme(name));
   }
 }

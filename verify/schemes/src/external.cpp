@@ -238,10 +238,68 @@ ParticleSet<Dim, Real> protocol_particles(const ParticleSet<Dim, Real>& particle
   return p;
 }
 
+namespace {
+
+/// The protocol's call of an in-process scheme, and a check of what it returned.
+template <int Dim>
+ExternalValues call_in_process(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles, const std::string& kernel,
+                               const Smoothing<Real>& h, const std::vector<std::string>& outputs, const std::string& what) {
+  InProcessCall call;
+  call.dimension = Dim;
+  call.n = particles.size();
+  call.x.reserve(call.n * Dim);
+  for (const auto& p : particles.positions)
+    for (int a = 0; a < Dim; ++a) call.x.push_back(static_cast<double>(p[a]));
+  for (const Real v : particles.volumes) call.volume.push_back(static_cast<double>(v));
+  call.side = particles.sides;
+  if (h.per_particle) {
+    for (const Real v : particles.h) call.h.push_back(static_cast<double>(v));
+    call.h_mode = to_string(h.mode);
+  } else {
+    call.h_uniform = static_cast<double>(h.h);
+  }
+  call.kernel = kernel;
+  for (const Real v : particles.field("f")) call.f.push_back(static_cast<double>(v));
+  if (spec.needs_prior_gradient) {
+    const auto names = prior_gradient_columns<Dim>("f");
+    call.prior.assign(call.n * Dim, 0.0);
+    for (int a = 0; a < Dim; ++a) {
+      const auto& col = particles.field(names[static_cast<std::size_t>(a)]);
+      for (std::size_t j = 0; j < call.n; ++j) call.prior[j * Dim + static_cast<std::size_t>(a)] = static_cast<double>(col[j]);
+    }
+  }
+  call.outputs = outputs;
+  call.what = what;
+  const std::string who = fmt::format("scheme '{}' ({})", spec.name, what);
+  ExternalValues v;
+  try {
+    v = spec.in_process(call);
+  } catch (const InputError& e) {
+    throw InputError(who + ": " + e.what());
+  }
+  if (v.values.size() != call.n || v.cond.size() != call.n || v.status.size() != call.n)
+    throw InputError(fmt::format("{}: returned values for {} particles, the set has {}", who, v.values.size(), call.n));
+  for (std::size_t i = 0; i < call.n; ++i) {
+    if (v.values[i].size() != outputs.size())
+      throw InputError(fmt::format("{}: particle {}: {} values for the {} outputs", who, i, v.values[i].size(), outputs.size()));
+    if (v.status[i] != SolveStatus::ok) continue;
+    if (!(v.cond[i] >= Real(1)) || !std::isfinite(v.cond[i]))
+      throw InputError(fmt::format("{}: particle {}: cond {} with status ok", who, i, static_cast<double>(v.cond[i])));
+    for (std::size_t o = 0; o < outputs.size(); ++o)
+      if (!std::isfinite(v.values[i][o]))
+        throw InputError(fmt::format("{}: output '{}' at particle {}: {} is not a finite number (status ok)", who, outputs[o], i,
+                                     static_cast<double>(v.values[i][o])));
+  }
+  return v;
+}
+
+}  // namespace
+
 template <int Dim>
 ExternalValues run_external(const ExternalSpec& spec, const ParticleSet<Dim, Real>& particles,
                             const std::string& kernel, const Smoothing<Real>& h, const std::vector<std::string>& outputs,
                             const std::string& what) {
+  if (spec.in_process) return call_in_process<Dim>(spec, particles, kernel, h, outputs, what);
   const TempDir dir;
   const fs::path in = dir.path / "particles.csv", out = dir.path / "values.csv", so = dir.path / "stdout.txt",
                  se = dir.path / "stderr.txt";

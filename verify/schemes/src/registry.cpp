@@ -397,6 +397,14 @@ void register_external(const ExternalSpec& spec) {
   externals().push_back(spec);
 }
 
+void unregister_external(const std::string& name) {
+  const std::lock_guard<std::mutex> lock(registry_mutex);
+  // Emptied in place, not erased: pointers find_external returned stay valid (an empty name is
+  // never found).
+  for (auto& e : externals())
+    if (!name.empty() && e.name == name) e = ExternalSpec{};
+}
+
 const ExternalSpec* find_external(const std::string& name) {
   const std::lock_guard<std::mutex> lock(registry_mutex);
   return find_external_locked(name);

@@ -40,6 +40,10 @@ LoadedPlugin register_plugin(const mfv_plugin_v2* table, const std::string& orig
 /// another loaded scheme, an empty command, no dimension or claims out of range.
 void register_external(const ExternalSpec& spec);
 
+/// Forgets an external or in-process scheme (a Python module's check registers its callable for
+/// the run and removes it after). Unknown names are ignored.
+void unregister_external(const std::string& name);
+
 /// The external scheme of that name, or nullptr.
 const ExternalSpec* find_external(const std::string& name);
 
