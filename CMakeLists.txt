@@ -31,6 +31,25 @@ add_library(mfv_warnings INTERFACE)
 target_compile_options(mfv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                        -Wold-style-cast -Woverloaded-virtual $<$<BOOL:${MFV_WERROR}>:-Werror>)
 
+# The Python module `mfverify` (python/, pybind11 and Debian's python3): built when pybind11 is
+# found, off with -DMFV_PYTHON=OFF. The libraries it links are then position independent
+# (without semantic interposition, so that calls inside them stay direct).
+if(NOT MFV_LIBS_ONLY)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for (Debian's)")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  option(MFV_PYTHON "Build the Python module mfverify (pybind11)" ${pybind11_FOUND})
+  if(MFV_PYTHON)
+    if(NOT pybind11_FOUND)
+      message(FATAL_ERROR "MFV_PYTHON=ON needs pybind11 (apt-get install pybind11-dev python3-dev)")
+    endif()
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(lib)
 if(MFV_LIBS_ONLY)
@@ -43,6 +62,9 @@ endif()
 add_subdirectory(verify)
 option(MFV_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 add_subdirectory(bench)  # `mfverify bench` always; the Google Benchmark programs with MFV_BUILD_BENCHMARKS
+if(MFV_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/Install.cmake)
 
 if(MFV_BUILD_TESTS)

@@ -41,7 +41,7 @@ if [ "${FUZZ_NO_BUILD:-0}" != "1" ]; then
 mkdir -p "$build"
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1"
 nice -n "$nice_level" cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DMFV_FUZZ=ON -DMFV_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DMFV_FUZZ=ON -DMFV_BUILD_TESTS=OFF -DMFV_PYTHON=OFF \
   -DMFV_BUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 2; }
 nice -n "$nice_level" cmake --build "$build" -j"${FUZZ_JOBS:-2}" --target "${targets[@]}"
 fi

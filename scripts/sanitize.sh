@@ -38,10 +38,11 @@ start=$(date +%s)
 # -O1: ASan's recommended level (fast enough, precise stacks); -g1: line tables only, enough for
 # file:line in every report and much cheaper to compile than -g (CGAL). MFV_WERROR stays off: the normal
 # build holds the warnings line; optimiser warnings that only instrumented code shows are not
-# defects. Benchmarks are not built (their timings mean nothing under ASan).
+# defects. Benchmarks are not built (their timings mean nothing under ASan), nor the Python module
+# (an instrumented extension cannot be loaded into an uninstrumented python3).
 nice -n "$n" cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMFV_BUILD_BENCHMARKS=OFF -DMFV_FULL_TESTS=OFF \
-  -DMFV_BATCH_LANES="$lanes"
+  -DMFV_PYTHON=OFF -DMFV_BATCH_LANES="$lanes"
 nice -n "$n" cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 # The options every instrumented process gets (mfverify, the tests, the example programs and

@@ -75,8 +75,13 @@ add_dependencies(test_user_schemes example_cspm_external)
 # The CMake package: install to a temporary prefix, build examples/ against it, run its tests.
 # The examples are built with this build's compiler and flags: an instrumented build
 # (scripts/sanitize.sh) installs instrumented libraries, which only link with the same flags.
+set(mfv_package_python "")
+if(MFV_PYTHON)
+  set(mfv_package_python -DPYTHON=${Python_EXECUTABLE} -DPYTHON_DIR=${MFV_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME package_examples COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
-         -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
+         -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" ${mfv_package_python}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.cmake)
 set_tests_properties(package_examples PROPERTIES LABELS quick)
 
 # The docs are executed: the README's and the tutorial's console samples run and print what the
@@ -98,4 +103,13 @@ if(MFV_FULL_TESTS)
              --set ${PROJECT_SOURCE_DIR}/scripts/${set}.toml)
     set_tests_properties(${set} PROPERTIES LABELS "full;mutations" RESOURCE_LOCK mutants TIMEOUT 14400)
   endforeach()
+endif()
+
+# The Python module (python/, built when pybind11 is found): its tests and the example's, with
+# pytest, on the build tree's package (nothing written into the source tree).
+if(MFV_PYTHON)
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+                                      ${PROJECT_SOURCE_DIR}/examples/python)
+  set_tests_properties(python_module PROPERTIES LABELS quick ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MFVERIFY=$<TARGET_FILE:mfverify>")
 endif()

@@ -36,3 +36,17 @@ step("installed mfverify run" ${prefix}/bin/mfverify run --filter "published/*")
 if(NOT last_output MATCHES "prefix/share/mfverify/verify/suites/default.toml" OR NOT last_output MATCHES "RESULT: PASS")
   message(FATAL_ERROR "the installed mfverify did not run its installed default suite:\n${last_output}")
 endif()
+
+# The installed Python package (when built): found with PYTHONPATH=PREFIX/<its directory>, it finds
+# the installed data and runs a check.
+if(PYTHON)
+  file(WRITE ${WORK}/installed_package.py
+       "import sys\nimport mfverify\nsys.path.insert(0, '${prefix}/share/mfverify/examples/python')\nfrom numpy_cspm import cspm\n"
+       "r = mfverify.check(cspm, claims=[0, 1], filter='*/2d-perturbed/cubic/*', same_as='cspm')\n"
+       "print(mfverify.__file__, mfverify.data_path('verify/suites/default.toml'), r.passed)\n")
+  step("installed Python package" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1 ${PYTHON}
+       ${WORK}/installed_package.py)
+  if(NOT last_output MATCHES "^${prefix}/${PYTHON_DIR}/mfverify/__init__.py ${prefix}/share/mfverify/verify/suites/default.toml True")
+    message(FATAL_ERROR "the installed Python package did not run from the prefix:\n${last_output}")
+  endif()
+endif()

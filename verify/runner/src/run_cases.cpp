@@ -241,8 +241,10 @@ template <int Dim>
 void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
   if (u.ext)
     return skip("moments", u, Skip::cannot_run,
-                "a subprocess scheme's weights would take one call per neighbour of every sampled particle; plugins and C++ "
-                "schemes get this check (docs/external.md)",
+                u.ext->in_process ? "an in-process scheme is called on whole particle sets; the moment check probes a scheme's weights "
+                                    "particle by particle, which is not done for it; plugins and C++ schemes get this check"
+                                  : "a subprocess scheme's weights would take one call per neighbour of every sampled particle; plugins "
+                                    "and C++ schemes get this check (docs/external.md)",
                 ctx);
   ctx.add(moments_check(u.setup, u.scheme, u.claims, check.sample, ctx.suite.tolerances.moments), id_of("moments", u));
 }

@@ -1,0 +1,342 @@
+// _mfverify: the extension of the Python package mfverify (python/mfverify/__init__.py says what
+// it offers). A Python callable is an in-process scheme of the registry (ExternalSpec::in_process):
+// it gets every check an external scheme gets, without a process per field.
+//
+// The GIL: held while Python runs (the callable, the conversions), released while the runner
+// works, so that the runner's threads can call the callable (each call takes the GIL).
+// KeyboardInterrupt: raised in the callable, or pending when a case starts, it ends the run and
+// is raised again by check().
+#include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
+#include "mfv/verify/reports/compare.hpp"
+#include "mfv/verify/reports/results.hpp"
+#include "mfv/verify/runner/runner.hpp"
+#include "mfv/verify/schemes/external.hpp"
+#include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/suite/suite.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+namespace py = pybind11;
+using namespace mfv;
+using namespace mfv::verify;
+
+namespace {
+
+/// Thrown through the runner when the user interrupted the run.
+struct Interrupted {};
+
+/// "ValueError: text (at file.py:12, in scheme)": the exception and the last frame of its
+/// traceback, what a user needs to find the line.
+std::string python_error(const py::error_already_set& e) {
+  std::string text = py::str(e.type().attr("__name__")).cast<std::string>();
+  const std::string said = py::str(e.value()).cast<std::string>();
+  if (!said.empty()) text += ": " + said;
+  if (e.trace()) {
+    const py::list frames = py::module_::import("traceback").attr("extract_tb")(e.trace());
+    if (!frames.empty()) {
+      const py::object last = frames[frames.size() - 1];
+      text += fmt::format(" (at {}:{}, in {})", py::str(last.attr("filename")).cast<std::string>(),
+                          last.attr("lineno").cast<long>(), py::str(last.attr("name")).cast<std::string>());
+    }
+  }
+  return text;
+}
+
+/// What the callable receives: a types.SimpleNamespace of the call's arrays (docs/python.md).
+py::object particles_of(const InProcessCall& c) {
+  const auto n = static_cast<py::ssize_t>(c.n), d = static_cast<py::ssize_t>(c.dimension);
+  py::array_t<double> x({n, d});
+  std::copy(c.x.begin(), c.x.end(), x.mutable_data());
+  const auto vector = [](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    py::array_t<std::conditional_t<std::is_same_v<T, int>, std::int64_t, T>> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  py::dict kw;
+  kw["x"] = x;
+  kw["volume"] = vector(c.volume);
+  kw["side"] = vector(c.side);
+  kw["h"] = c.h.empty() ? py::object(py::float_(c.h_uniform)) : py::object(vector(c.h));
+  kw["h_mode"] = c.h.empty() ? py::object(py::none()) : py::object(py::str(c.h_mode));
+  kw["kernel"] = c.kernel;
+  kw["dimension"] = c.dimension;
+  kw["outputs"] = c.outputs;
+  kw["f"] = vector(c.f);
+  if (c.prior.empty()) {
+    kw["prior"] = py::none();
+  } else {
+    py::array_t<double> prior({n, d});
+    std::copy(c.prior.begin(), c.prior.end(), prior.mutable_data());
+    kw["prior"] = prior;
+  }
+  kw["what"] = c.what;
+  return py::module_::import("types").attr("SimpleNamespace")(**kw);
+}
+
+/// One returned array: float64 or longdouble of shape (n,), read exactly.
+std::vector<Real> real_array(const py::handle value, const std::string& key, std::size_t n) {
+  const py::array a = py::array::ensure(value);
+  if (!a) throw InputError(fmt::format("'{}': {} is not an array", key, py::str(py::type::of(value)).cast<std::string>()));
+  const py::dtype dt = a.dtype();
+  const bool f64 = dt.is(py::dtype::of<double>()), f80 = dt.is(py::dtype::of<long double>());
+  if (!f64 && !f80)
+    throw InputError(fmt::format("'{}': dtype {} (expected float64 or longdouble)", key, py::str(py::handle(dt)).cast<std::string>()));
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n) {
+    std::string shape;
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    throw InputError(fmt::format("'{}': shape ({}{}), expected ({},)", key, shape, a.ndim() == 1 ? "," : "", n));
+  }
+  std::vector<Real> out(n);
+  if (f64) {
+    const auto v = py::array_t<double>::ensure(a).unchecked<1>();
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<Real>(v(static_cast<py::ssize_t>(i)));
+  } else {
+    const auto v = py::array_t<long double>::ensure(a).unchecked<1>();
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<Real>(v(static_cast<py::ssize_t>(i)));
+  }
+  return out;
+}
+
+/// The callable's result as the protocol's values: a dict with an array per output, optionally
+/// "status" (ok, singular, ill-conditioned per particle) and "cond".
+ExternalValues values_of(const py::handle result, const InProcessCall& c) {
+  if (!py::isinstance<py::dict>(result))
+    throw InputError(fmt::format("returned {}, expected a dict of output name -> array (outputs {})",
+                                 py::str(py::type::of(result)).cast<std::string>(), fmt::join(c.outputs, ", ")));
+  const py::dict d = py::reinterpret_borrow<py::dict>(result);
+  ExternalValues v;
+  v.values.assign(c.n, std::vector<Real>(c.outputs.size()));
+  for (std::size_t o = 0; o < c.outputs.size(); ++o) {
+    if (!d.contains(c.outputs[o])) {
+      std::vector<std::string> keys;
+      for (const auto& [k, _] : d) keys.push_back(py::str(k).cast<std::string>());
+      throw InputError(fmt::format("no output '{}' in what it returned (keys: {})", c.outputs[o], fmt::join(keys, ", ")));
+    }
+    const auto col = real_array(d[py::str(c.outputs[o])], c.outputs[o], c.n);
+    for (std::size_t i = 0; i < c.n; ++i) v.values[i][o] = col[i];
+  }
+  v.cond = d.contains("cond") && !d["cond"].is_none() ? real_array(d["cond"], "cond", c.n) : std::vector<Real>(c.n, Real(1));
+  v.status.assign(c.n, SolveStatus::ok);
+  if (d.contains("status") && !d["status"].is_none()) {
+    const py::sequence st = py::reinterpret_borrow<py::sequence>(d["status"]);
+    if (static_cast<std::size_t>(py::len(st)) != c.n)
+      throw InputError(fmt::format("'status': {} entries for {} particles", py::len(st), c.n));
+    for (std::size_t i = 0; i < c.n; ++i) {
+      const std::string s = py::str(st[i]).cast<std::string>();
+      if (s == "ok") v.status[i] = SolveStatus::ok;
+      else if (s == "singular") v.status[i] = SolveStatus::singular;
+      else if (s == "ill-conditioned") v.status[i] = SolveStatus::ill_conditioned;
+      else throw InputError(fmt::format("'status' at particle {}: '{}' is not ok, singular or ill-conditioned", i, s));
+    }
+  }
+  return v;
+}
+
+/// The in-process scheme of a callable. The callable is released under the GIL.
+std::function<ExternalValues(const InProcessCall&)> scheme_of(py::object fn, std::shared_ptr<std::atomic<bool>> interrupted) {
+  auto held = std::shared_ptr<py::object>(new py::object(std::move(fn)), [](py::object* o) {
+    py::gil_scoped_acquire gil;
+    delete o;
+  });
+  return [held, interrupted](const InProcessCall& c) {
+    py::gil_scoped_acquire gil;
+    // (Checked under the GIL: a thread that waited for it while another was interrupted stops.)
+    if (*interrupted) throw InputError("not called: the run was interrupted (KeyboardInterrupt)");
+    try {
+      const py::object result = (*held)(particles_of(c));
+      return values_of(result, c);
+    } catch (py::error_already_set& e) {
+      if (e.matches(PyExc_KeyboardInterrupt)) {
+        *interrupted = true;
+        throw InputError("interrupted (KeyboardInterrupt)");
+      }
+      throw InputError(python_error(e));
+    }
+  };
+}
+
+std::vector<std::string> strings_of(const py::object& o, const char* what) {
+  if (o.is_none()) return {};
+  if (py::isinstance<py::str>(o)) return {o.cast<std::string>()};
+  try {
+    return o.cast<std::vector<std::string>>();
+  } catch (const py::cast_error&) {
+    throw InputError(std::string(what) + ": expected a string or a list of strings");
+  }
+}
+
+py::dict check_dict(const RunResult& r, const CheckResult& c) {
+  py::dict d;
+  d["id"] = c.id;
+  d["type"] = c.type;
+  d["status"] = to_string(c.status);
+  d["case"] = c.case_name;
+  d["kernel"] = c.kernel;
+  d["scheme"] = c.scheme;
+  d["dimension"] = c.dimension;
+  d["class"] = c.particle_class;
+  d["derivative"] = c.derivative;
+  d["claimed"] = c.claimed;
+  d["achieved"] = c.achieved;
+  d["worst_ratio"] = c.worst_ratio;
+  d["fails_the_run"] = r.fails_the_run(c);
+  d["message"] = c.message;
+  return d;
+}
+
+bool failing(const RunResult& r, const CheckResult& c) {
+  return c.status == CheckStatus::fail || c.status == CheckStatus::error || r.fails_the_run(c);
+}
+
+RunResult check(py::object scheme, const std::vector<int>& claims, const py::object& dimensions, const std::string& suite_path,
+                const py::object& filter, const std::string& name, const std::string& same_as) {
+  if (!PyCallable_Check(scheme.ptr())) throw InputError("scheme: expected a callable scheme(p) -> dict of arrays");
+  ExternalSpec spec;
+  spec.name = name;
+  spec.command = "in-process Python callable " + py::repr(scheme).cast<std::string>();
+  spec.claimed_degree = claims;
+  spec.same_as = same_as;
+  if (!dimensions.is_none()) {
+    spec.dimensions = 0;
+    for (const int d : dimensions.cast<std::vector<int>>()) {
+      if (d < 1 || d > 3) throw InputError(fmt::format("dimensions: {} is not 1, 2 or 3", d));
+      spec.dimensions |= 1u << (d - 1);
+    }
+  }
+  auto interrupted = std::make_shared<std::atomic<bool>>(false);
+  spec.in_process = scheme_of(std::move(scheme), interrupted);
+  auto suite = load_suite(suite_path);
+  RunOptions options;
+  options.filters = strings_of(filter, "filter");
+  options.on_case = [interrupted](std::size_t, std::size_t, const std::string&) {
+    if (*interrupted) throw Interrupted{};
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {  // a Ctrl-C while C++ ran: Python's handler raised it
+      PyErr_Clear();
+      *interrupted = true;
+      throw Interrupted{};
+    }
+  };
+  unregister_external(name);  // a callable of an earlier check under the same name
+  register_external(spec);
+  struct Forget {
+    std::string name;
+    ~Forget() { unregister_external(name); }  // (with the GIL: the callable is released here)
+  } forget{name};
+  adopt_schemes(suite, {name}, false);
+  RunResult result;
+  try {
+    py::gil_scoped_release nogil;
+    result = run_suite(suite, options);
+  } catch (const Interrupted&) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  if (*interrupted) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filter");
+  return result;
+}
+
+/// A results file of a Result or a path, for compare.
+ResultsFile results_of(const py::object& o, const std::string& what) {
+  if (py::isinstance<RunResult>(o)) {
+    std::string dir = (std::filesystem::temp_directory_path() / "mfverify-compare.XXXXXX").string();
+    if (!::mkdtemp(dir.data())) throw InputError("cannot make a temporary directory");
+    const std::string path = dir + "/" + what + ".json";
+    write_file_atomically(path, results_json(o.cast<const RunResult&>()));
+    ResultsFile r = read_results_file(path);
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+    r.path = what;
+    return r;
+  }
+  return read_results_file(py::str(o).cast<std::string>());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_mfverify, m) {
+  m.doc() = "MFVerify's runner for Python schemes (the package mfverify wraps it)";
+  m.attr("version") = MFV_VERSION;
+  m.attr("source_dir") = MFV_SOURCE_DIR;
+  m.attr("installed_datadir") = MFV_INSTALLED_DATADIR;
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<UnsupportedError>(m, "UnsupportedError", PyExc_ValueError);
+
+  py::class_<RunResult>(m, "Result", "The checks of a run: passed, counts, failures, checks; str() is the console summary")
+      .def_property_readonly("passed", [](const RunResult& r) { return exit_code(r) == 0; })
+      .def_property_readonly("exit_code", [](const RunResult& r) { return exit_code(r); })
+      .def_property_readonly("suite", [](const RunResult& r) { return r.suite_name; })
+      .def_property_readonly("seconds", [](const RunResult& r) { return r.seconds; })
+      .def_property_readonly("counts",
+                             [](const RunResult& r) {
+                               py::dict d;
+                               for (const auto s : {CheckStatus::pass, CheckStatus::fail, CheckStatus::error, CheckStatus::skipped})
+                                 d[to_string(s)] = r.count(s);
+                               return d;
+                             })
+      .def_property_readonly("checks",
+                             [](const RunResult& r) {
+                               py::list l;
+                               for (const auto& c : r.checks) l.append(check_dict(r, c));
+                               return l;
+                             })
+      .def_property_readonly("failures",
+                             [](const RunResult& r) {
+                               py::list l;
+                               for (const auto& c : r.checks)
+                                 if (failing(r, c)) l.append(check_dict(r, c));
+                               return l;
+                             })
+      .def("summary", [](const RunResult& r, bool with_time) { return console_summary(r, with_time); }, py::arg("with_time") = true)
+      .def("json", [](const RunResult& r) { return results_json(r); }, "every check as JSON (mfverify run --json's format)")
+      .def("__str__", [](const RunResult& r) { return console_summary(r); })
+      .def("__repr__", [](const RunResult& r) {
+        return fmt::format("<mfverify.Result of suite '{}': {} checks, {} pass, {} fail, {} error, {} skipped>", r.suite_name,
+                           r.checks.size(), r.count(CheckStatus::pass), r.count(CheckStatus::fail), r.count(CheckStatus::error),
+                           r.count(CheckStatus::skipped));
+      });
+
+  m.def("_check", &check, py::arg("scheme"), py::arg("claims"), py::arg("dimensions"), py::arg("suite"), py::arg("filter"),
+        py::arg("name"), py::arg("same_as"));
+
+  py::class_<Comparison>(m, "Comparison", "What changed between two runs (mfverify compare)")
+      .def_property_readonly("worse", &Comparison::worse)
+      .def_property_readonly("drifted", &Comparison::drifted)
+      .def_property_readonly("summary", [](const Comparison& c) { return comparison_summary(c); })
+      .def_property_readonly("changes", [](const Comparison& c) {
+        py::list l;
+        for (const auto& x : c.changes) l.append(py::make_tuple(to_string(x.kind), x.id, x.base, x.head));
+        return l;
+      });
+  m.def(
+      "_compare",
+      [](const py::object& base, const py::object& head, const std::string& policy_path, double drift) {
+        auto policy = read_compare_policy(policy_path);
+        if (drift > 0) {
+          if (!(drift > 1)) throw InputError(fmt::format("drift: a factor above 1, got {}", drift));
+          policy.drift = drift;
+        }
+        const auto b = results_of(base, "base"), h = results_of(head, "head");
+        const auto c = compare_results(b, h, policy);
+        return py::make_tuple(c, comparison_text(c, b, h, policy), comparison_markdown(c, b, h, policy));
+      },
+      py::arg("base"), py::arg("head"), py::arg("policy"), py::arg("drift"));
+}

@@ -1,0 +1,99 @@
+"""The Python module: a callable gets the checks and verdicts of the subprocess route; what crosses
+the boundary wrongly (an exception, a wrong shape, dtype or key, NaN) is a check error naming
+scheme, case and field with the Python error's last line; KeyboardInterrupt stops the run.
+
+    PYTHONPATH=build/python python3 -m pytest tests/python   (CTest: python_module)
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pytest
+
+import mfverify
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "examples", "python"))
+from numpy_cspm import cspm  # noqa: E402
+
+CASES = "*/2d-perturbed/cubic/*"
+MFVERIFY = os.environ.get("MFVERIFY", os.path.join(ROOT, "build", "verify", "mfverify"))
+
+
+def errors_of(result):
+    return [c["message"] for c in result.checks if c["status"] == "error"]
+
+
+def test_verdicts_equal_the_subprocess_routes():
+    inproc = mfverify.check(cspm, claims=[0, 1], filter=CASES, name="my-cspm", same_as="cspm")
+    assert inproc.passed, inproc.failures
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "sub.json")
+        subprocess.run([MFVERIFY, "run", "--external", "python3 " + os.path.join(ROOT, "examples/external/cspm.py"), "--name",
+                        "my-cspm", "--claims", "0,1", "--same-as", "cspm", "--filter", CASES, "--json", out, "--quiet"],
+                       check=True, stdout=subprocess.DEVNULL)
+        sub = {c["id"]: c["status"] for c in json.load(open(out))["checks"]}
+        comparison, text, _ = mfverify.compare(out, inproc)
+    mine = {c["id"]: c["status"] for c in inproc.checks}
+    assert mine == sub
+    assert not comparison.worse, text
+    assert "RESULT: PASS" in str(inproc)
+    assert inproc.counts["fail"] == 0 and inproc.counts["pass"] == len(inproc.checks) - inproc.counts["skipped"]
+
+
+def test_longdouble_outputs_are_read_exactly():
+    def scheme(p):
+        out = cspm(p)
+        return {k: np.asarray(v, dtype=np.longdouble) for k, v in out.items()}
+    assert mfverify.check(scheme, claims=[0, 1], filter=CASES, same_as="cspm").passed
+
+
+def raiser(p):
+    raise ValueError("boom at " + p.what)
+
+
+@pytest.mark.parametrize("scheme, says", [
+    (raiser, r"ValueError: boom at .* \(at .*test_module.py:\d+, in raiser\)"),
+    (lambda p: {**cspm(p), "d_x": cspm(p)["d_x"][:-1]}, r"'d_x': shape \(\d+,\), expected \(\d+,\)"),
+    (lambda p: {**cspm(p), "d_x": cspm(p)["d_x"].astype(np.float32)}, r"'d_x': dtype float32 \(expected float64 or longdouble\)"),
+    (lambda p: {k: v for k, v in cspm(p).items() if k != "d_y"}, r"no output 'd_y' in what it returned \(keys: value, cond, d_x\)"),
+    (lambda p: {**cspm(p), "d_x": np.full(len(p.f), np.nan)}, r"output 'd_x' at particle 0: nan is not a finite number \(status ok\)"),
+    (lambda p: [1, 2, 3], r"returned <class 'list'>, expected a dict of output name -> array"),
+    (lambda p: {**cspm(p), "status": ["fine"] * len(p.f)}, r"'status' at particle 0: 'fine' is not ok, singular or ill-conditioned"),
+])
+def test_what_crosses_the_boundary_wrongly_is_a_check_error(scheme, says):
+    import re
+    result = mfverify.check(scheme, claims=[0, 1], filter=CASES, name="bad")
+    assert not result.passed
+    errors = errors_of(result)
+    assert errors, result
+    assert all(re.search(r"scheme 'bad' \(.*2d-perturbed.*\): " + says, m) for m in errors), errors[:3]
+
+
+def test_keyboard_interrupt_stops_the_run():
+    calls = []
+
+    def scheme(p):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return cspm(p)
+    with pytest.raises(KeyboardInterrupt):
+        mfverify.check(scheme, claims=[0, 1], filter="*/2d-*/cubic/*")
+    assert len(calls) == 3  # no call after the interrupt
+    # ... and the name is free again: the next check runs.
+    assert mfverify.check(cspm, claims=[0, 1], filter=CASES, same_as="cspm").passed
+
+
+def test_bad_arguments_are_input_errors():
+    with pytest.raises(mfverify.InputError, match="same_as: 'nosuch' is not a built-in scheme"):
+        mfverify.check(cspm, claims=[0, 1], same_as="nosuch")
+    with pytest.raises(mfverify.InputError, match="claims: degrees must be -1..3, got 7"):
+        mfverify.check(cspm, claims=[0, 7])
+    with pytest.raises(mfverify.InputError, match="no check of suite 'default' matches the filter"):
+        mfverify.check(cspm, claims=[0, 1], filter="nothing/*")
+    with pytest.raises(mfverify.InputError, match="expected a callable"):
+        mfverify.check(42, claims=[0, 1])
