@@ -108,8 +108,8 @@ endif()
 # The Python module (python/, built when pybind11 is found): its tests and the example's, with
 # pytest, on the build tree's package (nothing written into the source tree).
 if(MFV_PYTHON)
-  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
-                                      ${PROJECT_SOURCE_DIR}/examples/python)
+  add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py
+                                      ${PROJECT_SOURCE_DIR}/examples/python/test_numpy_cspm.py)
   set_tests_properties(python_module PROPERTIES LABELS quick ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MFVERIFY=$<TARGET_FILE:mfverify>")
 endif()

@@ -9,6 +9,7 @@
 #   runner     -> checks
 #   reports    -> runner, checks, studies, seed
 #   history    -> reports            (SQLite)
+#   evaluation -> suite, cases, schemes  (what `mfverify eval` evaluates)
 #   cli (the mfverify command) -> everything; nothing depends on it
 # MFVerify::verify is all of them, for programs that use the runner as a library.
 find_package(tomlplusplus REQUIRED)
@@ -26,7 +27,7 @@ function(mfv_verify_module name)
   set_target_properties(mfv_verify_${name} PROPERTIES EXPORT_NAME verify_${name})
 endfunction()
 
-set(mfv_verify_modules cases schemes suite references studies seed checks runner reports history)
+set(mfv_verify_modules cases schemes suite references studies seed checks runner reports history evaluation)
 foreach(module IN LISTS mfv_verify_modules)
   add_subdirectory(${module})
 endforeach()

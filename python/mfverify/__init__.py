@@ -18,7 +18,7 @@ import os as _os
 from ._mfverify import Comparison, InputError, Result, UnsupportedError, version
 from . import _mfverify
 
-__all__ = ["check", "compare", "data_path", "Result", "Comparison", "InputError", "UnsupportedError", "version"]
+__all__ = ["check", "compare", "eval", "data_path", "Result", "Comparison", "InputError", "UnsupportedError", "version"]
 
 
 def data_path(relative):
@@ -37,7 +37,7 @@ def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python
     """Runs the checks of a suite on a Python callable, in this process, and returns a Result.
 
     scheme(p) gets the particles of one evaluation as p.x (N x d float64), p.volume, p.side,
-    p.h (a number, or an array with p.h_mode), p.kernel, p.dimension, p.outputs (the names it
+    p.kind (1 for a wall particle, 0 fluid; None without walls), p.h (a number, or an array with p.h_mode), p.kernel, p.dimension, p.outputs (the names it
     must return), p.f (the field), p.prior (the prior gradient, None unless asked for) and p.what
     (case, kernel and field, for messages). It returns a dict: an array of N float64 or longdouble
     per output name, optionally "status" (ok, singular, ill-conditioned per particle) and "cond".
@@ -52,6 +52,37 @@ def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python
     return _mfverify._check(scheme, [int(c) for c in claims], dimensions,
                             suite if suite is not None else data_path("verify/suites/default.toml"),
                             filter, name, same_as or "")
+
+
+def eval(particles, scheme, kernel, h, operator="derivatives", field="f", h_mode=None, targets=None, interface=None,
+         override_sides=False, periodic=None, fallback=None, cond_max=None, precision="long-double"):
+    """`mfverify eval` in Python: the scheme's values and diagnostics at the targets, as a dict of
+    arrays: index, the value columns (numpy.longdouble, float64 with precision "double"; NaN where
+    the CSV has an empty cell),
+    n_neighbors, n_same_side, cond, status (and fallback with a fallback chain); the same numbers
+    as the command's output to the last digit.
+
+    particles: a particle file (CSV, docs/formats.md) or a dict of arrays: "x" (N x d, or N in
+    1D), "volume", optionally "side", "h", "kind" (0 fluid, 1 wall), and the field columns. The
+    other arguments are the command's options: h a number or "per-particle", h_mode, operator
+    (derivatives, gradient, laplacian, divergence, curl), field (a name, or a list of the
+    components), targets (indices), interface (a file), periodic ("x=0:1,y=0:1"), fallback
+    ("lower-order"), cond_max, precision ("long-double" or "double", for the built-ins).
+    Bad input raises mfverify.InputError with the command's message.
+    """
+    spec = _mfverify._EvalSpec()
+    spec.source = str(particles) if not isinstance(particles, dict) else "particles"
+    spec.scheme, spec.kernel, spec.h = scheme, kernel, h if isinstance(h, str) else repr(float(h))
+    spec.h_mode = h_mode or ""
+    spec.op = operator
+    spec.field = field if isinstance(field, str) else ",".join(field)
+    spec.targets = "all" if targets is None else ",".join(str(int(t)) for t in targets)
+    spec.interface = interface or ""
+    spec.override_sides = bool(override_sides)
+    spec.periodic = periodic or ""
+    spec.fallback = fallback or "none"
+    spec.cond_max = "" if cond_max is None else repr(float(cond_max))
+    return _mfverify._eval(particles, spec, precision)
 
 
 def compare(base, head, drift=None, policy=None):

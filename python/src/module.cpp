@@ -8,6 +8,8 @@
 // is raised again by check().
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/particles/csv.hpp"
+#include "mfv/verify/evaluation/evaluation.hpp"
 #include "mfv/verify/reports/compare.hpp"
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
@@ -70,6 +72,7 @@ py::object particles_of(const InProcessCall& c) {
   kw["x"] = x;
   kw["volume"] = vector(c.volume);
   kw["side"] = vector(c.side);
+  kw["kind"] = c.wall.empty() ? py::object(py::none()) : py::object(vector(c.wall));
   kw["h"] = c.h.empty() ? py::object(py::float_(c.h_uniform)) : py::object(vector(c.h));
   kw["h_mode"] = c.h.empty() ? py::object(py::none()) : py::object(py::str(c.h_mode));
   kw["kernel"] = c.kernel;
@@ -270,6 +273,152 @@ ResultsFile results_of(const py::object& o, const std::string& what) {
   return read_results_file(py::str(o).cast<std::string>());
 }
 
+/// A column of a particles dict: a 1-D array of n finite numbers, read exactly (float64,
+/// longdouble or integers).
+std::vector<Real> column_of(const py::handle value, const std::string& key, std::size_t n) {
+  const py::array a = py::array::ensure(value);
+  if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
+    throw InputError(fmt::format("particles: '{}': expected an array of {} numbers", key, n));
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw InputError(fmt::format("particles: '{}': dtype {} is not numeric", key, py::str(py::handle(a.dtype())).cast<std::string>()));
+  std::vector<Real> out(n);
+  if (a.dtype().is(py::dtype::of<long double>())) {
+    const auto v = py::array_t<long double>::ensure(a).unchecked<1>();
+    for (std::size_t i = 0; i < n; ++i) out[i] = v(static_cast<py::ssize_t>(i));
+  } else {
+    const auto v = py::array_t<double, py::array::forcecast>::ensure(a).unchecked<1>();  // exact for float64 and 32-bit integers
+    for (std::size_t i = 0; i < n; ++i) out[i] = v(static_cast<py::ssize_t>(i));
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(out[i])) throw InputError(fmt::format("particles: '{}': particle {}: {} is not a finite number", key, i,
+                                                             static_cast<double>(out[i])));
+  return out;
+}
+
+/// A particle set from a dict of arrays: "x" (N x d, or N in 1D), "volume", optional "side"
+/// (integers), "h", "kind" (0 fluid, 1 wall), every other key a field column.
+template <int Dim>
+ParticleSet<Dim, Real> particles_from(const py::dict& d, std::size_t n) {
+  const py::array x = py::array::ensure(d["x"]);
+  ParticleSet<Dim, Real> p;
+  p.positions.resize(n);
+  for (int a = 0; a < Dim; ++a) {
+    const py::object col = x.ndim() == 1 ? py::object(x) : py::object(x[py::make_tuple(py::ellipsis(), a)]);
+    const auto v = column_of(col, Dim == 1 ? "x" : fmt::format("x[:, {}]", a), n);
+    for (std::size_t i = 0; i < n; ++i) p.positions[i][a] = v[i];
+  }
+  if (!d.contains("volume")) throw InputError("particles: no 'volume' (each particle's V_j = m_j / rho_j)");
+  p.volumes = column_of(d["volume"], "volume", n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.volumes[i] > 0)) throw InputError(fmt::format("particles: 'volume': particle {}: {} is not positive", i, static_cast<double>(p.volumes[i])));
+  p.sides.assign(n, 0);
+  if (d.contains("side")) {
+    const auto v = column_of(d["side"], "side", n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > 1e9) throw InputError(fmt::format("particles: 'side': particle {}: not an integer", i));
+      p.sides[i] = static_cast<int>(v[i]);
+    }
+    p.sides_given = true;
+  }
+  if (d.contains("h")) p.h = column_of(d["h"], "h", n);
+  if (d.contains("kind")) {
+    const auto v = column_of(d["kind"], "kind", n);
+    p.wall.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (v[i] != 0 && v[i] != 1) throw InputError(fmt::format("particles: 'kind': particle {}: 0 (fluid) or 1 (wall)", i));
+      p.wall[i] = static_cast<char>(v[i] != 0);
+    }
+  }
+  for (const auto& [k, v] : d) {
+    const std::string key = py::str(k).cast<std::string>();
+    if (key == "x" || key == "volume" || key == "side" || key == "h" || key == "kind") continue;
+    p.set_field(key) = column_of(v, key, n);
+  }
+  return p;
+}
+
+/// An Evaluation as a dict of arrays: index, the value columns (in the scalar: longdouble, or
+/// float64 for precision double; NaN where the CSV has an empty cell), n_neighbors, n_same_side,
+/// cond, status and, with a fallback chain, fallback.
+template <int Dim, typename Scalar>
+py::dict dict_of(const Evaluation<Dim, Scalar>& ev) {
+  const auto n = static_cast<py::ssize_t>(ev.targets.size());
+  py::dict out;
+  py::array_t<std::int64_t> index(n), nb(n), same(n);
+  py::array_t<Scalar> cond(n);
+  py::list status, fallback;
+  const bool chain = !ev.fallback_schemes.empty();
+  std::vector<py::array_t<Scalar>> cols;
+  for (std::size_t c = 0; c < ev.outputs.size(); ++c) cols.emplace_back(n);
+  for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+    const auto& d = ev.diagnostics[t];
+    const std::size_t given = d.fallback > 0 ? ev.fallback_outputs[static_cast<std::size_t>(d.fallback - 1)] : ev.outputs.size();
+    const auto k = static_cast<py::ssize_t>(t);
+    index.mutable_at(k) = ev.targets[t];
+    for (std::size_t c = 0; c < ev.outputs.size(); ++c)
+      cols[c].mutable_at(k) = d.status == SolveStatus::ok && c < given ? ev.value(t, c) : std::numeric_limits<Scalar>::quiet_NaN();
+    nb.mutable_at(k) = d.n_neighbors;
+    same.mutable_at(k) = d.n_same_side;
+    cond.mutable_at(k) = d.cond;
+    status.append(to_string(d.status));
+    if (chain) fallback.append(d.fallback > 0 ? ev.fallback_schemes[static_cast<std::size_t>(d.fallback - 1)] : std::string());
+  }
+  out["index"] = index;
+  for (std::size_t c = 0; c < ev.outputs.size(); ++c) out[py::str(ev.outputs[c].name)] = cols[c];
+  out["n_neighbors"] = nb;
+  out["n_same_side"] = same;
+  out["cond"] = cond;
+  out["status"] = status;
+  if (chain) out["fallback"] = fallback;
+  return out;
+}
+
+/// The set in another scalar (double for --precision double: each value rounded once).
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> convert(const ParticleSet<Dim, Real>& p) {
+  if constexpr (std::is_same_v<Scalar, Real>) {
+    return p;
+  } else {
+    ParticleSet<Dim, Scalar> q;
+    for (const auto& x : p.positions) q.positions.push_back(x.template cast<Scalar>());
+    for (const Real v : p.volumes) q.volumes.push_back(static_cast<Scalar>(v));
+    q.sides = p.sides;
+    q.sides_given = p.sides_given;
+    for (const Real v : p.h) q.h.push_back(static_cast<Scalar>(v));
+    q.wall = p.wall;
+    for (std::size_t c = 0; c < p.field_names.size(); ++c) {
+      auto& col = q.set_field(p.field_names[c]);  // (n zeros: the positions are in)
+      for (std::size_t j = 0; j < col.size(); ++j) col[j] = static_cast<Scalar>(p.fields[c][j]);
+    }
+    return q;
+  }
+}
+
+template <typename Scalar>
+py::dict eval_in(const EvalSpec& spec, const py::object& particles) {
+  if (py::isinstance<py::dict>(particles)) {
+    const py::dict d = py::reinterpret_borrow<py::dict>(particles);
+    if (!d.contains("x")) throw InputError("particles: no 'x' (the positions, N x d)");
+    const py::array x = py::array::ensure(d["x"]);
+    if (!x || x.ndim() < 1 || x.ndim() > 2 || (x.ndim() == 2 && (x.shape(1) < 1 || x.shape(1) > 3)))
+      throw InputError("particles: 'x': expected positions of shape (N, d), d = 1, 2 or 3, or (N,) in 1D");
+    const auto n = static_cast<std::size_t>(x.shape(0));
+    switch (x.ndim() == 1 ? 1 : static_cast<int>(x.shape(1))) {
+      case 1: return dict_of(evaluate_particles<1, Scalar>(spec, convert<1, Scalar>(particles_from<1>(d, n))));
+      case 2: return dict_of(evaluate_particles<2, Scalar>(spec, convert<2, Scalar>(particles_from<2>(d, n))));
+      default: return dict_of(evaluate_particles<3, Scalar>(spec, convert<3, Scalar>(particles_from<3>(d, n))));
+    }
+  }
+  const std::string path = py::str(particles).cast<std::string>();
+  const std::string text = read_file(path);
+  switch (particle_csv_dimension(text, path)) {
+    case 1: return dict_of(evaluate_particles<1, Scalar>(spec, parse_particle_csv<1, Scalar>(text, path)));
+    case 2: return dict_of(evaluate_particles<2, Scalar>(spec, parse_particle_csv<2, Scalar>(text, path)));
+    default: return dict_of(evaluate_particles<3, Scalar>(spec, parse_particle_csv<3, Scalar>(text, path)));
+  }
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_mfverify, m) {
@@ -314,6 +463,29 @@ PYBIND11_MODULE(_mfverify, m) {
                            r.count(CheckStatus::skipped));
       });
 
+  m.def(
+      "_eval",
+      [](const py::object& particles, const EvalSpec& spec, const std::string& precision) {
+        if (precision == "double") return eval_in<double>(spec, particles);
+        if (precision != "long-double") throw InputError("precision: expected long-double or double, got '" + precision + "'");
+        return eval_in<Real>(spec, particles);
+      },
+      py::arg("particles"), py::arg("spec"), py::arg("precision"));
+  py::class_<EvalSpec>(m, "_EvalSpec")
+      .def(py::init<>())
+      .def_readwrite("source", &EvalSpec::source)
+      .def_readwrite("scheme", &EvalSpec::scheme)
+      .def_readwrite("kernel", &EvalSpec::kernel)
+      .def_readwrite("h", &EvalSpec::h)
+      .def_readwrite("h_mode", &EvalSpec::h_mode)
+      .def_readwrite("op", &EvalSpec::op)
+      .def_readwrite("field", &EvalSpec::field)
+      .def_readwrite("targets", &EvalSpec::targets)
+      .def_readwrite("interface", &EvalSpec::interface)
+      .def_readwrite("override_sides", &EvalSpec::override_sides)
+      .def_readwrite("periodic", &EvalSpec::periodic)
+      .def_readwrite("fallback", &EvalSpec::fallback)
+      .def_readwrite("cond_max", &EvalSpec::cond_max);
   m.def("_check", &check, py::arg("scheme"), py::arg("claims"), py::arg("dimensions"), py::arg("suite"), py::arg("filter"),
         py::arg("name"), py::arg("same_as"));
 

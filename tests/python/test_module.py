@@ -97,3 +97,52 @@ def test_bad_arguments_are_input_errors():
         mfverify.check(cspm, claims=[0, 1], filter="nothing/*")
     with pytest.raises(mfverify.InputError, match="expected a callable"):
         mfverify.check(42, claims=[0, 1])
+
+
+def read_csv(path):
+    import csv
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+@pytest.mark.parametrize("scheme, precision", [("rdsph2", "long-double"), ("cspm", "long-double"), ("rsph2", "double")])
+def test_eval_equals_the_command_to_the_last_digit(tmp_path, scheme, precision):
+    p, out = tmp_path / "p.csv", tmp_path / "e.csv"
+    subprocess.run([MFVERIFY, "generate", "lattice", "--dim", "2", "--count", "8", "--dx", "0.1", "--perturb", "0.02", "--seed", "3",
+                    "--split-x", "0.35", "--field", "1 + x*y - 3*y^2", "--out", str(p)], check=True)
+    subprocess.run([MFVERIFY, "eval", "--particles", str(p), "--scheme", scheme, "--kernel", "cubic", "--h", "0.13",
+                    "--precision", precision, "--out", str(out)], check=True)
+    rows = read_csv(out)
+    ev = mfverify.eval(str(p), scheme, "cubic", "0.13", precision=precision)
+    columns = [c for c in rows[0] if c not in ("index", "n_neighbors", "n_same_side", "cond", "status")]
+    assert set(columns) <= set(ev) and len(columns) >= 3
+    assert ev["value"].dtype == (np.longdouble if precision == "long-double" else np.float64)
+    assert list(ev["index"]) == [int(r["index"]) for r in rows]
+    for k, r in enumerate(rows):
+        for c in columns:
+            # The command prints the shortest text that reads back to the same scalar.
+            assert (np.isnan(ev[c][k]) if r[c] == "" else ev[c][k] == ev[c].dtype.type(r[c])), (k, c, r[c], ev[c][k])
+        assert ev["status"][k] == r["status"] and ev["n_neighbors"][k] == int(r["n_neighbors"])
+    # The same particles as a dict of arrays give the same values.
+    table = read_csv(p)
+    arrays = {"x": np.array([[np.longdouble(t["x"]), np.longdouble(t["y"])] for t in table]),
+              "volume": np.array([np.longdouble(t["volume"]) for t in table]),
+              "side": np.array([int(t["side"]) for t in table]),
+              "f": np.array([np.longdouble(t["f"]) for t in table])}
+    again = mfverify.eval(arrays, scheme, "cubic", "0.13", precision=precision)
+    for c in columns:
+        assert np.array_equal(again[c], ev[c], equal_nan=True), c
+
+
+def test_eval_refuses_bad_input_with_the_commands_messages(tmp_path):
+    arrays = {"x": np.zeros((3, 2)), "f": np.zeros(3)}
+    with pytest.raises(mfverify.InputError, match=r"particles: no 'volume'"):
+        mfverify.eval(arrays, "cspm", "cubic", 0.1)
+    arrays["volume"] = np.array([1.0, -1.0, 1.0])
+    with pytest.raises(mfverify.InputError, match=r"particles: 'volume': particle 1: -1 is not positive"):
+        mfverify.eval(arrays, "cspm", "cubic", 0.1)
+    arrays["volume"] = np.ones(3)
+    with pytest.raises(mfverify.InputError, match=r"option --h-mode: applies to --h per-particle only"):
+        mfverify.eval(arrays, "cspm", "cubic", 0.1, h_mode="scatter")
+    with pytest.raises(mfverify.InputError, match=r"cannot read"):
+        mfverify.eval(str(tmp_path / "absent.csv"), "cspm", "cubic", 0.1)

@@ -120,4 +120,15 @@ template std::string format_significant<long double>(long double, int);
 template std::optional<double> parse_number<double>(std::string_view);
 template std::optional<long double> parse_number<long double>(std::string_view);
 
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.emplace_back(trim(std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
 }  // namespace mfv

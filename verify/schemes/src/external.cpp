@@ -252,6 +252,7 @@ ExternalValues call_in_process(const ExternalSpec& spec, const ParticleSet<Dim, 
     for (int a = 0; a < Dim; ++a) call.x.push_back(static_cast<double>(p[a]));
   for (const Real v : particles.volumes) call.volume.push_back(static_cast<double>(v));
   call.side = particles.sides;
+  for (const char w : particles.wall) call.wall.push_back(w != 0);
   if (h.per_particle) {
     for (const Real v : particles.h) call.h.push_back(static_cast<double>(v));
     call.h_mode = to_string(h.mode);
@@ -282,9 +283,14 @@ ExternalValues call_in_process(const ExternalSpec& spec, const ParticleSet<Dim, 
   for (std::size_t i = 0; i < call.n; ++i) {
     if (v.values[i].size() != outputs.size())
       throw InputError(fmt::format("{}: particle {}: {} values for the {} outputs", who, i, v.values[i].size(), outputs.size()));
+    // cond as the output file's column is read: not negative, not NaN, infinite only when not ok,
+    // at least 1.
+    if (std::isnan(v.cond[i]) || v.cond[i] < 0)
+      throw InputError(fmt::format("{}: particle {}: cond {} is not a condition number", who, i, static_cast<double>(v.cond[i])));
+    v.cond[i] = std::max(v.cond[i], Real(1));
     if (v.status[i] != SolveStatus::ok) continue;
-    if (!(v.cond[i] >= Real(1)) || !std::isfinite(v.cond[i]))
-      throw InputError(fmt::format("{}: particle {}: cond {} with status ok", who, i, static_cast<double>(v.cond[i])));
+    if (!std::isfinite(v.cond[i]))
+      throw InputError(fmt::format("{}: particle {}: cond inf with status ok (an infinite condition number is not ok)", who, i));
     for (std::size_t o = 0; o < outputs.size(); ++o)
       if (!std::isfinite(v.values[i][o]))
         throw InputError(fmt::format("{}: output '{}' at particle {}: {} is not a finite number (status ok)", who, outputs[o], i,

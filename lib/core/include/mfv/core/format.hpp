@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mfv {
 
@@ -28,5 +29,8 @@ std::optional<long> parse_integer(std::string_view text);
 
 /// Text without leading and trailing spaces and tabs.
 std::string_view trim(std::string_view text);
+
+/// The comma-separated items of a text, each trimmed ("1, 2,3" -> "1", "2", "3"; "" -> one empty item).
+std::vector<std::string> split_commas(const std::string& text);
 
 }  // namespace mfv

@@ -2,6 +2,8 @@
 // writes, and where it finds MFVerify's data files.
 #pragma once
 
+#include "mfv/core/format.hpp"
+
 #include "mfv/core/types.hpp"
 
 #include <string>
@@ -21,8 +23,8 @@ inline constexpr int numerical_failure = 3;  ///< a numerical failure (e.g. a si
 /// option otherwise.
 Real parse_option_number(const std::string& option, const std::string& text);
 
-/// The comma-separated items of an option value, each trimmed ("1, 2,3" -> "1", "2", "3").
-std::vector<std::string> split_commas(const std::string& text);
+/// The comma-separated items of an option value, each trimmed (mfv/core/format.hpp).
+using mfv::split_commas;
 
 /// Writes text to a file atomically, or to stdout for "-" or "".
 void write_output(const std::string& path, const std::string& text);

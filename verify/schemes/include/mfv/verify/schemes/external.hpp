@@ -37,6 +37,7 @@ struct InProcessCall {
   std::vector<double> x;       ///< n x dimension, row-major
   std::vector<double> volume;  ///< n
   std::vector<int> side;       ///< n
+  std::vector<int> wall;       ///< n: 1 for a wall particle (the file's kind column), 0 fluid; empty without walls
   std::vector<double> h;       ///< n with per-particle h (its mode in h_mode), else empty
   double h_uniform = 0;        ///< the one h, without per-particle h
   std::string h_mode;          ///< gather, scatter, mean or average with per-particle h, else empty
