@@ -3,7 +3,8 @@
 Python module (examples/python/numpy_cspm.py), the same numpy code through the subprocess
 protocol (examples/python/numpy_cspm_external.py), and compiled C++ (the example plugin
 examples/plugin/cspm_plugin.cpp, double) on the same check ids' patterns (the in-process run's
-checks that ran; the plugin's moment checks, which in-process schemes do not get, left out).
+checks that ran; the plugin's moment checks, which in-process schemes do not get, left out); and
+in-process with concurrent=True (the runner's threads call it at once).
 
     PYTHONPATH=build/python bench/python_in_process.py build
 Prints per route the checks, their statuses and the wall time, and the ratios.
@@ -46,6 +47,9 @@ def main():
     start = time.perf_counter()
     r = mfverify.check(cspm, claims=[0, 1], same_as="cspm", name="numpy-cspm")
     rows.append(("in-process (numpy, mfverify.check)", r.checks, time.perf_counter() - start))
+    start = time.perf_counter()
+    rc = mfverify.check(cspm, claims=[0, 1], same_as="cspm", name="numpy-cspm", concurrent=True)
+    concurrent = ("in-process, concurrent=True", rc.checks, time.perf_counter() - start)
     patterns = sorted({"/".join([p[0]] + ["*"] * (len(p) - 1)) for p in (c["id"].split("/") for c in r.checks if c["status"] != "skipped")})
     with tempfile.TemporaryDirectory() as tmp:
         filters = [a for p in patterns for a in ("--filter", p)]
@@ -54,12 +58,13 @@ def main():
         checks, seconds = run_cli(["--external", "/usr/bin/python3 " + os.path.join(ROOT, "examples/python/numpy_cspm_external.py"),
                                    "--name", "numpy-cspm", "--claims", "0,1", "--same-as", "cspm"], tmp)
         rows.append(("subprocess (numpy, the protocol)", checks, seconds))
+    rows.append(concurrent)
     base = rows[1][2]
     print(f"{'route':48} {'checks':>7} {'pass':>6} {'fail':>5} {'error':>5} {'skipped':>7} {'seconds':>8} {'/ C++':>7}")
     for name, checks, seconds in rows:
         c = counts(checks)
         print(f"{name:48} {len(checks):7} {c['pass']:6} {c['fail']:5} {c['error']:5} {c['skipped']:7} {seconds:8.2f} {seconds / base:7.1f}")
-    print(f"in-process is {rows[2][2] / rows[0][2]:.1f}x faster than the subprocess protocol on the same scheme")
+    print(f"in-process (one call at a time) is {rows[2][2] / rows[0][2]:.1f}x faster than the subprocess protocol on the same scheme")
 
 
 if __name__ == "__main__":

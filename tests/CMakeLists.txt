@@ -112,4 +112,10 @@ if(MFV_PYTHON)
                                       ${PROJECT_SOURCE_DIR}/examples/python/test_numpy_cspm.py)
   set_tests_properties(python_module PROPERTIES LABELS quick ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MFVERIFY=$<TARGET_FILE:mfverify>")
+  # PySPH's GradientCorrection as a callable (full tier; its tests skip without python3-pysph).
+  if(MFV_FULL_TESTS)
+    add_test(NAME python_pysph COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pysph.py)
+    set_tests_properties(python_pysph PROPERTIES LABELS full TIMEOUT 900 ENVIRONMENT
+                         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  endif()
 endif()

@@ -33,7 +33,7 @@ def data_path(relative):
     return _os.path.join(beside if _os.path.isdir(beside) else _mfverify.installed_datadir, relative)
 
 
-def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python", same_as=None):
+def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python", same_as=None, concurrent=False):
     """Runs the checks of a suite on a Python callable, in this process, and returns a Result.
 
     scheme(p) gets the particles of one evaluation as p.x (N x d float64), p.volume, p.side,
@@ -45,13 +45,16 @@ def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python
     constants, gradient for linears). dimensions: those it supports (default 1, 2, 3). suite: a
     suite file (default MFVerify's default suite, with the checks its claims imply). filter: glob
     patterns on check ids (e.g. "*/2d-*/cubic/*"). name: its name in ids and reports. same_as: a
-    built-in scheme whose values it claims to equal (compared to double's round-off).
+    built-in scheme whose values it claims to equal (compared to double's round-off). concurrent:
+    the callable may be entered by MFVerify's threads at once (numpy code that keeps no state: its
+    calls then overlap where numpy releases the GIL); by default every call is made one at a time
+    on the calling thread (some extensions, PySPH's among them, crash on other threads).
     What the callable raises, returns in the wrong shape or dtype, or leaves out is a check error
     naming scheme, case and field with the Python error's last line; KeyboardInterrupt stops the run.
     """
     return _mfverify._check(scheme, [int(c) for c in claims], dimensions,
                             suite if suite is not None else data_path("verify/suites/default.toml"),
-                            filter, name, same_as or "")
+                            filter, name, same_as or "", bool(concurrent))
 
 
 def eval(particles, scheme, kernel, h, operator="derivatives", field="f", h_mode=None, targets=None, interface=None,

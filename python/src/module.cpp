@@ -26,9 +26,11 @@
 #include <atomic>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include <omp.h>
 #include <unistd.h>
 
 namespace py = pybind11;
@@ -150,12 +152,21 @@ ExternalValues values_of(const py::handle result, const InProcessCall& c) {
 }
 
 /// The in-process scheme of a callable. The callable is released under the GIL.
-std::function<ExternalValues(const InProcessCall&)> scheme_of(py::object fn, std::shared_ptr<std::atomic<bool>> interrupted) {
+/// Unless `concurrent`, one call at a time (check() then also runs the runner on one thread, the
+/// caller's: Python code is seldom written to be entered by two threads at once even under the
+/// GIL, which it releases in I/O and C extensions, and some extensions crash off the thread that
+/// imported them, PySPH's compiled equations among them). The lock is taken before the GIL, so
+/// that a waiting thread holds neither.
+std::function<ExternalValues(const InProcessCall&)> scheme_of(py::object fn, std::shared_ptr<std::atomic<bool>> interrupted,
+                                                             bool concurrent) {
   auto held = std::shared_ptr<py::object>(new py::object(std::move(fn)), [](py::object* o) {
     py::gil_scoped_acquire gil;
     delete o;
   });
-  return [held, interrupted](const InProcessCall& c) {
+  auto one_at_a_time = std::make_shared<std::mutex>();
+  return [held, interrupted, concurrent, one_at_a_time](const InProcessCall& c) {
+    std::unique_lock<std::mutex> lock(*one_at_a_time, std::defer_lock);
+    if (!concurrent) lock.lock();
     py::gil_scoped_acquire gil;
     // (Checked under the GIL: a thread that waited for it while another was interrupted stops.)
     if (*interrupted) throw InputError("not called: the run was interrupted (KeyboardInterrupt)");
@@ -206,7 +217,7 @@ bool failing(const RunResult& r, const CheckResult& c) {
 }
 
 RunResult check(py::object scheme, const std::vector<int>& claims, const py::object& dimensions, const std::string& suite_path,
-                const py::object& filter, const std::string& name, const std::string& same_as) {
+                const py::object& filter, const std::string& name, const std::string& same_as, bool concurrent) {
   if (!PyCallable_Check(scheme.ptr())) throw InputError("scheme: expected a callable scheme(p) -> dict of arrays");
   ExternalSpec spec;
   spec.name = name;
@@ -221,7 +232,7 @@ RunResult check(py::object scheme, const std::vector<int>& claims, const py::obj
     }
   }
   auto interrupted = std::make_shared<std::atomic<bool>>(false);
-  spec.in_process = scheme_of(std::move(scheme), interrupted);
+  spec.in_process = scheme_of(std::move(scheme), interrupted, concurrent);
   auto suite = load_suite(suite_path);
   RunOptions options;
   options.filters = strings_of(filter, "filter");
@@ -242,6 +253,13 @@ RunResult check(py::object scheme, const std::vector<int>& claims, const py::obj
   } forget{name};
   adopt_schemes(suite, {name}, false);
   RunResult result;
+  struct Threads {  // the runner's OpenMP threads for this run: one unless concurrent
+    int before = omp_get_max_threads();
+    explicit Threads(bool concurrent) {
+      if (!concurrent) omp_set_num_threads(1);
+    }
+    ~Threads() { omp_set_num_threads(before); }
+  } threads(concurrent);
   try {
     py::gil_scoped_release nogil;
     result = run_suite(suite, options);
@@ -487,7 +505,7 @@ PYBIND11_MODULE(_mfverify, m) {
       .def_readwrite("fallback", &EvalSpec::fallback)
       .def_readwrite("cond_max", &EvalSpec::cond_max);
   m.def("_check", &check, py::arg("scheme"), py::arg("claims"), py::arg("dimensions"), py::arg("suite"), py::arg("filter"),
-        py::arg("name"), py::arg("same_as"));
+        py::arg("name"), py::arg("same_as"), py::arg("concurrent"));
 
   py::class_<Comparison>(m, "Comparison", "What changed between two runs (mfverify compare)")
       .def_property_readonly("worse", &Comparison::worse)
