@@ -24,14 +24,12 @@
 #include <fmt/format.h>
 
 #include <atomic>
-#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include <omp.h>
-#include <unistd.h>
 
 namespace py = pybind11;
 using namespace mfv;
@@ -92,25 +90,28 @@ py::object particles_of(const InProcessCall& c) {
   return py::module_::import("types").attr("SimpleNamespace")(**kw);
 }
 
-/// One returned array: float64 or longdouble of shape (n,), read exactly.
-std::vector<Real> real_array(const py::handle value, const std::string& key, std::size_t n) {
+/// A 1-D array of n numbers read exactly: float64 or longdouble, and integers when `integers`
+/// (through double: exact up to 2^53). `what` names it in messages ("'d_x'").
+std::vector<Real> real_array(const py::handle value, const std::string& what, std::size_t n, bool integers = false) {
   const py::array a = py::array::ensure(value);
-  if (!a) throw InputError(fmt::format("'{}': {} is not an array", key, py::str(py::type::of(value)).cast<std::string>()));
+  if (!a) throw InputError(fmt::format("{}: {} is not an array", what, py::str(py::type::of(value)).cast<std::string>()));
   const py::dtype dt = a.dtype();
   const bool f64 = dt.is(py::dtype::of<double>()), f80 = dt.is(py::dtype::of<long double>());
-  if (!f64 && !f80)
-    throw InputError(fmt::format("'{}': dtype {} (expected float64 or longdouble)", key, py::str(py::handle(dt)).cast<std::string>()));
+  const bool whole = integers && (dt.kind() == 'i' || dt.kind() == 'u');
+  if (!f64 && !f80 && !whole)
+    throw InputError(fmt::format("{}: dtype {} (expected float64 or longdouble{})", what, py::str(py::handle(dt)).cast<std::string>(),
+                                 integers ? ", or integers" : ""));
   if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n) {
     std::string shape;
     for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
-    throw InputError(fmt::format("'{}': shape ({}{}), expected ({},)", key, shape, a.ndim() == 1 ? "," : "", n));
+    throw InputError(fmt::format("{}: shape ({}{}), expected ({},)", what, shape, a.ndim() == 1 ? "," : "", n));
   }
   std::vector<Real> out(n);
-  if (f64) {
-    const auto v = py::array_t<double>::ensure(a).unchecked<1>();
+  if (f80) {
+    const auto v = py::array_t<long double>::ensure(a).unchecked<1>();
     for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<Real>(v(static_cast<py::ssize_t>(i)));
   } else {
-    const auto v = py::array_t<long double>::ensure(a).unchecked<1>();
+    const auto v = py::array_t<double, py::array::forcecast>::ensure(a).unchecked<1>();
     for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<Real>(v(static_cast<py::ssize_t>(i)));
   }
   return out;
@@ -131,10 +132,10 @@ ExternalValues values_of(const py::handle result, const InProcessCall& c) {
       for (const auto& [k, _] : d) keys.push_back(py::str(k).cast<std::string>());
       throw InputError(fmt::format("no output '{}' in what it returned (keys: {})", c.outputs[o], fmt::join(keys, ", ")));
     }
-    const auto col = real_array(d[py::str(c.outputs[o])], c.outputs[o], c.n);
+    const auto col = real_array(d[py::str(c.outputs[o])], "'" + c.outputs[o] + "'", c.n);
     for (std::size_t i = 0; i < c.n; ++i) v.values[i][o] = col[i];
   }
-  v.cond = d.contains("cond") && !d["cond"].is_none() ? real_array(d["cond"], "cond", c.n) : std::vector<Real>(c.n, Real(1));
+  v.cond = d.contains("cond") && !d["cond"].is_none() ? real_array(d["cond"], "'cond'", c.n) : std::vector<Real>(c.n, Real(1));
   v.status.assign(c.n, SolveStatus::ok);
   if (d.contains("status") && !d["status"].is_none()) {
     const py::sequence st = py::reinterpret_borrow<py::sequence>(d["status"]);
@@ -275,42 +276,18 @@ RunResult check(py::object scheme, const std::vector<int>& claims, const py::obj
   return result;
 }
 
-/// A results file of a Result or a path, for compare.
+/// A results file of a Result (its JSON read back, as compare reads a file) or a path, for compare.
 ResultsFile results_of(const py::object& o, const std::string& what) {
-  if (py::isinstance<RunResult>(o)) {
-    std::string dir = (std::filesystem::temp_directory_path() / "mfverify-compare.XXXXXX").string();
-    if (!::mkdtemp(dir.data())) throw InputError("cannot make a temporary directory");
-    const std::string path = dir + "/" + what + ".json";
-    write_file_atomically(path, results_json(o.cast<const RunResult&>()));
-    ResultsFile r = read_results_file(path);
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-    r.path = what;
-    return r;
-  }
+  if (py::isinstance<RunResult>(o)) return parse_results_text(results_json(o.cast<const RunResult&>()), what);
   return read_results_file(py::str(o).cast<std::string>());
 }
 
-/// A column of a particles dict: a 1-D array of n finite numbers, read exactly (float64,
-/// longdouble or integers).
+/// A column of a particles dict: n finite numbers (real_array, integers allowed).
 std::vector<Real> column_of(const py::handle value, const std::string& key, std::size_t n) {
-  const py::array a = py::array::ensure(value);
-  if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
-    throw InputError(fmt::format("particles: '{}': expected an array of {} numbers", key, n));
-  const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u')
-    throw InputError(fmt::format("particles: '{}': dtype {} is not numeric", key, py::str(py::handle(a.dtype())).cast<std::string>()));
-  std::vector<Real> out(n);
-  if (a.dtype().is(py::dtype::of<long double>())) {
-    const auto v = py::array_t<long double>::ensure(a).unchecked<1>();
-    for (std::size_t i = 0; i < n; ++i) out[i] = v(static_cast<py::ssize_t>(i));
-  } else {
-    const auto v = py::array_t<double, py::array::forcecast>::ensure(a).unchecked<1>();  // exact for float64 and 32-bit integers
-    for (std::size_t i = 0; i < n; ++i) out[i] = v(static_cast<py::ssize_t>(i));
-  }
+  auto out = real_array(value, "particles: '" + key + "'", n, true);
   for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(out[i])) throw InputError(fmt::format("particles: '{}': particle {}: {} is not a finite number", key, i,
-                                                             static_cast<double>(out[i])));
+    if (!std::isfinite(out[i]))
+      throw InputError(fmt::format("particles: '{}': particle {}: {} is not a finite number", key, i, static_cast<double>(out[i])));
   return out;
 }
 

@@ -140,6 +140,8 @@ struct CompareArgs {
 };
 void register_compare(CLI::App& app, CompareArgs& a);
 int compare_command(const CompareArgs& a);
+/// compare's options --markdown, --drift, --fail-on-drift, --policy (mfverify compare, history compare).
+void add_compare_options(CLI::App* cmd, std::string& markdown, std::string& drift, bool& fail_on_drift, std::string& policy);
 /// The comparison's policy: `policy` (default reference/compare.toml), its drift replaced by
 /// `drift` when given (InputError unless a factor above 1).
 verify::ComparePolicy compare_policy(const std::string& policy, const std::string& drift);

@@ -24,10 +24,14 @@ void register_compare(CLI::App& app, CompareArgs& o) {
       "results format: nothing is written).");
   cmd->add_option("base", o.base, "results file of the base (e.g. main)")->required();
   cmd->add_option("head", o.head, "results file of the head (e.g. the branch)")->required();
-  cmd->add_option("--markdown", o.markdown, "also write the comparison as Markdown to FILE");
-  cmd->add_option("--drift", o.drift, "drift factor (default: the policy's)");
-  cmd->add_flag("--fail-on-drift", o.fail_on_drift, "exit 1 on drift or a moved order too");
-  cmd->add_option("--policy", o.policy, "the comparison's policy (TOML, default reference/compare.toml)");
+  add_compare_options(cmd, o.markdown, o.drift, o.fail_on_drift, o.policy);
+}
+
+void add_compare_options(CLI::App* cmd, std::string& markdown, std::string& drift, bool& fail_on_drift, std::string& policy) {
+  cmd->add_option("--markdown", markdown, "also write the comparison as Markdown to FILE");
+  cmd->add_option("--drift", drift, "drift factor (default: the policy's)");
+  cmd->add_flag("--fail-on-drift", fail_on_drift, "exit 1 on drift or a moved order too");
+  cmd->add_option("--policy", policy, "the comparison's policy (TOML, default reference/compare.toml)");
 }
 
 verify::ComparePolicy compare_policy(const std::string& path, const std::string& drift) {

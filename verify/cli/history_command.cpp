@@ -56,10 +56,7 @@ void register_history(CLI::App& app, HistoryArgs& o) {
   compare->add_option("--base", o.base, "the base run (e.g. main)")->required();
   compare->add_option("--head", o.head, "the head run (e.g. the branch)")->required();
   compare->add_option("--suite", o.suite, "look up the runs among this suite's only");
-  compare->add_option("--markdown", o.markdown, "also write the comparison as Markdown to FILE");
-  compare->add_option("--drift", o.drift, "drift factor (default: the policy's)");
-  compare->add_flag("--fail-on-drift", o.fail_on_drift, "exit 1 on drift or a moved order too");
-  compare->add_option("--policy", o.policy, "the comparison's policy (TOML, default reference/compare.toml)");
+  add_compare_options(compare, o.markdown, o.drift, o.fail_on_drift, o.policy);
 }
 
 int history_command(const CLI::App& app, const HistoryArgs& o) {

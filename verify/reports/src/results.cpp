@@ -483,7 +483,10 @@ std::optional<double> number_member(const nlohmann::json& o, const char* key) {
 }  // namespace
 
 ResultsFile read_results_file(const std::string& path) {
-  const std::string text = read_file(path);  // InputError "PATH: cannot read: ..."
+  return parse_results_text(read_file(path), path);  // InputError "PATH: cannot read: ..."
+}
+
+ResultsFile parse_results_text(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);

@@ -55,6 +55,10 @@ inline constexpr int kResultsFormat = 3;
 /// without string id and status, or an id twice.
 ResultsFile read_results_file(const std::string& path);
 
+/// The same of a results file's text (results_json's output, for one); `path` names it in
+/// messages and in the result.
+ResultsFile parse_results_text(const std::string& text, const std::string& path);
+
 /// The ids of the failed and errored checks of a previous results file (for --rerun-failed),
 /// and of the skipped ones that failed the run (read_results_file, and its refusals).
 std::vector<std::string> failed_ids_from_json(const std::string& path);
