@@ -3,8 +3,9 @@
 Python module (examples/python/numpy_cspm.py), the same numpy code through the subprocess
 protocol (examples/python/numpy_cspm_external.py), and compiled C++ (the example plugin
 examples/plugin/cspm_plugin.cpp, double) on the same check ids' patterns (the in-process run's
-checks that ran; the plugin's moment checks, which in-process schemes do not get, left out); and
-in-process with concurrent=True (the runner's threads call it at once).
+checks that ran); and in-process with concurrent=True (the runner's threads call it at once).
+Then the same split in two, side by side with the plugin: without the moment checks, and the
+moment checks alone (one call per neighbour of each sampled particle, on its stencil).
 
     PYTHONPATH=build/python bench/python_in_process.py build
 Prints per route the checks, their statuses and the wall time, and the ratios.
@@ -58,6 +59,14 @@ def main():
         checks, seconds = run_cli(["--external", "/usr/bin/python3 " + os.path.join(ROOT, "examples/python/numpy_cspm_external.py"),
                                    "--name", "numpy-cspm", "--claims", "0,1", "--same-as", "cspm"], tmp)
         rows.append(("subprocess (numpy, the protocol)", checks, seconds))
+        split = []
+        for label, chosen in (("without the moment checks", [p for p in patterns if not p.startswith("moments/")]),
+                              ("the moment checks alone", [p for p in patterns if p.startswith("moments/")])):
+            start = time.perf_counter()
+            mine = mfverify.check(cspm, claims=[0, 1], same_as="cspm", name="numpy-cspm", filter=chosen)
+            t_in = time.perf_counter() - start
+            theirs, t_cpp = run_cli(["--plugin", PLUGIN, *[a for p in chosen for a in ("--filter", p)]], tmp)
+            split.append((label, counts(mine.checks)["pass"], t_in, counts(theirs)["pass"], t_cpp))
     rows.append(concurrent)
     base = rows[1][2]
     print(f"{'route':48} {'checks':>7} {'pass':>6} {'fail':>5} {'error':>5} {'skipped':>7} {'seconds':>8} {'/ C++':>7}")
@@ -65,6 +74,8 @@ def main():
         c = counts(checks)
         print(f"{name:48} {len(checks):7} {c['pass']:6} {c['fail']:5} {c['error']:5} {c['skipped']:7} {seconds:8.2f} {seconds / base:7.1f}")
     print(f"in-process (one call at a time) is {rows[2][2] / rows[0][2]:.1f}x faster than the subprocess protocol on the same scheme")
+    for label, n_in, t_in, n_cpp, t_cpp in split:
+        print(f"{label}: in-process {n_in} pass in {t_in:.2f} s, C++ plugin {n_cpp} pass in {t_cpp:.2f} s: {t_in / t_cpp:.1f}x")
 
 
 if __name__ == "__main__":

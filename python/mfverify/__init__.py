@@ -11,14 +11,16 @@ checks and verdicts as MFVerify's other kinds of scheme (docs/python.md).
     print(result)                # the console summary of `mfverify run`
     assert result.passed, result.failures
 
-mfverify.testing.assert_consistent(...) is the same for pytest.
+mfverify.testing.assert_consistent(...) is the same for pytest; mfverify.converge(...) a refinement
+study (`mfverify converge`), mfverify.eval(...) `mfverify eval`, mfverify.compare(...) `mfverify compare`.
 """
 import os as _os
 
-from ._mfverify import Comparison, InputError, Result, UnsupportedError, version
+from ._mfverify import Comparison, InputError, Result, Study, UnsupportedError, version
 from . import _mfverify
 
-__all__ = ["check", "compare", "eval", "data_path", "Result", "Comparison", "InputError", "UnsupportedError", "version"]
+__all__ = ["check", "compare", "converge", "eval", "data_path", "Result", "Comparison", "Study", "InputError", "UnsupportedError",
+           "version"]
 
 
 def data_path(relative):
@@ -55,6 +57,37 @@ def check(scheme, claims, dimensions=None, suite=None, filter=None, name="python
     return _mfverify._check(scheme, [int(c) for c in claims], dimensions,
                             suite if suite is not None else data_path("verify/suites/default.toml"),
                             filter, name, same_as or "", bool(concurrent))
+
+
+def converge(scheme, dim, kernel, field=None, claims=None, operator="derivatives", components=None, count=17, levels=5,
+             dx=None, perturb=0.2, seed=17, support_over_dx=3.2, fixed_h=False, grading=1, h_mode=None, periodic=None,
+             split_x=None, side_fields=None, band=0.3, name="python", same_as=None, concurrent=False):
+    """`mfverify converge` in Python: a refinement study of a scheme on perturbed lattices, returned as
+    a Study (passed, checks, levels with their norms per class and output, orders; str() is the
+    command's tables and verdicts).
+
+    scheme: a Python callable (as for check, with its claims, e.g. [0, 1]) or the name of a
+    built-in scheme. The other arguments are the command's options: field an expression in x, y, z
+    ("sin(2*x)*y"), components one per axis for operator divergence or curl, count particles per
+    axis at level 0, levels refinements, dx the spacing at level 0 (default 1 / (count - 1)),
+    perturb a fraction of dx, seed, support_over_dx, fixed_h, grading, h_mode (per-particle h:
+    gather, scatter, mean, average), periodic ("x,y"), split_x with side_fields {0: EXPR, 1: EXPR},
+    band the allowed |observed - expected order|. Bad arguments raise mfverify.InputError with the
+    command's message.
+    """
+    spec = _mfverify._ConvergeSpec()
+    spec.dim, spec.kernel, spec.op = int(dim), kernel, operator
+    spec.field = field or ""
+    spec.component = [str(c) for c in components] if components is not None else []
+    spec.count, spec.levels, spec.perturb, spec.seed = int(count), int(levels), float(perturb), int(seed)
+    spec.dx = "" if dx is None else repr(float(dx))
+    spec.support_over_dx, spec.fixed_h, spec.grading, spec.band = float(support_over_dx), bool(fixed_h), float(grading), float(band)
+    spec.h_mode = h_mode or ""
+    spec.periodic = periodic or ""
+    spec.split_x = "" if split_x is None else repr(float(split_x))
+    spec.side_field = [f"{k}={v}" for k, v in (side_fields or {}).items()]
+    return _mfverify._converge(scheme, [int(c) for c in claims] if claims is not None else [], spec, name, same_as or "",
+                               bool(concurrent))
 
 
 def eval(particles, scheme, kernel, h, operator="derivatives", field="f", h_mode=None, targets=None, interface=None,

@@ -9,6 +9,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/particles/csv.hpp"
+#include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/evaluation/evaluation.hpp"
 #include "mfv/verify/reports/compare.hpp"
 #include "mfv/verify/reports/results.hpp"
@@ -23,9 +24,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -217,63 +220,117 @@ bool failing(const RunResult& r, const CheckResult& c) {
   return c.status == CheckStatus::fail || c.status == CheckStatus::error || r.fails_the_run(c);
 }
 
-RunResult check(py::object scheme, const std::vector<int>& claims, const py::object& dimensions, const std::string& suite_path,
-                const py::object& filter, const std::string& name, const std::string& same_as, bool concurrent) {
-  if (!PyCallable_Check(scheme.ptr())) throw InputError("scheme: expected a callable scheme(p) -> dict of arrays");
-  ExternalSpec spec;
-  spec.name = name;
-  spec.command = "in-process Python callable " + py::repr(scheme).cast<std::string>();
-  spec.claimed_degree = claims;
-  spec.same_as = same_as;
-  if (!dimensions.is_none()) {
-    spec.dimensions = 0;
-    for (const int d : dimensions.cast<std::vector<int>>()) {
-      if (d < 1 || d > 3) throw InputError(fmt::format("dimensions: {} is not 1, 2 or 3", d));
-      spec.dimensions |= 1u << (d - 1);
-    }
+/// Throws Interrupted when the callable saw a KeyboardInterrupt (the flag) or a Ctrl-C is pending
+/// (taking the GIL to ask Python's signal handlers, which then set the flag).
+void stop_if_interrupted(std::atomic<bool>& interrupted) {
+  if (interrupted) throw Interrupted{};
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) {  // a Ctrl-C while C++ ran: Python's handler raised it
+    PyErr_Clear();
+    interrupted = true;
+    throw Interrupted{};
   }
-  auto interrupted = std::make_shared<std::atomic<bool>>(false);
-  spec.in_process = scheme_of(std::move(scheme), interrupted, concurrent);
-  auto suite = load_suite(suite_path);
-  RunOptions options;
-  options.filters = strings_of(filter, "filter");
-  options.on_case = [interrupted](std::size_t, std::size_t, const std::string&) {
-    if (*interrupted) throw Interrupted{};
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {  // a Ctrl-C while C++ ran: Python's handler raised it
-      PyErr_Clear();
-      *interrupted = true;
-      throw Interrupted{};
+}
+
+/// A callable in the registry for the life of this object: an in-process scheme named `name`
+/// with the claims (a callable of an earlier call under the same name is replaced).
+struct Registered {
+  std::string name;
+  std::shared_ptr<std::atomic<bool>> interrupted = std::make_shared<std::atomic<bool>>(false);
+
+  Registered(py::object scheme, const std::vector<int>& claims, const py::object& dimensions, const std::string& name_,
+             const std::string& same_as, bool concurrent)
+      : name(name_) {
+    if (!PyCallable_Check(scheme.ptr())) throw InputError("scheme: expected a callable scheme(p) -> dict of arrays");
+    ExternalSpec spec;
+    spec.name = name;
+    spec.command = "in-process Python callable " + py::repr(scheme).cast<std::string>();
+    spec.claimed_degree = claims;
+    spec.same_as = same_as;
+    if (!dimensions.is_none()) {
+      spec.dimensions = 0;
+      for (const int d : dimensions.cast<std::vector<int>>()) {
+        if (d < 1 || d > 3) throw InputError(fmt::format("dimensions: {} is not 1, 2 or 3", d));
+        spec.dimensions |= 1u << (d - 1);
+      }
     }
-  };
-  unregister_external(name);  // a callable of an earlier check under the same name
-  register_external(spec);
-  struct Forget {
-    std::string name;
-    ~Forget() { unregister_external(name); }  // (with the GIL: the callable is released here)
-  } forget{name};
-  adopt_schemes(suite, {name}, false);
-  RunResult result;
-  struct Threads {  // the runner's OpenMP threads for this run: one unless concurrent
+    spec.in_process = scheme_of(std::move(scheme), interrupted, concurrent);
+    unregister_external(name);
+    register_external(spec);
+  }
+  ~Registered() { unregister_external(name); }  // (with the GIL: the callable is released here)
+  Registered(const Registered&) = delete;
+  Registered& operator=(const Registered&) = delete;
+};
+
+/// Runs `work` without the GIL on the runner's OpenMP threads (one unless concurrent), and
+/// raises KeyboardInterrupt when the run was interrupted.
+template <typename Work>
+auto without_gil(const std::atomic<bool>& interrupted, bool concurrent, Work work) {
+  struct Threads {
     int before = omp_get_max_threads();
     explicit Threads(bool concurrent) {
       if (!concurrent) omp_set_num_threads(1);
     }
     ~Threads() { omp_set_num_threads(before); }
   } threads(concurrent);
+  const auto interrupt = [] {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    return py::error_already_set();
+  };
+  decltype(work()) result;
   try {
     py::gil_scoped_release nogil;
-    result = run_suite(suite, options);
+    result = work();
   } catch (const Interrupted&) {
-    PyErr_SetNone(PyExc_KeyboardInterrupt);
-    throw py::error_already_set();
+    throw interrupt();
   }
-  if (*interrupted) {
-    PyErr_SetNone(PyExc_KeyboardInterrupt);
-    throw py::error_already_set();
-  }
+  if (interrupted) throw interrupt();
+  return result;
+}
+
+RunResult check(py::object scheme, const std::vector<int>& claims, const py::object& dimensions, const std::string& suite_path,
+                const py::object& filter, const std::string& name, const std::string& same_as, bool concurrent) {
+  const Registered reg(std::move(scheme), claims, dimensions, name, same_as, concurrent);
+  auto suite = load_suite(suite_path);
+  RunOptions options;
+  options.filters = strings_of(filter, "filter");
+  options.on_case = [&reg](std::size_t, std::size_t, const std::string&) { stop_if_interrupted(*reg.interrupted); };
+  adopt_schemes(suite, {name}, false);
+  const RunResult result = without_gil(*reg.interrupted, concurrent, [&] { return run_suite(suite, options); });
   if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filter");
   return result;
+}
+
+/// What `mfverify converge` prints: the study's tables, then PASS or FAIL and the message per check.
+std::string study_text(const StudyResult& r) {
+  std::string out = study_markdown(r);
+  for (const auto& c : convergence_checks(r))
+    out += fmt::format("{} {}\n", c.status == CheckStatus::pass ? "PASS" : "FAIL", c.message);
+  return out;
+}
+
+/// A refinement study (`mfverify converge`) of a callable, or of a scheme MFVerify knows by name.
+StudyResult converge(py::object scheme, const std::vector<int>& claims, ConvergeSpec spec, const std::string& name,
+                     const std::string& same_as, bool concurrent) {
+  std::optional<Registered> reg;
+  if (py::isinstance<py::str>(scheme)) {
+    spec.scheme = scheme.cast<std::string>();
+  } else {
+    if (claims.empty()) throw InputError("claims: a callable's study needs its claims, e.g. [0, 1]");
+    reg.emplace(std::move(scheme), claims, py::none(), name, same_as, concurrent);
+    spec.scheme = name;
+  }
+  const Suite suite = converge_suite(spec);
+  std::vector<CheckResult> not_applicable;
+  const auto studies = convergence_studies(suite, &not_applicable);
+  if (studies.empty())
+    throw InputError("scheme '" + spec.scheme + "': not applicable: " +
+                     (not_applicable.empty() ? std::string("no study") : not_applicable.front().message));
+  std::atomic<bool> own_flag{false};
+  std::atomic<bool>& interrupted = reg ? *reg->interrupted : own_flag;
+  const Progress progress = [&interrupted](int, int, double) { stop_if_interrupted(interrupted); };
+  return without_gil(interrupted, concurrent || !reg, [&] { return run_study(studies.front(), progress); });
 }
 
 /// A results file of a Result (its JSON read back, as compare reads a file) or a path, for compare.
@@ -483,6 +540,96 @@ PYBIND11_MODULE(_mfverify, m) {
       .def_readwrite("cond_max", &EvalSpec::cond_max);
   m.def("_check", &check, py::arg("scheme"), py::arg("claims"), py::arg("dimensions"), py::arg("suite"), py::arg("filter"),
         py::arg("name"), py::arg("same_as"), py::arg("concurrent"));
+
+  py::class_<ConvergeSpec>(m, "_ConvergeSpec")
+      .def(py::init<>())
+      .def_readwrite("dim", &ConvergeSpec::dim)
+      .def_readwrite("count", &ConvergeSpec::count)
+      .def_readwrite("levels", &ConvergeSpec::levels)
+      .def_readwrite("kernel", &ConvergeSpec::kernel)
+      .def_readwrite("field", &ConvergeSpec::field)
+      .def_readwrite("split_x", &ConvergeSpec::split_x)
+      .def_readwrite("dx", &ConvergeSpec::dx)
+      .def_readwrite("periodic", &ConvergeSpec::periodic)
+      .def_readwrite("op", &ConvergeSpec::op)
+      .def_readwrite("h_mode", &ConvergeSpec::h_mode)
+      .def_readwrite("side_field", &ConvergeSpec::side_field)
+      .def_readwrite("component", &ConvergeSpec::component)
+      .def_readwrite("perturb", &ConvergeSpec::perturb)
+      .def_readwrite("support_over_dx", &ConvergeSpec::support_over_dx)
+      .def_readwrite("band", &ConvergeSpec::band)
+      .def_readwrite("grading", &ConvergeSpec::grading)
+      .def_readwrite("seed", &ConvergeSpec::seed)
+      .def_readwrite("fixed_h", &ConvergeSpec::fixed_h);
+  py::class_<StudyResult>(m, "Study", "A refinement study: passed, checks, levels, orders; str() is the command's tables and verdicts")
+      .def_property_readonly("passed",
+                             [](const StudyResult& r) {
+                               const auto checks = convergence_checks(r);
+                               return std::all_of(checks.begin(), checks.end(), [](const CheckResult& c) { return c.status == CheckStatus::pass; });
+                             })
+      .def_property_readonly("checks",
+                             [](const StudyResult& r) {
+                               py::list l;
+                               for (const auto& c : convergence_checks(r)) l.append(check_dict(RunResult{}, c));
+                               return l;
+                             })
+      .def_property_readonly("outputs", [](const StudyResult& r) { return r.outputs; })
+      .def_property_readonly("levels",
+                             [](const StudyResult& r) {
+                               py::list l;
+                               for (const auto& lv : r.levels) {
+                                 py::dict d, norms;
+                                 d["dx"] = lv.dx;
+                                 d["h"] = lv.h;
+                                 d["particles"] = lv.n_particles;
+                                 d["seconds"] = lv.seconds;
+                                 for (const auto& [cls, per_output] : lv.norms) {
+                                   py::dict by_output;
+                                   for (std::size_t o = 0; o < per_output.size() && o < r.outputs.size(); ++o) {
+                                     const auto& n = per_output[o];
+                                     py::dict e;
+                                     e["linf"] = n.linf;
+                                     e["l1"] = n.l1;
+                                     e["l2"] = n.l2;
+                                     e["floor"] = n.floor;
+                                     e["particles"] = n.particles;
+                                     e["not_evaluated"] = n.not_evaluated;
+                                     by_output[py::str(r.outputs[o])] = e;
+                                   }
+                                   norms[py::str(to_string(cls))] = by_output;
+                                 }
+                                 d["norms"] = norms;
+                                 l.append(d);
+                               }
+                               return l;
+                             })
+      .def_property_readonly("orders",
+                             [](const StudyResult& r) {
+                               py::dict out;
+                               for (const auto& [cls, fits] : r.orders) {
+                                 py::dict by_output;
+                                 for (std::size_t o = 0; o < fits.size() && o < r.outputs.size(); ++o) {
+                                   const auto& f = fits[o];
+                                   py::dict e;
+                                   e["observed"] = f.least_squares;
+                                   e["observed_linf"] = f.least_squares_linf;
+                                   e["pairwise"] = f.pairwise;
+                                   e["expected"] = f.expected;
+                                   e["two_sided"] = f.two_sided;
+                                   e["within_band"] = f.within_band;
+                                   e["levels_used"] = py::make_tuple(f.first_level, f.first_level + f.n_used - 1);
+                                   by_output[py::str(r.outputs[o])] = e;
+                                 }
+                                 out[py::str(to_string(cls))] = by_output;
+                               }
+                               return out;
+                             })
+      .def("__str__", [](const StudyResult& r) { return study_text(r); })
+      .def("__repr__", [](const StudyResult& r) {
+        return fmt::format("<mfverify.Study of {}: {} levels, {} checks>", study_label(r.spec), r.levels.size(), convergence_checks(r).size());
+      });
+  m.def("_converge", &converge, py::arg("scheme"), py::arg("claims"), py::arg("spec"), py::arg("name"), py::arg("same_as"),
+        py::arg("concurrent"));
 
   py::class_<Comparison>(m, "Comparison", "What changed between two runs (mfverify compare)")
       .def_property_readonly("worse", &Comparison::worse)

@@ -38,7 +38,13 @@ def test_verdicts_equal_the_subprocess_routes():
         sub = {c["id"]: c["status"] for c in json.load(open(out))["checks"]}
         comparison, text, _ = mfverify.compare(out, inproc)
     mine = {c["id"]: c["status"] for c in inproc.checks}
-    assert mine == sub
+    def without_moments(verdicts):
+        return {k: v for k, v in verdicts.items() if not k.startswith("moments/")}
+    assert without_moments(mine) == without_moments(sub)
+    # The moment check runs in-process (4 classes x value, d_x, d_y) and is skipped by the
+    # subprocess route (one call per neighbour).
+    assert [v for k, v in sub.items() if k.startswith("moments/")] == ["skipped"]
+    assert [v for k, v in mine.items() if k.startswith("moments/")] == ["pass"] * 12
     assert not comparison.worse, text
     assert "RESULT: PASS" in str(inproc)
     assert inproc.counts["fail"] == 0 and inproc.counts["pass"] == len(inproc.checks) - inproc.counts["skipped"]
@@ -49,6 +55,23 @@ def test_longdouble_outputs_are_read_exactly():
         out = cspm(p)
         return {k: np.asarray(v, dtype=np.longdouble) for k, v in out.items()}
     assert mfverify.check(scheme, claims=[0, 1], filter=CASES, same_as="cspm").passed
+
+
+def test_the_moment_check_probes_a_callable():
+    """The probed weights of the numpy CSPM give the built-in cspm's achieved degrees; without its
+    correction the gradient's weights miss the first moments."""
+    moments = "moments/2d-*/cubic/*"
+    got = mfverify.check(cspm, claims=[0, 1], filter=moments, name="numpy-cspm")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "builtin.json")
+        subprocess.run([MFVERIFY, "run", "--filter", moments.replace("cubic/*", "cubic/cspm/*"), "--json", out, "--quiet"],
+                       check=True, stdout=subprocess.DEVNULL)
+        builtin = {c["id"]: (c["status"], c["achieved"]) for c in json.load(open(out))["checks"]}
+    assert {c["id"].replace("/numpy-cspm/", "/cspm/"): (c["status"], c["achieved"]) for c in got.checks} == builtin
+    broken = mfverify.check(lambda p: cspm(p, correct=False), claims=[0, 1], filter=moments, name="broken")
+    failed = {(c["class"], c["derivative"]) for c in broken.checks if c["status"] == "fail"}
+    assert ("boundary", "d_x") in failed and ("interior-uniform", "d_y") in failed, failed
+    assert not [c for c in broken.checks if c["status"] == "error"]
 
 
 def raiser(p):
@@ -146,3 +169,27 @@ def test_eval_refuses_bad_input_with_the_commands_messages(tmp_path):
         mfverify.eval(arrays, "cspm", "cubic", 0.1, h_mode="scatter")
     with pytest.raises(mfverify.InputError, match=r"cannot read"):
         mfverify.eval(str(tmp_path / "absent.csv"), "cspm", "cubic", 0.1)
+
+
+def test_converge_studies_a_callable_as_the_command_studies_a_builtin():
+    """mfverify.converge on the numpy CSPM gives the built-in cspm's observed orders (double against
+    long double: to 1e-9); without its correction the interior gradient does not converge."""
+    study = dict(dim=2, kernel="cubic", field="sin(2*x + 0.3)*cos(1.5*y)", count=9, levels=4)
+    mine = mfverify.converge(cspm, claims=[0, 1], **study)
+    builtin = mfverify.converge("cspm", **study)
+    assert mine.outputs == builtin.outputs == ["value", "d_x", "d_y"]
+    assert len(mine.levels) == 4 and mine.levels[3]["particles"] == builtin.levels[3]["particles"] == 65 * 65
+    for cls, fits in builtin.orders.items():
+        for output, fit in fits.items():
+            assert mine.orders[cls][output]["observed"] == pytest.approx(fit["observed"], rel=1e-9), (cls, output)
+            assert mine.orders[cls][output]["within_band"] == fit["within_band"]
+    assert [c["status"] for c in mine.checks] == [c["status"] for c in builtin.checks]
+    assert "PASS python 2D boundary d_x: order" in str(mine)
+    broken = mfverify.converge(lambda p: cspm(p, correct=False), claims=[0, 1], **study)
+    assert not broken.passed
+    assert not broken.orders["interior-perturbed"]["d_x"]["within_band"]
+    assert broken.orders["interior-perturbed"]["d_x"]["observed"] < 0.5
+    with pytest.raises(mfverify.InputError, match="--levels: expected 2..12"):
+        mfverify.converge(cspm, claims=[0, 1], **{**study, "levels": 1})
+    with pytest.raises(mfverify.InputError, match="claims"):
+        mfverify.converge(cspm, **study)

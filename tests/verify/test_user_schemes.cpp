@@ -372,10 +372,12 @@ mfv::verify::RunResult run_added(const std::string& name, const std::string& fil
   return mfv::verify::run_suite(suite, o);
 }
 
-/// Each check's id with the scheme's name taken out, and its status.
-std::map<std::string, CheckStatus> verdicts(const mfv::verify::RunResult& r, const std::string& name) {
+/// Each check's id with the scheme's name taken out, and its status: of the moment checks alone
+/// with `moments`, else of the others.
+std::map<std::string, CheckStatus> verdicts(const mfv::verify::RunResult& r, const std::string& name, bool moments = false) {
   std::map<std::string, CheckStatus> out;
   for (const auto& c : r.checks) {
+    if ((c.type == "moments") != moments) continue;
     std::string id = c.id;
     if (const auto at = id.find(name); at != std::string::npos) id.replace(at, name.size(), "SCHEME");
     out[id] = c.status;
@@ -388,6 +390,7 @@ std::map<std::string, CheckStatus> verdicts(const mfv::verify::RunResult& r, con
 // An in-process scheme is an external scheme without the process: the same checks, the same
 // verdicts as the subprocess route on the same scheme (examples/external/cspm_external.cpp), and
 // a broken one fails; what it throws or returns wrongly is a check error naming scheme and case.
+// It also gets the moment check (probes on the stencils), with the built-in cspm's verdicts.
 BOOST_AUTO_TEST_CASE(an_in_process_scheme_gets_the_checks_and_verdicts_of_an_external_one) {
   register_external("ext-cspm");
   register_in_process("inproc-cspm", [](const mfv::verify::InProcessCall& c) { return cspm_in_process(c, true); });
@@ -395,6 +398,20 @@ BOOST_AUTO_TEST_CASE(an_in_process_scheme_gets_the_checks_and_verdicts_of_an_ext
   const auto sub = run_added("ext-cspm", filter), in = run_added("inproc-cspm", filter);
   BOOST_TEST(sub.checks.size() > 10u);
   BOOST_TEST((verdicts(sub, "ext-cspm") == verdicts(in, "inproc-cspm")));
+  const auto moments = verdicts(in, "inproc-cspm", true);
+  BOOST_TEST(moments.size() == 12u);  // interior-perturbed, boundary, corner, interface x (value, d_x, d_y)
+  for (const auto& [id, status] : verdicts(sub, "ext-cspm", true)) BOOST_TEST((status == CheckStatus::skipped), id);
+  {
+    auto suite = mfv::verify::load_suite(mfv::test::source_path("verify/suites/default.toml"));
+    mfv::verify::RunOptions o;
+    o.filters = {"moments/2d-perturbed/cubic/cspm/*"};
+    const auto builtin = mfv::verify::run_suite(suite, o);
+    BOOST_TEST((verdicts(builtin, "cspm", true) == moments));
+    for (const auto& c : builtin.checks)
+      for (const auto& d : in.checks)
+        if (d.type == "moments" && d.particle_class == c.particle_class && d.derivative == c.derivative)
+          BOOST_TEST(d.achieved == c.achieved, d.id);
+  }
   BOOST_TEST(in.count(CheckStatus::fail) == 0u);
   BOOST_TEST(in.count(CheckStatus::error) == 0u);
   std::size_t same_as = 0;
@@ -403,10 +420,13 @@ BOOST_AUTO_TEST_CASE(an_in_process_scheme_gets_the_checks_and_verdicts_of_an_ext
 
   register_in_process("inproc-broken", [](const mfv::verify::InProcessCall& c) { return cspm_in_process(c, false); });
   const auto broken = run_added("inproc-broken", filter);
-  bool boundary_fails = false;
-  for (const auto& c : broken.checks)
+  bool boundary_fails = false, moments_fail = false;
+  for (const auto& c : broken.checks) {
     boundary_fails = boundary_fails || (c.type == "reproduction" && c.particle_class == "boundary" && c.status == CheckStatus::fail);
+    moments_fail = moments_fail || (c.type == "moments" && c.derivative == "d_x" && c.status == CheckStatus::fail);
+  }
   BOOST_TEST(boundary_fails);
+  BOOST_TEST(moments_fail);
 
   register_in_process("inproc-throws", [](const mfv::verify::InProcessCall&) -> mfv::verify::ExternalValues {
     throw mfv::InputError("ValueError: operands could not be broadcast together");

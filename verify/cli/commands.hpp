@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mfv/cli/options.hpp"
+#include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/reports/compare.hpp"
 
 #include <CLI/CLI.hpp>
@@ -166,13 +167,10 @@ struct ReportArgs {
 void register_report(CLI::App& app, ReportArgs& a);
 int report_command(const ReportArgs& a);
 
-struct ConvergeArgs {
-  int dim = 0, count = 17, levels = 5;
-  std::string scheme, kernel, field, split_x, dx, out, periodic, op = "derivatives", h_mode;
-  std::vector<std::string> side_field, component;
-  double perturb = 0.2, support_over_dx = 3.2, band = 0.3, grading = 1;
-  unsigned long long seed = 17;
-  bool fixed_h = false, quiet = false;
+/// The study's options are verify::ConvergeSpec's (the Python module's converge() shares them).
+struct ConvergeArgs : verify::ConvergeSpec {
+  std::string out;
+  bool quiet = false;
   SchemeArgs schemes;
 };
 void register_converge(CLI::App& app, ConvergeArgs& a);

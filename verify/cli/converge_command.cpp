@@ -61,99 +61,10 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
 int converge_command(const ConvergeArgs& o) {
   (void)load_schemes(o.schemes);
   const std::string scheme = scheme_to_use(o.scheme, o.schemes);
-  if (o.dim < 1 || o.dim > 3) throw InputError("--dim: expected 1, 2 or 3");
-  if (o.count < 3) throw InputError("--count: expected at least 3 particles per axis");
-  if (o.levels < 2 || o.levels > 12) throw InputError("--levels: expected 2..12");
-  if (!(o.perturb >= 0 && o.perturb < 0.5)) throw InputError("--perturb: expected a fraction of dx in [0, 0.5)");
-  if (!(o.support_over_dx > 0)) throw InputError("--support-over-dx: expected a positive number");
-  if (!(o.band > 0)) throw InputError("--band: expected a positive width");
-  (void)Kernel::from_name(o.kernel);  // InputError for an unknown kernel
-  verify::Suite suite;
-  suite.name = "converge";
-  suite.path = "mfverify converge";
-  verify::CaseSpec c;
-  c.name = std::to_string(o.dim) + "d-lattice";
-  c.generator = "lattice";
-  c.dimension = o.dim;
-  c.count.assign(static_cast<std::size_t>(o.dim), o.count);
+  verify::ConvergeSpec spec = o;
+  spec.scheme = scheme;
+  const verify::Suite suite = verify::converge_suite(spec);
   const Operator op = parse_operator(o.op);
-  if (!o.periodic.empty()) {
-    std::vector<std::string> names;
-    for (std::size_t start = 0; start <= o.periodic.size();) {
-      const std::size_t end = std::min(o.periodic.find(',', start), o.periodic.size());
-      names.push_back(o.periodic.substr(start, end - start));
-      start = end + 1;
-    }
-    try {
-      c.periodic = periodic_axes(names, o.dim, "lattice");
-    } catch (const InputError& e) {
-      throw InputError(std::string("--periodic: ") + e.what() + " (expected e.g. x,y)");
-    }
-  }
-  c.dx = !o.dx.empty() ? parse_option_number("--dx", o.dx) : c.is_periodic() ? 1.0L / o.count : 1.0L / (o.count - 1);
-  if (!(c.dx > 0)) throw InputError("--dx: expected a positive spacing");
-  c.perturbation = o.perturb;
-  c.seed = o.seed;
-  if (!(o.grading >= 1) || o.grading > 2) throw InputError("--grading: expected a spacing ratio in [1, 2]");
-  if (o.grading != 1 && c.is_periodic()) throw InputError("--grading: a graded lattice is not periodic");
-  c.grading = static_cast<Real>(o.grading);
-  if (!o.h_mode.empty()) {
-    if (o.fixed_h) throw InputError("--h-mode: not with --fixed-h (per-particle h follows the spacing at every level)");
-    c.h_per_particle = true;
-    c.h_mode = parse_h_mode(o.h_mode, "option --h-mode");
-  }
-  c.kernels = {o.kernel};
-  c.h_rule = verify::CaseSpec::HRule::support_over_dx;
-  c.h_value = o.support_over_dx;
-  c.classes = verify::all_particle_classes();
-  verify::ConvergenceCheck check;
-  check.levels = o.levels;
-  check.fixed_h = o.fixed_h;
-  check.band = o.band;
-  verify::FieldSpec field;
-  if (!o.split_x.empty() && operator_components(op, o.dim) > 1)
-    throw InputError(fmt::format("--operator {}: not with --split-x (the vector field has no sides)", to_string(op)));
-  if (!o.split_x.empty()) {
-    verify::InterfaceSpec i;
-    i.type = "halfspace";
-    i.normal.assign(static_cast<std::size_t>(o.dim), 0);
-    i.normal[0] = 1;
-    i.offset = parse_option_number("--split-x", o.split_x);
-    i.source = "--split-x";
-    c.interface = i;
-    if (o.side_field.empty()) throw InputError("--split-x: give the field per side with --side-field 0=EXPR --side-field 1=EXPR");
-    for (const auto& sf : o.side_field) {
-      const auto eq = sf.find('=');
-      if (eq == std::string::npos || (sf.substr(0, eq) != "0" && sf.substr(0, eq) != "1"))
-        throw InputError("--side-field '" + sf + "': expected S=EXPR with S 0 or 1");
-      field.by_side[std::stoi(sf.substr(0, eq))] = sf.substr(eq + 1);
-    }
-    if (c.is_periodic()) throw InputError("--periodic: not with --split-x (an interface is not periodic)");
-  } else if (operator_components(op, o.dim) > 1) {
-    if (static_cast<int>(o.component.size()) != o.dim)
-      throw InputError(fmt::format("--operator {}: give the vector field with --component EXPR, one per axis ({} of them), got {}",
-                                   to_string(op), o.dim, o.component.size()));
-    if (!o.field.empty() || !o.side_field.empty())
-      throw InputError(fmt::format("--operator {}: the field is a vector (--component), not --field", to_string(op)));
-    for (const auto& text : o.component) {
-      verify::FieldSpec f;
-      f.everywhere = text;
-      check.components.push_back(f);
-    }
-  } else {
-    if (o.field.empty()) throw InputError("give the field with --field EXPR (or --split-x with --side-field)");
-    if (!o.side_field.empty()) throw InputError("--side-field needs --split-x");
-    if (!o.component.empty()) throw InputError("--component: only for --operator divergence or curl");
-    field.everywhere = o.field;
-  }
-  check.field = field;
-  check.operators = {op};
-  suite.cases.push_back(c);
-  verify::SchemeSpec s;
-  s.name = scheme;
-  suite.schemes.push_back(s);
-  suite.checks.push_back(check);
-
   std::vector<verify::CheckResult> not_applicable;
   const auto studies = verify::convergence_studies(suite, &not_applicable);
   if (studies.empty())

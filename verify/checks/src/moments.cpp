@@ -6,6 +6,7 @@
 #include "mfv/core/format.hpp"
 #include "mfv/core/parallel.hpp"
 #include "mfv/schemes/stencil.hpp"
+#include "mfv/verify/schemes/external.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
 #include <fmt/format.h>
@@ -167,6 +168,87 @@ Outcome moment_outcome(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, con
   return oc;
 }
 
+/// An in-process scheme seen through the stencil interface, for the probes: each field of
+/// evaluate_fields() is one call of the scheme on the stencil's particles (the particle and its
+/// neighbours, with their volumes, sides, kinds and h), read at the particle. Where a call on
+/// those alone fails (a neighbour with too few neighbours of its own to solve for, as in scatter
+/// mode), that particle's remaining probes are calls on the whole case, the field zero off the
+/// stencil. A probe's prior gradient is given at every particle of the call (uniform), which for
+/// the built-ins' contract (Weights::prior: the prior at the particle itself) is the same probe.
+template <int Dim>
+class StencilCalls final : public Scheme<Dim, Real> {
+ public:
+  StencilCalls(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext)
+      : s_(s), scheme_(scheme), ext_(ext), names_(output_names<Dim>(scheme.outputs())) {}
+  std::string name() const override { return scheme_.name(); }
+  std::vector<Output<Dim>> outputs() const override { return scheme_.outputs(); }
+  int claimed_degree(const Output<Dim>& a) const override { return scheme_.claimed_degree(a); }
+  bool piecewise_by_side() const override { return scheme_.piecewise_by_side(); }
+  int kernel_order() const override { return scheme_.kernel_order(); }
+  bool needs_prior_gradient() const override { return scheme_.needs_prior_gradient(); }
+  Diagnostics<Real> evaluate(const SchemeInput<Dim, Real>&, std::span<Real>) const override { throw refused(); }
+  Diagnostics<Real> weights(const Stencil<Dim, Real>&, Weights<Dim, Real>&) const override { throw refused(); }
+
+  void evaluate_fields(const Stencil<Dim, Real>& st, std::size_t n_fields, std::span<const Real> values,
+                       std::span<const Vec<Dim, Real>> priors, std::span<Real> out, std::span<Diagnostics<Real>> diag) const override {
+    this->check_fields_sizes(st, n_fields, values, priors, out, diag);
+    const std::size_t m = st.size(), n_out = names_.size();
+    const auto& all = s_.particles;
+    ParticleSet<Dim, Real> part;
+    for (const Index j : st.j) {
+      part.positions.push_back(all.positions[j]);
+      part.volumes.push_back(all.volumes[j]);
+      part.sides.push_back(all.sides[j]);
+      if (!all.h.empty()) part.h.push_back(all.h[j]);
+      if (!all.wall.empty()) part.wall.push_back(all.wall[j]);
+    }
+    part.sides_given = true;
+    bool whole = false;  // the scheme failed on the stencil's particles alone: the case's from then on
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      const std::vector<Real> field(values.begin() + static_cast<long>(f * m), values.begin() + static_cast<long>((f + 1) * m));
+      const auto unit = std::find(field.begin(), field.end(), Real(1));
+      const std::string what =
+          unit != field.end()
+              ? fmt::format("case {}, kernel {}, moment probe at particle {}: field 1 at its neighbour {}", s_.spec.name,
+                            s_.kernel.name(), st.i, st.j[static_cast<std::size_t>(unit - field.begin())])
+              : fmt::format("case {}, kernel {}, moment probe at particle {}: a prior gradient", s_.spec.name, s_.kernel.name(), st.i);
+      const Vec<Dim, Real> g = needs_prior_gradient() ? priors[f] : Vec<Dim, Real>::Zero();
+      ExternalValues v;
+      std::size_t at = st.self;
+      if (!whole) {
+        const std::vector<Vec<Dim, Real>> prior(m, g);
+        try {
+          v = call(part, field, prior, what);
+        } catch (const InputError&) {
+          whole = true;
+        }
+      }
+      if (whole) {
+        std::vector<Real> spread(all.size(), Real(0));
+        for (std::size_t k = 0; k < m; ++k) spread[st.j[k]] = field[k];
+        v = call(all, spread, std::vector<Vec<Dim, Real>>(all.size(), g), what + " (on the whole case)");
+        at = st.i;
+      }
+      for (std::size_t o = 0; o < n_out; ++o) out[f * n_out + o] = v.values[at][o];
+      diag[f].status = v.status[at];
+      diag[f].cond = v.cond[at];
+      diag[f].n_neighbors = static_cast<int>(m);
+    }
+  }
+
+ private:
+  ExternalValues call(const ParticleSet<Dim, Real>& particles, const std::vector<Real>& f, const std::vector<Vec<Dim, Real>>& prior,
+                      const std::string& what) const {
+    return run_external<Dim>(ext_, protocol_particles<Dim>(particles, f, needs_prior_gradient() ? &prior : nullptr), s_.kernel.name(),
+                             s_.smoothing, names_, what);
+  }
+  InputError refused() const { return InputError("scheme '" + scheme_.name() + "' is probed through evaluate_fields() only"); }
+  const Setup<Dim>& s_;
+  const Scheme<Dim, Real>& scheme_;
+  const ExternalSpec& ext_;
+  std::vector<std::string> names_;
+};
+
 }  // namespace
 
 template <int Dim>
@@ -215,8 +297,21 @@ std::vector<CheckResult> moments_check(const Setup<Dim>& s, const Scheme<Dim, Re
   return out;
 }
 
+template <int Dim>
+std::vector<CheckResult> in_process_moments_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
+                                                  const Claims<Dim>& claims, int sample, const Tolerance& tol) {
+  const StencilCalls<Dim> probed(s, scheme, ext);
+  return moments_check<Dim>(s, probed, claims, sample, tol);
+}
+
 template std::vector<CheckResult> moments_check<1>(const Setup<1>&, const Scheme<1, Real>&, const Claims<1>&, int, const Tolerance&);
 template std::vector<CheckResult> moments_check<2>(const Setup<2>&, const Scheme<2, Real>&, const Claims<2>&, int, const Tolerance&);
 template std::vector<CheckResult> moments_check<3>(const Setup<3>&, const Scheme<3, Real>&, const Claims<3>&, int, const Tolerance&);
+template std::vector<CheckResult> in_process_moments_check<1>(const Setup<1>&, const Scheme<1, Real>&, const ExternalSpec&,
+                                                                const Claims<1>&, int, const Tolerance&);
+template std::vector<CheckResult> in_process_moments_check<2>(const Setup<2>&, const Scheme<2, Real>&, const ExternalSpec&,
+                                                                const Claims<2>&, int, const Tolerance&);
+template std::vector<CheckResult> in_process_moments_check<3>(const Setup<3>&, const Scheme<3, Real>&, const ExternalSpec&,
+                                                                const Claims<3>&, int, const Tolerance&);
 
 }  // namespace mfv::verify

@@ -193,11 +193,14 @@ constexpr const char* kWalls =
 constexpr const char* kWallsContinuous =
     "the continuous forms integrate over the case's bounding box, which with wall particles is not the fluid's domain";
 
-/// A check formed from the weights, which a subprocess scheme does not give.
+/// A check formed from the weights at every particle, which a scheme of the protocol does not give.
 template <int Dim>
 void skip_weights_check(const char* type, const Unit<Dim>& u, Context& ctx) {
   skip(type, u, Skip::cannot_run,
-       "a subprocess scheme gives values, not the weights this check is formed from; plugins and C++ schemes get it", ctx);
+       u.ext->in_process ? "an in-process scheme gives values, not the weights at every particle this check is formed from (probing "
+                           "them would take a call per particle); plugins and C++ schemes get it"
+                         : "a subprocess scheme gives values, not the weights this check is formed from; plugins and C++ schemes get it",
+       ctx);
 }
 
 /// The conservation of the unit's gradient: claimed by the scheme or its [[scheme]] entry.
@@ -239,12 +242,15 @@ void run_unit(const AdjointCheck& check, const Unit<Dim>& u, Context& ctx) {
 
 template <int Dim>
 void run_unit(const MomentsCheck& check, const Unit<Dim>& u, Context& ctx) {
+  if (u.ext && u.ext->in_process) {
+    ctx.add(in_process_moments_check(u.setup, u.scheme, *u.ext, u.claims, check.sample, ctx.suite.tolerances.moments),
+            id_of("moments", u));
+    return;
+  }
   if (u.ext)
     return skip("moments", u, Skip::cannot_run,
-                u.ext->in_process ? "an in-process scheme is called on whole particle sets; the moment check probes a scheme's weights "
-                                    "particle by particle, which is not done for it; plugins and C++ schemes get this check"
-                                  : "a subprocess scheme's weights would take one call per neighbour of every sampled particle; plugins "
-                                    "and C++ schemes get this check (docs/external.md)",
+                "a subprocess scheme's weights would take one call per neighbour of every sampled particle; plugins, C++ and "
+                "in-process schemes get this check (docs/external.md)",
                 ctx);
   ctx.add(moments_check(u.setup, u.scheme, u.claims, check.sample, ctx.suite.tolerances.moments), id_of("moments", u));
 }

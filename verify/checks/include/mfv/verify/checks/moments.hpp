@@ -9,6 +9,7 @@
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/claims.hpp"
 #include "mfv/verify/checks/result.hpp"
+#include "mfv/verify/schemes/external.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
 #include <vector>
@@ -18,5 +19,13 @@ namespace mfv::verify {
 template <int Dim>
 std::vector<CheckResult> moments_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims, int sample,
                                        const Tolerance& tol);
+
+/// The moment check of an in-process scheme (ExternalSpec::in_process): the same probes and
+/// conditions, each probe one call of the scheme on the sampled particle's stencil (the particle
+/// and its neighbours), whose value at the particle is the probed weight. Presumes what the
+/// conditions do: a value at a particle depends on its neighbours only.
+template <int Dim>
+std::vector<CheckResult> in_process_moments_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
+                                                  const Claims<Dim>& claims, int sample, const Tolerance& tol);
 
 }  // namespace mfv::verify
