@@ -24,6 +24,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 if(NOT MFV_LIBS_ONLY)
   find_package(fmt REQUIRED)
   find_package(CLI11 REQUIRED)
+  find_package(pugixml REQUIRED)
+  find_package(ZLIB REQUIRED)
+  # HDF5 through pkg-config (FindHDF5 probes with a C compiler, which a C++ project using the
+  # installed package need not enable).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 endif()
 
 # Warning flags as an interface target, linked PRIVATE so they never leak to users.

@@ -5,7 +5,7 @@ include(CMakePackageConfigHelpers)
 set(MFV_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/mfverify)
 set(MFV_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/MFVerify)
 
-set(mfv_libraries core kernels particles neighbors fields geometry quadrature oracle schemes batch verify)
+set(mfv_libraries core kernels particles particle_files neighbors fields geometry quadrature oracle schemes batch verify)
 foreach(lib IN LISTS mfv_libraries)
   set_target_properties(mfv_${lib} PROPERTIES EXPORT_NAME ${lib})
 endforeach()
@@ -22,7 +22,7 @@ install(TARGETS ${mfv_targets} mfv_plugin_abi mfv_warnings mfverify EXPORT MFVer
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS mfv_mutants LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/mfverify)
-foreach(dir core kernels particles neighbors fields geometry quadrature oracle schemes batch)
+foreach(dir core kernels particles particle_files neighbors fields geometry quadrature oracle schemes batch)
   install(DIRECTORY lib/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 foreach(module IN LISTS MFV_VERIFY_MODULES)

@@ -4,7 +4,7 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 pybind11_add_module(mfv_python MODULE src/module.cpp)
 set_target_properties(mfv_python PROPERTIES OUTPUT_NAME _mfverify LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/mfverify)
-target_link_libraries(mfv_python PRIVATE mfv_verify fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(mfv_python PRIVATE mfv_verify mfv_particle_files fmt::fmt OpenMP::OpenMP_CXX)
 target_compile_definitions(mfv_python PRIVATE MFV_VERSION="${PROJECT_VERSION}" MFV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MFV_INSTALLED_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/mfverify")
 

@@ -29,6 +29,7 @@ endfunction()
 
 mfv_add_test(kernels SOURCES kernels/test_kernels.cpp LIBS mfv_kernels mfv_particles mfv_oracle)
 mfv_add_test(particles SOURCES particles/test_particles.cpp LIBS mfv_particles)
+mfv_add_test(particle_files SOURCES particle_files/test_particle_files.cpp LIBS mfv_particle_files mfv_particles)
 mfv_add_test(neighbors SOURCES neighbors/test_neighbors.cpp LIBS mfv_neighbors mfv_particles FULL)
 mfv_add_test(core SOURCES core/test_blocked_product.cpp LIBS mfv_core)
 mfv_add_test(fields SOURCES fields/test_fields.cpp LIBS mfv_fields)

@@ -91,15 +91,16 @@ def converge(scheme, dim, kernel, field=None, claims=None, operator="derivatives
 
 
 def eval(particles, scheme, kernel, h, operator="derivatives", field="f", h_mode=None, targets=None, interface=None,
-         override_sides=False, periodic=None, fallback=None, cond_max=None, precision="long-double"):
+         override_sides=False, periodic=None, fallback=None, cond_max=None, precision="long-double", h5_group="/"):
     """`mfverify eval` in Python: the scheme's values and diagnostics at the targets, as a dict of
     arrays: index, the value columns (numpy.longdouble, float64 with precision "double"; NaN where
     the CSV has an empty cell),
     n_neighbors, n_same_side, cond, status (and fallback with a fallback chain); the same numbers
     as the command's output to the last digit.
 
-    particles: a particle file (CSV, docs/formats.md) or a dict of arrays: "x" (N x d, or N in
-    1D), "volume", optionally "side", "h", "kind" (0 fluid, 1 wall), and the field columns. The
+    particles: a particle file (CSV, VTK XML .vtu / .vtp, or HDF5 .h5 with its group h5_group;
+    docs/formats.md) or a dict of arrays: "x" (N x d, or N in 1D), "volume", optionally "side",
+    "h", "kind" (0 fluid, 1 wall), and the field columns. The
     other arguments are the command's options: h a number or "per-particle", h_mode, operator
     (derivatives, gradient, laplacian, divergence, curl), field (a name, or a list of the
     components), targets (indices), interface (a file), periodic ("x=0:1,y=0:1"), fallback
@@ -118,7 +119,7 @@ def eval(particles, scheme, kernel, h, operator="derivatives", field="f", h_mode
     spec.periodic = periodic or ""
     spec.fallback = fallback or "none"
     spec.cond_max = "" if cond_max is None else repr(float(cond_max))
-    return _mfverify._eval(particles, spec, precision)
+    return _mfverify._eval(particles, spec, precision, h5_group)
 
 
 def compare(base, head, drift=None, policy=None):

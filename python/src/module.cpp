@@ -8,6 +8,7 @@
 // is raised again by check().
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/particle_files/particle_file.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/evaluation/evaluation.hpp"
@@ -448,7 +449,7 @@ ParticleSet<Dim, Scalar> convert(const ParticleSet<Dim, Real>& p) {
 }
 
 template <typename Scalar>
-py::dict eval_in(const EvalSpec& spec, const py::object& particles) {
+py::dict eval_in(const EvalSpec& spec, const py::object& particles, const std::string& h5_group) {
   if (py::isinstance<py::dict>(particles)) {
     const py::dict d = py::reinterpret_borrow<py::dict>(particles);
     if (!d.contains("x")) throw InputError("particles: no 'x' (the positions, N x d)");
@@ -463,11 +464,11 @@ py::dict eval_in(const EvalSpec& spec, const py::object& particles) {
     }
   }
   const std::string path = py::str(particles).cast<std::string>();
-  const std::string text = read_file(path);
-  switch (particle_csv_dimension(text, path)) {
-    case 1: return dict_of(evaluate_particles<1, Scalar>(spec, parse_particle_csv<1, Scalar>(text, path)));
-    case 2: return dict_of(evaluate_particles<2, Scalar>(spec, parse_particle_csv<2, Scalar>(text, path)));
-    default: return dict_of(evaluate_particles<3, Scalar>(spec, parse_particle_csv<3, Scalar>(text, path)));
+  const ParticleFileOptions options{h5_group};
+  switch (particle_file_dimension(path, options)) {
+    case 1: return dict_of(evaluate_particles<1, Scalar>(spec, read_particles<1, Scalar>(path, options)));
+    case 2: return dict_of(evaluate_particles<2, Scalar>(spec, read_particles<2, Scalar>(path, options)));
+    default: return dict_of(evaluate_particles<3, Scalar>(spec, read_particles<3, Scalar>(path, options)));
   }
 }
 
@@ -517,12 +518,12 @@ PYBIND11_MODULE(_mfverify, m) {
 
   m.def(
       "_eval",
-      [](const py::object& particles, const EvalSpec& spec, const std::string& precision) {
-        if (precision == "double") return eval_in<double>(spec, particles);
+      [](const py::object& particles, const EvalSpec& spec, const std::string& precision, const std::string& h5_group) {
+        if (precision == "double") return eval_in<double>(spec, particles, h5_group);
         if (precision != "long-double") throw InputError("precision: expected long-double or double, got '" + precision + "'");
-        return eval_in<Real>(spec, particles);
+        return eval_in<Real>(spec, particles, h5_group);
       },
-      py::arg("particles"), py::arg("spec"), py::arg("precision"));
+      py::arg("particles"), py::arg("spec"), py::arg("precision"), py::arg("h5_group"));
   py::class_<EvalSpec>(m, "_EvalSpec")
       .def(py::init<>())
       .def_readwrite("source", &EvalSpec::source)

@@ -7,11 +7,30 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace mfv::test {
+
+/// A fresh directory under the system's temporary directory, removed at the end of the test.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& name = "tmp")
+      : path(std::filesystem::temp_directory_path() / ("mfv-test-" + name + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
 
 /// Path of a file in the source tree.
 inline std::string source_path(const std::string& relative) { return std::string(MFV_SOURCE_DIR) + "/" + relative; }

@@ -42,18 +42,7 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
-/// A fresh directory under the system's temporary directory, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("mfv-test-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using mfv::test::TempDir;
 
 const std::string kPublished = mfv::test::source_path("reference/published/yan-xu-2015-tables.csv");
 

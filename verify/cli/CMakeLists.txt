@@ -13,7 +13,7 @@ add_executable(mfverify main.cpp eval_command.cpp generate_command.cpp seed_tabl
                bless_command.cpp oracle_command.cpp mutants_command.cpp random_command.cpp continuous_command.cpp
                report_command.cpp converge_command.cpp scheme_options.cpp kernels_command.cpp compare_command.cpp
                history_command.cpp)
-target_link_libraries(mfverify PRIVATE mfv_cli_options mfv_bench_command mfv_verify fmt::fmt CLI11::CLI11 mfv_warnings)
+target_link_libraries(mfverify PRIVATE mfv_cli_options mfv_bench_command mfv_verify mfv_particle_files fmt::fmt CLI11::CLI11 mfv_warnings)
 target_compile_definitions(mfverify PRIVATE MFV_VERSION="${PROJECT_VERSION}")
 # Where the docs and scripts run it from: build/verify/mfverify.
 set_target_properties(mfverify PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/verify)

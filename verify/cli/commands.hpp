@@ -48,6 +48,7 @@ struct EvalArgs {
   std::string op = "derivatives";
   std::string periodic;  ///< AXIS=LO:HI,... (empty: no periodic axis)
   std::string h_mode;    ///< with --h per-particle: gather (default), scatter, mean, average
+  std::string h5_group = "/";
   int order = 0;
   int digits = 0;
 };
@@ -55,7 +56,7 @@ void register_eval(CLI::App& app, EvalArgs& a);
 int eval_command(const EvalArgs& a);
 
 struct GenerateArgs {
-  std::string layout, out = "-", function, m, n;
+  std::string layout, out = "-", function, m, n, h5_group = "/";
   // lattice
   int dim = 0;
   std::string count, dx, origin, perturb = "0", split_x, field_name = "f", grading = "1", interface;
@@ -125,7 +126,7 @@ int random_command(const RandomArgs& a);
 
 struct ContinuousArgs {
   std::string particles, scheme, kernel, h, function, interface, domain, targets = "all", tolerance = "1e-11", out,
-      op = "derivatives", h_mode, h_field;
+      op = "derivatives", h_mode, h_field, h5_group = "/";
   SchemeArgs schemes;
   std::vector<std::string> side_function, component;
   bool convergence = false;

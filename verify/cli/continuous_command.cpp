@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include "mfv/particle_files/particle_file.hpp"
+
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/core/format.hpp"
@@ -37,7 +39,9 @@ void register_continuous(CLI::App& app, ContinuousArgs& o) {
       "kernel (docs/mathematics.md, \"Variable smoothing length\"). Outside gather mode the continuous form also\n"
       "needs h between the particles, W(y - x, h(y)): give it as a field of position with --h-field EXPR (then\n"
       "every particle's h is EXPR at the particle, and the file's h column is not read).");
-  cmd->add_option("--particles", o.particles, "particle CSV file");
+  cmd->add_option("--particles", o.particles, "particle file: CSV, VTK XML (.vtu, .vtp) or HDF5 (.h5; docs/formats.md)");
+  cmd->add_option("--h5-group", o.h5_group, "the group of an HDF5 file's datasets (PySPH: /particles/NAME/arrays, H5Part: /Step#0)")
+      ->capture_default_str();
   cmd->add_option("--scheme", o.scheme,
                   "scheme: a built-in, or one of --plugin or --external (split against the continuous form of the built-in "
                   "it claims to equal)");
@@ -115,8 +119,8 @@ std::pair<Smoothing<Real>, std::optional<quadrature::SmoothingField<Dim>>> conti
 }
 
 template <int Dim>
-int run_decomposition(const ContinuousArgs& o, const std::string& text) {
-  auto particles = parse_particle_csv<Dim, Real>(text, o.particles);
+int run_decomposition(const ContinuousArgs& o) {
+  auto particles = read_particles<Dim, Real>(o.particles, ParticleFileOptions{o.h5_group});
   auto [lo, hi] = verify::cell_box<Dim>(particles);
   if (!o.domain.empty()) {
     const auto colon = o.domain.find(':');
@@ -268,11 +272,10 @@ int continuous_command(const ContinuousArgs& args) {
     return exit_code::ok;
   }
   if (o.particles.empty()) throw InputError("give --particles FILE (or --convergence)");
-  const std::string text = read_file(o.particles);
-  switch (particle_csv_dimension(text, o.particles)) {
-    case 1: return run_decomposition<1>(o, text);
-    case 2: return run_decomposition<2>(o, text);
-    default: return run_decomposition<3>(o, text);
+  switch (particle_file_dimension(o.particles, ParticleFileOptions{o.h5_group})) {
+    case 1: return run_decomposition<1>(o);
+    case 2: return run_decomposition<2>(o);
+    default: return run_decomposition<3>(o);
   }
 }
 

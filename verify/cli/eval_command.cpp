@@ -2,12 +2,14 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
+#include "mfv/particle_files/particle_file.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/schemes/scheme.hpp"
 #include "mfv/verify/evaluation/evaluation.hpp"
 #include "mfv/verify/reports/eval_output.hpp"
 
 #include <cstdio>
+#include <type_traits>
 #include <utility>
 
 namespace mfv::cli {
@@ -47,7 +49,9 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
       "         mfverify eval --particles P.csv --scheme cspm --kernel quintic --h per-particle --h-mode mean\n"
       "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");
-  cmd->add_option("--particles", o.particles, "particle CSV file (docs/formats.md)")->required();
+  cmd->add_option("--particles", o.particles, "particle file: CSV, VTK XML (.vtu, .vtp) or HDF5 (.h5; docs/formats.md)")->required();
+  cmd->add_option("--h5-group", o.h5_group, "the group of an HDF5 file's datasets (PySPH: /particles/NAME/arrays, H5Part: /Step#0)")
+      ->capture_default_str();
   add_scheme_options(cmd, o.schemes);
   cmd->add_option("--scheme", o.scheme, "scheme name (a built-in, or one of --plugin or --external)");
   cmd->add_option("--order", o.order, "order K for --scheme rsph or rdsph (same as rsphK)");
@@ -63,7 +67,10 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       ->capture_default_str();
   cmd->add_option("--operator", o.op, "derivatives, gradient, laplacian, divergence or curl")->capture_default_str();
   cmd->add_option("--targets", o.targets, "'all' or comma-separated 0-based particle indices")->capture_default_str();
-  cmd->add_option("--out", o.out, "write the CSV to FILE (atomically) instead of standard output");
+  cmd->add_option("--out", o.out,
+                  "write the output to FILE (atomically) instead of standard output: CSV, or by the name's extension VTK XML\n"
+                  "(.vtu, .vtp: for ParaView, in double) or HDF5 (.h5, in the precision's scalar), the particles' positions and\n"
+                  "the columns as point data / datasets (status 0 ok, 1 ill-conditioned, 2 singular; NaN for an empty cell)");
   cmd->add_option("--precision", o.precision, "scalar type: long-double (reference) or double")
       ->capture_default_str();
   cmd->add_option("--digits", o.digits, "significant digits of the values (default: shortest round-trip)");
@@ -98,7 +105,7 @@ std::string scheme_name(const EvalArgs& o) {
 }
 
 template <int Dim, typename Scalar>
-int run(const EvalArgs& o, const std::string& text) {
+int run(const EvalArgs& o) {
   verify::EvalSpec spec;
   spec.source = o.particles;
   spec.scheme = scheme_name(o);
@@ -113,10 +120,15 @@ int run(const EvalArgs& o, const std::string& text) {
   spec.periodic = o.periodic;
   spec.fallback = o.fallback;
   spec.cond_max = o.cond_max;
-  auto particles = parse_particle_csv<Dim, Scalar>(text, o.particles);
+  auto particles = read_particles<Dim, Scalar>(o.particles, ParticleFileOptions{o.h5_group});
   if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
+  const auto positions = particles.positions;
   const auto ev = verify::evaluate_particles<Dim, Scalar>(spec, std::move(particles));
-  write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
+  if (!o.out.empty() && particle_format(o.out) != ParticleFormat::csv)
+    write_particle_columns(o.out, verify::evaluation_columns(ev, positions), ParticleFileOptions{o.h5_group},
+                           std::is_same_v<Scalar, Real>);
+  else
+    write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
   if (ev.n_fallback() > 0)
     std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",
                  ev.n_fallback(), ev.targets.size(), spec.scheme.c_str(), verify::describe_fallbacks(ev, 10).c_str());
@@ -127,11 +139,11 @@ int run(const EvalArgs& o, const std::string& text) {
 }
 
 template <typename Scalar>
-int run_scalar(const EvalArgs& o, const std::string& text) {
-  switch (particle_csv_dimension(text, o.particles)) {
-    case 1: return run<1, Scalar>(o, text);
-    case 2: return run<2, Scalar>(o, text);
-    default: return run<3, Scalar>(o, text);
+int run_scalar(const EvalArgs& o, int dim) {
+  switch (dim) {
+    case 1: return run<1, Scalar>(o);
+    case 2: return run<2, Scalar>(o);
+    default: return run<3, Scalar>(o);
   }
 }
 
@@ -143,8 +155,8 @@ int eval_command(const EvalArgs& o) {
     throw InputError("option --precision: expected long-double or double, got '" + o.precision + "'");
   // Check names before reading a possibly large file.
   Kernel::from_name(o.kernel);
-  const std::string text = read_file(o.particles);
-  return o.precision == "double" ? run_scalar<double>(o, text) : run_scalar<Real>(o, text);
+  const int dim = particle_file_dimension(o.particles, ParticleFileOptions{o.h5_group});
+  return o.precision == "double" ? run_scalar<double>(o, dim) : run_scalar<Real>(o, dim);
 }
 
 }  // namespace mfv::cli

@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include "mfv/particle_files/particle_file.hpp"
+
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/fields/polynomial.hpp"
@@ -30,7 +32,11 @@ void register_generate(CLI::App& app, GenerateArgs& o) {
       "              --field EXPR [--side-field S=EXPR ...]\n\n"
       "Example: mfverify generate seed-fig4 --out P.csv");
   cmd->add_option("layout", o.layout, "seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8, lattice or circle")->required();
-  cmd->add_option("--out", o.out, "output file (written atomically; '-' for standard output)")->capture_default_str();
+  cmd->add_option("--out", o.out,
+                  "output file (written atomically; '-' for standard output): CSV, or by the name's extension VTK XML\n"
+                  "(.vtu, .vtp; in double) or HDF5 (.h5, in long double; docs/formats.md)")
+      ->capture_default_str();
+  cmd->add_option("--h5-group", o.h5_group, "with --out P.h5: the group of the datasets")->capture_default_str();
   cmd->add_option("--function", o.function, "seed function for a seed layout: eq13, eq15, eq29, eq30, eq31, eq32, eq33");
   cmd->add_option("--m", o.m, "seed-fig2 (default 0) / seed-fig6 (required): move of the first moving particle");
   cmd->add_option("--n", o.n, "seed-fig2 (default 0) / seed-fig6 (required): move of the second moving particle");
@@ -172,18 +178,26 @@ ParticleSet<Dim, Real> finish_lattice(const GenerateArgs& o, ParticleSet<Dim, Re
   return set;
 }
 
+/// Writes the set to --out: CSV, or by the name's extension VTK XML (double) or HDF5 (long double).
 template <int Dim>
-std::string seed_layout(const GenerateArgs& o, ParticleSet<Dim, Real> set, const std::string& default_eq) {
+void write_set(const GenerateArgs& o, const ParticleSet<Dim, Real>& set) {
+  if (!o.out.empty() && o.out != "-" && particle_format(o.out) != ParticleFormat::csv)
+    write_particle_columns(o.out, columns_of(set), ParticleFileOptions{o.h5_group}, true);
+  else
+    write_output(o.out, format_particle_csv(set));
+}
+
+template <int Dim>
+void seed_layout(const GenerateArgs& o, ParticleSet<Dim, Real> set, const std::string& default_eq) {
   const std::string eq = o.function.empty() ? default_eq : o.function;
   sample_field(set, o.field_name, seed_function<Dim, Real>(eq), true);
   set.provenance.push_back("field " + o.field_name + ": Yan & Xu (2015) " + eq + " (with exact gradient columns)");
-  return format_particle_csv(set);
+  write_set(o, set);
 }
 
 }  // namespace
 
 int generate_command(const GenerateArgs& o) {
-  std::string text;
   const auto moves = [&](bool required) {
     if (required && (o.m.empty() || o.n.empty()))
       throw InputError("generate " + o.layout + ": give the moves with --m and --n");
@@ -194,24 +208,23 @@ int generate_command(const GenerateArgs& o) {
     throw InputError("options --m and --n apply to seed-fig2 and seed-fig6 only");
   if (o.layout == "seed-fig2") {
     const auto [m, n] = moves(false);
-    text = seed_layout<1>(o, seed::fig2<Real>(m, n), "eq13");
+    seed_layout<1>(o, seed::fig2<Real>(m, n), "eq13");
   }
-  else if (o.layout == "seed-fig4") text = seed_layout<1>(o, seed::fig4<Real>(), "eq30");
-  else if (o.layout == "seed-fig5") text = seed_layout<1>(o, seed::fig5<Real>(), "eq32");
+  else if (o.layout == "seed-fig4") seed_layout<1>(o, seed::fig4<Real>(), "eq30");
+  else if (o.layout == "seed-fig5") seed_layout<1>(o, seed::fig5<Real>(), "eq32");
   else if (o.layout == "seed-fig6") {
     const auto [m, n] = moves(true);
-    text = seed_layout<1>(o, seed::fig6<Real>(m, n), "eq30");
+    seed_layout<1>(o, seed::fig6<Real>(m, n), "eq30");
   }
-  else if (o.layout == "seed-fig8") text = seed_layout<2>(o, seed::fig8<Real>(), "eq33");
+  else if (o.layout == "seed-fig8") seed_layout<2>(o, seed::fig8<Real>(), "eq33");
   else if (o.layout == "lattice" || o.layout == "circle") {
-    if (o.dim == 1) text = format_particle_csv(make_lattice<1>(o));
-    else if (o.dim == 2) text = format_particle_csv(make_lattice<2>(o));
-    else if (o.dim == 3) text = format_particle_csv(make_lattice<3>(o));
+    if (o.dim == 1) write_set(o, make_lattice<1>(o));
+    else if (o.dim == 2) write_set(o, make_lattice<2>(o));
+    else if (o.dim == 3) write_set(o, make_lattice<3>(o));
     else throw InputError("generate " + o.layout + ": --dim must be 1, 2 or 3");
   } else {
     throw InputError("unknown layout '" + o.layout + "' (known: seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8, lattice, circle)");
   }
-  write_output(o.out, text);
   return exit_code::ok;
 }
 

@@ -117,6 +117,7 @@ template std::string format_roundtrip<double>(double);
 template std::string format_roundtrip<long double>(long double);
 template std::string format_significant<double>(double, int);
 template std::string format_significant<long double>(long double, int);
+template std::optional<float> parse_number<float>(std::string_view);
 template std::optional<double> parse_number<double>(std::string_view);
 template std::optional<long double> parse_number<long double>(std::string_view);
 

@@ -3,6 +3,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/file.hpp"
 #include "mfv/geometry/classify.hpp"
+#include "mfv/particle_files/particle_file.hpp"
 #include "mfv/particles/csv.hpp"
 #include "mfv/particles/generators.hpp"
 #include "mfv/schemes/stencil.hpp"
@@ -33,7 +34,7 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
     set = ball_with_walls<Dim, Real>(c.radius, c.dx, c.walls, Vec<Dim, Real>::Zero());
     if (c.perturbation > 0) perturb(set, c.perturbation * c.dx, c.seed);
   } else if (c.generator.empty()) {
-    set = read_particle_csv<Dim, Real>(c.file);
+    set = read_particles<Dim, Real>(c.file, ParticleFileOptions{c.h5_group});
   } else {
     bool made = false;
     if constexpr (Dim == 1) {
@@ -54,7 +55,7 @@ ParticleSet<Dim, Real> case_particles(const CaseSpec& c, const geometry::Interfa
 
 int case_dimension(const CaseSpec& c) {
   if (c.dimension > 0) return c.dimension;
-  return particle_csv_dimension(read_file(c.file), c.file);
+  return particle_file_dimension(c.file, ParticleFileOptions{c.h5_group});
 }
 
 template <int Dim>

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <vector>
 
 namespace mfv::verify {
@@ -29,6 +30,32 @@ std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits)
     out += "\n";
   }
   return out;
+}
+
+template <int Dim, typename Scalar>
+ParticleColumns evaluation_columns(const Evaluation<Dim, Scalar>& ev, const std::vector<Vec<Dim, Scalar>>& positions) {
+  ParticleColumns c;
+  const std::size_t n = ev.targets.size();
+  const auto add = [&](const std::string& name, bool integer, auto value) {
+    Column col{name, std::vector<long double>(n), "column '" + name + "'", integer};
+    for (std::size_t t = 0; t < n; ++t) col.values[t] = static_cast<long double>(value(t));
+    c.columns.push_back(std::move(col));
+  };
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < Dim; ++a) add(axes[a], false, [&](std::size_t t) { return positions[static_cast<std::size_t>(ev.targets[t])][a]; });
+  add("index", true, [&](std::size_t t) { return ev.targets[t]; });
+  for (std::size_t o = 0; o < ev.outputs.size(); ++o)
+    add(ev.outputs[o].name, false, [&](std::size_t t) {
+      const auto& d = ev.diagnostics[t];
+      const std::size_t given = d.fallback > 0 ? ev.fallback_outputs[static_cast<std::size_t>(d.fallback - 1)] : ev.outputs.size();
+      return d.status == SolveStatus::ok && o < given ? ev.value(t, o) : std::numeric_limits<Scalar>::quiet_NaN();
+    });
+  add("n_neighbors", true, [&](std::size_t t) { return ev.diagnostics[t].n_neighbors; });
+  add("n_same_side", true, [&](std::size_t t) { return ev.diagnostics[t].n_same_side; });
+  add("cond", false, [&](std::size_t t) { return ev.diagnostics[t].cond; });
+  add("status", true, [&](std::size_t t) { return static_cast<int>(ev.diagnostics[t].status); });
+  if (!ev.fallback_schemes.empty()) add("fallback", true, [&](std::size_t t) { return ev.diagnostics[t].fallback; });
+  return c;
 }
 
 namespace {
@@ -85,6 +112,12 @@ std::string describe_fallbacks(const Evaluation<Dim, Scalar>& ev, std::size_t ma
   return out + "fallbacks used: " + counts + "\n";
 }
 
+template ParticleColumns evaluation_columns<1, double>(const Evaluation<1, double>&, const std::vector<Vec<1, double>>&);
+template ParticleColumns evaluation_columns<2, double>(const Evaluation<2, double>&, const std::vector<Vec<2, double>>&);
+template ParticleColumns evaluation_columns<3, double>(const Evaluation<3, double>&, const std::vector<Vec<3, double>>&);
+template ParticleColumns evaluation_columns<1, Real>(const Evaluation<1, Real>&, const std::vector<Vec<1, Real>>&);
+template ParticleColumns evaluation_columns<2, Real>(const Evaluation<2, Real>&, const std::vector<Vec<2, Real>>&);
+template ParticleColumns evaluation_columns<3, Real>(const Evaluation<3, Real>&, const std::vector<Vec<3, Real>>&);
 template std::string format_evaluation_csv<1, double>(const Evaluation<1, double>&, int);
 template std::string format_evaluation_csv<2, double>(const Evaluation<2, double>&, int);
 template std::string format_evaluation_csv<3, double>(const Evaluation<3, double>&, int);

@@ -265,7 +265,7 @@ InterfaceSpec read_interface(Reader& r, const std::string& dir) {
   return f;
 }
 
-const std::vector<std::string> kCaseKeys{"name", "generator", "file", "dimension", "count", "dx", "perturbation", "seed",
+const std::vector<std::string> kCaseKeys{"name", "generator", "file", "h5_group", "dimension", "count", "dx", "perturbation", "seed",
                                          "grading", "interface", "on_interface", "m", "n", "kernels", "h", "h_over_dx",
                                          "support_over_dx", "classes", "shuffle", "periodic", "h_per_particle", "h_modes",
                                          "step", "walls", "radius"};
@@ -312,7 +312,9 @@ CaseSpec read_case(Reader& r, const std::string& dir) {
     c.file = resolve(dir, *file);
     std::error_code ec;
     if (!std::filesystem::exists(c.file, ec)) r.fail("file", "no such file: " + c.file);
+    if (const auto group = r.string("h5_group")) c.h5_group = *group;
   } else {
+    if (r.has("h5_group")) r.fail("h5_group", "only for a case read from an HDF5 file (file = \"P.h5\")");
     c.generator = *generator;
     static const std::set<std::string> known{"lattice", "circle", "seed-fig2", "seed-fig4", "seed-fig5", "seed-fig6", "seed-fig8"};
     if (!known.count(c.generator))

@@ -47,7 +47,8 @@ struct CaseSpec {
   long line = 0;
   int dimension = 0;
   std::string generator;  ///< lattice, circle, seed-fig2, seed-fig4, seed-fig5, seed-fig6, seed-fig8; empty: file
-  std::string file;       ///< particle CSV (resolved against the suite's directory)
+  std::string file;       ///< particle file: CSV, VTK XML or HDF5 (resolved against the suite's directory)
+  std::string h5_group = "/";  ///< an HDF5 file's group of datasets
   std::vector<int> count;
   Real dx = 0;
   Real perturbation = 0;  ///< amplitude in units of dx

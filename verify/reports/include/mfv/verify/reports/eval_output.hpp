@@ -1,6 +1,7 @@
 // The output of `mfverify eval` (docs/formats.md).
 #pragma once
 
+#include "mfv/particles/columns.hpp"
 #include "mfv/schemes/scheme.hpp"
 
 #include <string>
@@ -15,6 +16,13 @@ namespace mfv::verify {
 /// scheme does not estimate are empty.
 template <int Dim, typename Scalar>
 std::string format_evaluation_csv(const Evaluation<Dim, Scalar>& ev, int digits);
+
+/// The output as the columns of a VTK XML or HDF5 file (eval --out X.vtu, X.h5): the targets'
+/// positions x [, y [, z]], index, the value columns (NaN where the CSV's cell is empty),
+/// n_neighbors, n_same_side, cond, status (0 ok, 1 ill-conditioned, 2 singular) and, with a
+/// fallback chain, fallback (0 the scheme's own, k the k-th scheme of the chain).
+template <int Dim, typename Scalar>
+ParticleColumns evaluation_columns(const Evaluation<Dim, Scalar>& ev, const std::vector<Vec<Dim, Scalar>>& positions);
 
 /// One line per particle that is not ok (at most max_lines, then a count of the rest):
 /// "particle 11: singular (2 particles in the neighbour subset for 3 unknowns)".

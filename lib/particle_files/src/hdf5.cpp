@@ -1,0 +1,163 @@
+#include "mfv/particle_files/hdf5.hpp"
+
+#include "mfv/core/error.hpp"
+
+#include <hdf5.h>
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+namespace mfv {
+
+namespace {
+
+/// An HDF5 identifier closed on scope exit.
+struct Handle {
+  hid_t id = H5I_INVALID_HID;
+  herr_t (*close)(hid_t) = nullptr;
+  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  ~Handle() {
+    if (id >= 0 && close) close(id);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  bool ok() const { return id >= 0; }
+};
+
+/// HDF5 prints its error stack to stderr unless told not to: the errors become InputErrors here.
+void quiet_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+std::string joined(const std::string& group, const std::string& name) {
+  return group == "/" ? "/" + name : group + "/" + name;
+}
+
+}  // namespace
+
+ParticleColumns read_hdf5_columns(const std::string& path, const std::string& group_path) {
+  quiet_hdf5();
+  const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
+  {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot read: no such file");
+  }
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (no HDF5 signature)");
+  const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) fail("not a readable HDF5 file (damaged or truncated)");
+  const std::string group = group_path.empty() ? "/" : group_path;
+  if (group != "/" && H5Lexists(file.id, group.c_str(), H5P_DEFAULT) <= 0)
+    fail(fmt::format("no group '{}' (--h5-group: PySPH writes /particles/<array>/arrays, H5Part /Step#0)", group));
+  const Handle g(H5Gopen2(file.id, group.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.ok()) fail(fmt::format("'{}' is not a group", group));
+  H5G_info_t info;
+  if (H5Gget_info(g.id, &info) < 0) fail(fmt::format("group '{}' cannot be read (damaged?)", group));
+  ParticleColumns c;
+  c.source = path;
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len = H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail(fmt::format("group '{}': link {} cannot be read (damaged?)", group, k));
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT);
+    name.resize(static_cast<std::size_t>(len));
+    const std::string where = fmt::format("dataset '{}'", joined(group, name));
+    H5O_info_t oinfo;
+    if (H5Oget_info_by_name2(g.id, name.c_str(), &oinfo, H5O_INFO_BASIC, H5P_DEFAULT) < 0)
+      fail(fmt::format("'{}' cannot be read (damaged, or a dangling link?)", joined(group, name)));
+    if (oinfo.type != H5O_TYPE_DATASET) continue;  // subgroups (PySPH's constants, ...) are not columns
+    const Handle ds(H5Dopen2(g.id, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds.ok()) fail(where + ": cannot be opened (damaged?)");
+    const Handle space(H5Dget_space(ds.id), H5Sclose);
+    const Handle type(H5Dget_type(ds.id), H5Tclose);
+    if (!space.ok() || !type.ok()) fail(where + ": its dataspace or type cannot be read (damaged?)");
+    const int rank = H5Sget_simple_extent_ndims(space.id);
+    if (rank != 1)
+      fail(fmt::format("{}: rank {}, expected a 1-D dataset (one value per particle; a vector as NAME_x, NAME_y, NAME_z)", where, rank));
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(space.id, &n, nullptr);
+    const H5T_class_t cls = H5Tget_class(type.id);
+    if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+      fail(where + ": not numeric (an integer or float dataset is a column; strings, compounds and the like are not)");
+    if (n > (hsize_t{1} << 36)) fail(where + ": too many values");
+    Column col;
+    col.name = name;
+    col.where = where;
+    col.integer = cls == H5T_INTEGER;
+    col.values.resize(static_cast<std::size_t>(n));
+    herr_t rc = 0;
+    if (cls == H5T_FLOAT) {
+      rc = H5Dread(ds.id, H5T_NATIVE_LDOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col.values.data());
+    } else if (H5Tget_sign(type.id) == H5T_SGN_NONE) {
+      std::vector<unsigned long long> v(static_cast<std::size_t>(n));
+      rc = H5Dread(ds.id, H5T_NATIVE_ULLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      for (std::size_t i = 0; i < v.size(); ++i) col.values[i] = static_cast<long double>(v[i]);
+    } else {
+      std::vector<long long> v(static_cast<std::size_t>(n));
+      rc = H5Dread(ds.id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      for (std::size_t i = 0; i < v.size(); ++i) col.values[i] = static_cast<long double>(v[i]);
+    }
+    if (rc < 0) fail(where + ": its values cannot be read (damaged or truncated?)");
+    c.columns.push_back(std::move(col));
+  }
+  if (c.columns.empty()) fail(fmt::format("group '{}' holds no dataset (--h5-group names the group of the columns)", group));
+  drop_zero_axes(c);
+  return c;
+}
+
+void write_hdf5_columns(const std::string& path, const std::string& group, const ParticleColumns& c, bool long_double) {
+  quiet_hdf5();
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp =
+      (target.has_parent_path() ? target.parent_path() : std::filesystem::path(".")) /
+      fmt::format(".{}.tmp.{}", target.filename().string(), static_cast<long>(getpid()));
+  const auto fail = [&](const std::string& what) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw InputError(path + ": " + what);
+  };
+  {
+    const Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) fail("cannot create the file (is its directory writable?)");
+    hid_t where = file.id;
+    std::unique_ptr<Handle> g;
+    if (!group.empty() && group != "/") {
+      const Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+      H5Pset_create_intermediate_group(lcpl.id, 1);
+      g = std::make_unique<Handle>(H5Gcreate2(file.id, group.c_str(), lcpl.id, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      if (!g->ok()) fail(fmt::format("cannot create the group '{}'", group));
+      where = g->id;
+    }
+    for (const auto& col : c.columns) {
+      const hsize_t n = col.values.size();
+      const Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+      const hid_t file_type = col.integer ? H5T_STD_I64LE : long_double ? H5T_NATIVE_LDOUBLE : H5T_IEEE_F64LE;
+      const Handle ds(H5Dcreate2(where, col.name.c_str(), file_type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (!ds.ok()) fail(fmt::format("cannot create the dataset '{}'", joined(group.empty() ? "/" : group, col.name)));
+      herr_t rc;
+      if (col.integer) {
+        std::vector<long long> v(col.values.begin(), col.values.end());
+        rc = H5Dwrite(ds.id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      } else {
+        rc = H5Dwrite(ds.id, H5T_NATIVE_LDOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col.values.data());
+      }
+      if (rc < 0) fail(fmt::format("cannot write the dataset '{}'", col.name));
+    }
+    g.reset();
+    if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("cannot write the file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, target, ec);
+  if (ec) fail("cannot move the written file into place: " + ec.message());
+}
+
+}  // namespace mfv
