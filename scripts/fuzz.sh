@@ -28,7 +28,8 @@ nice_level=${NICE:-19}
 budget=${1:-10000000}
 shift || true
 all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
-     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_history_db fuzz_neighbors)
+     fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_history_db fuzz_neighbors
+     fuzz_vtk fuzz_hdf5)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 case "$budget" in
@@ -62,6 +63,8 @@ seeds() {
     fuzz_compare_toml) printf '%s\n' "$root"/reference/compare.toml "$root"/tests/corpus/compare/*.toml ;;
     fuzz_history_db) printf '%s\n' "$root/tests/fuzz/seeds/history" "$root"/tests/corpus/history/*.db ;;
     fuzz_neighbors) printf '%s\n' "$root/tests/fuzz/seeds/neighbors" ;;
+    fuzz_vtk) printf '%s\n' "$root"/tests/particle_files/data/*.vt? "$root"/tests/corpus/particle_files/*.vtu ;;
+    fuzz_hdf5) printf '%s\n' "$root"/tests/particle_files/data/*.h5 "$root"/tests/corpus/particle_files/*.h5 ;;
   esac
 }
 
@@ -71,10 +74,10 @@ max_len=${MAX_LEN:-4096}
 parallel=${PARALLEL:-1}
 
 # The largest input of target T: a history database is at least three pages of 512 bytes and its
-# seeds (tests/fuzz/seeds/history) are up to 8 KB.
+# seeds (tests/fuzz/seeds/history) are up to 8 KB; the VTK and HDF5 seeds are up to 16 KB.
 target_max_len() {
   case "$1" in
-    fuzz_history_db) echo $((max_len > 16384 ? max_len : 16384)) ;;
+    fuzz_history_db | fuzz_vtk | fuzz_hdf5) echo $((max_len > 16384 ? max_len : 16384)) ;;
     *) echo "$max_len" ;;
   esac
 }

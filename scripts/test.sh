@@ -7,7 +7,7 @@ build=${BUILD_DIR:-build}
 full=OFF
 [ "${FULL:-0}" = "1" ] && full=ON
 # The full tier's tests of a real browser and of PySPH need their packages (they skip without).
-if [ "$full" = ON ]; then ./scripts/install-deps.sh chromium python3-pysph; else ./scripts/install-deps.sh; fi
+if [ "$full" = ON ]; then ./scripts/install-deps.sh chromium python3-pysph python3-vtk9; else ./scripts/install-deps.sh; fi
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMFV_WERROR=ON -DMFV_FULL_TESTS=$full
 cmake --build "$build" -j"$(nproc)"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -30,6 +30,13 @@ endfunction()
 mfv_add_test(kernels SOURCES kernels/test_kernels.cpp LIBS mfv_kernels mfv_particles mfv_oracle)
 mfv_add_test(particles SOURCES particles/test_particles.cpp LIBS mfv_particles)
 mfv_add_test(particle_files SOURCES particle_files/test_particle_files.cpp LIBS mfv_particle_files mfv_particles)
+# The installed VTK's, meshio's and h5py's writers run afresh (full tier; skipped, 77, without
+# python3-vtk9): every file they write gives the CSV's eval output bit for bit.
+if(MFV_FULL_TESTS)
+  add_test(NAME particle_files_fresh_writers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/particle_files/fresh_writers.py
+           $<TARGET_FILE:mfverify> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/particle-files-fresh)
+  set_tests_properties(particle_files_fresh_writers PROPERTIES LABELS full SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 mfv_add_test(neighbors SOURCES neighbors/test_neighbors.cpp LIBS mfv_neighbors mfv_particles FULL)
 mfv_add_test(core SOURCES core/test_blocked_product.cpp LIBS mfv_core)
 mfv_add_test(fields SOURCES fields/test_fields.cpp LIBS mfv_fields)

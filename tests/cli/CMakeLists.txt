@@ -261,6 +261,13 @@ add_test(NAME cli_history COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/history_cl
          ${work}/compare-base.json ${work}/compare-grown.json ${work}/compare-regressed.json)
 set_tests_properties(cli_history PROPERTIES LABELS "quick;cli" FIXTURES_REQUIRED "compare_base;compare_edited" FIXTURES_SETUP history_report)
 
+# --- particle files: the same particles as CSV, VTU, VTP and HDF5 give the same eval output bit for
+# bit; eval --out X.vtu / X.h5 read by meshio and h5py; a suite of file cases; damaged files
+# (tests/cli/particle_files_cli.py; skipped, 77, without numpy, meshio or h5py).
+add_test(NAME cli_particle_files COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/particle_files_cli.py $<TARGET_FILE:mfverify>
+         ${PROJECT_SOURCE_DIR} ${work}/particle-files)
+set_tests_properties(cli_particle_files PROPERTIES LABELS "quick;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # --- the CI templates of examples/ci, their commands run as GitHub Actions and GitLab CI would on
 # a fake solver repository: main, a branch that breaks the scheme, main again (skipped, 77,
 # without git, a git checkout or python3-yaml).

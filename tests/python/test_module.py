@@ -193,3 +193,15 @@ def test_converge_studies_a_callable_as_the_command_studies_a_builtin():
         mfverify.converge(cspm, claims=[0, 1], **{**study, "levels": 1})
     with pytest.raises(mfverify.InputError, match="claims"):
         mfverify.converge(cspm, **study)
+
+
+def test_eval_reads_vtk_and_hdf5_files():
+    """mfverify.eval on the VTU and HDF5 fixtures gives the CSV's values bit for bit."""
+    data = os.path.join(ROOT, "tests", "particle_files", "data")
+    args = dict(scheme="rsph2", kernel="quintic", h=0.3)
+    csv_ = mfverify.eval(os.path.join(data, "particles.csv"), **args)
+    for name, group in [("vtk-2d-appended-raw-zlib.vtu", "/"), ("meshio-2d-zlib.vtu", "/"), ("h5py-pysph.h5", "/particles/fluid/arrays")]:
+        got = mfverify.eval(os.path.join(data, name), h5_group=group, **args)
+        assert all(np.array_equal(got[k], csv_[k]) for k in ("index", "value", "d_x", "d_yy")), name
+    with pytest.raises(mfverify.InputError, match="no group '/nothing'"):
+        mfverify.eval(os.path.join(data, "h5py-pysph.h5"), h5_group="/nothing", **args)

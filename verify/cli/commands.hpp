@@ -80,7 +80,7 @@ void register_seed_tables(CLI::App& app, SeedTablesArgs& a);
 int seed_tables_command(const SeedTablesArgs& a);
 
 struct RunArgs {
-  std::string suite, json, junit, rerun, report, skipped = "fail";
+  std::string suite, json, junit, rerun, report, skipped = "fail", vtk;
   std::vector<std::string> filters;
   bool quiet = false, progress = false;
   bool with_builtins = false;

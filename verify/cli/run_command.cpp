@@ -2,14 +2,17 @@
 
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
+#include "mfv/particle_files/particle_file.hpp"
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 namespace mfv::cli {
@@ -57,6 +60,9 @@ void register_run(CLI::App& app, RunArgs& o) {
   run->add_option("--filter", o.filters, "run only checks whose id matches GLOB (repeatable)");
   run->add_option("--rerun-failed", o.rerun, "run only the checks that failed in a previous --json FILE");
   run->add_option("--report", o.report, "also write the summary as a Markdown report to FILE");
+  run->add_option("--vtk", o.vtk,
+                  "write a per-particle map of every failing reproduction check to DIR as VTK XML (.vtu, for ParaView):\n"
+                  "each particle's class and, per output, the achieved degree and the worst error / tolerance (docs/formats.md)");
   run->add_flag("--quiet", o.quiet, "print only failures and the verdict");
   run->add_flag("--progress", o.progress, "a progress bar on standard error for convergence studies");
   add_scheme_options(run, o.schemes);
@@ -69,6 +75,36 @@ void register_run(CLI::App& app, RunArgs& o) {
 
 }
 
+namespace {
+
+/// One .vtu per map in dir: the particles, their class (its index: docs/formats.md), evaluated
+/// (0 or 1), and per output achieved_NAME (the degree; -1 constants fail, -2 not evaluated) and
+/// ratio_NAME (worst error / tolerance over the claimed degrees).
+void write_maps(const std::string& dir, const std::vector<verify::ParticleMap>& maps) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("--vtk " + dir + ": cannot create the directory: " + ec.message());
+  for (const auto& m : maps) {
+    ParticleColumns c;
+    const std::size_t n = m.positions.size();
+    const auto add = [&](const std::string& name, bool integer, const auto& value) { add_column(c, name, integer, n, value); };
+    const char* axes[3] = {"x", "y", "z"};
+    for (int a = 0; a < m.dimension; ++a) add(axes[a], false, [&](std::size_t i) { return m.positions[i][static_cast<std::size_t>(a)]; });
+    add("class", true, [&](std::size_t i) { return m.particle_class[i]; });
+    add("evaluated", true, [&](std::size_t i) { return m.achieved.empty() || m.achieved[0][i] != -2 ? 1 : 0; });
+    for (std::size_t o = 0; o < m.outputs.size(); ++o) {
+      add("achieved_" + m.outputs[o], true, [&](std::size_t i) { return m.achieved[o][i]; });
+      add("ratio_" + m.outputs[o], false, [&](std::size_t i) { return m.ratio[o][i]; });
+    }
+    std::string name = m.id;
+    std::replace(name.begin(), name.end(), '/', '_');
+    write_particle_columns((std::filesystem::path(dir) / (name + ".vtu")).string(), c, {}, false);
+  }
+  std::printf("particle maps: %zu failing reproduction check(s) in %s\n", maps.size(), dir.c_str());
+}
+
+}  // namespace
+
 int run_command(const RunArgs& o) {
   const auto added = load_schemes(o.schemes);
   if (o.with_builtins && added.empty()) throw InputError("--with-builtins needs --plugin or --external");
@@ -79,6 +115,7 @@ int run_command(const RunArgs& o) {
   options.progress = o.progress;
   options.skipped = o.skipped == "warn" ? verify::SkipPolicy::warn : verify::SkipPolicy::fail;
   options.on_case = progress_line();
+  options.particle_maps = !o.vtk.empty();
   if (!o.rerun.empty()) {
     options.only = verify::failed_ids_from_json(o.rerun);
     if (options.only.empty()) {
@@ -101,6 +138,7 @@ int run_command(const RunArgs& o) {
   std::fputs(summary.c_str(), stdout);
   if (!o.json.empty()) write_output(o.json, verify::results_json(result));
   if (!o.junit.empty()) write_output(o.junit, verify::results_junit(result));
+  if (!o.vtk.empty()) write_maps(o.vtk, result.maps);
   return verify::exit_code(result);
 }
 

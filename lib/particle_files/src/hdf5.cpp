@@ -6,11 +6,16 @@
 
 #include <fmt/format.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 namespace mfv {
@@ -45,7 +50,9 @@ std::string joined(const std::string& group, const std::string& name) {
 
 }  // namespace
 
-ParticleColumns read_hdf5_columns(const std::string& path, const std::string& group_path) {
+namespace {
+
+ParticleColumns read_in_this_process(const std::string& path, const std::string& group_path) {
   quiet_hdf5();
   const auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   {
@@ -111,6 +118,123 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
   }
   if (c.columns.empty()) fail(fmt::format("group '{}' holds no dataset (--h5-group names the group of the columns)", group));
   drop_zero_axes(c);
+  return c;
+}
+
+// The columns cross from the reading process as: 'C', the column count, then per column its
+// name, where, integer flag, value count and values (long double bytes); or 'E' and the message
+// of an InputError.
+void put(std::string& out, const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); }
+void put_size(std::string& out, std::uint64_t v) { put(out, &v, sizeof v); }
+void put_text(std::string& out, const std::string& t) {
+  put_size(out, t.size());
+  out += t;
+}
+
+struct Cursor {
+  std::string_view in;
+  bool ok = true;
+  std::string_view take(std::size_t n) {
+    if (n > in.size()) {
+      ok = false;
+      return {};
+    }
+    const auto t = in.substr(0, n);
+    in.remove_prefix(n);
+    return t;
+  }
+  std::uint64_t size() {
+    std::uint64_t v = 0;
+    const auto t = take(sizeof v);
+    if (ok) std::memcpy(&v, t.data(), sizeof v);
+    return v;
+  }
+  std::string text() { return std::string(take(size())); }
+};
+
+bool write_all(int fd, const std::string& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+// libhdf5 is not robust against damaged files: some crash it (a fuzzed file made 1.10.8 read
+// through a null pointer in H5Gget_info). The file is therefore read in a child process; the
+// columns, or the InputError, come back through a pipe, and a child that dies says the file is
+// damaged.
+ParticleColumns read_hdf5_columns(const std::string& path, const std::string& group_path) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw InputError(path + ": cannot read it: no pipe for the reading process");
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw InputError(path + ": cannot read it: no process to read it in");
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string out;
+    try {
+      const ParticleColumns c = read_in_this_process(path, group_path);
+      out = "C";
+      put_size(out, c.columns.size());
+      for (const auto& col : c.columns) {
+        put_text(out, col.name);
+        put_text(out, col.where);
+        put_size(out, col.integer ? 1 : 0);
+        put_size(out, col.values.size());
+        put(out, col.values.data(), col.values.size() * sizeof(long double));
+      }
+    } catch (const InputError& e) {
+      out = std::string("E") + e.what();
+    } catch (const std::exception& e) {
+      out = std::string("E") + path + ": cannot read it: " + e.what();
+    }
+    ::_exit(write_all(fds[1], out) ? 0 : 3);
+  }
+  ::close(fds[1]);
+  std::string in;
+  char buffer[65536];
+  while (true) {
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    in.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(fmt::format("{}: damaged: libhdf5 crashed reading it (signal {})", path, WTERMSIG(status)));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || in.empty())
+    throw InputError(fmt::format("{}: damaged: libhdf5 failed reading it (exit {})", path, WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  if (in[0] == 'E') throw InputError(in.substr(1));
+  Cursor cur{std::string_view(in).substr(1)};
+  ParticleColumns c;
+  c.source = path;
+  const std::uint64_t n_columns = cur.size();
+  for (std::uint64_t k = 0; cur.ok && k < n_columns; ++k) {
+    Column col;
+    col.name = cur.text();
+    col.where = cur.text();
+    col.integer = cur.size() != 0;
+    const std::uint64_t n = cur.size();
+    const auto bytes = cur.take(n * sizeof(long double));
+    if (!cur.ok) break;
+    col.values.resize(n);
+    std::memcpy(col.values.data(), bytes.data(), bytes.size());
+    c.columns.push_back(std::move(col));
+  }
+  if (!cur.ok) throw InputError(path + ": cannot read it: the reading process's output is incomplete");
   return c;
 }
 

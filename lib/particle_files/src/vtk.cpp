@@ -160,7 +160,9 @@ std::string block_data(const Format& f, std::string_view bytes, const std::strin
     const std::uint64_t csize = read_uint(bytes.data() + (3 + b) * hb, f.header_bytes, f.big_endian);
     need(at + csize);
     const std::uint64_t size = b + 1 == blocks && last != 0 ? last : block_size;
-    if (size > (std::uint64_t{1} << 31)) fail(f, fmt::format("{}: compressed block {} claims {} bytes", what, b, size));
+    // zlib inflates at most 1032 bytes per byte of input: a larger claim is a damaged header (and
+    // would otherwise be allocated before inflating).
+    if (size > 1032 * csize + 64) fail(f, fmt::format("{}: compressed block {} of {} bytes claims {} bytes inflated", what, b, csize, size));
     std::string plain(size, '\0');
     uLongf got = static_cast<uLongf>(size);
     const int rc = uncompress(reinterpret_cast<Bytef*>(plain.data()), &got, reinterpret_cast<const Bytef*>(bytes.data() + at),

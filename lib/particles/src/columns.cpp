@@ -151,15 +151,7 @@ ParticleSet<Dim, Scalar> particles_from_columns(const ParticleColumns& c) {
 template <int Dim, typename Scalar>
 ParticleColumns columns_of(const ParticleSet<Dim, Scalar>& p) {
   ParticleColumns c;
-  const auto add = [&](const std::string& name, bool integer, auto value) {
-    Column col;
-    col.name = name;
-    col.where = "column '" + name + "'";
-    col.integer = integer;
-    col.values.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) col.values[i] = static_cast<long double>(value(i));
-    c.columns.push_back(std::move(col));
-  };
+  const auto add = [&](const std::string& name, bool integer, const auto& value) { add_column(c, name, integer, p.size(), value); };
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < Dim; ++a) add(axes[a], false, [&](std::size_t i) { return p.positions[i][a]; });
   add("volume", false, [&](std::size_t i) { return p.volumes[i]; });

@@ -93,6 +93,30 @@ struct ReproductionFailure {
   Real estimate = 0, exact = 0, error = 0, allowed = 0;
 };
 
+/// The per-particle outcomes of a reproduction check as a map (the case's own particles, not
+/// their periodic images).
+template <int Dim>
+void fill_map(const Setup<Dim>& s, const std::vector<Outcome>& outcomes, const std::vector<std::string>& names, int max_degree,
+              ParticleMap& map) {
+  const std::size_t n = outcomes.size();
+  map.dimension = Dim;
+  map.outputs = names;
+  map.positions.assign(n, {0, 0, 0});
+  map.particle_class.resize(n);
+  map.achieved.assign(names.size(), std::vector<int>(n, -2));
+  map.ratio.assign(names.size(), std::vector<double>(n, 0));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) map.positions[i][static_cast<std::size_t>(a)] = s.particles.positions[i][a];
+    map.particle_class[i] = static_cast<int>(s.classes[i]);
+    if (!outcomes[i].evaluated) continue;
+    for (std::size_t o = 0; o < names.size(); ++o) {
+      const int f = outcomes[i].first_failure[o];
+      map.achieved[o][i] = f == std::numeric_limits<int>::max() ? max_degree : f - 1;
+      map.ratio[o][i] = outcomes[i].worst_ratio[o];
+    }
+  }
+}
+
 /// The reproduction check proper, for any way of obtaining the estimates: est(i, side_index,
 /// own, on_side, e) sets e[b * n_outputs + o] to the scheme's output o at particle i for the field
 /// m_b(x - centre) restricted to side s.sides_present[side_index] (and its exact gradient as the
@@ -105,7 +129,7 @@ template <int Dim, typename Estimate>
 void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, const std::vector<Output<Dim>>& scheme_outputs,
                        bool prior_gradient, const Claims<Dim>& scheme_claims, const Derivation<Dim>* derive, int max_degree,
                        const std::vector<std::vector<Real>>& mono, const std::vector<Diagnostics<Real>>& diag, const Estimate& est,
-                       const Tolerance& tol, std::vector<CheckResult>& out) {
+                       const Tolerance& tol, std::vector<CheckResult>& out, ParticleMap* map) {
   const Real eps = static_cast<Real>(scheme_epsilon(scheme_name));
   const auto basis = taylor_basis<Dim>(max_degree);
   const auto n_particles = s.n_originals;
@@ -199,6 +223,7 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
                        format_significant(signed_(f.exact), 10), format_significant(f.error, 3), format_significant(f.allowed, 3));
   };
   if (!derive) {
+    if (map) fill_map<Dim>(s, outcomes, output_names<Dim>(outputs), max_degree, *map);
     std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_out));
     fold(outcomes, s.classes, all, tally, [&](std::size_t i, std::size_t o) {
       const auto& f = failures[i * n_out + o];
@@ -222,6 +247,11 @@ void reproduction_core(const Setup<Dim>& s, const std::string& scheme_name, cons
           example_entry[i * n_col + q] = k;
         }
       }
+  }
+  if (map) {
+    std::vector<std::string> names;
+    for (const auto& c : derive->columns) names.push_back(c.name);
+    fill_map<Dim>(s, by_column, names, max_degree, *map);
   }
   std::vector<std::vector<Tally>> tally(n_particle_classes, std::vector<Tally>(n_col));
   fold(by_column, s.classes, all, tally, [&](std::size_t i, std::size_t q) {
@@ -247,7 +277,7 @@ int reproduction_degree(const Claims<Dim>& claims) {
 
 template <int Dim>
 std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims,
-                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns) {
+                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns, ParticleMap* map) {
   std::vector<CheckResult> out;
   const auto derive = columns ? std::optional(derivation<Dim>(*columns, scheme.outputs(), claims)) : std::nullopt;
   const auto aw = all_weights(s, scheme);
@@ -286,7 +316,7 @@ std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Di
       }
   };
   reproduction_core<Dim>(s, scheme.name(), scheme.outputs(), prior, claims, derive ? &*derive : nullptr, max_degree, mono, aw.d, est,
-                         tol, out);
+                         tol, out, map);
   return out;
 }
 
@@ -295,7 +325,7 @@ std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Di
 template <int Dim>
 std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
                                                      const Claims<Dim>& claims, const Tolerance& tol,
-                                                     const std::vector<OperatorColumn>* columns) {
+                                                     const std::vector<OperatorColumn>* columns, ParticleMap* map) {
   std::vector<CheckResult> out;
   const auto derive = columns ? std::optional(derivation<Dim>(*columns, scheme.outputs(), claims)) : std::nullopt;
   const int max_degree = reproduction_degree(claims);
@@ -338,24 +368,24 @@ std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const 
       for (std::size_t o = 0; o < outputs.size(); ++o) e[b * outputs.size() + o] = calls[si * basis.size() + b].values[i][o];
   };
   reproduction_core<Dim>(s, scheme.name(), outputs, ext.needs_prior_gradient, claims, derive ? &*derive : nullptr, max_degree, mono,
-                         diag, est, tol, out);
+                         diag, est, tol, out, map);
   return out;
 }
 
 template std::vector<CheckResult> reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const Claims<1>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                        const std::vector<OperatorColumn>*, ParticleMap*);
 template std::vector<CheckResult> reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const Claims<2>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                        const std::vector<OperatorColumn>*, ParticleMap*);
 template std::vector<CheckResult> reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const Claims<3>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                        const std::vector<OperatorColumn>*, ParticleMap*);
 template std::vector<CheckResult> external_reproduction_check<1>(const Setup<1>&, const Scheme<1, Real>&, const ExternalSpec&,
                                                                  const Claims<1>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                                 const std::vector<OperatorColumn>*, ParticleMap*);
 template std::vector<CheckResult> external_reproduction_check<2>(const Setup<2>&, const Scheme<2, Real>&, const ExternalSpec&,
                                                                  const Claims<2>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                                 const std::vector<OperatorColumn>*, ParticleMap*);
 template std::vector<CheckResult> external_reproduction_check<3>(const Setup<3>&, const Scheme<3, Real>&, const ExternalSpec&,
                                                                  const Claims<3>&, const Tolerance&,
-                                                        const std::vector<OperatorColumn>*);
+                                                                 const std::vector<OperatorColumn>*, ParticleMap*);
 
 }  // namespace mfv::verify

@@ -36,11 +36,7 @@ template <int Dim, typename Scalar>
 ParticleColumns evaluation_columns(const Evaluation<Dim, Scalar>& ev, const std::vector<Vec<Dim, Scalar>>& positions) {
   ParticleColumns c;
   const std::size_t n = ev.targets.size();
-  const auto add = [&](const std::string& name, bool integer, auto value) {
-    Column col{name, std::vector<long double>(n), "column '" + name + "'", integer};
-    for (std::size_t t = 0; t < n; ++t) col.values[t] = static_cast<long double>(value(t));
-    c.columns.push_back(std::move(col));
-  };
+  const auto add = [&](const std::string& name, bool integer, const auto& value) { add_column(c, name, integer, n, value); };
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < Dim; ++a) add(axes[a], false, [&](std::size_t t) { return positions[static_cast<std::size_t>(ev.targets[t])][a]; });
   add("index", true, [&](std::size_t t) { return ev.targets[t]; });

@@ -14,7 +14,7 @@ std::string bless_references(const Suite& suite, const RunOptions& options, bool
   using namespace detail;
   RunResult result;
   const Selection sel{options};
-  Context ctx{suite, sel, result, {}, {}, {}, {}};
+  Context ctx{suite, sel, result, {}, {}, {}, {}, false};
   run_cases(ctx);
   std::string report;
   for (const auto& r : result.checks)

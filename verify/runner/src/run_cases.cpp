@@ -107,10 +107,21 @@ CheckResult not_applicable_result(const std::string& id, const Unit<Dim>& u, con
 template <int Dim>
 void run_unit(const ReproductionCheck& check, const Unit<Dim>& u, Context& ctx) {
   const auto& tol = ctx.suite.tolerances.reproduction;
+  // The map of a pass, kept when one of its selected results failed (run --vtk).
+  const auto keep = [&](ParticleMap& map, const std::vector<CheckResult>& results, const std::string& id) {
+    if (!ctx.particle_maps ||
+        std::none_of(results.begin(), results.end(), [&](const CheckResult& r) { return r.status == CheckStatus::fail && ctx.sel.result(r.id); }))
+      return;
+    map.id = id;
+    ctx.result.maps.push_back(std::move(map));
+  };
   if (check.operators == std::vector<Operator>{Operator::derivatives}) {
-    ctx.add(u.ext ? external_reproduction_check(u.setup, u.scheme, *u.ext, u.claims, tol)
-                  : reproduction_check(u.setup, u.scheme, u.claims, tol),
-            id_of("reproduction", u));
+    ParticleMap map;
+    ParticleMap* want = ctx.particle_maps ? &map : nullptr;
+    const auto r = u.ext ? external_reproduction_check(u.setup, u.scheme, *u.ext, u.claims, tol, nullptr, want)
+                         : reproduction_check(u.setup, u.scheme, u.claims, tol, nullptr, want);
+    ctx.add(r, id_of("reproduction", u));
+    keep(map, r, id_of("reproduction", u));
     return;
   }
   struct Pass {
@@ -155,8 +166,11 @@ void run_unit(const ReproductionCheck& check, const Unit<Dim>& u, Context& ctx) 
     if (pass.columns.empty()) continue;
     const Scheme<Dim, Real>& scheme = pass.own ? *pass.own : u.scheme;
     const auto claims = column_claims<Dim>(pass.columns, scheme, spec);
-    const auto r = u.ext ? external_reproduction_check(u.setup, scheme, *u.ext, claims, tol, &pass.columns)
-                         : reproduction_check(u.setup, scheme, claims, tol, &pass.columns);
+    ParticleMap map;
+    ParticleMap* want = ctx.particle_maps ? &map : nullptr;
+    const auto r = u.ext ? external_reproduction_check(u.setup, scheme, *u.ext, claims, tol, &pass.columns, want)
+                         : reproduction_check(u.setup, scheme, claims, tol, &pass.columns, want);
+    keep(map, r, id_of("reproduction", u) + (pass.own ? "/" + scheme.name() : std::string()));
     out.insert(out.end(), r.begin(), r.end());
   }
   ctx.add(out, id_of("reproduction", u));

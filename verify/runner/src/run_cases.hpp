@@ -24,6 +24,7 @@ struct Context {
   std::map<std::string, int> canary_runs;
   std::map<std::string, std::vector<std::string>> canary_failures;
   std::map<std::string, int> dimension_of_case;
+  bool particle_maps = false;  ///< RunOptions::particle_maps
 
   /// Adds the results of a unit that the filters select; an error of the unit itself (its id is
   /// the unit's) is always added.

@@ -113,7 +113,7 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   for (const auto& c : suite.cases)
     if (c.perturbation > 0) result.seeds.push_back({c.name, c.seed, c.perturbation});
   const Selection sel{options};
-  Context ctx{suite, sel, result, {}, {}, {}, {}};
+  Context ctx{suite, sel, result, {}, {}, {}, {}, options.particle_maps};
   run_cases(ctx);
   compare_stored_references(ctx);
   for (const auto& check : suite.checks)

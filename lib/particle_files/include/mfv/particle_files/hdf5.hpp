@@ -13,7 +13,9 @@ namespace mfv {
 /// names; subgroups and attributes are not read. Float datasets (16 to 128 bits) are read
 /// through HDF5's conversion to long double, exact for float, double and long double; integer
 /// datasets through 64-bit integers. InputError naming the file (and the dataset) when it is not
-/// HDF5, is damaged, lacks the group, or holds a dataset that is not 1-D or not numeric.
+/// HDF5, is damaged, lacks the group, or holds a dataset that is not 1-D or not numeric. The file
+/// is read in a child process (fork), so that a damaged file that crashes libhdf5 is an
+/// InputError too.
 ParticleColumns read_hdf5_columns(const std::string& path, const std::string& group);
 
 /// Writes the columns as 1-D datasets of `group` (created with its parents) in a new file at

@@ -32,6 +32,14 @@ struct ParticleColumns {
   std::size_t size() const { return columns.empty() ? 0 : columns.front().values.size(); }
 };
 
+/// Appends a column named `name` of n values value(0), ..., value(n - 1), converted to long double.
+template <typename Value>
+void add_column(ParticleColumns& c, const std::string& name, bool integer, std::size_t n, const Value& value) {
+  Column col{name, std::vector<long double>(n), "column '" + name + "'", integer};
+  for (std::size_t i = 0; i < n; ++i) col.values[i] = static_cast<long double>(value(i));
+  c.columns.push_back(std::move(col));
+}
+
 /// Drops the trailing coordinate columns (z, then y) that are zero at every particle: VTK points
 /// always have three coordinates and PySPH writes z = 0 in 2D, so a set with z = 0 everywhere is
 /// 2D, one with y = z = 0 everywhere 1D.

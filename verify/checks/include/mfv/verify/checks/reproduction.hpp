@@ -20,21 +20,38 @@
 #include "mfv/verify/schemes/external.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
+#include <array>
+#include <string>
 #include <vector>
 
 namespace mfv::verify {
+
+/// A reproduction check per particle, for maps of failing checks (`mfverify run --vtk DIR`): each
+/// particle's position and class, and per judged output (or operator column) the achieved degree
+/// (the check's highest tested degree when none failed, -1 when constants fail, -2 for a particle
+/// not evaluated) and the worst error / tolerance over the claimed degrees.
+struct ParticleMap {
+  std::string id;  ///< the check's unit: reproduction/<case>/<kernel>/<scheme>[/<pass>]
+  int dimension = 0;
+  std::vector<std::array<long double, 3>> positions;
+  std::vector<int> particle_class;  ///< ParticleClass as its index
+  std::vector<std::string> outputs;
+  std::vector<std::vector<int>> achieved;   ///< [output][particle]
+  std::vector<std::vector<double>> ratio;   ///< [output][particle]
+};
 
 /// From the scheme's effective weights (built-in, canary and plugin schemes): one weight
 /// computation per particle serves every test field.
 template <int Dim>
 std::vector<CheckResult> reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const Claims<Dim>& claims,
-                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns = nullptr);
+                                            const Tolerance& tol, const std::vector<OperatorColumn>* columns = nullptr,
+                                            ParticleMap* map = nullptr);
 
 /// For an external scheme: one subprocess call per test field (monomial and side), the calls run
 /// concurrently. InputError for a call that fails (the first in call order).
 template <int Dim>
 std::vector<CheckResult> external_reproduction_check(const Setup<Dim>& s, const Scheme<Dim, Real>& scheme, const ExternalSpec& ext,
                                                      const Claims<Dim>& claims, const Tolerance& tol,
-                                                     const std::vector<OperatorColumn>* columns = nullptr);
+                                                     const std::vector<OperatorColumn>* columns = nullptr, ParticleMap* map = nullptr);
 
 }  // namespace mfv::verify

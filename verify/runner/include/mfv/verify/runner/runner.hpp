@@ -3,6 +3,7 @@
 #pragma once
 
 #include "mfv/core/types.hpp"
+#include "mfv/verify/checks/reproduction.hpp"
 #include "mfv/verify/checks/result.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
@@ -25,6 +26,8 @@ struct RunOptions {
   std::vector<std::string> only;     ///< exact ids to run (rerun of failed checks); empty: all
   bool progress = false;             ///< a progress bar on standard error for convergence studies
   SkipPolicy skipped = SkipPolicy::fail;
+  /// Keep the per-particle map of every reproduction check with a failure (RunResult::maps).
+  bool particle_maps = false;
   /// Called before each case with (cases done, cases in all, the case's name): a progress line.
   std::function<void(std::size_t, std::size_t, const std::string&)> on_case;
 };
@@ -42,6 +45,9 @@ struct RunResult {
   std::vector<CheckResult> checks;
   SkipPolicy skip_policy = SkipPolicy::fail;
   double seconds = 0;
+  /// With RunOptions::particle_maps: per reproduction check unit (or operator pass) with a failing
+  /// result, its particles' outcomes, in the order of the ids.
+  std::vector<ParticleMap> maps;
   std::size_t count(CheckStatus s) const;
   /// Whether the skip policy makes this skipped check a failure of the run.
   bool fails_the_run(const CheckResult& c) const;
