@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -181,6 +182,9 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
   }
   if (pid == 0) {
     ::close(fds[0]);
+    // A fault is the file's: the child dies by it (a sanitizer's handler, which would report it
+    // and exit, is replaced by the default action), and the parent names the signal.
+    for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     std::string out;
     try {
       const ParticleColumns c = read_in_this_process(path, group_path);
