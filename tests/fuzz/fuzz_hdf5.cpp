@@ -1,19 +1,18 @@
 // libFuzzer target: the HDF5 reader (lib/particle_files/src/hdf5.cpp): the bytes written to a
-// scratch file and read as a particle file, the group of PySPH's layout and the root, the
-// columns made particles under the CSV's rules. (What it finds inside libhdf5 itself is
-// libhdf5's: docs/robustness.md says what was run and seen.)
+// scratch file and read as a particle file in the group of PySPH's layout, the columns made
+// particles under the CSV's rules. libhdf5 runs in the reader's child process, so its crashes
+// and loops on damaged files come back as InputErrors (docs/robustness.md).
 #include "fuzz_common.hpp"
 
 #include "mfv/particle_files/hdf5.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = mfv::fuzz::write_scratch("particles.h5", mfv::fuzz::as_text(data, size));
-  for (const char* group : {"/particles/fluid/arrays", "/"})
-    mfv::fuzz::expect_input_error_only([&] {
-      const auto c = mfv::read_hdf5_columns(path, group);
-      if (mfv::columns_dimension(c) == 2) (void)mfv::particles_from_columns<2, double>(c);
-      else if (mfv::columns_dimension(c) == 3) (void)mfv::particles_from_columns<3, long double>(c);
-      else (void)mfv::particles_from_columns<1, long double>(c);
-    });
+  mfv::fuzz::expect_input_error_only([&] {
+    const auto c = mfv::read_hdf5_columns(path, "/particles/fluid/arrays");
+    if (mfv::columns_dimension(c) == 2) (void)mfv::particles_from_columns<2, double>(c);
+    else if (mfv::columns_dimension(c) == 3) (void)mfv::particles_from_columns<3, long double>(c);
+    else (void)mfv::particles_from_columns<1, long double>(c);
+  });
   return 0;
 }

@@ -13,6 +13,7 @@
 #include "mfv/particles/csv.hpp"
 #include "test_support.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -191,6 +192,12 @@ BOOST_AUTO_TEST_CASE(damaged_hdf5_files_are_refused_naming_the_file) {
   mfv::write_file_atomically(cut, good.substr(0, good.size() / 2));
   refused(cut, "/particles/fluid/arrays", "");
   refused(data("h5py-pysph.h5"), "/particles/solid/arrays", "no group '/particles/solid/arrays'");
+  // Found by fuzz_hdf5: a file on which libhdf5 loops, allocating; its child process meets the
+  // address-space bound (or, under a sanitizer, the deadline of 10 s) and the file is refused.
+  const auto start = std::chrono::steady_clock::now();
+  refused(mfv::test::source_path("tests/corpus/particle_files/loops_libhdf5.h5"), "/particles/fluid/arrays", "");
+  BOOST_TEST(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 15);
+  refused(mfv::test::source_path("tests/corpus/particle_files/crashes_libhdf5.h5"), "/", "damaged: libhdf5 crashed reading it");
   refused(data("h5py-pysph.h5"), "/particles/fluid", "holds no dataset");
   mfv::ParticleColumns c = mfv::columns_of(mfv::read_particle_csv<2, double>(data("particles.csv")));
   c.columns[3].values.pop_back();

@@ -6,10 +6,14 @@
 
 #include <fmt/format.h>
 
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +22,14 @@
 #include <memory>
 #include <string_view>
 #include <vector>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define MFV_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MFV_ADDRESS_SANITIZER 1
+#endif
+#endif
 
 namespace mfv {
 
@@ -64,8 +76,16 @@ ParticleColumns read_in_this_process(const std::string& path, const std::string&
   const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) fail("not a readable HDF5 file (damaged or truncated)");
   const std::string group = group_path.empty() ? "/" : group_path;
-  if (group != "/" && H5Lexists(file.id, group.c_str(), H5P_DEFAULT) <= 0)
-    fail(fmt::format("no group '{}' (--h5-group: PySPH writes /particles/<array>/arrays, H5Part /Step#0)", group));
+  if (group != "/") {
+    // H5Lexists fails on a path whose parent is missing too; the parents are tried one by one.
+    for (std::size_t at = group.find('/', 1);; at = group.find('/', at + 1)) {
+      const std::string part = group.substr(0, at);
+      const htri_t exists = H5Lexists(file.id, part.c_str(), H5P_DEFAULT);
+      if (exists < 0) fail(fmt::format("'{}' cannot be read (damaged?)", part));
+      if (exists == 0) fail(fmt::format("no group '{}' (--h5-group: PySPH writes /particles/<array>/arrays, H5Part /Step#0)", group));
+      if (at == std::string::npos) break;
+    }
+  }
   const Handle g(H5Gopen2(file.id, group.c_str(), H5P_DEFAULT), H5Gclose);
   if (!g.ok()) fail(fmt::format("'{}' is not a group", group));
   H5G_info_t info;
@@ -185,6 +205,23 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
     // A fault is the file's: the child dies by it (a sanitizer's handler, which would report it
     // and exit, is replaced by the default action), and the parent names the signal.
     for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    // A looping libhdf5 also allocates (3 GB in 10 s on one damaged file): the child's address
+    // space may grow by 1 GB and 32 bytes per byte of the file (the columns take about 2 in long
+    // double) beyond what it inherited. Not under a sanitizer, whose shadow memory is a
+    // reservation of terabytes.
+#ifndef MFV_ADDRESS_SANITIZER
+    std::error_code size_error;
+    const auto size = std::filesystem::file_size(path, size_error);
+    unsigned long long pages = 0;
+    if (std::FILE* statm = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(statm, "%llu", &pages) != 1) pages = 0;
+      std::fclose(statm);
+    }
+    const rlim_t limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30) +
+                         (size_error ? 0 : 32 * static_cast<rlim_t>(size));
+    const rlimit bound{limit, limit};
+    ::setrlimit(RLIMIT_AS, &bound);
+#endif
     std::string out;
     try {
       const ParticleColumns c = read_in_this_process(path, group_path);
@@ -205,18 +242,37 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
     ::_exit(write_all(fds[1], out) ? 0 : 3);
   }
   ::close(fds[1]);
+  // Some damaged files send libhdf5 round a loop for ever: the child has 10 s and 1 s per 20 MB of
+  // the file to finish.
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  const double allowed = 10 + (ec ? 0.0 : static_cast<double>(file_bytes) / 20e6);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(allowed);
   std::string in;
   char buffer[65536];
+  bool late = false;
   while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      late = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0) break;
+    if (ready == 0) continue;
     const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     in.append(buffer, static_cast<std::size_t>(n));
   }
   ::close(fds[0]);
+  if (late) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (late) throw InputError(fmt::format("{}: damaged: libhdf5 did not finish reading it within {:.0f} s", path, allowed));
   if (WIFSIGNALED(status))
     throw InputError(fmt::format("{}: damaged: libhdf5 crashed reading it (signal {})", path, WTERMSIG(status)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || in.empty())
