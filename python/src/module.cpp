@@ -464,12 +464,8 @@ py::dict eval_in(const EvalSpec& spec, const py::object& particles, const std::s
     }
   }
   const std::string path = py::str(particles).cast<std::string>();
-  const ParticleFileOptions options{h5_group};
-  switch (particle_file_dimension(path, options)) {
-    case 1: return dict_of(evaluate_particles<1, Scalar>(spec, read_particles<1, Scalar>(path, options)));
-    case 2: return dict_of(evaluate_particles<2, Scalar>(spec, read_particles<2, Scalar>(path, options)));
-    default: return dict_of(evaluate_particles<3, Scalar>(spec, read_particles<3, Scalar>(path, options)));
-  }
+  return visit_particles<Scalar>(path, ParticleFileOptions{h5_group},
+                                 [&](auto particles) { return dict_of(evaluate_particles(spec, std::move(particles))); });
 }
 
 }  // namespace

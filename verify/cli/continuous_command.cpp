@@ -119,8 +119,7 @@ std::pair<Smoothing<Real>, std::optional<quadrature::SmoothingField<Dim>>> conti
 }
 
 template <int Dim>
-int run_decomposition(const ContinuousArgs& o) {
-  auto particles = read_particles<Dim, Real>(o.particles, ParticleFileOptions{o.h5_group});
+int run_decomposition(const ContinuousArgs& o, ParticleSet<Dim, Real> particles) {
   auto [lo, hi] = verify::cell_box<Dim>(particles);
   if (!o.domain.empty()) {
     const auto colon = o.domain.find(':');
@@ -272,11 +271,8 @@ int continuous_command(const ContinuousArgs& args) {
     return exit_code::ok;
   }
   if (o.particles.empty()) throw InputError("give --particles FILE (or --convergence)");
-  switch (particle_file_dimension(o.particles, ParticleFileOptions{o.h5_group})) {
-    case 1: return run_decomposition<1>(o);
-    case 2: return run_decomposition<2>(o);
-    default: return run_decomposition<3>(o);
-  }
+  return visit_particles<Real>(o.particles, ParticleFileOptions{o.h5_group},
+                               [&](auto particles) { return run_decomposition(o, std::move(particles)); });
 }
 
 }  // namespace mfv::cli

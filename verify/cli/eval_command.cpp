@@ -105,7 +105,7 @@ std::string scheme_name(const EvalArgs& o) {
 }
 
 template <int Dim, typename Scalar>
-int run(const EvalArgs& o) {
+int run(const EvalArgs& o, ParticleSet<Dim, Scalar> particles) {
   verify::EvalSpec spec;
   spec.source = o.particles;
   spec.scheme = scheme_name(o);
@@ -120,7 +120,6 @@ int run(const EvalArgs& o) {
   spec.periodic = o.periodic;
   spec.fallback = o.fallback;
   spec.cond_max = o.cond_max;
-  auto particles = read_particles<Dim, Scalar>(o.particles, ParticleFileOptions{o.h5_group});
   if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
   const auto positions = particles.positions;
   const auto ev = verify::evaluate_particles<Dim, Scalar>(spec, std::move(particles));
@@ -139,12 +138,8 @@ int run(const EvalArgs& o) {
 }
 
 template <typename Scalar>
-int run_scalar(const EvalArgs& o, int dim) {
-  switch (dim) {
-    case 1: return run<1, Scalar>(o);
-    case 2: return run<2, Scalar>(o);
-    default: return run<3, Scalar>(o);
-  }
+int run_scalar(const EvalArgs& o) {
+  return visit_particles<Scalar>(o.particles, ParticleFileOptions{o.h5_group}, [&](auto particles) { return run(o, std::move(particles)); });
 }
 
 }  // namespace
@@ -155,8 +150,7 @@ int eval_command(const EvalArgs& o) {
     throw InputError("option --precision: expected long-double or double, got '" + o.precision + "'");
   // Check names before reading a possibly large file.
   Kernel::from_name(o.kernel);
-  const int dim = particle_file_dimension(o.particles, ParticleFileOptions{o.h5_group});
-  return o.precision == "double" ? run_scalar<double>(o, dim) : run_scalar<Real>(o, dim);
+  return o.precision == "double" ? run_scalar<double>(o) : run_scalar<Real>(o);
 }
 
 }  // namespace mfv::cli

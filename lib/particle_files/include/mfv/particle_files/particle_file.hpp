@@ -6,7 +6,9 @@
 // names and rules (mfv/particles/columns.hpp).
 #pragma once
 
+#include "mfv/core/file.hpp"
 #include "mfv/particles/columns.hpp"
+#include "mfv/particles/csv.hpp"
 #include "mfv/particles/particle_set.hpp"
 
 #include <string>
@@ -31,6 +33,26 @@ int particle_file_dimension(const std::string& path, const ParticleFileOptions& 
 /// dataset), also when the dimension is not Dim.
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> read_particles(const std::string& path, const ParticleFileOptions& options = {});
+
+/// Reads a particle file of any format once and returns f(ParticleSet<D, Scalar>) for its
+/// dimension D (what particle_file_dimension and read_particles would do with two reads).
+template <typename Scalar, typename F>
+auto visit_particles(const std::string& path, const ParticleFileOptions& options, F&& f) {
+  if (particle_format(path) == ParticleFormat::csv) {
+    const std::string text = read_file(path);
+    switch (particle_csv_dimension(text, path)) {
+      case 1: return f(parse_particle_csv<1, Scalar>(text, path));
+      case 2: return f(parse_particle_csv<2, Scalar>(text, path));
+      default: return f(parse_particle_csv<3, Scalar>(text, path));
+    }
+  }
+  const ParticleColumns c = read_particle_columns(path, options);
+  switch (columns_dimension(c)) {
+    case 1: return f(particles_from_columns<1, Scalar>(c));
+    case 2: return f(particles_from_columns<2, Scalar>(c));
+    default: return f(particles_from_columns<3, Scalar>(c));
+  }
+}
 
 /// Writes columns to a VTK XML or HDF5 file (by the extension), atomically; `long_double`: an
 /// HDF5 file's float datasets in long double (exact), else double (VTK: always double).
