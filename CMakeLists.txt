@@ -11,6 +11,9 @@ option(MFV_WERROR "Treat warnings as errors" OFF)
 # (scripts/cross-aarch64.sh, with cmake/aarch64-linux-gnu.cmake), or a quick build of them for
 # another instruction set of the host (scripts/generic-x86-64.sh); docs/robustness.md, "Other
 # architectures".
+# The MPI build: mfverify converge under mpiexec, the study decomposed over the ranks (OpenMPI
+# from Debian; docs/mpi.md). Off: nothing of MPI is built or needed.
+option(MFV_MPI "Build mfverify with MPI (mpiexec -n P mfverify converge ...)" OFF)
 option(MFV_LIBS_ONLY "Build only the dependency-free libraries and the batch loops' tests (cross builds)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

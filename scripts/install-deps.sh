@@ -6,7 +6,7 @@ packages=(
   build-essential cmake
   libeigen3-dev libboost-dev libboost-test-dev libgsl-dev libcgal-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libmpfr-dev libgmp-dev libbenchmark-dev gnuplot-nox libsqlite3-dev
-  libpugixml-dev zlib1g-dev libhdf5-dev pkg-config python3-meshio python3-h5py
+  libpugixml-dev zlib1g-dev libhdf5-dev pkg-config python3-meshio python3-h5py libopenmpi-dev openmpi-bin
   python3 python3-yaml python3-dev python3-numpy python3-pytest pybind11-dev
   "$@"
 )

@@ -69,6 +69,9 @@ find_package(SQLite3 REQUIRED)
 mfv_add_test(history SOURCES verify/test_history.cpp LIBS mfv_verify SQLite::SQLite3)
 mfv_add_test(random SOURCES verify/test_random.cpp LIBS mfv_verify FULL)
 add_subdirectory(plugins)
+if(MFV_MPI)
+  add_subdirectory(mpi)
+endif()
 mfv_add_test(plugins SOURCES verify/test_plugins.cpp LIBS mfv_verify FULL)
 target_compile_definitions(test_plugins PRIVATE MFV_CSPM_PLUGIN="$<TARGET_FILE:example_cspm_plugin>"
                            MFV_BROOKSHAW_PLUGIN="$<TARGET_FILE:example_brookshaw_plugin>"

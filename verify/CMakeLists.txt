@@ -3,7 +3,8 @@
 #   cases, schemes                  <- lib
 #   suite      -> cases, schemes
 #   references -> suite, cases      (and the 50-digit twin, lib/oracle)
-#   studies    -> cases, schemes
+#   ranks      <- lib/core       (the processes of a command; MPI with -DMFV_MPI=ON)
+#   studies    -> cases, schemes, ranks
 #   seed       -> references
 #   checks     -> cases, suite, schemes, references, studies, seed
 #   runner     -> checks
@@ -27,7 +28,7 @@ function(mfv_verify_module name)
   set_target_properties(mfv_verify_${name} PROPERTIES EXPORT_NAME verify_${name})
 endfunction()
 
-set(mfv_verify_modules cases schemes suite references studies seed checks runner reports history evaluation)
+set(mfv_verify_modules ranks cases schemes suite references studies seed checks runner reports history evaluation)
 foreach(module IN LISTS mfv_verify_modules)
   add_subdirectory(${module})
 endforeach()

@@ -160,6 +160,32 @@ BOOST_AUTO_TEST_CASE(perturbation_is_seeded_and_bounded) {
   BOOST_TEST(a.provenance.back().find("seed = 5") != std::string::npos);
 }
 
+// A part of a lattice (planes along one axis) is the whole's particles in the whole's order, bit
+// for bit, uniform and graded, and its perturbation that of the whole at the same indices.
+BOOST_AUTO_TEST_CASE(a_lattice_part_is_the_whole_sliced) {
+  for (const Real ratio : {Real(1), Real(1.07)}) {
+    const std::array<int, 3> counts{4, 3, 7};
+    auto whole = mfv::graded_lattice<3, Real>(counts, 0.25L, ratio, mfv::Vec<3, Real>::Zero());
+    mfv::perturb(whole, 0.05L, 9);
+    for (const int axis : {0, 2}) {
+      std::vector<std::size_t> global;
+      const mfv::LatticePart part{axis, 1, 3, &global};
+      auto piece = mfv::lattice_part<3, Real>(counts, 0.25L, ratio, mfv::Vec<3, Real>::Zero(), part);
+      mfv::perturb_part(piece, 0.05L, 9, std::span<const std::size_t>(global));
+      BOOST_TEST_REQUIRE(piece.size() == global.size());
+      BOOST_TEST(piece.size() == whole.size() * 2 / static_cast<std::size_t>(counts[static_cast<std::size_t>(axis)]));
+      for (std::size_t k = 0; k < piece.size(); ++k) {
+        BOOST_TEST_REQUIRE(global[k] < whole.size());
+        if (k > 0) BOOST_TEST(global[k] > global[k - 1]);  // the whole's order
+        BOOST_TEST((piece.positions[k] == whole.positions[global[k]]));
+        BOOST_TEST(piece.volumes[k] == whole.volumes[global[k]]);
+      }
+    }
+  }
+  BOOST_CHECK_THROW((mfv::lattice_part<2, Real>({3, 3}, 1, 1, mfv::Vec<2, Real>::Zero(), mfv::LatticePart{1, 2, 4})), InputError);
+  BOOST_CHECK_THROW((mfv::lattice_part<2, Real>({3, 3}, 1, 1, mfv::Vec<2, Real>::Zero(), mfv::LatticePart{2, 0, 1})), InputError);
+}
+
 namespace {
 
 /// A lattice whose every column tells its particles apart (volume j + 1, side j mod 3, f =

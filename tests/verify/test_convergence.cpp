@@ -180,3 +180,63 @@ BOOST_AUTO_TEST_CASE(round_off_floor) {
     BOOST_TEST(f.within_band);  // exact at every level: nothing to measure, nothing wrong
   }
 }
+
+namespace {
+
+/// The errors of levels h = 2^-l with the pairwise orders given.
+std::vector<double> errors_with_orders(const std::vector<double>& orders) {
+  std::vector<double> e{1};
+  for (const double p : orders) e.push_back(e.back() / std::pow(2.0, p));
+  return e;
+}
+
+mfv::verify::OrderFit judged(const std::vector<double>& orders, double expected = 1) {
+  std::vector<double> h;
+  for (std::size_t l = 0; l <= orders.size(); ++l) h.push_back(std::ldexp(1.0, -static_cast<int>(l)));
+  const auto e = errors_with_orders(orders);
+  const std::vector<double> floor(e.size(), 0);
+  auto fit = mfv::verify::fit_orders(h, e, floor);
+  fit.expected = expected;
+  fit.two_sided = true;
+  fit.within_band = std::fabs(fit.least_squares - expected) <= 0.3;
+  if (!fit.within_band) mfv::verify::refine_verdict(fit, h, e, floor, 0.3, 1000, 3);
+  return fit;
+}
+
+}  // namespace
+
+// Outside the band: inconclusive while the pairwise orders still move (the 3D rsph2 d_xx study
+// at 129^3: 1.85, 1.48, 1.18), judged over the settled levels once they stop, failed where they
+// settled outside the band; with two levels the verdict stands.
+BOOST_AUTO_TEST_CASE(unsettled_orders_are_inconclusive) {
+  const auto moving = judged({1.85, 1.48, 1.18});
+  BOOST_TEST(!moving.within_band);
+  BOOST_TEST(moving.inconclusive);
+  BOOST_TEST(moving.why.find("have not settled (the last two, 1.48 and 1.18") != std::string::npos, moving.why);
+  BOOST_TEST(moving.why.find("about 4 more levels") != std::string::npos, moving.why);  // changes -0.37, -0.30: ratio 0.81
+
+  // Levels 1..4 fit 1.39 (outside); the last three settled (1.3, 1.2): their fit, 1.25, decides.
+  const auto arrived = judged({2.2, 1.7, 1.3, 1.2});
+  BOOST_TEST(arrived.within_band, arrived.why);
+  BOOST_TEST(!arrived.inconclusive);
+  BOOST_TEST(arrived.first_level == 2);
+  BOOST_TEST(std::fabs(arrived.least_squares - 1.25) < 1e-9);
+
+  const auto wrong = judged({1.95, 1.62, 1.6, 1.58});  // settled at 1.6, outside 1 +- 0.3
+  BOOST_TEST(!wrong.within_band);
+  BOOST_TEST(!wrong.inconclusive);
+
+  const auto away = judged({1.5, 1.2, 1.6, 1.9});  // not settled, and moving away from 1 +- 0.3
+  BOOST_TEST(!away.within_band);
+  BOOST_TEST(!away.inconclusive, away.why);
+
+  // The uncorrected CSPM of the tutorial: towards the band, but far outside it with growing steps.
+  const auto broken = judged({-1.87, -1.58, -0.91});
+  BOOST_TEST(!broken.within_band);
+  BOOST_TEST(!broken.inconclusive, broken.why);
+  BOOST_TEST(broken.why.find("not arriving") != std::string::npos, broken.why);
+
+  const auto two = judged({1.9});  // two levels: nothing to test, the verdict stands
+  BOOST_TEST(!two.within_band);
+  BOOST_TEST(!two.inconclusive);
+}

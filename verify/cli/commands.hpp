@@ -170,7 +170,7 @@ int report_command(const ReportArgs& a);
 
 /// The study's options are verify::ConvergeSpec's (the Python module's converge() shares them).
 struct ConvergeArgs : verify::ConvergeSpec {
-  std::string out;
+  std::string out, json;
   bool quiet = false;
   SchemeArgs schemes;
 };

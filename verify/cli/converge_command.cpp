@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/core/file.hpp"
 #include "mfv/kernels/kernel.hpp"
 #include "mfv/particles/periodic.hpp"
 #include "mfv/schemes/scheme.hpp"
@@ -9,6 +10,8 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+
+#include <sys/resource.h>
 
 namespace mfv::cli {
 
@@ -22,8 +25,11 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
       "evaluated; per particle class and derivative the Linf, L1 and L2 norms (volume-weighted) of the\n"
       "error against the exact field, the pairwise and least-squares orders (L2, asymptotic range),\n"
       "and the verdict against claim + 1 - |a| (band two-sided in the interior). Prints Markdown\n"
-      "tables; --out DIR also draws the plots (mfverify report). Exit 1 if an order is outside its\n"
-      "band. For a suite of studies: a \"convergence\" check (docs/suites.md).\n\n"
+      "tables; --out DIR also draws the plots (mfverify report), --json FILE writes every number.\n"
+      "Exit 1 if an order is outside its band and settled there; an order outside its band whose\n"
+      "pairwise orders are still arriving is INCONCLUSIVE (docs/mathematics.md, \"Settled or not\").\n"
+      "Under mpiexec every level is spread over the ranks, the same bits for any count (docs/mpi.md).\n"
+      "For a suite of studies: a \"convergence\" check (docs/suites.md).\n\n"
       "Example (2D, up to 1025 x 1025 = 1,050,625 particles):\n"
       "  mfverify converge --dim 2 --scheme rsph2 --kernel cubic --count 33 --levels 6 \\\n"
       "    --field \"sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y\"\n"
@@ -55,6 +61,7 @@ void register_converge(CLI::App& app, ConvergeArgs& o) {
                   "the pair kernel gather, scatter, mean or average (docs/mathematics.md, \"Variable smoothing length\")");
   cmd->add_option("--band", o.band, "allowed |observed - expected order|")->capture_default_str();
   cmd->add_option("--out", o.out, "also write the report (Markdown, HTML, SVG plots) to DIR");
+  cmd->add_option("--json", o.json, "also write the study as JSON to FILE: every number, times only under \"seconds\"");
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
 }
 
@@ -70,7 +77,9 @@ int converge_command(const ConvergeArgs& o) {
   if (studies.empty())
     throw InputError("scheme '" + scheme + "': not applicable: " +
                      (not_applicable.empty() ? std::string("no study") : not_applicable.front().message));
+  const auto& ranks = verify::process_ranks();
   if (!o.out.empty()) {
+    if (ranks.size() > 1) throw InputError("converge --out: the report is written on one rank only; use --json FILE under mpiexec");
     std::string command = fmt::format("mfverify converge --dim {} --scheme {} --kernel {} --count {} --levels {} --perturb {:g} "
                                       "--seed {} --support-over-dx {:g} --band {:g}",
                                       o.dim, scheme, o.kernel, o.count, o.levels, o.perturb, o.seed, o.support_over_dx, o.band);
@@ -88,12 +97,23 @@ int converge_command(const ConvergeArgs& o) {
     std::printf("report: %s/index.html\n", o.out.c_str());
     return summary.all_within_band ? exit_code::ok : exit_code::check_failed;
   }
-  const auto r = verify::run_study(studies.front(), o.quiet ? verify::Progress{} : verify::progress_bar());
+  const auto r = verify::run_study(studies.front(), o.quiet || !ranks.root() ? verify::Progress{} : verify::progress_bar(), ranks);
   std::fputs(verify::study_markdown(r).c_str(), stdout);
   bool ok = true;
   for (const auto& chk : verify::convergence_checks(r)) {
-    ok = ok && chk.status == verify::CheckStatus::pass;
-    std::printf("%s %s\n", chk.status == verify::CheckStatus::pass ? "PASS" : "FAIL", chk.message.c_str());
+    const bool inconclusive = chk.skip == verify::Skip::inconclusive;
+    ok = ok && (chk.status == verify::CheckStatus::pass || inconclusive);
+    std::printf("%s %s\n", chk.status == verify::CheckStatus::pass ? "PASS" : inconclusive ? "INCONCLUSIVE" : "FAIL", chk.message.c_str());
+  }
+  if (!o.json.empty() && ranks.root()) write_file_atomically(o.json, verify::study_json(r, ok));
+  if (!o.quiet) {
+    // Measured, so on standard error with the progress: the peak resident memory of this rank.
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    const auto& finest = r.levels.back();
+    std::fprintf(stderr, "memory: %.0f MiB peak on rank 0 of %d; the finest level's arrays %.0f bytes per particle (%zu particles)\n",
+                 static_cast<double>(use.ru_maxrss) / 1024.0, ranks.size(),
+                 static_cast<double>(finest.bytes) / static_cast<double>(finest.n_particles), finest.n_particles);
   }
   return ok ? exit_code::ok : exit_code::check_failed;
 }

@@ -7,6 +7,10 @@
 #include "mfv/bench/bench_command.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/verify/ranks/ranks.hpp"
+#ifdef MFV_WITH_MPI
+#include "mfv/verify/ranks/mpi.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -18,8 +22,36 @@
 #include <malloc.h>
 #endif
 
+namespace {
+
+/// The commands that run on more than one rank (docs/mpi.md); the others refuse, on every rank.
+bool distributed(const std::string& command) { return command == "converge"; }
+
+/// The error of this rank: announced to the others (under MPI), printed by rank 0.
+int fail(bool input_error, const std::string& message) {
+  const auto& ranks = mfv::verify::process_ranks();
+  ranks.announce_failure(input_error, message);
+  if (ranks.root()) {
+    if (input_error) std::fprintf(stderr, "mfverify: error: %s\n", message.c_str());
+    // Not one of the failures the commands anticipate: a defect of mfverify (or memory exhausted).
+    // Reported as such, with the exit code of a command that could not run.
+    else std::fprintf(stderr, "mfverify: internal error (please report it): %s\n", message.c_str());
+  }
+  return mfv::cli::exit_code::bad_input;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace mfv::cli;
+#ifdef MFV_WITH_MPI
+  const mfv::verify::MpiSession mpi(argc, argv);
+#endif
+  const auto& ranks = mfv::verify::process_ranks();
+  if (!ranks.root()) {
+    // Rank 0 alone prints (and writes: the commands' contract).
+    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return exit_code::bad_input;
+  }
 #ifdef __GLIBC__
   // Keep freed memory in the process for the next allocation (up to glibc's largest threshold,
   // 32 MiB per block): the commands allocate and free the same large buffers over and over
@@ -84,33 +116,41 @@ int main(int argc, char** argv) {
   try {
     for (const auto* sub : app.get_subcommands()) {
       const std::string name = sub->get_name();
-      if (name == "eval") return eval_command(eval);
-      if (name == "generate") return generate_command(generate);
-      if (name == "seed-tables") return seed_tables_command(seed_tables);
-      if (name == "run") return run_command(run);
-      if (name == "bless") return bless_command(bless);
-      if (name == "oracle") return oracle_command(oracle);
-      if (name == "mutants") return mutants_command(mutants);
-      if (name == "random") return random_command(random);
-      if (name == "continuous") return continuous_command(continuous);
-      if (name == "report") return report_command(report);
-      if (name == "converge") return converge_command(converge);
-      if (name == "kernels") return kernels_command(kernels);
-      if (name == "compare") return compare_command(compare);
-      if (name == "history") return history_command(app, history);
-      if (name == "bench") return bench_command(bench);
+      if (ranks.size() > 1 && !distributed(name))
+        throw mfv::InputError(fmt::format("mfverify {} runs on one rank only ({} here): run it without mpiexec (docs/mpi.md)", name,
+                                          ranks.size()));
+      const int code = [&] {
+        if (name == "eval") return eval_command(eval);
+        if (name == "generate") return generate_command(generate);
+        if (name == "seed-tables") return seed_tables_command(seed_tables);
+        if (name == "run") return run_command(run);
+        if (name == "bless") return bless_command(bless);
+        if (name == "oracle") return oracle_command(oracle);
+        if (name == "mutants") return mutants_command(mutants);
+        if (name == "random") return random_command(random);
+        if (name == "continuous") return continuous_command(continuous);
+        if (name == "report") return report_command(report);
+        if (name == "converge") return converge_command(converge);
+        if (name == "kernels") return kernels_command(kernels);
+        if (name == "compare") return compare_command(compare);
+        if (name == "history") return history_command(app, history);
+        if (name == "bench") return bench_command(bench);
+        return static_cast<int>(exit_code::bad_input);
+      }();
+      ranks.agree();  // the last collective: a rank that failed after every other finished is heard
+      return code;
     }
+  } catch (const mfv::verify::PeerFailure& e) {
+    // Another rank failed (and announced it): its message, printed by rank 0.
+    if (ranks.root())
+      std::fprintf(stderr, "mfverify: %s%s (rank %d)\n", e.input_error ? "error: " : "internal error (please report it): ", e.what(), e.rank);
+    return exit_code::bad_input;
   } catch (const mfv::InputError& e) {
-    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
-    return exit_code::bad_input;
+    return fail(true, e.what());
   } catch (const mfv::UnsupportedError& e) {
-    std::fprintf(stderr, "mfverify: error: %s\n", e.what());
-    return exit_code::bad_input;
+    return fail(true, e.what());
   } catch (const std::exception& e) {
-    // Not one of the failures the commands anticipate: a defect of mfverify (or memory exhausted).
-    // Reported as such, with the exit code of a command that could not run.
-    std::fprintf(stderr, "mfverify: internal error (please report it): %s\n", e.what());
-    return exit_code::bad_input;
+    return fail(false, e.what());
   }
   return exit_code::bad_input;
 }

@@ -25,40 +25,69 @@ Scalar SplitMix64::uniform() {
   return std::ldexp(static_cast<Scalar>(r), -bits);
 }
 
-template <int Dim, typename Scalar>
-ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
-                                 const Vec<Dim, Scalar>& origin) {
-  if (!(dx > Scalar(0)) || !std::isfinite(dx))
-    throw InputError("lattice: spacing must be positive and finite, got " + format_roundtrip(dx));
+namespace {
+
+/// The loop bounds of a part: all of every axis but part.axis.
+template <int Dim>
+void part_bounds(const std::array<int, Dim>& counts, const LatticePart* part, int (&first)[3], int (&end)[3]) {
+  for (int a = 0; a < 3; ++a) first[a] = 0, end[a] = a < Dim ? counts[static_cast<std::size_t>(a)] : 1;
+  if (!part) return;
+  if (part->axis < 0 || part->axis >= Dim || part->first < 0 || part->end <= part->first || part->end > end[part->axis])
+    throw InputError("lattice part: planes " + std::to_string(part->first) + ".." + std::to_string(part->end) + " along axis " +
+                     std::to_string(part->axis) + " are not a part of the lattice");
+  first[part->axis] = part->first;
+  end[part->axis] = part->end;
+}
+
+template <int Dim>
+void check_counts(const std::array<int, Dim>& counts, const LatticePart* part) {
   long total = 1;
-  for (int c : counts) {
+  for (int a = 0; a < Dim; ++a) {
+    const int c = counts[static_cast<std::size_t>(a)];
     if (c <= 0) throw InputError("lattice: particle counts must be positive, got " + std::to_string(c));
-    total *= c;
+    total *= part && part->axis == a ? part->end - part->first : c;
     if (total > 100'000'000) throw InputError("lattice: more than 1e8 particles requested");
   }
-  ParticleSet<Dim, Scalar> set;
-  set.positions.reserve(static_cast<std::size_t>(total));
-  const Scalar volume = std::pow(dx, Dim);
-  int n[3] = {1, 1, 1}, idx[3] = {0, 0, 0};
+}
+
+/// The lattice, or its part: positions origin + (i, j, k) dx.
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> uniform_lattice(const std::array<int, Dim>& counts, Scalar dx, const Vec<Dim, Scalar>& origin,
+                                         const LatticePart* part) {
+  if (!(dx > Scalar(0)) || !std::isfinite(dx))
+    throw InputError("lattice: spacing must be positive and finite, got " + format_roundtrip(dx));
+  check_counts<Dim>(counts, part);
+  int first[3], end[3], idx[3], n[3] = {1, 1, 1};
+  part_bounds<Dim>(counts, part, first, end);
   for (int a = 0; a < Dim; ++a) n[a] = counts[static_cast<std::size_t>(a)];
-  for (idx[2] = 0; idx[2] < n[2]; ++idx[2])
-    for (idx[1] = 0; idx[1] < n[1]; ++idx[1])
-      for (idx[0] = 0; idx[0] < n[0]; ++idx[0]) {
+  ParticleSet<Dim, Scalar> set;
+  set.positions.reserve(static_cast<std::size_t>(end[0] - first[0]) * static_cast<std::size_t>(end[1] - first[1]) *
+                        static_cast<std::size_t>(end[2] - first[2]));
+  const Scalar volume = std::pow(dx, Dim);
+  for (idx[2] = first[2]; idx[2] < end[2]; ++idx[2])
+    for (idx[1] = first[1]; idx[1] < end[1]; ++idx[1])
+      for (idx[0] = first[0]; idx[0] < end[0]; ++idx[0]) {
         Vec<Dim, Scalar> x;
         for (int a = 0; a < Dim; ++a) x[a] = origin[a] + static_cast<Scalar>(idx[a]) * dx;
         set.add(x, volume, 0);
+        if (part && part->global)
+          part->global->push_back(static_cast<std::size_t>(idx[0]) +
+                                  static_cast<std::size_t>(n[0]) * (static_cast<std::size_t>(idx[1]) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(idx[2])));
       }
   std::string shape;
   for (int a = 0; a < Dim; ++a) shape += (a ? "x" : "") + std::to_string(counts[static_cast<std::size_t>(a)]);
   set.provenance.push_back("generator: lattice " + shape + ", dx = " + format_roundtrip(dx));
+  if (part)
+    set.provenance.back() += ", planes " + std::to_string(part->first) + ".." + std::to_string(part->end - 1) + " along " + "xyz"[part->axis];
   return set;
 }
 
+/// The graded lattice, or its part (ratio 1: uniform_lattice).
 template <int Dim, typename Scalar>
-ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
-                                        const Vec<Dim, Scalar>& origin) {
+ParticleSet<Dim, Scalar> graded(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio, const Vec<Dim, Scalar>& origin,
+                                const LatticePart* part) {
   if (!(ratio >= Scalar(1)) || !std::isfinite(ratio)) throw InputError("graded lattice: the ratio must be at least 1");
-  auto set = lattice<Dim, Scalar>(counts, dx, origin);
+  auto set = uniform_lattice<Dim, Scalar>(counts, dx, origin, part);
   if (ratio == Scalar(1)) return set;
   // Coordinates and spacings per axis.
   std::array<std::vector<Scalar>, Dim> coord, width;
@@ -80,11 +109,11 @@ ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scal
     if (n > 1) w[static_cast<std::size_t>(n - 1)] = w[static_cast<std::size_t>(n - 2)];
   }
   std::size_t j = 0;
-  int n[3] = {1, 1, 1}, idx[3] = {0, 0, 0};
-  for (int a = 0; a < Dim; ++a) n[a] = counts[static_cast<std::size_t>(a)];
-  for (idx[2] = 0; idx[2] < n[2]; ++idx[2])
-    for (idx[1] = 0; idx[1] < n[1]; ++idx[1])
-      for (idx[0] = 0; idx[0] < n[0]; ++idx[0], ++j) {
+  int first[3], end[3], idx[3];
+  part_bounds<Dim>(counts, part, first, end);
+  for (idx[2] = first[2]; idx[2] < end[2]; ++idx[2])
+    for (idx[1] = first[1]; idx[1] < end[1]; ++idx[1])
+      for (idx[0] = first[0]; idx[0] < end[0]; ++idx[0], ++j) {
         Scalar v = 1;
         for (int a = 0; a < Dim; ++a) {
           set.positions[j][a] = coord[static_cast<std::size_t>(a)][static_cast<std::size_t>(idx[a])];
@@ -94,6 +123,25 @@ ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scal
       }
   set.provenance.back() += ", graded by the ratio " + format_roundtrip(ratio);
   return set;
+}
+
+}  // namespace
+
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx, const Vec<Dim, Scalar>& origin) {
+  return uniform_lattice<Dim, Scalar>(counts, dx, origin, nullptr);
+}
+
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio, const Vec<Dim, Scalar>& origin) {
+  return graded<Dim, Scalar>(counts, dx, ratio, origin, nullptr);
+}
+
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> lattice_part(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio, const Vec<Dim, Scalar>& origin,
+                                      const LatticePart& part) {
+  if (part.global) part.global->clear();
+  return graded<Dim, Scalar>(counts, dx, ratio, origin, &part);
 }
 
 template <int Dim, typename Scalar>
@@ -194,6 +242,22 @@ void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_
   particles.provenance.push_back("perturbed: uniform in [-a, a] per coordinate, a = " +
                                  format_roundtrip(amplitude) + ", SplitMix64 seed = " +
                                  std::to_string(seed));
+}
+
+template <int Dim, typename Scalar>
+void perturb_part(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed, std::span<const std::size_t> global) {
+  if (!(amplitude >= Scalar(0)) || !std::isfinite(amplitude))
+    throw InputError("perturb: amplitude must be non-negative and finite");
+  if (global.size() != particles.size()) throw InputError("perturb: a global index per particle is needed");
+  for (std::size_t j = 0; j < particles.size(); ++j) {
+    if (particles.is_wall(j)) throw InputError("perturb: a part of a set with wall particles");
+    SplitMix64 rng(seed);
+    rng.discard(static_cast<std::uint64_t>(Dim) * global[j]);
+    auto& x = particles.positions[j];
+    for (int a = 0; a < Dim; ++a) x[a] += amplitude * (Scalar(2) * rng.uniform<Scalar>() - Scalar(1));
+  }
+  particles.provenance.push_back("perturbed: uniform in [-a, a] per coordinate, a = " + format_roundtrip(amplitude) +
+                                 ", SplitMix64 seed = " + std::to_string(seed) + " (a part)");
 }
 
 template <int Dim, typename Scalar>
@@ -381,6 +445,16 @@ MFV_WALLS(1, long double)
 MFV_WALLS(2, long double)
 MFV_WALLS(3, long double)
 #undef MFV_WALLS
+#define MFV_PART(D, S)                                                                                                   \
+  template ParticleSet<D, S> lattice_part<D, S>(const std::array<int, D>&, S, S, const Vec<D, S>&, const LatticePart&); \
+  template void perturb_part<D, S>(ParticleSet<D, S>&, S, std::uint64_t, std::span<const std::size_t>);
+MFV_PART(1, double)
+MFV_PART(2, double)
+MFV_PART(3, double)
+MFV_PART(1, long double)
+MFV_PART(2, long double)
+MFV_PART(3, long double)
+#undef MFV_PART
 template void perturb<1, double>(ParticleSet<1, double>&, double, std::uint64_t);
 template void perturb<2, double>(ParticleSet<2, double>&, double, std::uint64_t);
 template void perturb<3, double>(ParticleSet<3, double>&, double, std::uint64_t);

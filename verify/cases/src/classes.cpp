@@ -67,9 +67,9 @@ bool symmetric_stencil(const ParticleSet<Dim, Scalar>& p, std::span<const Index>
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               Scalar radius, const std::vector<int>* blocked,
-                                              const std::array<bool, 3>& periodic) {
+                                              const std::array<bool, 3>& periodic, const Extent<Dim, Scalar>* extent) {
   const std::vector<Scalar> reach(particles.size(), radius);
-  return classify_particles<Dim, Scalar>(particles, neighbors, std::span<const Scalar>(reach), blocked, periodic);
+  return classify_particles<Dim, Scalar>(particles, neighbors, std::span<const Scalar>(reach), blocked, periodic, extent);
 }
 
 template <typename Scalar>
@@ -84,7 +84,7 @@ std::vector<Scalar> support_reach(std::span<const Scalar> radii, const NeighborL
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               std::span<const Scalar> reach, const std::vector<int>* blocked,
-                                              const std::array<bool, 3>& periodic) {
+                                              const std::array<bool, 3>& periodic, const Extent<Dim, Scalar>* extent) {
   std::vector<ParticleClass> out(particles.size(), ParticleClass::interior_perturbed);
   if (particles.size() == 0) return out;
   Vec<Dim, Scalar> lo = particles.positions[0], hi = lo;
@@ -92,6 +92,7 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
+  if (extent) lo = extent->lo, hi = extent->hi;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const auto nb = neighbors.of(i);
     const Scalar radius = reach[i];
@@ -121,30 +122,30 @@ std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& pa
 }
 
 template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, Real, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<1, Real>*);
 template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, Real, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<2, Real>*);
 template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, Real, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<3, Real>*);
 template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, double, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<1, double>*);
 template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, double, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<2, double>*);
 template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, double, const std::vector<int>*,
-                                                                         const std::array<bool, 3>&);
+                                                                         const std::array<bool, 3>&, const Extent<3, double>*);
 
 template std::vector<ParticleClass> classify_particles<1, Real>(const ParticleSet<1, Real>&, const NeighborLists&, std::span<const Real>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<1, Real>*);
 template std::vector<ParticleClass> classify_particles<1, double>(const ParticleSet<1, double>&, const NeighborLists&, std::span<const double>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<1, double>*);
 template std::vector<ParticleClass> classify_particles<2, Real>(const ParticleSet<2, Real>&, const NeighborLists&, std::span<const Real>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<2, Real>*);
 template std::vector<ParticleClass> classify_particles<2, double>(const ParticleSet<2, double>&, const NeighborLists&, std::span<const double>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<2, double>*);
 template std::vector<ParticleClass> classify_particles<3, Real>(const ParticleSet<3, Real>&, const NeighborLists&, std::span<const Real>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<3, Real>*);
 template std::vector<ParticleClass> classify_particles<3, double>(const ParticleSet<3, double>&, const NeighborLists&, std::span<const double>,
-                                                                         const std::vector<int>*, const std::array<bool, 3>&);
+                                                                         const std::vector<int>*, const std::array<bool, 3>&, const Extent<3, double>*);
 template std::vector<Real> support_reach<Real>(std::span<const Real>, const NeighborLists&, HMode);
 template std::vector<double> support_reach<double>(std::span<const double>, const NeighborLists&, HMode);
 

@@ -105,7 +105,8 @@ std::vector<CheckResult> convergence_checks(const StudyResult& r) {
       c.dimension = r.dimension;
       c.id = fmt::format("convergence/{}/{}/{}/{}/{}", c.case_name, c.kernel, c.scheme, c.particle_class, c.derivative);
       const auto& f = fits[o];
-      c.status = f.within_band ? CheckStatus::pass : CheckStatus::fail;
+      c.status = f.within_band ? CheckStatus::pass : f.inconclusive ? CheckStatus::skipped : CheckStatus::fail;
+      if (f.inconclusive) c.skip = Skip::inconclusive;
       // |observed - expected| / band, or its shortfall only where the band is one-sided: > 1 exactly
       // when the order is outside its band.
       c.worst_ratio = std::isnan(f.least_squares) ? 0

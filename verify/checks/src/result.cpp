@@ -17,6 +17,7 @@ const char* to_string(Skip s) {
     case Skip::none: return "none";
     case Skip::not_applicable: return "not-applicable";
     case Skip::cannot_run: return "cannot-run";
+    case Skip::inconclusive: return "inconclusive";
   }
   return "?";
 }

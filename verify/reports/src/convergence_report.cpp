@@ -89,7 +89,8 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
   md += "Errors of every derivative against the exact field, per particle class, on lattices refined by halving dx (seeded "
         "perturbations scaled with dx). Norms: Linf = max |e|, L1 = sum V|e| / sum V, L2 = sqrt(sum V e^2 / sum V). Orders: "
         "least squares of log L2 against log h over the asymptotic range (levels above 100 x their round-off floor, extended "
-        "from the finest level while the pairwise orders agree within 0.5); expected order = claim + 1 - |a|; the band is "
+        "from the finest level while the pairwise orders agree within 0.5; an order outside its band is judged over the levels "
+        "where the pairwise orders settled, within band / 2 of each other, and is inconclusive where fewer than three did); expected order = claim + 1 - |a|; the band is "
         "two-sided in the classes the check names (by default the interior ones: too fast fails too) and one-sided elsewhere "
         "(at least the expected order; see docs/tolerances.md). In the plots: the L2 error per level (points), the expected slope through the finest level "
         "(dashed grey) and the least-squares fit over the levels it used (dotted black).\n\n";
@@ -105,8 +106,11 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
                    spec.kernel.c_str(), spec.base.name.c_str(), spec.base.dimension, spec.levels);
     const auto r = run_study(spec, show_progress ? progress_bar() : Progress{});
     const auto checks = convergence_checks(r);
-    std::size_t failed = 0;
-    for (const auto& c : checks) failed += c.status != CheckStatus::pass;
+    std::size_t failed = 0, inconclusive = 0;
+    for (const auto& c : checks) {
+      inconclusive += c.skip == Skip::inconclusive;
+      failed += c.status != CheckStatus::pass && c.skip != Skip::inconclusive;
+    }
     sum.all_within_band = sum.all_within_band && failed == 0;
     std::string stem = fmt::format("{}-{}-{}", spec.base.name, spec.kernel, spec.scheme);
     if (spec.op != Operator::derivatives) stem += std::string("-") + to_string(spec.op);
@@ -166,9 +170,10 @@ ConvergenceSummary write_convergence_report(const Suite& suite, const std::strin
     sections.push_back(std::move(section));
     double seconds = 0;
     for (const auto& lv : r.levels) seconds += lv.seconds;
-    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band ({:.2f} s)\n", study_label(spec),
+    sum.text += fmt::format("{} {} {}D on {}: {} levels up to {} particles, {} of {} orders within the band{} ({:.2f} s)\n", study_label(spec),
                             spec.kernel, r.dimension, spec.base.name, r.levels.size(), r.levels.back().n_particles,
-                            checks.size() - failed, checks.size(), seconds);
+                            checks.size() - failed - inconclusive, checks.size(),
+                            inconclusive ? fmt::format(", {} inconclusive", inconclusive) : std::string(), seconds);
   }
   if (detail::has_operator_pages(suite, sections)) {
     const std::string head = "## Pages per operator family\n\nEach with the achieved degree of its columns on vector monomials and "

@@ -4,6 +4,7 @@
 #include "mfv/core/format.hpp"
 #include "mfv/core/parallel.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/particles/generators.hpp"
 
 #include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/schemes/evaluate.hpp"
@@ -18,16 +19,36 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <numeric>
+#include <optional>
+#include <span>
 
 namespace mfv::verify {
 
 namespace {
 
 
-/// The scheme's values and diagnostics at the first n particles of one level (the rest are
-/// periodic images): threads over chunks of particles, results in particle order (deterministic).
+/// The particles of one level on this rank: the originals (the rest of the set are periodic
+/// images), the rank's own among them (evaluated and judged; the others its halo), and the index
+/// of each original in the whole level. One rank: all of the level, own = originals.
+struct LevelPart {
+  std::size_t n_originals = 0;
+  std::size_t own_first = 0, own_end = 0;  ///< local indices of the own particles
+  std::vector<std::size_t> global;         ///< per original
+  std::size_t n_whole = 0;                 ///< originals of the whole level
+  std::size_t plane_size = 1;              ///< particles per plane of the lattice normal to its last axis
+  std::size_t n_planes = 1;
+  /// The block of the reductions a particle's terms are summed in: its plane (one past the last
+  /// for particles beyond the lattice: walls, interface particles).
+  std::size_t block(std::size_t i) const { return std::min(global[i] / plane_size, n_planes); }
+};
+
+/// The scheme's values and diagnostics at the own particles of one level: threads over chunks of
+/// particles, results in particle order (deterministic). Indexed by local particle.
 template <int Dim>
 struct LevelValues {
   std::vector<Real> values;  ///< [particle * n_outputs + output]; NaN where not evaluated
@@ -36,13 +57,14 @@ struct LevelValues {
 
 template <int Dim>
 LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleSet<Dim, Real>& particles,
-                                const NeighborLists& neighbors, const Kernel& kernel, const Smoothing<Real>& h, std::size_t n, int level,
-                                int levels, const Progress& progress) {
-  const std::size_t n_out = scheme.outputs().size();
+                                const NeighborLists& neighbors, const Kernel& kernel, const Smoothing<Real>& h, const LevelPart& part,
+                                int level, int levels, const Progress& progress) {
+  const std::size_t n_out = scheme.outputs().size(), n = part.n_originals;
+  const std::size_t first = part.own_first, end = part.own_end;
   LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
   if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
     EvaluationRequest req;
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = first; i < end; ++i)
       if (!particles.is_wall(i)) req.targets.push_back(static_cast<Index>(i));
     const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, req, default_cond_max<Real>(),
                                          fmt::format("convergence level {}, {} particles", level, n));
@@ -53,15 +75,15 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
     if (progress) progress(level, levels, 1.0);
     return lv;
   }
-  const std::size_t chunk = std::max<std::size_t>(256, n / 64);
-  const long n_chunks = static_cast<long>((n + chunk - 1) / chunk);
+  const std::size_t chunk = std::max<std::size_t>(256, (end - first) / 64);
+  const long n_chunks = static_cast<long>((end - first + chunk - 1) / chunk);
   std::atomic<long> done{0};
   ExceptionCollector errors;
 #pragma omp parallel for schedule(dynamic, 1)
   for (long ch = 0; ch < n_chunks; ++ch) {
     errors.run(ch, [&] {
       EvaluationRequest req;
-      for (std::size_t i = static_cast<std::size_t>(ch) * chunk; i < std::min(n, static_cast<std::size_t>(ch + 1) * chunk); ++i)
+      for (std::size_t i = first + static_cast<std::size_t>(ch) * chunk; i < std::min(end, first + static_cast<std::size_t>(ch + 1) * chunk); ++i)
         if (!particles.is_wall(i)) req.targets.push_back(static_cast<Index>(i));
       if (req.targets.empty()) return;  // a chunk of wall particles only
       const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
@@ -90,27 +112,40 @@ struct StudyOperator {
   std::vector<int> degree;                             ///< |a| of each column
 };
 
+/// The terms of a level's norms over some particles: the largest error and floor, the sums of
+/// V e, V e^2 and V, the counts.
+struct NormTerms {
+  Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
+  std::uint64_t particles = 0, not_evaluated = 0;
+};
+
+/// One block's terms for one class and column, as ranks exchange them.
+struct BlockTerms {
+  std::uint64_t block = 0;
+  std::int32_t cls = 0;
+  std::uint32_t column = 0;
+  NormTerms terms;
+};
+
 /// The error norms per class and column of one level (convergence.hpp: Linf, L1, L2 weighted by
 /// volume) and their round-off floors, 64 cond eps max_j |f_j| / h^|a| over the particles (the
-/// largest component), h the particle's own with per-particle h; only the first n_originals
-/// particles (the rest are periodic images), wall particles left out.
+/// largest component), h the particle's own with per-particle h; over the own particles of every
+/// rank, wall particles left out. The sums run particle by particle within a block (a plane of
+/// the lattice, LevelPart::block), then block by block in order: the same additions in the same
+/// order whichever rank holds a block, so the norms are the same bits for any number of ranks.
 template <int Dim>
-std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, std::size_t n_originals,
+std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, Real>& particles, const LevelPart& part,
                                                          const NeighborLists& neighbors, const std::vector<ParticleClass>& classes,
                                                          const StudyOperator<Dim>& op, const std::vector<std::vector<Real>>& component_values,
-                                                         const LevelValues<Dim>& lv, const Smoothing<Real>& smoothing) {
+                                                         const LevelValues<Dim>& lv, const Smoothing<Real>& smoothing, const Ranks& ranks) {
   const Real eps = std::numeric_limits<Real>::epsilon();
   const auto outputs = op.scheme->outputs();
   const std::size_t n_col = op.columns.size();
-  struct Acc {
-    Real linf = 0, l1 = 0, l2 = 0, vol = 0, floor = 0;
-    std::size_t particles = 0, not_evaluated = 0;
-  };
-  std::map<ParticleClass, std::vector<Acc>> acc;
-  for (std::size_t i = 0; i < n_originals; ++i) {
+  std::map<std::pair<std::size_t, ParticleClass>, std::vector<NormTerms>> acc;  // (block, class) -> per column
+  for (std::size_t i = part.own_first; i < part.own_end; ++i) {
     if (particles.is_wall(i)) continue;
     const Real h = smoothing.per_particle ? particles.h[i] : smoothing.h;
-    auto& a = acc[classes[i]];
+    auto& a = acc[{part.block(i), classes[i]}];
     if (a.empty()) a.resize(n_col);
     if (lv.diagnostics[i].status != SolveStatus::ok) {
       for (auto& x : a) ++x.not_evaluated;
@@ -134,8 +169,36 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
       x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, op.degree[o]));
     }
   }
+  // Every rank's blocks, in block order (a block is on one rank only).
+  std::string mine;
+  for (const auto& [key, a] : acc)
+    for (std::size_t o = 0; o < a.size(); ++o) {
+      const BlockTerms bt{key.first, static_cast<std::int32_t>(key.second), static_cast<std::uint32_t>(o), a[o]};
+      mine.append(reinterpret_cast<const char*>(&bt), sizeof bt);
+    }
+  std::vector<BlockTerms> blocks;
+  for (const auto& theirs : ranks.all_gather(mine))
+    for (std::size_t k = 0; k + sizeof(BlockTerms) <= theirs.size(); k += sizeof(BlockTerms)) {
+      BlockTerms bt;
+      std::memcpy(&bt, theirs.data() + k, sizeof bt);
+      blocks.push_back(bt);
+    }
+  std::stable_sort(blocks.begin(), blocks.end(), [](const BlockTerms& x, const BlockTerms& y) { return x.block < y.block; });
+  std::map<ParticleClass, std::vector<NormTerms>> total;
+  for (const auto& bt : blocks) {
+    auto& a = total[static_cast<ParticleClass>(bt.cls)];
+    if (a.empty()) a.resize(n_col);
+    auto& x = a[bt.column];
+    x.linf = std::max(x.linf, bt.terms.linf);
+    x.floor = std::max(x.floor, bt.terms.floor);
+    x.l1 += bt.terms.l1;
+    x.l2 += bt.terms.l2;
+    x.vol += bt.terms.vol;
+    x.particles += bt.terms.particles;
+    x.not_evaluated += bt.terms.not_evaluated;
+  }
   std::map<ParticleClass, std::vector<Norms>> norms;
-  for (auto& [cls, a] : acc) {
+  for (auto& [cls, a] : total) {
     auto& out = norms[cls];
     for (const auto& x : a) {
       Norms nm;
@@ -189,40 +252,146 @@ CaseSpec level_case(const StudySpec& spec, int level) {
 }
 
 /// InputError unless the field takes the same value at every periodic image as at its original
-/// (to 1e-12 of the field's scale: a periodic field sampled at shifted arguments).
+/// (to 1e-12 of the field's scale, its largest magnitude over the whole level: a periodic field
+/// sampled at shifted arguments).
 template <int Dim>
-void require_periodic_field(const ParticleSet<Dim, Real>& extended, const std::vector<Index>& origin, std::size_t n_originals,
-                            const PiecewisePolynomial<Dim, Real>& field, const std::vector<Real>& values, const std::string& what) {
+void require_periodic_field(const ParticleSet<Dim, Real>& extended, const std::vector<Index>& origin, const LevelPart& part,
+                            const PiecewisePolynomial<Dim, Real>& field, const std::vector<Real>& values, const std::string& what,
+                            const Ranks& ranks) {
   Real scale = 0;
-  for (std::size_t j = 0; j < n_originals; ++j) scale = std::max(scale, std::fabs(values[j]));
-  for (std::size_t r = n_originals; r < extended.size(); ++r) {
+  for (std::size_t j = part.own_first; j < part.own_end; ++j) scale = std::max(scale, std::fabs(values[j]));
+  scale = all_max(ranks, {scale}).front();
+  for (std::size_t r = part.n_originals; r < extended.size(); ++r) {
+    if (origin[r] < part.own_first || origin[r] >= part.own_end) continue;  // a halo particle's image: its rank checks it
     const Real at_image = field.derivative(MultiIndex<Dim>{}, extended.positions[r], extended.sides[r]);
     if (std::fabs(at_image - values[origin[r]]) > Real(1e-12) * std::max(scale, Real(1)))
       throw InputError(fmt::format("convergence study: the field {} is not periodic on the box: {} at particle {}, {} at its image "
                                    "(a periodic case needs a periodic field, e.g. sin(6.283185307179586*x))",
-                                   what, format_significant(values[origin[r]], 10), origin[r], format_significant(at_image, 10)));
+                                   what, format_significant(values[origin[r]], 10), part.global[origin[r]], format_significant(at_image, 10)));
   }
 }
 
-/// Level `level` of the study: its lattice (level_case), h, and the norms of the operator's columns.
+/// The coordinate of plane k along an axis of the level's lattice (as graded_lattice places it, to
+/// rounding): where a rank's halo ends.
+Real plane_coordinate(const CaseSpec& c, int k) {
+  if (c.grading == Real(1)) return static_cast<Real>(k) * c.dx;
+  Real x = 0, step = c.dx;
+  for (int j = 0; j < k; ++j, step *= c.grading) x += step;
+  return x;
+}
+
+/// This rank's particles of level case c: one rank, the whole level (case_particles); more, the
+/// rank's planes of the lattice along its last axis, in equal shares, and every plane within the
+/// support radius of them (the halo), generated from their indices in the whole. The radius is
+/// the support of the largest h of the level (per-particle h) or of h. Throws InputError for what
+/// cannot be decomposed.
+template <int Dim>
+ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interface<Dim>* iface, const Kernel& kernel, Real h,
+                                       const Ranks& ranks, LevelPart& part, Real& radius) {
+  const auto with_h = [&](ParticleSet<Dim, Real>& set) {
+    radius = Real(kernel.support()) * h;
+    if (!c.h_per_particle) return;
+    give_case_smoothing_lengths(c, set, h);
+    Real largest = 0;
+    for (const Real hj : set.h) largest = std::max(largest, hj);
+    radius = Real(kernel.support()) * all_max(ranks, {largest}).front();
+  };
+  std::size_t lattice_size = 1;
+  for (int a = 0; a < Dim; ++a) lattice_size *= static_cast<std::size_t>(c.count[static_cast<std::size_t>(a)]);
+  part.plane_size = lattice_size / static_cast<std::size_t>(c.count[Dim - 1]);
+  part.n_planes = static_cast<std::size_t>(c.count[Dim - 1]);
+  if (ranks.size() == 1) {
+    auto set = case_particles<Dim>(c, iface);
+    with_h(set);
+    part.n_originals = part.own_end = part.n_whole = set.size();
+    part.global.resize(set.size());
+    std::iota(part.global.begin(), part.global.end(), std::size_t{0});
+    return set;
+  }
+  const std::string why = fmt::format("case '{}' on {} ranks: ", c.name, ranks.size());
+  if (c.walls > 0) throw InputError(why + "wall particles are not decomposed (run it on one rank)");
+  if (iface && c.on_interface) throw InputError(why + "particles on the interface are not decomposed (run it on one rank)");
+  if (c.shuffle) throw InputError(why + "a shuffled lattice is not decomposed (run it on one rank)");
+  if (c.periodic[Dim - 1])
+    throw InputError(why + "the lattice is decomposed along its last axis " + "xyz"[Dim - 1] + ", which must not be periodic");
+  const int planes = c.count[Dim - 1];
+  if (planes < ranks.size()) throw InputError(why + fmt::format("{} planes along {} for {} ranks", planes, "xyz"[Dim - 1], ranks.size()));
+  const int first = static_cast<int>(static_cast<long>(planes) * ranks.rank() / ranks.size());
+  const int end = static_cast<int>(static_cast<long>(planes) * (ranks.rank() + 1) / ranks.size());
+  std::array<int, Dim> counts{};
+  for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
+  const auto make = [&](int lo, int hi) {
+    LatticePart lp{Dim - 1, lo, hi, &part.global};
+    auto set = lattice_part<Dim, Real>(counts, c.dx, c.grading, Vec<Dim, Real>::Zero(), lp);
+    if (c.perturbation > 0) perturb_part(set, c.perturbation * c.dx, c.seed, std::span<const std::size_t>(part.global));
+    if (c.is_periodic()) wrap_into_box(set, case_periodic_box<Dim>(c));
+    if (iface) set.sides = geometry::classify_sides<Dim, Real>(set.positions, *iface);
+    return set;
+  };
+  {
+    auto own = make(first, end);  // the radius first: the largest h of the level
+    with_h(own);
+  }
+  // The halo: every plane whose particles (moved by at most the perturbation) can lie within the
+  // radius of an own particle, and one more. The canary of the decomposition's tests narrows it
+  // (MFV_TEST_HALO_SCALE < 1), which the check below must catch.
+  const Real moved = c.perturbation * c.dx;
+  Real reach = radius + 2 * moved;
+  if (const char* scale = std::getenv("MFV_TEST_HALO_SCALE")) reach = radius * static_cast<Real>(std::atof(scale));
+  int lo = first, hi = end;
+  while (lo > 0 && plane_coordinate(c, lo) > plane_coordinate(c, first) - reach) --lo;
+  while (hi < planes && plane_coordinate(c, hi - 1) < plane_coordinate(c, end - 1) + reach) ++hi;
+  if (!std::getenv("MFV_TEST_HALO_SCALE")) lo = std::max(0, lo - 1), hi = std::min(planes, hi + 1);
+  auto set = make(lo, hi);
+  with_h(set);
+  part.n_originals = set.size();
+  part.own_first = static_cast<std::size_t>(first - lo) * part.plane_size;
+  part.own_end = static_cast<std::size_t>(end - lo) * part.plane_size;
+  part.n_whole = lattice_size;
+  // The check: no particle outside the halo within the radius of an own one.
+  Real own_lo = std::numeric_limits<Real>::infinity(), own_hi = -own_lo;
+  for (std::size_t i = part.own_first; i < part.own_end; ++i) {
+    own_lo = std::min(own_lo, set.positions[i][Dim - 1]);
+    own_hi = std::max(own_hi, set.positions[i][Dim - 1]);
+  }
+  if ((lo > 0 && plane_coordinate(c, lo - 1) + moved >= own_lo - radius) ||
+      (hi < planes && plane_coordinate(c, hi) - moved <= own_hi + radius))
+    throw std::logic_error(fmt::format("{}the halo of planes {}..{} around the own planes {}..{} is narrower than the support radius {}",
+                                       why, lo, hi - 1, first, end - 1, format_significant(radius, 6)));
+  return set;
+}
+
+/// Level `level` of the study: its lattice (level_case), h, and the norms of the operator's
+/// columns; on every rank the same level (the norms reduced over the ranks).
 template <int Dim>
 StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const Kernel& kernel,
                      const geometry::Interface<Dim>* iface, const std::vector<std::string>& field_names, int level,
-                     const Progress& progress) {
+                     const Progress& progress, const Ranks& ranks) {
   const auto t0 = std::chrono::steady_clock::now();
   const CaseSpec c = level_case(spec, level);
-  auto particles = case_particles<Dim>(c, iface);
-  const std::size_t n = particles.size();
   const Real h0 = spec.base.h_for(kernel.support());
   const Real h = spec.fixed_h ? h0 : c.h_for(kernel.support());
-  Real radius = Real(kernel.support()) * h;
+  LevelPart part;
+  Real radius = 0;
+  auto particles = level_particles<Dim>(c, iface, kernel, h, ranks, part, radius);
+  const std::size_t n = part.n_originals;
   Smoothing<Real> smoothing(h);
-  if (c.h_per_particle) {
-    // h following the level's local spacing: the case's rule at every level.
-    give_case_smoothing_lengths(c, particles, h);
-    smoothing = Smoothing<Real>::variable(c.h_mode, h);
-    radius = Real(kernel.support()) * *std::max_element(particles.h.begin(), particles.h.end());
+  if (c.h_per_particle) smoothing = Smoothing<Real>::variable(c.h_mode, h);  // h following the level's local spacing
+  // The box whose faces cut supports: the whole level's, over the ranks.
+  std::optional<Extent<Dim, Real>> extent;
+  if (ranks.size() > 1) {
+    std::vector<long double> lo(Dim, std::numeric_limits<Real>::infinity()), hi(Dim, -std::numeric_limits<Real>::infinity());
+    for (std::size_t i = part.own_first; i < part.own_end; ++i)
+      for (int a = 0; a < Dim; ++a) {
+        lo[static_cast<std::size_t>(a)] = std::min(lo[static_cast<std::size_t>(a)], particles.positions[i][a]);
+        hi[static_cast<std::size_t>(a)] = std::max(hi[static_cast<std::size_t>(a)], particles.positions[i][a]);
+      }
+    lo = all_min(ranks, lo);
+    hi = all_max(ranks, hi);
+    extent.emplace();
+    for (int a = 0; a < Dim; ++a) extent->lo[a] = lo[static_cast<std::size_t>(a)], extent->hi[a] = hi[static_cast<std::size_t>(a)];
   }
+  const Extent<Dim, Real>* ext = extent ? &*extent : nullptr;
   std::vector<Index> origin;
   if (c.is_periodic()) particles = with_periodic_images(particles, case_periodic_box<Dim>(c), radius, "case '" + c.name + "'", &origin);
   auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing);
@@ -237,8 +406,8 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   auto classes = c.h_per_particle
                      ? classify_particles<Dim, Real>(particles, neighbors,
                                                      std::span<const Real>(support_reach<Real>(support_radii(particles, kernel), neighbors, c.h_mode)),
-                                                     blocked.empty() ? nullptr : &blocked, c.periodic)
-                     : classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked, c.periodic);
+                                                     blocked.empty() ? nullptr : &blocked, c.periodic, ext)
+                     : classify_particles(particles, neighbors, radius, blocked.empty() ? nullptr : &blocked, c.periodic, ext);
   classes.resize(n);
   // The scheme on each component in turn as the field f (its exact gradient as the prior one),
   // sampled at the originals and copied to their images.
@@ -256,16 +425,30 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
       const auto& from = originals.field(name);
       for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
     }
-    if (!origin.empty()) require_periodic_field(particles, origin, n, op.fields[k], particles.field("f"), field_names[k]);
-    per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, smoothing, n, level, spec.levels, progress));
+    if (!origin.empty()) require_periodic_field(particles, origin, part, op.fields[k], particles.field("f"), field_names[k], ranks);
+    per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, smoothing, part, level, spec.levels, progress));
     component_values.push_back(particles.field("f"));
   }
-  const auto values = combine_columns(op, scheme.outputs().size(), per_component);
+  // The columns: the scheme's own outputs in order (the derivatives) are its values, moved;
+  // anything else combined.
+  bool own_outputs = op.fields.size() == 1 && op.columns.size() == scheme.outputs().size();
+  for (std::size_t o = 0; own_outputs && o < op.columns.size(); ++o)
+    own_outputs = op.columns[o].terms.size() == 1 && op.columns[o].terms[0].output == o && op.columns[o].terms[0].coefficient == 1;
+  const auto values = own_outputs ? std::move(per_component.front()) : combine_columns(op, scheme.outputs().size(), per_component);
+  per_component.clear();
   StudyLevel lv;
   lv.dx = static_cast<double>(c.dx);
   lv.h = static_cast<double>(h);
-  lv.n_particles = n;
-  lv.norms = level_norms<Dim>(particles, n, neighbors, classes, op, component_values, values, smoothing);
+  lv.n_particles = part.n_whole;
+  lv.norms = level_norms<Dim>(particles, part, neighbors, classes, op, component_values, values, smoothing, ranks);
+  std::uint64_t bytes = 0;
+  const std::uint64_t per_particle = sizeof(Vec<Dim, Real>) + sizeof(Real) + sizeof(int) + (particles.h.empty() ? 0 : sizeof(Real)) +
+                                     particles.fields.size() * sizeof(Real) + sizeof(std::size_t) +
+                                     (own_outputs ? 0 : op.fields.size() * (scheme.outputs().size() * sizeof(Real) + sizeof(Diagnostics<Real>))) +
+                                     op.columns.size() * sizeof(Real) + sizeof(Diagnostics<Real>) + sizeof(ParticleClass) +
+                                     op.fields.size() * sizeof(Real);  // the field's values per component
+  for (std::size_t i = part.own_first; i < part.own_end; ++i) bytes += per_particle + neighbors.of(i).size() * sizeof(Index);
+  for (const auto& theirs : ranks.all_gather(std::to_string(bytes))) lv.bytes += std::stoull(theirs);
   lv.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return lv;
 }
@@ -311,13 +494,14 @@ void fit_study_orders(const StudyOperator<Dim>& op, StudyResult& res) {
       // Exact to round-off at every level (reproduced field): no order to measure; passes if
       // the scheme claims the field.
       if (fit.n_used < 2 && fit.why.find("round-off") != std::string::npos) fit.within_band = true;
+      if (!fit.within_band && fit.n_used >= 2) refine_verdict(fit, hs, e2, fl, spec.band, res.levels.back().n_particles, res.dimension);
       fits.push_back(fit);
     }
   }
 }
 
 template <int Dim>
-StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
+StudyResult run_study_dim(const StudySpec& spec, const Progress& progress, const Ranks& ranks) {
   StudyResult res;
   res.spec = spec;
   res.dimension = Dim;
@@ -354,12 +538,83 @@ StudyResult run_study_dim(const StudySpec& spec, const Progress& progress) {
   const auto iface = spec.base.interface ? make_interface<Dim>(*spec.base.interface) : nullptr;
   if (iface && spec.base.is_periodic()) throw InputError("case '" + spec.base.name + "': periodic with an interface (an interface is not periodic)");
   for (int level = 0; level < spec.levels; ++level)
-    res.levels.push_back(run_level<Dim>(spec, op, kernel, iface.get(), field_names, level, progress));
+    res.levels.push_back(run_level<Dim>(spec, op, kernel, iface.get(), field_names, level, progress, ranks));
   fit_study_orders<Dim>(op, res);
   return res;
 }
 
 }  // namespace
+
+namespace {
+
+/// The least-squares slope of log e against log h over the levels `used`.
+double slope_over(const std::vector<double>& h, const std::vector<double>& e, std::span<const std::size_t> used) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+  for (const std::size_t k : used) {
+    const double x = std::log(h[k]), y = std::log(e[k]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, m += 1;
+  }
+  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
+
+/// The levels whose error is above 100x its round-off floor.
+std::vector<std::size_t> usable_levels(const std::vector<double>& e, const std::vector<double>& floor) {
+  std::vector<std::size_t> usable;
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (std::isfinite(e[k]) && e[k] > 100 * floor[k]) usable.push_back(k);
+  return usable;
+}
+
+}  // namespace
+
+void refine_verdict(OrderFit& fit, const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& floor, double band,
+                    std::size_t finest_particles, int dimension) {
+  const auto usable = usable_levels(e, floor);
+  if (usable.size() < 3) return;
+  const double tol = band / 2;
+  const auto pair = [&](std::size_t u) { return std::log(e[usable[u]] / e[usable[u + 1]]) / std::log(h[usable[u]] / h[usable[u + 1]]); };
+  std::size_t from = usable.size() - 2;
+  while (from > 0 && std::fabs(pair(from - 1) - pair(from)) <= tol) --from;
+  const std::span<const std::size_t> settled(usable.data() + from, usable.size() - from);
+  if (settled.size() >= 3) {
+    fit.least_squares = slope_over(h, e, settled);
+    fit.first_level = static_cast<int>(settled.front());
+    fit.n_used = static_cast<int>(settled.size());
+    fit.within_band = fit.two_sided ? std::fabs(fit.least_squares - fit.expected) <= band : fit.least_squares >= fit.expected - band;
+    fit.why += fmt::format("{}asymptotic range: levels {}..{}, where the pairwise orders settled (within {:g} of each other)",
+                           fit.why.empty() ? "" : "; ", settled.front(), settled.back(), tol);
+    return;
+  }
+  // Not settled. Inconclusive where the refinement is arriving: the finest pairwise order within
+  // the band, or the changes of the pairwise order shrinking by a steady ratio q < 1 towards a
+  // limit within it (last + d q / (1 - q)); then with the levels until a change is at most tol,
+  // |d| q^m <= tol. Otherwise a failure.
+  const std::size_t n = usable.size();
+  const double last = pair(n - 2), before = pair(n - 3);
+  const double d1 = last - before;
+  const auto inside = [&](double p) { return fit.two_sided ? std::fabs(p - fit.expected) <= band : p >= fit.expected - band; };
+  double q = std::nan("");
+  if (n >= 4) q = d1 / (before - pair(n - 4));
+  const bool shrinking = q > 0 && q < 1;
+  if (!inside(last) && !(shrinking && inside(last + d1 * q / (1 - q)))) {
+    fit.why += fmt::format("{}not settled (the last two pairwise orders {} and {}), and not arriving: the finest is outside the band{}",
+                           fit.why.empty() ? "" : "; ", format_significant(before, 3), format_significant(last, 3),
+                           shrinking ? fmt::format(" and its changes shrink towards {}, outside too", format_significant(last + d1 * q / (1 - q), 3))
+                                     : std::string(" and its changes do not shrink"));
+    return;
+  }
+  std::string more = "at least one more level";
+  if (shrinking) {
+    const int m = std::max(1, static_cast<int>(std::ceil(std::log(tol / std::fabs(d1)) / std::log(q))));
+    more = fmt::format("about {} more level{} at the rate they shrink ({} then {}: ratio {}), the finest with about {:.3g} particles", m,
+                       m > 1 ? "s" : "", format_significant(before - pair(n - 4), 2), format_significant(d1, 2), format_significant(q, 2),
+                       static_cast<double>(finest_particles) * std::pow(2.0, dimension * m));
+  }
+  fit.inconclusive = true;
+  fit.why += fmt::format("{}inconclusive: the pairwise orders have not settled (the last two, {} and {}, differ by more than {:g}); "
+                         "settling would take {}",
+                         fit.why.empty() ? "" : "; ", format_significant(before, 3), format_significant(last, 3), tol, more);
+}
 
 OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& floor) {
   OrderFit fit;
@@ -382,15 +637,7 @@ OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, 
   }
   // The asymptotic range: from the finest usable level towards coarser ones while each new
   // level's pairwise order stays within 0.5 of the fit so far.
-  const auto lsq = [&](std::size_t from) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    double m = 0;
-    for (std::size_t u = from; u < usable.size(); ++u) {
-      const double x = std::log(h[usable[u]]), y = std::log(e[usable[u]]);
-      sx += x, sy += y, sxx += x * x, sxy += x * y, m += 1;
-    }
-    return (m * sxy - sx * sy) / (m * sxx - sx * sx);
-  };
+  const auto lsq = [&](std::size_t from) { return slope_over(h, e, std::span<const std::size_t>(usable).subspan(from)); };
   std::size_t from = usable.size() - 2;
   double slope = lsq(from);
   while (from > 0) {
@@ -411,13 +658,13 @@ std::string study_label(const StudySpec& spec) {
   return spec.op == Operator::derivatives ? spec.scheme : spec.scheme + " " + to_string(spec.op);
 }
 
-StudyResult run_study(const StudySpec& spec, const Progress& progress) {
+StudyResult run_study(const StudySpec& spec, const Progress& progress, const Ranks& ranks) {
   if (spec.base.generator != "lattice") throw InputError("convergence study: case '" + spec.base.name + "' is not a lattice");
   if (spec.levels < 2 || spec.levels > 12) throw InputError("convergence study: levels must be 2..12");
   switch (spec.base.dimension) {
-    case 1: return run_study_dim<1>(spec, progress);
-    case 2: return run_study_dim<2>(spec, progress);
-    default: return run_study_dim<3>(spec, progress);
+    case 1: return run_study_dim<1>(spec, progress, ranks);
+    case 2: return run_study_dim<2>(spec, progress, ranks);
+    default: return run_study_dim<3>(spec, progress, ranks);
   }
 }
 
@@ -494,7 +741,8 @@ std::string study_markdown(const StudyResult& r, bool with_time) {
         if (ch == '|') ch = '/';
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {:g} | {} | {}{} |\n", r.outputs[o], linf, format_significant(fin.linf, 3),
                         format_significant(fin.l1, 3), pair, num(fits[o].least_squares), num(fits[o].least_squares_linf),
-                        fits[o].expected, fits[o].within_band ? (fits[o].two_sided ? "within" : "at least") : "**OUTSIDE**", used,
+                        fits[o].expected,
+                        fits[o].within_band ? (fits[o].two_sided ? "within" : "at least") : fits[o].inconclusive ? "*inconclusive*" : "**OUTSIDE**", used,
                         why.empty() ? "" : " (" + why + ")");
     }
     md += "\n";

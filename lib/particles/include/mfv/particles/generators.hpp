@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace mfv {
 
@@ -19,6 +20,8 @@ class SplitMix64 {
   /// Uniform in [0, 1), using the top mantissa-many bits of next().
   template <typename Scalar>
   Scalar uniform();
+  /// Advances the state as n calls of next() would (the generator is a counter).
+  void discard(std::uint64_t n) { state_ += n * 0x9E3779B97F4A7C15ull; }
 
  private:
   std::uint64_t state_;
@@ -30,12 +33,26 @@ template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx,
                                  const Vec<Dim, Scalar>& origin);
 
+/// A part of a lattice: the planes first <= index < end along `axis`. The particles of a part
+/// are those of the whole lattice in the whole's order, bit for bit; `global` holds the index of
+/// each in the whole (lattice order, x fastest).
+struct LatticePart {
+  int axis = 0;
+  int first = 0, end = 0;
+  std::vector<std::size_t>* global = nullptr;  ///< filled if given
+};
+
 /// A graded lattice: along every axis the spacings are dx, dx r, dx r^2, ... (r = ratio >= 1),
 /// starting at origin; the volume of a particle is the product of the spacings to its next
 /// neighbour along each axis (the last particle of a row repeats the previous spacing).
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
                                         const Vec<Dim, Scalar>& origin);
+/// The part of graded_lattice(counts, dx, ratio, origin) (ratio 1: of lattice) in `part`.
+/// Throws InputError for an empty or out-of-range part.
+template <int Dim, typename Scalar>
+ParticleSet<Dim, Scalar> lattice_part(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio, const Vec<Dim, Scalar>& origin,
+                                      const LatticePart& part);
 
 /// A sharply graded lattice: the box of lattice(counts, dx, origin) with its lower half along x
 /// at spacing dx and its upper half at spacing step dx (step >= 2 an integer; counts[0] a
@@ -66,6 +83,11 @@ ParticleSet<Dim, Scalar> ball_with_walls(Scalar radius, Scalar dx, int layers, c
 /// seed in the provenance. Throws InputError unless 0 <= amplitude.
 template <int Dim, typename Scalar>
 void perturb(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed);
+
+/// perturb() of a part of a set without wall particles: particle k moves as particle global[k]
+/// of the whole would (its numbers drawn at position Dim global[k] of the stream).
+template <int Dim, typename Scalar>
+void perturb_part(ParticleSet<Dim, Scalar>& particles, Scalar amplitude, std::uint64_t seed, std::span<const std::size_t> global);
 
 /// Gives every particle its own smoothing length from its volume, h_j = eta V_j^(1/Dim) (h
 /// proportional to the local spacing, as adaptive SPH codes set it), and records eta in the

@@ -36,17 +36,26 @@ std::vector<ParticleClass> table_classes(bool with_walls);
 
 /// blocked (optional): per particle, the neighbours visibility removed. Along a periodic axis the
 /// support is never cut (the particles include their periodic images).
+/// extent (optional): the box whose faces cut supports, in place of the particles' bounding box
+/// (a part of a decomposed set classifies as the whole).
+template <int Dim, typename Scalar>
+struct Extent {
+  Vec<Dim, Scalar> lo, hi;
+};
+
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               Scalar radius, const std::vector<int>* blocked = nullptr,
-                                              const std::array<bool, 3>& periodic = {false, false, false});
+                                              const std::array<bool, 3>& periodic = {false, false, false},
+                                              const Extent<Dim, Scalar>* extent = nullptr);
 
 /// The same with each particle's own reach (per-particle h: the largest pair radius its stencil
 /// can have, support_reach()) in place of one radius.
 template <int Dim, typename Scalar>
 std::vector<ParticleClass> classify_particles(const ParticleSet<Dim, Scalar>& particles, const NeighborLists& neighbors,
                                               std::span<const Scalar> reach, const std::vector<int>* blocked = nullptr,
-                                              const std::array<bool, 3>& periodic = {false, false, false});
+                                              const std::array<bool, 3>& periodic = {false, false, false},
+                                              const Extent<Dim, Scalar>* extent = nullptr);
 
 /// Per particle i, the largest pair radius of its stencil under the mode (mfv/core/smoothing.hpp):
 /// r_i in gather mode, else the largest of r_i and the r_j of its neighbours. radii[j] = kappa h_j.

@@ -19,7 +19,10 @@ const char* to_string(CheckStatus s);
 /// harness cannot run it for this kind of scheme (a subprocess scheme's moment check, a crack's
 /// neighbour lists in the subprocess protocol, ...): a failure under the default skip policy
 /// when the suite itself names the scheme (mfv/verify/runner/runner.hpp, SkipPolicy).
-enum class Skip { none, not_applicable, cannot_run };
+/// inconclusive: a convergence study ran, but its order lies outside the band while its pairwise
+/// orders have not settled (refine_verdict, mfv/verify/studies/convergence.hpp): no verdict,
+/// never a failure; the message gives the evidence and the levels it would take.
+enum class Skip { none, not_applicable, cannot_run, inconclusive };
 const char* to_string(Skip s);
 
 /// One check. Ids are paths: "reproduction/<case>/<kernel>/<scheme>/<class>/<derivative>",

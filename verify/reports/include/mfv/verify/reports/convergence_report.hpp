@@ -23,4 +23,11 @@ struct ConvergenceSummary {
 ConvergenceSummary write_convergence_report(const Suite& suite, const std::string& out_dir, bool show_progress,
                                             const std::string& command = "");
 
+/// A study as JSON (`converge --json`, format "mfverify-converge-1"): the spec, per level the
+/// particles, dx, h, counted bytes and the norms per class and output, per class and output the
+/// orders and the verdict, `passed`; every number as it was computed (doubles to round trip, NaN
+/// as null). Times only under "seconds", so that the file is the same bytes for any number of
+/// ranks and threads.
+std::string study_json(const StudyResult& r, bool passed);
+
 }  // namespace mfv::verify

@@ -10,7 +10,9 @@
 #include "mfv/verify/cases/case_spec.hpp"
 #include "mfv/verify/cases/classes.hpp"
 #include "mfv/schemes/operator.hpp"
+#include "mfv/verify/ranks/ranks.hpp"
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -53,6 +55,10 @@ struct Norms {
 struct StudyLevel {
   double dx = 0, h = 0;
   std::size_t n_particles = 0;
+  /// The bytes the level's per-particle arrays take, over its own particles on every rank
+  /// (positions, volumes, sides, h, fields, neighbour lists, values, diagnostics, classes):
+  /// counted, so the same for any number of ranks; halos and periodic images not included.
+  std::uint64_t bytes = 0;
   double seconds = 0;
   /// norms[class][output]
   std::map<ParticleClass, std::vector<Norms>> norms;
@@ -68,8 +74,24 @@ struct OrderFit {
   double expected = 0;
   bool two_sided = true;  ///< judged |observed - expected| <= band, else observed >= expected - band
   bool within_band = false;
+  /// Outside the band with pairwise orders that have not settled (refine_verdict): no verdict;
+  /// `why` gives the evidence and the levels it would take.
+  bool inconclusive = false;
   std::string why;  ///< levels left out and why
 };
+
+/// The verdict of an order outside its band, where the refinement may not have reached its
+/// asymptotic range. The settled range is the finest levels over which each pairwise order (L2,
+/// between consecutive usable levels) is within tol of the next finer one (tol = band / 2, the
+/// asymptotic-range test: Celik's ratio of successive GCIs is r^(p_fine - p_coarse), 1 within a
+/// factor r^tol). Three or more levels settled: the fit over them decides (within the band, or
+/// FAIL). Fewer with three or more usable levels: inconclusive where the refinement is arriving
+/// (the finest pairwise order within the band, or the changes of the pairwise order shrinking by
+/// a steady ratio q < 1 towards a limit within it), with the last pairwise orders and, where they
+/// shrink, how many more levels it would take for a change to fall below tol; FAIL otherwise.
+/// Two usable levels: the verdict stands (nothing to test).
+void refine_verdict(OrderFit& fit, const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& floor, double band,
+                    std::size_t finest_particles, int dimension);
 
 struct StudyResult {
   StudySpec spec;
@@ -92,8 +114,10 @@ using Progress = std::function<void(int, int, double)>;
 Progress progress_bar();
 
 /// Runs a study (long double, all particles of every level). Throws InputError for a base that is
-/// not a lattice or a field of the wrong dimension.
-StudyResult run_study(const StudySpec& spec, const Progress& progress = {});
+/// not a lattice or a field of the wrong dimension. Collective over `ranks`: each level's lattice
+/// decomposed along its last axis (a halo of one support radius), each rank evaluating its own
+/// planes; every rank returns the same result, the same bits for any number of ranks.
+StudyResult run_study(const StudySpec& spec, const Progress& progress = {}, const Ranks& ranks = serial_ranks());
 
 /// Least-squares slope of log e against log h over the levels with e above 100x their floor (the
 /// asymptotic range); pairwise orders too. fixed_h studies fit against dx.
