@@ -236,6 +236,10 @@ BOOST_AUTO_TEST_CASE(unsettled_orders_are_inconclusive) {
   BOOST_TEST(!broken.inconclusive, broken.why);
   BOOST_TEST(broken.why.find("not arriving") != std::string::npos, broken.why);
 
+  const auto three = judged({1.9, 1.5});  // three levels, the finest outside: one change, no rate
+  BOOST_TEST(!three.inconclusive);
+  BOOST_TEST(three.why.find("no rate to extrapolate") != std::string::npos, three.why);
+
   const auto two = judged({1.9});  // two levels: nothing to test, the verdict stands
   BOOST_TEST(!two.within_band);
   BOOST_TEST(!two.inconclusive);

@@ -600,6 +600,7 @@ void refine_verdict(OrderFit& fit, const std::vector<double>& h, const std::vect
     fit.why += fmt::format("{}not settled (the last two pairwise orders {} and {}), and not arriving: the finest is outside the band{}",
                            fit.why.empty() ? "" : "; ", format_significant(before, 3), format_significant(last, 3),
                            shrinking ? fmt::format(" and its changes shrink towards {}, outside too", format_significant(last + d1 * q / (1 - q), 3))
+                           : n < 4   ? std::string(" (three usable levels: one change, no rate to extrapolate)")
                                      : std::string(" and its changes do not shrink"));
     return;
   }
