@@ -27,17 +27,19 @@ namespace {
 /// The commands that run on more than one rank (docs/mpi.md); the others refuse, on every rank.
 bool distributed(const std::string& command) { return command == "converge"; }
 
-/// The error of this rank: announced to the others (under MPI), printed by rank 0.
-int fail(bool input_error, const std::string& message) {
-  const auto& ranks = mfv::verify::process_ranks();
-  ranks.announce_failure(input_error, message);
-  if (ranks.root()) {
-    if (input_error) std::fprintf(stderr, "mfverify: error: %s\n", message.c_str());
-    // Not one of the failures the commands anticipate: a defect of mfverify (or memory exhausted).
-    // Reported as such, with the exit code of a command that could not run.
-    else std::fprintf(stderr, "mfverify: internal error (please report it): %s\n", message.c_str());
-  }
+/// An error, printed by rank 0 alone. Not an input error: not one of the failures the commands
+/// anticipate, a defect of mfverify (or memory exhausted), reported as such; either way the exit
+/// code of a command that could not run.
+int report_error(bool input_error, const std::string& message) {
+  if (mfv::verify::process_ranks().root())
+    std::fprintf(stderr, "mfverify: %s%s\n", input_error ? "error: " : "internal error (please report it): ", message.c_str());
   return mfv::cli::exit_code::bad_input;
+}
+
+/// The error of this rank: announced to the others (under MPI), then reported.
+int fail(bool input_error, const std::string& message) {
+  mfv::verify::process_ranks().announce_failure(input_error, message);
+  return report_error(input_error, message);
 }
 
 }  // namespace
@@ -141,10 +143,8 @@ int main(int argc, char** argv) {
       return code;
     }
   } catch (const mfv::verify::PeerFailure& e) {
-    // Another rank failed (and announced it): its message, printed by rank 0.
-    if (ranks.root())
-      std::fprintf(stderr, "mfverify: %s%s (rank %d)\n", e.input_error ? "error: " : "internal error (please report it): ", e.what(), e.rank);
-    return exit_code::bad_input;
+    // Another rank failed (and announced it): its message, naming the rank.
+    return report_error(e.input_error, fmt::format("{} (rank {})", e.what(), e.rank));
   } catch (const mfv::InputError& e) {
     return fail(true, e.what());
   } catch (const mfv::UnsupportedError& e) {

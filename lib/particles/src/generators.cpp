@@ -89,25 +89,8 @@ ParticleSet<Dim, Scalar> graded(const std::array<int, Dim>& counts, Scalar dx, S
   if (!(ratio >= Scalar(1)) || !std::isfinite(ratio)) throw InputError("graded lattice: the ratio must be at least 1");
   auto set = uniform_lattice<Dim, Scalar>(counts, dx, origin, part);
   if (ratio == Scalar(1)) return set;
-  // Coordinates and spacings per axis.
-  std::array<std::vector<Scalar>, Dim> coord, width;
-  for (int a = 0; a < Dim; ++a) {
-    const int n = counts[static_cast<std::size_t>(a)];
-    auto& c = coord[static_cast<std::size_t>(a)];
-    auto& w = width[static_cast<std::size_t>(a)];
-    c.resize(static_cast<std::size_t>(n));
-    w.resize(static_cast<std::size_t>(n));
-    Scalar x = origin[a], step = dx;
-    for (int k = 0; k < n; ++k) {
-      c[static_cast<std::size_t>(k)] = x;
-      w[static_cast<std::size_t>(k)] = step;
-      if (k + 1 < n) {
-        x += step;
-        step *= ratio;
-      }
-    }
-    if (n > 1) w[static_cast<std::size_t>(n - 1)] = w[static_cast<std::size_t>(n - 2)];
-  }
+  std::array<LatticeAxis<Scalar>, Dim> axis;
+  for (int a = 0; a < Dim; ++a) axis[static_cast<std::size_t>(a)] = lattice_axis<Scalar>(counts[static_cast<std::size_t>(a)], dx, ratio, origin[a]);
   std::size_t j = 0;
   int first[3], end[3], idx[3];
   part_bounds<Dim>(counts, part, first, end);
@@ -116,8 +99,8 @@ ParticleSet<Dim, Scalar> graded(const std::array<int, Dim>& counts, Scalar dx, S
       for (idx[0] = first[0]; idx[0] < end[0]; ++idx[0], ++j) {
         Scalar v = 1;
         for (int a = 0; a < Dim; ++a) {
-          set.positions[j][a] = coord[static_cast<std::size_t>(a)][static_cast<std::size_t>(idx[a])];
-          v *= width[static_cast<std::size_t>(a)][static_cast<std::size_t>(idx[a])];
+          set.positions[j][a] = axis[static_cast<std::size_t>(a)].coordinate[static_cast<std::size_t>(idx[a])];
+          v *= axis[static_cast<std::size_t>(a)].width[static_cast<std::size_t>(idx[a])];
         }
         set.volumes[j] = v;
       }
@@ -126,6 +109,25 @@ ParticleSet<Dim, Scalar> graded(const std::array<int, Dim>& counts, Scalar dx, S
 }
 
 }  // namespace
+
+template <typename Scalar>
+LatticeAxis<Scalar> lattice_axis(int n, Scalar dx, Scalar ratio, Scalar origin) {
+  if (!(ratio >= Scalar(1)) || !std::isfinite(ratio)) throw InputError("graded lattice: the ratio must be at least 1");
+  LatticeAxis<Scalar> axis;
+  axis.coordinate.resize(static_cast<std::size_t>(n));
+  axis.width.resize(static_cast<std::size_t>(n));
+  Scalar x = origin, step = dx;
+  for (int k = 0; k < n; ++k) {
+    axis.coordinate[static_cast<std::size_t>(k)] = ratio == Scalar(1) ? origin + static_cast<Scalar>(k) * dx : x;
+    axis.width[static_cast<std::size_t>(k)] = step;
+    if (k + 1 < n) {
+      x += step;
+      step *= ratio;
+    }
+  }
+  if (n > 1) axis.width[static_cast<std::size_t>(n - 1)] = axis.width[static_cast<std::size_t>(n - 2)];
+  return axis;
+}
 
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> lattice(const std::array<int, Dim>& counts, Scalar dx, const Vec<Dim, Scalar>& origin) {
@@ -445,6 +447,8 @@ MFV_WALLS(1, long double)
 MFV_WALLS(2, long double)
 MFV_WALLS(3, long double)
 #undef MFV_WALLS
+template LatticeAxis<double> lattice_axis<double>(int, double, double, double);
+template LatticeAxis<long double> lattice_axis<long double>(int, long double, long double, long double);
 #define MFV_PART(D, S)                                                                                                   \
   template ParticleSet<D, S> lattice_part<D, S>(const std::array<int, D>&, S, S, const Vec<D, S>&, const LatticePart&); \
   template void perturb_part<D, S>(ParticleSet<D, S>&, S, std::uint64_t, std::span<const std::size_t>);

@@ -23,7 +23,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <numeric>
 #include <optional>
 #include <span>
 
@@ -38,13 +37,14 @@ namespace {
 struct LevelPart {
   std::size_t n_originals = 0;
   std::size_t own_first = 0, own_end = 0;  ///< local indices of the own particles
-  std::vector<std::size_t> global;         ///< per original
+  std::vector<std::size_t> global;         ///< per original (empty on one rank: the local index)
   std::size_t n_whole = 0;                 ///< originals of the whole level
   std::size_t plane_size = 1;              ///< particles per plane of the lattice normal to its last axis
   std::size_t n_planes = 1;
+  std::size_t global_index(std::size_t i) const { return global.empty() ? i : global[i]; }
   /// The block of the reductions a particle's terms are summed in: its plane (one past the last
   /// for particles beyond the lattice: walls, interface particles).
-  std::size_t block(std::size_t i) const { return std::min(global[i] / plane_size, n_planes); }
+  std::size_t block(std::size_t i) const { return std::min(global_index(i) / plane_size, n_planes); }
 };
 
 /// The scheme's values and diagnostics at the own particles of one level: threads over chunks of
@@ -267,17 +267,8 @@ void require_periodic_field(const ParticleSet<Dim, Real>& extended, const std::v
     if (std::fabs(at_image - values[origin[r]]) > Real(1e-12) * std::max(scale, Real(1)))
       throw InputError(fmt::format("convergence study: the field {} is not periodic on the box: {} at particle {}, {} at its image "
                                    "(a periodic case needs a periodic field, e.g. sin(6.283185307179586*x))",
-                                   what, format_significant(values[origin[r]], 10), part.global[origin[r]], format_significant(at_image, 10)));
+                                   what, format_significant(values[origin[r]], 10), part.global_index(origin[r]), format_significant(at_image, 10)));
   }
-}
-
-/// The coordinate of plane k along an axis of the level's lattice (as graded_lattice places it, to
-/// rounding): where a rank's halo ends.
-Real plane_coordinate(const CaseSpec& c, int k) {
-  if (c.grading == Real(1)) return static_cast<Real>(k) * c.dx;
-  Real x = 0, step = c.dx;
-  for (int j = 0; j < k; ++j, step *= c.grading) x += step;
-  return x;
 }
 
 /// This rank's particles of level case c: one rank, the whole level (case_particles); more, the
@@ -288,13 +279,14 @@ Real plane_coordinate(const CaseSpec& c, int k) {
 template <int Dim>
 ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interface<Dim>* iface, const Kernel& kernel, Real h,
                                        const Ranks& ranks, LevelPart& part, Real& radius) {
-  const auto with_h = [&](ParticleSet<Dim, Real>& set) {
-    radius = Real(kernel.support()) * h;
-    if (!c.h_per_particle) return;
-    give_case_smoothing_lengths(c, set, h);
-    Real largest = 0;
-    for (const Real hj : set.h) largest = std::max(largest, hj);
-    radius = Real(kernel.support()) * all_max(ranks, {largest}).front();
+  // Per-particle h from the volumes; the radius that of the largest h of the level (over the ranks).
+  const auto give_h = [&](ParticleSet<Dim, Real>& set) {
+    if (c.h_per_particle) give_case_smoothing_lengths(c, set, h);
+  };
+  const auto radius_of = [&](const ParticleSet<Dim, Real>& set) {
+    Real largest = h;
+    if (c.h_per_particle) largest = all_max(ranks, {*std::max_element(set.h.begin(), set.h.end())}).front();
+    return Real(kernel.support()) * largest;
   };
   std::size_t lattice_size = 1;
   for (int a = 0; a < Dim; ++a) lattice_size *= static_cast<std::size_t>(c.count[static_cast<std::size_t>(a)]);
@@ -302,10 +294,9 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
   part.n_planes = static_cast<std::size_t>(c.count[Dim - 1]);
   if (ranks.size() == 1) {
     auto set = case_particles<Dim>(c, iface);
-    with_h(set);
+    give_h(set);
+    radius = radius_of(set);
     part.n_originals = part.own_end = part.n_whole = set.size();
-    part.global.resize(set.size());
-    std::iota(part.global.begin(), part.global.end(), std::size_t{0});
     return set;
   }
   const std::string why = fmt::format("case '{}' on {} ranks: ", c.name, ranks.size());
@@ -328,22 +319,25 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
     if (iface) set.sides = geometry::classify_sides<Dim, Real>(set.positions, *iface);
     return set;
   };
-  {
-    auto own = make(first, end);  // the radius first: the largest h of the level
-    with_h(own);
+  radius = Real(kernel.support()) * h;
+  if (c.h_per_particle) {  // the radius first: the largest h of the level, from the own planes
+    auto own = make(first, end);
+    give_h(own);
+    radius = radius_of(own);
   }
   // The halo: every plane whose particles (moved by at most the perturbation) can lie within the
   // radius of an own particle, and one more. The canary of the decomposition's tests narrows it
   // (MFV_TEST_HALO_SCALE < 1), which the check below must catch.
+  const std::vector<Real> z = lattice_axis<Real>(planes, c.dx, c.grading, 0).coordinate;  // the planes, as the generator places them
   const Real moved = c.perturbation * c.dx;
-  Real reach = radius + 2 * moved;
-  if (const char* scale = std::getenv("MFV_TEST_HALO_SCALE")) reach = radius * static_cast<Real>(std::atof(scale));
+  const char* canary = std::getenv("MFV_TEST_HALO_SCALE");
+  const Real reach = canary ? radius * static_cast<Real>(std::atof(canary)) : radius + 2 * moved;
   int lo = first, hi = end;
-  while (lo > 0 && plane_coordinate(c, lo) > plane_coordinate(c, first) - reach) --lo;
-  while (hi < planes && plane_coordinate(c, hi - 1) < plane_coordinate(c, end - 1) + reach) ++hi;
-  if (!std::getenv("MFV_TEST_HALO_SCALE")) lo = std::max(0, lo - 1), hi = std::min(planes, hi + 1);
+  while (lo > 0 && z[static_cast<std::size_t>(lo)] > z[static_cast<std::size_t>(first)] - reach) --lo;
+  while (hi < planes && z[static_cast<std::size_t>(hi - 1)] < z[static_cast<std::size_t>(end - 1)] + reach) ++hi;
+  if (!canary) lo = std::max(0, lo - 1), hi = std::min(planes, hi + 1);
   auto set = make(lo, hi);
-  with_h(set);
+  give_h(set);
   part.n_originals = set.size();
   part.own_first = static_cast<std::size_t>(first - lo) * part.plane_size;
   part.own_end = static_cast<std::size_t>(end - lo) * part.plane_size;
@@ -354,8 +348,8 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
     own_lo = std::min(own_lo, set.positions[i][Dim - 1]);
     own_hi = std::max(own_hi, set.positions[i][Dim - 1]);
   }
-  if ((lo > 0 && plane_coordinate(c, lo - 1) + moved >= own_lo - radius) ||
-      (hi < planes && plane_coordinate(c, hi) - moved <= own_hi + radius))
+  if ((lo > 0 && z[static_cast<std::size_t>(lo - 1)] + moved >= own_lo - radius) ||
+      (hi < planes && z[static_cast<std::size_t>(hi)] - moved <= own_hi + radius))
     throw std::logic_error(fmt::format("{}the halo of planes {}..{} around the own planes {}..{} is narrower than the support radius {}",
                                        why, lo, hi - 1, first, end - 1, format_significant(radius, 6)));
   return set;
@@ -623,11 +617,10 @@ OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, 
   fit.pairwise.assign(n > 0 ? n - 1 : 0, std::nan(""));
   for (std::size_t k = 0; k + 1 < n; ++k)
     if (e[k] > 0 && e[k + 1] > 0) fit.pairwise[k] = std::log(e[k] / e[k + 1]) / std::log(h[k] / h[k + 1]);
-  // Usable levels: above 100x their round-off floor.
-  std::vector<std::size_t> usable;
+  const auto usable = usable_levels(e, floor);
   std::string at_floor;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (std::isfinite(e[k]) && e[k] > 100 * floor[k]) usable.push_back(k);
+  for (std::size_t k = 0, u = 0; k < n; ++k) {
+    if (u < usable.size() && usable[u] == k) ++u;
     else at_floor += (at_floor.empty() ? "" : ", ") + std::to_string(k);
   }
   if (!at_floor.empty()) fit.why = "level(s) " + at_floor + " at the round-off floor; ";

@@ -48,6 +48,16 @@ struct LatticePart {
 template <int Dim, typename Scalar>
 ParticleSet<Dim, Scalar> graded_lattice(const std::array<int, Dim>& counts, Scalar dx, Scalar ratio,
                                         const Vec<Dim, Scalar>& origin);
+/// One axis of graded_lattice: the n coordinates (from origin, spacings dx, dx r, dx r^2, ...;
+/// for r = 1 origin + k dx, as lattice places them) and the spacing of each to its next (the last
+/// repeats the one before). Throws InputError unless r >= 1.
+template <typename Scalar>
+struct LatticeAxis {
+  std::vector<Scalar> coordinate, width;
+};
+template <typename Scalar>
+LatticeAxis<Scalar> lattice_axis(int n, Scalar dx, Scalar ratio, Scalar origin);
+
 /// The part of graded_lattice(counts, dx, ratio, origin) (ratio 1: of lattice) in `part`.
 /// Throws InputError for an empty or out-of-range part.
 template <int Dim, typename Scalar>
