@@ -170,8 +170,8 @@ struct Rate {
   std::uint64_t hash = 0;
 };
 
-template <typename T>
-double capacity_bytes(const std::vector<T>& v) {
+template <typename T, typename A>
+double capacity_bytes(const std::vector<T, A>& v) {
   return static_cast<double>(v.capacity() * sizeof(T));
 }
 

@@ -5,6 +5,10 @@
 
 #include <omp.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <iterator>
@@ -169,23 +173,34 @@ NeighborLists assemble_blocks(std::span<const Index> order, const std::vector<ch
         }
         out.offsets[i + 1] = count;
       }
+      buffer.shrink_to_fit();  // the growth's slack is not held until the copy
     }
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+  // Each target's list to its place, block by block in parallel; the lists' pages become
+  // resident as they are written (UninitializedAllocator), and the blocks are freed as they are
+  // copied, in rounds whose freed memory goes back to the system before the next: the memory of
+  // the lists is held about once, not twice (docs/mpi.md, "Memory").
   out.indices.resize(out.offsets[n]);
-  // Each target's list to its place, block by block in parallel.
-  const auto n_copy = static_cast<long>(n_blocks);
+  constexpr std::size_t rounds = 16;
+  for (std::size_t round = 0; round < rounds; ++round) {
+    const auto lo = static_cast<long>(n_blocks * round / rounds), hi = static_cast<long>(n_blocks * (round + 1) / rounds);
 #pragma omp parallel for schedule(static)
-  for (long bb = 0; bb < n_copy; ++bb) {
-    const auto b = static_cast<std::size_t>(bb);
-    if (lists[b].empty()) continue;  // (a subset of targets: most blocks have none)
-    const Index* from = lists[b].data();
-    for (std::size_t p = b * block; p < std::min(n, (b + 1) * block); ++p) {
-      const Index i = order[p];
-      const std::size_t count = out.offsets[i + 1] - out.offsets[i];
-      std::copy_n(from, count, out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[i]));
-      from += count;
+    for (long bb = lo; bb < hi; ++bb) {
+      const auto b = static_cast<std::size_t>(bb);
+      if (lists[b].empty()) continue;  // (a subset of targets: most blocks have none)
+      const Index* from = lists[b].data();
+      for (std::size_t p = b * block; p < std::min(n, (b + 1) * block); ++p) {
+        const Index i = order[p];
+        const std::size_t count = out.offsets[i + 1] - out.offsets[i];
+        std::copy_n(from, count, out.indices.begin() + static_cast<std::ptrdiff_t>(out.offsets[i]));
+        from += count;
+      }
+      std::vector<Index>().swap(lists[b]);
     }
+#if defined(__GLIBC__)
+    if (hi > lo && out.indices.size() > (std::size_t{1} << 24)) malloc_trim(0);  // glibc keeps freed arena pages otherwise
+#endif
   }
   return out;
 }

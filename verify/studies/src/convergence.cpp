@@ -408,16 +408,18 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   std::vector<LevelValues<Dim>> per_component;
   std::vector<std::vector<Real>> component_values;
   for (std::size_t k = 0; k < op.fields.size(); ++k) {
-    ParticleSet<Dim, Real> originals;
-    originals.positions.assign(particles.positions.begin(), particles.positions.begin() + static_cast<long>(n));
-    originals.volumes.assign(particles.volumes.begin(), particles.volumes.begin() + static_cast<long>(n));
-    originals.sides.assign(particles.sides.begin(), particles.sides.begin() + static_cast<long>(n));
-    originals.sides_given = particles.sides_given;
-    sample_field(originals, "f", op.fields[k], true);
-    for (const auto& name : originals.field_names) {
-      auto& col = particles.set_field(name);
-      const auto& from = originals.field(name);
-      for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
+    {  // (the originals' copy is freed before the evaluation)
+      ParticleSet<Dim, Real> originals;
+      originals.positions.assign(particles.positions.begin(), particles.positions.begin() + static_cast<long>(n));
+      originals.volumes.assign(particles.volumes.begin(), particles.volumes.begin() + static_cast<long>(n));
+      originals.sides.assign(particles.sides.begin(), particles.sides.begin() + static_cast<long>(n));
+      originals.sides_given = particles.sides_given;
+      sample_field(originals, "f", op.fields[k], true);
+      for (const auto& name : originals.field_names) {
+        auto& col = particles.set_field(name);
+        const auto& from = originals.field(name);
+        for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
+      }
     }
     if (!origin.empty()) require_periodic_field(particles, origin, part, op.fields[k], particles.field("f"), field_names[k], ranks);
     per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, smoothing, part, level, spec.levels, progress));

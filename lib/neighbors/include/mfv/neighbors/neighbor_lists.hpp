@@ -18,7 +18,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <memory>
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace mfv {
@@ -62,11 +65,33 @@ Scalar prefilter_scale(Scalar radius, const Vec<Dim, Scalar>& lo, const Vec<Dim,
   return scale;
 }
 
+/// std::allocator, but resize() leaves new elements of a trivial type uninitialised: the lists
+/// of a large set are written once, and a page of them is only resident once its lists are
+/// copied into it (so a search does not hold its per-block buffers and the whole lists at once).
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 /// Neighbour lists in compressed-row form: the neighbours of i are
 /// indices[offsets[i] .. offsets[i+1]), ascending.
 struct NeighborLists {
   std::vector<std::size_t> offsets;  ///< size n + 1
-  std::vector<Index> indices;
+  std::vector<Index, UninitializedAllocator<Index>> indices;
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::span<const Index> of(std::size_t i) const {
