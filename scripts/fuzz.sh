@@ -29,7 +29,7 @@ budget=${1:-10000000}
 shift || true
 all=(fuzz_number fuzz_particle_csv fuzz_external_output fuzz_reference_json fuzz_suite_toml fuzz_interface_toml
      fuzz_polygon_csv fuzz_mesh fuzz_published_csv fuzz_results_json fuzz_compare_toml fuzz_history_db fuzz_neighbors
-     fuzz_vtk fuzz_hdf5)
+     fuzz_vtk fuzz_hdf5 fuzz_hdf5_reply)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 case "$budget" in
@@ -65,6 +65,7 @@ seeds() {
     fuzz_neighbors) printf '%s\n' "$root/tests/fuzz/seeds/neighbors" ;;
     fuzz_vtk) printf '%s\n' "$root"/tests/particle_files/data/*.vt? "$root"/tests/corpus/particle_files/*.vtu ;;
     fuzz_hdf5) printf '%s\n' "$root"/tests/particle_files/data/*.h5 "$root"/tests/corpus/particle_files/*.h5 ;;
+    fuzz_hdf5_reply) printf '%s\n' "$root/tests/fuzz/seeds/hdf5_reply" ;;
   esac
 }
 
@@ -77,7 +78,7 @@ parallel=${PARALLEL:-1}
 # seeds (tests/fuzz/seeds/history) are up to 8 KB; the VTK and HDF5 seeds are up to 16 KB.
 target_max_len() {
   case "$1" in
-    fuzz_history_db | fuzz_vtk | fuzz_hdf5) echo $((max_len > 16384 ? max_len : 16384)) ;;
+    fuzz_history_db | fuzz_vtk | fuzz_hdf5 | fuzz_hdf5_reply) echo $((max_len > 16384 ? max_len : 16384)) ;;
     *) echo "$max_len" ;;
   esac
 }

@@ -2,6 +2,7 @@
 // scratch file and read as a particle file in the group of PySPH's layout, the columns made
 // particles under the CSV's rules. libhdf5 runs in the reader's child process, so its crashes
 // and loops on damaged files come back as InputErrors (docs/robustness.md).
+#include "fuzz_columns.hpp"
 #include "fuzz_common.hpp"
 
 #include "mfv/particle_files/hdf5.hpp"
@@ -9,10 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = mfv::fuzz::write_scratch("particles.h5", mfv::fuzz::as_text(data, size));
   mfv::fuzz::expect_input_error_only([&] {
-    const auto c = mfv::read_hdf5_columns(path, "/particles/fluid/arrays");
-    if (mfv::columns_dimension(c) == 2) (void)mfv::particles_from_columns<2, double>(c);
-    else if (mfv::columns_dimension(c) == 3) (void)mfv::particles_from_columns<3, long double>(c);
-    else (void)mfv::particles_from_columns<1, long double>(c);
+    mfv::fuzz::particles_of(mfv::read_hdf5_columns(path, "/particles/fluid/arrays"));
   });
   return 0;
 }

@@ -15,6 +15,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -204,4 +206,45 @@ BOOST_AUTO_TEST_CASE(damaged_hdf5_files_are_refused_naming_the_file) {
   const std::string short_column = (dir.path / "short.h5").string();
   mfv::write_hdf5_columns(short_column, "/", c, false);
   refused(short_column, "/", "19 values");
+}
+
+// The reading process's reply: a file's columns cross whole (names, places, integer flags and
+// every long double's bits), and a reply that is not whole is an InputError naming the file, at
+// every length it can be cut to, with a value count that would wrap when multiplied by the
+// value's size, and with a byte too many.
+BOOST_AUTO_TEST_CASE(the_reading_process_reply_crosses_whole_or_is_refused) {
+  const auto c = mfv::read_hdf5_columns(data("h5py-pysph.h5"), "/particles/fluid/arrays");
+  BOOST_TEST_REQUIRE(c.columns.size() >= 3u);
+  const std::string reply = mfv::encode_hdf5_reply(c);
+  const auto back = mfv::decode_hdf5_reply(reply, "f.h5");
+  BOOST_TEST_REQUIRE(back.columns.size() == c.columns.size());
+  for (std::size_t k = 0; k < c.columns.size(); ++k) {
+    BOOST_TEST(back.columns[k].name == c.columns[k].name);
+    BOOST_TEST(back.columns[k].where == c.columns[k].where);
+    BOOST_TEST(back.columns[k].integer == c.columns[k].integer);
+    BOOST_TEST(back.columns[k].values.size() == c.columns[k].values.size());
+    BOOST_TEST(std::memcmp(back.columns[k].values.data(), c.columns[k].values.data(), c.columns[k].values.size() * sizeof(long double)) == 0);
+  }
+  const auto refused = [](const std::string& bytes, const std::string& says) {
+    try {
+      (void)mfv::decode_hdf5_reply(bytes, "f.h5");
+    } catch (const mfv::InputError& e) {
+      return std::string(e.what()).find(says) != std::string::npos;
+    }
+    return false;
+  };
+  std::size_t cut_refused = 0;
+  for (std::size_t n = 0; n < reply.size(); ++n) cut_refused += refused(reply.substr(0, n), "f.h5: cannot read it: the reading process's output is incomplete");
+  BOOST_TEST(cut_refused == reply.size());
+  BOOST_TEST(refused(reply + "x", "output is incomplete"));
+  BOOST_TEST(refused("Ef.h5: no group '/x'", "f.h5: no group '/x'"));
+  // The fuzz target's seed written by tests/fuzz/seeds/make_hdf5_reply.py (the CSV's columns
+  // through Python's doubles) is a reply of this format: the CSV's particles in double.
+  const auto seed = mfv::decode_hdf5_reply(mfv::read_file(mfv::test::source_path("tests/fuzz/seeds/hdf5_reply/pysph-2d.bin")), "seed");
+  same_particles(mfv::particles_from_columns<2, double>(seed), mfv::read_particle_csv<2, double>(data("particles.csv")), "the seed");
+  // One column "a" whose count is 2^60: 2^60 * 16 wraps to 0.
+  std::string wrap = "C";
+  const auto word = [&](std::uint64_t v) { wrap.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  word(1), word(1), wrap += "a", word(0), word(0), word(std::uint64_t{1} << 60);
+  BOOST_TEST(refused(wrap, "output is incomplete"));
 }

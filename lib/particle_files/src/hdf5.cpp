@@ -224,16 +224,7 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
 #endif
     std::string out;
     try {
-      const ParticleColumns c = read_in_this_process(path, group_path);
-      out = "C";
-      put_size(out, c.columns.size());
-      for (const auto& col : c.columns) {
-        put_text(out, col.name);
-        put_text(out, col.where);
-        put_size(out, col.integer ? 1 : 0);
-        put_size(out, col.values.size());
-        put(out, col.values.data(), col.values.size() * sizeof(long double));
-      }
+      out = encode_hdf5_reply(read_in_this_process(path, group_path));
     } catch (const InputError& e) {
       out = std::string("E") + e.what();
     } catch (const std::exception& e) {
@@ -277,8 +268,28 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
     throw InputError(fmt::format("{}: damaged: libhdf5 crashed reading it (signal {})", path, WTERMSIG(status)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || in.empty())
     throw InputError(fmt::format("{}: damaged: libhdf5 failed reading it (exit {})", path, WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-  if (in[0] == 'E') throw InputError(in.substr(1));
-  Cursor cur{std::string_view(in).substr(1)};
+  return decode_hdf5_reply(in, path);
+}
+
+std::string encode_hdf5_reply(const ParticleColumns& c) {
+  std::string out = "C";
+  put_size(out, c.columns.size());
+  for (const auto& col : c.columns) {
+    put_text(out, col.name);
+    put_text(out, col.where);
+    put_size(out, col.integer ? 1 : 0);
+    put_size(out, col.values.size());
+    put(out, col.values.data(), col.values.size() * sizeof(long double));
+  }
+  return out;
+}
+
+ParticleColumns decode_hdf5_reply(std::string_view in, const std::string& path) {
+  const auto incomplete = [&] { return InputError(path + ": cannot read it: the reading process's output is incomplete"); };
+  if (in.empty()) throw incomplete();
+  if (in[0] == 'E') throw InputError(std::string(in.substr(1)));
+  if (in[0] != 'C') throw incomplete();
+  Cursor cur{in.substr(1)};
   ParticleColumns c;
   c.source = path;
   const std::uint64_t n_columns = cur.size();
@@ -288,13 +299,13 @@ ParticleColumns read_hdf5_columns(const std::string& path, const std::string& gr
     col.where = cur.text();
     col.integer = cur.size() != 0;
     const std::uint64_t n = cur.size();
+    if (!cur.ok || n > cur.in.size() / sizeof(long double)) throw incomplete();  // (n * 16 could wrap)
     const auto bytes = cur.take(n * sizeof(long double));
-    if (!cur.ok) break;
     col.values.resize(n);
-    std::memcpy(col.values.data(), bytes.data(), bytes.size());
+    if (n > 0) std::memcpy(col.values.data(), bytes.data(), bytes.size());  // (an empty vector's data() may be null)
     c.columns.push_back(std::move(col));
   }
-  if (!cur.ok) throw InputError(path + ": cannot read it: the reading process's output is incomplete");
+  if (!cur.ok || !cur.in.empty()) throw incomplete();
   return c;
 }
 

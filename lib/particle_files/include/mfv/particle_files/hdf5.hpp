@@ -6,6 +6,7 @@
 #include "mfv/particles/columns.hpp"
 
 #include <string>
+#include <string_view>
 
 namespace mfv {
 
@@ -17,6 +18,15 @@ namespace mfv {
 /// is read in a child process (fork), so that a damaged file that crashes libhdf5 is an
 /// InputError too.
 ParticleColumns read_hdf5_columns(const std::string& path, const std::string& group);
+
+/// What crosses from read_hdf5_columns' reading process: 'C', the column count, then per column
+/// its name, where, integer flag, value count and the values' long double bytes (sizes as 64-bit
+/// words of this machine's byte order); or 'E' and an InputError's message. The decoder throws
+/// that message, and for anything else than a whole reply (cut short, a count beyond the bytes
+/// that follow, bytes left over) an InputError naming `path`. Public for their round-trip test
+/// and the decoder's fuzz target.
+std::string encode_hdf5_reply(const ParticleColumns& columns);
+ParticleColumns decode_hdf5_reply(std::string_view reply, const std::string& path);
 
 /// Writes the columns as 1-D datasets of `group` (created with its parents) in a new file at
 /// path, atomically (a temporary file renamed into place): integer columns as 64-bit integers,
