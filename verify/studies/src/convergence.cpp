@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <numeric>
 #include <cstring>
 #include <cmath>
 #include <cstdlib>
@@ -388,7 +389,15 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
   const Extent<Dim, Real>* ext = extent ? &*extent : nullptr;
   std::vector<Index> origin;
   if (c.is_periodic()) particles = with_periodic_images(particles, case_periodic_box<Dim>(c), radius, "case '" + c.name + "'", &origin);
-  auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing);
+  // Lists for the own particles only: a halo particle's or a periodic image's list is never read
+  // (an own particle's stencil, class, reach and floor read its own list alone).
+  std::vector<Index> own;
+  if (part.own_end - part.own_first < particles.size()) {
+    own.resize(part.own_end - part.own_first);
+    std::iota(own.begin(), own.end(), static_cast<Index>(part.own_first));
+  }
+  auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing, own);
+  own = {};
   std::vector<int> blocked;
   const auto& scheme = *op.scheme;
   if (iface && iface->visibility) {
