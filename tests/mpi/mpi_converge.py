@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Convergence studies under mpiexec: the same study on 1, 2 and 3 ranks (and 1 and 2 threads per
-rank) writes the same `converge --json` file but for its "seconds", and the same verdicts; a halo
+rank) writes the same `converge --json` file but for its "seconds", and the same verdicts, also
+with more ranks than the coarsest level has planes; a halo
 narrower than the support is caught (the decomposition's canary); bad input, whether every rank
 or one rank meets it, ends every rank with one message and exit 2.
 
@@ -72,6 +73,22 @@ for name, args in STUDIES.items():
             expect(got[0] == base[0], f"{name}: the JSON of {key[0]} rank(s) x {key[1]} thread(s) equals that of 1 rank but for seconds")
             expect(got[1:] == base[1:], f"{name}: exit code and PASS/FAIL counts of {key[0]} rank(s) equal those of 1 rank {got[1:]} {base[1:]}")
         expect(base[0]["levels"][-1]["particles"] > 0 and base[2] > 0, f"{name}: the study judged something ({base[2]} PASS)")
+
+# More ranks than the coarsest level has planes: ranks without a plane take part with nothing.
+FEW = {
+    "2d-rsph2-5-planes": (7, ["--dim", "2", "--scheme", "rsph2", "--kernel", "cubic", "--count", "5", "--levels", "3", "--field", FIELD2]),
+    "2d-graded-h-5-planes": (6, ["--dim", "2", "--scheme", "rsph1", "--kernel", "cubic", "--count", "5", "--levels", "3", "--field", FIELD2,
+                                 "--grading", "1.05", "--h-mode", "scatter"]),
+}
+for name, (ranks, args) in FEW.items():
+    got = {}
+    for p in (1, ranks):
+        f = f"{name}-{p}.json"
+        r = run(p, ["converge", *args, "--quiet", "--json", f])
+        expect(r.returncode in (0, 1) and os.path.exists(os.path.join(work, f)), f"{name} on {p} rank(s) ran (exit {r.returncode}) {r.stderr.strip()[-300:]}")
+        if os.path.exists(os.path.join(work, f)):
+            got[p] = without_seconds(os.path.join(work, f))
+    expect(len(got) == 2 and got[1] == got[ranks], f"{name}: the JSON of {ranks} ranks (some without a plane at level 0) equals that of 1 rank")
 
 # The canary: the halo narrowed to half the support radius must not pass unnoticed.
 r = run(2, ["converge", *STUDIES["2d-rsph2"], "--quiet"], env={"MFV_TEST_HALO_SCALE": "0.5"})

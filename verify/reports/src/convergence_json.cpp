@@ -27,6 +27,14 @@ std::string study_json(const StudyResult& r, bool passed) {
   j["band"] = s.band;
   j["perturbation"] = static_cast<double>(s.base.perturbation);
   j["seed"] = s.base.seed;
+  j["count"] = s.base.count;  // per axis at level 0
+  j["levels_requested"] = s.levels;
+  j["grading"] = static_cast<double>(s.base.grading);
+  if (s.base.h_per_particle) j["h_mode"] = to_string(s.base.h_mode);
+  j["periodic"] = json::array();
+  for (int a = 0; a < r.dimension; ++a)
+    if (s.base.periodic[static_cast<std::size_t>(a)]) j["periodic"].push_back(std::string(1, "xyz"[a]));
+  j["interface"] = s.base.interface.has_value();
   if (s.components.empty()) j["field"] = s.field.describe();
   for (const auto& c : s.components) j["components"].push_back(c.describe());
   j["outputs"] = r.outputs;
@@ -60,6 +68,7 @@ std::string study_json(const StudyResult& r, bool passed) {
                                                        {"expected", f.expected},
                                                        {"two_sided", f.two_sided},
                                                        {"within_band", f.within_band},
+                                                       {"verdict", f.within_band ? "pass" : f.inconclusive ? "inconclusive" : "fail"},
                                                        {"why", f.why}};
     }
   if (!r.levels.empty()) j["bytes_per_particle"] = j["levels"].back()["bytes_per_particle"];

@@ -63,6 +63,7 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
   const std::size_t n_out = scheme.outputs().size(), n = part.n_originals;
   const std::size_t first = part.own_first, end = part.own_end;
   LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
+  if (first == end) return lv;  // a rank without own particles (more ranks than planes)
   if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
     EvaluationRequest req;
     for (std::size_t i = first; i < end; ++i)
@@ -273,7 +274,8 @@ void require_periodic_field(const ParticleSet<Dim, Real>& extended, const std::v
 }
 
 /// This rank's particles of level case c: one rank, the whole level (case_particles); more, the
-/// rank's planes of the lattice along its last axis, in equal shares, and every plane within the
+/// rank's planes of the lattice along its last axis, in equal shares (none, and no particle, for
+/// some ranks of a level with fewer planes than ranks), and every plane within the
 /// support radius of them (the halo), generated from their indices in the whole. The radius is
 /// the support of the largest h of the level (per-particle h) or of h. Throws InputError for what
 /// cannot be decomposed.
@@ -286,7 +288,9 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
   };
   const auto radius_of = [&](const ParticleSet<Dim, Real>& set) {
     Real largest = h;
-    if (c.h_per_particle) largest = all_max(ranks, {*std::max_element(set.h.begin(), set.h.end())}).front();
+    if (c.h_per_particle)
+      largest = all_max(ranks, {set.h.empty() ? -std::numeric_limits<Real>::infinity() : *std::max_element(set.h.begin(), set.h.end())})
+                    .front();
     return Real(kernel.support()) * largest;
   };
   std::size_t lattice_size = 1;
@@ -307,9 +311,17 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
   if (c.periodic[Dim - 1])
     throw InputError(why + "the lattice is decomposed along its last axis " + "xyz"[Dim - 1] + ", which must not be periodic");
   const int planes = c.count[Dim - 1];
-  if (planes < ranks.size()) throw InputError(why + fmt::format("{} planes along {} for {} ranks", planes, "xyz"[Dim - 1], ranks.size()));
   const int first = static_cast<int>(static_cast<long>(planes) * ranks.rank() / ranks.size());
   const int end = static_cast<int>(static_cast<long>(planes) * (ranks.rank() + 1) / ranks.size());
+  part.n_whole = lattice_size;
+  if (first == end) {
+    // More ranks than planes (a coarse level): this rank owns no plane and holds no particle; it
+    // takes part in the level's reductions with nothing.
+    radius = Real(kernel.support()) * h;
+    if (c.h_per_particle) radius = radius_of(ParticleSet<Dim, Real>{});
+    part.n_originals = part.own_first = part.own_end = 0;
+    return {};
+  }
   std::array<int, Dim> counts{};
   for (int a = 0; a < Dim; ++a) counts[static_cast<std::size_t>(a)] = c.count[static_cast<std::size_t>(a)];
   const auto make = [&](int lo, int hi) {
@@ -342,7 +354,6 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
   part.n_originals = set.size();
   part.own_first = static_cast<std::size_t>(first - lo) * part.plane_size;
   part.own_end = static_cast<std::size_t>(end - lo) * part.plane_size;
-  part.n_whole = lattice_size;
   // The check: no particle outside the halo within the radius of an own one.
   Real own_lo = std::numeric_limits<Real>::infinity(), own_hi = -own_lo;
   for (std::size_t i = part.own_first; i < part.own_end; ++i) {
@@ -396,7 +407,7 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
     own.resize(part.own_end - part.own_first);
     std::iota(own.begin(), own.end(), static_cast<Index>(part.own_first));
   }
-  auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing, own);
+  auto neighbors = particles.size() == 0 ? NeighborLists{{0}, {}} : find_neighbors_for<Dim, Real>(particles, kernel, smoothing, own);
   own = {};
   std::vector<int> blocked;
   const auto& scheme = *op.scheme;
@@ -430,7 +441,7 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
         for (std::size_t r = 0; r < particles.size(); ++r) col[r] = from[origin.empty() ? r : origin[r]];
       }
     }
-    if (!origin.empty()) require_periodic_field(particles, origin, part, op.fields[k], particles.field("f"), field_names[k], ranks);
+    if (c.is_periodic()) require_periodic_field(particles, origin, part, op.fields[k], particles.field("f"), field_names[k], ranks);
     per_component.push_back(evaluate_level<Dim>(scheme, particles, neighbors, kernel, smoothing, part, level, spec.levels, progress));
     component_values.push_back(particles.field("f"));
   }
