@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <span>
 #include <string>
 #include <type_traits>
 
@@ -448,4 +449,22 @@ BOOST_AUTO_TEST_CASE(periodic_box_errors) {
   const auto wide = mfv::parse_periodic<1>("x=0:1", "--periodic");
   BOOST_TEST(message([&] { mfv::with_periodic_images(set, wide, Real(1), "p.csv"); }).find("is not below the box length 1") !=
              std::string::npos);
+}
+
+// No points: every search returns no lists (a rank of a decomposed study may hold none), with a
+// fixed radius or per-particle radii in every mode, for all particles or for (no) targets.
+BOOST_AUTO_TEST_CASE(no_points_no_lists) {
+  const std::vector<mfv::Vec<2, Real>> none;
+  const std::vector<Real> radii;
+  const std::span<const mfv::Index> no_targets;
+  const auto fixed = mfv::find_neighbors<2, Real>(none, Real(0.1));
+  const auto fixed_of = mfv::find_neighbors_of<2, Real>(none, Real(0.1), no_targets);
+  BOOST_TEST(fixed.size() == 0u);
+  BOOST_TEST(fixed_of.size() == 0u);
+  for (const auto mode : mfv::all_h_modes) {
+    const auto all = mfv::find_neighbors<2, Real>(none, radii, mode);
+    const auto of = mfv::find_neighbors_of<2, Real>(none, radii, mode, no_targets);
+    BOOST_TEST(all.size() == 0u, mfv::to_string(mode));
+    BOOST_TEST(of.size() == 0u, mfv::to_string(mode));
+  }
 }

@@ -306,6 +306,7 @@ template <int Dim, typename Scalar, typename Bound>
 NeighborLists variable_cell_search(std::span<const Vec<Dim, Scalar>> points, std::span<const Scalar> radii, HMode mode,
                                    Bound&& bound, const std::vector<char>* wanted) {
   const auto [r_min, r_max] = radius_range(radii, points.size());
+  if (points.empty()) return NeighborLists{{0}, {}};  // (no radius to size cells with)
   const Scalar edge = std::max(r_min, r_max / 8);
   const CellGrid<Dim, Scalar> grid(points, edge);
   const auto order = grid.order();

@@ -317,8 +317,7 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
   if (first == end) {
     // More ranks than planes (a coarse level): this rank owns no plane and holds no particle; it
     // takes part in the level's reductions with nothing.
-    radius = Real(kernel.support()) * h;
-    if (c.h_per_particle) radius = radius_of(ParticleSet<Dim, Real>{});
+    radius = radius_of(ParticleSet<Dim, Real>{});
     part.n_originals = part.own_first = part.own_end = 0;
     return {};
   }
@@ -407,7 +406,7 @@ StudyLevel run_level(const StudySpec& spec, const StudyOperator<Dim>& op, const 
     own.resize(part.own_end - part.own_first);
     std::iota(own.begin(), own.end(), static_cast<Index>(part.own_first));
   }
-  auto neighbors = particles.size() == 0 ? NeighborLists{{0}, {}} : find_neighbors_for<Dim, Real>(particles, kernel, smoothing, own);
+  auto neighbors = find_neighbors_for<Dim, Real>(particles, kernel, smoothing, own);
   own = {};
   std::vector<int> blocked;
   const auto& scheme = *op.scheme;
