@@ -60,6 +60,7 @@ add_subdirectory(corpus)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.10 REQUIRED)
 mfv_add_test(runner SOURCES verify/test_runner.cpp LIBS mfv_verify nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_include_directories(test_runner PRIVATE ${PROJECT_SOURCE_DIR}/verify/runner/src)  # spread.hpp, white box
 mfv_add_test(geometry SOURCES geometry/test_geometry.cpp LIBS mfv_geometry mfv_particles)
 mfv_add_test(quadrature SOURCES quadrature/test_quadrature.cpp LIBS mfv_quadrature mfv_fields mfv_oracle FULL)
 mfv_add_test(decomposition SOURCES verify/test_decomposition.cpp LIBS mfv_verify)

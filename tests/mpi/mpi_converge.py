@@ -11,26 +11,19 @@ Exit 0 when every expectation holds, 1 otherwise.
 """
 import json
 import os
-import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mpitest import FLAGS, expect, finish, fresh_dir  # noqa: E402
+
 mpiexec, mfverify, work = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-failures = []
-flags = ["--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-
-
-def expect(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
+work = fresh_dir(work)
 
 
 def run(ranks, args, threads=1, env=None):
     e = dict(os.environ, OMP_NUM_THREADS=str(threads), **(env or {}))
-    cmd = [mpiexec, *flags, "-n", str(ranks), mfverify, *args]
+    cmd = [mpiexec, *FLAGS, "-n", str(ranks), mfverify, *args]
     return subprocess.run(cmd, capture_output=True, text=True, cwd=work, env=e, timeout=600)
 
 
@@ -118,5 +111,4 @@ expect(r.returncode == 0, "help works under mpiexec")
 r = run(2, ["kernels"])
 expect(r.returncode == 2 and "runs on one rank only" in r.stderr, f"a command that is not distributed refuses: exit {r.returncode}")
 
-print(f"{len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+finish()

@@ -1,6 +1,6 @@
 // The verification runner: suite validation, the checks' verdicts (including claims that are
 // too strong or too weak, canaries that are or are not caught, tampered references), outputs,
-// rerun of failed checks, determinism across thread counts.
+// rerun of failed checks, determinism across thread counts, a task's results as bytes between ranks.
 #define BOOST_TEST_MODULE runner
 #include "test_support.hpp"
 
@@ -10,11 +10,13 @@
 #include "mfv/verify/references/reference_file.hpp"
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
+#include "spread.hpp"  // the runner's own (verify/runner/src)
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -571,4 +573,71 @@ BOOST_AUTO_TEST_CASE(deterministic_across_threads) {
   one.erase("seconds");
   two.erase("seconds");
   BOOST_TEST(one.dump() == two.dump());
+}
+
+// What a task of a run contributes crosses between ranks as bytes (spread.hpp): every member of
+// every struct in it comes back with every bit, and bytes cut short are refused.
+BOOST_AUTO_TEST_CASE(a_contribution_crosses_ranks_whole) {
+  using namespace mfv::verify;
+  detail::Contribution c;
+  CheckResult r;
+  r.id = "convergence/a/cubic/rsph2/interior/d_x";
+  r.type = "convergence", r.case_name = "a", r.kernel = "cubic", r.scheme = "rsph2", r.particle_class = "interior", r.derivative = "d_x";
+  r.dimension = 2, r.claimed = 3, r.achieved = 4, r.achieved_is_lower_bound = true, r.better = true;
+  r.status = CheckStatus::skipped, r.worst_ratio = 0.1 + 0.2, r.n_particles = 1u << 20, r.n_not_evaluated = 7;
+  r.message = std::string("with a \0 inside", 15), r.skip = Skip::inconclusive, r.scheme_named_by_suite = true, r.user = true;
+  r.convergence.emplace();
+  r.convergence->observed = 1.5, r.convergence->observed_linf = std::nan(""), r.convergence->expected = 2, r.convergence->band = 0.3;
+  r.convergence->two_sided = false, r.convergence->pairwise = {1.1, 1.2};
+  r.convergence->levels = {{0.5, 0.25, 1e-3, 2e-3, 81}, {0.25, 0.125, 1e-4, 2e-4, 289}};
+  c.checks = {r, CheckResult{}};
+  ParticleMap m;
+  m.id = "reproduction/a/cubic/x", m.dimension = 3, m.positions = {{1.0L / 3, 2, 3}}, m.particle_class = {4}, m.outputs = {"value"};
+  m.achieved = {{-2}}, m.ratio = {{1.5}};
+  c.maps = {m};
+  ReferenceEntry e;
+  e.id = "reference/a/cubic/rsph2/particle-3/d_x", e.case_name = "a", e.kernel = "cubic", e.scheme = "rsph2", e.output = "d_x";
+  e.particle = 3, e.h = 0.1L, e.value = 1.0L / 7, e.tolerance = 1e-17L, e.cond = 12.5L, e.status = "singular", e.cond_tolerance = 1e-15L;
+  c.computed_refs["reference/r.toml"] = {e};
+  c.canary_runs["broken"] = 2;
+  c.canary_failures["broken"] = {"one", "two"};
+  c.dimension_of_case["a"] = 2;
+
+  const std::string bytes = detail::to_bytes(c);
+  const auto back = detail::contribution_from_bytes(bytes);
+  BOOST_TEST(detail::to_bytes(back) == bytes);
+  BOOST_REQUIRE(back.checks.size() == 2);
+  const auto& b = back.checks[0];
+  BOOST_TEST((b.id == r.id && b.type == r.type && b.case_name == r.case_name && b.kernel == r.kernel && b.scheme == r.scheme &&
+              b.particle_class == r.particle_class && b.derivative == r.derivative));
+  BOOST_TEST((b.dimension == 2 && b.claimed == 3 && b.achieved == 4 && b.achieved_is_lower_bound && b.better));
+  BOOST_TEST((b.status == CheckStatus::skipped && b.worst_ratio == r.worst_ratio && b.n_particles == r.n_particles && b.n_not_evaluated == 7));
+  BOOST_TEST((b.message == r.message && b.skip == Skip::inconclusive && b.scheme_named_by_suite && b.user));
+  BOOST_REQUIRE(b.convergence.has_value());
+  const auto& k = *b.convergence;
+  BOOST_TEST((k.observed == 1.5 && std::isnan(k.observed_linf) && k.expected == 2 && k.band == 0.3 && !k.two_sided && k.pairwise == r.convergence->pairwise));
+  BOOST_REQUIRE(k.levels.size() == 2);
+  BOOST_TEST((k.levels[1].dx == 0.25 && k.levels[1].h == 0.125 && k.levels[1].l2 == 1e-4 && k.levels[1].linf == 2e-4 && k.levels[1].particles == 289u));
+  BOOST_TEST(!back.checks[1].convergence.has_value());
+  BOOST_REQUIRE(back.maps.size() == 1);
+  const auto& n = back.maps[0];
+  BOOST_TEST((n.id == m.id && n.dimension == 3 && n.positions == m.positions && n.particle_class == m.particle_class && n.outputs == m.outputs &&
+              n.achieved == m.achieved && n.ratio == m.ratio));
+  BOOST_REQUIRE(back.computed_refs.count("reference/r.toml") == 1);
+  const auto& f = back.computed_refs.at("reference/r.toml").at(0);
+  BOOST_TEST((f.id == e.id && f.case_name == e.case_name && f.kernel == e.kernel && f.scheme == e.scheme && f.output == e.output));
+  BOOST_TEST((f.particle == 3 && f.h == e.h && f.value == e.value && f.tolerance == e.tolerance && f.cond == e.cond && f.status == e.status &&
+              f.cond_tolerance == e.cond_tolerance));
+  BOOST_TEST((back.canary_runs == c.canary_runs && back.canary_failures == c.canary_failures && back.dimension_of_case == c.dimension_of_case));
+
+  std::size_t refused = 0;
+  for (std::size_t cut = 0; cut < bytes.size(); ++cut) {
+    try {
+      (void)detail::contribution_from_bytes(std::string_view(bytes).substr(0, cut));
+    } catch (const std::length_error&) {
+      ++refused;
+    }
+  }
+  BOOST_TEST(refused == bytes.size());
+  BOOST_CHECK_THROW((void)detail::contribution_from_bytes(bytes + "x"), std::length_error);
 }

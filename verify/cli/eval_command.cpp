@@ -46,6 +46,8 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "kernel with h held fixed; j is a neighbour of i where that kernel's support holds it.\n\n"
       "A 'kind' column (fluid or wall, or 0/1) marks wall particles: neighbours of the fluid, never evaluated; the\n"
       "output has the fluid rows only (docs/formats.md).\n\n"
+      "Under mpiexec each rank evaluates an equal share of the targets (every rank reads the whole file); the\n"
+      "output is that of one rank, bit for bit (docs/mpi.md).\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
       "         mfverify eval --particles P.csv --scheme cspm --kernel quintic --h per-particle --h-mode mean\n"
       "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");
@@ -122,7 +124,9 @@ int run(const EvalArgs& o, ParticleSet<Dim, Scalar> particles) {
   spec.cond_max = o.cond_max;
   if (o.digits < 0 || o.digits > 40) throw InputError("option --digits: expected 1..40");
   const auto positions = particles.positions;
-  const auto ev = verify::evaluate_particles<Dim, Scalar>(spec, std::move(particles));
+  const auto& ranks = verify::process_ranks();
+  const auto ev = verify::evaluate_particles<Dim, Scalar>(spec, std::move(particles), ranks);
+  if (!ranks.root()) return ev.n_not_ok() == 0 ? exit_code::ok : exit_code::numerical_failure;  // rank 0 alone writes
   if (!o.out.empty() && particle_format(o.out) != ParticleFormat::csv)
     write_particle_columns(o.out, verify::evaluation_columns(ev, positions), ParticleFileOptions{o.h5_group},
                            std::is_same_v<Scalar, Real>);

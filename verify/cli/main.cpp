@@ -25,7 +25,7 @@
 namespace {
 
 /// The commands that run on more than one rank (docs/mpi.md); the others refuse, on every rank.
-bool distributed(const std::string& command) { return command == "converge"; }
+bool distributed(const std::string& command) { return command == "converge" || command == "run" || command == "eval"; }
 
 /// An error, printed by rank 0 alone. Not an input error: not one of the failures the commands
 /// anticipate, a defect of mfverify (or memory exhausted), reported as such; either way the exit

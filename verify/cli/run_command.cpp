@@ -3,6 +3,7 @@
 #include "mfv/core/error.hpp"
 #include "mfv/core/format.hpp"
 #include "mfv/particle_files/particle_file.hpp"
+#include "mfv/verify/ranks/ranks.hpp"
 #include "mfv/verify/reports/results.hpp"
 #include "mfv/verify/runner/runner.hpp"
 #include "mfv/verify/schemes/registry.hpp"
@@ -53,7 +54,9 @@ void register_run(CLI::App& app, RunArgs& o) {
       "a suite that does not (the default one) gets them added, and runs only the checks derived from\n"
       "their claims, without its own schemes unless --with-builtins. A check that cannot run is\n"
       "reported as skipped with its reason (docs/plugins.md, docs/external.md: which checks each\n"
-      "kind of scheme gets). Suite format: docs/suites.md.");
+      "kind of scheme gets). Suite format: docs/suites.md.\n\n"
+      "Under mpiexec the cases and checks are spread over the ranks and every study decomposed;\n"
+      "the results are those of one rank, bit for bit (docs/mpi.md).");
   run->add_option("suite", o.suite, "suite file (TOML)")->capture_default_str();
   run->add_option("--json", o.json, "write every check result as JSON to FILE");
   run->add_option("--junit", o.junit, "write JUnit XML to FILE");
@@ -116,6 +119,8 @@ int run_command(const RunArgs& o) {
   options.skipped = o.skipped == "warn" ? verify::SkipPolicy::warn : verify::SkipPolicy::fail;
   options.on_case = progress_line();
   options.particle_maps = !o.vtk.empty();
+  const auto& ranks = verify::process_ranks();
+  options.ranks = &ranks;
   if (!o.rerun.empty()) {
     options.only = verify::failed_ids_from_json(o.rerun);
     if (options.only.empty()) {
@@ -126,6 +131,7 @@ int run_command(const RunArgs& o) {
   const auto result = verify::run_suite(suite, options);
   end_progress_line();
   if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filters");
+  if (!ranks.root()) return verify::exit_code(result);  // every rank has the result; rank 0 alone writes
   std::string summary = verify::console_summary(result);
   if (!o.report.empty())  // without the wall time: the same bytes on every run of the same suite
     write_output(o.report, "# Suite '" + suite.name + "'\n\nWritten by `mfverify run " + verify::display_path(o.suite) +

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -325,10 +326,14 @@ void write_hdf5_columns(const std::string& path, const std::string& group, const
     if (!file.ok()) fail("cannot create the file (is its directory writable?)");
     hid_t where = file.id;
     std::unique_ptr<Handle> g;
+    // No modification times in the objects' headers: the same columns, the same bytes.
+    const Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose), dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(gcpl.id, 0);
+    H5Pset_obj_track_times(dcpl.id, 0);
     if (!group.empty() && group != "/") {
       const Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
       H5Pset_create_intermediate_group(lcpl.id, 1);
-      g = std::make_unique<Handle>(H5Gcreate2(file.id, group.c_str(), lcpl.id, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      g = std::make_unique<Handle>(H5Gcreate2(file.id, group.c_str(), lcpl.id, gcpl.id, H5P_DEFAULT), H5Gclose);
       if (!g->ok()) fail(fmt::format("cannot create the group '{}'", group));
       where = g->id;
     }
@@ -336,14 +341,19 @@ void write_hdf5_columns(const std::string& path, const std::string& group, const
       const hsize_t n = col.values.size();
       const Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
       const hid_t file_type = col.integer ? H5T_STD_I64LE : long_double ? H5T_NATIVE_LDOUBLE : H5T_IEEE_F64LE;
-      const Handle ds(H5Dcreate2(where, col.name.c_str(), file_type, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      const Handle ds(H5Dcreate2(where, col.name.c_str(), file_type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose);
       if (!ds.ok()) fail(fmt::format("cannot create the dataset '{}'", joined(group.empty() ? "/" : group, col.name)));
       herr_t rc;
       if (col.integer) {
         std::vector<long long> v(col.values.begin(), col.values.end());
         rc = H5Dwrite(ds.id, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
       } else {
-        rc = H5Dwrite(ds.id, H5T_NATIVE_LDOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col.values.data());
+        // x87's 80-bit long double in 12 or 16 bytes: the bytes beyond the 10 it uses are whatever
+        // memory held; zeroed, so that the file's bytes are the values' alone.
+        std::vector<unsigned char> bytes(col.values.size() * sizeof(long double), 0);
+        for (std::size_t k = 0; k < col.values.size(); ++k)
+          std::memcpy(bytes.data() + k * sizeof(long double), &col.values[k], LDBL_MANT_DIG == 64 ? 10 : sizeof(long double));
+        rc = H5Dwrite(ds.id, H5T_NATIVE_LDOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data());
       }
       if (rc < 0) fail(fmt::format("cannot write the dataset '{}'", col.name));
     }

@@ -7,6 +7,7 @@
 #include "mfv/schemes/operator.hpp"
 #include "mfv/schemes/stencil.hpp"
 #include "mfv/verify/cases/interfaces.hpp"
+#include "mfv/verify/ranks/wire.hpp"
 #include "mfv/verify/schemes/evaluate.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/suite/suite.hpp"
@@ -15,6 +16,16 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+
+namespace mfv {
+
+/// A particle's diagnostics between ranks (mfv/verify/ranks/wire.hpp).
+template <typename A, typename Scalar>
+void describe(A& a, Diagnostics<Scalar>& d) {
+  a(d.n_neighbors, d.n_same_side, d.cond, d.status, d.n_unknowns, d.n_used, d.fallback);
+}
+
+}  // namespace mfv
 
 namespace mfv::verify {
 
@@ -140,9 +151,22 @@ Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& o, ParticleSet<Dim, S
         throw InputError("option --targets: particle " + std::to_string(t) + " is not in " + o.source + " (" + std::to_string(n) +
                          " particles)");
   }
-  // With images, lists for the originals only (the images are never evaluated).
+  // A share of the targets: a share without any evaluates the first target alone, for the
+  // evaluation's columns, and drops it.
+  bool drop = false;
+  if (o.shares > 1) {
+    if (req.targets.empty())
+      for (std::size_t j = 0; j < particles.size(); ++j)
+        if (!particles.is_wall(j)) req.targets.push_back(static_cast<Index>(j));
+    const std::size_t total = req.targets.size(), first = total * o.share / o.shares, end = total * (o.share + 1) / o.shares;
+    drop = first == end;
+    req.targets = drop ? std::vector<Index>{req.targets.front()}
+                       : std::vector<Index>(req.targets.begin() + static_cast<long>(first), req.targets.begin() + static_cast<long>(end));
+  }
+  // With images or a share, lists for the targets only (the others are never evaluated).
   auto neighbors = find_neighbors_for<Dim, Scalar>(particles, kernel, h,
-                                                  o.periodic.empty() ? std::span<const Index>() : std::span<const Index>(req.targets));
+                                                  o.periodic.empty() && o.shares == 1 ? std::span<const Index>()
+                                                                                      : std::span<const Index>(req.targets));
   if (!o.interface.empty()) {
     const auto iface = make_interface<Dim>(load_interface_file(o.interface));
     const auto sides = geometry::classify_sides<Dim, Scalar>(particles.positions, *iface);
@@ -171,9 +195,41 @@ Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& o, ParticleSet<Dim, S
       per.push_back(evaluate(*scheme, particles, neighbors, kernel, h, req, cond_max));
     }
   }
-  return op == Operator::derivatives ? std::move(per.front()) : combine_operator(columns, per);
+  auto ev = op == Operator::derivatives ? std::move(per.front()) : combine_operator(columns, per);
+  if (drop) ev.targets.clear(), ev.values.clear(), ev.diagnostics.clear(), ev.primary.clear();
+  return ev;
 }
 
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& spec, ParticleSet<Dim, Scalar> particles, const Ranks& ranks) {
+  if (ranks.size() == 1) return evaluate_particles<Dim, Scalar>(spec, std::move(particles));
+  EvalSpec mine = spec;
+  mine.share = static_cast<std::size_t>(ranks.rank());
+  mine.shares = static_cast<std::size_t>(ranks.size());
+  auto ev = evaluate_particles<Dim, Scalar>(mine, std::move(particles));
+  WireWriter w;
+  w(ev.targets, ev.values, ev.diagnostics, ev.primary);
+  ev.targets.clear(), ev.values.clear(), ev.diagnostics.clear(), ev.primary.clear();
+  for (const auto& theirs : ranks.all_gather(w.take())) {  // the shares in rank order: the targets in order
+    std::vector<Index> targets;
+    std::vector<Scalar> values;
+    std::vector<Diagnostics<Scalar>> diagnostics, primary;
+    WireReader r(theirs);
+    r(targets, values, diagnostics, primary);
+    ev.targets.insert(ev.targets.end(), targets.begin(), targets.end());
+    ev.values.insert(ev.values.end(), values.begin(), values.end());
+    ev.diagnostics.insert(ev.diagnostics.end(), diagnostics.begin(), diagnostics.end());
+    ev.primary.insert(ev.primary.end(), primary.begin(), primary.end());
+  }
+  return ev;
+}
+
+template Evaluation<1, double> evaluate_particles<1, double>(const EvalSpec&, ParticleSet<1, double>, const Ranks&);
+template Evaluation<2, double> evaluate_particles<2, double>(const EvalSpec&, ParticleSet<2, double>, const Ranks&);
+template Evaluation<3, double> evaluate_particles<3, double>(const EvalSpec&, ParticleSet<3, double>, const Ranks&);
+template Evaluation<1, Real> evaluate_particles<1, Real>(const EvalSpec&, ParticleSet<1, Real>, const Ranks&);
+template Evaluation<2, Real> evaluate_particles<2, Real>(const EvalSpec&, ParticleSet<2, Real>, const Ranks&);
+template Evaluation<3, Real> evaluate_particles<3, Real>(const EvalSpec&, ParticleSet<3, Real>, const Ranks&);
 template Evaluation<1, double> evaluate_particles<1, double>(const EvalSpec&, ParticleSet<1, double>);
 template Evaluation<2, double> evaluate_particles<2, double>(const EvalSpec&, ParticleSet<2, double>);
 template Evaluation<3, double> evaluate_particles<3, double>(const EvalSpec&, ParticleSet<3, double>);

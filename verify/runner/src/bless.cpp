@@ -1,4 +1,4 @@
-#include "run_cases.hpp"
+#include "spread.hpp"
 
 #include "mfv/core/error.hpp"
 #include "mfv/verify/references/reference_file.hpp"
@@ -15,7 +15,7 @@ std::string bless_references(const Suite& suite, const RunOptions& options, bool
   RunResult result;
   const Selection sel{options};
   Context ctx{suite, sel, result, {}, {}, {}, {}, false};
-  run_cases(ctx);
+  run_cases(ctx, serial_ranks());
   std::string report;
   for (const auto& r : result.checks)
     if (r.status == CheckStatus::error) throw InputError(r.id + ": " + r.message);

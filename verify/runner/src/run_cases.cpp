@@ -469,21 +469,19 @@ void run_case(const CaseSpec& spec, Context& ctx) {
 
 }  // namespace
 
-void run_cases(Context& ctx) {
-  std::size_t done = 0;
-  for (const auto& spec : ctx.suite.cases) {
-    if (ctx.sel.options.on_case) ctx.sel.options.on_case(done++, ctx.suite.cases.size(), spec.name);
-    try {
-      const int dim = case_dimension(spec);
-      ctx.dimension_of_case[spec.name] = dim;
-      switch (dim) {
-        case 1: run_case<1>(spec, ctx); break;
-        case 2: run_case<2>(spec, ctx); break;
-        default: run_case<3>(spec, ctx); break;
-      }
-    } catch (const std::exception& e) {
-      ctx.result.checks.push_back(error_result("case/" + spec.name, "case", e.what()));
+void run_case(Context& ctx, std::size_t index) {
+  const auto& spec = ctx.suite.cases[index];
+  if (ctx.sel.options.on_case) ctx.sel.options.on_case(index, ctx.suite.cases.size(), spec.name);
+  try {
+    const int dim = case_dimension(spec);
+    ctx.dimension_of_case[spec.name] = dim;
+    switch (dim) {
+      case 1: run_case<1>(spec, ctx); break;
+      case 2: run_case<2>(spec, ctx); break;
+      default: run_case<3>(spec, ctx); break;
     }
+  } catch (const std::exception& e) {
+    ctx.result.checks.push_back(error_result("case/" + spec.name, "case", e.what()));
   }
 }
 

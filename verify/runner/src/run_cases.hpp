@@ -32,9 +32,10 @@ struct Context {
 };
 
 /// Runs the per-case checks (reproduction, moments, same-as, reference values, decomposition,
-/// canaries) of every case of the suite. A case that cannot be built (or a check on it that
-/// meets bad input) gives one error result "case/<name>".
-void run_cases(Context& ctx);
+/// canaries) of the suite's case `index`. A case that cannot be built (or a check on it that
+/// meets bad input) gives one error result "case/<name>". Reads nothing of ctx that an earlier
+/// case wrote, so cases may run apart (spread.hpp).
+void run_case(Context& ctx, std::size_t index);
 
 /// The distinct reference files of a suite, in the order of their first check.
 std::vector<std::string> reference_files(const Suite& suite);

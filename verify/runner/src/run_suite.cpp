@@ -1,4 +1,4 @@
-#include "run_cases.hpp"
+#include "spread.hpp"
 
 #include "mfv/core/error.hpp"
 #include "mfv/verify/checks/canary.hpp"
@@ -6,13 +6,16 @@
 #include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/checks/kernels.hpp"
 #include "mfv/verify/checks/published.hpp"
+#include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/reference.hpp"
 #include "mfv/verify/schemes/registry.hpp"
+#include "mfv/verify/studies/convergence.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 namespace mfv::verify {
 
@@ -63,13 +66,47 @@ void run_kernels(Context& ctx, const KernelsCheck& check) {
   if (ctx.sel.unit({"kernels"})) ctx.add(kernel_checks(check.kernels), "kernels");
 }
 
+/// One study of the suite's convergence checks, with the id of its unit.
+struct Study {
+  StudySpec spec;
+  std::string uid;
+  std::size_t index;  ///< 1-based, among the suite's studies
+};
+
+/// The checks of one study (run_study over `ranks`), or the error of its bad input.
+std::vector<CheckResult> study_checks(const Context& ctx, const Study& s, std::size_t n_studies, const Ranks& ranks) {
+  if (ctx.sel.options.progress)
+    std::fprintf(stderr, "study %zu/%zu: %s %s on %s (%dD, %d levels)\n", s.index, n_studies, study_label(s.spec).c_str(),
+                 s.spec.kernel.c_str(), s.spec.base.name.c_str(), s.spec.base.dimension, s.spec.levels);
+  return convergence_checks(run_study(s.spec, ctx.sel.options.progress ? progress_bar() : Progress{}, ranks));
+}
+
+/// A study decomposed over every rank. Bad input one rank meets (a field not periodic at its
+/// images) is announced in the collective the others are in, so every rank leaves the study at
+/// the same collective with the same error result; the agreement at its end makes that so for a
+/// rank that fails after the study's last reduction.
+std::vector<CheckResult> decomposed_study(const Context& ctx, const Study& s, std::size_t n_studies, const Ranks& ranks) {
+  try {
+    auto results = study_checks(ctx, s, n_studies, ranks);
+    ranks.agree();
+    return results;
+  } catch (const InputError& e) {
+    ranks.announce_failure(true, e.what());
+    return {error_result(s.uid, "convergence", e.what())};
+  } catch (const PeerFailure& e) {
+    if (!e.input_error) throw;
+    return {error_result(s.uid, "convergence", e.what())};
+  }
+}
+
 /// Convergence checks: one refinement study per (case, kernel, scheme) they select, one result
-/// per (class, output) of each study.
-void run_convergence(Context& ctx) {
-  std::vector<StudySpec> studies;
+/// per (class, output) of each study. A study whose lattice can be decomposed runs on every rank
+/// (its levels split along the last axis); the others run whole, spread over the ranks.
+void run_convergence(Context& ctx, const Ranks& ranks) {
+  std::vector<StudySpec> specs;
   std::vector<CheckResult> not_applicable;
   try {
-    studies = convergence_studies(ctx.suite, &not_applicable);
+    specs = convergence_studies(ctx.suite, &not_applicable);
   } catch (const InputError& e) {
     ctx.result.checks.push_back(error_result("convergence", "convergence", e.what()));
     return;
@@ -78,20 +115,31 @@ void run_convergence(Context& ctx) {
     const auto parts = split_id(r.id);  // convergence/<case>/<kernel>/<scheme>
     if (ctx.sel.unit({parts.begin(), parts.end()})) ctx.result.checks.push_back(std::move(r));
   }
-  std::size_t index = 0;
-  for (const auto& spec : studies) {
-    ++index;
+  std::vector<Study> studies, whole;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto& spec = specs[i];
     if (!ctx.sel.unit({"convergence", spec.base.name, spec.kernel, spec.scheme})) continue;
-    const std::string uid = unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
-                            (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op));
+    studies.push_back({spec, unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
+                                 (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op)),
+                       i + 1});
+    if (ranks.size() > 1 && !why_not_decomposed(spec.base, case_dimension(spec.base)).empty()) whole.push_back(studies.back());
+  }
+  const auto one = [&](Context& sub, const Study& s, const Ranks& over) {
     try {
-      if (ctx.sel.options.progress)
-        std::fprintf(stderr, "study %zu/%zu: %s %s on %s (%dD, %d levels)\n", index, studies.size(), study_label(spec).c_str(),
-                     spec.kernel.c_str(), spec.base.name.c_str(), spec.base.dimension, spec.levels);
-      const auto r = run_study(spec, ctx.sel.options.progress ? progress_bar() : Progress{});
-      ctx.add(convergence_checks(r), uid);
+      sub.add(study_checks(sub, s, specs.size(), over), s.uid);
     } catch (const InputError& e) {
-      ctx.result.checks.push_back(error_result(uid, "convergence", e.what()));
+      sub.result.checks.push_back(error_result(s.uid, "convergence", e.what()));
+    }
+  };
+  auto apart = spread(ctx, whole.size(), [&](Context& sub, std::size_t i) { one(sub, whole[i], serial_ranks()); }, ranks);
+  std::size_t next = 0;
+  for (const auto& s : studies) {
+    if (next < whole.size() && whole[next].index == s.index) {
+      merge(ctx, std::move(apart[next++]));
+    } else if (ranks.size() == 1) {
+      one(ctx, s, ranks);
+    } else {
+      ctx.add(decomposed_study(ctx, s, specs.size(), ranks), s.uid);
     }
   }
 }
@@ -113,16 +161,20 @@ RunResult run_suite(const Suite& suite, const RunOptions& options) {
   for (const auto& c : suite.cases)
     if (c.perturbation > 0) result.seeds.push_back({c.name, c.seed, c.perturbation});
   const Selection sel{options};
+  const Ranks& ranks = options.ranks ? *options.ranks : serial_ranks();
   Context ctx{suite, sel, result, {}, {}, {}, {}, options.particle_maps};
-  run_cases(ctx);
+  run_cases(ctx, ranks);
   compare_stored_references(ctx);
+  // The suite's own checks, in order: published tables, kernels, conditioning (at most once).
+  std::vector<std::function<void(Context&)>> checks;
   for (const auto& check : suite.checks)
-    if (const auto* p = std::get_if<PublishedCheck>(&check)) run_published(ctx, *p);
+    if (const auto* p = std::get_if<PublishedCheck>(&check)) checks.push_back([p](Context& sub) { run_published(sub, *p); });
   for (const auto& check : suite.checks)
-    if (const auto* k = std::get_if<KernelsCheck>(&check)) run_kernels(ctx, *k);
+    if (const auto* k = std::get_if<KernelsCheck>(&check)) checks.push_back([k](Context& sub) { run_kernels(sub, *k); });
   if (std::any_of(suite.checks.begin(), suite.checks.end(), [](const CheckSpec& c) { return std::holds_alternative<ConditioningCheck>(c); }))
-    run_conditioning(ctx);
-  run_convergence(ctx);
+    checks.push_back(run_conditioning);
+  for (auto& c : spread(ctx, checks.size(), [&](Context& sub, std::size_t i) { checks[i](sub); }, ranks)) merge(ctx, std::move(c));
+  run_convergence(ctx, ranks);
   for (const auto& check : suite.checks)
     if (const auto* c = std::get_if<CanaryCheck>(&check)) finish_canary(ctx, *c);
   for (auto& c : result.checks) c.user = !c.scheme.empty() && user_scheme(c.scheme);

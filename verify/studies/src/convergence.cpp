@@ -305,11 +305,7 @@ ParticleSet<Dim, Real> level_particles(const CaseSpec& c, const geometry::Interf
     return set;
   }
   const std::string why = fmt::format("case '{}' on {} ranks: ", c.name, ranks.size());
-  if (c.walls > 0) throw InputError(why + "wall particles are not decomposed (run it on one rank)");
-  if (iface && c.on_interface) throw InputError(why + "particles on the interface are not decomposed (run it on one rank)");
-  if (c.shuffle) throw InputError(why + "a shuffled lattice is not decomposed (run it on one rank)");
-  if (c.periodic[Dim - 1])
-    throw InputError(why + "the lattice is decomposed along its last axis " + "xyz"[Dim - 1] + ", which must not be periodic");
+  if (const auto no = why_not_decomposed(c, Dim); !no.empty()) throw InputError(why + no);
   const int planes = c.count[Dim - 1];
   const int first = static_cast<int>(static_cast<long>(planes) * ranks.rank() / ranks.size());
   const int end = static_cast<int>(static_cast<long>(planes) * (ranks.rank() + 1) / ranks.size());
@@ -671,6 +667,15 @@ OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, 
 
 std::string study_label(const StudySpec& spec) {
   return spec.op == Operator::derivatives ? spec.scheme : spec.scheme + " " + to_string(spec.op);
+}
+
+std::string why_not_decomposed(const CaseSpec& c, int dim) {
+  if (c.walls > 0) return "wall particles are not decomposed (run it on one rank)";
+  if (c.interface && c.on_interface) return "particles on the interface are not decomposed (run it on one rank)";
+  if (c.shuffle) return "a shuffled lattice is not decomposed (run it on one rank)";
+  if (dim >= 1 && dim <= 3 && c.periodic[static_cast<std::size_t>(dim - 1)])
+    return fmt::format("the lattice is decomposed along its last axis {}, which must not be periodic", "xyz"[dim - 1]);
+  return {};
 }
 
 StudyResult run_study(const StudySpec& spec, const Progress& progress, const Ranks& ranks) {

@@ -4,6 +4,7 @@
 
 #include "mfv/particles/particle_set.hpp"
 #include "mfv/schemes/scheme.hpp"
+#include "mfv/verify/ranks/ranks.hpp"
 
 #include <string>
 
@@ -23,6 +24,9 @@ struct EvalSpec {
   std::string periodic;   ///< AXIS=LO:HI,... (empty: none)
   std::string fallback = "none";  ///< none or lower-order
   std::string cond_max;   ///< empty: the scalar's default
+  /// Evaluate part `share` (0-based) of `shares` contiguous parts of the targets alone: a rank's
+  /// share (the parts in order are the targets). A share without targets evaluates none.
+  std::size_t share = 0, shares = 1;
 };
 
 /// The scheme's values and diagnostics at the targets (for an operator, its columns: the
@@ -31,5 +35,11 @@ struct EvalSpec {
 /// input, naming the option ("option --h-mode: ...") or the source.
 template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& spec, ParticleSet<Dim, Scalar> particles);
+
+/// Collective over `ranks`, each holding the whole particle set: each evaluates its share of the
+/// targets (EvalSpec::share), and every rank returns the whole evaluation, the same bits as on one
+/// rank (a particle's values depend on its neighbours alone, its list on the positions alone).
+template <int Dim, typename Scalar>
+Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& spec, ParticleSet<Dim, Scalar> particles, const Ranks& ranks);
 
 }  // namespace mfv::verify

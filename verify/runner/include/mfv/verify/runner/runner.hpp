@@ -5,6 +5,7 @@
 #include "mfv/core/types.hpp"
 #include "mfv/verify/checks/reproduction.hpp"
 #include "mfv/verify/checks/result.hpp"
+#include "mfv/verify/ranks/ranks.hpp"
 #include "mfv/verify/suite/suite.hpp"
 
 #include <cstdint>
@@ -30,6 +31,10 @@ struct RunOptions {
   bool particle_maps = false;
   /// Called before each case with (cases done, cases in all, the case's name): a progress line.
   std::function<void(std::size_t, std::size_t, const std::string&)> on_case;
+  /// The ranks the run is spread over (null: this process alone). Collective over them: each rank
+  /// runs its share of the cases and checks, every convergence study is decomposed over all of
+  /// them, and every rank returns the same result, the serial run's.
+  const Ranks* ranks = nullptr;
 };
 
 /// A case whose particles are drawn at random: its generator's seed, recorded in every output.

@@ -119,6 +119,11 @@ Progress progress_bar();
 /// planes; every rank returns the same result, the same bits for any number of ranks.
 StudyResult run_study(const StudySpec& spec, const Progress& progress = {}, const Ranks& ranks = serial_ranks());
 
+/// Why the levels of a study on this lattice case of dimension dim cannot be decomposed over
+/// more than one rank (wall particles, particles on its interface, a shuffled lattice, periodic
+/// along its last axis), or empty when they can.
+std::string why_not_decomposed(const CaseSpec& c, int dim);
+
 /// Least-squares slope of log e against log h over the levels with e above 100x their floor (the
 /// asymptotic range); pairwise orders too. fixed_h studies fit against dx.
 OrderFit fit_orders(const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& floor);
