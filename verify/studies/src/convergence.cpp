@@ -49,7 +49,8 @@ struct LevelPart {
 };
 
 /// The scheme's values and diagnostics at the own particles of one level: threads over chunks of
-/// particles, results in particle order (deterministic). Indexed by local particle.
+/// particles, results in particle order (deterministic). Indexed by own particle: local index
+/// minus LevelPart::own_first (a halo particle has none).
 template <int Dim>
 struct LevelValues {
   std::vector<Real> values;  ///< [particle * n_outputs + output]; NaN where not evaluated
@@ -62,7 +63,8 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
                                 int level, int levels, const Progress& progress) {
   const std::size_t n_out = scheme.outputs().size(), n = part.n_originals;
   const std::size_t first = part.own_first, end = part.own_end;
-  LevelValues<Dim> lv{std::vector<Real>(n * n_out, std::numeric_limits<Real>::quiet_NaN()), std::vector<Diagnostics<Real>>(n)};
+  LevelValues<Dim> lv{std::vector<Real>((end - first) * n_out, std::numeric_limits<Real>::quiet_NaN()),
+                      std::vector<Diagnostics<Real>>(end - first)};
   if (first == end) return lv;  // a rank without own particles (more ranks than planes)
   if (find_external(scheme.name())) {  // a subprocess scheme: one call on the whole level
     EvaluationRequest req;
@@ -71,8 +73,9 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
     const auto ev = evaluate_scheme<Dim>(scheme.name(), particles, neighbors, kernel, h, req, default_cond_max<Real>(),
                                          fmt::format("convergence level {}, {} particles", level, n));
     for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-      lv.diagnostics[ev.targets[t]] = ev.diagnostics[t];
-      for (std::size_t o = 0; o < n_out; ++o) lv.values[ev.targets[t] * n_out + o] = ev.value(t, o);
+      const std::size_t i = ev.targets[t] - first;
+      lv.diagnostics[i] = ev.diagnostics[t];
+      for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(t, o);
     }
     if (progress) progress(level, levels, 1.0);
     return lv;
@@ -90,8 +93,9 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
       if (req.targets.empty()) return;  // a chunk of wall particles only
       const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
       for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-        lv.diagnostics[ev.targets[t]] = ev.diagnostics[t];
-        for (std::size_t o = 0; o < n_out; ++o) lv.values[ev.targets[t] * n_out + o] = ev.value(t, o);
+        const std::size_t i = ev.targets[t] - first;
+        lv.diagnostics[i] = ev.diagnostics[t];
+        for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(t, o);
       }
       const long k = ++done;
       if (progress) {
@@ -149,7 +153,8 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
     const Real h = smoothing.per_particle ? particles.h[i] : smoothing.h;
     auto& a = acc[{part.block(i), classes[i]}];
     if (a.empty()) a.resize(n_col);
-    if (lv.diagnostics[i].status != SolveStatus::ok) {
+    const std::size_t own = i - part.own_first;  // the index of lv's arrays
+    if (lv.diagnostics[own].status != SolveStatus::ok) {
       for (auto& x : a) ++x.not_evaluated;
       continue;
     }
@@ -161,14 +166,14 @@ std::map<ParticleClass, std::vector<Norms>> level_norms(const ParticleSet<Dim, R
       for (const auto& t : op.columns[o].terms)
         exact += static_cast<Real>(t.coefficient) *
                  op.fields[static_cast<std::size_t>(t.component)].exact(outputs[t.output], particles.positions[i], particles.sides[i]);
-      const Real e = std::fabs(lv.values[i * n_col + o] - exact);
+      const Real e = std::fabs(lv.values[own * n_col + o] - exact);
       auto& x = a[o];
       ++x.particles;
       x.linf = std::max(x.linf, e);
       x.l1 += particles.volumes[i] * e;
       x.l2 += particles.volumes[i] * e * e;
       x.vol += particles.volumes[i];
-      x.floor = std::max(x.floor, 64 * lv.diagnostics[i].cond * eps * big / std::pow(h, op.degree[o]));
+      x.floor = std::max(x.floor, 64 * lv.diagnostics[own].cond * eps * big / std::pow(h, op.degree[o]));
     }
   }
   // Every rank's blocks, in block order (a block is on one rank only).
