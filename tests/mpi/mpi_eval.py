@@ -68,7 +68,13 @@ for name, args in CASES.items():
         expect(got[p][0] == base[0] and got[p][2] == base[2], f"eval {name} on {p} rank(s): exit {got[p][0]} and standard error as without mpiexec")
         expect(got[p][1] == base[1], f"eval {name} on {p} rank(s): the output is byte-identical to the one without mpiexec")
 
-# Bad input: one message, exit 2, on every rank count.
+# Bad input: one message, exit 2, on every rank count; a target beyond the set (or a wall) with the
+# message of one rank, on every rank before the targets are shared.
+for args in (["--targets", "3,999"], ["--targets", "1,2,3,144"]):
+    got = [run(p, ["eval", "--particles", "p2s.csv", "--scheme", "rsph2", "--kernel", "cubic", "--h", "0.16", *args]) for p in (0, 2, 3)]
+    lines = [mfverify_lines(r.stderr) for r in got]
+    expect(all(r.returncode == 2 for r in got) and lines[0] == lines[1] == lines[2] and len(lines[0]) == 1 and "does not exist" in lines[0][0],
+           f"eval --targets {args[1]} beyond the set: one message, the same on 0, 2 and 3 ranks: {lines}")
 for p in (2, 3):
     r = run(p, ["eval", "--particles", "p2.csv", "--scheme", "rsph2", "--kernel", "cubic", "--h", "0.08", "--field", "nope"])
     lines = mfverify_lines(r.stderr)

@@ -46,8 +46,8 @@ void register_eval(CLI::App& app, EvalArgs& o) {
       "kernel with h held fixed; j is a neighbour of i where that kernel's support holds it.\n\n"
       "A 'kind' column (fluid or wall, or 0/1) marks wall particles: neighbours of the fluid, never evaluated; the\n"
       "output has the fluid rows only (docs/formats.md).\n\n"
-      "Under mpiexec each rank evaluates an equal share of the targets (every rank reads the whole file); the\n"
-      "output is that of one rank, bit for bit (docs/mpi.md).\n\n"
+      "Under mpiexec each rank evaluates a contiguous share of the targets, the shares equal to within one\n"
+      "target (every rank reads the whole file); the output is that of one rank, bit for bit (docs/mpi.md).\n\n"
       "Example: mfverify eval --particles P.csv --scheme rdsph2 --kernel cubic --h 1.5\n"
       "         mfverify eval --particles P.csv --scheme cspm --kernel quintic --h per-particle --h-mode mean\n"
       "         mfverify eval --particles P.csv --scheme morris --operator laplacian --kernel cubic --h 1.5");

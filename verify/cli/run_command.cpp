@@ -55,8 +55,9 @@ void register_run(CLI::App& app, RunArgs& o) {
       "their claims, without its own schemes unless --with-builtins. A check that cannot run is\n"
       "reported as skipped with its reason (docs/plugins.md, docs/external.md: which checks each\n"
       "kind of scheme gets). Suite format: docs/suites.md.\n\n"
-      "Under mpiexec the cases and checks are spread over the ranks and every study decomposed;\n"
-      "the results are those of one rank, bit for bit (docs/mpi.md).");
+      "Under mpiexec the cases and checks are spread over the ranks and the studies decomposed (a\n"
+      "study whose case cannot be runs whole on one rank); the results are those of one rank, bit\n"
+      "for bit (docs/mpi.md).");
   run->add_option("suite", o.suite, "suite file (TOML)")->capture_default_str();
   run->add_option("--json", o.json, "write every check result as JSON to FILE");
   run->add_option("--junit", o.junit, "write JUnit XML to FILE");
@@ -130,7 +131,9 @@ int run_command(const RunArgs& o) {
   }
   const auto result = verify::run_suite(suite, options);
   end_progress_line();
-  if (result.checks.empty()) throw InputError("no check of suite '" + suite.name + "' matches the filters");
+  if (result.checks.empty())
+    throw InputError("no check of suite '" + suite.name + "' matches " +
+                     (options.only.empty() ? std::string("the filters") : "the failed checks of " + o.rerun + (o.filters.empty() ? "" : " and the filters")));
   if (!ranks.root()) return verify::exit_code(result);  // every rank has the result; rank 0 alone writes
   std::string summary = verify::console_summary(result);
   if (!o.report.empty())  // without the wall time: the same bytes on every run of the same suite

@@ -35,6 +35,17 @@ void check_smoothing(const ParticleSet<Dim, Scalar>& particles, const Kernel& ke
 }  // namespace
 
 template <int Dim, typename Scalar>
+void check_targets(const ParticleSet<Dim, Scalar>& particles, std::span<const Index> targets) {
+  for (const Index t : targets) {
+    if (t >= particles.size())
+      throw InputError("target particle " + std::to_string(t) + " does not exist (the set has " +
+                       std::to_string(particles.size()) + " particles, indices from 0)");
+    if (particles.is_wall(t))
+      throw InputError("target particle " + std::to_string(t) + " is a wall particle (kind wall): walls are neighbours, never evaluated");
+  }
+}
+
+template <int Dim, typename Scalar>
 Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const ParticleSet<Dim, Scalar>& particles,
                                  const NeighborLists& neighbors, const Kernel& kernel,
                                  const std::type_identity_t<Smoothing<Scalar>>& h, const EvaluationRequest& request,
@@ -58,13 +69,7 @@ Evaluation<Dim, Scalar> evaluate(const Scheme<Dim, Scalar>& scheme, const Partic
   ev.outputs = scheme.outputs();
   ev.targets = request.targets.empty() ? particles.fluid_indices() : request.targets;
   if (ev.targets.empty()) throw InputError("every particle is a wall particle (kind wall): there is nothing to evaluate");
-  for (const Index t : ev.targets) {
-    if (t >= particles.size())
-      throw InputError("target particle " + std::to_string(t) + " does not exist (the set has " +
-                       std::to_string(particles.size()) + " particles, indices from 0)");
-    if (particles.is_wall(t))
-      throw InputError("target particle " + std::to_string(t) + " is a wall particle (kind wall): walls are neighbours, never evaluated");
-  }
+  check_targets(particles, ev.targets);
   const std::size_t n_out = ev.outputs.size();
   ev.values.assign(ev.targets.size() * n_out, std::numeric_limits<Scalar>::quiet_NaN());
   ev.diagnostics.resize(ev.targets.size());
@@ -149,6 +154,12 @@ template struct Evaluation<3, double>;
 template struct Evaluation<1, long double>;
 template struct Evaluation<2, long double>;
 template struct Evaluation<3, long double>;
+template void check_targets<1, double>(const ParticleSet<1, double>&, std::span<const Index>);
+template void check_targets<2, double>(const ParticleSet<2, double>&, std::span<const Index>);
+template void check_targets<3, double>(const ParticleSet<3, double>&, std::span<const Index>);
+template void check_targets<1, long double>(const ParticleSet<1, long double>&, std::span<const Index>);
+template void check_targets<2, long double>(const ParticleSet<2, long double>&, std::span<const Index>);
+template void check_targets<3, long double>(const ParticleSet<3, long double>&, std::span<const Index>);
 template Evaluation<1, double> evaluate<1, double>(const Scheme<1, double>&, const ParticleSet<1, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
 template Evaluation<2, double> evaluate<2, double>(const Scheme<2, double>&, const ParticleSet<2, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);
 template Evaluation<3, double> evaluate<3, double>(const Scheme<3, double>&, const ParticleSet<3, double>&, const NeighborLists&, const Kernel&, const Smoothing<double>&, const EvaluationRequest&, double);

@@ -70,7 +70,7 @@ void run_kernels(Context& ctx, const KernelsCheck& check) {
 struct Study {
   StudySpec spec;
   std::string uid;
-  std::size_t index;  ///< 1-based, among the suite's studies
+  std::size_t index;  ///< 1-based, among the selected studies
 };
 
 /// The checks of one study (run_study over `ranks`), or the error of its bad input.
@@ -116,17 +116,16 @@ void run_convergence(Context& ctx, const Ranks& ranks) {
     if (ctx.sel.unit({parts.begin(), parts.end()})) ctx.result.checks.push_back(std::move(r));
   }
   std::vector<Study> studies, whole;
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const auto& spec = specs[i];
+  for (const auto& spec : specs) {
     if (!ctx.sel.unit({"convergence", spec.base.name, spec.kernel, spec.scheme})) continue;
     studies.push_back({spec, unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
                                  (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op)),
-                       i + 1});
+                       studies.size() + 1});
     if (ranks.size() > 1 && !why_not_decomposed(spec.base, case_dimension(spec.base)).empty()) whole.push_back(studies.back());
   }
   const auto one = [&](Context& sub, const Study& s, const Ranks& over) {
     try {
-      sub.add(study_checks(sub, s, specs.size(), over), s.uid);
+      sub.add(study_checks(sub, s, studies.size(), over), s.uid);
     } catch (const InputError& e) {
       sub.result.checks.push_back(error_result(s.uid, "convergence", e.what()));
     }
@@ -139,7 +138,7 @@ void run_convergence(Context& ctx, const Ranks& ranks) {
     } else if (ranks.size() == 1) {
       one(ctx, s, ranks);
     } else {
-      ctx.add(decomposed_study(ctx, s, specs.size(), ranks), s.uid);
+      ctx.add(decomposed_study(ctx, s, studies.size(), ranks), s.uid);
     }
   }
 }

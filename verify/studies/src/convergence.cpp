@@ -90,12 +90,13 @@ LevelValues<Dim> evaluate_level(const Scheme<Dim, Real>& scheme, const ParticleS
       EvaluationRequest req;
       for (std::size_t i = first + static_cast<std::size_t>(ch) * chunk; i < std::min(end, first + static_cast<std::size_t>(ch + 1) * chunk); ++i)
         if (!particles.is_wall(i)) req.targets.push_back(static_cast<Index>(i));
-      if (req.targets.empty()) return;  // a chunk of wall particles only
-      const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
-      for (std::size_t t = 0; t < ev.targets.size(); ++t) {
-        const std::size_t i = ev.targets[t] - first;
-        lv.diagnostics[i] = ev.diagnostics[t];
-        for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(t, o);
+      if (!req.targets.empty()) {  // (a chunk of wall particles only has none)
+        const auto ev = evaluate(scheme, particles, neighbors, kernel, h, req, default_cond_max<Real>());
+        for (std::size_t t = 0; t < ev.targets.size(); ++t) {
+          const std::size_t i = ev.targets[t] - first;
+          lv.diagnostics[i] = ev.diagnostics[t];
+          for (std::size_t o = 0; o < n_out; ++o) lv.values[i * n_out + o] = ev.value(t, o);
+        }
       }
       const long k = ++done;
       if (progress) {

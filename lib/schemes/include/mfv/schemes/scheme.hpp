@@ -219,6 +219,11 @@ struct EvaluationRequest {
 template <int Dim, typename Scalar>
 std::vector<std::unique_ptr<Scheme<Dim, Scalar>>> lower_order_chain(const std::string& scheme);
 
+/// InputError unless every target is a particle of the set and not a wall particle (the check
+/// evaluate makes, for a caller that splits the targets first).
+template <int Dim, typename Scalar>
+void check_targets(const ParticleSet<Dim, Scalar>& particles, std::span<const Index> targets);
+
 /// Evaluates a scheme at the targets: checks the kernel, reads the field (and the prior
 /// gradient columns when the scheme needs them; InputError if absent), builds each stencil and
 /// classifies each particle's status against cond_max. The neighbour lists must come from a
