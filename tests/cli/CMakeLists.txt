@@ -327,7 +327,7 @@ if(MFV_FULL_TESTS)
 endif()
 mfv_cli_case(run_convergence_filtered EXIT 0 ARGS run ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --progress
              --filter "convergence/2d-sph-interior/*"
-             STDOUT "convergence +3 checks: 3 pass" STDERR "study 10/18: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
+             STDOUT "convergence +3 checks: 3 pass" STDERR "study 1/1: sph cubic on 2d-sph-interior \\(2D, 5 levels\\)\n  level 1/5")
 mfv_cli_case(report_seed EXIT 0 ARGS report --seed --out seed-report STDOUT "seed report: seed-report/index.html \\([0-9]+ plots and pages, [0-9]+ numbers\\)"
              CREATES ${work}/seed-report/fig9-dsph.svg)
 mfv_cli_case(report_convergence EXIT 0 ARGS report ${PROJECT_SOURCE_DIR}/verify/suites/convergence.toml --out conv-report --quiet

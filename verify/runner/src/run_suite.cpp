@@ -1,12 +1,12 @@
 #include "spread.hpp"
 
 #include "mfv/core/error.hpp"
+#include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/canary.hpp"
 #include "mfv/verify/checks/conditioning.hpp"
 #include "mfv/verify/checks/convergence.hpp"
 #include "mfv/verify/checks/kernels.hpp"
 #include "mfv/verify/checks/published.hpp"
-#include "mfv/verify/cases/setup.hpp"
 #include "mfv/verify/checks/reference.hpp"
 #include "mfv/verify/schemes/registry.hpp"
 #include "mfv/verify/studies/convergence.hpp"
