@@ -9,29 +9,18 @@ or one rank meets it, ends every rank with one message and exit 2.
 
 Exit 0 when every expectation holds, 1 otherwise.
 """
-import json
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpitest import FLAGS, expect, finish, fresh_dir  # noqa: E402
+from mpitest import expect, finish, fresh_dir, launch, without_seconds  # noqa: E402
 
 mpiexec, mfverify, work = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
 work = fresh_dir(work)
 
 
 def run(ranks, args, threads=1, env=None):
-    e = dict(os.environ, OMP_NUM_THREADS=str(threads), **(env or {}))
-    cmd = [mpiexec, *FLAGS, "-n", str(ranks), mfverify, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=work, env=e, timeout=600)
-
-
-def without_seconds(path):
-    with open(path) as f:
-        j = json.load(f)
-    j.pop("seconds")
-    return j
+    return launch(mpiexec, mfverify, ranks, args, work, threads, env)
 
 
 FIELD2 = "sin(2*x + 0.3)*cos(1.5*y) + exp(0.5*x)*y"

@@ -14,16 +14,15 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpitest import FLAGS, expect, finish, fresh_dir  # noqa: E402
+from mpitest import expect, finish, fresh_dir, launch  # noqa: E402
 
 mpiexec, mfverify, work = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
 work = fresh_dir(work)
 
 
 def run(ranks, args):
-    """ranks 0: without mpiexec."""
-    cmd = ([mpiexec, *FLAGS, "-n", str(ranks)] if ranks else []) + [mfverify, *args]
-    return subprocess.run(cmd, capture_output=True, cwd=work, env=dict(os.environ, OMP_NUM_THREADS="1"), timeout=300)
+    """ranks 0: without mpiexec; standard streams as bytes."""
+    return launch(mpiexec, mfverify, ranks, args, work, text=False, timeout=300)
 
 
 def mfverify_lines(stderr):

@@ -11,13 +11,11 @@ they run whole, spread over the ranks) with a study whose field only one rank fi
 Exit 0 when every expectation holds, 1 otherwise.
 """
 import filecmp
-import json
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from mpitest import FLAGS, expect, finish, fresh_dir  # noqa: E402
+from mpitest import expect, finish, fresh_dir, launch, without_seconds  # noqa: E402
 
 mpiexec, mfverify, mutants, source, work = sys.argv[1], *(os.path.abspath(a) for a in sys.argv[2:6])
 work = fresh_dir(work)
@@ -25,16 +23,7 @@ work = fresh_dir(work)
 
 def run(ranks, args, env=None):
     """ranks 0: without mpiexec."""
-    e = dict(os.environ, OMP_NUM_THREADS="1", **(env or {}))
-    cmd = ([mpiexec, *FLAGS, "-n", str(ranks)] if ranks else []) + [mfverify, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=work, env=e, timeout=600)
-
-
-def without_seconds(path):
-    with open(path) as f:
-        j = json.load(f)
-    j.pop("seconds")
-    return j
+    return launch(mpiexec, mfverify, ranks, args, work, env=env)
 
 
 def summary(stdout, maps_dir):

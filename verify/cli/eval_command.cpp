@@ -126,12 +126,15 @@ int run(const EvalArgs& o, ParticleSet<Dim, Scalar> particles) {
   const auto positions = particles.positions;
   const auto& ranks = verify::process_ranks();
   const auto ev = verify::evaluate_particles<Dim, Scalar>(spec, std::move(particles), ranks);
-  if (!ranks.root()) return ev.n_not_ok() == 0 ? exit_code::ok : exit_code::numerical_failure;  // rank 0 alone writes
-  if (!o.out.empty() && particle_format(o.out) != ParticleFormat::csv)
+  if (!ranks.root()) {
+    // Every rank has the whole evaluation; rank 0 alone writes (and prints: the others' standard
+    // streams are closed by main).
+  } else if (!o.out.empty() && particle_format(o.out) != ParticleFormat::csv) {
     write_particle_columns(o.out, verify::evaluation_columns(ev, positions), ParticleFileOptions{o.h5_group},
                            std::is_same_v<Scalar, Real>);
-  else
+  } else {
     write_output(o.out, verify::format_evaluation_csv(ev, o.digits));
+  }
   if (ev.n_fallback() > 0)
     std::fprintf(stderr, "mfverify: %zu of %zu particles evaluated by a lower-order fallback (%s is singular or ill-conditioned there):\n%s",
                  ev.n_fallback(), ev.targets.size(), spec.scheme.c_str(), verify::describe_fallbacks(ev, 10).c_str());

@@ -155,9 +155,7 @@ Evaluation<Dim, Scalar> evaluate_particles(const EvalSpec& o, ParticleSet<Dim, S
   // evaluation's columns, and drops it.
   bool drop = false;
   if (o.shares > 1) {
-    if (req.targets.empty())
-      for (std::size_t j = 0; j < particles.size(); ++j)
-        if (!particles.is_wall(j)) req.targets.push_back(static_cast<Index>(j));
+    if (req.targets.empty()) req.targets = particles.fluid_indices();
     check_targets(particles, req.targets);  // on every rank alike, before the shares
     const std::size_t total = req.targets.size(), first = total * o.share / o.shares, end = total * (o.share + 1) / o.shares;
     drop = first == end;

@@ -71,6 +71,7 @@ struct Study {
   StudySpec spec;
   std::string uid;
   std::size_t index;  ///< 1-based, among the selected studies
+  bool whole;         ///< on more than one rank: its case cannot be decomposed, it runs whole on one
 };
 
 /// The checks of one study (run_study over `ranks`), or the error of its bad input.
@@ -115,13 +116,16 @@ void run_convergence(Context& ctx, const Ranks& ranks) {
     const auto parts = split_id(r.id);  // convergence/<case>/<kernel>/<scheme>
     if (ctx.sel.unit({parts.begin(), parts.end()})) ctx.result.checks.push_back(std::move(r));
   }
-  std::vector<Study> studies, whole;
+  std::vector<Study> studies;
+  std::vector<std::size_t> whole;  // the studies that run whole, as tasks
   for (const auto& spec : specs) {
     if (!ctx.sel.unit({"convergence", spec.base.name, spec.kernel, spec.scheme})) continue;
-    studies.push_back({spec, unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
-                                 (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op)),
-                       studies.size() + 1});
-    if (ranks.size() > 1 && !why_not_decomposed(spec.base, case_dimension(spec.base)).empty()) whole.push_back(studies.back());
+    const bool is_whole = ranks.size() > 1 && !why_not_decomposed(spec.base, case_dimension(spec.base)).empty();
+    if (is_whole) whole.push_back(studies.size());
+    studies.push_back({spec,
+                       unit_id("convergence", spec.base.name, spec.kernel, spec.scheme) +
+                           (spec.op == Operator::derivatives ? std::string() : std::string("/") + to_string(spec.op)),
+                       studies.size() + 1, is_whole});
   }
   const auto one = [&](Context& sub, const Study& s, const Ranks& over) {
     try {
@@ -130,16 +134,12 @@ void run_convergence(Context& ctx, const Ranks& ranks) {
       sub.result.checks.push_back(error_result(s.uid, "convergence", e.what()));
     }
   };
-  auto apart = spread(ctx, whole.size(), [&](Context& sub, std::size_t i) { one(sub, whole[i], serial_ranks()); }, ranks);
-  std::size_t next = 0;
+  auto apart = spread(ctx, whole.size(), [&](Context& sub, std::size_t i) { one(sub, studies[whole[i]], serial_ranks()); }, ranks);
+  auto next = apart.begin();  // the whole studies' contributions, in study order
   for (const auto& s : studies) {
-    if (next < whole.size() && whole[next].index == s.index) {
-      merge(ctx, std::move(apart[next++]));
-    } else if (ranks.size() == 1) {
-      one(ctx, s, ranks);
-    } else {
-      ctx.add(decomposed_study(ctx, s, studies.size(), ranks), s.uid);
-    }
+    if (s.whole) merge(ctx, std::move(*next++));
+    else if (ranks.size() == 1) one(ctx, s, ranks);
+    else ctx.add(decomposed_study(ctx, s, studies.size(), ranks), s.uid);
   }
 }
 
